@@ -1,0 +1,43 @@
+cmake_minimum_required(VERSION 3.25)
+project(fleet VERSION 0.1.0 LANGUAGES C CXX
+  DESCRIPTION "Parallel Flying Edges isosurface extraction")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+include(GNUInstallDirs)
+include(CMakeDependentOption)
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+
+string(COMPARE EQUAL "${CMAKE_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}" FLEET_TOP_LEVEL)
+option(FLEET_ENABLE_OPENMP "Build the OpenMP SMP backend (GCC's libgomp)" ON)
+option(FLEET_ENABLE_TBB "Build the oneTBB SMP backend (libtbb-dev)" ON)
+option(FLEET_ENABLE_VTK "Build the VTK filters (libvtk9-dev)" ON)
+option(FLEET_ENABLE_OPENVDB "Build the OpenVDB comparison (libopenvdb-dev)" ON)
+option(FLEET_BUILD_TESTS "Build the test suite" ${FLEET_TOP_LEVEL})
+option(FLEET_BUILD_BENCHMARKS "Build the benchmarks" ${FLEET_TOP_LEVEL})
+set(FLEET_SANITIZER "" CACHE STRING "Sanitizer build: '' | address (address+undefined) | thread")
+set_property(CACHE FLEET_SANITIZER PROPERTY STRINGS "" address thread)
+
+include(FleetDependencies)
+include(FleetWarnings)
+
+add_subdirectory(src)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/data_gen/CMakeLists.txt)
+  add_subdirectory(data_gen)
+endif()
+
+if(FLEET_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(FLEET_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+
+include(FleetInstall)

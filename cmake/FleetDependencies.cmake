@@ -1,0 +1,52 @@
+# Finds Fleet's dependencies. A missing one stops configure with the Debian package that provides
+# it, unless its FLEET_ENABLE_* option is turned off.
+
+function(fleet_require found what package option)
+  if(NOT ${found})
+    message(FATAL_ERROR
+      "Fleet: ${what} was not found. Install it with\n"
+      "    sudo apt-get install ${package}\n"
+      "or configure with -D${option}=OFF.")
+  endif()
+endfunction()
+
+set(FLEET_HAVE_OPENMP 0)
+if(FLEET_ENABLE_OPENMP)
+  find_package(OpenMP COMPONENTS CXX)
+  fleet_require(OpenMP_CXX_FOUND "OpenMP for C++" "libgomp1 (part of g++)" FLEET_ENABLE_OPENMP)
+  set(FLEET_HAVE_OPENMP 1)
+endif()
+
+set(FLEET_HAVE_TBB 0)
+if(FLEET_ENABLE_TBB)
+  find_package(TBB CONFIG QUIET)
+  fleet_require(TBB_FOUND "oneTBB" libtbb-dev FLEET_ENABLE_TBB)
+  set(FLEET_HAVE_TBB 1)
+endif()
+
+set(FLEET_VTK_COMPONENTS
+  CommonCore CommonDataModel CommonExecutionModel FiltersCore FiltersGeneral ImagingCore
+  IOImage IOXML IOLegacy IOGeometry FiltersModeling)
+set(FLEET_HAVE_VTK 0)
+if(FLEET_ENABLE_VTK)
+  find_package(VTK 9.1 QUIET COMPONENTS ${FLEET_VTK_COMPONENTS})
+  fleet_require(VTK_FOUND "VTK 9.1" libvtk9-dev FLEET_ENABLE_VTK)
+  set(FLEET_HAVE_VTK 1)
+endif()
+
+set(FLEET_HAVE_OPENVDB 0)
+if(FLEET_ENABLE_OPENVDB)
+  list(APPEND CMAKE_MODULE_PATH "/usr/lib/x86_64-linux-gnu/cmake/OpenVDB" "/usr/lib/cmake/OpenVDB")
+  find_package(OpenVDB QUIET)
+  fleet_require(OpenVDB_FOUND "OpenVDB" "libopenvdb-dev libboost-iostreams-dev" FLEET_ENABLE_OPENVDB)
+  set(FLEET_HAVE_OPENVDB 1)
+endif()
+
+if(FLEET_BUILD_TESTS)
+  find_package(GTest QUIET)
+  fleet_require(GTest_FOUND "GoogleTest" "googletest libgtest-dev" FLEET_BUILD_TESTS)
+endif()
+if(FLEET_BUILD_BENCHMARKS)
+  find_package(benchmark QUIET)
+  fleet_require(benchmark_FOUND "Google Benchmark" libbenchmark-dev FLEET_BUILD_BENCHMARKS)
+endif()

@@ -1,0 +1,19 @@
+# Warnings and sanitizers for Fleet's own targets (never forced on a consumer).
+
+add_library(fleet_build_flags INTERFACE)
+target_compile_options(fleet_build_flags INTERFACE
+  $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor>)
+
+if(FLEET_SANITIZER STREQUAL "address")
+  set(_fleet_san -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+elseif(FLEET_SANITIZER STREQUAL "thread")
+  set(_fleet_san -fsanitize=thread -fno-omit-frame-pointer)
+elseif(NOT FLEET_SANITIZER STREQUAL "")
+  message(FATAL_ERROR "FLEET_SANITIZER must be '', 'address' or 'thread' (got '${FLEET_SANITIZER}')")
+endif()
+if(_fleet_san)
+  # Applied to everything Fleet builds, so that instrumented and uninstrumented code do not mix
+  # inside our own binaries.
+  add_compile_options(${_fleet_san})
+  add_link_options(${_fleet_san})
+endif()

@@ -1,0 +1,92 @@
+// Flying Edges isosurface extraction on raw arrays.
+//
+// Schroeder, Maynard, Geveci, "Flying Edges: A High-Performance Scalable Isosurface Algorithm",
+// IEEE LDAV 2015. Four passes over the volume, each parallel over rows of x-edges:
+//   1. classify every x-edge of every row against the contour value and trim the row to the
+//      range of cells that can hold the surface;
+//   2. from the four x-edge rows around each row of cells, count the y- and z-edge crossings and
+//      the triangles of that row;
+//   3. an exclusive prefix sum over the per-row counts gives every row its first point and
+//      triangle id; the sink is asked once for buffers of exactly the right size;
+//   4. generate points (and normals, gradients, scalars, attributes) and triangles in place.
+// Because each row's ids come from the prefix sum, the output is bitwise identical on every SMP
+// backend and thread count.
+//
+// Conventions (the same as vtkFlyingEdges3D and vtkMarchingCubes):
+//  - a sample is "inside" when its value is >= the contour value;
+//  - triangles are oriented so that their normal (right-hand rule) points towards decreasing
+//    scalar values;
+//  - gradients are central differences in world units (one-sided at the volume's border),
+//    rotated by the direction matrix; normals are the negated, normalized gradient;
+//  - with several contour values, the output holds each value's surface in turn, in the order
+//    given; points are not shared between values.
+//
+// NaN policy: a NaN sample is never inside (it compares false with every contour value). On an
+// edge with a NaN or infinite end the crossing is placed where the interpolation parameter,
+// clamped to [0, 1], puts it, and at the edge's midpoint when the parameter is itself NaN, so no
+// output coordinate is ever NaN. Normals whose gradient is not finite or zero are (0, 0, 0).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "fleet/mesh.h"
+#include "fleet/volume.h"
+
+namespace fleet {
+
+/// What to extract and which arrays to produce. Defaults are vtkFlyingEdges3D's.
+struct contour_options {
+  /// Contour values; at least one.
+  std::vector<double> values;
+  bool compute_normals = true;
+  bool compute_gradients = false;
+  /// Per-point scalar equal to the contour value, of the input's scalar type.
+  bool compute_scalars = true;
+  /// Extra point arrays interpolated onto the contour points (one tuple per sample each).
+  std::vector<point_array_view> interpolate;
+};
+
+/// What a contouring call did.
+struct contour_stats {
+  std::int64_t points = 0;
+  std::int64_t cells = 0;
+  /// Wall time of each pass, in seconds.
+  double seconds_classify = 0, seconds_count = 0, seconds_allocate = 0, seconds_generate = 0;
+  double seconds_total = 0;
+};
+
+/// Scratch memory of the core (edge cases and per-row counts, about one byte per sample). Keeping
+/// one across calls on volumes of the same size avoids allocating and page-faulting it again.
+/// Not thread-safe: one call at a time per workspace.
+class contour_workspace {
+public:
+  contour_workspace();
+  ~contour_workspace();
+  contour_workspace(contour_workspace&&) noexcept;
+  contour_workspace& operator=(contour_workspace&&) noexcept;
+  /// Frees the scratch memory (the next call allocates it again).
+  void release() noexcept;
+  /// Bytes held.
+  std::size_t bytes() const noexcept;
+
+  struct impl;
+  impl& get() noexcept { return *impl_; }
+
+private:
+  std::unique_ptr<impl> impl_;
+};
+
+/// Extracts triangles of the iso-surfaces of @p volume at @p options.values into @p sink.
+/// Runs on the SMP backend in force on the calling thread (fleet/smp.h).
+/// @pre volume.dims are all >= 2 (a volume one sample thick is a 2D image: use flying_edges_2d).
+/// @throw fleet::error for an invalid view (volume_view::validate()), a dimension < 2, no
+///        contour values, a non-finite contour value, or an attribute array with a bad layout;
+///        whatever the sink's allocate() throws. Nothing is written to the sink on error, except
+///        that allocate() has been called when the error comes from a later step.
+/// @param workspace scratch memory to reuse, or null for a temporary one.
+contour_stats flying_edges_3d(const volume_view& volume, const contour_options& options,
+                              mesh_sink& sink, contour_workspace* workspace = nullptr);
+
+}  // namespace fleet

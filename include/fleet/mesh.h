@@ -1,0 +1,163 @@
+// Output of the contouring core: a sink that is asked once, after the counting passes, for
+// buffers of exactly the right size, which the core then fills in place. The triangle_mesh sink
+// below serves tests, benchmarks and the command line; the VTK adapter has its own sink that
+// writes straight into vtkPoints and vtkCellArray storage.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "fleet/volume.h"
+
+namespace fleet {
+
+/// What the core is about to write: sizes and which optional arrays.
+struct mesh_layout {
+  std::int64_t points = 0;
+  /// Triangles for a 3D volume, line segments for a 2D image.
+  std::int64_t cells = 0;
+  /// 3 for triangles, 2 for line segments.
+  int vertices_per_cell = 3;
+  bool normals = false;
+  bool gradients = false;
+  /// Per-point contour value, of type scalar_type (the input's type).
+  bool scalars = false;
+  scalar_type scalars_type = scalar_type::float32;
+  /// One entry per interpolated point array: its name, type and component count.
+  struct attribute {
+    std::string name;
+    scalar_type type;
+    int components;
+  };
+  std::vector<attribute> attributes;
+};
+
+/// Where the core writes. Any pointer for an array that the layout does not ask for is ignored.
+struct mesh_buffers {
+  float* points = nullptr;     ///< 3 * points floats (x, y, z).
+  float* normals = nullptr;    ///< 3 * points floats, unit length (or 0 where undefined).
+  float* gradients = nullptr;  ///< 3 * points floats.
+  void* scalars = nullptr;     ///< points values of layout.scalars_type.
+  std::vector<void*> attributes;  ///< points * components values of each attribute's type.
+  /// Connectivity, vertices_per_cell ids per cell: exactly one of the two is set. 32-bit ids are
+  /// only allowed when points <= 2^31 - 1.
+  std::int32_t* cells32 = nullptr;
+  std::int64_t* cells64 = nullptr;
+};
+
+/// Receives the output of one contouring call.
+class mesh_sink {
+public:
+  virtual ~mesh_sink() = default;
+  /// Called exactly once per contouring call, after counting and before any output is written,
+  /// from the calling thread. Must return buffers of at least the sizes in @p layout. May throw
+  /// (for example std::bad_alloc); the core then propagates the exception.
+  virtual mesh_buffers allocate(const mesh_layout& layout) = 0;
+};
+
+/// A growable array of trivially copyable T that never zero-fills and, once grown, keeps its
+/// memory: resize() to a size within capacity does not touch memory. Large blocks ask the kernel
+/// for transparent huge pages, so the first touch of a big output faults 512 times less often.
+template <class T>
+class buffer {
+public:
+  buffer() = default;
+  buffer(buffer&& o) noexcept : data_(o.data_), size_(o.size_), capacity_(o.capacity_) {
+    o.data_ = nullptr;
+    o.size_ = o.capacity_ = 0;
+  }
+  buffer& operator=(buffer&& o) noexcept {
+    if (this != &o) {
+      release();
+      data_ = o.data_;
+      size_ = o.size_;
+      capacity_ = o.capacity_;
+      o.data_ = nullptr;
+      o.size_ = o.capacity_ = 0;
+    }
+    return *this;
+  }
+  buffer(const buffer&) = delete;
+  buffer& operator=(const buffer&) = delete;
+  ~buffer() { release(); }
+
+  /// Sets the size to @p n elements; new elements are uninitialized. Grows capacity only when
+  /// needed; existing contents are not preserved when it grows.
+  /// @throw std::bad_alloc when the memory cannot be had.
+  void resize(std::size_t n);
+  /// Frees the memory.
+  void release() noexcept;
+
+  T* data() noexcept { return data_; }
+  const T* data() const noexcept { return data_; }
+  std::size_t size() const noexcept { return size_; }
+  std::size_t capacity() const noexcept { return capacity_; }
+  bool empty() const noexcept { return size_ == 0; }
+  T& operator[](std::size_t i) noexcept { return data_[i]; }
+  const T& operator[](std::size_t i) const noexcept { return data_[i]; }
+  T* begin() noexcept { return data_; }
+  T* end() noexcept { return data_ + size_; }
+  const T* begin() const noexcept { return data_; }
+  const T* end() const noexcept { return data_ + size_; }
+
+private:
+  T* data_ = nullptr;
+  std::size_t size_ = 0;
+  std::size_t capacity_ = 0;
+};
+
+namespace detail {
+/// Allocates @p bytes aligned to 64 bytes (2 MiB and huge-page advised above 4 MiB).
+/// @throw std::bad_alloc.
+void* allocate_bytes(std::size_t bytes);
+void free_bytes(void* p, std::size_t bytes) noexcept;
+}  // namespace detail
+
+template <class T>
+void buffer<T>::resize(std::size_t n) {
+  if (n > capacity_) {
+    release();
+    data_ = static_cast<T*>(detail::allocate_bytes(n * sizeof(T)));
+    capacity_ = n;
+  }
+  size_ = n;
+}
+
+template <class T>
+void buffer<T>::release() noexcept {
+  if (data_) detail::free_bytes(data_, capacity_ * sizeof(T));
+  data_ = nullptr;
+  size_ = capacity_ = 0;
+}
+
+/// A self-contained mesh in plain arrays: the default sink. Reusing one triangle_mesh across calls
+/// reuses its memory (nothing is freed or re-faulted when the new output fits).
+class triangle_mesh final : public mesh_sink {
+public:
+  mesh_layout layout;
+  buffer<float> points;      ///< 3 per point
+  buffer<float> normals;     ///< 3 per point when layout.normals
+  buffer<float> gradients;   ///< 3 per point when layout.gradients
+  buffer<std::byte> scalars; ///< one layout.scalars_type value per point when layout.scalars
+  std::vector<buffer<std::byte>> attributes;
+  buffer<std::int32_t> cells; ///< vertices_per_cell ids per cell (32-bit; see use_64bit_ids)
+  buffer<std::int64_t> cells64;
+  /// When true, connectivity goes to cells64 instead of cells. Set automatically when the point
+  /// count exceeds 2^31 - 1.
+  bool use_64bit_ids = false;
+
+  std::int64_t point_count() const noexcept { return layout.points; }
+  std::int64_t cell_count() const noexcept { return layout.cells; }
+  /// Id of vertex @p v of cell @p c, whichever width is stored.
+  std::int64_t cell_vertex(std::int64_t c, int v) const noexcept {
+    const std::size_t i = static_cast<std::size_t>(c * layout.vertices_per_cell + v);
+    return use_64bit_ids ? cells64[i] : cells[i];
+  }
+
+  mesh_buffers allocate(const mesh_layout& l) override;
+};
+
+}  // namespace fleet

@@ -1,0 +1,103 @@
+// State shared by the passes of Flying Edges 3D for one contour value. Internal.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <type_traits>
+#include <vector>
+
+#include "fleet/flying_edges.h"
+#include "fleet/mesh.h"
+#include "flying_edges/case_tables.h"
+
+namespace fleet::detail {
+
+/// Per x-edge row (j, k): pass 1 fills xl/xr/xpts; pass 2 adds ypts, zpts and, for rows that
+/// start a row of cells, the cell trim and triangle count; pass 3 turns counts into first ids.
+struct row_meta {
+  std::int32_t xl, xr;            ///< x-edges [xl, xr) hold every crossing of this row
+  std::int32_t cell_xl, cell_xr;  ///< cells [cell_xl, cell_xr) of the cell row (j, k) to visit
+  std::int32_t xpts, ypts, zpts;  ///< crossings on this row's x-, y- and z-edges
+  std::int32_t first_inside;      ///< bit 0: sample 0 is inside; bit 1: sample nx-1 is inside
+};
+
+/// Interpolates one point array onto an edge: out[out_id] = a[id0] + t (a[id1] - a[id0]).
+using attribute_fn = void (*)(const void* in, int components, std::int64_t id0, std::int64_t id1,
+                              double t, void* out, std::int64_t out_id);
+
+struct attribute_binding {
+  const void* data;
+  int components;
+  std::array<std::int64_t, 3> inc;  // in tuples' values
+  attribute_fn interpolate;
+};
+
+/// Geometry: world = offset + A * (i, j, k), gradients to world by G (= D^-T scaled).
+struct grid_geometry {
+  double A[9];       // direction * diag(spacing)
+  double offset[3];  // origin + A * extent_begin
+  double G[9];       // D^-T: rotates gradients computed along the index axes (in world units)
+  double inv_h2[3];  // 1 / (2 spacing): central differences
+  double inv_h[3];   // 1 / spacing: one-sided differences at the border
+  bool diagonal;     // A is diagonal (axis-aligned volume)
+};
+
+template <class T>
+struct fe3d_context {
+  // Input.
+  const T* s = nullptr;  // component already applied
+  std::int64_t nx = 0, ny = 0, nz = 0;
+  std::int64_t inc[3]{};
+  double value = 0;
+  T threshold{};         // inside <=> s >= threshold (exact equivalent of s >= value)
+  bool none_inside = false;
+  grid_geometry geo{};
+  const contour_options* options = nullptr;
+  std::vector<attribute_binding> attributes;
+
+  // Scratch.
+  std::uint8_t* xcases = nullptr;  // (nx-1) per row, ny*nz rows
+  row_meta* rows = nullptr;        // ny*nz
+  std::int64_t* point_base = nullptr;  // per row: count, then first id after pass 3
+  std::int64_t* tri_base = nullptr;    // per row (as the first row of a cell row)
+
+  // Output.
+  mesh_buffers out;
+  std::int64_t point_offset = 0;  // ids of this value start here (several contour values)
+  std::int64_t tri_offset = 0;
+
+  std::int64_t row_index(std::int64_t j, std::int64_t k) const noexcept { return k * ny + j; }
+  const T& at(std::int64_t i, std::int64_t j, std::int64_t k) const noexcept {
+    return s[i * inc[0] + j * inc[1] + k * inc[2]];
+  }
+  bool inside(T v) const noexcept { return !none_inside && v >= threshold; }
+};
+
+/// The smallest T threshold with  (v >= threshold) == (double(v) >= value)  for every v of type
+/// T, or none_inside when no T can reach value. Integers compare exactly, floats via the
+/// smallest float not below value; NaN samples are never inside either way.
+template <class T>
+void set_threshold(fe3d_context<T>& c, double value) {
+  c.value = value;
+  c.none_inside = false;
+  if constexpr (std::is_floating_point_v<T>) {
+    T t = static_cast<T>(value);
+    if (static_cast<double>(t) < value) t = std::nextafter(t, std::numeric_limits<T>::infinity());
+    c.threshold = t;
+  } else {
+    const double up = std::ceil(value);
+    const double limit = std::ldexp(1.0, std::numeric_limits<T>::digits);  // max + 1, exact
+    const double low = static_cast<double>(std::numeric_limits<T>::min());
+    if (up >= limit) {
+      c.none_inside = true;
+      c.threshold = std::numeric_limits<T>::max();
+    } else if (up <= low) {
+      c.threshold = std::numeric_limits<T>::min();
+    } else {
+      c.threshold = static_cast<T>(up);
+    }
+  }
+}
+
+}  // namespace fleet::detail

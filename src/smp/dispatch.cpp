@@ -1,0 +1,224 @@
+// The SMP dispatcher: run-time backend and thread-count selection (API, scoped override,
+// environment), nesting, and exception transport. The backends live one per file beside it.
+#include <algorithm>
+#include <atomic>
+#include <cctype>
+#include <cstdlib>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+
+#include "backends.h"
+
+namespace fleet::smp {
+namespace {
+
+constexpr int kUnset = -1;
+constexpr int kMaxThreads = 1024;
+
+std::atomic<int> g_backend{kUnset};
+std::atomic<int> g_threads{0};  // 0: default
+thread_local int t_backend = kUnset;
+thread_local int t_threads = 0;
+thread_local bool t_in_parallel = false;
+
+std::string available_list() {
+  std::string s;
+  for (Backend b : available_backends()) {
+    if (!s.empty()) s += ", ";
+    s += backend_name(b);
+  }
+  return s;
+}
+
+Backend best_backend() {
+#if FLEET_HAVE_TBB
+  return Backend::tbb;
+#elif FLEET_HAVE_OPENMP
+  return Backend::openmp;
+#else
+  return Backend::sequential;
+#endif
+}
+
+int default_threads() {
+  static const int value = [] {
+    if (const char* env = std::getenv("FLEET_NUM_THREADS"); env && *env) {
+      char* end = nullptr;
+      const long n = std::strtol(env, &end, 10);
+      if (end && *end == '\0' && n > 0) return static_cast<int>(std::min<long>(n, kMaxThreads));
+    }
+    const unsigned hw = std::thread::hardware_concurrency();
+    return hw > 0 ? static_cast<int>(hw) : 1;
+  }();
+  return value;
+}
+
+void require_available(Backend b) {
+  if (!backend_available(b))
+    throw std::invalid_argument(std::string("fleet: SMP backend '") + backend_name(b) +
+                                "' is not compiled into this build; available: " +
+                                available_list());
+}
+
+Backend global_backend() {
+  int v = g_backend.load(std::memory_order_acquire);
+  if (v != kUnset) return static_cast<Backend>(v);
+  static std::mutex mutex;
+  std::lock_guard<std::mutex> lock(mutex);
+  v = g_backend.load(std::memory_order_acquire);
+  if (v != kUnset) return static_cast<Backend>(v);
+  Backend b = best_backend();
+  if (const char* env = std::getenv("FLEET_BACKEND"); env && *env) b = parse_backend(env);
+  g_backend.store(static_cast<int>(b), std::memory_order_release);
+  return b;
+}
+
+}  // namespace
+
+const char* backend_name(Backend b) noexcept {
+  switch (b) {
+    case Backend::sequential: return "sequential";
+    case Backend::openmp: return "openmp";
+    case Backend::tbb: return "tbb";
+  }
+  return "unknown";
+}
+
+bool backend_available(Backend b) noexcept {
+  switch (b) {
+    case Backend::sequential: return true;
+    case Backend::openmp: return FLEET_HAVE_OPENMP != 0;
+    case Backend::tbb: return FLEET_HAVE_TBB != 0;
+  }
+  return false;
+}
+
+std::vector<Backend> available_backends() {
+  std::vector<Backend> out;
+  for (Backend b : {Backend::sequential, Backend::openmp, Backend::tbb})
+    if (backend_available(b)) out.push_back(b);
+  return out;
+}
+
+Backend parse_backend(std::string_view name) {
+  std::string lower(name);
+  std::transform(lower.begin(), lower.end(), lower.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  for (Backend b : {Backend::sequential, Backend::openmp, Backend::tbb}) {
+    if (lower == backend_name(b)) {
+      require_available(b);
+      return b;
+    }
+  }
+  throw std::invalid_argument("fleet: unknown SMP backend '" + std::string(name) +
+                              "'; available: " + available_list());
+}
+
+Backend current_backend() {
+  if (t_backend != kUnset) return static_cast<Backend>(t_backend);
+  return global_backend();
+}
+
+void set_backend(Backend b) {
+  require_available(b);
+  g_backend.store(static_cast<int>(b), std::memory_order_release);
+}
+
+void set_backend(std::string_view name) { set_backend(parse_backend(name)); }
+
+void set_num_threads(int n) {
+  if (n < 0) throw std::invalid_argument("fleet: thread count must be >= 0 (0 = default)");
+  g_threads.store(std::min(n, kMaxThreads), std::memory_order_relaxed);
+}
+
+int configured_threads() {
+  if (t_threads > 0) return t_threads;
+  const int g = g_threads.load(std::memory_order_relaxed);
+  return g > 0 ? g : default_threads();
+}
+
+int max_threads() {
+  if (t_in_parallel || current_backend() == Backend::sequential) return 1;
+  return configured_threads();
+}
+
+bool in_parallel() noexcept { return t_in_parallel; }
+
+scoped_backend::scoped_backend(Backend b, int threads) : prev_backend_(t_backend), prev_threads_(t_threads) {
+  require_available(b);
+  if (threads < 0) throw std::invalid_argument("fleet: thread count must be >= 0 (0 = keep)");
+  t_backend = static_cast<int>(b);
+  if (threads > 0) t_threads = std::min(threads, kMaxThreads);
+}
+
+scoped_backend::scoped_backend(std::string_view name, int threads)
+    : scoped_backend(parse_backend(name), threads) {}
+
+scoped_backend::~scoped_backend() {
+  t_backend = prev_backend_;
+  t_threads = prev_threads_;
+}
+
+namespace detail {
+
+void run_body(const job& j, std::int64_t b, std::int64_t e) noexcept {
+  const bool outer = t_in_parallel;
+  t_in_parallel = true;
+  try {
+    j.fn(j.ctx, b, e);
+  } catch (...) {
+    j.failure->capture();
+  }
+  t_in_parallel = outer;
+}
+
+std::int64_t task_size(const job& j) noexcept {
+  const std::int64_t n = j.end - j.begin;
+  const std::int64_t per_thread_tasks = 16;
+  const std::int64_t spread = (n + j.threads * per_thread_tasks - 1) / (j.threads * per_thread_tasks);
+  return std::max(j.grain, spread);
+}
+
+std::int64_t chunk_count(std::int64_t n, std::int64_t grain) noexcept {
+  if (n <= 0) return 0;
+  grain = std::max<std::int64_t>(grain, 1);
+  // At most 4096 chunks: enough parallel slack for any thread count we run on, and a bounded
+  // serial combine step.
+  return std::clamp<std::int64_t>(n / grain, 1, 4096);
+}
+
+void dispatch_for(std::int64_t begin, std::int64_t end, std::int64_t grain, range_fn fn,
+                  void* ctx) {
+  if (end <= begin) return;
+  grain = std::max<std::int64_t>(grain, 1);
+  // Nested or small: inline, and exceptions propagate directly.
+  if (t_in_parallel || end - begin <= grain) {
+    fn(ctx, begin, end);
+    return;
+  }
+  const Backend b = current_backend();
+  const int threads = configured_threads();
+  failure_slot failure;
+  const job j{begin, end, grain, fn, ctx, threads, &failure};
+  if (b == Backend::sequential || threads == 1) {
+    run_sequential(j);
+  }
+#if FLEET_HAVE_OPENMP
+  else if (b == Backend::openmp) {
+    run_openmp(j);
+  }
+#endif
+#if FLEET_HAVE_TBB
+  else if (b == Backend::tbb) {
+    run_tbb(j);
+  }
+#endif
+  else {
+    run_sequential(j);
+  }
+  failure.rethrow_if_failed();
+}
+
+}  // namespace detail
+}  // namespace fleet::smp
