@@ -2,7 +2,7 @@
 
 add_library(fleet_build_flags INTERFACE)
 target_compile_options(fleet_build_flags INTERFACE
-  $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor>)
+  $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wshadow -Wnon-virtual-dtor>)
 
 if(FLEET_SANITIZER STREQUAL "address")
   set(_fleet_san -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

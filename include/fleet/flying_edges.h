@@ -44,7 +44,9 @@ struct contour_options {
   bool compute_gradients = false;
   /// Per-point scalar equal to the contour value, of the input's scalar type.
   bool compute_scalars = true;
-  /// Extra point arrays interpolated onto the contour points (one tuple per sample each).
+  /// Extra point arrays interpolated onto the contour points (one tuple per sample each). The
+  /// output of a float64 array is float64; of any other type, float32 (integers are promoted,
+  /// as vtkFlyingEdges3D does).
   std::vector<point_array_view> interpolate;
 };
 

@@ -105,6 +105,12 @@ void dispatch_for(std::int64_t begin, std::int64_t end, std::int64_t grain, rang
 /// The number of chunks parallel_reduce and exclusive_scan use for n items at a given grain:
 /// depends on n and grain only.
 std::int64_t chunk_count(std::int64_t n, std::int64_t grain) noexcept;
+/// The first item of chunk @p c when n items are cut into @p chunks chunks: floor(n * c / chunks),
+/// computed so that it cannot overflow for any n (n * c itself would for n > 2^51).
+/// @pre 0 < chunks < 2^31, 0 <= c <= chunks, n >= 0.
+constexpr std::int64_t chunk_begin(std::int64_t n, std::int64_t chunks, std::int64_t c) noexcept {
+  return (n / chunks) * c + (n % chunks) * c / chunks;
+}
 }  // namespace detail
 
 /// Calls @p f(b, e) on disjoint sub-ranges that together cover [begin, end) exactly once.
@@ -136,8 +142,8 @@ T parallel_reduce(std::int64_t begin, std::int64_t end, std::int64_t grain, T id
   std::vector<T> partial(static_cast<std::size_t>(chunks), identity);
   parallel_for(0, chunks, 1, [&](std::int64_t cb, std::int64_t ce) {
     for (std::int64_t c = cb; c < ce; ++c) {
-      const std::int64_t b = begin + n * c / chunks;
-      const std::int64_t e = begin + n * (c + 1) / chunks;
+      const std::int64_t b = begin + detail::chunk_begin(n, chunks, c);
+      const std::int64_t e = begin + detail::chunk_begin(n, chunks, c + 1);
       partial[static_cast<std::size_t>(c)] = body(b, e, identity);
     }
   });
@@ -156,7 +162,7 @@ T exclusive_scan(T* data, std::int64_t n, std::int64_t grain = 16384) {
   if (n <= 0) return T{};
   const std::int64_t chunks = detail::chunk_count(n, grain);
   std::vector<T> sums(static_cast<std::size_t>(chunks) + 1, T{});
-  auto chunk_begin = [&](std::int64_t c) { return n * c / chunks; };
+  auto chunk_begin = [&](std::int64_t c) { return detail::chunk_begin(n, chunks, c); };
   parallel_for(0, chunks, 1, [&](std::int64_t cb, std::int64_t ce) {
     for (std::int64_t c = cb; c < ce; ++c) {
       T s{};

@@ -46,14 +46,20 @@ double seconds_since(clock::time_point t0) {
   return std::chrono::duration<double>(clock::now() - t0).count();
 }
 
+/// Integer attributes are interpolated into float (as vtkFlyingEdges3D's attribute lists
+/// promote them); float and double keep their type.
+template <class A>
+using interpolated_t = std::conditional_t<std::is_same_v<A, double>, double, float>;
+
 template <class A>
 void interpolate_attribute(const void* in, int components, std::int64_t id0, std::int64_t id1,
                            double t, void* out, std::int64_t out_id) {
+  using O = interpolated_t<A>;
   const A* a = static_cast<const A*>(in);
-  A* o = static_cast<A*>(out) + out_id * components;
+  O* o = static_cast<O*>(out) + out_id * components;
   for (int n = 0; n < components; ++n) {
     const double v0 = static_cast<double>(a[id0 + n]), v1 = static_cast<double>(a[id1 + n]);
-    o[n] = static_cast<A>(v0 + t * (v1 - v0));
+    o[n] = static_cast<O>(v0 + t * (v1 - v0));
   }
 }
 
@@ -147,7 +153,10 @@ contour_stats run(const volume_view& v, const contour_options& opt, mesh_sink& s
   layout.scalars = opt.compute_scalars;
   layout.scalars_type = v.type;
   for (const point_array_view& a : opt.interpolate) {
-    layout.attributes.push_back({a.name, a.type, a.components});
+    layout.attributes.push_back({a.name,
+                                 a.type == scalar_type::float64 ? scalar_type::float64
+                                                                : scalar_type::float32,
+                                 a.components});
     attribute_binding b{};
     b.data = a.data;
     b.components = a.components;
@@ -187,10 +196,15 @@ contour_stats run(const volume_view& v, const contour_options& opt, mesh_sink& s
 
   t0 = clock::now();
   c.out = sink.allocate(layout);
-  if (!c.out.points || (layout.normals && !c.out.normals) ||
-      (layout.gradients && !c.out.gradients) || (layout.scalars && !c.out.scalars) ||
-      c.out.attributes.size() < layout.attributes.size() || (!c.out.cells32 && !c.out.cells64))
+  if (st.points > 0 &&
+      (!c.out.points || (layout.normals && !c.out.normals) ||
+       (layout.gradients && !c.out.gradients) || (layout.scalars && !c.out.scalars) ||
+       c.out.attributes.size() < layout.attributes.size() || (!c.out.cells32 && !c.out.cells64)))
     throw error("fleet: mesh sink returned incomplete buffers");
+  if (st.points == 0) {  // nothing to generate
+    st.seconds_total = seconds_since(t_start);
+    return st;
+  }
   if (!c.out.cells64 && st.points > std::numeric_limits<std::int32_t>::max())
     throw error("fleet: " + std::to_string(st.points) +
                 " points need 64-bit connectivity, but the sink gave 32-bit ids");

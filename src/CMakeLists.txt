@@ -1,0 +1,34 @@
+# fleet::core: the SMP layer and the contouring core, on raw arrays. Its public headers include
+# no VTK, TBB or OpenMP; those are private link dependencies.
+add_library(fleet_core
+  smp/dispatch.cpp
+  smp/sequential.cpp
+  core/version.cpp
+  core/volume.cpp
+  core/mesh.cpp
+  flying_edges/case_tables.cpp
+  flying_edges/flying_edges_3d.cpp
+)
+if(FLEET_HAVE_OPENMP)
+  target_sources(fleet_core PRIVATE smp/openmp.cpp)
+  target_link_libraries(fleet_core PRIVATE OpenMP::OpenMP_CXX)
+endif()
+if(FLEET_HAVE_TBB)
+  target_sources(fleet_core PRIVATE smp/tbb.cpp)
+  target_link_libraries(fleet_core PRIVATE TBB::tbb)
+endif()
+add_library(fleet::core ALIAS fleet_core)
+set_target_properties(fleet_core PROPERTIES EXPORT_NAME core OUTPUT_NAME fleet)
+target_compile_features(fleet_core PUBLIC cxx_std_20)
+target_include_directories(fleet_core
+  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(fleet_core PRIVATE
+  FLEET_HAVE_OPENMP=${FLEET_HAVE_OPENMP} FLEET_HAVE_TBB=${FLEET_HAVE_TBB}
+  FLEET_VERSION_STRING="${PROJECT_VERSION}")
+target_link_libraries(fleet_core PRIVATE $<BUILD_INTERFACE:fleet_build_flags>)
+
+if(FLEET_HAVE_VTK AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/vtk/CMakeLists.txt)
+  add_subdirectory(vtk)
+endif()
+add_subdirectory(cli)

@@ -1,0 +1,180 @@
+#include "vtk/polydata_sink.h"
+
+#include <vtkCellArray.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+
+#include <limits>
+
+#include "fleet/smp.h"
+
+namespace fleet::vtk_adapter {
+namespace {
+
+// Room to grow: dragging an iso-value slider changes the output size a little at a time, and
+// every reallocation costs fresh pages.
+vtkIdType with_headroom(vtkIdType values) { return values + values / 4 + 64; }
+
+int vtk_type_of(scalar_type t) {
+  switch (t) {
+    case scalar_type::int8: return VTK_SIGNED_CHAR;
+    case scalar_type::uint8: return VTK_UNSIGNED_CHAR;
+    case scalar_type::int16: return VTK_SHORT;
+    case scalar_type::uint16: return VTK_UNSIGNED_SHORT;
+    case scalar_type::int32: return VTK_INT;
+    case scalar_type::uint32: return VTK_UNSIGNED_INT;
+    case scalar_type::int64: return VTK_LONG_LONG;
+    case scalar_type::uint64: return VTK_UNSIGNED_LONG_LONG;
+    case scalar_type::float32: return VTK_FLOAT;
+    case scalar_type::float64: return VTK_DOUBLE;
+  }
+  return VTK_FLOAT;
+}
+
+}  // namespace
+
+vtkDataArray* polydata_arrays::get(const std::string& key, int vtk_type, vtkIdType tuples,
+                                   int comps, vtkDataArray* (*make)(int)) {
+  const vtkIdType values = tuples * comps;
+  auto it = cache_.find(key);
+  if (it != cache_.end()) {
+    vtkDataArray* a = it->second;
+    if (a->GetReferenceCount() == 1 && a->GetDataType() == vtk_type &&
+        a->GetNumberOfComponents() == comps && a->GetSize() >= values) {
+      // Within capacity VTK only moves MaxId: no allocation, no page faults.
+      a->SetNumberOfTuples(tuples);
+      return a;
+    }
+    cache_.erase(it);  // someone else still holds it, or it is too small: leave it to them
+    filled_.erase(key);
+  }
+  vtkSmartPointer<vtkDataArray> a;
+  a.TakeReference(make(vtk_type));
+  a->SetNumberOfComponents(comps);
+  const vtkIdType capacity = with_headroom(values);
+  const std::size_t bytes = static_cast<std::size_t>(capacity) * a->GetDataTypeSize();
+  void* mem = fleet::detail::allocate_bytes(bytes);
+  // VTK takes ownership and releases the block with free(), which matches aligned_alloc.
+  a->SetVoidArray(mem, capacity, 0, vtkAbstractArray::VTK_DATA_ARRAY_FREE);
+  a->SetNumberOfTuples(tuples);
+  cache_[key] = a;
+  return a;
+}
+
+namespace {
+vtkDataArray* make_typed(int vtk_type) { return vtkDataArray::CreateDataArray(vtk_type); }
+vtkDataArray* make_ids32(int) { return vtkTypeInt32Array::New(); }
+vtkDataArray* make_ids64(int) { return vtkTypeInt64Array::New(); }
+}  // namespace
+
+vtkFloatArray* polydata_arrays::floats(const std::string& key, vtkIdType tuples, int comps) {
+  return vtkFloatArray::SafeDownCast(get(key, VTK_FLOAT, tuples, comps, make_typed));
+}
+vtkDataArray* polydata_arrays::typed(const std::string& key, int vtk_type, vtkIdType tuples,
+                                     int comps) {
+  return get(key, vtk_type, tuples, comps, make_typed);
+}
+vtkTypeInt32Array* polydata_arrays::ids32(const std::string& key, vtkIdType values) {
+  return vtkTypeInt32Array::SafeDownCast(get(key, VTK_TYPE_INT32, values, 1, make_ids32));
+}
+vtkTypeInt64Array* polydata_arrays::ids64(const std::string& key, vtkIdType values) {
+  return vtkTypeInt64Array::SafeDownCast(get(key, VTK_TYPE_INT64, values, 1, make_ids64));
+}
+
+polydata_sink::polydata_sink(vtkPolyData* output, polydata_arrays& cache,
+                             std::string scalars_name, int scalars_vtk_type)
+    : output_(output),
+      cache_(cache),
+      scalars_name_(std::move(scalars_name)),
+      scalars_type_(scalars_vtk_type) {}
+
+mesh_buffers polydata_sink::allocate(const mesh_layout& l) {
+  layout_ = l;
+  mesh_buffers b;
+  const vtkIdType np = l.points;
+  points_ = cache_.floats("points", np, 3);
+  b.points = points_->GetPointer(0);
+  if (l.normals) {
+    normals_ = cache_.floats("normals", np, 3);
+    normals_->SetName("Normals");
+    b.normals = normals_->GetPointer(0);
+  }
+  if (l.gradients) {
+    gradients_ = cache_.floats("gradients", np, 3);
+    gradients_->SetName("Gradients");
+    b.gradients = gradients_->GetPointer(0);
+  }
+  if (l.scalars) {
+    scalars_ = cache_.typed("scalars", scalars_type_, np, 1);
+    scalars_->SetName(scalars_name_.c_str());
+    b.scalars = scalars_->GetVoidPointer(0);
+  }
+  for (const auto& a : l.attributes) {
+    vtkDataArray* arr = cache_.typed("attr:" + a.name, vtk_type_of(a.type), np, a.components);
+    arr->SetName(a.name.c_str());
+    attributes_.emplace_back(arr);
+    b.attributes.push_back(arr->GetVoidPointer(0));
+  }
+  const vtkIdType nconn = l.cells * l.vertices_per_cell;
+  ids64_ = np > std::numeric_limits<std::int32_t>::max() ||
+           nconn > std::numeric_limits<std::int32_t>::max();
+  if (ids64_) {
+    auto* c = cache_.ids64("connectivity64", nconn);
+    connectivity_ = c;
+    b.cells64 = reinterpret_cast<std::int64_t*>(c->GetPointer(0));
+  } else {
+    auto* c = cache_.ids32("connectivity32", nconn);
+    connectivity_ = c;
+    b.cells32 = c->GetPointer(0);
+  }
+  return b;
+}
+
+void polydata_sink::finish() {
+  const vtkIdType nc = layout_.cells;
+  const int k = layout_.vertices_per_cell;
+  // Offsets are 0, k, 2k, ...: the same for every execution, so a reused array only needs the
+  // entries past what an earlier execution already wrote.
+  auto fill = [&](auto* arr, const char* key) {
+    vtkIdType& filled = cache_.filled_offsets(key);
+    auto* p = arr->GetPointer(0);
+    if (filled < nc + 1) {
+      const vtkIdType from = filled;
+      smp::parallel_for(from, nc + 1, 65536, [p, k](std::int64_t b, std::int64_t e) {
+        for (std::int64_t i = b; i < e; ++i) p[i] = static_cast<std::remove_reference_t<decltype(*p)>>(i * k);
+      });
+      filled = nc + 1;
+    }
+    offsets_ = arr;
+  };
+  const std::string key = k == 3 ? "offsets3" : "offsets2";
+  if (ids64_) {
+    auto* off = cache_.ids64(key + "_64", nc + 1);
+    fill(off, (key + "_64").c_str());
+  } else {
+    auto* off = cache_.ids32(key + "_32", nc + 1);
+    fill(off, (key + "_32").c_str());
+  }
+
+  vtkNew<vtkPoints> pts;
+  pts->SetData(points_);
+  output_->SetPoints(pts);
+  vtkNew<vtkCellArray> cells;
+  if (ids64_)
+    cells->SetData(vtkTypeInt64Array::SafeDownCast(offsets_),
+                   vtkTypeInt64Array::SafeDownCast(connectivity_));
+  else
+    cells->SetData(vtkTypeInt32Array::SafeDownCast(offsets_),
+                   vtkTypeInt32Array::SafeDownCast(connectivity_));
+  if (k == 3)
+    output_->SetPolys(cells);
+  else
+    output_->SetLines(cells);
+  vtkPointData* pd = output_->GetPointData();
+  for (auto& a : attributes_) pd->AddArray(a);
+  if (scalars_) pd->SetScalars(scalars_);
+  if (normals_) pd->SetNormals(normals_);
+  if (gradients_) pd->SetVectors(gradients_);
+}
+
+}  // namespace fleet::vtk_adapter

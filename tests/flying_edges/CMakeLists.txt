@@ -1,0 +1,1 @@
+fleet_add_test(test_fe3d_core SOURCES test_fe3d_core.cpp LIBS fleet_test_support)

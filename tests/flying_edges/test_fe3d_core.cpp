@@ -1,0 +1,506 @@
+// Flying Edges 3D core, checked against independent references: analytic surfaces, a
+// brute-force enumeration of crossed grid edges, exact linear fields, and topology. Comparisons
+// with VTK's filters live in tests/vtk.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <map>
+#include <numbers>
+#include <set>
+#include <vector>
+
+#include "fleet/flying_edges.h"
+#include "fleet/smp.h"
+#include "support/fleet_mesh.h"
+#include "support/mesh_compare.h"
+
+namespace {
+
+using fleet::contour_options;
+using fleet::scalar_type;
+using fleet::triangle_mesh;
+using fleet::volume_view;
+using fleet::test::plain_mesh;
+
+template <class T, class F>
+std::vector<T> sample(std::array<std::int64_t, 3> d, F f) {
+  std::vector<T> v(static_cast<std::size_t>(d[0] * d[1] * d[2]));
+  for (std::int64_t k = 0; k < d[2]; ++k)
+    for (std::int64_t j = 0; j < d[1]; ++j)
+      for (std::int64_t i = 0; i < d[0]; ++i)
+        v[static_cast<std::size_t>((k * d[1] + j) * d[0] + i)] = static_cast<T>(f(i, j, k));
+  return v;
+}
+
+template <class T>
+volume_view view_of(const std::vector<T>& v, std::array<std::int64_t, 3> d) {
+  volume_view vv;
+  vv.data = v.data();
+  vv.type = fleet::scalar_type_of<T>();
+  vv.dims = d;
+  return vv;
+}
+
+triangle_mesh contour(const volume_view& v, contour_options o) {
+  triangle_mesh m;
+  fleet::flying_edges_3d(v, o, m);
+  return m;
+}
+
+contour_options values(std::vector<double> v) {
+  contour_options o;
+  o.values = std::move(v);
+  return o;
+}
+
+fleet::test::grid_transform transform_of(const volume_view& v) {
+  fleet::test::grid_transform g;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) g.A[3 * r + c] = v.direction[3 * r + c] * v.spacing[c];
+  for (int r = 0; r < 3; ++r) {
+    g.offset[r] = v.origin[r];
+    for (int c = 0; c < 3; ++c) g.offset[r] += g.A[3 * r + c] * double(v.extent_begin[c]);
+  }
+  return g;
+}
+
+// --- Analytic surfaces ------------------------------------------------------------------------
+
+TEST(FlyingEdges3D, SphereAreaAndVolumeConvergeToAnalytic) {
+  double prev_area_err = 1e9, prev_vol_err = 1e9;
+  for (std::int64_t n : {16, 32, 64, 128}) {
+    const double h = 2.0 / double(n - 1), r = 0.7;  // grid spans [-1, 1]^3
+    auto s = sample<float>({n, n, n}, [&](auto i, auto j, auto k) {
+      const double x = -1 + h * i, y = -1 + h * j, z = -1 + h * k;
+      return std::sqrt(x * x + y * y + z * z);
+    });
+    volume_view v = view_of(s, {n, n, n});
+    v.spacing = {h, h, h};
+    v.origin = {-1, -1, -1};
+    const plain_mesh m = fleet::test::to_plain(contour(v, values({r})));
+    const double a = fleet::test::area(m), vol = fleet::test::enclosed_volume(m);
+    const double a_err = std::abs(a - 4 * std::numbers::pi * r * r) / (4 * std::numbers::pi * r * r);
+    const double v_err = std::abs(std::abs(vol) - 4.0 / 3 * std::numbers::pi * r * r * r) /
+                         (4.0 / 3 * std::numbers::pi * r * r * r);
+    // Normals point to decreasing values (towards the centre): the triangles wind inwards.
+    EXPECT_LT(vol, 0) << n;
+    EXPECT_LT(a_err, prev_area_err) << n;
+    EXPECT_LT(v_err, prev_vol_err) << n;
+    prev_area_err = a_err;
+    prev_vol_err = v_err;
+  }
+  EXPECT_LT(prev_area_err, 2e-3);
+  EXPECT_LT(prev_vol_err, 2e-3);
+}
+
+TEST(FlyingEdges3D, ClosedSurfacesAreWatertightAndConsistentlyOriented) {
+  const std::int64_t n = 40;
+  // Two blobs and a torus-like gyroid shell inside the volume: closed surfaces of genus > 0.
+  auto s = sample<double>({n, n, n}, [&](auto i, auto j, auto k) {
+    const double x = (i - 19.5) / 15.0, y = (j - 19.3) / 15.0, z = (k - 19.7) / 15.0;
+    const double g = std::sin(6 * x) * std::cos(6 * y) + std::sin(6 * y) * std::cos(6 * z) +
+                     std::sin(6 * z) * std::cos(6 * x);
+    const double ball = x * x + y * y + z * z;
+    return ball > 0.8 ? -5.0 : g;  // outside the ball everything is below the contour
+  });
+  const volume_view v = view_of(s, {n, n, n});
+  for (double iso : {-0.5, 0.0, 0.3, 0.9}) {
+    const triangle_mesh tm = contour(v, values({iso}));
+    ASSERT_GT(tm.cell_count(), 100);
+    const plain_mesh m = fleet::test::to_plain(tm);
+    EXPECT_EQ(fleet::test::bad_edges(m, transform_of(v)), 0) << iso;
+  }
+}
+
+TEST(FlyingEdges3D, NormalsAgreeWithTriangleWinding) {
+  const std::int64_t n = 24;
+  auto s = sample<float>({n, n, n}, [&](auto i, auto j, auto k) {
+    return std::sin(0.4 * i) + std::cos(0.3 * j) * std::sin(0.35 * k);
+  });
+  const plain_mesh m = fleet::test::to_plain(contour(view_of(s, {n, n, n}), values({0.2})));
+  std::int64_t agree = 0, total = 0;
+  for (const auto& t : m.triangles) {
+    const auto &p = m.points[t[0]], &q = m.points[t[1]], &r = m.points[t[2]];
+    const std::array<double, 3> u{q[0] - p[0], q[1] - p[1], q[2] - p[2]},
+        w{r[0] - p[0], r[1] - p[1], r[2] - p[2]};
+    const std::array<double, 3> fn{u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2],
+                                   u[0] * w[1] - u[1] * w[0]};
+    double d = 0;
+    for (int c = 0; c < 3; ++c)
+      d += fn[c] * (m.normals[t[0]][c] + m.normals[t[1]][c] + m.normals[t[2]][c]);
+    if (std::abs(fn[0]) + std::abs(fn[1]) + std::abs(fn[2]) < 1e-12) continue;
+    ++total;
+    agree += d > 0;
+  }
+  ASSERT_GT(total, 500);
+  EXPECT_GT(double(agree) / double(total), 0.995);
+}
+
+// --- Brute force: every crossed grid edge gives exactly one point where linear interpolation
+// puts it --------------------------------------------------------------------------------------
+
+// GCC 12.2's SLP vectorizer at -O2/-O3 drops the rounding of double(float(x)) when it is applied
+// to the elements of a std::array in a loop; an out-of-line call keeps it.
+[[gnu::noinline]] double as_float(double x) { return static_cast<double>(static_cast<float>(x)); }
+
+TEST(FlyingEdges3D, PointsAreExactlyTheCrossedGridEdges) {
+  const std::array<std::int64_t, 3> d{23, 17, 11};
+  auto s = sample<float>(d, [](auto i, auto j, auto k) {
+    return std::sin(0.5 * i + 0.2) * std::cos(0.7 * j) + 0.3 * std::sin(0.9 * k);
+  });
+  const volume_view v = view_of(s, d);
+  const double iso = 0.1;
+  const triangle_mesh tm = contour(v, values({iso}));
+  std::multiset<std::array<double, 3>> expected;
+  auto at = [&](std::int64_t i, std::int64_t j, std::int64_t k) {
+    return double(s[static_cast<std::size_t>((k * d[1] + j) * d[0] + i)]);
+  };
+  for (std::int64_t k = 0; k < d[2]; ++k)
+    for (std::int64_t j = 0; j < d[1]; ++j)
+      for (std::int64_t i = 0; i < d[0]; ++i)
+        for (int a = 0; a < 3; ++a) {
+          std::int64_t q[3] = {i, j, k};
+          if (++q[a] >= d[a]) continue;
+          const double s0 = at(i, j, k), s1 = at(q[0], q[1], q[2]);
+          if ((s0 >= iso) == (s1 >= iso)) continue;
+          std::array<double, 3> p{double(i), double(j), double(k)};
+          p[a] += (iso - s0) / (s1 - s0);
+          for (double& c : p) c = as_float(c);
+          expected.insert(p);
+        }
+  ASSERT_EQ(tm.point_count(), std::int64_t(expected.size()));
+  std::multiset<std::array<double, 3>> got;
+  for (std::int64_t n = 0; n < tm.point_count(); ++n)
+    got.insert({tm.points[3 * n], tm.points[3 * n + 1], tm.points[3 * n + 2]});
+  EXPECT_EQ(got, expected);
+  // Every triangle has its three points on edges of one cell.
+  for (std::int64_t t = 0; t < tm.cell_count(); ++t) {
+    std::array<double, 3> lo{1e9, 1e9, 1e9}, hi{-1e9, -1e9, -1e9};
+    for (int c = 0; c < 3; ++c)
+      for (int a = 0; a < 3; ++a) {
+        const double coord = tm.points[3 * tm.cell_vertex(t, c) + a];
+        lo[a] = std::min(lo[a], coord);
+        hi[a] = std::max(hi[a], coord);
+      }
+    for (int a = 0; a < 3; ++a) ASSERT_LE(std::floor(hi[a]) - std::floor(lo[a]) , 1.0);
+  }
+}
+
+// --- Exact fields -----------------------------------------------------------------------------
+
+TEST(FlyingEdges3D, LinearFieldGivesExactGradientsNormalsAndAttributes) {
+  const std::array<std::int64_t, 3> d{9, 8, 7};
+  const double a[3] = {0.5, -1.25, 2.0};
+  // World coordinates depend on a rotated direction, anisotropic spacing, an origin and an
+  // extent that starts below zero.
+  volume_view v;
+  v.spacing = {0.5, 2.0, 1.5};
+  v.origin = {3, -2, 1};
+  v.extent_begin = {-4, 2, -1};
+  const double th = 0.6;
+  v.direction = {std::cos(th), -std::sin(th), 0, std::sin(th), std::cos(th), 0, 0, 0, 1};
+  fleet::test::grid_transform g = transform_of(v);
+  auto world = [&](double i, double j, double k) {
+    std::array<double, 3> x;
+    for (int r = 0; r < 3; ++r)
+      x[r] = g.offset[r] + g.A[3 * r] * i + g.A[3 * r + 1] * j + g.A[3 * r + 2] * k;
+    return x;
+  };
+  auto field = [&](auto i, auto j, auto k) {
+    const auto x = world(double(i), double(j), double(k));
+    return a[0] * x[0] + a[1] * x[1] + a[2] * x[2];
+  };
+  auto s = sample<double>(d, field);
+  auto attr = sample<float>(d, [&](auto i, auto j, auto k) { return 3.0 * double(i) - double(k); });
+  v.data = s.data();
+  v.type = scalar_type::float64;
+  v.dims = d;
+  contour_options o = values({field(4.2, 3.1, 2.9)});
+  o.compute_gradients = true;
+  fleet::point_array_view pa;
+  pa.name = "attr";
+  pa.data = attr.data();
+  pa.type = scalar_type::float32;
+  o.interpolate.push_back(pa);
+  const triangle_mesh m = contour(v, o);
+  ASSERT_GT(m.point_count(), 20);
+  ASSERT_EQ(m.layout.attributes.size(), 1u);
+  const double len = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+  const float* at = reinterpret_cast<const float*>(m.attributes[0].data());
+  for (std::int64_t n = 0; n < m.point_count(); ++n) {
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_NEAR(m.gradients[3 * n + c], a[c], 1e-5);
+      EXPECT_NEAR(m.normals[3 * n + c], -a[c] / len, 1e-6);
+    }
+    const std::array<double, 3> p{m.points[3 * n], m.points[3 * n + 1], m.points[3 * n + 2]};
+    EXPECT_NEAR(a[0] * p[0] + a[1] * p[1] + a[2] * p[2], o.values[0], 1e-4);
+    const auto q = g.to_index(p);
+    EXPECT_NEAR(at[n], 3.0 * q[0] - q[2], 1e-4);
+  }
+}
+
+TEST(FlyingEdges3D, UnsignedDifferencesNeverWrapAround) {
+  // vtkFlyingEdges3D 9.1 computes s1 - s0 in the input type: on uint32 data an edge from a large
+  // value down to a small one wraps, and the point lands far off the edge.
+  const std::array<std::int64_t, 3> d{4, 3, 3};
+  for (scalar_type t : {scalar_type::uint32, scalar_type::uint64, scalar_type::uint16,
+                        scalar_type::uint8}) {
+    const double hi = t == scalar_type::uint8 ? 250 : t == scalar_type::uint16 ? 65000 : 4.0e9;
+    std::vector<std::uint64_t> wide(36);
+    for (std::int64_t n = 0; n < 36; ++n) wide[n] = (n % 4) < 2 ? std::uint64_t(hi) : 10;
+    std::vector<std::byte> bytes(36 * fleet::scalar_type_size(t));
+    for (std::int64_t n = 0; n < 36; ++n) {
+      switch (t) {
+        case scalar_type::uint8: reinterpret_cast<std::uint8_t*>(bytes.data())[n] = std::uint8_t(wide[n]); break;
+        case scalar_type::uint16: reinterpret_cast<std::uint16_t*>(bytes.data())[n] = std::uint16_t(wide[n]); break;
+        case scalar_type::uint32: reinterpret_cast<std::uint32_t*>(bytes.data())[n] = std::uint32_t(wide[n]); break;
+        default: reinterpret_cast<std::uint64_t*>(bytes.data())[n] = wide[n]; break;
+      }
+    }
+    volume_view v;
+    v.data = bytes.data();
+    v.type = t;
+    v.dims = d;
+    const double iso = 0.25 * hi;
+    const triangle_mesh m = contour(v, values({iso}));
+    ASSERT_EQ(m.point_count(), 9) << fleet::scalar_type_name(t);  // one per x-row
+    const double expect_x = 1.0 + (iso - hi) / (10.0 - hi);
+    for (std::int64_t n = 0; n < 9; ++n) EXPECT_NEAR(m.points[3 * n], expect_x, 1e-6);
+  }
+}
+
+template <class T>
+std::vector<float> points_for_type() {
+  const std::array<std::int64_t, 3> d{12, 10, 9};
+  auto s = sample<T>(d, [](auto i, [[maybe_unused]] auto j, auto k) {
+    return std::llround(50 + 30 * std::sin(0.6 * i) * std::cos(0.5 * j) + 20 * std::sin(0.7 * k));
+  });
+  const triangle_mesh m = contour(view_of(s, d), values({41.5}));
+  return std::vector<float>(m.points.begin(), m.points.end());
+}
+
+TEST(FlyingEdges3D, EveryScalarTypeGivesTheSameSurfaceOnTheSameValues) {
+  const auto ref = points_for_type<double>();
+  ASSERT_GT(ref.size(), 300u);
+  EXPECT_EQ(points_for_type<std::int8_t>(), ref);
+  EXPECT_EQ(points_for_type<std::uint8_t>(), ref);
+  EXPECT_EQ(points_for_type<std::int16_t>(), ref);
+  EXPECT_EQ(points_for_type<std::uint16_t>(), ref);
+  EXPECT_EQ(points_for_type<std::int32_t>(), ref);
+  EXPECT_EQ(points_for_type<std::uint32_t>(), ref);
+  EXPECT_EQ(points_for_type<std::int64_t>(), ref);
+  EXPECT_EQ(points_for_type<std::uint64_t>(), ref);
+  EXPECT_EQ(points_for_type<float>(), ref);
+}
+
+TEST(FlyingEdges3D, IntegerThresholdsAreExactForFractionalValues) {
+  // Samples 3 and 4: value 3.5 puts every crossing in the middle; 3.0 at the lower sample
+  // (inside means >= value); 4.0000001 and above leave nothing inside.
+  const std::array<std::int64_t, 3> d{2, 2, 2};
+  std::vector<std::int16_t> s{3, 4, 3, 4, 3, 4, 3, 4};
+  const volume_view v = view_of(s, d);
+  EXPECT_EQ(contour(v, values({3.5})).point_count(), 4);
+  EXPECT_NEAR(contour(v, values({3.5})).points[0], 0.5f, 1e-7);
+  EXPECT_EQ(contour(v, values({3.0})).point_count(), 0);  // everything inside
+  EXPECT_EQ(contour(v, values({4.0000001})).point_count(), 0);
+  EXPECT_EQ(contour(v, values({4.0})).point_count(), 4);
+  EXPECT_EQ(contour(v, values({1e30})).point_count(), 0);
+  EXPECT_EQ(contour(v, values({-1e30})).point_count(), 0);
+}
+
+// --- Views: components, strides, extents -----------------------------------------------------
+
+TEST(FlyingEdges3D, ComponentSelectionAndStridedViewsMatchAPlainCopy) {
+  const std::array<std::int64_t, 3> d{14, 11, 9};
+  auto f = [](auto i, auto j, auto k) { return std::sin(0.4 * i) * std::cos(0.45 * j) + 0.1 * k; };
+  auto plain = sample<float>(d, f);
+  const triangle_mesh ref = contour(view_of(plain, d), values({0.3}));
+  ASSERT_GT(ref.cell_count(), 50);
+  // Three interleaved components, the field in component 1.
+  std::vector<float> three(plain.size() * 3, -7.0f);
+  for (std::size_t n = 0; n < plain.size(); ++n) three[3 * n + 1] = plain[n];
+  volume_view v3 = view_of(three, d);
+  v3.components = 3;
+  v3.component = 1;
+  const triangle_mesh m3 = contour(v3, values({0.3}));
+  EXPECT_TRUE(std::equal(ref.points.begin(), ref.points.end(), m3.points.begin(), m3.points.end()));
+  EXPECT_TRUE(std::equal(ref.cells.begin(), ref.cells.end(), m3.cells.begin(), m3.cells.end()));
+  // The same volume as a window into a larger one (explicit increments).
+  const std::array<std::int64_t, 3> big{20, 15, 12};
+  std::vector<float> host(static_cast<std::size_t>(big[0] * big[1] * big[2]), 99.0f);
+  for (std::int64_t k = 0; k < d[2]; ++k)
+    for (std::int64_t j = 0; j < d[1]; ++j)
+      for (std::int64_t i = 0; i < d[0]; ++i)
+        host[static_cast<std::size_t>(((k + 2) * big[1] + j + 3) * big[0] + i + 1)] =
+            plain[static_cast<std::size_t>((k * d[1] + j) * d[0] + i)];
+  volume_view w = view_of(host, d);
+  w.data = host.data() + ((2 * big[1] + 3) * big[0] + 1);
+  w.increments = {1, big[0], big[0] * big[1]};
+  const triangle_mesh mw = contour(w, values({0.3}));
+  EXPECT_TRUE(std::equal(ref.points.begin(), ref.points.end(), mw.points.begin(), mw.points.end()));
+  EXPECT_TRUE(std::equal(ref.cells.begin(), ref.cells.end(), mw.cells.begin(), mw.cells.end()));
+  // A non-unit x increment (every other sample of a row).
+  std::vector<float> every_other(plain.size() * 2, 5.0f);
+  for (std::size_t n = 0; n < plain.size(); ++n) every_other[2 * n] = plain[n];
+  volume_view e = view_of(every_other, d);
+  e.increments = {2, 2 * d[0], 2 * d[0] * d[1]};
+  const triangle_mesh me = contour(e, values({0.3}));
+  EXPECT_TRUE(std::equal(ref.points.begin(), ref.points.end(), me.points.begin(), me.points.end()));
+}
+
+TEST(FlyingEdges3D, OneVoxelThickVolumes) {
+  for (std::array<std::int64_t, 3> d : {std::array<std::int64_t, 3>{2, 9, 8},
+                                        std::array<std::int64_t, 3>{9, 2, 8},
+                                        std::array<std::int64_t, 3>{9, 8, 2},
+                                        std::array<std::int64_t, 3>{2, 2, 2}}) {
+    auto s = sample<float>(d, [](auto i, auto j, auto k) { return double(i + 2 * j + 3 * k); });
+    const triangle_mesh m = contour(view_of(s, d), values({3.5}));
+    EXPECT_GT(m.cell_count(), 0) << d[0] << "x" << d[1] << "x" << d[2];
+    // A plane through the slab: every point satisfies i + 2j + 3k = 3.5.
+    for (std::int64_t n = 0; n < m.point_count(); ++n)
+      EXPECT_NEAR(m.points[3 * n] + 2 * m.points[3 * n + 1] + 3 * m.points[3 * n + 2], 3.5, 1e-5);
+  }
+}
+
+TEST(FlyingEdges3D, SeveralContourValuesConcatenateSingleValueOutputs) {
+  const std::array<std::int64_t, 3> d{16, 13, 12};
+  auto s = sample<float>(d, [](auto i, auto j, auto k) {
+    return std::sqrt((i - 7.5) * (i - 7.5) + (j - 6.2) * (j - 6.2) + (k - 5.9) * (k - 5.9));
+  });
+  const volume_view v = view_of(s, d);
+  const std::vector<double> vals{2.5, 4.0, 5.5};
+  const triangle_mesh all = contour(v, values(vals));
+  std::int64_t po = 0, to = 0;
+  for (double x : vals) {
+    const triangle_mesh one = contour(v, values({x}));
+    ASSERT_LE(po + one.point_count(), all.point_count());
+    EXPECT_TRUE(std::equal(one.points.begin(), one.points.end(), all.points.begin() + 3 * po));
+    EXPECT_TRUE(std::equal(one.normals.begin(), one.normals.end(), all.normals.begin() + 3 * po));
+    for (std::int64_t t = 0; t < one.cell_count(); ++t)
+      for (int c = 0; c < 3; ++c) ASSERT_EQ(all.cell_vertex(to + t, c), one.cell_vertex(t, c) + po);
+    po += one.point_count();
+    to += one.cell_count();
+  }
+  EXPECT_EQ(po, all.point_count());
+  EXPECT_EQ(to, all.cell_count());
+}
+
+// --- NaN policy -------------------------------------------------------------------------------
+
+TEST(FlyingEdges3D, NaNAndInfiniteSamplesNeverGiveNaNCoordinates) {
+  const std::array<std::int64_t, 3> d{12, 12, 12};
+  auto s = sample<float>(d, [](auto i, auto j, auto k) {
+    if ((i * 7 + j * 3 + k) % 11 == 0) return std::numeric_limits<double>::quiet_NaN();
+    if ((i + j * 5 + k * 3) % 13 == 0) return std::numeric_limits<double>::infinity();
+    if ((i * 2 + j + k * 7) % 17 == 0) return -std::numeric_limits<double>::infinity();
+    return std::sin(0.5 * i) + std::cos(0.4 * j) - 0.1 * k;
+  });
+  contour_options o = values({0.2});
+  o.compute_gradients = true;
+  const triangle_mesh m = contour(view_of(s, d), o);
+  ASSERT_GT(m.point_count(), 50);
+  for (std::int64_t n = 0; n < 3 * m.point_count(); ++n) {
+    ASSERT_TRUE(std::isfinite(m.points[n]));
+    ASSERT_FALSE(std::isnan(m.normals[n]));
+  }
+  // Every point stays within the volume's bounds.
+  for (std::int64_t n = 0; n < m.point_count(); ++n)
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_GE(m.points[3 * n + a], 0.0f);
+      EXPECT_LE(m.points[3 * n + a], float(d[a] - 1));
+    }
+}
+
+// --- Errors -----------------------------------------------------------------------------------
+
+TEST(FlyingEdges3D, InvalidInputIsAClearError) {
+  std::vector<float> s(27, 0.0f);
+  volume_view v = view_of(s, {3, 3, 3});
+  triangle_mesh m;
+  auto fails = [&](volume_view bad, contour_options o, const char* what) {
+    try {
+      fleet::flying_edges_3d(bad, o, m);
+      ADD_FAILURE() << "no error for " << what;
+    } catch (const fleet::error& e) {
+      EXPECT_GT(std::strlen(e.what()), 10u) << what;
+    }
+  };
+  fails(v, contour_options{}, "no values");
+  fails(v, values({std::numeric_limits<double>::quiet_NaN()}), "NaN value");
+  volume_view flat = v;
+  flat.dims = {3, 3, 1};
+  fails(flat, values({0}), "one sample thick");
+  volume_view null = v;
+  null.data = nullptr;
+  fails(null, values({0}), "null data");
+  volume_view comp = v;
+  comp.component = 1;
+  fails(comp, values({0}), "component out of range");
+  volume_view spacing = v;
+  spacing.spacing[1] = 0;
+  fails(spacing, values({0}), "zero spacing");
+  volume_view singular = v;
+  singular.direction = {1, 0, 0, 1, 0, 0, 0, 0, 1};
+  fails(singular, values({0}), "singular direction");
+  volume_view huge = v;
+  huge.dims = {std::int64_t(1) << 40, std::int64_t(1) << 40, 2};
+  fails(huge, values({0}), "overflowing dims");
+}
+
+// --- Determinism ------------------------------------------------------------------------------
+
+TEST(FlyingEdges3D, OutputIsBitwiseIdenticalOnEveryBackendAndThreadCount) {
+  const std::array<std::int64_t, 3> d{61, 47, 53};
+  auto s = sample<float>(d, [](auto i, auto j, auto k) {
+    return std::sin(0.31 * i) * std::cos(0.27 * j) + std::sin(0.23 * k) * std::cos(0.19 * i);
+  });
+  auto attr = sample<double>(d, [](auto i, auto j, auto k) { return double(i * j - k); });
+  contour_options o = values({0.1, -0.2});
+  o.compute_gradients = true;
+  fleet::point_array_view pa;
+  pa.name = "a";
+  pa.data = attr.data();
+  pa.type = scalar_type::float64;
+  o.interpolate.push_back(pa);
+  triangle_mesh ref;
+  {
+    fleet::smp::scoped_backend seq(fleet::smp::Backend::sequential, 1);
+    fleet::flying_edges_3d(view_of(s, d), o, ref);
+  }
+  ASSERT_GT(ref.cell_count(), 1000);
+  auto same = [](const auto& x, const auto& y) {
+    return x.size() == y.size() && std::memcmp(x.data(), y.data(), x.size() * sizeof(x[0])) == 0;
+  };
+  for (auto b : fleet::smp::available_backends())
+    for (int threads : {1, 2, 3, 4}) {
+      fleet::smp::scoped_backend scope(b, threads);
+      triangle_mesh m;
+      fleet::flying_edges_3d(view_of(s, d), o, m);
+      const std::string where = std::string(fleet::smp::backend_name(b)) + " x" + std::to_string(threads);
+      EXPECT_TRUE(same(m.points, ref.points)) << where;
+      EXPECT_TRUE(same(m.normals, ref.normals)) << where;
+      EXPECT_TRUE(same(m.gradients, ref.gradients)) << where;
+      EXPECT_TRUE(same(m.scalars, ref.scalars)) << where;
+      EXPECT_TRUE(same(m.attributes[0], ref.attributes[0])) << where;
+      EXPECT_TRUE(same(m.cells, ref.cells)) << where;
+    }
+}
+
+TEST(FlyingEdges3D, ReusedWorkspaceAndMeshGiveTheSameResult) {
+  const std::array<std::int64_t, 3> d{30, 31, 32};
+  auto s = sample<float>(d, [](auto i, auto j, auto k) { return std::sin(0.3 * i + 0.2 * j) + 0.05 * k; });
+  fleet::contour_workspace ws;
+  triangle_mesh reused;
+  for (double iso : {0.5, -0.3, 0.9, 0.5}) {
+    fleet::flying_edges_3d(view_of(s, d), values({iso}), reused, &ws);
+    const triangle_mesh fresh = contour(view_of(s, d), values({iso}));
+    ASSERT_EQ(reused.point_count(), fresh.point_count());
+    EXPECT_TRUE(std::equal(fresh.points.begin(), fresh.points.end(), reused.points.begin()));
+    EXPECT_TRUE(std::equal(fresh.cells.begin(), fresh.cells.end(), reused.cells.begin()));
+  }
+  EXPECT_GT(ws.bytes(), 0u);
+}
+
+}  // namespace
