@@ -14,7 +14,7 @@
 namespace fleet::detail {
 
 /// Per x-edge row (j, k): pass 1 fills xl/xr/xpts; pass 2 adds ypts, zpts and, for rows that
-/// start a row of cells, the cell trim and triangle count; pass 3 turns counts into first ids.
+/// start a row of cells, the cell trim; pass 3 turns counts into first ids.
 struct row_meta {
   std::int32_t xl, xr;            ///< x-edges [xl, xr) hold every crossing of this row
   std::int32_t cell_xl, cell_xr;  ///< cells [cell_xl, cell_xr) of the cell row (j, k) to visit
@@ -57,7 +57,11 @@ struct fe3d_context {
   std::vector<attribute_binding> attributes;
 
   // Scratch.
-  std::uint8_t* xcases = nullptr;  // (nx-1) per row, ny*nz rows
+  /// Inside flags, one bit per sample: row r's sample i is bit (i & 63) of
+  /// inside[r * row_words + (i >> 6)]. Each row has one more word than it needs, always zero,
+  /// so that "the sample to the right" can be read with no bounds check.
+  std::uint64_t* inside_bits = nullptr;
+  std::int64_t row_words = 0;
   row_meta* rows = nullptr;        // ny*nz
   std::int64_t* point_base = nullptr;  // per row: count, then first id after pass 3
   std::int64_t* tri_base = nullptr;    // per row (as the first row of a cell row)
@@ -68,6 +72,9 @@ struct fe3d_context {
   std::int64_t tri_offset = 0;
 
   std::int64_t row_index(std::int64_t j, std::int64_t k) const noexcept { return k * ny + j; }
+  const std::uint64_t* row_bits(std::int64_t r) const noexcept {
+    return inside_bits + r * row_words;
+  }
   const T& at(std::int64_t i, std::int64_t j, std::int64_t k) const noexcept {
     return s[i * inc[0] + j * inc[1] + k * inc[2]];
   }

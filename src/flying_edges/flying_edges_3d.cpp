@@ -17,7 +17,7 @@
 namespace fleet {
 
 struct contour_workspace::impl {
-  buffer<std::uint8_t> xcases;
+  buffer<std::uint64_t> inside_bits;
   buffer<detail::row_meta> rows;
   buffer<std::int64_t> point_base;
   buffer<std::int64_t> tri_base;
@@ -28,13 +28,13 @@ contour_workspace::~contour_workspace() = default;
 contour_workspace::contour_workspace(contour_workspace&&) noexcept = default;
 contour_workspace& contour_workspace::operator=(contour_workspace&&) noexcept = default;
 void contour_workspace::release() noexcept {
-  impl_->xcases.release();
+  impl_->inside_bits.release();
   impl_->rows.release();
   impl_->point_base.release();
   impl_->tri_base.release();
 }
 std::size_t contour_workspace::bytes() const noexcept {
-  return impl_->xcases.capacity() + impl_->rows.capacity() * sizeof(detail::row_meta) +
+  return impl_->inside_bits.capacity() * sizeof(std::uint64_t) + impl_->rows.capacity() * sizeof(detail::row_meta) +
          (impl_->point_base.capacity() + impl_->tri_base.capacity()) * sizeof(std::int64_t);
 }
 
@@ -171,11 +171,12 @@ contour_stats run(const volume_view& v, const contour_options& opt, mesh_sink& s
   }
 
   auto t0 = clock::now();
-  ws.xcases.resize(static_cast<std::size_t>((c.nx - 1) * d.rows));
+  c.row_words = (c.nx + 63) / 64 + 1;
+  ws.inside_bits.resize(static_cast<std::size_t>(c.row_words * d.rows));
   ws.rows.resize(static_cast<std::size_t>(d.rows));
   ws.point_base.resize(static_cast<std::size_t>(d.rows));
   ws.tri_base.resize(static_cast<std::size_t>(d.rows));
-  c.xcases = ws.xcases.data();
+  c.inside_bits = ws.inside_bits.data();
   c.rows = ws.rows.data();
   c.point_base = ws.point_base.data();
   c.tri_base = ws.tri_base.data();

@@ -1,70 +1,91 @@
-// Pass 1 of Flying Edges 3D: classify every x-edge of a range of rows and trim each row to the
-// span of its crossings (LDAV 2015, section 4.1). Internal; included by flying_edges_3d.cpp.
+// Pass 1 of Flying Edges 3D: classify every sample of a range of x-rows against the contour value
+// and trim each row to the span of its crossing x-edges (LDAV 2015, section 4.1).
+//
+// Where the paper stores a two-bit case per x-edge, Fleet stores one inside bit per sample: the
+// x-edge case is bits i and i+1, a crossing is a set bit of  row ^ (row >> 1),  and pass 2 and 4
+// can find the cells that hold the surface 64 at a time. The scratch is 1/8 of a byte per sample.
+// Internal; included by flying_edges_3d.cpp.
 #pragma once
 
-#include <algorithm>
+#include <emmintrin.h>
 
+#include <algorithm>
+#include <bit>
+
+#include "flying_edges/bits.h"
 #include "flying_edges/fe3d_context.h"
 
 namespace fleet::detail {
 
-/// Writes ec[i] = inside(s[i]) | inside(s[i+1]) << 1 for i in [0, n-1) over a contiguous row.
-/// Kept free of branches so that the compiler vectorizes it; target_clones adds an AVX2 copy
-/// chosen at load time (no -march=native in the build).
+/// Inside flags of n <= 64 contiguous samples as a word. The comparison loop is branch-free so
+/// that the compiler vectorizes it; target_clones adds an AVX2 copy picked at load time (no
+/// -march=native in the build). The flags are gathered into bits with SSE2's movemask.
 template <class T>
-__attribute__((target_clones("avx2", "default"))) void classify_contiguous(
-    const T* __restrict s, std::int64_t n, T threshold, std::uint8_t* __restrict ec) {
-  for (std::int64_t i = 0; i + 1 < n; ++i) {
-    const std::uint8_t a = s[i] >= threshold;
-    const std::uint8_t b = s[i + 1] >= threshold;
-    ec[i] = static_cast<std::uint8_t>(a | (b << 1));
+__attribute__((target_clones("avx2", "default"))) std::uint64_t inside_word(
+    const T* __restrict s, std::int64_t n, T threshold) {
+  alignas(16) std::uint8_t f[64];
+  if (n == 64) {
+    for (int k = 0; k < 64; ++k) f[k] = s[k] >= threshold ? 0x80 : 0;
+  } else {
+    for (int k = 0; k < 64; ++k) f[k] = (k < n && s[k] >= threshold) ? 0x80 : 0;
   }
+  std::uint64_t w = 0;
+  for (int q = 0; q < 4; ++q) {
+    const __m128i v = _mm_load_si128(reinterpret_cast<const __m128i*>(f + 16 * q));
+    w |= static_cast<std::uint64_t>(static_cast<std::uint32_t>(_mm_movemask_epi8(v)) & 0xffffu)
+         << (16 * q);
+  }
+  return w;
 }
 
-/// The first and one-past-last crossing x-edge of a classified row, and their count.
-inline void trim_row(const std::uint8_t* ec, std::int64_t edges, row_meta& m) {
-  std::int64_t first = edges, last = -1, count = 0;
-  // Most rows of a typical volume hold no crossing: find the first quickly, then count.
-  std::int64_t i = 0;
-  while (i < edges && (ec[i] == 0 || ec[i] == 3)) ++i;
-  if (i < edges) {
-    first = i;
-    for (; i < edges; ++i) {
-      const bool crossing = ec[i] == 1 || ec[i] == 2;
-      count += crossing;
-      last = crossing ? i : last;
-    }
+/// Crossings of a classified row: count, first and one-past-last crossing x-edge.
+inline void trim_row(const std::uint64_t* row, std::int64_t words, std::int64_t edges,
+                     row_meta& m) {
+  std::int64_t count = 0, first = -1, last = -1;
+  for (std::int64_t w = 0; w < words; ++w) {
+    const std::uint64_t x = (row[w] ^ next_sample(row, w)) & positions_below(w, edges);
+    if (!x) continue;
+    count += std::popcount(x);
+    if (first < 0) first = w * 64 + std::countr_zero(x);
+    last = w * 64 + 63 - std::countl_zero(x);
   }
   m.xl = static_cast<std::int32_t>(count ? first : edges);
   m.xr = static_cast<std::int32_t>(count ? last + 1 : 0);
   m.xpts = static_cast<std::int32_t>(count);
-  m.first_inside = (ec[0] & 1) | (ec[edges - 1] & 2);
+  const std::int64_t lastsample = edges;  // nx - 1
+  m.first_inside = static_cast<std::int32_t>((row[0] & 1) |
+                                             (((row[lastsample >> 6] >> (lastsample & 63)) & 1) << 1));
 }
 
 template <class T>
 void pass1_classify(fe3d_context<T>& c, std::int64_t row_begin, std::int64_t row_end) {
-  const std::int64_t edges = c.nx - 1;
+  const std::int64_t nx = c.nx, edges = nx - 1;
+  const std::int64_t words = (nx + 63) / 64;
   for (std::int64_t r = row_begin; r < row_end; ++r) {
     const std::int64_t j = r % c.ny, k = r / c.ny;
-    std::uint8_t* ec = c.xcases + r * edges;
+    std::uint64_t* row = c.inside_bits + r * c.row_words;
     row_meta& m = c.rows[r];
     m.ypts = m.zpts = 0;
     m.cell_xl = m.cell_xr = 0;
     c.tri_base[r] = 0;
     if (c.none_inside) {
-      std::fill(ec, ec + edges, std::uint8_t{0});
+      std::fill(row, row + c.row_words, std::uint64_t{0});
     } else if (c.inc[0] == 1) {
-      classify_contiguous<T>(&c.at(0, j, k), c.nx, c.threshold, ec);
+      const T* p = &c.at(0, j, k);
+      for (std::int64_t w = 0; w < words; ++w)
+        row[w] = inside_word<T>(p + 64 * w, std::min<std::int64_t>(64, nx - 64 * w), c.threshold);
     } else {
       const T* p = &c.at(0, j, k);
-      std::uint8_t prev = p[0] >= c.threshold;
-      for (std::int64_t i = 0; i < edges; ++i) {
-        const std::uint8_t next = p[(i + 1) * c.inc[0]] >= c.threshold;
-        ec[i] = static_cast<std::uint8_t>(prev | (next << 1));
-        prev = next;
+      for (std::int64_t w = 0; w < words; ++w) {
+        std::uint64_t bits = 0;
+        const std::int64_t n = std::min<std::int64_t>(64, nx - 64 * w);
+        for (std::int64_t b = 0; b < n; ++b)
+          bits |= static_cast<std::uint64_t>(p[(64 * w + b) * c.inc[0]] >= c.threshold) << b;
+        row[w] = bits;
       }
     }
-    trim_row(ec, edges, m);
+    row[words] = 0;
+    trim_row(row, words, edges, m);
   }
 }
 

@@ -1,15 +1,17 @@
-// Pass 2 of Flying Edges 3D: for each row of cells, combine the four x-edge rows around it into
-// cell cases, and count the y- and z-edge crossings and the triangles (LDAV 2015, section 4.2).
-// Internal; included by flying_edges_3d.cpp.
+// Pass 2 of Flying Edges 3D: for each row of cells, combine the four x-rows around it, find the
+// cells that the surface cuts, and count their y- and z-edge crossings and triangles
+// (LDAV 2015, section 4.2). Internal; included by flying_edges_3d.cpp.
 #pragma once
 
 #include <algorithm>
+#include <bit>
 
+#include "flying_edges/bits.h"
 #include "flying_edges/fe3d_context.h"
 
 namespace fleet::detail {
 
-/// The cells of row (j, k) that can hold the surface: the union of the four x-edge rows' trims,
+/// The cells of row (j, k) that can hold the surface: the union of the four x-rows' trims,
 /// widened to the volume's end where the rows disagree on the state of their first (or last)
 /// sample, since then every cell up to the first (from the last) crossing is cut by a y- or
 /// z-edge.
@@ -33,6 +35,32 @@ inline void cell_trim(const row_meta* r[4], std::int64_t edges, std::int64_t& xl
 
 inline int bit(unsigned v, int b) noexcept { return static_cast<int>((v >> b) & 1u); }
 
+/// The four x-rows around a row of cells, and the word-parallel view of them.
+struct cell_row_words {
+  const std::uint64_t* b[4];
+
+  /// Cells of word w whose eight corners are not all on one side: the cells the surface cuts.
+  std::uint64_t active(std::int64_t w) const noexcept {
+    std::uint64_t all = ~std::uint64_t{0}, any = 0;
+    for (int q = 0; q < 4; ++q) {
+      const std::uint64_t here = b[q][w], right = next_sample(b[q], w);
+      all &= here & right;
+      any |= here | right;
+    }
+    return any & ~all;
+  }
+
+  /// Case of cell 64 w + o: corner bits in VTK's voxel order (x fastest, then y, then z).
+  unsigned cell_case(std::int64_t w, int o) const noexcept {
+    unsigned c = 0;
+    for (int q = 0; q < 4; ++q) {
+      const std::uint64_t here = b[q][w], right = next_sample(b[q], w);
+      c |= static_cast<unsigned>(((here >> o) & 1) | (((right >> o) & 1) << 1)) << (2 * q);
+    }
+    return c;
+  }
+};
+
 template <class T>
 void pass2_count(fe3d_context<T>& c, std::int64_t cell_row_begin, std::int64_t cell_row_end) {
   const std::int64_t edges = c.nx - 1;
@@ -49,27 +77,19 @@ void pass2_count(fe3d_context<T>& c, std::int64_t cell_row_begin, std::int64_t c
     if (xl >= xr) continue;
     own.cell_xl = static_cast<std::int32_t>(xl);
     own.cell_xr = static_cast<std::int32_t>(xr);
-    const std::uint8_t* e0 = c.xcases + r0 * edges;
-    const std::uint8_t* e1 = c.xcases + r1 * edges;
-    const std::uint8_t* e2 = c.xcases + r2 * edges;
-    const std::uint8_t* e3 = c.xcases + r3 * edges;
+    const cell_row_words rw{{c.row_bits(r0), c.row_bits(r1), c.row_bits(r2), c.row_bits(r3)}};
+    // y- and z-edges cross where two rows disagree on a sample; outside [xl, xr] they agree.
     std::int64_t tris = 0, y0 = 0, z0 = 0, y2 = 0, z1 = 0;
-    unsigned mask = 0;
-    for (std::int64_t i = xl; i < xr; ++i) {
-      const unsigned cc = e0[i] | (e1[i] << 2) | (e2[i] << 4) | (e3[i] << 6);
-      const cube_case& cs = cases[cc];
-      tris += cs.triangles;
-      mask = cs.edge_mask;
-      y0 += bit(mask, 4);
-      z0 += bit(mask, 8);
-      y2 += bit(mask, 6);
-      z1 += bit(mask, 10);
-    }
-    if (xr == edges) {  // the cell at the volume's +x end also owns its +x edges
-      y0 += bit(mask, 5);
-      z0 += bit(mask, 9);
-      y2 += bit(mask, 7);
-      z1 += bit(mask, 11);
+    const std::int64_t w_end = (xr >> 6) + 1;  // sample xr is the last one that may differ
+    for (std::int64_t w = xl >> 6; w < w_end; ++w) {
+      const std::uint64_t samples = positions_below(w, c.nx);
+      const std::uint64_t b0 = rw.b[0][w], b1 = rw.b[1][w], b2 = rw.b[2][w], b3 = rw.b[3][w];
+      y0 += std::popcount((b0 ^ b1) & samples);
+      z0 += std::popcount((b0 ^ b2) & samples);
+      y2 += std::popcount((b2 ^ b3) & samples);
+      z1 += std::popcount((b1 ^ b3) & samples);
+      for (std::uint64_t a = rw.active(w) & positions_below(w, edges); a; a &= a - 1)
+        tris += cases[rw.cell_case(w, std::countr_zero(a))].triangles;
     }
     own.ypts = static_cast<std::int32_t>(y0);
     own.zpts = static_cast<std::int32_t>(z0);

@@ -3,6 +3,7 @@
 // assigned (LDAV 2015, section 4.4). Internal; included by flying_edges_3d.cpp.
 #pragma once
 
+#include <bit>
 #include <cmath>
 
 #include "flying_edges/fe3d_context.h"
@@ -62,10 +63,22 @@ struct fe3d_point_writer {
     }
     if (c.out.normals || c.out.gradients) {
       double g0[3], g1[3];
-      sample_gradient(i, j, k, g0);
       std::int64_t ijk1[3] = {i, j, k};
       ++ijk1[axis];
-      sample_gradient(ijk1[0], ijk1[1], ijk1[2], g1);
+      if (i > 0 && j > 0 && k > 0 && ijk1[0] < c.nx - 1 && ijk1[1] < c.ny - 1 &&
+          ijk1[2] < c.nz - 1) {
+        // Both ends inside the volume: central differences only, without the border tests
+        // (the same arithmetic as sample_gradient, so the result does not depend on the path).
+        const T* p1 = p + step;
+        for (int r = 0; r < 3; ++r) {
+          const std::int64_t st = c.inc[r];
+          g0[r] = (static_cast<double>(p[st]) - static_cast<double>(p[-st])) * g.inv_h2[r];
+          g1[r] = (static_cast<double>(p1[st]) - static_cast<double>(p1[-st])) * g.inv_h2[r];
+        }
+      } else {
+        sample_gradient(i, j, k, g0);
+        sample_gradient(ijk1[0], ijk1[1], ijk1[2], g1);
+      }
       double gl[3];
       for (int r = 0; r < 3; ++r) gl[r] = g0[r] + t * (g1[r] - g0[r]);
       double gw[3];
@@ -101,6 +114,43 @@ struct fe3d_point_writer {
   }
 };
 
+/// A software prefetch the optimizer cannot drop: GCC 12 deletes a loop whose body is only
+/// __builtin_prefetch (it has no side effects and the loop provably ends), which silently
+/// removed this pass's prefetching once.
+inline void prefetch_line(const void* p) noexcept {
+  asm volatile("prefetcht0 %0" : : "m"(*static_cast<const char*>(p)));
+}
+
+/// Asks for the sample rows that the next row of cells (j+1, k) will read and this one did not:
+/// the surface touches them too sparsely for the hardware prefetcher, and a row's worth of
+/// misses issued at once overlap instead of waiting in turn. One row of cells ahead is enough
+/// (measured: 2 to 8 ahead is no better); on wavelet 256^3 this halves pass 4.
+template <class T>
+void prefetch_next_rows(const fe3d_context<T>& c, std::int64_t j, std::int64_t k, std::int64_t xl,
+                        std::int64_t xr) {
+  if (c.inc[0] != 1 || j + 2 >= c.ny) return;
+  constexpr std::int64_t step = 64 / sizeof(T);
+  const T* a = &c.at(0, j + 2, k);
+  const T* b = &c.at(0, j + 2, k + 1);
+  for (std::int64_t x = xl; x <= xr; x += step) {
+    prefetch_line(a + x);
+    prefetch_line(b + x);
+  }
+  if ((c.out.normals || c.out.gradients)) {
+    // Gradients also read one more row along y, and the rows before and after along z.
+    const T* ya = j + 3 < c.ny ? &c.at(0, j + 3, k) : nullptr;
+    const T* yb = j + 3 < c.ny ? &c.at(0, j + 3, k + 1) : nullptr;
+    const T* zm = k > 0 ? &c.at(0, j + 2, k - 1) : nullptr;
+    const T* zp = k + 2 < c.nz ? &c.at(0, j + 2, k + 2) : nullptr;
+    for (std::int64_t x = xl; x <= xr; x += step) {
+      if (ya) prefetch_line(ya + x);
+      if (yb) prefetch_line(yb + x);
+      if (zm) prefetch_line(zm + x);
+      if (zp) prefetch_line(zp + x);
+    }
+  }
+}
+
 template <class T>
 void pass4_generate(const fe3d_context<T>& c, std::int64_t cell_row_begin,
                     std::int64_t cell_row_end) {
@@ -115,12 +165,11 @@ void pass4_generate(const fe3d_context<T>& c, std::int64_t cell_row_begin,
     const row_meta& own = c.rows[r0];
     const std::int64_t xl = own.cell_xl, xr = own.cell_xr;
     if (xl >= xr) continue;
-    const std::uint8_t* e0 = c.xcases + r0 * edges;
-    const std::uint8_t* e1 = c.xcases + r1 * edges;
-    const std::uint8_t* e2 = c.xcases + r2 * edges;
-    const std::uint8_t* e3 = c.xcases + r3 * edges;
+    const cell_row_words rw{{c.row_bits(r0), c.row_bits(r1), c.row_bits(r2), c.row_bits(r3)}};
+    prefetch_next_rows(c, j, k, xl, xr);
     // Running ids: x-edges of the four rows; y-edges of rows (j, k) and (j, k+1); z-edges of
-    // rows (j, k) and (j+1, k). No row has a crossing left of xl, so each starts at its base.
+    // rows (j, k) and (j+1, k). No row has a crossing left of xl, so each starts at its base,
+    // and only cells the surface cuts hold crossings, so only those need visiting.
     const std::int64_t po = c.point_offset;
     std::int64_t x0 = po + c.point_base[r0], x1 = po + c.point_base[r1],
                  x2 = po + c.point_base[r2], x3 = po + c.point_base[r3];
@@ -134,43 +183,43 @@ void pass4_generate(const fe3d_context<T>& c, std::int64_t cell_row_begin,
     if (jend) owned |= (1u << 1) | (1u << 10);
     if (kend) owned |= (1u << 2) | (1u << 6);
     if (jend && kend) owned |= (1u << 3);
-    for (std::int64_t i = xl; i < xr; ++i) {
-      const unsigned cc = e0[i] | (e1[i] << 2) | (e2[i] << 4) | (e3[i] << 6);
-      if (cc == 0 || cc == 255) continue;
-      const cube_case& cs = cases[cc];
-      const unsigned mask = cs.edge_mask;
-      const std::int64_t ids[12] = {x0, x1, x2, x3,
-                                    y0, y0 + bit(mask, 4), y2, y2 + bit(mask, 6),
-                                    z0, z0 + bit(mask, 8), z1, z1 + bit(mask, 10)};
-      unsigned own_here = owned;
-      if (i == edges - 1) {
-        own_here |= (1u << 5) | (1u << 9);
-        if (kend) own_here |= (1u << 7);
-        if (jend) own_here |= (1u << 11);
+    unsigned owned_last = owned | (1u << 5) | (1u << 9);
+    if (kend) owned_last |= (1u << 7);
+    if (jend) owned_last |= (1u << 11);
+    for (std::int64_t w = xl >> 6, w_end = ((xr - 1) >> 6) + 1; w < w_end; ++w) {
+      for (std::uint64_t a = rw.active(w) & positions_below(w, edges); a; a &= a - 1) {
+        const int o = std::countr_zero(a);
+        const std::int64_t i = 64 * w + o;
+        const cube_case& cs = cases[rw.cell_case(w, o)];
+        const unsigned mask = cs.edge_mask;
+        const std::int64_t ids[12] = {x0, x1, x2, x3,
+                                      y0, y0 + bit(mask, 4), y2, y2 + bit(mask, 6),
+                                      z0, z0 + bit(mask, 8), z1, z1 + bit(mask, 10)};
+        const unsigned own_here = i == edges - 1 ? owned_last : owned;
+        for (unsigned todo = mask & own_here; todo; todo &= todo - 1) {
+          const int e = std::countr_zero(todo);
+          const auto corner = kEdgeCorners[e][0];
+          writer.write(ids[e], e >> 2, i + (corner & 1), j + ((corner >> 1) & 1),
+                       k + ((corner >> 2) & 1));
+        }
+        if (c.out.cells32) {
+          std::int32_t* t = c.out.cells32 + 3 * tri;
+          for (int n = 0; n < 3 * cs.triangles; ++n)
+            t[n] = static_cast<std::int32_t>(ids[cs.edges[n]]);
+        } else {
+          std::int64_t* t = c.out.cells64 + 3 * tri;
+          for (int n = 0; n < 3 * cs.triangles; ++n) t[n] = ids[cs.edges[n]];
+        }
+        tri += cs.triangles;
+        x0 += bit(mask, 0);
+        x1 += bit(mask, 1);
+        x2 += bit(mask, 2);
+        x3 += bit(mask, 3);
+        y0 += bit(mask, 4);
+        y2 += bit(mask, 6);
+        z0 += bit(mask, 8);
+        z1 += bit(mask, 10);
       }
-      for (unsigned todo = mask & own_here; todo; todo &= todo - 1) {
-        const int e = __builtin_ctz(todo);
-        const auto& corner = kEdgeCorners[e][0];
-        writer.write(ids[e], e >> 2, i + (corner & 1), j + ((corner >> 1) & 1),
-                     k + ((corner >> 2) & 1));
-      }
-      if (c.out.cells32) {
-        std::int32_t* t = c.out.cells32 + 3 * tri;
-        for (int n = 0; n < 3 * cs.triangles; ++n)
-          t[n] = static_cast<std::int32_t>(ids[cs.edges[n]]);
-      } else {
-        std::int64_t* t = c.out.cells64 + 3 * tri;
-        for (int n = 0; n < 3 * cs.triangles; ++n) t[n] = ids[cs.edges[n]];
-      }
-      tri += cs.triangles;
-      x0 += bit(mask, 0);
-      x1 += bit(mask, 1);
-      x2 += bit(mask, 2);
-      x3 += bit(mask, 3);
-      y0 += bit(mask, 4);
-      y2 += bit(mask, 6);
-      z0 += bit(mask, 8);
-      z1 += bit(mask, 10);
     }
   }
 }
