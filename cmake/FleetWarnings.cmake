@@ -2,7 +2,9 @@
 
 add_library(fleet_build_flags INTERFACE)
 target_compile_options(fleet_build_flags INTERFACE
-  $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wshadow -Wnon-virtual-dtor>)
+  $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wshadow -Wnon-virtual-dtor>
+  # No fused multiply-add contraction: every instruction-set copy of the core must round alike.
+  $<$<COMPILE_LANGUAGE:CXX>:-ffp-contract=off>)
 
 if(FLEET_SANITIZER STREQUAL "address")
   set(_fleet_san -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

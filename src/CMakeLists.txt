@@ -8,7 +8,14 @@ add_library(fleet_core
   core/mesh.cpp
   flying_edges/case_tables.cpp
   flying_edges/flying_edges_3d.cpp
+  flying_edges/fe3d_isa_generic.cpp
+  flying_edges/fe3d_isa_avx2.cpp
 )
+# The contouring core is compiled for baseline x86-64 and, in fe3d_isa_avx2.cpp, for AVX2 (by a
+# target pragma inside it), and picks at run time. No -march flag: the library runs anywhere.
+if(NOT CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
+  message(FATAL_ERROR "Fleet's core is written for x86-64 (SSE2 baseline, AVX2 at run time)")
+endif()
 if(FLEET_HAVE_OPENMP)
   target_sources(fleet_core PRIVATE smp/openmp.cpp)
   target_link_libraries(fleet_core PRIVATE OpenMP::OpenMP_CXX)
@@ -24,7 +31,7 @@ target_include_directories(fleet_core
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(fleet_core PRIVATE
-  FLEET_HAVE_OPENMP=${FLEET_HAVE_OPENMP} FLEET_HAVE_TBB=${FLEET_HAVE_TBB}
+  FLEET_HAVE_OPENMP=${FLEET_HAVE_OPENMP} FLEET_HAVE_TBB=${FLEET_HAVE_TBB} FLEET_HAVE_AVX2_PATH=1
   FLEET_VERSION_STRING="${PROJECT_VERSION}")
 target_link_libraries(fleet_core PRIVATE $<BUILD_INTERFACE:fleet_build_flags>)
 

@@ -110,10 +110,22 @@ private:
 };
 
 namespace detail {
-/// Allocates @p bytes aligned to 64 bytes (2 MiB and huge-page advised above 4 MiB).
+/// Allocates @p bytes aligned to 64 bytes. Blocks of 4 MiB and more are 2 MiB aligned, advised
+/// for transparent huge pages, and come from (and go back to) a process-wide cache of recently
+/// freed large blocks, whose pages are already faulted in: a new filter, or a new mesh, on a
+/// volume like the last one pays no page faults. The cache holds at most
+/// $FLEET_BUFFER_CACHE_MB MiB (default: 1/8 of physical memory, at most 2048; 0 disables it).
 /// @throw std::bad_alloc.
 void* allocate_bytes(std::size_t bytes);
+/// Returns a block from allocate_bytes(); @p bytes is the size asked for.
 void free_bytes(void* p, std::size_t bytes) noexcept;
+/// Returns a block from allocate_bytes() whose size the caller does not know (a VTK array's
+/// free function). Null is ignored.
+void free_block(void* p) noexcept;
+/// Frees every cached block now (the memory goes back to the system).
+void trim_block_cache() noexcept;
+/// Bytes held by the cache of freed blocks.
+std::size_t block_cache_bytes() noexcept;
 }  // namespace detail
 
 template <class T>

@@ -2,8 +2,15 @@
 #include "fleet/mesh.h"
 
 #include <sys/mman.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
+#include <iterator>
+#include <map>
+#include <mutex>
+#include <unordered_map>
+#include <vector>
 #include <limits>
 #include <new>
 
@@ -13,21 +20,133 @@ namespace detail {
 namespace {
 constexpr std::size_t kHugePage = std::size_t{2} << 20;
 constexpr std::size_t kHugeThreshold = std::size_t{4} << 20;
+
+std::size_t cache_limit() {
+  if (const char* env = std::getenv("FLEET_BUFFER_CACHE_MB"); env && *env) {
+    char* end = nullptr;
+    const unsigned long long mb = std::strtoull(env, &end, 10);
+    if (end && *end == '\0') return static_cast<std::size_t>(mb) << 20;
+  }
+  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGESIZE);
+  const std::size_t phys = pages > 0 && page > 0 ? std::size_t(pages) * std::size_t(page) : 0;
+  return std::min<std::size_t>(phys / 8, std::size_t{2048} << 20);
+}
+
+/// Large blocks: those handed out (with their rounded sizes) and those freed and kept. A freed
+/// block keeps its physical pages, so handing it out again costs no page faults; that is the
+/// point, since on these machines a fresh 4 KiB page costs about 10 us.
+class block_cache {
+public:
+  void* take(std::size_t rounded) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    // The smallest cached block that fits, if it wastes at most a third of itself.
+    auto it = free_.lower_bound(rounded);
+    if (it != free_.end() && it->first - rounded <= it->first / 3) {
+      void* p = it->second;
+      outstanding_[p] = it->first;
+      cached_ -= it->first;
+      free_.erase(it);
+      return p;
+    }
+    return nullptr;
+  }
+  void handed_out(void* p, std::size_t rounded) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    outstanding_[p] = rounded;
+  }
+  /// Takes back a block it handed out; frees what does not fit under the limit.
+  void give_back(void* p) noexcept {
+    std::vector<void*> release;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      auto it = outstanding_.find(p);
+      if (it == outstanding_.end()) {
+        release.push_back(p);  // not a cached-size block: plain free
+      } else {
+        const std::size_t size = it->second;
+        outstanding_.erase(it);
+        if (size > limit_) {
+          release.push_back(p);
+        } else {
+          // Make room by dropping the largest blocks first: they are the least likely to fit
+          // the next request without waste.
+          while (cached_ + size > limit_ && !free_.empty()) {
+            auto last = std::prev(free_.end());
+            cached_ -= last->first;
+            release.push_back(last->second);
+            free_.erase(last);
+          }
+          free_.emplace(size, p);
+          cached_ += size;
+        }
+      }
+    }
+    for (void* q : release) std::free(q);
+  }
+  void trim() noexcept {
+    std::multimap<std::size_t, void*> drop;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      drop.swap(free_);
+      cached_ = 0;
+    }
+    for (auto& [size, p] : drop) std::free(p);
+  }
+  std::size_t cached() noexcept {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return cached_;
+  }
+
+private:
+  std::mutex mutex_;
+  std::multimap<std::size_t, void*> free_;
+  std::unordered_map<void*, std::size_t> outstanding_;
+  std::size_t cached_ = 0;
+  const std::size_t limit_ = cache_limit();
+};
+
+block_cache& cache() {
+  // Never destroyed: VTK arrays that own cached blocks may be freed during static destruction.
+  static block_cache* c = new block_cache;
+  return *c;
+}
+
 }  // namespace
 
 void* allocate_bytes(std::size_t bytes) {
   if (bytes == 0) bytes = 64;
-  const std::size_t align = bytes >= kHugeThreshold ? kHugePage : 64;
-  const std::size_t rounded = (bytes + align - 1) / align * align;
-  void* p = std::aligned_alloc(align, rounded);
+  if (bytes < kHugeThreshold) {
+    void* p = std::aligned_alloc(64, (bytes + 63) / 64 * 64);
+    if (!p) throw std::bad_alloc();
+    return p;
+  }
+  const std::size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
+  if (void* p = cache().take(rounded)) return p;
+  void* p = std::aligned_alloc(kHugePage, rounded);
   if (!p) throw std::bad_alloc();
-  // A fresh 4 KiB page costs about 10 us to fault in; a 2 MiB huge page covers 512 of them at
-  // once. Advice only: where THP is off this is a no-op.
-  if (align == kHugePage) ::madvise(p, rounded, MADV_HUGEPAGE);
+  // A 2 MiB huge page covers 512 small pages with one fault. Advice only: where THP is off this
+  // is a no-op.
+  ::madvise(p, rounded, MADV_HUGEPAGE);
+  cache().handed_out(p, rounded);
   return p;
 }
 
-void free_bytes(void* p, std::size_t) noexcept { std::free(p); }
+void free_bytes(void* p, std::size_t bytes) noexcept {
+  if (!p) return;
+  if (bytes < kHugeThreshold && bytes != 0) {
+    std::free(p);
+    return;
+  }
+  cache().give_back(p);
+}
+
+void free_block(void* p) noexcept {
+  if (p) cache().give_back(p);
+}
+
+void trim_block_cache() noexcept { cache().trim(); }
+
+std::size_t block_cache_bytes() noexcept { return cache().cached(); }
 
 }  // namespace detail
 

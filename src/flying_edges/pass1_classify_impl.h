@@ -15,13 +15,13 @@
 #include "flying_edges/bits.h"
 #include "flying_edges/fe3d_context.h"
 
-namespace fleet::detail {
+namespace fleet::detail::FLEET_FE_ISA {
 
 /// Inside flags of n <= 64 contiguous samples as a word. The comparison loop is branch-free so
-/// that the compiler vectorizes it; target_clones adds an AVX2 copy picked at load time (no
-/// -march=native in the build). The flags are gathered into bits with SSE2's movemask.
+/// that the compiler vectorizes it (with AVX2 in the AVX2 copy of the driver). The flags are
+/// gathered into bits with SSE2's movemask.
 template <class T>
-__attribute__((target_clones("avx2", "default"))) std::uint64_t inside_word(
+FLEET_FE_CLONES std::uint64_t inside_word(
     const T* __restrict s, std::int64_t n, T threshold) {
   alignas(16) std::uint8_t f[64];
   if (n == 64) {
@@ -89,4 +89,4 @@ void pass1_classify(fe3d_context<T>& c, std::int64_t row_begin, std::int64_t row
   }
 }
 
-}  // namespace fleet::detail
+}  // namespace fleet::detail::FLEET_FE_ISA

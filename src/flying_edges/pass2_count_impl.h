@@ -9,7 +9,7 @@
 #include "flying_edges/bits.h"
 #include "flying_edges/fe3d_context.h"
 
-namespace fleet::detail {
+namespace fleet::detail::FLEET_FE_ISA {
 
 /// The cells of row (j, k) that can hold the surface: the union of the four x-rows' trims,
 /// widened to the volume's end where the rows disagree on the state of their first (or last)
@@ -101,4 +101,4 @@ void pass2_count(fe3d_context<T>& c, std::int64_t cell_row_begin, std::int64_t c
   }
 }
 
-}  // namespace fleet::detail
+}  // namespace fleet::detail::FLEET_FE_ISA

@@ -9,7 +9,7 @@
 #include "flying_edges/fe3d_context.h"
 #include "flying_edges/pass2_count_impl.h"
 
-namespace fleet::detail {
+namespace fleet::detail::FLEET_FE_ISA {
 
 /// Interpolation parameter of the crossing between samples a (t = 0) and b (t = 1), computed in
 /// double so that integer differences never wrap; clamped, and the midpoint when undefined (NaN
@@ -20,7 +20,10 @@ inline double crossing_t(double value, double a, double b) noexcept {
   return t > 1.0 ? 1.0 : t;
 }
 
-template <class T>
+/// Writes one point and its arrays. Grad (normals or gradients wanted) and Diag (axis-aligned
+/// volume) are template parameters so that the common configurations run without per-point
+/// tests for them.
+template <class T, bool Grad, bool Diag>
 struct fe3d_point_writer {
   const fe3d_context<T>& c;
 
@@ -52,7 +55,7 @@ struct fe3d_point_writer {
     q[axis] += t;
     const grid_geometry& g = c.geo;
     float* x = c.out.points + 3 * id;
-    if (g.diagonal) {
+    if constexpr (Diag) {
       x[0] = static_cast<float>(g.offset[0] + g.A[0] * q[0]);
       x[1] = static_cast<float>(g.offset[1] + g.A[4] * q[1]);
       x[2] = static_cast<float>(g.offset[2] + g.A[8] * q[2]);
@@ -61,7 +64,7 @@ struct fe3d_point_writer {
         x[r] = static_cast<float>(g.offset[r] + g.A[3 * r] * q[0] + g.A[3 * r + 1] * q[1] +
                                   g.A[3 * r + 2] * q[2]);
     }
-    if (c.out.normals || c.out.gradients) {
+    if constexpr (Grad) {
       double g0[3], g1[3];
       std::int64_t ijk1[3] = {i, j, k};
       ++ijk1[axis];
@@ -82,7 +85,7 @@ struct fe3d_point_writer {
       double gl[3];
       for (int r = 0; r < 3; ++r) gl[r] = g0[r] + t * (g1[r] - g0[r]);
       double gw[3];
-      if (g.diagonal) {
+      if constexpr (Diag) {
         gw[0] = gl[0];
         gw[1] = gl[1];
         gw[2] = gl[2];
@@ -151,13 +154,13 @@ void prefetch_next_rows(const fe3d_context<T>& c, std::int64_t j, std::int64_t k
   }
 }
 
-template <class T>
-void pass4_generate(const fe3d_context<T>& c, std::int64_t cell_row_begin,
-                    std::int64_t cell_row_end) {
+template <class T, bool Grad, bool Diag>
+void pass4_generate_rows(const fe3d_context<T>& c, std::int64_t cell_row_begin,
+                         std::int64_t cell_row_end) {
   const std::int64_t edges = c.nx - 1;
   const auto& cases = cube_cases();
   const std::int64_t cell_rows_y = c.ny - 1;
-  const fe3d_point_writer<T> writer{c};
+  const fe3d_point_writer<T, Grad, Diag> writer{c};
   for (std::int64_t cr = cell_row_begin; cr < cell_row_end; ++cr) {
     const std::int64_t j = cr % cell_rows_y, k = cr / cell_rows_y;
     const std::int64_t r0 = c.row_index(j, k), r1 = c.row_index(j + 1, k),
@@ -224,4 +227,17 @@ void pass4_generate(const fe3d_context<T>& c, std::int64_t cell_row_begin,
   }
 }
 
-}  // namespace fleet::detail
+template <class T>
+void pass4_generate(const fe3d_context<T>& c, std::int64_t cell_row_begin,
+                    std::int64_t cell_row_end) {
+  const bool grad = c.out.normals || c.out.gradients;
+  if (c.geo.diagonal) {
+    if (grad) pass4_generate_rows<T, true, true>(c, cell_row_begin, cell_row_end);
+    else pass4_generate_rows<T, false, true>(c, cell_row_begin, cell_row_end);
+  } else {
+    if (grad) pass4_generate_rows<T, true, false>(c, cell_row_begin, cell_row_end);
+    else pass4_generate_rows<T, false, false>(c, cell_row_begin, cell_row_end);
+  }
+}
+
+}  // namespace fleet::detail::FLEET_FE_ISA

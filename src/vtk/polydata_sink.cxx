@@ -54,8 +54,10 @@ vtkDataArray* polydata_arrays::get(const std::string& key, int vtk_type, vtkIdTy
   const vtkIdType capacity = with_headroom(values);
   const std::size_t bytes = static_cast<std::size_t>(capacity) * a->GetDataTypeSize();
   void* mem = fleet::detail::allocate_bytes(bytes);
-  // VTK takes ownership and releases the block with free(), which matches aligned_alloc.
-  a->SetVoidArray(mem, capacity, 0, vtkAbstractArray::VTK_DATA_ARRAY_FREE);
+  // VTK takes ownership and hands the block back to Fleet's cache of large blocks when the
+  // array dies, so that the next filter's output reuses its faulted-in pages.
+  a->SetVoidArray(mem, capacity, 0, vtkAbstractArray::VTK_DATA_ARRAY_USER_DEFINED);
+  a->SetArrayFreeFunction(&fleet::detail::free_block);
   a->SetNumberOfTuples(tuples);
   cache_[key] = a;
   return a;

@@ -13,6 +13,7 @@
 
 #include "fleet/flying_edges.h"
 #include "fleet/smp.h"
+#include "flying_edges/isa.h"
 #include "support/fleet_mesh.h"
 #include "support/mesh_compare.h"
 
@@ -213,7 +214,9 @@ TEST(FlyingEdges3D, LinearFieldGivesExactGradientsNormalsAndAttributes) {
     return a[0] * x[0] + a[1] * x[1] + a[2] * x[2];
   };
   auto s = sample<double>(d, field);
-  auto attr = sample<float>(d, [&](auto i, auto j, auto k) { return 3.0 * double(i) - double(k); });
+  auto attr = sample<float>(d, [&](auto i, [[maybe_unused]] auto j, auto k) {
+    return 3.0 * double(i) - double(k);
+  });
   v.data = s.data();
   v.type = scalar_type::float64;
   v.dims = d;
@@ -486,6 +489,33 @@ TEST(FlyingEdges3D, OutputIsBitwiseIdenticalOnEveryBackendAndThreadCount) {
       EXPECT_TRUE(same(m.attributes[0], ref.attributes[0])) << where;
       EXPECT_TRUE(same(m.cells, ref.cells)) << where;
     }
+}
+
+TEST(FlyingEdges3D, BaselineAndAvx2CopiesGiveBitwiseIdenticalOutput) {
+  const std::array<std::int64_t, 3> d{70, 33, 41};
+  auto s = sample<double>(d, [](auto i, auto j, auto k) {
+    return std::sin(0.29 * i) * std::cos(0.31 * j) + std::sin(0.27 * k + 0.1 * i);
+  });
+  contour_options o = values({0.15});
+  o.compute_gradients = true;
+  volume_view v = view_of(s, d);
+  v.direction = {0.6, -0.8, 0, 0.8, 0.6, 0, 0, 0, 1};
+  v.spacing = {0.7, 1.1, 1.3};
+  triangle_mesh best, base;
+  fleet::detail::set_isa(fleet::detail::isa::best);
+  fleet::flying_edges_3d(v, o, best);
+  fleet::detail::set_isa(fleet::detail::isa::generic);
+  ASSERT_EQ(fleet::detail::selected_isa(), fleet::detail::isa::generic);
+  fleet::flying_edges_3d(v, o, base);
+  fleet::detail::set_isa(fleet::detail::isa::best);
+  ASSERT_GT(base.cell_count(), 1000);
+  auto same = [](const auto& x, const auto& y) {
+    return x.size() == y.size() && std::memcmp(x.data(), y.data(), x.size() * sizeof(x[0])) == 0;
+  };
+  EXPECT_TRUE(same(best.points, base.points));
+  EXPECT_TRUE(same(best.normals, base.normals));
+  EXPECT_TRUE(same(best.gradients, base.gradients));
+  EXPECT_TRUE(same(best.cells, base.cells));
 }
 
 TEST(FlyingEdges3D, ReusedWorkspaceAndMeshGiveTheSameResult) {

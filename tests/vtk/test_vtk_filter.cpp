@@ -118,7 +118,9 @@ void expect_same_surface(vtkImageData* img, vtkPolyData* ours, vtkPolyData* ref,
                                 << ", cells differing " << d.cells_differing << " of "
                                 << d.cells_compared << ")";
   EXPECT_GT(d.triangles_a, 0) << what;
-  if (normal_tol > 0) EXPECT_LE(d.max_normal_diff, normal_tol) << what;
+  if (normal_tol > 0) {
+    EXPECT_LE(d.max_normal_diff, normal_tol) << what;
+  }
 }
 
 /// Counts error events of a VTK object (vtkErrorMacro) instead of printing them.
@@ -183,7 +185,7 @@ INSTANTIATE_TEST_SUITE_P(Fields, SyntheticVsMarchingCubes,
                                            fleet::data_gen::field_kind::wavelet,
                                            fleet::data_gen::field_kind::noise,
                                            fleet::data_gen::field_kind::marschner_lobb),
-                         [](const auto& info) { return std::string(fleet::data_gen::field_kind_name(info.param)); });
+                         [](const auto& p) { return std::string(fleet::data_gen::field_kind_name(p.param)); });
 
 TEST(VtkFleetFlyingEdges3D, RealMriVolumeGivesVtkMarchingCubesPolygons) {
   const std::string path = fleet::data_gen::find_mri_volume();
@@ -286,7 +288,7 @@ INSTANTIATE_TEST_SUITE_P(Types, EveryTypeVsFlyingEdges3D,
                                            fleet::scalar_type::int32, fleet::scalar_type::uint32,
                                            fleet::scalar_type::int64, fleet::scalar_type::uint64,
                                            fleet::scalar_type::float32, fleet::scalar_type::float64),
-                         [](const auto& info) { return std::string(fleet::scalar_type_name(info.param)); });
+                         [](const auto& p) { return std::string(fleet::scalar_type_name(p.param)); });
 
 TEST(VtkFleetFlyingEdges3D, UnsignedWrapAroundWhereVtkFlyingEdges3DIsWrong) {
   // Samples 4e9 and 10 along x: VTK 9.1's vtkFlyingEdges3D computes s1 - s0 in uint32 and puts

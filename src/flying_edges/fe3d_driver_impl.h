@@ -1,0 +1,248 @@
+// The Flying Edges 3D driver: runs the four passes on the SMP layer for one scalar type. This
+// file is compiled once per instruction set (fe3d_isa_*.cpp), each time inside its own namespace
+// fleet::detail::FLEET_FE_ISA, and flying_edges_3d.cpp picks one at run time. Internal.
+#ifndef FLEET_FE_ISA
+#error "define FLEET_FE_ISA (the instruction set's namespace) before including this file"
+#endif
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "core/scalar_dispatch.h"
+#include "fleet/flying_edges.h"
+#include "fleet/smp.h"
+#include "flying_edges/fe3d_context.h"
+#include "flying_edges/workspace_impl.h"
+
+#include <emmintrin.h>
+
+#include <algorithm>
+#include <bit>
+
+#include "flying_edges/bits.h"
+
+// Everything defined from here on is this instruction set's own copy, in its own namespace:
+// code from the headers above stays baseline, so the linker can never pick an AVX2 copy of a
+// shared inline function for the baseline path.
+#ifdef FLEET_FE_TARGET
+#pragma GCC push_options
+FLEET_FE_TARGET
+#endif
+
+#include "flying_edges/pass1_classify_impl.h"
+#include "flying_edges/pass2_count_impl.h"
+#include "flying_edges/pass4_generate_impl.h"
+
+namespace fleet::detail::FLEET_FE_ISA {
+namespace {
+
+using clock = std::chrono::steady_clock;
+double seconds_since(clock::time_point t0) {
+  return std::chrono::duration<double>(clock::now() - t0).count();
+}
+
+/// Integer attributes are interpolated into float (as vtkFlyingEdges3D's attribute lists
+/// promote them); float and double keep their type.
+template <class A>
+using interpolated_t = std::conditional_t<std::is_same_v<A, double>, double, float>;
+
+template <class A>
+void interpolate_attribute(const void* in, int components, std::int64_t id0, std::int64_t id1,
+                           double t, void* out, std::int64_t out_id) {
+  using O = interpolated_t<A>;
+  const A* a = static_cast<const A*>(in);
+  O* o = static_cast<O*>(out) + out_id * components;
+  for (int n = 0; n < components; ++n) {
+    const double v0 = static_cast<double>(a[id0 + n]), v1 = static_cast<double>(a[id1 + n]);
+    o[n] = static_cast<O>(v0 + t * (v1 - v0));
+  }
+}
+
+grid_geometry make_geometry(const volume_view& v) {
+  grid_geometry g{};
+  const auto& D = v.direction;
+  for (int r = 0; r < 3; ++r)
+    for (int col = 0; col < 3; ++col) g.A[3 * r + col] = D[3 * r + col] * v.spacing[col];
+  for (int r = 0; r < 3; ++r) {
+    g.offset[r] = v.origin[r];
+    for (int col = 0; col < 3; ++col)
+      g.offset[r] += g.A[3 * r + col] * static_cast<double>(v.extent_begin[col]);
+  }
+  // Gradients transform with the inverse transpose of the direction matrix (the spacing is
+  // already in the differences); for a rotation that is the matrix itself.
+  const double det = D[0] * (D[4] * D[8] - D[5] * D[7]) - D[1] * (D[3] * D[8] - D[5] * D[6]) +
+                     D[2] * (D[3] * D[7] - D[4] * D[6]);
+  const double cof[9] = {D[4] * D[8] - D[5] * D[7], -(D[3] * D[8] - D[5] * D[6]),
+                         D[3] * D[7] - D[4] * D[6], -(D[1] * D[8] - D[2] * D[7]),
+                         D[0] * D[8] - D[2] * D[6], -(D[0] * D[7] - D[1] * D[6]),
+                         D[1] * D[5] - D[2] * D[4], -(D[0] * D[5] - D[2] * D[3]),
+                         D[0] * D[4] - D[1] * D[3]};
+  for (int n = 0; n < 9; ++n) g.G[n] = cof[n] / det;  // (D^-1)^T = cof(D) / det
+  for (int a = 0; a < 3; ++a) {
+    g.inv_h[a] = 1.0 / v.spacing[a];
+    g.inv_h2[a] = 0.5 / v.spacing[a];
+  }
+  g.diagonal = v.axis_aligned();
+  return g;
+}
+
+/// Rows per task: enough samples (about 16 K) that a task outweighs its scheduling.
+std::int64_t row_grain(std::int64_t nx) { return std::max<std::int64_t>(1, 16384 / nx); }
+
+template <class T>
+struct fe3d_driver {
+  fe3d_context<T> c;
+  std::int64_t rows = 0, cell_rows = 0;
+
+  /// Passes 1 to 3 for one contour value: returns its point and triangle totals, and leaves the
+  /// per-row first ids in c.point_base and c.tri_base.
+  std::pair<std::int64_t, std::int64_t> count(double value, contour_stats& st) {
+    set_threshold(c, value);
+    auto t0 = clock::now();
+    smp::parallel_for(0, rows, row_grain(c.nx),
+                      [this](std::int64_t b, std::int64_t e) { pass1_classify(c, b, e); });
+    st.seconds_classify += seconds_since(t0);
+    t0 = clock::now();
+    smp::parallel_for(0, cell_rows, row_grain(c.nx),
+                      [this](std::int64_t b, std::int64_t e) { pass2_count(c, b, e); });
+    smp::parallel_for(0, rows, 4096, [this](std::int64_t b, std::int64_t e) {
+      for (std::int64_t r = b; r < e; ++r)
+        c.point_base[r] = std::int64_t{c.rows[r].xpts} + c.rows[r].ypts + c.rows[r].zpts;
+    });
+    const std::int64_t points = smp::exclusive_scan(c.point_base, rows);
+    const std::int64_t tris = smp::exclusive_scan(c.tri_base, rows);
+    st.seconds_count += seconds_since(t0);
+    return {points, tris};
+  }
+
+  void generate(contour_stats& st) {
+    const auto t0 = clock::now();
+    smp::parallel_for(0, cell_rows, row_grain(c.nx),
+                      [this](std::int64_t b, std::int64_t e) { pass4_generate(c, b, e); });
+    st.seconds_generate += seconds_since(t0);
+  }
+};
+
+template <class T>
+contour_stats run_typed(const volume_view& v, const contour_options& opt, mesh_sink& sink,
+                  contour_workspace::impl& ws) {
+  const auto t_start = clock::now();
+  contour_stats st;
+  fe3d_driver<T> d;
+  fe3d_context<T>& c = d.c;
+  c.s = static_cast<const T*>(v.data) + v.component;
+  c.nx = v.dims[0];
+  c.ny = v.dims[1];
+  c.nz = v.dims[2];
+  const auto inc = v.effective_increments();
+  for (int a = 0; a < 3; ++a) c.inc[a] = inc[a];
+  c.geo = make_geometry(v);
+  c.options = &opt;
+  d.rows = c.ny * c.nz;
+  d.cell_rows = (c.ny - 1) * (c.nz - 1);
+
+  mesh_layout layout;
+  layout.vertices_per_cell = 3;
+  layout.normals = opt.compute_normals;
+  layout.gradients = opt.compute_gradients;
+  layout.scalars = opt.compute_scalars;
+  layout.scalars_type = v.type;
+  for (const point_array_view& a : opt.interpolate) {
+    layout.attributes.push_back({a.name,
+                                 a.type == scalar_type::float64 ? scalar_type::float64
+                                                                : scalar_type::float32,
+                                 a.components});
+    attribute_binding b{};
+    b.data = a.data;
+    b.components = a.components;
+    if (a.increments[0] == 0 && a.increments[1] == 0 && a.increments[2] == 0)
+      b.inc = {a.components, a.components * c.nx, a.components * c.nx * c.ny};
+    else
+      b.inc = a.increments;
+    b.interpolate = visit_scalar_type(a.type, [](auto tag) -> attribute_fn {
+      return &interpolate_attribute<typename decltype(tag)::type>;
+    });
+    c.attributes.push_back(b);
+  }
+
+  auto t0 = clock::now();
+  c.row_words = (c.nx + 63) / 64 + 1;
+  ws.inside_bits.resize(static_cast<std::size_t>(c.row_words * d.rows));
+  ws.rows.resize(static_cast<std::size_t>(d.rows));
+  ws.point_base.resize(static_cast<std::size_t>(d.rows));
+  ws.tri_base.resize(static_cast<std::size_t>(d.rows));
+  c.inside_bits = ws.inside_bits.data();
+  c.rows = ws.rows.data();
+  c.point_base = ws.point_base.data();
+  c.tri_base = ws.tri_base.data();
+  st.seconds_allocate += seconds_since(t0);
+
+  // Count every value first, so that the sink allocates once.
+  const std::size_t nv = opt.values.size();
+  std::vector<std::int64_t> value_points(nv), value_tris(nv);
+  for (std::size_t n = 0; n < nv; ++n) {
+    auto [p, t] = d.count(opt.values[n], st);
+    value_points[n] = p;
+    value_tris[n] = t;
+    st.points += p;
+    st.cells += t;
+  }
+  layout.points = st.points;
+  layout.cells = st.cells;
+
+  t0 = clock::now();
+  c.out = sink.allocate(layout);
+  if (st.points > 0 &&
+      (!c.out.points || (layout.normals && !c.out.normals) ||
+       (layout.gradients && !c.out.gradients) || (layout.scalars && !c.out.scalars) ||
+       c.out.attributes.size() < layout.attributes.size() || (!c.out.cells32 && !c.out.cells64)))
+    throw error("fleet: mesh sink returned incomplete buffers");
+  if (st.points == 0) {  // nothing to generate
+    st.seconds_total = seconds_since(t_start);
+    return st;
+  }
+  if (!c.out.cells64 && st.points > std::numeric_limits<std::int32_t>::max())
+    throw error("fleet: " + std::to_string(st.points) +
+                " points need 64-bit connectivity, but the sink gave 32-bit ids");
+  if (!layout.normals) c.out.normals = nullptr;
+  if (!layout.gradients) c.out.gradients = nullptr;
+  if (!layout.scalars) c.out.scalars = nullptr;
+  if (c.out.cells64) c.out.cells32 = nullptr;
+  st.seconds_allocate += seconds_since(t0);
+
+  // Every value's ids start at a known offset, so the values can be generated in any order: the
+  // last one first, while the scratch still holds its counts; the others are counted again.
+  std::vector<std::int64_t> first_point(nv, 0), first_tri(nv, 0);
+  for (std::size_t n = 1; n < nv; ++n) {
+    first_point[n] = first_point[n - 1] + value_points[n - 1];
+    first_tri[n] = first_tri[n - 1] + value_tris[n - 1];
+  }
+  for (std::size_t step = 0; step < nv; ++step) {
+    const std::size_t n = step == 0 ? nv - 1 : step - 1;
+    if (step != 0) d.count(opt.values[n], st);
+    c.point_offset = first_point[n];
+    c.tri_offset = first_tri[n];
+    d.generate(st);
+  }
+  st.seconds_total = seconds_since(t_start);
+  return st;
+}
+
+}  // namespace
+
+contour_stats run_3d(const volume_view& volume, const contour_options& options, mesh_sink& sink,
+                     contour_workspace::impl& ws) {
+  return visit_scalar_type(volume.type, [&](auto tag) {
+    return run_typed<typename decltype(tag)::type>(volume, options, sink, ws);
+  });
+}
+
+}  // namespace fleet::detail::FLEET_FE_ISA
+
+#ifdef FLEET_FE_TARGET
+#pragma GCC pop_options
+#endif

@@ -1,0 +1,7 @@
+// Flying Edges 3D for CPUs with AVX2, BMI1/2, LZCNT and POPCNT, every scalar type: the driver and
+// passes are compiled for them (FMA stays off, so the arithmetic, and the output, are those of
+// the baseline copy). flying_edges_3d.cpp calls this copy only on a CPU that has them.
+#define FLEET_FE_ISA avx2
+#define FLEET_FE_TARGET _Pragma("GCC target(\"avx2,bmi,bmi2,lzcnt,popcnt\")")
+#define FLEET_FE_CLONES
+#include "flying_edges/fe3d_driver_impl.h"

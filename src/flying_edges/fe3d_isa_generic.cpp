@@ -1,0 +1,6 @@
+// Flying Edges 3D for baseline x86-64 (SSE2), every scalar type. The classification loop gets an
+// AVX2 clone chosen at load time (target_clones), which is safe: a clone is only ever called on a
+// CPU that has it.
+#define FLEET_FE_ISA generic
+#define FLEET_FE_CLONES __attribute__((target_clones("avx2", "default")))
+#include "flying_edges/fe3d_driver_impl.h"

@@ -1,0 +1,27 @@
+// Instruction sets the contouring core is compiled for, and the run-time choice among them.
+// Internal (tests use set_isa to check that every copy gives the same output).
+#pragma once
+
+#include "fleet/flying_edges.h"
+#include "flying_edges/workspace_impl.h"
+
+namespace fleet::detail {
+
+enum class isa { generic, avx2, best };
+
+/// The copy flying_edges_3d() runs: the best the CPU supports, unless set_isa() or
+/// $FLEET_ISA=generic asked for the baseline one.
+isa selected_isa() noexcept;
+/// isa::generic forces the baseline copy; isa::best (or avx2) lets the CPU decide.
+void set_isa(isa i) noexcept;
+
+namespace generic {
+contour_stats run_3d(const volume_view& volume, const contour_options& options, mesh_sink& sink,
+                     contour_workspace::impl& ws);
+}
+namespace avx2 {
+contour_stats run_3d(const volume_view& volume, const contour_options& options, mesh_sink& sink,
+                     contour_workspace::impl& ws);
+}
+
+}  // namespace fleet::detail
