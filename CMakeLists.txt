@@ -11,10 +11,13 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 include(GNUInstallDirs)
+# Installed executables find the installed libraries next to them.
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 include(CMakeDependentOption)
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 
 string(COMPARE EQUAL "${CMAKE_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}" FLEET_TOP_LEVEL)
+option(BUILD_SHARED_LIBS "Build fleet::core and fleet::vtk as shared libraries" ON)
 option(FLEET_ENABLE_OPENMP "Build the OpenMP SMP backend (GCC's libgomp)" ON)
 option(FLEET_ENABLE_TBB "Build the oneTBB SMP backend (libtbb-dev)" ON)
 option(FLEET_ENABLE_VTK "Build the VTK filters (libvtk9-dev)" ON)

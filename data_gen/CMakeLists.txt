@@ -1,7 +1,7 @@
 # fleet::data_gen: synthetic volumes (analytic fields, noise, a CT phantom, the 256 cube cases)
 # for the tests, the benchmarks and the command line. Depends on fleet::core only (the volume
 # types and the SMP layer); no VTK.
-add_library(fleet_data_gen
+add_library(fleet_data_gen STATIC
   src/field_kind.cpp
   src/make_field.cpp
   src/volume.cpp
