@@ -9,6 +9,13 @@
 // repetitions are reported with the ratio of medians. "reused" re-executes one filter object
 // after Modified(); "fresh" builds a new filter (and so new output memory) for every run.
 // Triangle counts of the two filters must agree, or the run fails.
+//
+// Memory: by default glibc is told to keep freed memory (no mmap for large blocks, no trimming),
+// so vtkFlyingEdges3D's fresh output arrays come from warm heap pages: VTK at its best. With
+// --glibc-default it runs as a plain process does, where every large VTK array is a fresh mmap
+// and pays its page faults (3 to 5 times slower on these machines). Fleet's large blocks come from
+// its own cache either way.
+#include <malloc.h>
 #include <sys/resource.h>
 
 #include <vtkFlyingEdges3D.h>
@@ -113,6 +120,7 @@ int main(int argc, char** argv) {
   std::vector<int> threads{1, 2};
   int reps = 7;
   std::string csv, markdown;
+  bool glibc_default = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string {
@@ -125,14 +133,19 @@ int main(int argc, char** argv) {
     else if (a == "--reps") reps = std::stoi(next());
     else if (a == "--csv") csv = next();
     else if (a == "--markdown") markdown = next();
+    else if (a == "--glibc-default") glibc_default = true;
     else if (a == "--help" || a == "-h") {
       std::puts("bench_fe3d_vs_vtk [--sizes 256,384] [--fields sphere,gyroid,wavelet,tangle,mri] "
-                "[--threads 1,2] [--reps 7] [--csv FILE] [--markdown FILE]");
+                "[--threads 1,2] [--reps 7] [--csv FILE] [--markdown FILE] [--glibc-default]");
       return 0;
     } else {
       std::fprintf(stderr, "unknown argument %s (try --help)\n", a.c_str());
       return 2;
     }
+  }
+  if (!glibc_default) {
+    mallopt(M_MMAP_MAX, 0);  // every block from the heap, which is never trimmed
+    mallopt(M_TRIM_THRESHOLD, -1);
   }
   std::vector<row> rows;
   using clock = std::chrono::steady_clock;
