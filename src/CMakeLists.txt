@@ -24,6 +24,12 @@ if(FLEET_HAVE_TBB)
   target_sources(fleet_core PRIVATE smp/tbb.cpp)
   target_link_libraries(fleet_core PRIVATE TBB::tbb)
 endif()
+if(FLEET_SANITIZER STREQUAL "thread")
+  # The backend glue is built like the runtimes it drives (libgomp, libtbb): without TSan. The
+  # dispatcher annotates the fork and join edges for it (src/smp/dispatch.cpp).
+  set_source_files_properties(smp/openmp.cpp smp/tbb.cpp PROPERTIES
+    COMPILE_OPTIONS -fno-sanitize=thread)
+endif()
 add_library(fleet::core ALIAS fleet_core)
 set_target_properties(fleet_core PROPERTIES EXPORT_NAME core OUTPUT_NAME fleet)
 target_compile_features(fleet_core PUBLIC cxx_std_20)

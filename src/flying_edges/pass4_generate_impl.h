@@ -5,6 +5,7 @@
 
 #include <bit>
 #include <cmath>
+#include <type_traits>
 
 #include "flying_edges/fe3d_context.h"
 #include "flying_edges/pass2_count_impl.h"
@@ -28,19 +29,20 @@ struct fe3d_point_writer {
   const fe3d_context<T>& c;
 
   /// Index-space gradient (in world units along each index axis) at sample (i, j, k): central
-  /// differences inside, one-sided on the border.
-  void sample_gradient(std::int64_t i, std::int64_t j, std::int64_t k, double g[3]) const {
+  /// differences inside, one-sided on the border; computed in G (float or double).
+  template <class G>
+  void sample_gradient(std::int64_t i, std::int64_t j, std::int64_t k, G g[3]) const {
     const std::int64_t idx[3] = {i, j, k};
     const std::int64_t n[3] = {c.nx, c.ny, c.nz};
     const T* p = &c.at(i, j, k);
     for (int a = 0; a < 3; ++a) {
       const std::int64_t st = c.inc[a];
       if (idx[a] == 0) {
-        g[a] = (static_cast<double>(p[st]) - static_cast<double>(p[0])) * c.geo.inv_h[a];
+        g[a] = (static_cast<G>(p[st]) - static_cast<G>(p[0])) * static_cast<G>(c.geo.inv_h[a]);
       } else if (idx[a] == n[a] - 1) {
-        g[a] = (static_cast<double>(p[0]) - static_cast<double>(p[-st])) * c.geo.inv_h[a];
+        g[a] = (static_cast<G>(p[0]) - static_cast<G>(p[-st])) * static_cast<G>(c.geo.inv_h[a]);
       } else {
-        g[a] = (static_cast<double>(p[st]) - static_cast<double>(p[-st])) * c.geo.inv_h2[a];
+        g[a] = (static_cast<G>(p[st]) - static_cast<G>(p[-st])) * static_cast<G>(c.geo.inv_h2[a]);
       }
     }
   }
@@ -65,7 +67,13 @@ struct fe3d_point_writer {
                                   g.A[3 * r + 2] * q[2]);
     }
     if constexpr (Grad) {
-      double g0[3], g1[3];
+      // Samples of 16 bits or less, and floats, take their differences in float: exact for the
+      // integers, and within an ulp or two of double for floats, far below the 1e-5 that normals
+      // are compared at. Wider types need double.
+      using G = std::conditional_t<std::is_same_v<T, float> ||
+                                       (std::is_integral_v<T> && sizeof(T) <= 2),
+                                   float, double>;
+      G g0[3], g1[3];
       std::int64_t ijk1[3] = {i, j, k};
       ++ijk1[axis];
       if (i > 0 && j > 0 && k > 0 && ijk1[0] < c.nx - 1 && ijk1[1] < c.ny - 1 &&
@@ -75,23 +83,26 @@ struct fe3d_point_writer {
         const T* p1 = p + step;
         for (int r = 0; r < 3; ++r) {
           const std::int64_t st = c.inc[r];
-          g0[r] = (static_cast<double>(p[st]) - static_cast<double>(p[-st])) * g.inv_h2[r];
-          g1[r] = (static_cast<double>(p1[st]) - static_cast<double>(p1[-st])) * g.inv_h2[r];
+          const G h = static_cast<G>(g.inv_h2[r]);
+          g0[r] = (static_cast<G>(p[st]) - static_cast<G>(p[-st])) * h;
+          g1[r] = (static_cast<G>(p1[st]) - static_cast<G>(p1[-st])) * h;
         }
       } else {
-        sample_gradient(i, j, k, g0);
-        sample_gradient(ijk1[0], ijk1[1], ijk1[2], g1);
+        sample_gradient<G>(i, j, k, g0);
+        sample_gradient<G>(ijk1[0], ijk1[1], ijk1[2], g1);
       }
-      double gl[3];
-      for (int r = 0; r < 3; ++r) gl[r] = g0[r] + t * (g1[r] - g0[r]);
-      double gw[3];
+      const G tg = static_cast<G>(t);
+      G gl[3];
+      for (int r = 0; r < 3; ++r) gl[r] = g0[r] + tg * (g1[r] - g0[r]);
+      G gw[3];
       if constexpr (Diag) {
         gw[0] = gl[0];
         gw[1] = gl[1];
         gw[2] = gl[2];
       } else {
         for (int r = 0; r < 3; ++r)
-          gw[r] = g.G[3 * r] * gl[0] + g.G[3 * r + 1] * gl[1] + g.G[3 * r + 2] * gl[2];
+          gw[r] = static_cast<G>(g.G[3 * r]) * gl[0] + static_cast<G>(g.G[3 * r + 1]) * gl[1] +
+                  static_cast<G>(g.G[3 * r + 2]) * gl[2];
       }
       if (c.out.gradients) {
         float* o = c.out.gradients + 3 * id;
@@ -99,9 +110,9 @@ struct fe3d_point_writer {
       }
       if (c.out.normals) {
         float* o = c.out.normals + 3 * id;
-        const double len = std::sqrt(gw[0] * gw[0] + gw[1] * gw[1] + gw[2] * gw[2]);
-        if (len > 0.0 && std::isfinite(len)) {
-          const double f = -1.0 / len;
+        const G len = std::sqrt(gw[0] * gw[0] + gw[1] * gw[1] + gw[2] * gw[2]);
+        if (len > G(0) && std::isfinite(len)) {
+          const G f = G(-1) / len;
           for (int r = 0; r < 3; ++r) o[r] = static_cast<float>(gw[r] * f);
         } else {
           o[0] = o[1] = o[2] = 0.0f;

@@ -162,7 +162,30 @@ scoped_backend::~scoped_backend() {
 
 namespace detail {
 
+// ThreadSanitizer support. libgomp and libtbb are not built with TSan, so it cannot see how they
+// hand a call's bodies to their threads (the fork) and hand control back (the join); it would
+// report every access a body makes to the caller's data as a race. The dispatcher states both
+// edges itself: the caller releases the fork token before dispatching and acquires the join token
+// afterwards; each body acquires the fork token first and releases the join token last. Bodies
+// never acquire what other bodies release, so a race between two bodies is still reported. The
+// backend glue (openmp.cpp, tbb.cpp) is compiled without TSan, like the runtimes it calls (see
+// src/CMakeLists.txt). All of this compiles to nothing without TSan.
+#if defined(__SANITIZE_THREAD__)
+extern "C" void __tsan_acquire(void* addr);
+extern "C" void __tsan_release(void* addr);
+namespace {
+char tsan_fork_token;
+char tsan_join_token;
+}  // namespace
+#define FLEET_TSAN_ACQUIRE(token) __tsan_acquire(&(token))
+#define FLEET_TSAN_RELEASE(token) __tsan_release(&(token))
+#else
+#define FLEET_TSAN_ACQUIRE(token) ((void)0)
+#define FLEET_TSAN_RELEASE(token) ((void)0)
+#endif
+
 void run_body(const job& j, std::int64_t b, std::int64_t e) noexcept {
+  FLEET_TSAN_ACQUIRE(tsan_fork_token);
   const bool outer = t_in_parallel;
   t_in_parallel = true;
   try {
@@ -171,6 +194,7 @@ void run_body(const job& j, std::int64_t b, std::int64_t e) noexcept {
     j.failure->capture();
   }
   t_in_parallel = outer;
+  FLEET_TSAN_RELEASE(tsan_join_token);
 }
 
 std::int64_t task_size(const job& j) noexcept {
@@ -201,6 +225,7 @@ void dispatch_for(std::int64_t begin, std::int64_t end, std::int64_t grain, rang
   const int threads = configured_threads();
   failure_slot failure;
   const job j{begin, end, grain, fn, ctx, threads, &failure};
+  FLEET_TSAN_RELEASE(tsan_fork_token);
   if (b == Backend::sequential || threads == 1) {
     run_sequential(j);
   }
@@ -217,6 +242,7 @@ void dispatch_for(std::int64_t begin, std::int64_t end, std::int64_t grain, rang
   else {
     run_sequential(j);
   }
+  FLEET_TSAN_ACQUIRE(tsan_join_token);
   failure.rethrow_if_failed();
 }
 

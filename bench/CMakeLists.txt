@@ -1,0 +1,50 @@
+# Fleet's benchmarks (Google Benchmark). Each takes the thread count as a named argument and
+# reports items and bytes processed; comparisons with VTK run in the same process on the same
+# data at the same thread count.
+
+# fleet_add_benchmark(<name> SOURCES <file>... [LIBS <target>...])
+# Builds executable <name> linked with benchmark::benchmark, fleet::core, fleet_build_flags and
+# LIBS; with VTK available it also gets FLEET_HAVE_VTK=1, VTK::CommonCore and the vtkSMPTools
+# shim (vtk_smp_shim.h).
+function(fleet_add_benchmark name)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "SOURCES;LIBS")
+  add_executable(${name} ${arg_SOURCES})
+  target_link_libraries(${name} PRIVATE benchmark::benchmark fleet::core fleet_build_flags
+    ${arg_LIBS})
+  target_compile_definitions(${name} PRIVATE FLEET_HAVE_VTK=${FLEET_HAVE_VTK})
+  if(FLEET_HAVE_VTK)
+    target_link_libraries(${name} PRIVATE fleet_bench_vtk_smp VTK::CommonCore)
+  endif()
+endfunction()
+
+# vtkSMPTools behind a type-erased function, compiled as C++17 because VTK 9.1's vtkSMPTools.h
+# does not compile as C++20 (see vtk_smp_shim.h). It must not link fleet::core, whose
+# cxx_std_20 requirement would propagate.
+if(FLEET_HAVE_VTK)
+  add_library(fleet_bench_vtk_smp STATIC vtk_smp_shim.cpp)
+  set_target_properties(fleet_bench_vtk_smp PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
+  target_include_directories(fleet_bench_vtk_smp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(fleet_bench_vtk_smp PRIVATE VTK::CommonCore fleet_build_flags)
+endif()
+
+# The SMP layer: per-call overhead, and scaling of parallel_for and exclusive_scan, on every Fleet
+# backend beside vtkSMPTools (TBB and STDThread).
+fleet_add_benchmark(bench_smp SOURCES bench_smp.cpp)
+
+# The contouring benchmarks go here, each guarded so the tree builds before they exist:
+#   bench_flying_edges.cpp  per-pass and whole-filter microbenchmarks of the core
+#   bench_compare.cpp       Fleet vs vtkFlyingEdges3D / OpenVDB on the same volumes
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_flying_edges.cpp)
+  fleet_add_benchmark(bench_flying_edges SOURCES bench_flying_edges.cpp)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_compare.cpp)
+  fleet_add_benchmark(bench_compare SOURCES bench_compare.cpp)
+endif()
+
+# vtkFleetFlyingEdges3D against vtkFlyingEdges3D on the issue's volumes (a driver, not Google
+# Benchmark: the two filters' runs are interleaved and reported as medians and ratios).
+if(FLEET_HAVE_VTK)
+  add_executable(bench_fe3d_vs_vtk fe3d_vs_vtk.cpp)
+  target_link_libraries(bench_fe3d_vs_vtk PRIVATE fleet::vtk fleet::data_gen fleet_bench_vtk_smp
+    VTK::IOImage VTK::FiltersCore fleet_build_flags)
+endif()

@@ -1,0 +1,10 @@
+# The fleet command-line tool. One file per subcommand; main.cpp holds the dispatch table.
+add_executable(fleet_cli
+  main.cpp
+  cmd_help.cpp
+  cmd_version.cpp
+  cmd_demo.cpp
+)
+set_target_properties(fleet_cli PROPERTIES OUTPUT_NAME fleet)
+# fleet demo generates its volume (fleet::data_gen) and writes PLY (fleet_io).
+target_link_libraries(fleet_cli PRIVATE fleet::core fleet::data_gen fleet_io fleet_build_flags)

@@ -1,0 +1,18 @@
+// fleet version (also fleet --version): the library version and the SMP backends compiled in.
+#include <cstdio>
+
+#include "commands.h"
+#include "fleet/smp.h"
+#include "fleet/version.h"
+
+namespace fleet::cli {
+
+int cmd_version(int /*argc*/, char** /*argv*/) {
+  std::printf("fleet %s\n", fleet::version_string());
+  std::fputs("backends:", stdout);
+  for (smp::Backend b : smp::available_backends()) std::printf(" %s", smp::backend_name(b));
+  std::fputs("\n", stdout);
+  return 0;
+}
+
+}  // namespace fleet::cli
