@@ -38,25 +38,35 @@ inline int bit(unsigned v, int b) noexcept { return static_cast<int>((v >> b) & 
 /// The four x-rows around a row of cells, and the word-parallel view of them.
 struct cell_row_words {
   const std::uint64_t* b[4];
+};
 
-  /// Cells of word w whose eight corners are not all on one side: the cells the surface cuts.
-  std::uint64_t active(std::int64_t w) const noexcept {
+/// One word (64 cells) of a row of cells: for each of the four x-rows, the inside flags of the
+/// cells' left corners (here) and right corners (right).
+struct cell_word {
+  std::uint64_t here[4], right[4];
+
+  cell_word(const cell_row_words& rw, std::int64_t w) noexcept {
+    for (int q = 0; q < 4; ++q) {
+      here[q] = rw.b[q][w];
+      right[q] = next_sample(rw.b[q], w);
+    }
+  }
+
+  /// Cells whose eight corners are not all on one side: the cells the surface cuts.
+  std::uint64_t active() const noexcept {
     std::uint64_t all = ~std::uint64_t{0}, any = 0;
     for (int q = 0; q < 4; ++q) {
-      const std::uint64_t here = b[q][w], right = next_sample(b[q], w);
-      all &= here & right;
-      any |= here | right;
+      all &= here[q] & right[q];
+      any |= here[q] | right[q];
     }
     return any & ~all;
   }
 
-  /// Case of cell 64 w + o: corner bits in VTK's voxel order (x fastest, then y, then z).
-  unsigned cell_case(std::int64_t w, int o) const noexcept {
+  /// Case of cell o: corner bits in VTK's voxel order (x fastest, then y, then z).
+  unsigned cell_case(int o) const noexcept {
     unsigned c = 0;
-    for (int q = 0; q < 4; ++q) {
-      const std::uint64_t here = b[q][w], right = next_sample(b[q], w);
-      c |= static_cast<unsigned>(((here >> o) & 1) | (((right >> o) & 1) << 1)) << (2 * q);
-    }
+    for (int q = 0; q < 4; ++q)
+      c |= static_cast<unsigned>(((here[q] >> o) & 1) | (((right[q] >> o) & 1) << 1)) << (2 * q);
     return c;
   }
 };
@@ -88,8 +98,9 @@ void pass2_count(fe3d_context<T>& c, std::int64_t cell_row_begin, std::int64_t c
       z0 += std::popcount((b0 ^ b2) & samples);
       y2 += std::popcount((b2 ^ b3) & samples);
       z1 += std::popcount((b1 ^ b3) & samples);
-      for (std::uint64_t a = rw.active(w) & positions_below(w, edges); a; a &= a - 1)
-        tris += cases[rw.cell_case(w, std::countr_zero(a))].triangles;
+      const cell_word cw(rw, w);
+      for (std::uint64_t a = cw.active() & positions_below(w, edges); a; a &= a - 1)
+        tris += cases[cw.cell_case(std::countr_zero(a))].triangles;
     }
     own.ypts = static_cast<std::int32_t>(y0);
     own.zpts = static_cast<std::int32_t>(z0);

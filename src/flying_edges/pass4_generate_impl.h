@@ -26,7 +26,32 @@ inline double crossing_t(double value, double a, double b) noexcept {
 /// tests for them.
 template <class T, bool Grad, bool Diag>
 struct fe3d_point_writer {
+  // Samples of 16 bits or less, and floats, take their differences in float: exact for the
+  // integers, and within an ulp or two of double for floats, far below the 1e-5 that normals are
+  // compared at. Wider types need double.
+  using G = std::conditional_t<std::is_same_v<T, float> ||
+                                   (std::is_integral_v<T> && sizeof(T) <= 2),
+                               float, double>;
+
   const fe3d_context<T>& c;
+
+  explicit fe3d_point_writer(const fe3d_context<T>& context) : c(context) {}
+
+  /// The gradient at sample (i, j, k) into @p g. (Remembering the last few samples' gradients,
+  /// which neighbouring edges share, was measured to cost more than it saves.)
+  void vertex_gradient(std::int64_t i, std::int64_t j, std::int64_t k, G g[3]) const {
+    if (i > 0 && j > 0 && k > 0 && i < c.nx - 1 && j < c.ny - 1 && k < c.nz - 1) {
+      // Inside the volume: central differences only, without the border tests (the same
+      // arithmetic as sample_gradient, so the result does not depend on the path).
+      const T* p = &c.at(i, j, k);
+      for (int r = 0; r < 3; ++r) {
+        const std::int64_t st = c.inc[r];
+        g[r] = (static_cast<G>(p[st]) - static_cast<G>(p[-st])) * static_cast<G>(c.geo.inv_h2[r]);
+      }
+    } else {
+      sample_gradient<G>(i, j, k, g);
+    }
+  }
 
   /// Index-space gradient (in world units along each index axis) at sample (i, j, k): central
   /// differences inside, one-sided on the border; computed in G (float or double).
@@ -70,27 +95,11 @@ struct fe3d_point_writer {
       // Samples of 16 bits or less, and floats, take their differences in float: exact for the
       // integers, and within an ulp or two of double for floats, far below the 1e-5 that normals
       // are compared at. Wider types need double.
-      using G = std::conditional_t<std::is_same_v<T, float> ||
-                                       (std::is_integral_v<T> && sizeof(T) <= 2),
-                                   float, double>;
       G g0[3], g1[3];
+      vertex_gradient(i, j, k, g0);
       std::int64_t ijk1[3] = {i, j, k};
       ++ijk1[axis];
-      if (i > 0 && j > 0 && k > 0 && ijk1[0] < c.nx - 1 && ijk1[1] < c.ny - 1 &&
-          ijk1[2] < c.nz - 1) {
-        // Both ends inside the volume: central differences only, without the border tests
-        // (the same arithmetic as sample_gradient, so the result does not depend on the path).
-        const T* p1 = p + step;
-        for (int r = 0; r < 3; ++r) {
-          const std::int64_t st = c.inc[r];
-          const G h = static_cast<G>(g.inv_h2[r]);
-          g0[r] = (static_cast<G>(p[st]) - static_cast<G>(p[-st])) * h;
-          g1[r] = (static_cast<G>(p1[st]) - static_cast<G>(p1[-st])) * h;
-        }
-      } else {
-        sample_gradient<G>(i, j, k, g0);
-        sample_gradient<G>(ijk1[0], ijk1[1], ijk1[2], g1);
-      }
+      vertex_gradient(ijk1[0], ijk1[1], ijk1[2], g1);
       const G tg = static_cast<G>(t);
       G gl[3];
       for (int r = 0; r < 3; ++r) gl[r] = g0[r] + tg * (g1[r] - g0[r]);
@@ -171,7 +180,7 @@ void pass4_generate_rows(const fe3d_context<T>& c, std::int64_t cell_row_begin,
   const std::int64_t edges = c.nx - 1;
   const auto& cases = cube_cases();
   const std::int64_t cell_rows_y = c.ny - 1;
-  const fe3d_point_writer<T, Grad, Diag> writer{c};
+  const fe3d_point_writer<T, Grad, Diag> writer(c);
   for (std::int64_t cr = cell_row_begin; cr < cell_row_end; ++cr) {
     const std::int64_t j = cr % cell_rows_y, k = cr / cell_rows_y;
     const std::int64_t r0 = c.row_index(j, k), r1 = c.row_index(j + 1, k),
@@ -201,10 +210,11 @@ void pass4_generate_rows(const fe3d_context<T>& c, std::int64_t cell_row_begin,
     if (kend) owned_last |= (1u << 7);
     if (jend) owned_last |= (1u << 11);
     for (std::int64_t w = xl >> 6, w_end = ((xr - 1) >> 6) + 1; w < w_end; ++w) {
-      for (std::uint64_t a = rw.active(w) & positions_below(w, edges); a; a &= a - 1) {
+      const cell_word cw(rw, w);
+      for (std::uint64_t a = cw.active() & positions_below(w, edges); a; a &= a - 1) {
         const int o = std::countr_zero(a);
         const std::int64_t i = 64 * w + o;
-        const cube_case& cs = cases[rw.cell_case(w, o)];
+        const cube_case& cs = cases[cw.cell_case(o)];
         const unsigned mask = cs.edge_mask;
         const std::int64_t ids[12] = {x0, x1, x2, x3,
                                       y0, y0 + bit(mask, 4), y2, y2 + bit(mask, 6),

@@ -244,6 +244,39 @@ TEST(FlyingEdges3D, LinearFieldGivesExactGradientsNormalsAndAttributes) {
   }
 }
 
+TEST(FlyingEdges3D, QuadraticFieldGivesExactInterpolatedGradients) {
+  // For s = x^2 + 2 y^2 - z^2 (+ a linear term), the central difference at a sample is the exact
+  // derivative there, and its linear interpolation along an edge is the exact derivative at the
+  // crossing: gradients must equal (2x + 0.5, 4y, -2z) wherever both ends of the edge are inside
+  // the volume. Dims that are multiples of 16 and 64 exercise the row-word boundaries and any
+  // power-of-two indexing of per-sample state.
+  for (std::array<std::int64_t, 3> d : {std::array<std::int64_t, 3>{32, 32, 32},
+                                        std::array<std::int64_t, 3>{64, 16, 48},
+                                        std::array<std::int64_t, 3>{27, 19, 23}}) {
+    auto f = [](double x, double y, double z) { return x * x + 2 * y * y - z * z + 0.5 * x; };
+    const double cx = d[0] / 2.0 - 0.3, cy = d[1] / 2.0 + 0.2, cz = d[2] / 2.0 - 0.1;
+    auto s = sample<double>(d, [&](auto i, auto j, auto k) { return f(i - cx, j - cy, k - cz); });
+    contour_options o = values({20.0, 60.0});
+    o.compute_gradients = true;
+    const triangle_mesh m = contour(view_of(s, d), o);
+    ASSERT_GT(m.point_count(), 100);
+    std::int64_t checked = 0;
+    for (std::int64_t n = 0; n < m.point_count(); ++n) {
+      const double x = m.points[3 * n], y = m.points[3 * n + 1], z = m.points[3 * n + 2];
+      // Both ends of the point's edge inside: every coordinate at least one sample from the
+      // border (the edge's own axis rounds down and up).
+      if (std::floor(x) < 1 || std::ceil(x) > double(d[0] - 2) || std::floor(y) < 1 ||
+          std::ceil(y) > double(d[1] - 2) || std::floor(z) < 1 || std::ceil(z) > double(d[2] - 2))
+        continue;
+      ++checked;
+      ASSERT_NEAR(m.gradients[3 * n], 2 * (x - cx) + 0.5, 1e-3) << n;
+      ASSERT_NEAR(m.gradients[3 * n + 1], 4 * (y - cy), 1e-3) << n;
+      ASSERT_NEAR(m.gradients[3 * n + 2], -2 * (z - cz), 1e-3) << n;
+    }
+    EXPECT_GT(checked, m.point_count() / 2);
+  }
+}
+
 TEST(FlyingEdges3D, UnsignedDifferencesNeverWrapAround) {
   // vtkFlyingEdges3D 9.1 computes s1 - s0 in the input type: on uint32 data an edge from a large
   // value down to a small one wraps, and the point lands far off the edge.
