@@ -74,12 +74,25 @@ struct fe3d_point_writer {
 
   /// Writes point @p id on the edge from sample (i, j, k) one step along @p axis.
   void write(std::int64_t id, int axis, std::int64_t i, std::int64_t j, std::int64_t k) const {
+    // One copy per axis: with the axis a run-time index, q[axis] += t went through memory and
+    // stalled the vector load of q after it (a failed store-to-load forward, 18% of this pass).
+    switch (axis) {
+      case 0: write_on<0>(id, i, j, k); break;
+      case 1: write_on<1>(id, i, j, k); break;
+      default: write_on<2>(id, i, j, k); break;
+    }
+  }
+
+  template <int Axis>
+  void write_on(std::int64_t id, std::int64_t i, std::int64_t j, std::int64_t k) const {
+    constexpr int axis = Axis;
     const std::int64_t step = c.inc[axis];
     const T* p = &c.at(i, j, k);
     const double a = static_cast<double>(p[0]), b = static_cast<double>(p[step]);
     const double t = crossing_t(c.value, a, b);
-    double q[3] = {static_cast<double>(i), static_cast<double>(j), static_cast<double>(k)};
-    q[axis] += t;
+    const double q[3] = {static_cast<double>(i) + (axis == 0 ? t : 0.0),
+                         static_cast<double>(j) + (axis == 1 ? t : 0.0),
+                         static_cast<double>(k) + (axis == 2 ? t : 0.0)};
     const grid_geometry& g = c.geo;
     float* x = c.out.points + 3 * id;
     if constexpr (Diag) {
