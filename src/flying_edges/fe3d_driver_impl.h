@@ -18,7 +18,7 @@
 #include "flying_edges/fe3d_context.h"
 #include "flying_edges/workspace_impl.h"
 
-#include <emmintrin.h>
+#include <immintrin.h>
 
 #include <algorithm>
 #include <bit>

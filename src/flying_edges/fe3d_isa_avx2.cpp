@@ -4,4 +4,5 @@
 #define FLEET_FE_ISA avx2
 #define FLEET_FE_TARGET _Pragma("GCC target(\"avx2,bmi,bmi2,lzcnt,popcnt\")")
 #define FLEET_FE_CLONES
+#define FLEET_FE_AVX2 1
 #include "flying_edges/fe3d_driver_impl.h"

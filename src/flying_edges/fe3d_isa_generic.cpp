@@ -3,4 +3,5 @@
 // CPU that has it.
 #define FLEET_FE_ISA generic
 #define FLEET_FE_CLONES __attribute__((target_clones("avx2", "default")))
+#define FLEET_FE_AVX2 0
 #include "flying_edges/fe3d_driver_impl.h"

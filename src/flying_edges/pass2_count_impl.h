@@ -71,6 +71,42 @@ struct cell_word {
   }
 };
 
+/// The cases of a word's cells, for words where many cells are cut: one byte per cell.
+struct word_cases {
+  alignas(32) std::uint8_t c[64];
+  unsigned operator[](int o) const noexcept { return c[o]; }
+};
+
+#if FLEET_FE_AVX2
+/// All 64 cases at once: the eight corner bit-planes transposed into bytes with AVX2 (per 32
+/// cells: broadcast a plane, spread byte b to bytes 8b..8b+7, test bit o % 8 of each).
+inline void all_cases(const cell_word& cw, word_cases& out) noexcept {
+  const __m256i spread = _mm256_setr_epi8(0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 1, 1,
+                                          2, 2, 2, 2, 2, 2, 2, 2, 3, 3, 3, 3, 3, 3, 3, 3);
+  const __m256i select = _mm256_set1_epi64x(static_cast<long long>(0x8040201008040201ULL));
+  for (int half = 0; half < 2; ++half) {
+    __m256i acc = _mm256_setzero_si256();
+    for (int q = 0; q < 4; ++q) {
+      const std::uint64_t planes[2] = {cw.here[q], cw.right[q]};
+      for (int side = 0; side < 2; ++side) {
+        const auto bits = static_cast<int>(static_cast<std::uint32_t>(planes[side] >> (32 * half)));
+        const __m256i b = _mm256_shuffle_epi8(_mm256_set1_epi32(bits), spread);
+        const __m256i set = _mm256_cmpeq_epi8(_mm256_and_si256(b, select), select);
+        acc = _mm256_or_si256(acc, _mm256_and_si256(set, _mm256_set1_epi8(static_cast<char>(1 << (2 * q + side)))));
+      }
+    }
+    _mm256_store_si256(reinterpret_cast<__m256i*>(out.c + 32 * half), acc);
+  }
+}
+#else
+inline void all_cases(const cell_word& cw, word_cases& out) noexcept {
+  for (int o = 0; o < 64; ++o) out.c[o] = static_cast<std::uint8_t>(cw.cell_case(o));
+}
+#endif
+
+/// Below this many cut cells in a word, cases are taken one by one; from it, all at once.
+inline constexpr int kDenseWord = FLEET_FE_AVX2 ? 6 : 65;
+
 template <class T>
 void pass2_count(fe3d_context<T>& c, std::int64_t cell_row_begin, std::int64_t cell_row_end) {
   const std::int64_t edges = c.nx - 1;
@@ -99,8 +135,15 @@ void pass2_count(fe3d_context<T>& c, std::int64_t cell_row_begin, std::int64_t c
       y2 += std::popcount((b2 ^ b3) & samples);
       z1 += std::popcount((b1 ^ b3) & samples);
       const cell_word cw(rw, w);
-      for (std::uint64_t a = cw.active() & positions_below(w, edges); a; a &= a - 1)
-        tris += cases[cw.cell_case(std::countr_zero(a))].triangles;
+      const std::uint64_t act = cw.active() & positions_below(w, edges);
+      if (std::popcount(act) >= kDenseWord) {
+        word_cases wc;
+        all_cases(cw, wc);
+        for (std::uint64_t a = act; a; a &= a - 1) tris += cases[wc[std::countr_zero(a)]].triangles;
+      } else {
+        for (std::uint64_t a = act; a; a &= a - 1)
+          tris += cases[cw.cell_case(std::countr_zero(a))].triangles;
+      }
     }
     own.ypts = static_cast<std::int32_t>(y0);
     own.zpts = static_cast<std::int32_t>(z0);

@@ -224,10 +224,14 @@ void pass4_generate_rows(const fe3d_context<T>& c, std::int64_t cell_row_begin,
     if (jend) owned_last |= (1u << 11);
     for (std::int64_t w = xl >> 6, w_end = ((xr - 1) >> 6) + 1; w < w_end; ++w) {
       const cell_word cw(rw, w);
-      for (std::uint64_t a = cw.active() & positions_below(w, edges); a; a &= a - 1) {
+      const std::uint64_t act = cw.active() & positions_below(w, edges);
+      const bool dense = std::popcount(act) >= kDenseWord;
+      word_cases wc;
+      if (dense) all_cases(cw, wc);
+      for (std::uint64_t a = act; a; a &= a - 1) {
         const int o = std::countr_zero(a);
         const std::int64_t i = 64 * w + o;
-        const cube_case& cs = cases[cw.cell_case(o)];
+        const cube_case& cs = cases[dense ? wc[o] : cw.cell_case(o)];
         const unsigned mask = cs.edge_mask;
         const std::int64_t ids[12] = {x0, x1, x2, x3,
                                       y0, y0 + bit(mask, 4), y2, y2 + bit(mask, 6),
