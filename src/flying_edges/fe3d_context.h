@@ -53,7 +53,6 @@ struct fe3d_context {
   T threshold{};         // inside <=> s >= threshold (exact equivalent of s >= value)
   bool none_inside = false;
   grid_geometry geo{};
-  const contour_options* options = nullptr;
   std::vector<attribute_binding> attributes;
 
   // Scratch.

@@ -23,6 +23,8 @@
 #include <algorithm>
 #include <bit>
 
+// Every header the passes include is included here first, before the target pragma below, so
+// that none of their inline code is compiled for AVX2.
 #include "flying_edges/bits.h"
 
 // Everything defined from here on is this instruction set's own copy, in its own namespace:
@@ -141,7 +143,6 @@ contour_stats run_typed(const volume_view& v, const contour_options& opt, mesh_s
   const auto inc = v.effective_increments();
   for (int a = 0; a < 3; ++a) c.inc[a] = inc[a];
   c.geo = make_geometry(v);
-  c.options = &opt;
   d.rows = c.ny * c.nz;
   d.cell_rows = (c.ny - 1) * (c.nz - 1);
 

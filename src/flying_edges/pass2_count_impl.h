@@ -3,6 +3,8 @@
 // (LDAV 2015, section 4.2). Internal; included by flying_edges_3d.cpp.
 #pragma once
 
+#include <immintrin.h>
+
 #include <algorithm>
 #include <bit>
 
