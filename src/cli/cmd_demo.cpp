@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -126,9 +127,10 @@ int cmd_demo(int argc, char** argv) {
               st.seconds_count * 1e3, st.seconds_allocate * 1e3, st.seconds_generate * 1e3);
   std::printf("  throughput %.1f M triangles/s, %.2f G voxels/s\n",
               double(st.cells) / st.seconds_total * 1e-6, voxels / st.seconds_total * 1e-9);
+  std::error_code ec;
+  const auto bytes = std::filesystem::file_size(output, ec);
   std::printf("  wrote %s (binary PLY, %.1f MiB) in %.2f s\n", output.c_str(),
-              (15.0 * double(st.cells) + (normals ? 24.0 : 12.0) * double(st.points)) / (1 << 20),
-              write_s);
+              ec ? 0.0 : double(bytes) / (1 << 20), write_s);
   return 0;
 }
 
