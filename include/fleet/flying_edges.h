@@ -28,6 +28,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -48,6 +49,17 @@ struct contour_options {
   /// output of a float64 array is float64; of any other type, float32 (integers are promoted,
   /// as vtkFlyingEdges3D does).
   std::vector<point_array_view> interpolate;
+  /// Optional progress report and cancellation: called on the calling thread between passes
+  /// (several times per contour value) with the fraction of the work done, rising to 1. Returning
+  /// false cancels the call, which then throws fleet::cancelled before the next pass starts.
+  std::function<bool(double fraction)> progress;
+};
+
+/// Thrown when contour_options::progress asked to stop. The sink's buffers (if allocate() was
+/// called) hold an unspecified part of the output.
+class cancelled : public error {
+public:
+  cancelled() : error("fleet: contouring cancelled") {}
 };
 
 /// What a contouring call did.

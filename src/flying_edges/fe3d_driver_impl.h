@@ -99,6 +99,15 @@ template <class T>
 struct fe3d_driver {
   fe3d_context<T> c;
   std::int64_t rows = 0, cell_rows = 0;
+  const contour_options* opt = nullptr;
+  /// Work units done and in all: two counting passes per value, then, per value generated, a
+  /// recount (all but the first) and the generation, which weighs as much as both counts.
+  double done = 0, total = 1;
+
+  void report(double units) {
+    done += units;
+    if (opt->progress && !opt->progress(std::min(1.0, done / total))) throw cancelled();
+  }
 
   /// Passes 1 to 3 for one contour value: returns its point and triangle totals, and leaves the
   /// per-row first ids in c.point_base and c.tri_base.
@@ -108,6 +117,7 @@ struct fe3d_driver {
     smp::parallel_for(0, rows, row_grain(c.nx),
                       [this](std::int64_t b, std::int64_t e) { pass1_classify(c, b, e); });
     st.seconds_classify += seconds_since(t0);
+    report(1);
     t0 = clock::now();
     smp::parallel_for(0, cell_rows, row_grain(c.nx),
                       [this](std::int64_t b, std::int64_t e) { pass2_count(c, b, e); });
@@ -118,6 +128,7 @@ struct fe3d_driver {
     const std::int64_t points = smp::exclusive_scan(c.point_base, rows);
     const std::int64_t tris = smp::exclusive_scan(c.tri_base, rows);
     st.seconds_count += seconds_since(t0);
+    report(1);
     return {points, tris};
   }
 
@@ -126,6 +137,7 @@ struct fe3d_driver {
     smp::parallel_for(0, cell_rows, row_grain(c.nx),
                       [this](std::int64_t b, std::int64_t e) { pass4_generate(c, b, e); });
     st.seconds_generate += seconds_since(t0);
+    report(2);
   }
 };
 
@@ -184,6 +196,8 @@ contour_stats run_typed(const volume_view& v, const contour_options& opt, mesh_s
 
   // Count every value first, so that the sink allocates once.
   const std::size_t nv = opt.values.size();
+  d.opt = &opt;
+  d.total = 2.0 * double(nv) + 2.0 * double(nv - 1) + 2.0 * double(nv);
   std::vector<std::int64_t> value_points(nv), value_tris(nv);
   for (std::size_t n = 0; n < nv; ++n) {
     auto [p, t] = d.count(opt.values[n], st);
@@ -203,6 +217,7 @@ contour_stats run_typed(const volume_view& v, const contour_options& opt, mesh_s
        c.out.attributes.size() < layout.attributes.size() || (!c.out.cells32 && !c.out.cells64)))
     throw error("fleet: mesh sink returned incomplete buffers");
   if (st.points == 0) {  // nothing to generate
+    if (opt.progress) opt.progress(1.0);
     st.seconds_total = seconds_since(t_start);
     return st;
   }

@@ -112,6 +112,12 @@ int vtkFleetFlyingEdges3D::RequestData(vtkInformation*, vtkInformationVector** i
                                           : fleet::smp::parse_backend(this->Backend),
                     this->NumberOfThreads);
 
+    // VTK's progress events and abort flag, checked between the core's passes.
+    opt.progress = [this](double fraction) {
+      this->UpdateProgress(fraction);
+      return !this->GetAbortExecute();
+    };
+
     fleet::vtk_adapter::polydata_sink sink(output, this->Impl->arrays,
                                            scalars->GetName() ? scalars->GetName() : "values",
                                            scalars->GetDataType());
@@ -119,6 +125,10 @@ int vtkFleetFlyingEdges3D::RequestData(vtkInformation*, vtkInformationVector** i
         fleet::flying_edges_3d(view, opt, sink, &this->Impl->workspace);
     sink.finish();
     this->LastExecutionTime = st.seconds_total;
+  } catch (const fleet::cancelled&) {
+    output->Initialize();  // aborted (SetAbortExecute): an empty output, not an error
+    vtkDebugMacro(<< "aborted");
+    return 1;
   } catch (const std::exception& e) {
     output->Initialize();
     vtkErrorMacro(<< e.what());

@@ -551,6 +551,31 @@ TEST(FlyingEdges3D, BaselineAndAvx2CopiesGiveBitwiseIdenticalOutput) {
   EXPECT_TRUE(same(best.cells, base.cells));
 }
 
+TEST(FlyingEdges3D, ProgressRisesToOneAndCanCancel) {
+  const std::array<std::int64_t, 3> d{30, 30, 30};
+  auto s = sample<float>(d, [](auto i, auto j, auto k) { return std::sin(0.3 * i) + 0.1 * j - 0.05 * k; });
+  contour_options o = values({0.2, 0.5, 0.8});
+  std::vector<double> seen;
+  o.progress = [&](double f) {
+    seen.push_back(f);
+    return true;
+  };
+  const triangle_mesh m = contour(view_of(s, d), o);
+  ASSERT_GT(m.cell_count(), 0);
+  ASSERT_GE(seen.size(), 6u);
+  for (std::size_t n = 1; n < seen.size(); ++n) EXPECT_GE(seen[n], seen[n - 1]);
+  EXPECT_DOUBLE_EQ(seen.back(), 1.0);
+  // Cancelling at the third report stops the call with fleet::cancelled, on every backend.
+  for (auto b : fleet::smp::available_backends()) {
+    fleet::smp::scoped_backend scope(b, 2);
+    int calls = 0;
+    o.progress = [&](double) { return ++calls < 3; };
+    triangle_mesh out;
+    EXPECT_THROW(fleet::flying_edges_3d(view_of(s, d), o, out), fleet::cancelled);
+    EXPECT_EQ(calls, 3);
+  }
+}
+
 TEST(FlyingEdges3D, ReusedWorkspaceAndMeshGiveTheSameResult) {
   const std::array<std::int64_t, 3> d{30, 31, 32};
   auto s = sample<float>(d, [](auto i, auto j, auto k) { return std::sin(0.3 * i + 0.2 * j) + 0.05 * k; });

@@ -466,6 +466,40 @@ TEST(VtkFleetFlyingEdges3D, BackendsAndThreadsGiveIdenticalOutput) {
     }
 }
 
+TEST(VtkFleetFlyingEdges3D, ProgressEventsAndAbort) {
+  fleet::data_gen::field_params p;
+  p.dims = {40, 40, 40};
+  auto img = to_image(fleet::data_gen::make_field(p));
+  struct watcher {
+    std::vector<double> progress;
+    bool abort_at_second = false;
+  } w;
+  vtkNew<vtkCallbackCommand> cb;
+  cb->SetClientData(&w);
+  cb->SetCallback([](vtkObject* caller, unsigned long, void* self, void* data) {
+    auto* me = static_cast<watcher*>(self);
+    me->progress.push_back(*static_cast<double*>(data));
+    if (me->abort_at_second && me->progress.size() == 2)
+      static_cast<vtkAlgorithm*>(caller)->AbortExecuteOn();
+  });
+  vtkNew<vtkFleetFlyingEdges3D> f;
+  f->SetInputData(img);
+  f->SetValue(0, 10.0);
+  f->AddObserver(vtkCommand::ProgressEvent, cb);
+  f->Update();
+  ASSERT_GT(f->GetOutput()->GetNumberOfPoints(), 0);
+  ASSERT_GE(w.progress.size(), 3u);
+  EXPECT_DOUBLE_EQ(w.progress.back(), 1.0);
+  // Aborting from the observer: the request succeeds with an empty output and no error.
+  w.progress.clear();
+  w.abort_at_second = true;
+  error_catcher errors(f);
+  f->SetValue(0, 11.0);
+  EXPECT_EQ(f->GetExecutive()->Update(), 1);
+  EXPECT_EQ(f->GetOutput()->GetNumberOfPoints(), 0);
+  EXPECT_EQ(errors.errors, 0);
+}
+
 TEST(VtkFleetFlyingEdges3D, ErrorsFailTheRequestWithAMessage) {
   fleet::data_gen::field_params p;
   p.dims = {10, 10, 10};

@@ -20,6 +20,9 @@
  *  - triangles are the same polygons as vtkMarchingCubes cuts every cell into, but a polygon
  *    of four or more vertices may be split along other diagonals.
  *
+ * Progress events are sent between the core's passes, and AbortExecuteOn() (from a progress
+ * observer, say) stops the execution before the next pass, leaving an empty output.
+ *
  * Errors (no image input, no scalars, a component out of range, an unsupported array type, an
  * unknown backend, a volume one sample thick) are reported with vtkErrorMacro and the request
  * fails, leaving an empty output.
