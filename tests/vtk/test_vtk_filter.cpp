@@ -29,6 +29,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <string>
 
 #include "fleet/data_gen.h"
@@ -464,6 +465,65 @@ TEST(VtkFleetFlyingEdges3D, BackendsAndThreadsGiveIdenticalOutput) {
                                y->GetPolys()->GetConnectivityArray()->GetVoidPointer(0),
                                sizeof(std::int32_t) * 3 * y->GetNumberOfCells())) << b << threads;
     }
+}
+
+TEST(VtkFleetFlyingEdges3D, BadImagesGiveClearErrorsOrEmptyOutput) {
+  auto image_with = [](int nx, int ny, int nz, vtkIdType tuples) {
+    auto img = vtkSmartPointer<vtkImageData>::New();
+    img->SetDimensions(nx, ny, nz);
+    vtkNew<vtkFloatArray> a;
+    a->SetName("s");
+    a->SetNumberOfTuples(tuples);
+    for (vtkIdType n = 0; n < tuples; ++n) a->SetValue(n, float(n % 7));
+    img->GetPointData()->SetScalars(a);
+    return img;
+  };
+  auto run_on = [](vtkImageData* img, int& errors, std::string& last) {
+    vtkNew<vtkFleetFlyingEdges3D> f;
+    error_catcher c(f);
+    f->SetInputData(img);
+    f->SetValue(0, 3.5);
+    const int ok = f->GetExecutive()->Update();
+    errors = c.errors;
+    last = c.last;
+    EXPECT_EQ(f->GetOutput()->GetNumberOfPoints(), 0);
+    return ok;
+  };
+  int errors = 0;
+  std::string last;
+  // An array shorter than the extent: refused, never read past its end.
+  EXPECT_EQ(run_on(image_with(6, 6, 6, 100), errors, last), 0);
+  EXPECT_NE(last.find("tuples"), std::string::npos) << last;
+  // 1x1x1 and a single slice: one sample thick.
+  EXPECT_EQ(run_on(image_with(1, 1, 1, 1), errors, last), 0);
+  EXPECT_NE(last.find("one sample thick"), std::string::npos) << last;
+  // Non-finite spacing, zero spacing, a singular direction matrix.
+  {
+    auto img = image_with(5, 5, 5, 125);
+    img->SetSpacing(1.0, std::numeric_limits<double>::quiet_NaN(), 1.0);
+    EXPECT_EQ(run_on(img, errors, last), 0);
+    EXPECT_NE(last.find("spacing"), std::string::npos) << last;
+    img->SetSpacing(1.0, 0.0, 1.0);
+    EXPECT_EQ(run_on(img, errors, last), 0);
+    EXPECT_NE(last.find("spacing"), std::string::npos) << last;
+  }
+  {
+    auto img = image_with(5, 5, 5, 125);
+    const double singular[9] = {1, 0, 0, 1, 0, 0, 0, 0, 1};
+    img->SetDirectionMatrix(singular);
+    EXPECT_EQ(run_on(img, errors, last), 0);
+    EXPECT_NE(last.find("singular"), std::string::npos) << last;
+  }
+  // An empty image (a zero-length axis): an empty output, no error.
+  {
+    vtkNew<vtkImageData> empty;
+    empty->SetExtent(0, -1, 0, 4, 0, 4);
+    vtkNew<vtkFloatArray> a;
+    a->SetName("s");
+    empty->GetPointData()->SetScalars(a);
+    EXPECT_EQ(run_on(empty, errors, last), 1);
+    EXPECT_EQ(errors, 0);
+  }
 }
 
 TEST(VtkFleetFlyingEdges3D, ProgressEventsAndAbort) {
