@@ -4,6 +4,7 @@ add_executable(fleet_cli
   cmd_help.cpp
   cmd_version.cpp
   cmd_demo.cpp
+  cmd_gen.cpp
 )
 set_target_properties(fleet_cli PROPERTIES OUTPUT_NAME fleet)
 # fleet demo generates its volume (fleet::data_gen) and writes PLY (fleet_io).

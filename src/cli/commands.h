@@ -35,5 +35,6 @@ void print_usage(std::FILE* out);
 int cmd_version(int argc, char** argv);
 int cmd_help(int argc, char** argv);
 int cmd_demo(int argc, char** argv);
+int cmd_gen(int argc, char** argv);
 
 }  // namespace fleet::cli

@@ -13,6 +13,9 @@ namespace {
 // file to src/cli/CMakeLists.txt.
 constexpr command kCommands[] = {
     {"demo", "contour a generated volume and print what came out", cmd_demo},
+#if FLEET_HAVE_VOLUME_WRITERS
+    {"gen", "generate a volume and write it (.vti, .nii, .mha, .raw, .vdb)", cmd_gen},
+#endif
     {"version", "print the version and the SMP backends compiled in", cmd_version},
     {"help", "print this help", cmd_help},
 };

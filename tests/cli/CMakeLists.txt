@@ -24,3 +24,23 @@ foreach(case IN ITEMS unknown none)
     COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:fleet_cli> "-DARGS=${args}" "-DEXPECT_STATUS=2"
             "-DEXPECT_OUTPUT=${expect}" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
 endforeach()
+
+# fleet gen: one file per format; a bad extension is a usage error; a missing folder fails and
+# leaves nothing.
+if(TARGET fleet_io AND FLEET_HAVE_OPENVDB)
+  foreach(ext IN ITEMS vti nii nii.gz mha raw vdb)
+    string(REPLACE "." "_" name ${ext})
+    add_test(NAME cli.gen_${name}
+      COMMAND fleet_cli gen gyroid --dims 12,10,8 --type int16 -o ${CMAKE_CURRENT_BINARY_DIR}/gen.${ext})
+    set_tests_properties(cli.gen_${name} PROPERTIES PASS_REGULAR_EXPRESSION "wrote .*gen\\.${name}")
+  endforeach()
+  set_tests_properties(cli.gen_nii_gz PROPERTIES PASS_REGULAR_EXPRESSION "wrote .*gen\\.nii\\.gz")
+  add_test(NAME cli.gen_bad_extension
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:fleet_cli>
+            "-DARGS=gen;sphere;-o;${CMAKE_CURRENT_BINARY_DIR}/gen.xyz" "-DEXPECT_STATUS=2"
+            "-DEXPECT_OUTPUT=cannot tell the volume format" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+  add_test(NAME cli.gen_missing_folder
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:fleet_cli>
+            "-DARGS=gen;sphere;-o;${CMAKE_CURRENT_BINARY_DIR}/no/such/dir/gen.vti" "-DEXPECT_STATUS=1"
+            "-DEXPECT_OUTPUT=does not exist" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+endif()
