@@ -48,3 +48,11 @@ if(FLEET_HAVE_VTK)
   target_link_libraries(bench_fe3d_vs_vtk PRIVATE fleet::vtk fleet::data_gen fleet_bench_vtk_smp
     VTK::IOImage VTK::FiltersCore fleet_build_flags)
 endif()
+
+# Every method on one volume (issue 5's comparison driver): Fleet, VTK's contouring filters and
+# OpenVDB, with the memory floors.
+if(FLEET_HAVE_VTK AND FLEET_HAVE_OPENVDB)
+  add_executable(bench_compare_methods compare_methods.cpp)
+  target_link_libraries(bench_compare_methods PRIVATE fleet::vtk fleet::data_gen fleet_bench_vtk_smp
+    VTK::FiltersCore OpenVDB::openvdb fleet_build_flags)
+endif()

@@ -1,0 +1,269 @@
+// Every isosurface method a VTK user could reach for, on one volume at one thread count, in one
+// process: Fleet's core and its VTK filter, vtkFlyingEdges3D (TBB and STDThread backends),
+// vtkMarchingCubes, vtkSynchronizedTemplates3D, vtkContourFilter and OpenVDB's volumeToMesh
+// (its dense-to-grid conversion timed apart; quads counted as two triangles), with two floors:
+// one parallel read of the whole volume, and the first touch of fresh memory the size of Fleet's
+// output.
+//
+//   bench_compare_methods [--field KIND] [--size N] [--threads T] [--reps R] [--value V]
+//                         [--csv FILE] [--json FILE]
+//
+// Repetitions are interleaved across methods after one warm-up run of each. Reported per method:
+// median and minimum ms, million triangles per second, voxels per second, triangles, and the
+// ratio of vtkFlyingEdges3D (TBB)'s median to the method's. glibc keeps freed memory (as in
+// bench_fe3d_vs_vtk) so VTK's filters run on warm pages.
+#include <malloc.h>
+#include <sys/mman.h>
+#include <sys/resource.h>
+
+#include <vtkContourFilter.h>
+#include <vtkFlyingEdges3D.h>
+#include <vtkFloatArray.h>
+#include <vtkImageData.h>
+#include <vtkMarchingCubes.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPolyData.h>
+#include <vtkSmartPointer.h>
+#include <vtkSynchronizedTemplates3D.h>
+
+#include <openvdb/openvdb.h>
+#include <openvdb/tools/Dense.h>
+#include <openvdb/tools/VolumeToMesh.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "fleet/data_gen.h"
+#include "fleet/flying_edges.h"
+#include "fleet/smp.h"
+#include "fleet/vtk/vtkFleetFlyingEdges3D.h"
+#include "vtk_smp_shim.h"
+
+namespace {
+
+using clock_type = std::chrono::steady_clock;
+
+struct method {
+  method(std::string n, std::function<long long()> f) : name(std::move(n)), run(std::move(f)) {}
+  std::string name;
+  std::function<long long()> run;  // returns triangles
+  std::vector<double> ms;
+  long long triangles = 0;
+};
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+template <class Filter>
+long long run_vtk(vtkSmartPointer<Filter>& f, vtkImageData* img, double iso) {
+  if (!f) {
+    f = vtkSmartPointer<Filter>::New();
+    f->SetInputData(img);
+    f->SetValue(0, iso);
+    f->SetComputeNormals(true);
+    f->SetComputeScalars(false);
+  }
+  f->Modified();
+  f->Update();
+  return f->GetOutput()->GetNumberOfCells();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  fleet::data_gen::field_params p;
+  p.kind = fleet::data_gen::field_kind::gyroid;
+  long n = 256;
+  int threads = 2, reps = 5;
+  double iso = 0;
+  bool iso_set = false;
+  std::string csv, json;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&]() -> std::string {
+      if (i + 1 >= argc) throw std::runtime_error("missing value after " + a);
+      return argv[++i];
+    };
+    if (a == "--field") p.kind = fleet::data_gen::parse_field_kind(next());
+    else if (a == "--size") n = std::stol(next());
+    else if (a == "--threads") threads = std::stoi(next());
+    else if (a == "--reps") reps = std::stoi(next());
+    else if (a == "--value") { iso = std::stod(next()); iso_set = true; }
+    else if (a == "--csv") csv = next();
+    else if (a == "--json") json = next();
+    else if (a == "--help" || a == "-h") {
+      std::puts("bench_compare_methods [--field KIND] [--size N] [--threads T] [--reps R] "
+                "[--value V] [--csv FILE] [--json FILE]");
+      return 0;
+    } else {
+      std::fprintf(stderr, "unknown argument %s (try --help)\n", a.c_str());
+      return 2;
+    }
+  }
+  mallopt(M_MMAP_MAX, 0);
+  mallopt(M_TRIM_THRESHOLD, -1);
+  p.dims = {n, n, n};
+  p.periods = 8;
+  const fleet::data_gen::volume vol = fleet::data_gen::make_field(p);
+  if (!iso_set) iso = fleet::data_gen::suggested_iso_value(p);
+  const fleet::volume_view view = vol.view();
+  auto img = vtkSmartPointer<vtkImageData>::New();
+  img->SetExtent(int(view.extent_begin[0]), int(view.extent_begin[0] + n - 1), int(view.extent_begin[1]),
+                 int(view.extent_begin[1] + n - 1), int(view.extent_begin[2]), int(view.extent_begin[2] + n - 1));
+  vtkNew<vtkFloatArray> arr;
+  arr->SetName("scalars");
+  arr->SetArray(static_cast<float*>(const_cast<void*>(view.data)), view.sample_count(), 1);
+  img->GetPointData()->SetScalars(arr);
+
+  fleet::smp::set_backend(fleet::smp::Backend::tbb);
+  fleet::smp::set_num_threads(threads);
+
+  // OpenVDB: the conversion from the dense volume, then the meshing, timed apart.
+  openvdb::initialize();
+  const auto t_conv = clock_type::now();
+  auto grid = openvdb::FloatGrid::create(float(fleet::data_gen::field_range(p)[0]) - 1.0f);
+  {
+    const openvdb::CoordBBox box(openvdb::Coord(0, 0, 0), openvdb::Coord(int(n - 1), int(n - 1), int(n - 1)));
+    openvdb::tools::Dense<float, openvdb::tools::LayoutXYZ> dense(
+        box, static_cast<float*>(const_cast<void*>(view.data)));
+    openvdb::tools::copyFromDense(dense, *grid, 0.0f);
+  }
+  const double conversion_ms = std::chrono::duration<double, std::milli>(clock_type::now() - t_conv).count();
+
+  fleet::triangle_mesh core_mesh;
+  fleet::contour_workspace ws;
+  fleet::contour_options opt;
+  opt.values = {iso};
+  opt.compute_scalars = false;
+  vtkSmartPointer<vtkFleetFlyingEdges3D> fleet_filter;
+  vtkSmartPointer<vtkFlyingEdges3D> fe_tbb, fe_std;
+  vtkSmartPointer<vtkMarchingCubes> mc;
+  vtkSmartPointer<vtkSynchronizedTemplates3D> st;
+  vtkSmartPointer<vtkContourFilter> cf;
+  std::vector<char> touch;
+
+  std::vector<method> methods;
+  methods.emplace_back("fleet core", [&] {
+                       fleet::flying_edges_3d(view, opt, core_mesh, &ws);
+                       return (long long)core_mesh.cell_count();
+                     });
+  methods.emplace_back("vtkFleetFlyingEdges3D", [&] {
+                       if (!fleet_filter) {
+                         fleet_filter = vtkSmartPointer<vtkFleetFlyingEdges3D>::New();
+                         fleet_filter->SetInputData(img);
+                         fleet_filter->SetValue(0, iso);
+                         fleet_filter->SetComputeScalars(false);
+                         fleet_filter->SetBackend("tbb");
+                         fleet_filter->SetNumberOfThreads(threads);
+                       }
+                       fleet_filter->Modified();
+                       fleet_filter->Update();
+                       return (long long)fleet_filter->GetOutput()->GetNumberOfCells();
+                     });
+  methods.emplace_back("vtkFlyingEdges3D (TBB)", [&] {
+                       fleet_bench::vtk_smp_use("TBB", threads);
+                       return run_vtk(fe_tbb, img, iso);
+                     });
+  methods.emplace_back("vtkFlyingEdges3D (STDThread)", [&] {
+                       fleet_bench::vtk_smp_use("STDThread", threads);
+                       const long long t = run_vtk(fe_std, img, iso);
+                       fleet_bench::vtk_smp_use("TBB", threads);
+                       return t;
+                     });
+  methods.emplace_back("vtkMarchingCubes", [&] { return run_vtk(mc, img, iso); });
+  methods.emplace_back("vtkSynchronizedTemplates3D", [&] { return run_vtk(st, img, iso); });
+  methods.emplace_back("vtkContourFilter", [&] { return run_vtk(cf, img, iso); });
+  methods.emplace_back("OpenVDB volumeToMesh", [&] {
+                       std::vector<openvdb::Vec3s> pts;
+                       std::vector<openvdb::Vec3I> tris;
+                       std::vector<openvdb::Vec4I> quads;
+                       openvdb::tools::volumeToMesh(*grid, pts, tris, quads, double(iso));
+                       return (long long)(tris.size() + 2 * quads.size());
+                     });
+  methods.emplace_back("floor: parallel read", [&] {
+                       // XOR of the raw words: vectorizes, so memory is the limit, not the ALU.
+                       const auto* s = static_cast<const std::uint32_t*>(view.data);
+                       const std::uint32_t x = fleet::smp::parallel_reduce(
+                           0, view.sample_count(), 1 << 16, std::uint32_t{0},
+                           [&](std::int64_t b, std::int64_t e, std::uint32_t acc) {
+                             for (std::int64_t i = b; i < e; ++i) acc ^= s[i];
+                             return acc;
+                           },
+                           [](std::uint32_t a, std::uint32_t b) { return a ^ b; });
+                       return (long long)(x == 0x12345678u);  // keeps the read; 0 triangles
+                     });
+  methods.emplace_back("floor: first touch of output-sized memory", [&] {
+                       // Bytes of Fleet's output with normals: 24 per point, 12 per triangle.
+                       const std::size_t bytes = std::size_t(core_mesh.point_count()) * 24 +
+                                                 std::size_t(core_mesh.cell_count()) * 12;
+                       void* m = ::mmap(nullptr, bytes, PROT_READ | PROT_WRITE,
+                                        MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+                       if (m == MAP_FAILED) return 0LL;
+                       char* c = static_cast<char*>(m);
+                       fleet::smp::parallel_for(0, std::int64_t(bytes / 4096), 64,
+                                                [&](std::int64_t b, std::int64_t e) {
+                                                  for (std::int64_t q = b; q < e; ++q) c[q * 4096] = 1;
+                                                });
+                       ::munmap(m, bytes);
+                       return 0LL;
+                     });
+
+  fleet_bench::vtk_smp_use("TBB", threads);
+  for (auto& m : methods) m.triangles = m.run();  // warm-up
+  for (int r = 0; r < reps; ++r)
+    for (std::size_t q = 0; q < methods.size(); ++q) {
+      method& m = methods[(q + std::size_t(r)) % methods.size()];  // rotate the order
+      const auto t0 = clock_type::now();
+      m.triangles = m.run();
+      m.ms.push_back(std::chrono::duration<double, std::milli>(clock_type::now() - t0).count());
+    }
+  double ref = 0;
+  for (auto& m : methods)
+    if (m.name == "vtkFlyingEdges3D (TBB)") ref = median(m.ms);
+  const double voxels = double(n - 1) * double(n - 1) * double(n - 1);
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  std::printf("%s %ld^3 float32, iso %g, %d thread(s), %d reps; OpenVDB dense-to-grid %.1f ms\n",
+              fleet::data_gen::field_kind_name(p.kind), n, iso, threads, reps, conversion_ms);
+  std::printf("%-42s %10s %10s %10s %10s %12s %9s\n", "method", "median ms", "min ms", "Mtri/s",
+              "Gvox/s", "triangles", "vs FE3D");
+  for (auto& m : methods) {
+    const double med = median(m.ms), mn = *std::min_element(m.ms.begin(), m.ms.end());
+    std::printf("%-42s %10.2f %10.2f %10.1f %10.2f %12lld %8.2fx\n", m.name.c_str(), med, mn,
+                double(m.triangles) / med * 1e-3, voxels / med * 1e-6, m.triangles, ref / med);
+  }
+  std::printf("peak RSS %ld MiB\n", u.ru_maxrss / 1024);
+  if (!csv.empty()) {
+    std::ofstream f(csv);
+    f << "method,median_ms,min_ms,mtri_per_s,gvox_per_s,triangles,ratio_to_vtkFlyingEdges3D\n";
+    for (auto& m : methods) {
+      const double med = median(m.ms);
+      f << '"' << m.name << "\"," << med << ',' << *std::min_element(m.ms.begin(), m.ms.end()) << ','
+        << double(m.triangles) / med * 1e-3 << ',' << voxels / med * 1e-6 << ',' << m.triangles << ','
+        << ref / med << '\n';
+    }
+  }
+  if (!json.empty()) {
+    std::ofstream f(json);
+    f << "{\n  \"field\": \"" << fleet::data_gen::field_kind_name(p.kind) << "\", \"size\": " << n
+      << ", \"threads\": " << threads << ", \"reps\": " << reps << ", \"iso\": " << iso
+      << ", \"openvdb_conversion_ms\": " << conversion_ms << ", \"peak_rss_mib\": " << u.ru_maxrss / 1024
+      << ",\n  \"methods\": [\n";
+    for (std::size_t q = 0; q < methods.size(); ++q) {
+      const auto& m = methods[q];
+      f << "    {\"name\": \"" << m.name << "\", \"median_ms\": " << median(m.ms)
+        << ", \"triangles\": " << m.triangles << "}" << (q + 1 < methods.size() ? "," : "") << "\n";
+    }
+    f << "  ]\n}\n";
+  }
+  return 0;
+}
