@@ -12,6 +12,7 @@
 #include <vtkXMLImageDataWriter.h>
 
 #include <openvdb/openvdb.h>
+#include <openvdb/tools/Dense.h>
 
 #include <cstdio>
 #include <cstring>
@@ -110,18 +111,18 @@ void write_vdb(const std::string& path, const volume_view& v, const std::vector<
     m(3, a) = v.origin[a] + v.spacing[a] * double(v.extent_begin[a]);
   }
   grid->setTransform(openvdb::math::Transform::createLinearTransform(m));
-  auto acc = grid->getAccessor();
+  // Samples as float, x fastest, then OpenVDB's own parallel dense-to-sparse copy.
+  std::vector<float> f(static_cast<std::size_t>(v.sample_count()));
   detail::visit_scalar_type(v.type, [&](auto tag) {
     using T = typename decltype(tag)::type;
     const T* s = reinterpret_cast<const T*>(data.data());
-    std::size_t n = 0;
-    for (std::int64_t k = 0; k < v.dims[2]; ++k)
-      for (std::int64_t j = 0; j < v.dims[1]; ++j)
-        for (std::int64_t i = 0; i < v.dims[0]; ++i, ++n) {
-          const float x = static_cast<float>(s[n]);
-          if (x != 0.0f) acc.setValue(openvdb::Coord(int(i), int(j), int(k)), x);
-        }
+    for (std::size_t n = 0; n < f.size(); ++n) f[n] = static_cast<float>(s[n]);
   });
+  const openvdb::CoordBBox box(
+      openvdb::Coord(0, 0, 0),
+      openvdb::Coord(int(v.dims[0] - 1), int(v.dims[1] - 1), int(v.dims[2] - 1)));
+  openvdb::tools::Dense<float, openvdb::tools::LayoutXYZ> dense(box, f.data());
+  openvdb::tools::copyFromDense(dense, *grid, 0.0f);  // exact zeros stay inactive background
   openvdb::io::File file(path);
   file.write({grid});
   file.close();
