@@ -28,7 +28,11 @@ endforeach()
 # fleet gen: one file per format; a bad extension is a usage error; a missing folder fails and
 # leaves nothing.
 if(TARGET fleet_io AND FLEET_HAVE_OPENVDB)
-  foreach(ext IN ITEMS vti nii nii.gz mha raw vdb)
+  set(gen_formats vti nii nii.gz mha raw)
+  if(NOT FLEET_SANITIZER STREQUAL "thread")
+    list(APPEND gen_formats vdb)  # see tests/io/test_volume_writer.cpp on OpenVDB under TSan
+  endif()
+  foreach(ext IN ITEMS ${gen_formats})
     string(REPLACE "." "_" name ${ext})
     add_test(NAME cli.gen_${name}
       COMMAND fleet_cli gen gyroid --dims 12,10,8 --type int16 -o ${CMAKE_CURRENT_BINARY_DIR}/gen.${ext})

@@ -117,6 +117,12 @@ TEST(VolumeWriter, RawWithJsonSidecar) {
 }
 
 TEST(VolumeWriter, OpenVdbGridHoldsTheSamplesAndTheTransform) {
+#if defined(__SANITIZE_THREAD__)
+  // OpenVDB drives TBB algorithms and mutexes that are inlined into this instrumented binary but
+  // scheduled by Debian's uninstrumented libtbb and libopenvdb: TSan reports false races and
+  // mutex misuse there, none of which involves Fleet's code. The normal and ASan builds run it.
+  GTEST_SKIP() << "OpenVDB and oneTBB are not built with ThreadSanitizer";
+#endif
   const fs::path d = fresh_dir("vdb");
   const auto vol = make(fleet::scalar_type::float32);
   const fs::path f = d / "v.vdb";
