@@ -35,7 +35,7 @@ fleet_add_benchmark(bench_smp SOURCES bench_smp.cpp)
 #   bench_flying_edges.cpp  per-pass and whole-filter microbenchmarks of the core
 #   bench_compare.cpp       Fleet vs vtkFlyingEdges3D / OpenVDB on the same volumes
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_flying_edges.cpp)
-  fleet_add_benchmark(bench_flying_edges SOURCES bench_flying_edges.cpp)
+  fleet_add_benchmark(bench_flying_edges SOURCES bench_flying_edges.cpp LIBS fleet::data_gen)
 endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_compare.cpp)
   fleet_add_benchmark(bench_compare SOURCES bench_compare.cpp)
