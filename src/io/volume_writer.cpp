@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "core/scalar_dispatch.h"
+#include "vtk/vtk_types.h"
 
 namespace fleet::io {
 namespace {
@@ -47,21 +48,6 @@ std::string suffix_of(const std::string& path) {
   return "";
 }
 
-int vtk_type_of(scalar_type t) {
-  switch (t) {
-    case scalar_type::int8: return VTK_SIGNED_CHAR;
-    case scalar_type::uint8: return VTK_UNSIGNED_CHAR;
-    case scalar_type::int16: return VTK_SHORT;
-    case scalar_type::uint16: return VTK_UNSIGNED_SHORT;
-    case scalar_type::int32: return VTK_INT;
-    case scalar_type::uint32: return VTK_UNSIGNED_INT;
-    case scalar_type::int64: return VTK_LONG_LONG;
-    case scalar_type::uint64: return VTK_UNSIGNED_LONG_LONG;
-    case scalar_type::float32: return VTK_FLOAT;
-    case scalar_type::float64: return VTK_DOUBLE;
-  }
-  return VTK_FLOAT;
-}
 
 /// Component v.component of every sample, contiguous, x fastest.
 std::vector<std::byte> contiguous_copy(const volume_view& v) {
@@ -187,7 +173,7 @@ void write_volume(const std::string& path, const volume_view& v,
       img->SetSpacing(v.spacing.data());
       img->SetOrigin(v.origin.data());
       vtkSmartPointer<vtkDataArray> a;
-      a.TakeReference(vtkDataArray::CreateDataArray(vtk_type_of(v.type)));
+      a.TakeReference(vtkDataArray::CreateDataArray(vtk_adapter::to_vtk_type(v.type)));
       a->SetName("scalars");
       a->SetVoidArray(const_cast<std::byte*>(data.data()), v.sample_count(), 1);  // no copy
       img->GetPointData()->SetScalars(a);

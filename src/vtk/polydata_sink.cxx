@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "fleet/smp.h"
+#include "vtk/vtk_types.h"
 
 namespace fleet::vtk_adapter {
 namespace {
@@ -14,22 +15,6 @@ namespace {
 // Room to grow: dragging an iso-value slider changes the output size a little at a time, and
 // every reallocation costs fresh pages.
 vtkIdType with_headroom(vtkIdType values) { return values + values / 4 + 64; }
-
-int vtk_type_of(scalar_type t) {
-  switch (t) {
-    case scalar_type::int8: return VTK_SIGNED_CHAR;
-    case scalar_type::uint8: return VTK_UNSIGNED_CHAR;
-    case scalar_type::int16: return VTK_SHORT;
-    case scalar_type::uint16: return VTK_UNSIGNED_SHORT;
-    case scalar_type::int32: return VTK_INT;
-    case scalar_type::uint32: return VTK_UNSIGNED_INT;
-    case scalar_type::int64: return VTK_LONG_LONG;
-    case scalar_type::uint64: return VTK_UNSIGNED_LONG_LONG;
-    case scalar_type::float32: return VTK_FLOAT;
-    case scalar_type::float64: return VTK_DOUBLE;
-  }
-  return VTK_FLOAT;
-}
 
 }  // namespace
 
@@ -112,7 +97,7 @@ mesh_buffers polydata_sink::allocate(const mesh_layout& l) {
     b.scalars = scalars_->GetVoidPointer(0);
   }
   for (const auto& a : l.attributes) {
-    vtkDataArray* arr = cache_.typed("attr:" + a.name, vtk_type_of(a.type), np, a.components);
+    vtkDataArray* arr = cache_.typed("attr:" + a.name, to_vtk_type(a.type), np, a.components);
     arr->SetName(a.name.c_str());
     attributes_.emplace_back(arr);
     b.attributes.push_back(arr->GetVoidPointer(0));
