@@ -7,11 +7,12 @@ add_library(fleet_core
   core/volume.cpp
   core/mesh.cpp
   flying_edges/case_tables.cpp
+  flying_edges/flying_edges_2d.cpp
   flying_edges/flying_edges_3d.cpp
-  flying_edges/fe3d_isa_generic.cpp
-  flying_edges/fe3d_isa_avx2.cpp
+  flying_edges/fe_isa_generic.cpp
+  flying_edges/fe_isa_avx2.cpp
 )
-# The contouring core is compiled for baseline x86-64 and, in fe3d_isa_avx2.cpp, for AVX2 (by a
+# The contouring core is compiled for baseline x86-64 and, in fe_isa_avx2.cpp, for AVX2 (by a
 # target pragma inside it), and picks at run time. No -march flag: the library runs anywhere.
 if(NOT CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
   message(FATAL_ERROR "Fleet's core is written for x86-64 (SSE2 baseline, AVX2 at run time)")

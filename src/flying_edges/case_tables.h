@@ -35,6 +35,24 @@ struct cube_case {
 /// sides of every face, so the surface is watertight.
 const std::array<cube_case, 256>& cube_cases() noexcept;
 
-/// Marching-squares cases for one square face, for Flying Edges 2D (added with the 2D core).
+/// Marching squares, for Flying Edges 2D. Pixel corners are numbered like voxel corners in the
+/// plane of the image's two axes (a, b): corner c sits at (c & 1, (c >> 1) & 1), and a case
+/// index has bit c set when corner c is inside; with x-edge cases ec(row) as above, the case of
+/// a pixel is ec(b0) | ec(b1) << 2. Edges: 0 and 1 run along a (at b = 0 and b = 1), 2 and 3
+/// along b (at a = 0 and a = 1).
+inline constexpr std::array<std::array<std::uint8_t, 2>, 4> kSquareEdgeCorners{{
+    {0, 1}, {2, 3}, {0, 2}, {1, 3}}};
+
+struct square_case {
+  std::uint8_t segments = 0;          ///< 0, 1 or 2
+  std::array<std::uint8_t, 4> edges{};  ///< 2 edge ids per segment, start then end
+};
+
+/// The 16 cases. Each segment runs with the inside (>= value) on its left in the (a, b) plane,
+/// so closed contours turn counter-clockwise around inside regions. An ambiguous pixel (inside
+/// corners on a diagonal) gets two segments, each cutting off one inside corner, listed in the
+/// order of those corners: the choice vtkFlyingEdges2D and vtkMarchingSquares make, and the one
+/// cube_cases() makes on every face, so a slice of a volume is contoured consistently.
+const std::array<square_case, 16>& square_cases() noexcept;
 
 }  // namespace fleet::detail

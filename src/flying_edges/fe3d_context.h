@@ -83,8 +83,9 @@ struct fe3d_context {
 /// The smallest T threshold with  (v >= threshold) == (double(v) >= value)  for every v of type
 /// T, or none_inside when no T can reach value. Integers compare exactly, floats via the
 /// smallest float not below value; NaN samples are never inside either way.
-template <class T>
-void set_threshold(fe3d_context<T>& c, double value) {
+/// @p c is any context with members value, none_inside and threshold (of the scalar type T).
+template <class T, class Context>
+void set_threshold(Context& c, double value) {
   c.value = value;
   c.none_inside = false;
   if constexpr (std::is_floating_point_v<T>) {

@@ -1,5 +1,5 @@
 // The Flying Edges 3D driver: runs the four passes on the SMP layer for one scalar type. This
-// file is compiled once per instruction set (fe3d_isa_*.cpp), each time inside its own namespace
+// file is compiled once per instruction set (fe_isa_*.cpp), each time inside its own namespace
 // fleet::detail::FLEET_FE_ISA, and flying_edges_3d.cpp picks one at run time. Internal.
 #ifndef FLEET_FE_ISA
 #error "define FLEET_FE_ISA (the instruction set's namespace) before including this file"
@@ -26,6 +26,7 @@
 // Every header the passes include is included here first, before the target pragma below, so
 // that none of their inline code is compiled for AVX2.
 #include "flying_edges/bits.h"
+#include "flying_edges/crossing.h"
 
 // Everything defined from here on is this instruction set's own copy, in its own namespace:
 // code from the headers above stays baseline, so the linker can never pick an AVX2 copy of a
@@ -112,7 +113,7 @@ struct fe3d_driver {
   /// Passes 1 to 3 for one contour value: returns its point and triangle totals, and leaves the
   /// per-row first ids in c.point_base and c.tri_base.
   std::pair<std::int64_t, std::int64_t> count(double value, contour_stats& st) {
-    set_threshold(c, value);
+    set_threshold<T>(c, value);
     auto t0 = clock::now();
     smp::parallel_for(0, rows, row_grain(c.nx),
                       [this](std::int64_t b, std::int64_t e) { pass1_classify(c, b, e); });

@@ -3,13 +3,14 @@
 #pragma once
 
 #include "fleet/flying_edges.h"
+#include "fleet/flying_edges_2d.h"
 #include "flying_edges/workspace_impl.h"
 
 namespace fleet::detail {
 
 enum class isa { generic, avx2, best };
 
-/// The copy flying_edges_3d() runs: the best the CPU supports, unless set_isa() or
+/// The copy flying_edges_3d() and flying_edges_2d() run: the best the CPU supports, unless set_isa() or
 /// $FLEET_ISA=generic asked for the baseline one.
 isa selected_isa() noexcept;
 /// isa::generic forces the baseline copy; isa::best (or avx2) lets the CPU decide.
@@ -18,10 +19,16 @@ void set_isa(isa i) noexcept;
 namespace generic {
 contour_stats run_3d(const volume_view& volume, const contour_options& options, mesh_sink& sink,
                      contour_workspace::impl& ws);
+/// @p image relabelled so that @p normal_axis is its collapsed one (checked by the caller).
+contour_stats run_2d(const volume_view& image, int normal_axis, const contour_2d_options& options,
+                     mesh_sink& sink, contour_workspace::impl& ws);
 }
 namespace avx2 {
 contour_stats run_3d(const volume_view& volume, const contour_options& options, mesh_sink& sink,
                      contour_workspace::impl& ws);
+/// @p image relabelled so that @p normal_axis is its collapsed one (checked by the caller).
+contour_stats run_2d(const volume_view& image, int normal_axis, const contour_2d_options& options,
+                     mesh_sink& sink, contour_workspace::impl& ws);
 }
 
 }  // namespace fleet::detail

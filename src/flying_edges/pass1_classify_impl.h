@@ -7,36 +7,14 @@
 // Internal; included by flying_edges_3d.cpp.
 #pragma once
 
-#include <emmintrin.h>
-
 #include <algorithm>
 #include <bit>
 
 #include "flying_edges/bits.h"
+#include "flying_edges/classify_word_impl.h"
 #include "flying_edges/fe3d_context.h"
 
 namespace fleet::detail::FLEET_FE_ISA {
-
-/// Inside flags of n <= 64 contiguous samples as a word. The comparison loop is branch-free so
-/// that the compiler vectorizes it (with AVX2 in the AVX2 copy of the driver). The flags are
-/// gathered into bits with SSE2's movemask.
-template <class T>
-FLEET_FE_CLONES std::uint64_t inside_word(
-    const T* __restrict s, std::int64_t n, T threshold) {
-  alignas(16) std::uint8_t f[64];
-  if (n == 64) {
-    for (int k = 0; k < 64; ++k) f[k] = s[k] >= threshold ? 0x80 : 0;
-  } else {
-    for (int k = 0; k < 64; ++k) f[k] = (k < n && s[k] >= threshold) ? 0x80 : 0;
-  }
-  std::uint64_t w = 0;
-  for (int q = 0; q < 4; ++q) {
-    const __m128i v = _mm_load_si128(reinterpret_cast<const __m128i*>(f + 16 * q));
-    w |= static_cast<std::uint64_t>(static_cast<std::uint32_t>(_mm_movemask_epi8(v)) & 0xffffu)
-         << (16 * q);
-  }
-  return w;
-}
 
 /// Crossings of a classified row: count, first and one-past-last crossing x-edge.
 inline void trim_row(const std::uint64_t* row, std::int64_t words, std::int64_t edges,

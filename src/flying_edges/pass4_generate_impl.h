@@ -7,19 +7,11 @@
 #include <cmath>
 #include <type_traits>
 
+#include "flying_edges/crossing.h"
 #include "flying_edges/fe3d_context.h"
 #include "flying_edges/pass2_count_impl.h"
 
 namespace fleet::detail::FLEET_FE_ISA {
-
-/// Interpolation parameter of the crossing between samples a (t = 0) and b (t = 1), computed in
-/// double so that integer differences never wrap; clamped, and the midpoint when undefined (NaN
-/// or infinite samples).
-inline double crossing_t(double value, double a, double b) noexcept {
-  const double t = (value - a) / (b - a);
-  if (!(t >= 0.0)) return t < 0.0 ? 0.0 : 0.5;  // NaN -> midpoint
-  return t > 1.0 ? 1.0 : t;
-}
 
 /// Writes one point and its arrays. Grad (normals or gradients wanted) and Diag (axis-aligned
 /// volume) are template parameters so that the common configurations run without per-point

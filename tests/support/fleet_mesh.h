@@ -55,3 +55,26 @@ inline plain_mesh to_plain(const fleet::triangle_mesh& m) {
 }
 
 }  // namespace fleet::test
+
+#include "support/line_compare.h"
+
+namespace fleet::test {
+
+/// The line segments of a mesh from flying_edges_2d (vertices_per_cell == 2).
+inline plain_lines to_plain_lines(const fleet::triangle_mesh& m) {
+  plain_lines out;
+  const std::int64_t np = m.point_count();
+  out.points.resize(np);
+  for (std::int64_t i = 0; i < np; ++i)
+    out.points[i] = {m.points[3 * i], m.points[3 * i + 1], m.points[3 * i + 2]};
+  if (m.layout.scalars) {
+    out.scalars.resize(np);
+    for (std::int64_t i = 0; i < np; ++i) out.scalars[i] = scalar_at(m, i);
+  }
+  out.segments.resize(m.cell_count());
+  for (std::int64_t s = 0; s < m.cell_count(); ++s)
+    out.segments[s] = {m.cell_vertex(s, 0), m.cell_vertex(s, 1)};
+  return out;
+}
+
+}  // namespace fleet::test

@@ -1,7 +1,8 @@
-// Flying Edges 3D for baseline x86-64 (SSE2), every scalar type. The classification loop gets an
+// Flying Edges 2D and 3D for baseline x86-64 (SSE2), every scalar type. The classification loop gets an
 // AVX2 clone chosen at load time (target_clones), which is safe: a clone is only ever called on a
 // CPU that has it.
 #define FLEET_FE_ISA generic
 #define FLEET_FE_CLONES __attribute__((target_clones("avx2", "default")))
 #define FLEET_FE_AVX2 0
 #include "flying_edges/fe3d_driver_impl.h"
+#include "flying_edges/fe2d_driver_impl.h"

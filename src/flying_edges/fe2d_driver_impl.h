@@ -1,0 +1,175 @@
+// The Flying Edges 2D driver: runs the four passes on the SMP layer for one scalar type. Like
+// the 3D driver (which this file follows in each instruction set's translation unit, fe_isa_*.cpp,
+// and whose helpers it uses) it is compiled once per instruction set. Internal.
+//
+// The image is handled as a volume one sample deep: a view whose axes are relabelled (a, b, n),
+// with n the collapsed axis, so the 3D core's context, geometry and pass 1 serve unchanged.
+#ifndef FLEET_FE_ISA
+#error "define FLEET_FE_ISA (the instruction set's namespace) before including this file"
+#endif
+
+#include "fleet/flying_edges_2d.h"
+
+#ifdef FLEET_FE_TARGET
+#pragma GCC push_options
+FLEET_FE_TARGET
+#endif
+
+#include "flying_edges/fe2d_pass2_count_impl.h"
+#include "flying_edges/fe2d_pass4_generate_impl.h"
+#include "flying_edges/pass1_classify_impl.h"
+
+namespace fleet::detail::FLEET_FE_ISA {
+namespace {
+
+/// @p v with its axes relabelled so that axis 2 is the collapsed one @p n and axes 0 and 1 are
+/// the image's (a, b) in their original order. Index (i, j, 0) of the result is the sample of
+/// @p v at the same place, and lies at the same point of the world.
+volume_view as_plane(const volume_view& v, int n) {
+  const int a = n == 0 ? 1 : 0, b = n == 2 ? 1 : 2;
+  const int from[3] = {a, b, n};
+  const auto inc = v.effective_increments();
+  volume_view p = v;
+  for (int q = 0; q < 3; ++q) {
+    p.dims[q] = v.dims[from[q]];
+    p.increments[q] = inc[from[q]];
+    p.extent_begin[q] = v.extent_begin[from[q]];
+    p.spacing[q] = v.spacing[from[q]];
+    for (int r = 0; r < 3; ++r) p.direction[3 * r + q] = v.direction[3 * r + from[q]];
+  }
+  return p;
+}
+
+template <class T>
+struct fe2d_driver {
+  fe3d_context<T> c;
+  const contour_2d_options* opt = nullptr;
+  double done = 0, total = 1;
+
+  void report(double units) {
+    done += units;
+    if (opt->progress && !opt->progress(std::min(1.0, done / total))) throw cancelled();
+  }
+
+  /// Passes 1 to 3 for one contour value: its point and segment totals; leaves each row's first
+  /// ids in c.point_base and c.tri_base.
+  std::pair<std::int64_t, std::int64_t> count(double value, contour_stats& st) {
+    const std::int64_t rows = c.ny;
+    set_threshold<T>(c, value);
+    auto t0 = clock::now();
+    smp::parallel_for(0, rows, row_grain(c.nx),
+                      [this](std::int64_t b, std::int64_t e) { pass1_classify(c, b, e); });
+    st.seconds_classify += seconds_since(t0);
+    report(1);
+    t0 = clock::now();
+    // The last row starts no pixel row: pass 1 left its b-crossings and segments at zero.
+    smp::parallel_for(0, rows - 1, row_grain(c.nx),
+                      [this](std::int64_t b, std::int64_t e) { fe2d_pass2_count(c, b, e); });
+    for (std::int64_t j = 0; j < rows; ++j)
+      c.point_base[j] = std::int64_t{c.rows[j].xpts} + c.rows[j].ypts;
+    const std::int64_t points = smp::exclusive_scan(c.point_base, rows);
+    const std::int64_t segs = smp::exclusive_scan(c.tri_base, rows);
+    st.seconds_count += seconds_since(t0);
+    report(1);
+    return {points, segs};
+  }
+
+  void generate(contour_stats& st) {
+    const auto t0 = clock::now();
+    smp::parallel_for(0, c.ny, row_grain(c.nx),
+                      [this](std::int64_t b, std::int64_t e) { fe2d_pass4_generate(c, b, e); });
+    st.seconds_generate += seconds_since(t0);
+    report(2);
+  }
+};
+
+template <class T>
+contour_stats run_typed_2d(const volume_view& image, int normal_axis,
+                           const contour_2d_options& opt, mesh_sink& sink,
+                           contour_workspace::impl& ws) {
+  const auto t_start = clock::now();
+  contour_stats st;
+  const volume_view v = as_plane(image, normal_axis);
+  fe2d_driver<T> d;
+  fe3d_context<T>& c = d.c;
+  c.s = static_cast<const T*>(v.data) + v.component;
+  c.nx = v.dims[0];
+  c.ny = v.dims[1];
+  c.nz = 1;
+  for (int a = 0; a < 3; ++a) c.inc[a] = v.increments[a];
+  c.geo = make_geometry(v);
+
+  mesh_layout layout;
+  layout.vertices_per_cell = 2;
+  layout.scalars = opt.compute_scalars;
+  layout.scalars_type = v.type;
+
+  auto t0 = clock::now();
+  c.row_words = (c.nx + 63) / 64 + 1;
+  ws.inside_bits.resize(static_cast<std::size_t>(c.row_words * c.ny));
+  ws.rows.resize(static_cast<std::size_t>(c.ny));
+  ws.point_base.resize(static_cast<std::size_t>(c.ny));
+  ws.tri_base.resize(static_cast<std::size_t>(c.ny));
+  c.inside_bits = ws.inside_bits.data();
+  c.rows = ws.rows.data();
+  c.point_base = ws.point_base.data();
+  c.tri_base = ws.tri_base.data();
+  st.seconds_allocate += seconds_since(t0);
+
+  // As in 3D: count every value so that the sink allocates once, generate the last value
+  // counted first (its counts are still in the scratch), then recount and generate the others.
+  const std::size_t nv = opt.values.size();
+  d.opt = &opt;
+  d.total = 2.0 * double(nv) + 2.0 * double(nv - 1) + 2.0 * double(nv);
+  std::vector<std::int64_t> first_point(nv + 1, 0), first_seg(nv + 1, 0);
+  for (std::size_t n = 0; n < nv; ++n) {
+    const auto [p, s] = d.count(opt.values[n], st);
+    first_point[n + 1] = first_point[n] + p;
+    first_seg[n + 1] = first_seg[n] + s;
+  }
+  st.points = layout.points = first_point[nv];
+  st.cells = layout.cells = first_seg[nv];
+
+  t0 = clock::now();
+  c.out = sink.allocate(layout);
+  if (st.points > 0 && (!c.out.points || (layout.scalars && !c.out.scalars) ||
+                        (!c.out.cells32 && !c.out.cells64)))
+    throw error("fleet: mesh sink returned incomplete buffers");
+  if (st.points == 0) {
+    if (opt.progress) opt.progress(1.0);
+    st.seconds_total = seconds_since(t_start);
+    return st;
+  }
+  if (!c.out.cells64 && st.points > std::numeric_limits<std::int32_t>::max())
+    throw error("fleet: " + std::to_string(st.points) +
+                " points need 64-bit connectivity, but the sink gave 32-bit ids");
+  c.out.normals = c.out.gradients = nullptr;
+  if (!layout.scalars) c.out.scalars = nullptr;
+  if (c.out.cells64) c.out.cells32 = nullptr;
+  st.seconds_allocate += seconds_since(t0);
+
+  for (std::size_t step = 0; step < nv; ++step) {
+    const std::size_t n = step == 0 ? nv - 1 : step - 1;
+    if (step != 0) d.count(opt.values[n], st);
+    c.point_offset = first_point[n];
+    c.tri_offset = first_seg[n];
+    d.generate(st);
+  }
+  st.seconds_total = seconds_since(t_start);
+  return st;
+}
+
+}  // namespace
+
+contour_stats run_2d(const volume_view& image, int normal_axis, const contour_2d_options& options,
+                     mesh_sink& sink, contour_workspace::impl& ws) {
+  return visit_scalar_type(image.type, [&](auto tag) {
+    return run_typed_2d<typename decltype(tag)::type>(image, normal_axis, options, sink, ws);
+  });
+}
+
+}  // namespace fleet::detail::FLEET_FE_ISA
+
+#ifdef FLEET_FE_TARGET
+#pragma GCC pop_options
+#endif
