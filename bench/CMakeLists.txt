@@ -56,3 +56,10 @@ if(FLEET_HAVE_VTK AND FLEET_HAVE_OPENVDB)
   target_link_libraries(bench_compare_methods PRIVATE fleet::vtk fleet::data_gen fleet_bench_vtk_smp
     VTK::FiltersCore OpenVDB::openvdb fleet_build_flags)
 endif()
+
+# vtkFleetFlyingEdges2D against vtkFlyingEdges2D and vtkMarchingSquares (issue 4's table).
+if(FLEET_HAVE_VTK)
+  add_executable(bench_fe2d_vs_vtk fe2d_vs_vtk.cpp)
+  target_link_libraries(bench_fe2d_vs_vtk PRIVATE fleet::vtk fleet::data_gen fleet_bench_vtk_smp
+    VTK::FiltersCore fleet_build_flags)
+endif()

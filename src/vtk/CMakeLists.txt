@@ -1,8 +1,10 @@
 # fleet::vtk: VTK filters over Fleet's core. They translate VTK's requests and fill vtkPolyData
 # in place; no contouring happens here.
 add_library(fleet_vtk
+  filter_common.cxx
   image_view.cxx
   polydata_sink.cxx
+  vtkFleetFlyingEdges2D.cxx
   vtkFleetFlyingEdges3D.cxx
 )
 add_library(fleet::vtk ALIAS fleet_vtk)

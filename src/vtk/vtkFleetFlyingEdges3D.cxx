@@ -14,7 +14,9 @@
 #include <optional>
 
 #include "fleet/flying_edges.h"
+#include "fleet/flying_edges_2d.h"
 #include "fleet/smp.h"
+#include "vtk/filter_common.h"
 #include "vtk/image_view.h"
 #include "vtk/polydata_sink.h"
 
@@ -30,13 +32,9 @@ vtkFleetFlyingEdges3D::~vtkFleetFlyingEdges3D() = default;
 
 void vtkFleetFlyingEdges3D::SetBackend(const char* name) {
   const std::string value = name ? name : "";
-  if (!value.empty()) {
-    try {
-      fleet::smp::parse_backend(value);
-    } catch (const std::exception& e) {
-      vtkErrorMacro(<< e.what());
-      return;
-    }
+  if (const std::string problem = fleet::vtk_adapter::backend_name_error(value); !problem.empty()) {
+    vtkErrorMacro(<< problem);
+    return;
   }
   if (value != this->Backend) {
     this->Backend = value;
@@ -75,11 +73,16 @@ int vtkFleetFlyingEdges3D::RequestData(vtkInformation*, vtkInformationVector** i
     vtkSmartPointer<vtkDataArray> holder;
     const fleet::volume_view view =
         fleet::vtk_adapter::make_volume_view(input, scalars, this->ArrayComponent, holder);
-    for (int a = 0; a < 3; ++a)
-      if (view.dims[a] < 2)
-        throw fleet::error(
-            "the input is one sample thick along axis " + std::to_string(a) +
-            "; contour lines of a single slice come with Fleet's 2D filter");
+    // A single slice gives its contour lines (as vtkContourFilter does); fewer than two axes of
+    // two samples or more hold no cell at all.
+    const bool slice = fleet::image_normal_axis(view) >= 0;
+    int thick_axes = 0;
+    for (int a = 0; a < 3; ++a) thick_axes += view.dims[a] >= 2;
+    if (thick_axes < 2) {
+      vtkWarningMacro(<< "input image " << view.dims[0] << " x " << view.dims[1] << " x "
+                      << view.dims[2] << " has no cells to contour");
+      return 1;
+    }
 
     fleet::contour_options opt;
     opt.values.assign(this->ContourValues->GetValues(),
@@ -106,23 +109,23 @@ int vtkFleetFlyingEdges3D::RequestData(vtkInformation*, vtkInformationVector** i
       }
     }
 
-    std::optional<fleet::smp::scoped_backend> scope;
-    if (!this->Backend.empty() || this->NumberOfThreads > 0)
-      scope.emplace(this->Backend.empty() ? fleet::smp::current_backend()
-                                          : fleet::smp::parse_backend(this->Backend),
-                    this->NumberOfThreads);
-
+    const auto scope = fleet::vtk_adapter::filter_smp_scope(this->Backend, this->NumberOfThreads);
     // VTK's progress events and abort flag, checked between the core's passes.
-    opt.progress = [this](double fraction) {
-      this->UpdateProgress(fraction);
-      return !this->GetAbortExecute();
-    };
+    opt.progress = fleet::vtk_adapter::progress_bridge(this);
 
     fleet::vtk_adapter::polydata_sink sink(output, this->Impl->arrays,
                                            scalars->GetName() ? scalars->GetName() : "values",
                                            scalars->GetDataType());
-    const fleet::contour_stats st =
-        fleet::flying_edges_3d(view, opt, sink, &this->Impl->workspace);
+    fleet::contour_stats st;
+    if (slice) {
+      fleet::contour_2d_options lines;
+      lines.values = opt.values;
+      lines.compute_scalars = opt.compute_scalars;
+      lines.progress = opt.progress;
+      st = fleet::flying_edges_2d(view, lines, sink, &this->Impl->workspace);
+    } else {
+      st = fleet::flying_edges_3d(view, opt, sink, &this->Impl->workspace);
+    }
     sink.finish();
     this->LastExecutionTime = st.seconds_total;
   } catch (const fleet::cancelled&) {

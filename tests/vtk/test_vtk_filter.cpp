@@ -35,47 +35,16 @@
 #include "fleet/data_gen.h"
 #include "fleet/vtk/vtkFleetFlyingEdges3D.h"
 #include "support/mesh_compare.h"
+#include "support/vtk_image.h"
 #include "support/vtk_mesh.h"
 
 namespace {
 
 using fleet::test::compare_surfaces;
 using fleet::test::grid_transform;
+using fleet::test::to_image;
 using fleet::test::to_plain;
-
-int vtk_type(fleet::scalar_type t) {
-  switch (t) {
-    case fleet::scalar_type::int8: return VTK_SIGNED_CHAR;
-    case fleet::scalar_type::uint8: return VTK_UNSIGNED_CHAR;
-    case fleet::scalar_type::int16: return VTK_SHORT;
-    case fleet::scalar_type::uint16: return VTK_UNSIGNED_SHORT;
-    case fleet::scalar_type::int32: return VTK_INT;
-    case fleet::scalar_type::uint32: return VTK_UNSIGNED_INT;
-    case fleet::scalar_type::int64: return VTK_LONG_LONG;
-    case fleet::scalar_type::uint64: return VTK_UNSIGNED_LONG_LONG;
-    case fleet::scalar_type::float32: return VTK_FLOAT;
-    case fleet::scalar_type::float64: return VTK_DOUBLE;
-  }
-  return VTK_FLOAT;
-}
-
-/// A vtkImageData holding a copy of a generated volume, named "scalars".
-vtkSmartPointer<vtkImageData> to_image(const fleet::data_gen::volume& vol) {
-  const fleet::volume_view v = vol.view();
-  auto img = vtkSmartPointer<vtkImageData>::New();
-  img->SetExtent(int(v.extent_begin[0]), int(v.extent_begin[0] + v.dims[0] - 1),
-                 int(v.extent_begin[1]), int(v.extent_begin[1] + v.dims[1] - 1),
-                 int(v.extent_begin[2]), int(v.extent_begin[2] + v.dims[2] - 1));
-  img->SetSpacing(v.spacing.data());
-  img->SetOrigin(v.origin.data());
-  vtkSmartPointer<vtkDataArray> a;
-  a.TakeReference(vtkDataArray::CreateDataArray(vtk_type(v.type)));
-  a->SetName("scalars");
-  a->SetNumberOfTuples(v.sample_count());
-  std::memcpy(a->GetVoidPointer(0), v.data, v.sample_count() * fleet::scalar_type_size(v.type));
-  img->GetPointData()->SetScalars(a);
-  return img;
-}
+using fleet::test::vtk_type;
 
 grid_transform transform_of(vtkImageData* img) {
   grid_transform g;
@@ -494,9 +463,7 @@ TEST(VtkFleetFlyingEdges3D, BadImagesGiveClearErrorsOrEmptyOutput) {
   // An array shorter than the extent: refused, never read past its end.
   EXPECT_EQ(run_on(image_with(6, 6, 6, 100), errors, last), 0);
   EXPECT_NE(last.find("tuples"), std::string::npos) << last;
-  // 1x1x1 and a single slice: one sample thick.
-  EXPECT_EQ(run_on(image_with(1, 1, 1, 1), errors, last), 0);
-  EXPECT_NE(last.find("one sample thick"), std::string::npos) << last;
+  // (1x1x1 and single slices: tests/vtk/test_vtk_filter2d.cpp.)
   // Non-finite spacing, zero spacing, a singular direction matrix.
   {
     auto img = image_with(5, 5, 5, 125);
@@ -598,19 +565,6 @@ TEST(VtkFleetFlyingEdges3D, ErrorsFailTheRequestWithAMessage) {
     f->SetInputData(bits);
     f->SetValue(0, 0.5);
     expect_error(f, "bit array", "unsupported type");
-  }
-  {  // a single slice
-    vtkNew<vtkImageData> slice;
-    slice->SetDimensions(6, 6, 1);
-    vtkNew<vtkFloatArray> s;
-    s->SetName("s");
-    s->SetNumberOfTuples(36);
-    for (int n = 0; n < 36; ++n) s->SetValue(n, float(n));
-    slice->GetPointData()->SetScalars(s);
-    vtkNew<vtkFleetFlyingEdges3D> f;
-    f->SetInputData(slice);
-    f->SetValue(0, 10.5);
-    expect_error(f, "slice", "one sample thick");
   }
   {  // unknown backend: refused at once, the setting is unchanged
     vtkNew<vtkFleetFlyingEdges3D> f;

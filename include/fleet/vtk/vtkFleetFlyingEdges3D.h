@@ -20,11 +20,16 @@
  *  - triangles are the same polygons as vtkMarchingCubes cuts every cell into, but a polygon
  *    of four or more vertices may be split along other diagonals.
  *
+ * An input one sample thick along one axis (a single slice) gives that slice's contour lines
+ * through Fleet's 2D core, as vtkContourFilter does (vtkFlyingEdges3D 9.1 fails on it): line
+ * segments with the per-point scalars, no normals or gradients. An image with fewer than two
+ * axes of two samples or more has no cells: an empty output and a warning.
+ *
  * Progress events are sent between the core's passes, and AbortExecuteOn() (from a progress
  * observer, say) stops the execution before the next pass, leaving an empty output.
  *
  * Errors (no image input, no scalars, a component out of range, an unsupported array type, an
- * unknown backend, a volume one sample thick) are reported with vtkErrorMacro and the request
+ * unknown backend) are reported with vtkErrorMacro and the request
  * fails, leaving an empty output.
  *
  * @sa vtkFlyingEdges3D vtkMarchingCubes
