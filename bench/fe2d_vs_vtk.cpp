@@ -139,8 +139,17 @@ int main(int argc, char** argv) {
         vtkNew<vtkFlyingEdges2D> vtk_fe;
         vtk_fe->SetInputData(image);
         vtk_fe->SetValue(0, iso);
+        // vtkMarchingSquares 9.1 misplaces contours of (and can crash on) an image whose extent
+        // does not start at 0: it gets the same image re-based to extent 0, its origin moved so
+        // that every sample stays where it was.
+        vtkNew<vtkImageData> based;
+        based->ShallowCopy(image);
+        based->SetExtent(0, n - 1, 0, n - 1, 0, 0);
+        based->SetOrigin(view.origin[0] + view.extent_begin[0] * view.spacing[0],
+                         view.origin[1] + view.extent_begin[1] * view.spacing[1],
+                         view.origin[2] + view.extent_begin[2] * view.spacing[2]);
         vtkNew<vtkMarchingSquares> vtk_ms;
-        vtk_ms->SetInputData(image);
+        vtk_ms->SetInputData(based);
         vtk_ms->SetValue(0, iso);
         auto make_fleet = [&]() {
           auto f = vtkSmartPointer<vtkFleetFlyingEdges2D>::New();
