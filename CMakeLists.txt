@@ -24,8 +24,9 @@ option(FLEET_ENABLE_VTK "Build the VTK filters (libvtk9-dev)" ON)
 option(FLEET_ENABLE_OPENVDB "Build the OpenVDB comparison (libopenvdb-dev)" ON)
 option(FLEET_BUILD_TESTS "Build the test suite" ${FLEET_TOP_LEVEL})
 option(FLEET_BUILD_BENCHMARKS "Build the benchmarks" ${FLEET_TOP_LEVEL})
-set(FLEET_SANITIZER "" CACHE STRING "Sanitizer build: '' | address (address+undefined) | thread")
-set_property(CACHE FLEET_SANITIZER PROPERTY STRINGS "" address thread)
+set(FLEET_SANITIZER "" CACHE STRING
+  "Sanitizer build: '' | address (address+undefined) | thread | fuzzer (clang: libFuzzer targets)")
+set_property(CACHE FLEET_SANITIZER PROPERTY STRINGS "" address thread fuzzer)
 
 include(FleetDependencies)
 include(FleetWarnings)
@@ -41,6 +42,10 @@ if(FLEET_BUILD_TESTS)
 endif()
 if(FLEET_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+# Fuzz targets: replayed over their corpus by the test suite, fuzzed by scripts/fuzz.sh.
+if(FLEET_BUILD_TESTS OR FLEET_SANITIZER STREQUAL "fuzzer")
+  add_subdirectory(fuzz)
 endif()
 
 include(FleetInstall)

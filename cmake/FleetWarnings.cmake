@@ -10,8 +10,17 @@ if(FLEET_SANITIZER STREQUAL "address")
   set(_fleet_san -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
 elseif(FLEET_SANITIZER STREQUAL "thread")
   set(_fleet_san -fsanitize=thread -fno-omit-frame-pointer)
+elseif(FLEET_SANITIZER STREQUAL "fuzzer")
+  # libFuzzer builds (clang only, scripts/fuzz.sh): coverage instrumentation for every Fleet
+  # target, address and undefined-behaviour checks; fuzz targets link -fsanitize=fuzzer.
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "FLEET_SANITIZER=fuzzer needs clang (apt-get install clang): "
+                        "CXX=clang++ CC=clang cmake ...")
+  endif()
+  set(_fleet_san -fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                 -fno-sanitize-recover=undefined)
 elseif(NOT FLEET_SANITIZER STREQUAL "")
-  message(FATAL_ERROR "FLEET_SANITIZER must be '', 'address' or 'thread' (got '${FLEET_SANITIZER}')")
+  message(FATAL_ERROR "FLEET_SANITIZER must be '', 'address', 'thread' or 'fuzzer' (got '${FLEET_SANITIZER}')")
 endif()
 if(_fleet_san)
   # Applied to everything Fleet builds, so that instrumented and uninstrumented code do not mix

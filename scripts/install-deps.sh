@@ -23,6 +23,8 @@ FLEET_APT_PACKAGES=(
   python3
   gnuplot-nox
   insighttoolkit5-examples
+  clang
+  libclang-rt-14-dev
 )
 
 fleet_install_deps() {

@@ -6,12 +6,20 @@ add_library(fleet_core
   core/version.cpp
   core/volume.cpp
   core/mesh.cpp
+  core/memory_limit.cpp
   flying_edges/case_tables.cpp
   flying_edges/flying_edges_2d.cpp
   flying_edges/flying_edges_3d.cpp
   flying_edges/fe_isa_generic.cpp
-  flying_edges/fe_isa_avx2.cpp
 )
+# The AVX2 copy relies on GCC's target pragma; other compilers (clang, for the fuzz build) get
+# the baseline copy only.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_sources(fleet_core PRIVATE flying_edges/fe_isa_avx2.cpp)
+  set(FLEET_AVX2_PATH 1)
+else()
+  set(FLEET_AVX2_PATH 0)
+endif()
 # The contouring core is compiled for baseline x86-64 and, in fe_isa_avx2.cpp, for AVX2 (by a
 # target pragma inside it), and picks at run time. No -march flag: the library runs anywhere.
 if(NOT CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
@@ -38,7 +46,7 @@ target_include_directories(fleet_core
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(fleet_core PRIVATE
-  FLEET_HAVE_OPENMP=${FLEET_HAVE_OPENMP} FLEET_HAVE_TBB=${FLEET_HAVE_TBB} FLEET_HAVE_AVX2_PATH=1
+  FLEET_HAVE_OPENMP=${FLEET_HAVE_OPENMP} FLEET_HAVE_TBB=${FLEET_HAVE_TBB} FLEET_HAVE_AVX2_PATH=${FLEET_AVX2_PATH}
   FLEET_VERSION_STRING="${PROJECT_VERSION}")
 target_link_libraries(fleet_core PRIVATE $<BUILD_INTERFACE:fleet_build_flags>)
 

@@ -15,6 +15,7 @@ elseif(FLEET_SANITIZER STREQUAL "thread")
   set(FLEET_TEST_ENVIRONMENT
     "TSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/tsan.supp:halt_on_error=1:second_deadlock_stack=1")
 endif()
+set(FLEET_TEST_ENVIRONMENT "${FLEET_TEST_ENVIRONMENT}" PARENT_SCOPE)  # for fuzz/
 
 # fleet_add_test(<name> SOURCES <file>... [LIBS <target>...])
 #
@@ -37,7 +38,8 @@ function(fleet_add_test name)
 endfunction()
 
 # Shared checks (welding, topology, surface comparison); independent of Fleet's internals.
-add_library(fleet_test_support STATIC support/mesh_compare.cpp support/line_compare.cpp)
+add_library(fleet_test_support STATIC support/mesh_compare.cpp support/line_compare.cpp
+  support/brute_force.cpp)
 target_include_directories(fleet_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fleet_test_support PUBLIC fleet::core PRIVATE fleet_build_flags)
 

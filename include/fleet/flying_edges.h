@@ -53,6 +53,12 @@ struct contour_options {
   /// (several times per contour value) with the fraction of the work done, rising to 1. Returning
   /// false cancels the call, which then throws fleet::cancelled before the next pass starts.
   std::function<bool(double fraction)> progress;
+  /// Most bytes the call may allocate, for its output (what the sink is asked for: points,
+  /// arrays and connectivity) and, separately, for its scratch memory; 0 (the default) means
+  /// what the machine has available when the call starts (MemAvailable plus Fleet's own cache
+  /// of freed blocks). The output size is known after counting: a larger one is refused then
+  /// with fleet::error, before the sink allocates anything, instead of the process being killed.
+  std::uint64_t memory_limit = 0;
 };
 
 /// Thrown when contour_options::progress asked to stop. The sink's buffers (if allocate() was
@@ -96,7 +102,8 @@ private:
 /// Runs on the SMP backend in force on the calling thread (fleet/smp.h).
 /// @pre volume.dims are all >= 2 (a volume one sample thick is a 2D image: use flying_edges_2d).
 /// @throw fleet::error for an invalid view (volume_view::validate()), a dimension < 2, no
-///        contour values, a non-finite contour value, or an attribute array with a bad layout;
+///        contour values, a non-finite contour value, an attribute array with a bad layout, or
+///        an output or scratch memory larger than options.memory_limit;
 ///        whatever the sink's allocate() throws. Nothing is written to the sink on error, except
 ///        that allocate() has been called when the error comes from a later step.
 /// @param workspace scratch memory to reuse, or null for a temporary one.

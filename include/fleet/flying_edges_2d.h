@@ -25,6 +25,7 @@
 // sample is placed by the clamped interpolation parameter, at the edge midpoint when undefined.
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <vector>
 
@@ -43,6 +44,8 @@ struct contour_2d_options {
   /// As contour_options::progress: called on the calling thread between passes with the
   /// fraction done; returning false makes the call throw fleet::cancelled.
   std::function<bool(double fraction)> progress;
+  /// As contour_options::memory_limit: 0 means what the machine has available.
+  std::uint64_t memory_limit = 0;
 };
 
 /// The axis along which @p image is one sample thick (0, 1 or 2), or -1 when no axis or more
@@ -54,7 +57,8 @@ int image_normal_axis(const volume_view& image) noexcept;
 /// force on the calling thread (fleet/smp.h).
 /// @pre exactly one of image.dims is 1 and the other two are >= 2 (image_normal_axis() >= 0).
 /// @throw fleet::error for an invalid view (volume_view::validate()), a view that is not one
-///        sample thick along exactly one axis, no contour values or a non-finite one; whatever
+///        sample thick along exactly one axis, no contour values or a non-finite one, an output
+///        or scratch memory larger than options.memory_limit; whatever
 ///        the sink's allocate() throws; fleet::cancelled when options.progress asks to stop.
 ///        Nothing is written to the sink on error, except that allocate() has been called when
 ///        the error comes after it.

@@ -106,6 +106,7 @@ contour_stats run_typed_2d(const volume_view& image, int normal_axis,
 
   auto t0 = clock::now();
   c.row_words = (c.nx + 63) / 64 + 1;
+  check_scratch(ws, c.ny, c.row_words, opt.memory_limit);
   ws.inside_bits.resize(static_cast<std::size_t>(c.row_words * c.ny));
   ws.rows.resize(static_cast<std::size_t>(c.ny));
   ws.point_base.resize(static_cast<std::size_t>(c.ny));
@@ -130,6 +131,9 @@ contour_stats run_typed_2d(const volume_view& image, int normal_axis,
   st.points = layout.points = first_point[nv];
   st.cells = layout.cells = first_seg[nv];
 
+  check_memory(output_bytes(layout), opt.memory_limit,
+               "the output (" + std::to_string(layout.points) + " points, " +
+                   std::to_string(layout.cells) + " cells)");
   t0 = clock::now();
   c.out = sink.allocate(layout);
   if (st.points > 0 && (!c.out.points || (layout.scalars && !c.out.scalars) ||

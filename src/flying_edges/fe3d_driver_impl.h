@@ -12,6 +12,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "core/memory_limit.h"
 #include "core/scalar_dispatch.h"
 #include "fleet/flying_edges.h"
 #include "fleet/smp.h"
@@ -91,6 +92,19 @@ grid_geometry make_geometry(const volume_view& v) {
   }
   g.diagonal = v.axis_aligned();
   return g;
+}
+
+/// Refuses scratch memory (inside bits, row records, two id arrays) beyond @p limit, counting
+/// only what the workspace does not hold already.
+void check_scratch(const contour_workspace::impl& ws, std::int64_t rows, std::int64_t row_words,
+                   std::uint64_t limit) {
+  const std::uint64_t r = static_cast<std::uint64_t>(rows);
+  const std::uint64_t need =
+      saturating_mul(saturating_mul(r, static_cast<std::uint64_t>(row_words)), 8) +
+      saturating_mul(r, sizeof(row_meta) + 2 * sizeof(std::int64_t));
+  const std::uint64_t held = ws.inside_bits.capacity() * 8 + ws.rows.capacity() * sizeof(row_meta) +
+                             (ws.point_base.capacity() + ws.tri_base.capacity()) * 8;
+  if (need > held) check_memory(need - held, limit, "the scratch memory");
 }
 
 /// Rows per task: enough samples (about 16 K) that a task outweighs its scheduling.
@@ -185,6 +199,7 @@ contour_stats run_typed(const volume_view& v, const contour_options& opt, mesh_s
 
   auto t0 = clock::now();
   c.row_words = (c.nx + 63) / 64 + 1;
+  check_scratch(ws, d.rows, c.row_words, opt.memory_limit);
   ws.inside_bits.resize(static_cast<std::size_t>(c.row_words * d.rows));
   ws.rows.resize(static_cast<std::size_t>(d.rows));
   ws.point_base.resize(static_cast<std::size_t>(d.rows));
@@ -210,6 +225,9 @@ contour_stats run_typed(const volume_view& v, const contour_options& opt, mesh_s
   layout.points = st.points;
   layout.cells = st.cells;
 
+  check_memory(output_bytes(layout), opt.memory_limit,
+               "the output (" + std::to_string(layout.points) + " points, " +
+                   std::to_string(layout.cells) + " cells)");
   t0 = clock::now();
   c.out = sink.allocate(layout);
   if (st.points > 0 &&

@@ -15,6 +15,7 @@
 #include "fleet/smp.h"
 #include "flying_edges/isa.h"
 #include "support/fleet_mesh.h"
+#include "support/brute_force.h"
 #include "support/line_compare.h"
 
 namespace {
@@ -23,7 +24,9 @@ using fleet::contour_2d_options;
 using fleet::scalar_type;
 using fleet::triangle_mesh;
 using fleet::volume_view;
+using fleet::test::brute_force_lines;
 using fleet::test::plain_lines;
+using fleet::test::value_at;
 
 contour_2d_options values(std::vector<double> v) {
   contour_2d_options o;
@@ -53,99 +56,6 @@ volume_view plane_view(const std::vector<T>& s, std::int64_t na, std::int64_t nb
   return v;
 }
 
-double value_at(const volume_view& v, std::int64_t idx) {
-  switch (v.type) {
-#define FLEET_CASE(E, T) \
-  case scalar_type::E: return static_cast<double>(static_cast<const T*>(v.data)[idx]);
-    FLEET_CASE(int8, std::int8_t)
-    FLEET_CASE(uint8, std::uint8_t)
-    FLEET_CASE(int16, std::int16_t)
-    FLEET_CASE(uint16, std::uint16_t)
-    FLEET_CASE(int32, std::int32_t)
-    FLEET_CASE(uint32, std::uint32_t)
-    FLEET_CASE(int64, std::int64_t)
-    FLEET_CASE(uint64, std::uint64_t)
-    FLEET_CASE(float32, float)
-    FLEET_CASE(float64, double)
-#undef FLEET_CASE
-  }
-  return 0;
-}
-
-/// Brute-force marching squares on any plane view, straight from the definitions: for every
-/// pixel, its four corners; a corner is inside when double(value) >= c; each crossed edge gets a
-/// point at the linear crossing (t clamped to [0, 1], 0.5 when undefined); two crossings make a
-/// segment, four make two, each around an inside corner; a segment runs with the inside to its
-/// left (judged from the edge midpoints, which no corner is collinear with). Points are not
-/// shared: the comparison is geometric.
-plain_lines brute_force(const volume_view& v, const std::vector<double>& values) {
-  plain_lines out;
-  int n = 0;
-  while (v.dims[n] != 1) ++n;
-  const int a = n == 0 ? 1 : 0, b = n == 2 ? 1 : 2;
-  const auto inc = v.effective_increments();
-  auto world = [&](double qa, double qb) {
-    double idx[3];
-    idx[a] = static_cast<double>(v.extent_begin[a]) + qa;
-    idx[b] = static_cast<double>(v.extent_begin[b]) + qb;
-    idx[n] = static_cast<double>(v.extent_begin[n]);
-    std::array<double, 3> w;
-    for (int r = 0; r < 3; ++r) {
-      w[r] = v.origin[r];
-      for (int col = 0; col < 3; ++col) w[r] += v.direction[3 * r + col] * v.spacing[col] * idx[col];
-    }
-    return w;
-  };
-  for (double c : values)
-    for (std::int64_t j = 0; j + 1 < v.dims[b]; ++j)
-      for (std::int64_t i = 0; i + 1 < v.dims[a]; ++i) {
-        const std::int64_t corner_ij[4][2] = {{i, j}, {i + 1, j}, {i, j + 1}, {i + 1, j + 1}};
-        double s[4];
-        bool in[4];
-        for (int k = 0; k < 4; ++k) {
-          s[k] = value_at(v, v.component + corner_ij[k][0] * inc[a] + corner_ij[k][1] * inc[b]);
-          in[k] = s[k] >= c;
-        }
-        const int edge[4][2] = {{0, 1}, {2, 3}, {0, 2}, {1, 3}};
-        std::int64_t pid[4] = {-1, -1, -1, -1};
-        double mid[4][2];
-        for (int e = 0; e < 4; ++e) {
-          const int p = edge[e][0], q = edge[e][1];
-          mid[e][0] = 0.5 * double(corner_ij[p][0] + corner_ij[q][0] - 2 * i);
-          mid[e][1] = 0.5 * double(corner_ij[p][1] + corner_ij[q][1] - 2 * j);
-          if (in[p] == in[q]) continue;
-          double t = (c - s[p]) / (s[q] - s[p]);
-          t = std::isnan(t) ? 0.5 : std::clamp(t, 0.0, 1.0);
-          const double qa = double(corner_ij[p][0]) + t * double(corner_ij[q][0] - corner_ij[p][0]);
-          const double qb = double(corner_ij[p][1]) + t * double(corner_ij[q][1] - corner_ij[p][1]);
-          pid[e] = static_cast<std::int64_t>(out.points.size());
-          out.points.push_back(world(qa, qb));
-          out.scalars.push_back(c);
-        }
-        std::vector<std::array<int, 3>> segs;  // edge, edge, a corner on the cut-off side
-        std::vector<int> crossed;
-        for (int e = 0; e < 4; ++e)
-          if (pid[e] >= 0) crossed.push_back(e);
-        if (crossed.size() == 2) segs.push_back({crossed[0], crossed[1], 0});
-        if (crossed.size() == 4)
-          for (int k = 0; k < 4; ++k)
-            if (in[k]) {
-              std::vector<int> mine;
-              for (int e = 0; e < 4; ++e)
-                if (edge[e][0] == k || edge[e][1] == k) mine.push_back(e);
-              segs.push_back({mine[0], mine[1], k});
-            }
-        for (auto [e0, e1, k] : segs) {
-          const double ka = double(corner_ij[k][0] - i), kb = double(corner_ij[k][1] - j);
-          const double side = (mid[e1][0] - mid[e0][0]) * (kb - mid[e0][1]) -
-                              (mid[e1][1] - mid[e0][1]) * (ka - mid[e0][0]);
-          if ((side > 0) != in[k]) std::swap(e0, e1);
-          out.segments.push_back({pid[e0], pid[e1]});
-        }
-      }
-  return out;
-}
-
 /// The contour value @p c as the image's scalar type holds it (the output scalar's value).
 double value_at_cast(const volume_view& v, double c) {
   switch (v.type) {
@@ -170,7 +80,7 @@ void expect_matches_brute_force(const volume_view& v, const contour_2d_options& 
                                 const std::string& what) {
   const triangle_mesh m = contour(v, o);
   const plain_lines got = fleet::test::to_plain_lines(m);
-  const plain_lines want = brute_force(v, o.values);
+  const plain_lines want = brute_force_lines(v, o.values);
   ASSERT_EQ(got.segments.size(), want.segments.size()) << what;
   const auto d = fleet::test::compare_segments(got, want, 1e-4, /*directed=*/true);
   EXPECT_TRUE(d.same()) << what << ": " << d.first;
@@ -517,4 +427,26 @@ TEST(FlyingEdges2D, ReusedWorkspaceAndMeshGiveTheSameResult) {
     EXPECT_EQ(std::memcmp(reused.cells.data(), fresh.cells.data(),
                           sizeof(std::int32_t) * 2 * fresh.cell_count()), 0);
   }
+}
+
+TEST(FlyingEdges2D, OutputBeyondTheMemoryLimitIsRefusedBeforeAllocating) {
+  std::vector<float> s(200 * 150);
+  for (int j = 0; j < 150; ++j)
+    for (int i = 0; i < 200; ++i) s[j * 200 + i] = float(std::sin(0.2 * i) * std::cos(0.15 * j));
+  contour_2d_options o = values({0.1});
+  const triangle_mesh all = contour(plane_view(s, 200, 150, 2), o);
+  ASSERT_GT(all.cell_count(), 500);
+  const std::uint64_t bytes = std::uint64_t(all.point_count()) * 4 * (3 + 1) +
+                              std::uint64_t(all.cell_count()) * 2 * 4;
+  o.memory_limit = bytes + 100000;
+  EXPECT_EQ(contour(plane_view(s, 200, 150, 2), o).cell_count(), all.cell_count());
+  o.memory_limit = bytes - 1;
+  triangle_mesh m;
+  try {
+    fleet::flying_edges_2d(plane_view(s, 200, 150, 2), o, m);
+    ADD_FAILURE() << "no error";
+  } catch (const fleet::error& e) {
+    EXPECT_NE(std::string(e.what()).find("memory limit"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(m.point_count(), 0);  // never allocated
 }

@@ -592,3 +592,103 @@ TEST(FlyingEdges3D, ReusedWorkspaceAndMeshGiveTheSameResult) {
 }
 
 }  // namespace
+
+// --- Memory: the limit, and sizes past 2^31 ------------------------------------------------------
+
+namespace {
+/// A sink that records whether it was asked for memory.
+struct recording_sink final : fleet::mesh_sink {
+  bool asked = false;
+  triangle_mesh inner;
+  fleet::mesh_buffers allocate(const fleet::mesh_layout& l) override {
+    asked = true;
+    return inner.allocate(l);
+  }
+};
+}  // namespace
+
+TEST(FlyingEdges3D, OutputBeyondTheMemoryLimitIsRefusedBeforeAllocating) {
+  const std::array<std::int64_t, 3> d{40, 40, 40};
+  auto s = sample<float>(d, [](auto i, auto j, auto k) { return std::sin(0.4 * i) + std::cos(0.3 * j) + 0.1 * k; });
+  contour_options o = values({0.5});
+  recording_sink unlimited;
+  fleet::flying_edges_3d(view_of(s, d), o, unlimited);
+  ASSERT_GT(unlimited.inner.cell_count(), 1000);
+  // Exactly the output's size passes; one byte less is refused, and the sink is never asked.
+  const std::uint64_t bytes =
+      std::uint64_t(unlimited.inner.point_count()) * 4 * (3 + 3 + 1) +  // points, normals, scalars
+      std::uint64_t(unlimited.inner.cell_count()) * 3 * 4;
+  o.memory_limit = bytes + 1000000;  // the scratch fits as well
+  recording_sink fits;
+  fleet::flying_edges_3d(view_of(s, d), o, fits);
+  EXPECT_EQ(fits.inner.cell_count(), unlimited.inner.cell_count());
+  o.memory_limit = bytes - 1;
+  recording_sink refused;
+  try {
+    fleet::flying_edges_3d(view_of(s, d), o, refused);
+    ADD_FAILURE() << "no error";
+  } catch (const fleet::error& e) {
+    EXPECT_NE(std::string(e.what()).find("memory limit"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("output"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(refused.asked);
+}
+
+TEST(FlyingEdges3D, ScratchBeyondWhatTheMachineHasIsAClearError) {
+  // 2^50 samples: 128 TiB of inside bits. The view is never read: the check comes first.
+  float one = 0.0f;
+  volume_view v;
+  v.data = &one;
+  v.dims = {std::int64_t(1) << 20, std::int64_t(1) << 20, std::int64_t(1) << 10};
+  v.increments = {1, 0, 0};  // explicit: rows alias each other
+  recording_sink sink;
+  try {
+    fleet::flying_edges_3d(v, values({0.5}), sink);
+    ADD_FAILURE() << "no error";
+  } catch (const fleet::error& e) {
+    EXPECT_NE(std::string(e.what()).find("scratch"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("available"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(sink.asked);
+}
+
+TEST(FlyingEdges3D, MoreThanTwoToThe31SamplesThroughAnAliasingView) {
+  // 2048 x 2048 x 513 samples (2^31 + 2^22: past every 32-bit index) whose z-slices all alias
+  // one 2048^2 slab (16 MiB): a circle extruded along z. Each of the 512 layers of cells then
+  // holds two triangles per segment of the slab's contour and no z-crossings, so the surface
+  // is known from the 2D contour of the slab, an independent computation (brute-force checked
+  // in test_fe2d_core).
+  const std::int64_t n = 2048, nz = 513;
+  std::vector<float> slab(static_cast<std::size_t>(n * n));
+  for (std::int64_t j = 0; j < n; ++j)
+    for (std::int64_t i = 0; i < n; ++i)
+      slab[static_cast<std::size_t>(j * n + i)] = float(std::hypot(i - 1000.3, j - 1010.7));
+  volume_view v;
+  v.data = slab.data();
+  v.dims = {n, n, nz};
+  v.increments = {1, n, 0};
+  ASSERT_GT(v.sample_count(), std::int64_t(1) << 31);
+  contour_options o = values({700.5});
+  o.compute_normals = false;
+  triangle_mesh m;
+  fleet::flying_edges_3d(v, o, m);
+  // The slab's crossings: brute force over its edges.
+  std::int64_t crossings = 0;
+  for (std::int64_t j = 0; j < n; ++j)
+    for (std::int64_t i = 0; i < n; ++i) {
+      const bool in = slab[j * n + i] >= 700.5f;
+      if (i + 1 < n && in != (slab[j * n + i + 1] >= 700.5f)) ++crossings;
+      if (j + 1 < n && in != (slab[(j + 1) * n + i] >= 700.5f)) ++crossings;
+    }
+  ASSERT_GT(crossings, 4000);
+  EXPECT_EQ(m.point_count(), crossings * nz);
+  // A closed curve has as many segments as points: two triangles per segment per layer.
+  EXPECT_EQ(m.cell_count(), 2 * crossings * (nz - 1));
+  for (std::int64_t p = 0; p < m.point_count(); p += 9973) {
+    const double r = std::hypot(m.points[3 * p] - 1000.3, m.points[3 * p + 1] - 1010.7);
+    EXPECT_NEAR(r, 700.5, 0.5);
+    EXPECT_GE(m.points[3 * p + 2], 0.0f);
+    EXPECT_LE(m.points[3 * p + 2], float(nz - 1));
+  }
+  EXPECT_EQ(m.points[3 * (m.point_count() - 1) + 2], float(nz - 1));  // the last layer
+}

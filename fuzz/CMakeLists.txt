@@ -1,0 +1,32 @@
+# Fuzz targets. Each is one LLVMFuzzerTestOneInput; it is built two ways:
+#  - <name>_replay (any compiler, every build with tests): runs the target over its seed corpus
+#    and over the regression inputs (crashes once found) as a ctest;
+#  - <name> (FLEET_SANITIZER=fuzzer, clang): the libFuzzer binary that scripts/fuzz.sh runs.
+# The checks use the brute-force references of the test suite (tests/support).
+set(fleet_fuzz_support
+  ${PROJECT_SOURCE_DIR}/tests/support/brute_force.cpp
+  ${PROJECT_SOURCE_DIR}/tests/support/line_compare.cpp)
+
+function(fleet_add_fuzz_target name)
+  if(FLEET_BUILD_TESTS)
+    add_executable(${name}_replay ${name}.cpp replay_main.cpp ${fleet_fuzz_support})
+    target_include_directories(${name}_replay PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+    target_link_libraries(${name}_replay PRIVATE fleet::core fleet_build_flags)
+    file(MAKE_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
+    add_test(NAME Fuzz.${name}.CorpusAndRegressions
+      COMMAND ${name}_replay ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name}
+              ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
+    if(FLEET_TEST_ENVIRONMENT)
+      set_tests_properties(Fuzz.${name}.CorpusAndRegressions PROPERTIES
+        ENVIRONMENT "${FLEET_TEST_ENVIRONMENT}")
+    endif()
+  endif()
+  if(FLEET_SANITIZER STREQUAL "fuzzer")
+    add_executable(${name} ${name}.cpp ${fleet_fuzz_support})
+    target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+    target_link_libraries(${name} PRIVATE fleet::core fleet_build_flags)
+    target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  endif()
+endfunction()
+
+fleet_add_fuzz_target(fuzz_contour)

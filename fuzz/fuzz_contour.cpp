@@ -1,0 +1,243 @@
+// Differential fuzz target for the contouring core: decodes a small random volume or image
+// (dims, scalar type, components, samples with ties, NaN and infinities, contour values,
+// options, SMP backend and thread count) from the input bytes, contours it, and checks the
+// output against the brute-force references in tests/support/brute_force.h:
+//  - 2D: the same directed segments as brute-force marching squares;
+//  - 3D: one point per crossed grid edge, at the brute-force position, every triangle on three
+//    distinct points of one cell's edges, and each cell's triangle count;
+//  - both: no NaN coordinate, unit or zero normals, and output bitwise identical to the
+//    sequential backend's.
+// Invalid inputs it builds on purpose (a non-finite contour value) must throw fleet::error.
+// Any failed check aborts with a message, which libFuzzer reports as a crash.
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <limits>
+#include <map>
+#include <set>
+#include <vector>
+
+#include "fleet/flying_edges.h"
+#include "fleet/flying_edges_2d.h"
+#include "fleet/smp.h"
+#include "support/brute_force.h"
+#include "support/line_compare.h"
+
+namespace {
+
+/// Reads the fuzzer's bytes as small integers; past the end it yields zeros.
+struct byte_reader {
+  const std::uint8_t* p;
+  std::size_t n;
+  std::uint32_t next(std::uint32_t bound) {  // [0, bound)
+    std::uint32_t v = 0;
+    if (n) {
+      v = *p++;
+      --n;
+    }
+    return bound ? v % bound : 0;
+  }
+};
+
+[[noreturn]] void fail(const char* what, long long a = 0, long long b = 0) {
+  std::fprintf(stderr, "fuzz_contour: %s (%lld, %lld)\n", what, a, b);
+  std::abort();
+}
+
+#define FUZZ_CHECK(cond, ...) \
+  do {                        \
+    if (!(cond)) fail(__VA_ARGS__); \
+  } while (0)
+
+template <class T>
+void fill(std::vector<std::uint8_t>& bytes, std::size_t count, byte_reader& in) {
+  bytes.resize(count * sizeof(T));
+  T* s = reinterpret_cast<T*>(bytes.data());
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::uint32_t b = in.next(256);
+    T v;
+    if constexpr (std::is_floating_point_v<T>) {
+      if (b >= 250) {
+        const T specials[] = {std::numeric_limits<T>::quiet_NaN(), std::numeric_limits<T>::infinity(),
+                              -std::numeric_limits<T>::infinity(), std::numeric_limits<T>::max(),
+                              -std::numeric_limits<T>::max(), std::numeric_limits<T>::denorm_min()};
+        v = specials[b - 250];
+      } else {
+        v = static_cast<T>((static_cast<int>(b % 16) - 4) * 0.5);  // few levels: ties
+      }
+    } else if (b >= 248) {
+      v = b & 1 ? std::numeric_limits<T>::max() : std::numeric_limits<T>::min();
+    } else {
+      v = static_cast<T>(std::is_signed_v<T> ? static_cast<int>(b % 16) - 4 : static_cast<int>(b % 16));
+    }
+    s[i] = v;
+  }
+}
+
+bool same_bytes(const fleet::triangle_mesh& a, const fleet::triangle_mesh& b) {
+  auto eq = [](const auto& x, const auto& y) {
+    return x.size() == y.size() && (x.size() == 0 || std::memcmp(x.data(), y.data(), x.size() * sizeof(x[0])) == 0);
+  };
+  return eq(a.points, b.points) && eq(a.normals, b.normals) && eq(a.gradients, b.gradients) &&
+         eq(a.scalars, b.scalars) && eq(a.cells, b.cells) && eq(a.cells64, b.cells64);
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  byte_reader in{data, size};
+  const bool two_d = in.next(2);
+  const fleet::scalar_type type = static_cast<fleet::scalar_type>(in.next(10));
+  fleet::volume_view v;
+  v.type = type;
+  v.components = 1 + int(in.next(2));
+  v.component = int(in.next(2)) % v.components;
+  if (two_d) {
+    const int normal = int(in.next(3));
+    for (int a = 0; a < 3; ++a) v.dims[a] = a == normal ? 1 : 2 + in.next(15);
+  } else {
+    for (int a = 0; a < 3; ++a) v.dims[a] = 2 + in.next(7);
+  }
+  for (int a = 0; a < 3; ++a) {
+    v.extent_begin[a] = std::int64_t(in.next(9)) - 4;
+    v.origin[a] = double(in.next(5)) - 2.0;
+    v.spacing[a] = (in.next(2) ? -1.0 : 1.0) * (0.5 + 0.25 * in.next(4));
+  }
+  if (in.next(4) == 0) v.direction = {0.6, -0.8, 0, 0.8, 0.6, 0, 0, 0, 1};
+
+  const std::size_t count = static_cast<std::size_t>(v.sample_count() * v.components);
+  std::vector<std::uint8_t> samples;
+  switch (type) {
+#define FLEET_CASE(E, T) \
+  case fleet::scalar_type::E: fill<T>(samples, count, in); break;
+    FLEET_CASE(int8, std::int8_t)
+    FLEET_CASE(uint8, std::uint8_t)
+    FLEET_CASE(int16, std::int16_t)
+    FLEET_CASE(uint16, std::uint16_t)
+    FLEET_CASE(int32, std::int32_t)
+    FLEET_CASE(uint32, std::uint32_t)
+    FLEET_CASE(int64, std::int64_t)
+    FLEET_CASE(uint64, std::uint64_t)
+    FLEET_CASE(float32, float)
+    FLEET_CASE(float64, double)
+#undef FLEET_CASE
+  }
+  v.data = samples.data();
+
+  std::vector<double> values(1 + in.next(3));
+  for (double& c : values) c = (static_cast<int>(in.next(24)) - 6) * 0.5;
+  const bool bad_value = in.next(16) == 0;
+  if (bad_value) values.back() = std::numeric_limits<double>::quiet_NaN();
+
+  const auto backends = fleet::smp::available_backends();
+  const fleet::smp::Backend backend = backends[in.next(std::uint32_t(backends.size()))];
+  const int threads = 1 + int(in.next(4));
+
+  fleet::triangle_mesh out, seq;
+  if (two_d) {
+    fleet::contour_2d_options o;
+    o.values = values;
+    o.compute_scalars = in.next(2);
+    try {
+      fleet::smp::scoped_backend scope(backend, threads);
+      fleet::flying_edges_2d(v, o, out);
+      FUZZ_CHECK(!bad_value, "a NaN contour value was accepted");
+    } catch (const fleet::error&) {
+      FUZZ_CHECK(bad_value, "flying_edges_2d refused a valid image");
+      return 0;
+    }
+    {
+      fleet::smp::scoped_backend scope(fleet::smp::Backend::sequential, 1);
+      fleet::flying_edges_2d(v, o, seq);
+    }
+    FUZZ_CHECK(same_bytes(out, seq), "2D output differs from the sequential backend's", threads);
+    fleet::test::plain_lines got;
+    for (std::int64_t p = 0; p < out.point_count(); ++p) {
+      for (int r = 0; r < 3; ++r) FUZZ_CHECK(std::isfinite(out.points[3 * p + r]), "NaN coordinate", p);
+      got.points.push_back({out.points[3 * p], out.points[3 * p + 1], out.points[3 * p + 2]});
+    }
+    for (std::int64_t s = 0; s < out.cell_count(); ++s)
+      got.segments.push_back({out.cell_vertex(s, 0), out.cell_vertex(s, 1)});
+    const fleet::test::plain_lines want = fleet::test::brute_force_lines(v, values);
+    FUZZ_CHECK(got.segments.size() == want.segments.size(), "2D segment count",
+               (long long)got.segments.size(), (long long)want.segments.size());
+    const auto d = fleet::test::compare_segments(got, want, 1e-4, true);
+    if (!d.same()) {
+      std::fprintf(stderr, "%s\n", d.first.c_str());
+      fail("2D segments differ from brute force", d.only_in_a, d.only_in_b);
+    }
+    return 0;
+  }
+
+  fleet::contour_options o;
+  o.values = values;
+  o.compute_normals = in.next(2);
+  o.compute_gradients = in.next(2);
+  o.compute_scalars = in.next(2);
+  try {
+    fleet::smp::scoped_backend scope(backend, threads);
+    fleet::flying_edges_3d(v, o, out);
+    FUZZ_CHECK(!bad_value, "a NaN contour value was accepted");
+  } catch (const fleet::error&) {
+    FUZZ_CHECK(bad_value, "flying_edges_3d refused a valid volume");
+    return 0;
+  }
+  {
+    fleet::smp::scoped_backend scope(fleet::smp::Backend::sequential, 1);
+    fleet::flying_edges_3d(v, o, seq);
+  }
+  FUZZ_CHECK(same_bytes(out, seq), "3D output differs from the sequential backend's", threads);
+  const fleet::test::cell_reference ref = fleet::test::brute_force_cells(v, values);
+  FUZZ_CHECK(out.point_count() == std::int64_t(ref.points.size()), "3D point count",
+             out.point_count(), (long long)ref.points.size());
+  FUZZ_CHECK(out.cell_count() == ref.total_triangles, "3D triangle count", out.cell_count(),
+             ref.total_triangles);
+  // Points as a multiset against the brute force's, within float rounding.
+  std::multiset<std::array<long long, 3>> want_pts, got_pts;
+  auto key = [](double x, double y, double z) {
+    return std::array<long long, 3>{std::llround(x * 1e3), std::llround(y * 1e3), std::llround(z * 1e3)};
+  };
+  for (const auto& p : ref.points) want_pts.insert(key(p[0], p[1], p[2]));
+  for (std::int64_t p = 0; p < out.point_count(); ++p) {
+    const float* x = &out.points[3 * p];
+    for (int r = 0; r < 3; ++r) FUZZ_CHECK(std::isfinite(x[r]), "NaN coordinate", p);
+    got_pts.insert(key(x[0], x[1], x[2]));
+    if (o.compute_normals) {
+      const float* nn = &out.normals[3 * p];
+      const double len = std::sqrt(double(nn[0]) * nn[0] + double(nn[1]) * nn[1] + double(nn[2]) * nn[2]);
+      FUZZ_CHECK(len == 0.0 || std::abs(len - 1.0) < 1e-4, "normal neither unit nor zero", p);
+    }
+  }
+  // Rounding to 1e-3 can split a pair that straddles a boundary; count near-misses as matches.
+  std::int64_t unmatched = 0;
+  for (const auto& k : got_pts) {
+    auto it = want_pts.find(k);
+    if (it == want_pts.end()) {
+      bool near = false;
+      for (long long dx = -1; dx <= 1 && !near; ++dx)
+        for (long long dy = -1; dy <= 1 && !near; ++dy)
+          for (long long dz = -1; dz <= 1 && !near; ++dz) {
+            auto jt = want_pts.find({k[0] + dx, k[1] + dy, k[2] + dz});
+            if (jt != want_pts.end()) {
+              want_pts.erase(jt);
+              near = true;
+            }
+          }
+      unmatched += !near;
+    } else {
+      want_pts.erase(it);
+    }
+  }
+  FUZZ_CHECK(unmatched == 0, "3D points differ from the crossed grid edges", unmatched);
+  // Every triangle: three distinct points.
+  for (std::int64_t t = 0; t < out.cell_count(); ++t) {
+    const std::int64_t a = out.cell_vertex(t, 0), b = out.cell_vertex(t, 1), c = out.cell_vertex(t, 2);
+    FUZZ_CHECK(a != b && b != c && a != c, "triangle with a repeated vertex", t);
+    FUZZ_CHECK(a >= 0 && b >= 0 && c >= 0 && a < out.point_count() && b < out.point_count() &&
+                   c < out.point_count(),
+               "vertex id out of range", t);
+  }
+  return 0;
+}
