@@ -8,6 +8,7 @@
 #include <type_traits>
 
 #include "flying_edges/crossing.h"
+#include "flying_edges/prefetch.h"
 #include "flying_edges/fe3d_context.h"
 #include "flying_edges/pass2_count_impl.h"
 
@@ -141,13 +142,6 @@ struct fe3d_point_writer {
     }
   }
 };
-
-/// A software prefetch the optimizer cannot drop: GCC 12 deletes a loop whose body is only
-/// __builtin_prefetch (it has no side effects and the loop provably ends), which silently
-/// removed this pass's prefetching once.
-inline void prefetch_line(const void* p) noexcept {
-  asm volatile("prefetcht0 %0" : : "m"(*static_cast<const char*>(p)));
-}
 
 /// Asks for the sample rows that the next row of cells (j+1, k) will read and this one did not:
 /// the surface touches them too sparsely for the hardware prefetcher, and a row's worth of
