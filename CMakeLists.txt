@@ -21,6 +21,7 @@ option(BUILD_SHARED_LIBS "Build fleet::core and fleet::vtk as shared libraries" 
 option(FLEET_ENABLE_OPENMP "Build the OpenMP SMP backend (GCC's libgomp)" ON)
 option(FLEET_ENABLE_TBB "Build the oneTBB SMP backend (libtbb-dev)" ON)
 option(FLEET_ENABLE_VTK "Build the VTK filters (libvtk9-dev)" ON)
+option(FLEET_ENABLE_RENDER "Build the external renderer and fleet-host (VTK rendering, GLFW)" ON)
 option(FLEET_ENABLE_OPENVDB "Build the OpenVDB comparison (libopenvdb-dev)" ON)
 option(FLEET_BUILD_TESTS "Build the test suite" ${FLEET_TOP_LEVEL})
 option(FLEET_BUILD_BENCHMARKS "Build the benchmarks" ${FLEET_TOP_LEVEL})
@@ -33,6 +34,10 @@ include(FleetWarnings)
 add_subdirectory(src)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/data_gen/CMakeLists.txt)
   add_subdirectory(data_gen)
+endif()
+
+if(FLEET_HAVE_RENDER AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/apps/fleet-host/CMakeLists.txt)
+  add_subdirectory(apps/fleet-host)
 endif()
 
 if(FLEET_BUILD_TESTS)

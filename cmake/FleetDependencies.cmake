@@ -34,6 +34,21 @@ if(FLEET_ENABLE_VTK)
   set(FLEET_HAVE_VTK 1)
 endif()
 
+# The external renderer and fleet-host: VTK's OpenGL rendering, GLFW for the host's window and
+# context, GLEW (which VTK itself uses) for the host's OpenGL entry points.
+set(FLEET_HAVE_RENDER 0)
+if(FLEET_ENABLE_RENDER AND FLEET_HAVE_VTK)
+  find_package(VTK 9.1 QUIET COMPONENTS RenderingCore RenderingOpenGL2 IOImage IOXML)
+  fleet_require(VTK_RenderingOpenGL2_FOUND "VTK's OpenGL rendering" libvtk9-dev FLEET_ENABLE_RENDER)
+  find_package(glfw3 3.3 CONFIG QUIET)
+  fleet_require(glfw3_FOUND "GLFW 3" libglfw3-dev FLEET_ENABLE_RENDER)
+  find_package(GLEW QUIET)
+  fleet_require(GLEW_FOUND "GLEW" libglew-dev FLEET_ENABLE_RENDER)
+  find_package(OpenGL QUIET COMPONENTS OpenGL)
+  fleet_require(OpenGL_OpenGL_FOUND "OpenGL (libglvnd)" libgl-dev FLEET_ENABLE_RENDER)
+  set(FLEET_HAVE_RENDER 1)
+endif()
+
 set(FLEET_HAVE_OPENVDB 0)
 if(FLEET_ENABLE_OPENVDB)
   list(APPEND CMAKE_MODULE_PATH "/usr/lib/x86_64-linux-gnu/cmake/OpenVDB" "/usr/lib/cmake/OpenVDB")

@@ -20,6 +20,8 @@ FLEET_APT_PACKAGES=(
   xvfb
   xauth
   libgl1-mesa-dri
+  libglfw3-dev
+  libglew-dev
   python3
   gnuplot-nox
   insighttoolkit5-examples

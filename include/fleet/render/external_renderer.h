@@ -1,0 +1,143 @@
+// External rendering: VTK draws Fleet's surfaces into an OpenGL context and framebuffer that a
+// host application owns (a VR runtime, a game engine, a GLFW program), between the host's own
+// draw calls, with the host's view and projection matrices for each eye.
+//
+// How it works. VTK 9.1 always renders into a framebuffer object of its own. For each eye,
+// external_renderer copies the host's pixels and depth in the eye's viewport into that
+// framebuffer, lets VTK draw on top of them without clearing either (so host and VTK geometry
+// are depth-tested against each other, and VTK's depth peeling sees the host's opaque depth), and
+// copies colour and depth back into the host's framebuffer. VTK's cached OpenGL state is
+// re-read from the context before each eye and restored after it, so the host's state survives.
+// This follows the design in "VTK in immersive environments" and "VTK inside Unity" (seed
+// papers in ../shared/seeds): the host owns the context and the frame loop, VTK is a guest.
+//
+// This header includes no VTK header; VTK types appear only as forward declarations.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "fleet/volume.h"  // fleet::error
+
+class vtkCamera;
+class vtkProp;
+class vtkRenderer;
+
+namespace fleet::render {
+
+/// A column-major 4x4 matrix, as OpenGL and VR runtimes hand them over: element (row r, column
+/// c) is m[c * 4 + r].
+using mat4 = std::array<double, 16>;
+
+/// One eye of one frame, as the host sees it.
+struct eye {
+  /// World to eye transform (rigid: a rotation and a translation). The eye looks down its -z
+  /// axis with +y up, as in OpenGL.
+  mat4 view{1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+  /// Eye to clip transform with OpenGL's conventions (normalized device z in [-1, 1]); any
+  /// invertible matrix, symmetric or not (VR runtimes hand over off-axis frusta).
+  mat4 projection{1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+  /// Where the eye's image goes in the host's framebuffer: x, y (lower left, in pixels), width,
+  /// height (each >= 1).
+  std::array<int, 4> viewport{0, 0, 1, 1};
+};
+
+/// Position, focal point and view-up of a camera whose view transform is a given rigid view
+/// matrix, and the clipping range and vertical view angle that a projection matrix implies.
+struct camera_pose {
+  std::array<double, 3> position{0, 0, 0};
+  std::array<double, 3> focal_point{0, 0, -1};
+  std::array<double, 3> view_up{0, 1, 0};
+  /// Near and far distances of a perspective projection (0 and 0 for a parallel one).
+  std::array<double, 2> clipping_range{0, 0};
+  /// Vertical field of view in degrees of a perspective projection (0 for a parallel one).
+  double view_angle = 0;
+};
+
+/// The camera pose of @p view: position = -R^T t, the looking direction the eye's -z axis in
+/// world coordinates, view-up its +y axis. The focal point is @p focal_distance along the looking
+/// direction (VTK uses it for headlights and for picking, not for the image).
+/// @param projection fills clipping_range and view_angle when it is a perspective matrix
+///        (bottom row 0 0 -1 0); a parallel projection leaves them 0.
+/// @throw fleet::error if a matrix holds a non-finite value, if the upper 3x3 of @p view is not
+///        a rotation (orthonormal with determinant +1, within 1e-6), if its bottom row is not
+///        0 0 0 1, or if @p focal_distance is not finite and > 0.
+camera_pose pose_from_matrices(const mat4& view, const mat4& projection,
+                               double focal_distance = 1.0);
+
+/// Sets @p camera from @p e: position, focal point and view-up from the view matrix (so that
+/// VTK's view transform equals it, and headlights and lighting follow the eye), the projection
+/// matrix as VTK's explicit projection transform (used as is, whatever the viewport's aspect),
+/// and the clipping range and view angle it implies.
+/// @throw fleet::error as pose_from_matrices(), or if @p camera is null.
+void apply_eye(vtkCamera* camera, const eye& e, double focal_distance = 1.0);
+
+/// A light given by the host, in world coordinates.
+struct host_light {
+  /// Positional (a point light at position) or directional (from position towards the origin's
+  /// direction: light travels along -position, like OpenGL's w = 0 lights).
+  bool positional = false;
+  std::array<double, 3> position{0, 1, 1};
+  std::array<double, 3> color{1, 1, 1};
+  double intensity = 1.0;
+};
+
+/// Renders VTK props into the host's current OpenGL context and framebuffer.
+///
+/// Threading: every call must come from the thread on which the host's context is current,
+/// like any OpenGL call. One external_renderer per context.
+class external_renderer {
+public:
+  /// Creates the VTK objects; makes no OpenGL call (the context need not exist yet).
+  external_renderer();
+  /// Releases VTK's OpenGL resources. @pre the host's context is current if initialize()
+  /// succeeded (the resources live in it); destroy the renderer before the context.
+  ~external_renderer();
+  external_renderer(const external_renderer&) = delete;
+  external_renderer& operator=(const external_renderer&) = delete;
+
+  /// Binds VTK to the host's context, which must be current: loads VTK's OpenGL entry points
+  /// and checks the version.
+  /// @pre an OpenGL 3.2 (or later) core- or compatibility-profile context is current.
+  /// @throw fleet::error if no context is current or it is older than 3.2.
+  void initialize();
+  bool initialized() const noexcept;
+
+  /// The VTK renderer the props are drawn with: add actors to it, set their properties. Its
+  /// camera, lights, background and buffer flags are managed by external_renderer.
+  vtkRenderer* renderer() const noexcept;
+  /// Adds @p prop to renderer() (convenience).
+  void add_prop(vtkProp* prop);
+
+  /// Draws translucent props with VTK's (dual) depth peeling, at most @p max_peels peels (or
+  /// until fewer than @p occlusion_ratio of the pixels change). Off: plain alpha blending, which
+  /// is order-dependent. On by default with 8 peels and ratio 0.
+  void set_depth_peeling(bool on, int max_peels = 8, double occlusion_ratio = 0.0);
+
+  /// Replaces the lights. Empty (the default): one headlight that follows each eye.
+  void set_lights(const std::vector<host_light>& lights);
+
+  /// Renders the props for one eye into the framebuffer bound to GL_DRAW_FRAMEBUFFER now, in
+  /// e.viewport, on top of what the host drew there: nothing is cleared; VTK's fragments are
+  /// depth-tested against the host's depth and write colour and depth.
+  /// After the call the draw and read framebuffer bindings, viewport, scissor, blend, depth and
+  /// colour-mask state are as before; the host must rebind its own program, vertex array,
+  /// buffers and textures before drawing again (VTK binds its own).
+  /// @pre initialize() succeeded and the context is current; the framebuffer has a depth
+  ///      buffer of 24 bits with 8 bits of stencil (GL_DEPTH24_STENCIL8, what GLFW, GLX and
+  ///      most toolkits give by default) and no multisampling.
+  /// @throw fleet::error if not initialized, the viewport is empty or outside the framebuffer,
+  ///        a matrix is invalid (see pose_from_matrices()), or OpenGL reports an error while the
+  ///        host's pixels are copied in or out.
+  void render(const eye& e);
+  /// Renders every eye in turn (two for stereo: usually side-by-side viewports).
+  void render(std::span<const eye> eyes);
+
+private:
+  struct impl;
+  std::unique_ptr<impl> impl_;
+};
+
+}  // namespace fleet::render
