@@ -23,3 +23,51 @@ set_tests_properties(render.headless PROPERTIES
   SKIP_RETURN_CODE 77
   TIMEOUT 300
   ENVIRONMENT "FLEET_TEST_OUTPUT_DIR=${CMAKE_CURRENT_BINARY_DIR};${FLEET_TEST_ENVIRONMENT}")
+
+# fleet-host: renders frames and writes a screenshot; the sweep reports the latency numbers; a
+# translucent surface read from a .vti file (written by "fleet gen"); bad input exits non-zero
+# with a clear message and writes nothing.
+if(TARGET fleet_host)
+  set(host $<TARGET_FILE:fleet_host>)
+  add_test(NAME host.screenshot
+    COMMAND ${fleet_display_wrapper} ${host} --field sphere --size 40 --frames 3 --width 320
+            --height 160 --screenshot ${CMAKE_CURRENT_BINARY_DIR}/fleet-host.png)
+  set_tests_properties(host.screenshot PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120
+    PASS_REGULAR_EXPRESSION "wrote .*fleet-host\\.png")
+  add_test(NAME host.sweep
+    COMMAND ${fleet_display_wrapper} ${host} --field tangle --size 48 --frames 8 --sweep --quiet
+            --width 320 --height 160)
+  set_tests_properties(host.sweep PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120
+    PASS_REGULAR_EXPRESSION "low resolution: median .*full resolution: median")
+  if(TARGET fleet_cli AND TARGET fleet_io)
+    add_test(NAME host.make_vti
+      COMMAND fleet_cli gen sphere --dims 24,20,18 --type int16 -o ${CMAKE_CURRENT_BINARY_DIR}/host_input.vti)
+    set_tests_properties(host.make_vti PROPERTIES FIXTURES_SETUP fleet_host_vti)
+    add_test(NAME host.vti_translucent
+      COMMAND ${fleet_display_wrapper} ${host} --volume ${CMAKE_CURRENT_BINARY_DIR}/host_input.vti
+              --opacity 0.5 --frames 2 --width 320 --height 160
+              --screenshot ${CMAKE_CURRENT_BINARY_DIR}/fleet-host-vti.png)
+    set_tests_properties(host.vti_translucent PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120
+      FIXTURES_REQUIRED fleet_host_vti
+      PASS_REGULAR_EXPRESSION "host_input\\.vti \\(24x20x18 int16\\).*translucent surface")
+  endif()
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/not_a_volume.vti "this is not VTK XML\n")
+  # fleet_host_expect(<name> <exit status> <text in the output> <argument>...)
+  function(fleet_host_expect name status expect)
+    add_test(NAME host.error_${name}
+      COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:fleet_host> "-DARGS=${ARGN}"
+              -DEXPECT_STATUS=${status} "-DEXPECT_OUTPUT=${expect}"
+              -P ${PROJECT_SOURCE_DIR}/tests/cli/expect_exit.cmake)
+  endfunction()
+  fleet_host_expect(unknown_option 2 "unknown option '--no-such-flag'" --no-such-flag)
+  fleet_host_expect(screenshot_needs_frames 2 "--screenshot needs --frames" --screenshot x.png)
+  fleet_host_expect(screenshot_not_png 2 "must end in .png" --frames 1 --screenshot x.jpg)
+  fleet_host_expect(screenshot_missing_folder 2 "does not exist"
+    --frames 1 --screenshot ${CMAKE_CURRENT_BINARY_DIR}/no/such/x.png)
+  fleet_host_expect(bad_opacity 2 "--opacity must be in (0, 1]" --opacity 0)
+  fleet_host_expect(bad_size 2 "--size needs an integer" --size 1)
+  fleet_host_expect(unknown_field 1 "teapot" --field teapot)
+  fleet_host_expect(missing_volume 1 "no such file" --volume ${CMAKE_CURRENT_BINARY_DIR}/missing.vti)
+  fleet_host_expect(not_a_volume 1 "not a VTK XML image data"
+    --volume ${CMAKE_CURRENT_BINARY_DIR}/not_a_volume.vti)
+endif()

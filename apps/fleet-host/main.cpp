@@ -1,0 +1,534 @@
+// fleet-host: a VR-style host application. It owns a GLFW window with an OpenGL core-profile
+// context and the frame loop, draws its own scene (a floor grid, a box standing in for a
+// controller), and has Fleet's isosurface drawn into its framebuffer by VTK through
+// fleet::render::external_renderer, for two eyes side by side every frame.
+//
+// Keys: Up/Down (or the mouse wheel) move the iso value, Page Up/Down in bigger steps; while it
+// moves the surface is extracted from a strided view of the volume (low resolution), and at full
+// resolution once it has been still for 250 ms. Left/Right turn the head; O toggles opacity 0.5;
+// Esc quits. Prints frame times.
+//
+// Exit status: 0 done; 1 a runtime error (unreadable volume, failed screenshot); 2 a usage error;
+// 77 no display or no OpenGL 3.2 core context could be had.
+#include <GL/glew.h>
+// GLEW before GLFW, so that GLFW does not include the system's gl.h first.
+#include <GLFW/glfw3.h>
+
+#include <vtkActor.h>
+#include <vtkImageData.h>
+#include <vtkNew.h>
+#include <vtkPNGWriter.h>
+#include <vtkPointData.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkProperty.h>
+#include <vtkUnsignedCharArray.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "fleet/render/external_renderer.h"
+#include "fleet/smp.h"
+#include "host_scene.h"
+#include "host_surface.h"
+
+namespace {
+
+using clock_type = std::chrono::steady_clock;
+using fleet::render::mat4;
+
+constexpr int kExitError = 1, kExitUsage = 2, kExitNoDisplay = 77;
+
+const char* kUsage =
+    "usage: fleet-host [options]\n"
+    "  --field NAME        built-in volume: sphere, gyroid, tangle, wavelet, marschner_lobb,\n"
+    "                      noise, shepp_logan (default tangle)\n"
+    "  --size N            samples per axis of the built-in volume (default 128)\n"
+    "  --volume FILE.vti   read the volume from a VTK XML image file instead\n"
+    "  --iso V             initial iso value (default: the field's suggested one / mid-range)\n"
+    "  --opacity A         surface opacity in (0, 1] (default 1; < 1 uses depth peeling)\n"
+    "  --stride K          low-resolution stride while the iso value moves (default 4; 1 = off)\n"
+    "  --width W --height H   window size (default 1280 x 640; each eye gets half the width)\n"
+    "  --frames N          render N frames, then exit (default: until the window closes)\n"
+    "  --sweep             with --frames: move the iso value every frame for the first half,\n"
+    "                      then hold it, and report the iso-change-to-screen latency\n"
+    "  --screenshot FILE.png   write the last frame (needs --frames)\n"
+    "  --threads N         Fleet's SMP threads (default: all)\n"
+    "  --quiet             print only the summary, not every frame\n";
+
+struct options {
+  std::string field = "tangle";
+  int size = 128;
+  std::string volume_path;
+  std::optional<double> iso;
+  double opacity = 1.0;
+  int stride = 4;
+  int width = 1280, height = 640;
+  long frames = 0;
+  bool sweep = false;
+  std::string screenshot;
+  int threads = 0;
+  bool quiet = false;
+};
+
+struct usage_error : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+long parse_int(std::string_view flag, const char* s, long lo, long hi) {
+  char* end = nullptr;
+  errno = 0;
+  const long v = std::strtol(s, &end, 10);
+  if (end == s || *end != '\0' || errno != 0 || v < lo || v > hi) {
+    throw usage_error(std::string(flag) + " needs an integer in [" + std::to_string(lo) + ", " +
+                      std::to_string(hi) + "], not '" + s + "'");
+  }
+  return v;
+}
+
+double parse_double(std::string_view flag, const char* s) {
+  char* end = nullptr;
+  const double v = std::strtod(s, &end);
+  if (end == s || *end != '\0' || !std::isfinite(v)) {
+    throw usage_error(std::string(flag) + " needs a finite number, not '" + s + "'");
+  }
+  return v;
+}
+
+options parse(int argc, char** argv) {
+  options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view a = argv[i];
+    auto value = [&]() -> const char* {
+      if (i + 1 >= argc) throw usage_error(std::string(a) + " needs a value");
+      return argv[++i];
+    };
+    if (a == "--help" || a == "-h") {
+      std::fputs(kUsage, stdout);
+      std::exit(0);
+    } else if (a == "--field") {
+      o.field = value();
+    } else if (a == "--size") {
+      o.size = int(parse_int(a, value(), 2, 2048));
+    } else if (a == "--volume") {
+      o.volume_path = value();
+    } else if (a == "--iso") {
+      o.iso = parse_double(a, value());
+    } else if (a == "--opacity") {
+      o.opacity = parse_double(a, value());
+      if (o.opacity <= 0 || o.opacity > 1) throw usage_error("--opacity must be in (0, 1]");
+    } else if (a == "--stride") {
+      o.stride = int(parse_int(a, value(), 1, 64));
+    } else if (a == "--width") {
+      o.width = int(parse_int(a, value(), 16, 8192));
+    } else if (a == "--height") {
+      o.height = int(parse_int(a, value(), 16, 8192));
+    } else if (a == "--frames") {
+      o.frames = parse_int(a, value(), 1, 100000000);
+    } else if (a == "--sweep") {
+      o.sweep = true;
+    } else if (a == "--screenshot") {
+      o.screenshot = value();
+    } else if (a == "--threads") {
+      o.threads = int(parse_int(a, value(), 0, 1024));
+    } else if (a == "--quiet") {
+      o.quiet = true;
+    } else {
+      throw usage_error("unknown option '" + std::string(a) + "'");
+    }
+  }
+  if (!o.screenshot.empty()) {
+    if (o.frames == 0) throw usage_error("--screenshot needs --frames N");
+    const std::filesystem::path p(o.screenshot);
+    std::string ext = p.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+    if (ext != ".png") throw usage_error("--screenshot writes PNG: the name must end in .png");
+    const auto dir = p.parent_path();
+    if (!dir.empty() && !std::filesystem::is_directory(dir)) {
+      throw usage_error("--screenshot: folder '" + dir.string() + "' does not exist");
+    }
+  }
+  if (o.sweep && o.frames < 4) throw usage_error("--sweep needs --frames N with N >= 4");
+  return o;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
+}
+
+double ms_since(clock_type::time_point t) {
+  return std::chrono::duration<double, std::milli>(clock_type::now() - t).count();
+}
+
+// The head: orbiting the volume's centre at a distance, yaw from the keys; two eyes on the
+// head's x axis, parallel view directions, symmetric frusta (a VR runtime would hand over its
+// own, off-axis, matrices instead).
+struct head {
+  std::array<double, 3> centre{0, 0, 0};
+  double distance = 2.2, height = 0.35, yaw = 0.0, ipd = 0.064;
+  double fovy = 50.0, near_plane = 0.05, far_plane = 50.0;
+
+  mat4 view(double eye_offset) const {
+    // Eye position on a circle around the centre, looking at the centre level with it.
+    const double ex = centre[0] + distance * std::sin(yaw);
+    const double ez = centre[2] + distance * std::cos(yaw);
+    const double ey = centre[1] + height;
+    // Right vector (horizontal), forward towards the centre (projected, slightly down).
+    double f[3] = {centre[0] - ex, centre[1] - ey, centre[2] - ez};
+    const double fl = std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+    for (double& c : f) c /= fl;
+    double s[3] = {-f[2], 0, f[0]};  // f x (0, 1, 0)
+    const double sl = std::sqrt(s[0] * s[0] + s[2] * s[2]);
+    s[0] /= sl, s[2] /= sl;
+    const double u[3] = {s[1] * f[2] - s[2] * f[1], s[2] * f[0] - s[0] * f[2], s[0] * f[1] - s[1] * f[0]};
+    const double e[3] = {ex + s[0] * eye_offset, ey, ez + s[2] * eye_offset};
+    auto dot = [](const double* a, const double* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; };
+    return {s[0], u[0], -f[0], 0, s[1], u[1], -f[1], 0, s[2], u[2], -f[2], 0,
+            -dot(s, e), -dot(u, e), dot(f, e), 1};
+  }
+  mat4 projection(double aspect) const {
+    const double t = 1.0 / std::tan(fovy * M_PI / 360.0);
+    const double n = near_plane, fa = far_plane;
+    return {t / aspect, 0, 0, 0, 0, t, 0, 0, 0, 0, -(fa + n) / (fa - n), -1, 0, 0, -2 * fa * n / (fa - n), 0};
+  }
+};
+
+mat4 mul(const mat4& a, const mat4& b) {
+  mat4 m{};
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c)
+      for (int k = 0; k < 4; ++k) m[c * 4 + r] += a[k * 4 + r] * b[c * 4 + k];
+  return m;
+}
+
+// Reads the framebuffer and writes it as PNG, to a temporary name first: a failed write leaves
+// no file behind.
+void write_screenshot(const std::string& path, int w, int h) {
+  vtkNew<vtkUnsignedCharArray> pixels;
+  pixels->SetNumberOfComponents(3);
+  pixels->SetNumberOfTuples(vtkIdType(w) * h);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, w, h, GL_RGB, GL_UNSIGNED_BYTE, pixels->GetPointer(0));
+  if (glGetError() != GL_NO_ERROR) throw fleet::error("cannot read the framebuffer back");
+  vtkNew<vtkImageData> image;
+  image->SetDimensions(w, h, 1);
+  image->GetPointData()->SetScalars(pixels);
+  const std::string tmp = path + ".tmp-fleet-host.png";
+  vtkNew<vtkPNGWriter> writer;
+  writer->SetFileName(tmp.c_str());
+  writer->SetInputData(image);
+  writer->Write();
+  std::error_code ec;
+  if (writer->GetErrorCode() != 0 || !std::filesystem::exists(tmp, ec) ||
+      std::filesystem::file_size(tmp, ec) == 0) {
+    std::filesystem::remove(tmp, ec);
+    throw fleet::error("cannot write '" + path + "'");
+  }
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    throw fleet::error("cannot write '" + path + "': " + ec.message());
+  }
+}
+
+struct app_state {
+  double iso = 0, step = 0, lo = 0, hi = 1;
+  clock_type::time_point last_change = clock_type::now() - std::chrono::seconds(10);
+  bool changed = false;
+  double yaw = 0;
+  bool translucent = false;
+  bool toggled_opacity = false;
+};
+
+void on_key(GLFWwindow* w, int key, int, int action, int) {
+  if (action != GLFW_PRESS && action != GLFW_REPEAT) return;
+  auto* s = static_cast<app_state*>(glfwGetWindowUserPointer(w));
+  double d = 0;
+  switch (key) {
+    case GLFW_KEY_UP: d = s->step; break;
+    case GLFW_KEY_DOWN: d = -s->step; break;
+    case GLFW_KEY_PAGE_UP: d = 10 * s->step; break;
+    case GLFW_KEY_PAGE_DOWN: d = -10 * s->step; break;
+    case GLFW_KEY_LEFT: s->yaw -= 0.05; return;
+    case GLFW_KEY_RIGHT: s->yaw += 0.05; return;
+    case GLFW_KEY_O:
+      if (action == GLFW_PRESS) s->toggled_opacity = true;
+      return;
+    case GLFW_KEY_ESCAPE: glfwSetWindowShouldClose(w, GLFW_TRUE); return;
+    default: return;
+  }
+  s->iso = std::clamp(s->iso + d, s->lo, s->hi);
+  s->changed = true;
+  s->last_change = clock_type::now();
+}
+
+void on_scroll(GLFWwindow* w, double, double dy) {
+  auto* s = static_cast<app_state*>(glfwGetWindowUserPointer(w));
+  s->iso = std::clamp(s->iso + dy * s->step, s->lo, s->hi);
+  s->changed = true;
+  s->last_change = clock_type::now();
+}
+
+int run(const options& o) {
+  if (o.threads > 0) fleet::smp::set_num_threads(o.threads);
+  // The volume first: a bad file is reported before any window opens.
+  fleet::host::loaded_volume vol = o.volume_path.empty()
+                                       ? fleet::host::load_generated(o.field, o.size)
+                                       : fleet::host::load_vti(o.volume_path);
+
+  if (!glfwInit()) {
+    std::fprintf(stderr, "fleet-host: cannot open a window (no display?)\n");
+    return kExitNoDisplay;
+  }
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 2);
+  glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+  glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
+  glfwWindowHint(GLFW_DEPTH_BITS, 24);
+  glfwWindowHint(GLFW_STENCIL_BITS, 8);
+  glfwWindowHint(GLFW_ALPHA_BITS, 8);
+  glfwWindowHint(GLFW_SAMPLES, 0);
+  GLFWwindow* window = glfwCreateWindow(o.width, o.height, "fleet-host", nullptr, nullptr);
+  if (window == nullptr) {
+    std::fprintf(stderr, "fleet-host: cannot create an OpenGL 3.2 core-profile window\n");
+    glfwTerminate();
+    return kExitNoDisplay;
+  }
+  glfwMakeContextCurrent(window);
+  glfwSwapInterval(0);  // measure frame times, not the display's refresh
+  glewExperimental = GL_TRUE;
+  if (glewInit() != GLEW_OK) {
+    std::fprintf(stderr, "fleet-host: cannot load the OpenGL entry points\n");
+    glfwDestroyWindow(window);
+    glfwTerminate();
+    return kExitNoDisplay;
+  }
+  while (glGetError() != GL_NO_ERROR) {
+  }  // glewInit on a core profile leaves GL_INVALID_ENUM behind
+  std::printf("fleet-host: OpenGL %s (%s); volume %s\n", glGetString(GL_VERSION),
+              glGetString(GL_RENDERER), vol.description.c_str());
+
+  int status = 0;
+  {
+    app_state st;
+    st.iso = o.iso.value_or(vol.iso);
+    st.lo = vol.lo;
+    st.hi = vol.hi;
+    st.step = (vol.hi - vol.lo) / 200.0;
+    st.translucent = o.opacity < 1.0;
+    glfwSetWindowUserPointer(window, &st);
+    glfwSetKeyCallback(window, on_key);
+    glfwSetScrollCallback(window, on_scroll);
+
+    // World placement: the volume's bounding box decides the head's distance and the floor.
+    const fleet::volume_view& v = vol.view;
+    std::array<double, 3> lo{}, hi{};
+    for (int a = 0; a < 3; ++a) {
+      const double x0 = v.origin[a] + double(v.extent_begin[a]) * v.spacing[a];
+      const double x1 = x0 + double(v.dims[a] - 1) * v.spacing[a];
+      lo[a] = std::min(x0, x1);
+      hi[a] = std::max(x0, x1);
+    }
+    double radius = 0;
+    head hd;
+    for (int a = 0; a < 3; ++a) {
+      hd.centre[a] = (lo[a] + hi[a]) / 2;
+      radius += (hi[a] - lo[a]) * (hi[a] - lo[a]) / 4;
+    }
+    radius = std::sqrt(radius);
+    hd.distance = 2.6 * radius;
+    hd.height = 0.4 * radius;
+    hd.ipd = 0.064 * radius / 0.5;  // a unit-sized volume seen as if it were a metre across
+    hd.near_plane = 0.02 * radius;
+    hd.far_plane = 40 * radius;
+
+    fleet::host::host_scene scene(float(hd.centre[1] - radius * 0.9), float(3 * radius),
+                                  float(radius / 4));
+    const std::array<float, 3> towards_light{0.4f, 1.0f, 0.7f};
+    scene.set_light_direction(towards_light);
+
+    vtkNew<vtkPolyData> surface;
+    vtkNew<vtkPolyDataMapper> mapper;
+    mapper->SetInputData(surface);
+    mapper->ScalarVisibilityOff();
+    vtkNew<vtkActor> actor;
+    actor->SetMapper(mapper);
+    actor->GetProperty()->SetColor(0.95, 0.85, 0.7);
+    actor->GetProperty()->SetSpecular(0.2);
+    actor->GetProperty()->SetOpacity(st.translucent ? (o.opacity < 1 ? o.opacity : 0.5) : 1.0);
+
+    fleet::render::external_renderer renderer;
+    renderer.initialize();
+    renderer.add_prop(actor);
+    renderer.set_depth_peeling(true, 8, 0.0);
+    // The host's light, handed to VTK: one sun-like directional light, as the host shades with.
+    fleet::render::host_light sun;
+    sun.positional = false;
+    sun.position = {towards_light[0], towards_light[1], towards_light[2]};
+    renderer.set_lights({sun});
+
+    fleet::contour_workspace workspace;
+    double mesh_iso = std::nan("");
+    int mesh_stride = 0;
+    long mesh_triangles = 0;
+    std::vector<double> steady_frames, lowres_latency, fullres_latency, lowres_extract,
+        fullres_extract;
+    long full_triangles = 0, low_triangles = 0;
+    clock_type::time_point change_time = clock_type::now();
+    bool pending_change = true;  // the first surface
+    const long sweep_end = o.frames / 2;
+
+    for (long frame = 0; o.frames == 0 || frame < o.frames; ++frame) {
+      if (glfwWindowShouldClose(window)) break;
+      const auto t0 = clock_type::now();
+      glfwPollEvents();
+      bool moving = (t0 - st.last_change) < std::chrono::milliseconds(250);
+      if (o.sweep) {
+        // Scripted: the value moves every frame in the first half, then holds.
+        moving = frame >= 1 && frame <= sweep_end;
+        if (moving) {
+          st.iso = std::clamp(st.iso + st.step * ((frame / 20) % 2 ? -1 : 1), st.lo, st.hi);
+          st.changed = true;
+        }
+      }
+      if (st.changed) {
+        change_time = t0;
+        pending_change = true;
+        st.changed = false;
+      }
+      if (st.toggled_opacity) {
+        st.translucent = !st.translucent;
+        actor->GetProperty()->SetOpacity(st.translucent ? (o.opacity < 1 ? o.opacity : 0.5) : 1.0);
+        st.toggled_opacity = false;
+      }
+      const int want_stride = moving ? o.stride : 1;
+      double extract_ms = 0;
+      bool new_surface = false;
+      if (st.iso != mesh_iso || want_stride != mesh_stride) {
+        const auto te = clock_type::now();
+        const fleet::volume_view view = fleet::host::strided_view(vol.view, want_stride);
+        const fleet::contour_stats cs = fleet::host::contour_into(view, st.iso, surface, workspace);
+        extract_ms = ms_since(te);
+        mesh_iso = st.iso;
+        mesh_stride = want_stride;
+        mesh_triangles = long(cs.cells);
+        new_surface = true;
+        if (want_stride == 1) full_triangles = mesh_triangles;
+        else low_triangles = mesh_triangles;
+      }
+      hd.yaw = st.yaw;
+      int fbw = 0, fbh = 0;
+      glfwGetFramebufferSize(window, &fbw, &fbh);
+      const int eye_w = std::max(1, fbw / 2);
+      const double aspect = double(eye_w) / std::max(1, fbh);
+      std::array<fleet::render::eye, 2> eyes;
+      for (int e = 0; e < 2; ++e) {
+        eyes[e].view = hd.view((e == 0 ? -0.5 : 0.5) * hd.ipd);
+        eyes[e].projection = hd.projection(aspect);
+        eyes[e].viewport = {e * eye_w, 0, eye_w, std::max(1, fbh)};
+      }
+      scene.set_marker({float(hd.centre[0] + 0.7 * radius), float(hd.centre[1] - 0.3 * radius),
+                        float(hd.centre[2] + 0.9 * radius)},
+                       float(radius * 0.15), float(frame) * 0.02f);
+
+      // The host's frame: its background and scene for each eye, then Fleet's surface.
+      const auto tr = clock_type::now();
+      glBindFramebuffer(GL_FRAMEBUFFER, 0);
+      glViewport(0, 0, fbw, fbh);
+      glDisable(GL_SCISSOR_TEST);
+      glClearColor(0.08f, 0.09f, 0.12f, 1.0f);
+      glClearDepth(1.0);
+      glDepthMask(GL_TRUE);
+      glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+      for (const auto& e : eyes) {
+        glViewport(e.viewport[0], e.viewport[1], e.viewport[2], e.viewport[3]);
+        scene.draw(mul(e.projection, e.view));
+      }
+      renderer.render(std::span<const fleet::render::eye>(eyes));
+      glFinish();  // the frame is on screen (software GL: drawn) only once the GPU is done
+      const double render_ms = ms_since(tr);
+      const double frame_ms = ms_since(t0);
+      const bool last = o.frames != 0 && frame + 1 == o.frames;
+      if (last && !o.screenshot.empty()) {
+        write_screenshot(o.screenshot, fbw, fbh);
+      }
+      glfwSwapBuffers(window);
+
+      double latency = -1;
+      if (new_surface && pending_change) {
+        latency = std::chrono::duration<double, std::milli>(clock_type::now() - change_time).count();
+        if (frame > 0) {
+          (want_stride == 1 ? fullres_latency : lowres_latency).push_back(latency);
+          (want_stride == 1 ? fullres_extract : lowres_extract).push_back(extract_ms);
+        }
+        pending_change = want_stride != 1;  // a low-res surface still awaits its full-res one
+      } else if (new_surface && want_stride == 1) {
+        // The full-resolution surface after the value stopped: latency from the last change.
+        latency = std::chrono::duration<double, std::milli>(clock_type::now() - change_time).count();
+        fullres_latency.push_back(latency);
+        fullres_extract.push_back(extract_ms);
+      } else if (!new_surface && mesh_stride == 1 && frame > 0) {
+        steady_frames.push_back(frame_ms);
+      }
+      if (!o.quiet) {
+        std::printf("frame %ld: iso %.4g, %s, %ld triangles, extract %.2f ms, draw %.2f ms, frame %.2f ms",
+                    frame, st.iso, mesh_stride == 1 ? "full" : "low-res", mesh_triangles,
+                    extract_ms, render_ms, frame_ms);
+        if (latency >= 0) std::printf(", iso change to screen %.2f ms", latency);
+        std::printf("\n");
+      }
+    }
+    std::printf("fleet-host: 2 eyes of %dx%d, %s surface (%ld triangles at full resolution",
+                std::max(1, o.width / 2), o.height, st.translucent ? "translucent" : "opaque",
+                full_triangles);
+    if (low_triangles > 0) std::printf(", %ld at stride %d", low_triangles, o.stride);
+    std::printf(")\n");
+    std::printf("  frame time, surface unchanged: median %.2f ms over %zu frames\n",
+                median(steady_frames), steady_frames.size());
+    if (!lowres_latency.empty()) {
+      std::printf("  iso change to surface on screen, low resolution: median %.2f ms (extract %.2f ms) over %zu changes\n",
+                  median(lowres_latency), median(lowres_extract), lowres_latency.size());
+    }
+    if (!fullres_latency.empty()) {
+      std::printf("  iso change to surface on screen, full resolution: median %.2f ms (extract %.2f ms) over %zu changes\n",
+                  median(fullres_latency), median(fullres_extract), fullres_latency.size());
+    }
+    if (!o.screenshot.empty()) std::printf("  wrote %s\n", o.screenshot.c_str());
+    // The renderer, the scene and their GL objects go while the context is still current.
+  }
+  glfwDestroyWindow(window);
+  glfwTerminate();
+  return status;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  options o;
+  try {
+    o = parse(argc, argv);
+  } catch (const usage_error& e) {
+    std::fprintf(stderr, "fleet-host: %s\n%s", e.what(), kUsage);
+    return kExitUsage;
+  }
+  try {
+    return run(o);
+  } catch (const fleet::error& e) {
+    std::fprintf(stderr, "fleet-host: %s\n", e.what());
+    return kExitError;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "fleet-host: %s\n", e.what());
+    return kExitError;
+  }
+}
