@@ -1,9 +1,16 @@
 # fleet-host: the VR-style host application (GLFW window and core-profile context, its own scene
 # in plain OpenGL, Fleet's surface drawn into it by fleet::render for two eyes).
-add_executable(fleet_host main.cpp host_scene.cpp host_surface.cpp)
+# The volume loading, strided low-resolution view and poly data sink, also used by the tests.
+add_library(fleet_host_surface STATIC host_surface.cpp)
+target_include_directories(fleet_host_surface PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(fleet_host_surface
+  PUBLIC fleet::core fleet::data_gen VTK::CommonCore VTK::CommonDataModel
+  PRIVATE VTK::IOXML fleet_build_flags)
+
+add_executable(fleet_host main.cpp host_scene.cpp)
 set_target_properties(fleet_host PROPERTIES OUTPUT_NAME fleet-host)
 target_link_libraries(fleet_host PRIVATE
-  fleet::render fleet::data_gen fleet::core glfw GLEW::GLEW OpenGL::GL
+  fleet_host_surface fleet::render fleet::data_gen fleet::core glfw GLEW::GLEW OpenGL::GL
   VTK::IOXML VTK::IOImage VTK::RenderingCore VTK::RenderingOpenGL2
   fleet_build_flags)
 vtk_module_autoinit(TARGETS fleet_host

@@ -71,3 +71,11 @@ if(TARGET fleet_host)
   fleet_host_expect(not_a_volume 1 "not a VTK XML image data"
     --volume ${CMAKE_CURRENT_BINARY_DIR}/not_a_volume.vti)
 endif()
+
+# fleet-host's low-resolution strided view and poly data sink against vtkExtractVOI and
+# vtkFlyingEdges3D (no display needed).
+if(TARGET fleet_host_surface)
+  fleet_add_test(test_host_surface SOURCES test_host_surface.cpp
+    LIBS fleet_host_surface VTK::FiltersCore VTK::ImagingCore VTK::CommonDataModel)
+  vtk_module_autoinit(TARGETS test_host_surface MODULES VTK::FiltersCore VTK::ImagingCore)
+endif()
