@@ -374,6 +374,60 @@ TEST_F(ExternalRenderer, StereoEyesDifferByParallax) {
   EXPECT_GT(differing, 1000);
 }
 
+// The other stereo layout: one framebuffer object per eye, as VR runtimes hand out swapchain
+// images. Each eye renders into whatever framebuffer the host has bound.
+TEST_F(ExternalRenderer, StereoIntoTwoFramebuffers) {
+  constexpr double kSeparation = 0.4;
+  GLuint fbo[2], color[2], depth[2];
+  glGenFramebuffers(2, fbo);
+  glGenRenderbuffers(2, color);
+  glGenRenderbuffers(2, depth);
+  for (int e = 0; e < 2; ++e) {
+    glBindRenderbuffer(GL_RENDERBUFFER, color[e]);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, kEyeW, kEyeH);
+    glBindRenderbuffer(GL_RENDERBUFFER, depth[e]);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH24_STENCIL8, kEyeW, kEyeH);
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo[e]);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color[e]);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER, depth[e]);
+    ASSERT_EQ(glCheckFramebufferStatus(GL_FRAMEBUFFER), GLenum(GL_FRAMEBUFFER_COMPLETE));
+  }
+  double cx[2] = {0, 0};
+  for (int e = 0; e < 2; ++e) {
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo[e]);
+    glViewport(0, 0, kEyeW, kEyeH);
+    glClearColor(kBackground[0], kBackground[1], kBackground[2], 1);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    glEnable(GL_DEPTH_TEST);
+    const auto eye = make_eye((e == 0 ? -0.5 : 0.5) * kSeparation, 0);
+    painter_->quad(mul(eye.projection, eye.view), 0.05, 0.45, 0.05, 0.45, 2.0, kGreen);
+    renderer_.render(eye);
+    GLint bound = 0;
+    glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &bound);
+    EXPECT_EQ(GLuint(bound), fbo[e]) << "the host's framebuffer stays bound";
+    glFinish();
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo[e]);
+    const image im = read_back(kEyeW, kEyeH);
+    long n = 0, green = 0;
+    for (int y = 0; y < kEyeH; ++y)
+      for (int x = 0; x < kEyeW; ++x) {
+        if (is_surface(im.at(x, y))) cx[e] += x, ++n;
+        green += near_color(im.at(x, y), kGreen);
+      }
+    ASSERT_GT(n, 1000);
+    EXPECT_GT(green, 100) << "the host's square survives in eye " << e;
+    cx[e] /= n;
+  }
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  glDeleteFramebuffers(2, fbo);
+  glDeleteRenderbuffers(2, color);
+  glDeleteRenderbuffers(2, depth);
+  // The green square covers part of the sphere differently in each eye, so only the sign and
+  // rough size of the parallax are checked here (the exact value is checked side by side).
+  EXPECT_GT(cx[0] - cx[1], 25.0);
+  EXPECT_LT(cx[0] - cx[1], 55.0);
+}
+
 TEST_F(ExternalRenderer, TranslucentSurfaceWithDepthPeeling) {
   actor_->GetProperty()->SetOpacity(0.5);
   renderer_.set_depth_peeling(true, 8, 0.0);
