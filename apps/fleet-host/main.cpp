@@ -382,8 +382,8 @@ int run(const options& o) {
     double mesh_iso = std::nan("");
     int mesh_stride = 0;
     long mesh_triangles = 0;
-    std::vector<double> steady_frames, lowres_latency, fullres_latency, lowres_extract,
-        fullres_extract;
+    std::vector<double> steady_frames, lowres_latency, fullres_latency, upgrade_latency,
+        lowres_extract, fullres_extract, upgrade_extract;
     long full_triangles = 0, low_triangles = 0;
     clock_type::time_point change_time = clock_type::now();
     bool pending_change = true;  // the first surface
@@ -465,20 +465,24 @@ int run(const options& o) {
       }
       glfwSwapBuffers(window);
 
+      // Latency: from the iso change (the start of the frame that saw it) to the surface on
+      // screen; for the full-resolution surface that replaces a low-resolution one, from the
+      // start of the frame that found the value held.
       double latency = -1;
-      if (new_surface && pending_change) {
-        latency = std::chrono::duration<double, std::milli>(clock_type::now() - change_time).count();
-        if (frame > 0) {
-          (want_stride == 1 ? fullres_latency : lowres_latency).push_back(latency);
-          (want_stride == 1 ? fullres_extract : lowres_extract).push_back(extract_ms);
+      if (new_surface && frame > 0) {
+        latency = ms_since(pending_change ? change_time : t0);
+        if (want_stride != 1) {
+          lowres_latency.push_back(latency);
+          lowres_extract.push_back(extract_ms);
+        } else if (pending_change) {
+          fullres_latency.push_back(latency);
+          fullres_extract.push_back(extract_ms);
+        } else {
+          upgrade_latency.push_back(latency);
+          upgrade_extract.push_back(extract_ms);
         }
-        pending_change = want_stride != 1;  // a low-res surface still awaits its full-res one
-      } else if (new_surface && want_stride == 1) {
-        // The full-resolution surface after the value stopped: latency from the last change.
-        latency = std::chrono::duration<double, std::milli>(clock_type::now() - change_time).count();
-        fullres_latency.push_back(latency);
-        fullres_extract.push_back(extract_ms);
-      } else if (!new_surface && mesh_stride == 1 && frame > 0) {
+        pending_change = false;
+      } else if (!new_surface && frame > 0) {
         steady_frames.push_back(frame_ms);
       }
       if (!o.quiet) {
@@ -503,6 +507,10 @@ int run(const options& o) {
     if (!fullres_latency.empty()) {
       std::printf("  iso change to surface on screen, full resolution: median %.2f ms (extract %.2f ms) over %zu changes\n",
                   median(fullres_latency), median(fullres_extract), fullres_latency.size());
+    }
+    if (!upgrade_latency.empty()) {
+      std::printf("  value held to full-resolution surface on screen: median %.2f ms (extract %.2f ms) over %zu\n",
+                  median(upgrade_latency), median(upgrade_extract), upgrade_latency.size());
     }
     if (!o.screenshot.empty()) std::printf("  wrote %s\n", o.screenshot.c_str());
     // The renderer, the scene and their GL objects go while the context is still current.

@@ -38,7 +38,7 @@ if(TARGET fleet_host)
     COMMAND ${fleet_display_wrapper} ${host} --field tangle --size 48 --frames 8 --sweep --quiet
             --width 320 --height 160)
   set_tests_properties(host.sweep PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120
-    PASS_REGULAR_EXPRESSION "low resolution: median .*full resolution: median")
+    PASS_REGULAR_EXPRESSION "low resolution: median .*value held to full-resolution surface on screen: median")
   if(TARGET fleet_cli AND TARGET fleet_io)
     add_test(NAME host.make_vti
       COMMAND fleet_cli gen sphere --dims 24,20,18 --type int16 -o ${CMAKE_CURRENT_BINARY_DIR}/host_input.vti)
