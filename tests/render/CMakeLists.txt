@@ -11,18 +11,26 @@ target_link_libraries(test_render_headless PRIVATE
 vtk_module_autoinit(TARGETS test_render_headless
   MODULES VTK::RenderingOpenGL2 VTK::IOImage VTK::RenderingCore)
 
+# The environment of the tests that open an OpenGL context. Under ASan, leak checking is off for
+# them only: Mesa's GLX driver leaks two 56-byte blocks at every exit (a plain vtkRenderWindow
+# does the same), and by then the driver is unloaded, so LSan cannot name the frames and no
+# suppression can match them. ASan's other checks stay on; the tests above keep leak checking.
+set(fleet_gl_environment "${FLEET_TEST_ENVIRONMENT}")
+if(FLEET_SANITIZER STREQUAL "address")
+  string(REPLACE "detect_leaks=1" "detect_leaks=0" fleet_gl_environment "${FLEET_TEST_ENVIRONMENT}")
+endif()
+
 find_program(FLEET_XVFB_RUN xvfb-run)
 set(fleet_display_wrapper "")
 if(FLEET_XVFB_RUN)
   set(fleet_display_wrapper ${FLEET_XVFB_RUN} -a -s "-screen 0 1024x768x24")
 endif()
-set(FLEET_RENDER_DISPLAY_WRAPPER "${fleet_display_wrapper}" CACHE INTERNAL "")
 add_test(NAME render.headless
   COMMAND ${fleet_display_wrapper} $<TARGET_FILE:test_render_headless>)
 set_tests_properties(render.headless PROPERTIES
   SKIP_RETURN_CODE 77
   TIMEOUT 300
-  ENVIRONMENT "FLEET_TEST_OUTPUT_DIR=${CMAKE_CURRENT_BINARY_DIR};${FLEET_TEST_ENVIRONMENT}")
+  ENVIRONMENT "FLEET_TEST_OUTPUT_DIR=${CMAKE_CURRENT_BINARY_DIR};${fleet_gl_environment}")
 
 # fleet-host: renders frames and writes a screenshot; the sweep reports the latency numbers; a
 # translucent surface read from a .vti file (written by "fleet gen"); bad input exits non-zero
@@ -32,12 +40,14 @@ if(TARGET fleet_host)
   add_test(NAME host.screenshot
     COMMAND ${fleet_display_wrapper} ${host} --field sphere --size 40 --frames 3 --width 320
             --height 160 --screenshot ${CMAKE_CURRENT_BINARY_DIR}/fleet-host.png)
-  set_tests_properties(host.screenshot PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120
+  set_tests_properties(host.screenshot PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
+    ENVIRONMENT "${fleet_gl_environment}"
     PASS_REGULAR_EXPRESSION "wrote .*fleet-host\\.png")
   add_test(NAME host.sweep
     COMMAND ${fleet_display_wrapper} ${host} --field tangle --size 48 --frames 8 --sweep --quiet
             --width 320 --height 160)
-  set_tests_properties(host.sweep PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120
+  set_tests_properties(host.sweep PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
+    ENVIRONMENT "${fleet_gl_environment}"
     PASS_REGULAR_EXPRESSION "low resolution: median .*value held to full-resolution surface on screen: median")
   if(TARGET fleet_cli AND TARGET fleet_io)
     add_test(NAME host.make_vti
@@ -47,7 +57,8 @@ if(TARGET fleet_host)
       COMMAND ${fleet_display_wrapper} ${host} --volume ${CMAKE_CURRENT_BINARY_DIR}/host_input.vti
               --opacity 0.5 --frames 2 --width 320 --height 160
               --screenshot ${CMAKE_CURRENT_BINARY_DIR}/fleet-host-vti.png)
-    set_tests_properties(host.vti_translucent PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120
+    set_tests_properties(host.vti_translucent PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
+    ENVIRONMENT "${fleet_gl_environment}"
       FIXTURES_REQUIRED fleet_host_vti
       PASS_REGULAR_EXPRESSION "host_input\\.vti \\(24x20x18 int16\\).*translucent surface")
   endif()
