@@ -16,3 +16,9 @@ target_link_libraries(fleet_render
   PRIVATE VTK::glew $<BUILD_INTERFACE:fleet_build_flags>)
 # VTK's object factory picks the OpenGL2 implementations of vtkRenderer and friends.
 vtk_module_autoinit(TARGETS fleet_render MODULES VTK::RenderingOpenGL2)
+# Installed for fleet-host; not yet part of the exported fleet:: package (that needs
+# find_dependency(VTK COMPONENTS RenderingOpenGL2) in fleetConfig.cmake).
+install(TARGETS fleet_render
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
