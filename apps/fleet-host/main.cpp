@@ -28,6 +28,7 @@
 #include <cctype>
 #include <cerrno>
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -169,6 +170,14 @@ double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const size_t n = v.size();
   return n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
+}
+
+// CPU time of the whole process (every thread: Fleet's and Mesa's rasterizer threads), in ms.
+// On a shared machine it is the steadier measure of the work a frame takes.
+double process_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) * 1e3 + double(ts.tv_nsec) * 1e-6;
 }
 
 double ms_since(clock_type::time_point t) {
@@ -387,7 +396,7 @@ int run(const options& o) {
     int mesh_stride = 0;
     long mesh_triangles = 0;
     std::vector<double> steady_frames, lowres_latency, fullres_latency, upgrade_latency,
-        lowres_extract, fullres_extract, upgrade_extract;
+        lowres_extract, fullres_extract, upgrade_extract, steady_cpu;
     long full_triangles = 0, low_triangles = 0;
     clock_type::time_point change_time = clock_type::now();
     bool pending_change = true;  // the first surface
@@ -396,6 +405,7 @@ int run(const options& o) {
     for (long frame = 0; o.frames == 0 || frame < o.frames; ++frame) {
       if (glfwWindowShouldClose(window)) break;
       const auto t0 = clock_type::now();
+      const double cpu0 = process_cpu_ms();
       glfwPollEvents();
       bool moving = (t0 - st.last_change) < std::chrono::milliseconds(250);
       if (o.sweep) {
@@ -463,6 +473,7 @@ int run(const options& o) {
       glFinish();  // the frame is on screen (software GL: drawn) only once the GPU is done
       const double render_ms = ms_since(tr);
       const double frame_ms = ms_since(t0);
+      const double frame_cpu_ms = process_cpu_ms() - cpu0;
       const bool last = o.frames != 0 && frame + 1 == o.frames;
       if (last && !o.screenshot.empty()) {
         write_screenshot(o.screenshot, fbw, fbh);
@@ -488,11 +499,12 @@ int run(const options& o) {
         pending_change = false;
       } else if (!new_surface && frame > 0) {
         steady_frames.push_back(frame_ms);
+        steady_cpu.push_back(frame_cpu_ms);
       }
       if (!o.quiet) {
-        std::printf("frame %ld: iso %.4g, %s, %ld triangles, extract %.2f ms, draw %.2f ms, frame %.2f ms",
+        std::printf("frame %ld: iso %.4g, %s, %ld triangles, extract %.2f ms, draw %.2f ms, frame %.2f ms (cpu %.2f ms)",
                     frame, st.iso, mesh_stride == 1 ? "full" : "low-res", mesh_triangles,
-                    extract_ms, render_ms, frame_ms);
+                    extract_ms, render_ms, frame_ms, frame_cpu_ms);
         if (latency >= 0) std::printf(", iso change to screen %.2f ms", latency);
         std::printf("\n");
       }
@@ -502,8 +514,8 @@ int run(const options& o) {
                 full_triangles);
     if (low_triangles > 0) std::printf(", %ld at stride %d", low_triangles, o.stride);
     std::printf(")\n");
-    std::printf("  frame time, surface unchanged: median %.2f ms over %zu frames\n",
-                median(steady_frames), steady_frames.size());
+    std::printf("  frame time, surface unchanged: median %.2f ms (process cpu %.2f ms) over %zu frames\n",
+                median(steady_frames), median(steady_cpu), steady_frames.size());
     if (!lowres_latency.empty()) {
       std::printf("  iso change to surface on screen, low resolution: median %.2f ms (extract %.2f ms) over %zu changes\n",
                   median(lowres_latency), median(lowres_extract), lowres_latency.size());
