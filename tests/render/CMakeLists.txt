@@ -18,6 +18,15 @@ vtk_module_autoinit(TARGETS test_render_headless
 set(fleet_gl_environment "${FLEET_TEST_ENVIRONMENT}")
 if(FLEET_SANITIZER STREQUAL "address")
   string(REPLACE "detect_leaks=1" "detect_leaks=0" fleet_gl_environment "${FLEET_TEST_ENVIRONMENT}")
+elseif(FLEET_SANITIZER STREQUAL "thread")
+  # Under TSan: the project's suppressions plus Mesa's (tsan_gl.supp explains them).
+  file(READ ${PROJECT_SOURCE_DIR}/tests/tsan.supp fleet_tsan_common)
+  file(READ ${CMAKE_CURRENT_SOURCE_DIR}/tsan_gl.supp fleet_tsan_gl)
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/tsan_gl_all.supp "${fleet_tsan_common}\n${fleet_tsan_gl}")
+  string(REPLACE "${PROJECT_SOURCE_DIR}/tests/tsan.supp" "${CMAKE_CURRENT_BINARY_DIR}/tsan_gl_all.supp"
+    fleet_gl_environment "${FLEET_TEST_ENVIRONMENT}")
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+    ${PROJECT_SOURCE_DIR}/tests/tsan.supp ${CMAKE_CURRENT_SOURCE_DIR}/tsan_gl.supp)
 endif()
 
 find_program(FLEET_XVFB_RUN xvfb-run)
