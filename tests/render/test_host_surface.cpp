@@ -13,13 +13,20 @@
 #include <vtkNew.h>
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
-#include <vtkStaticPointLocator.h>
+#include <vtkPointLocator.h>
 
 #include <cmath>
+#include <cstdlib>
 
 #include "host_surface.h"
 
 namespace {
+
+// The VTK references run serially: their speed does not matter here, and TSan cannot follow the
+// threads of VTK's TBB backend (Fleet's own backends are annotated for it).
+// (vtkSMPTools.h is not valid C++20 in VTK 9.1, so by VTK's environment variable, read when its
+// SMP layer is first used.)
+const bool kVtkSequential = [] { return setenv("VTK_SMP_BACKEND_IN_USE", "Sequential", 1) == 0; }();
 
 vtkNew<vtkImageData> as_image(const fleet::data_gen::volume& v) {
   vtkNew<vtkImageData> img;
@@ -38,7 +45,9 @@ void expect_same_surface(vtkPolyData* ours, vtkPolyData* ref, double tol) {
   ASSERT_GT(ref->GetNumberOfPolys(), 0);
   EXPECT_EQ(ours->GetNumberOfPolys(), ref->GetNumberOfPolys());
   EXPECT_EQ(ours->GetNumberOfPoints(), ref->GetNumberOfPoints());
-  vtkNew<vtkStaticPointLocator> loc;
+  // vtkPointLocator builds serially (vtkStaticPointLocator would use vtkSMPTools, whose TBB
+  // threads TSan cannot follow).
+  vtkNew<vtkPointLocator> loc;
   loc->SetDataSet(ref);
   loc->BuildLocator();
   double worst = 0;
