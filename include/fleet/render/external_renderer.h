@@ -76,8 +76,8 @@ void apply_eye(vtkCamera* camera, const eye& e, double focal_distance = 1.0);
 
 /// A light given by the host, in world coordinates.
 struct host_light {
-  /// Positional (a point light at position) or directional (from position towards the origin's
-  /// direction: light travels along -position, like OpenGL's w = 0 lights).
+  /// Positional: a point light at position. Directional: position is the direction towards the
+  /// light (the light travels along -position), like an OpenGL light with w = 0.
   bool positional = false;
   std::array<double, 3> position{0, 1, 1};
   std::array<double, 3> color{1, 1, 1};
@@ -128,9 +128,11 @@ public:
   /// @pre initialize() succeeded and the context is current; the framebuffer has a depth
   ///      buffer of 24 bits with 8 bits of stencil (GL_DEPTH24_STENCIL8, what GLFW, GLX and
   ///      most toolkits give by default) and no multisampling.
-  /// @throw fleet::error if not initialized, the viewport is empty or outside the framebuffer,
-  ///        a matrix is invalid (see pose_from_matrices()), or OpenGL reports an error while the
-  ///        host's pixels are copied in or out.
+  /// Parts of the viewport outside the framebuffer are clipped away, as OpenGL does.
+  /// @throw fleet::error if not initialized, the viewport has a negative corner, is empty or
+  ///        exceeds GL_MAX_VIEWPORT_DIMS, a matrix is invalid (see pose_from_matrices()), or
+  ///        OpenGL reports an error while the host's pixels are copied in or out (for example a
+  ///        depth format other than GL_DEPTH24_STENCIL8, or a multisampled framebuffer).
   void render(const eye& e);
   /// Renders every eye in turn (two for stereo: usually side-by-side viewports).
   void render(std::span<const eye> eyes);
