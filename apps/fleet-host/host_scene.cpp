@@ -111,7 +111,10 @@ host_scene::host_scene(float floor_y, float extent, float cell) {
   // red front face (-z) so its orientation shows, like a controller's tip.
   std::vector<float> box;
   const float h = 0.5f;
-  struct face { float n[3], u[3], v[3]; float rgb[3]; };
+  struct face {
+    float n[3], u[3], v[3];
+    float rgb[3];
+  };
   const face faces[] = {{{1, 0, 0}, {0, 0, -1}, {0, 1, 0}, {0.4f, 0.5f, 0.8f}},
                         {{-1, 0, 0}, {0, 0, 1}, {0, 1, 0}, {0.4f, 0.5f, 0.8f}},
                         {{0, 1, 0}, {1, 0, 0}, {0, 0, -1}, {0.4f, 0.5f, 0.8f}},

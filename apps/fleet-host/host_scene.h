@@ -14,7 +14,8 @@ class host_scene {
 public:
   /// Compiles the shaders and uploads the geometry. @pre a 3.2 core context is current.
   /// @throw fleet::error if a shader does not compile or link.
-  /// @param floor_y height of the floor; @param extent half the floor's side; @param cell grid step.
+  /// @param floor_y height of the floor; @param extent half the floor's side; @param cell grid
+  /// step.
   host_scene(float floor_y, float extent, float cell);
   ~host_scene();
   host_scene(const host_scene&) = delete;

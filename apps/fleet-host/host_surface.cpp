@@ -36,8 +36,8 @@ loaded_volume load_generated(const std::string& field, int size) {
   const auto range = fleet::data_gen::field_range(p);
   v.lo = range[0];
   v.hi = range[1];
-  v.description = std::string(fleet::data_gen::field_kind_name(p.kind)) + " " +
-                  std::to_string(size) + "^3";
+  v.description =
+      std::string(fleet::data_gen::field_kind_name(p.kind)) + " " + std::to_string(size) + "^3";
   return v;
 }
 
@@ -144,7 +144,8 @@ fleet::volume_view strided_view(const fleet::volume_view& volume, int stride) {
     for (int c = 0; c < 3; ++c) s.origin[r] += volume.direction[r * 3 + c] * first[c];
   }
   for (int a = 0; a < 3; ++a) {
-    const std::int64_t k = std::max<std::int64_t>(1, std::min<std::int64_t>(stride, volume.dims[a] - 1));
+    const std::int64_t k =
+        std::max<std::int64_t>(1, std::min<std::int64_t>(stride, volume.dims[a] - 1));
     s.dims[a] = (volume.dims[a] - 1) / k + 1;
     s.increments[a] = inc[a] * k;
     s.spacing[a] = volume.spacing[a] * double(k);
@@ -190,7 +191,8 @@ public:
     } else {
       auto conn = vtkSmartPointer<vtkTypeInt64Array>::New();
       conn->SetNumberOfValues(ids);
-      b.cells64 = reinterpret_cast<std::int64_t*>(conn->GetPointer(0));  // long long vs long: both 64-bit
+      b.cells64 =
+          reinterpret_cast<std::int64_t*>(conn->GetPointer(0));  // long long vs long: both 64-bit
       connectivity_ = conn;
     }
     return b;

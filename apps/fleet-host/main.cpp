@@ -28,10 +28,10 @@
 #include <cctype>
 #include <cerrno>
 #include <chrono>
-#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <optional>
 #include <span>
@@ -154,7 +154,8 @@ options parse(int argc, char** argv) {
     if (o.frames == 0) throw usage_error("--screenshot needs --frames N");
     const std::filesystem::path p(o.screenshot);
     std::string ext = p.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return std::tolower(c); });
     if (ext != ".png") throw usage_error("--screenshot writes PNG: the name must end in .png");
     const auto dir = p.parent_path();
     if (!dir.empty() && !std::filesystem::is_directory(dir)) {
@@ -204,16 +205,34 @@ struct head {
     double s[3] = {-f[2], 0, f[0]};  // f x (0, 1, 0)
     const double sl = std::sqrt(s[0] * s[0] + s[2] * s[2]);
     s[0] /= sl, s[2] /= sl;
-    const double u[3] = {s[1] * f[2] - s[2] * f[1], s[2] * f[0] - s[0] * f[2], s[0] * f[1] - s[1] * f[0]};
+    const double u[3] = {s[1] * f[2] - s[2] * f[1], s[2] * f[0] - s[0] * f[2],
+                         s[0] * f[1] - s[1] * f[0]};
     const double e[3] = {ex + s[0] * eye_offset, ey, ez + s[2] * eye_offset};
-    auto dot = [](const double* a, const double* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; };
-    return {s[0], u[0], -f[0], 0, s[1], u[1], -f[1], 0, s[2], u[2], -f[2], 0,
-            -dot(s, e), -dot(u, e), dot(f, e), 1};
+    auto dot = [](const double* a, const double* b) {
+      return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    };
+    return {s[0], u[0], -f[0], 0, s[1],       u[1],       -f[1],     0,
+            s[2], u[2], -f[2], 0, -dot(s, e), -dot(u, e), dot(f, e), 1};
   }
   mat4 projection(double aspect) const {
     const double t = 1.0 / std::tan(fovy * M_PI / 360.0);
     const double n = near_plane, fa = far_plane;
-    return {t / aspect, 0, 0, 0, 0, t, 0, 0, 0, 0, -(fa + n) / (fa - n), -1, 0, 0, -2 * fa * n / (fa - n), 0};
+    return {t / aspect,
+            0,
+            0,
+            0,
+            0,
+            t,
+            0,
+            0,
+            0,
+            0,
+            -(fa + n) / (fa - n),
+            -1,
+            0,
+            0,
+            -2 * fa * n / (fa - n),
+            0};
   }
 };
 
@@ -438,8 +457,10 @@ int run(const options& o) {
         mesh_stride = want_stride;
         mesh_triangles = long(cs.cells);
         new_surface = true;
-        if (want_stride == 1) full_triangles = mesh_triangles;
-        else low_triangles = mesh_triangles;
+        if (want_stride == 1)
+          full_triangles = mesh_triangles;
+        else
+          low_triangles = mesh_triangles;
       }
       hd.yaw = st.yaw;
       int fbw = 0, fbh = 0;
@@ -502,9 +523,11 @@ int run(const options& o) {
         steady_cpu.push_back(frame_cpu_ms);
       }
       if (!o.quiet) {
-        std::printf("frame %ld: iso %.4g, %s, %ld triangles, extract %.2f ms, draw %.2f ms, frame %.2f ms (cpu %.2f ms)",
-                    frame, st.iso, mesh_stride == 1 ? "full" : "low-res", mesh_triangles,
-                    extract_ms, render_ms, frame_ms, frame_cpu_ms);
+        std::printf(
+            "frame %ld: iso %.4g, %s, %ld triangles, extract %.2f ms, draw %.2f ms, frame %.2f ms "
+            "(cpu %.2f ms)",
+            frame, st.iso, mesh_stride == 1 ? "full" : "low-res", mesh_triangles, extract_ms,
+            render_ms, frame_ms, frame_cpu_ms);
         if (latency >= 0) std::printf(", iso change to screen %.2f ms", latency);
         std::printf("\n");
       }
@@ -514,19 +537,26 @@ int run(const options& o) {
                 full_triangles);
     if (low_triangles > 0) std::printf(", %ld at stride %d", low_triangles, o.stride);
     std::printf(")\n");
-    std::printf("  frame time, surface unchanged: median %.2f ms (process cpu %.2f ms) over %zu frames\n",
-                median(steady_frames), median(steady_cpu), steady_frames.size());
+    std::printf(
+        "  frame time, surface unchanged: median %.2f ms (process cpu %.2f ms) over %zu frames\n",
+        median(steady_frames), median(steady_cpu), steady_frames.size());
     if (!lowres_latency.empty()) {
-      std::printf("  iso change to surface on screen, low resolution: median %.2f ms (extract %.2f ms) over %zu changes\n",
-                  median(lowres_latency), median(lowres_extract), lowres_latency.size());
+      std::printf(
+          "  iso change to surface on screen, low resolution: median %.2f ms (extract %.2f ms) "
+          "over %zu changes\n",
+          median(lowres_latency), median(lowres_extract), lowres_latency.size());
     }
     if (!fullres_latency.empty()) {
-      std::printf("  iso change to surface on screen, full resolution: median %.2f ms (extract %.2f ms) over %zu changes\n",
-                  median(fullres_latency), median(fullres_extract), fullres_latency.size());
+      std::printf(
+          "  iso change to surface on screen, full resolution: median %.2f ms (extract %.2f ms) "
+          "over %zu changes\n",
+          median(fullres_latency), median(fullres_extract), fullres_latency.size());
     }
     if (!upgrade_latency.empty()) {
-      std::printf("  value held to full-resolution surface on screen: median %.2f ms (extract %.2f ms) over %zu\n",
-                  median(upgrade_latency), median(upgrade_extract), upgrade_latency.size());
+      std::printf(
+          "  value held to full-resolution surface on screen: median %.2f ms (extract %.2f ms) "
+          "over %zu\n",
+          median(upgrade_latency), median(upgrade_extract), upgrade_latency.size());
     }
     if (!o.screenshot.empty()) std::printf("  wrote %s\n", o.screenshot.c_str());
     // The renderer, the scene and their GL objects go while the context is still current.

@@ -46,9 +46,10 @@ camera_pose pose_from_matrices(const mat4& view, const mat4& projection, double 
       }
     }
   }
-  const double det = at(view, 0, 0) * (at(view, 1, 1) * at(view, 2, 2) - at(view, 1, 2) * at(view, 2, 1)) -
-                     at(view, 0, 1) * (at(view, 1, 0) * at(view, 2, 2) - at(view, 1, 2) * at(view, 2, 0)) +
-                     at(view, 0, 2) * (at(view, 1, 0) * at(view, 2, 1) - at(view, 1, 1) * at(view, 2, 0));
+  const double det =
+      at(view, 0, 0) * (at(view, 1, 1) * at(view, 2, 2) - at(view, 1, 2) * at(view, 2, 1)) -
+      at(view, 0, 1) * (at(view, 1, 0) * at(view, 2, 2) - at(view, 1, 2) * at(view, 2, 0)) +
+      at(view, 0, 2) * (at(view, 1, 0) * at(view, 2, 1) - at(view, 1, 1) * at(view, 2, 0));
   if (det < 0) {
     throw error("fleet::render: the view matrix must be a rotation, not a reflection");
   }

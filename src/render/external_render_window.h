@@ -22,7 +22,8 @@ public:
   /// The host framebuffers (GL names; 0 is the default framebuffer) and the region, in host
   /// pixels, that this window's (0, 0, width, height) maps onto. Call before Render(); the
   /// window size must be set to the region's width and height.
-  void SetHostTarget(unsigned int draw_fbo, unsigned int read_fbo, const std::array<int, 4>& region);
+  void SetHostTarget(unsigned int draw_fbo, unsigned int read_fbo,
+                     const std::array<int, 4>& region);
 
   /// Copies the host region into the render framebuffer after binding it (Superclass::Start).
   void Start() override;

@@ -64,8 +64,9 @@ void external_renderer::initialize() {
   // context is current, before VTK (which would only print an error) is involved.
   const GLubyte* version = glGetString(GL_VERSION);
   if (version == nullptr) {
-    throw error("fleet::render: no OpenGL context is current (make the host's context current "
-                "before initialize())");
+    throw error(
+        "fleet::render: no OpenGL context is current (make the host's context current "
+        "before initialize())");
   }
   d.window->SetOwnContext(0);
   d.window->SetMapped(1);
@@ -184,11 +185,13 @@ void external_renderer::render(const eye& e) {
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, static_cast<GLuint>(draw_fbo));
   glBindFramebuffer(GL_READ_FRAMEBUFFER, static_cast<GLuint>(read_fbo));
   if (d.window->GetLastCopyError() != GL_NO_ERROR) {
-    throw error("fleet::render: OpenGL error 0x" + [](unsigned v) {
-      char buf[16];
-      std::snprintf(buf, sizeof buf, "%04x", v);
-      return std::string(buf);
-    }(d.window->GetLastCopyError()) + " while " + d.window->GetLastCopyErrorWhere() +
+    throw error("fleet::render: OpenGL error 0x" +
+                [](unsigned v) {
+                  char buf[16];
+                  std::snprintf(buf, sizeof buf, "%04x", v);
+                  return std::string(buf);
+                }(d.window->GetLastCopyError()) +
+                " while " + d.window->GetLastCopyErrorWhere() +
                 " (the host framebuffer needs GL_DEPTH24_STENCIL8 depth and no multisampling)");
   }
 }

@@ -12,8 +12,8 @@
 #include <vtkMath.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
-#include <vtkPolyData.h>
 #include <vtkPointLocator.h>
+#include <vtkPolyData.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -98,7 +98,8 @@ TEST(HostSurface, FullResolutionMatchesFlyingEdges) {
   fleet::host::loaded_volume vol = fleet::host::load_generated("sphere", 40);
   vtkNew<vtkPolyData> ours;
   fleet::contour_workspace ws;
-  const auto st = fleet::host::contour_into(fleet::host::strided_view(vol.view, 1), vol.iso, ours, ws);
+  const auto st =
+      fleet::host::contour_into(fleet::host::strided_view(vol.view, 1), vol.iso, ours, ws);
   auto img = as_image(vol.generated);
   vtkNew<vtkFlyingEdges3D> fe;
   fe->SetInputData(img);

@@ -33,14 +33,28 @@ mat4 look_at(vec3 eye, vec3 target, vec3 up) {
   const vec3 f = unit(sub(target, eye));
   const vec3 s = unit(cross(f, up));
   const vec3 u = cross(s, f);
-  return {s[0], u[0], -f[0], 0, s[1], u[1], -f[1], 0, s[2], u[2], -f[2], 0,
-          -dot(s, eye), -dot(u, eye), dot(f, eye), 1};
+  return {s[0], u[0], -f[0], 0, s[1],         u[1],         -f[1],       0,
+          s[2], u[2], -f[2], 0, -dot(s, eye), -dot(u, eye), dot(f, eye), 1};
 }
 
 // glFrustum, column-major (off-axis when left != -right).
 mat4 frustum(double l, double r, double b, double t, double n, double f) {
-  return {2 * n / (r - l), 0, 0, 0, 0, 2 * n / (t - b), 0, 0,
-          (r + l) / (r - l), (t + b) / (t - b), -(f + n) / (f - n), -1, 0, 0, -2 * f * n / (f - n), 0};
+  return {2 * n / (r - l),
+          0,
+          0,
+          0,
+          0,
+          2 * n / (t - b),
+          0,
+          0,
+          (r + l) / (r - l),
+          (t + b) / (t - b),
+          -(f + n) / (f - n),
+          -1,
+          0,
+          0,
+          -2 * f * n / (f - n),
+          0};
 }
 
 std::array<double, 4> mul(const mat4& m, std::array<double, 4> v) {
@@ -59,7 +73,9 @@ TEST(RenderCamera, PoseFromLookAt) {
   const vec3 dir = unit(sub(pose.focal_point, pose.position));
   const vec3 want = unit(sub(target, eye));
   for (int a = 0; a < 3; ++a) EXPECT_NEAR(dir[a], want[a], 1e-12);
-  EXPECT_NEAR(std::sqrt(dot(sub(pose.focal_point, pose.position), sub(pose.focal_point, pose.position))), 2.5, 1e-12);
+  EXPECT_NEAR(
+      std::sqrt(dot(sub(pose.focal_point, pose.position), sub(pose.focal_point, pose.position))),
+      2.5, 1e-12);
   // View-up: the component of up orthogonal to the looking direction.
   EXPECT_NEAR(dot(pose.view_up, want), 0.0, 1e-12);
   EXPECT_GT(dot(pose.view_up, up), 0.9);

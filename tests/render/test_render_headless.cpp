@@ -41,9 +41,9 @@ namespace {
 using fleet::render::mat4;
 
 constexpr int kEyeW = 256, kEyeH = 256;
-constexpr double kRadius = 1.0;      // sphere radius, centred at the origin
-constexpr double kDistance = 5.0;    // eye to sphere centre
-constexpr double kFovY = 30.0;       // degrees
+constexpr double kRadius = 1.0;    // sphere radius, centred at the origin
+constexpr double kDistance = 5.0;  // eye to sphere centre
+constexpr double kFovY = 30.0;     // degrees
 constexpr double kNear = 0.5, kFar = 20.0;
 constexpr float kBackground[3] = {0.2f, 0.2f, 0.2f};
 constexpr float kGreen[3] = {0.0f, 1.0f, 0.0f};
@@ -58,7 +58,8 @@ mat4 translate_view(double ex, double ey, double ez) {
 
 mat4 perspective(double fovy_deg, double aspect, double n, double f) {
   const double t = 1.0 / std::tan(fovy_deg * M_PI / 360.0);
-  return {t / aspect, 0, 0, 0, 0, t, 0, 0, 0, 0, -(f + n) / (f - n), -1, 0, 0, -2 * f * n / (f - n), 0};
+  return {t / aspect,           0, 0, 0, 0, t, 0, 0, 0, 0, -(f + n) / (f - n), -1, 0, 0,
+          -2 * f * n / (f - n), 0};
 }
 
 mat4 mul(const mat4& a, const mat4& b) {
@@ -103,7 +104,8 @@ public:
     return ok == GL_TRUE;
   }
   // An axis-aligned quad [x0, x1] x [y0, y1] at depth z.
-  void quad(const mat4& mvp, double x0, double x1, double y0, double y1, double z, const float* rgb) {
+  void quad(const mat4& mvp, double x0, double x1, double y0, double y1, double z,
+            const float* rgb) {
     const float v[] = {float(x0), float(y0), float(z), float(x1), float(y0), float(z),
                        float(x1), float(y1), float(z), float(x0), float(y0), float(z),
                        float(x1), float(y1), float(z), float(x0), float(y1), float(z)};
@@ -148,10 +150,11 @@ bool near_color(const unsigned char* p, const float* c, int tol = 2) {
   return true;
 }
 
-// The surface: shaded orange with no blue and no specular, so no host colour can be mistaken for it.
+// The surface: shaded orange with no blue and no specular, so no host colour can be mistaken for
+// it.
 bool is_surface(const unsigned char* p) {
-  return !near_color(p, kBackground, 6) && !near_color(p, kGreen, 6) && !near_color(p, kMagenta, 6) &&
-         p[0] > 8 && p[2] < 40;
+  return !near_color(p, kBackground, 6) && !near_color(p, kGreen, 6) &&
+         !near_color(p, kMagenta, 6) && p[0] > 8 && p[2] < 40;
 }
 
 void write_png(const image& im, const std::string& path) {
@@ -224,8 +227,8 @@ protected:
       for (const auto& e : eyes) {
         glViewport(e.viewport[0], e.viewport[1], e.viewport[2], e.viewport[3]);
         const mat4 pv = mul(e.projection, e.view);
-        painter_->quad(pv, 0.05, 0.45, 0.05, 0.45, 2.0, kGreen);     // in front of the sphere
-        painter_->quad(pv, -4.0, -0.3, -4.0, 4.0, -3.0, kMagenta);   // a wall behind, to the left
+        painter_->quad(pv, 0.05, 0.45, 0.05, 0.45, 2.0, kGreen);    // in front of the sphere
+        painter_->quad(pv, -4.0, -0.3, -4.0, 4.0, -3.0, kMagenta);  // a wall behind, to the left
       }
     }
     renderer_.render(std::span<const fleet::render::eye>(eyes));
@@ -389,7 +392,8 @@ TEST_F(ExternalRenderer, StereoIntoTwoFramebuffers) {
     glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH24_STENCIL8, kEyeW, kEyeH);
     glBindFramebuffer(GL_FRAMEBUFFER, fbo[e]);
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color[e]);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER, depth[e]);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER,
+                              depth[e]);
     ASSERT_EQ(glCheckFramebufferStatus(GL_FRAMEBUFFER), GLenum(GL_FRAMEBUFFER_COMPLETE));
   }
   double cx[2] = {0, 0};
