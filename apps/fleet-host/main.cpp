@@ -421,6 +421,28 @@ int run(const options& o) {
     bool pending_change = true;  // the first surface
     const long sweep_end = o.frames / 2;
 
+    // The host's frame: its background and scene for each eye, then (with_vtk) Fleet's surface.
+    auto draw_frame = [&](const std::array<fleet::render::eye, 2>& eyes, int fbw, int fbh,
+                          bool with_vtk) {
+      glBindFramebuffer(GL_FRAMEBUFFER, 0);
+      glViewport(0, 0, fbw, fbh);
+      glDisable(GL_SCISSOR_TEST);
+      glClearColor(0.08f, 0.09f, 0.12f, 1.0f);
+      glClearDepth(1.0);
+      glDepthMask(GL_TRUE);
+      glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+      for (const auto& e : eyes) {
+        glViewport(e.viewport[0], e.viewport[1], e.viewport[2], e.viewport[3]);
+        scene.draw(mul(e.projection, e.view));
+      }
+      if (with_vtk) {
+        renderer.render(std::span<const fleet::render::eye>(eyes));
+      }
+      glFinish();  // the frame is on screen (software GL: drawn) only once the GPU is done
+    };
+    std::array<fleet::render::eye, 2> last_eyes;
+    int last_fbw = 1, last_fbh = 1;
+
     for (long frame = 0; o.frames == 0 || frame < o.frames; ++frame) {
       if (glfwWindowShouldClose(window)) break;
       const auto t0 = clock_type::now();
@@ -479,22 +501,13 @@ int run(const options& o) {
 
       // The host's frame: its background and scene for each eye, then Fleet's surface.
       const auto tr = clock_type::now();
-      glBindFramebuffer(GL_FRAMEBUFFER, 0);
-      glViewport(0, 0, fbw, fbh);
-      glDisable(GL_SCISSOR_TEST);
-      glClearColor(0.08f, 0.09f, 0.12f, 1.0f);
-      glClearDepth(1.0);
-      glDepthMask(GL_TRUE);
-      glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-      for (const auto& e : eyes) {
-        glViewport(e.viewport[0], e.viewport[1], e.viewport[2], e.viewport[3]);
-        scene.draw(mul(e.projection, e.view));
-      }
-      renderer.render(std::span<const fleet::render::eye>(eyes));
-      glFinish();  // the frame is on screen (software GL: drawn) only once the GPU is done
+      draw_frame(eyes, fbw, fbh, true);
       const double render_ms = ms_since(tr);
       const double frame_ms = ms_since(t0);
       const double frame_cpu_ms = process_cpu_ms() - cpu0;
+      last_eyes = eyes;
+      last_fbw = fbw;
+      last_fbh = fbh;
       const bool last = o.frames != 0 && frame + 1 == o.frames;
       if (last && !o.screenshot.empty()) {
         write_screenshot(o.screenshot, fbw, fbh);
@@ -532,6 +545,22 @@ int run(const options& o) {
         std::printf("\n");
       }
     }
+    // Baselines in the same run (--frames only): the same frame with the surface hidden (the
+    // host's scene plus the external renderer's fixed cost: state, copies in and out), and the
+    // host's scene alone.
+    std::vector<double> hidden_frames, host_frames;
+    if (o.frames != 0 && !glfwWindowShouldClose(window)) {
+      actor->VisibilityOff();
+      for (int i = 0; i < 6; ++i) {
+        for (bool with_vtk : {true, false}) {
+          const auto tb = clock_type::now();
+          draw_frame(last_eyes, last_fbw, last_fbh, with_vtk);
+          if (i > 0) (with_vtk ? hidden_frames : host_frames).push_back(ms_since(tb));
+          glfwSwapBuffers(window);
+        }
+      }
+      actor->VisibilityOn();
+    }
     std::printf("fleet-host: 2 eyes of %dx%d, %s surface (%ld triangles at full resolution",
                 std::max(1, o.width / 2), o.height, st.translucent ? "translucent" : "opaque",
                 full_triangles);
@@ -540,6 +569,11 @@ int run(const options& o) {
     std::printf(
         "  frame time, surface unchanged: median %.2f ms (process cpu %.2f ms) over %zu frames\n",
         median(steady_frames), median(steady_cpu), steady_frames.size());
+    if (!hidden_frames.empty()) {
+      std::printf(
+          "  same frame, surface hidden: median %.2f ms; host scene alone: median %.2f ms\n",
+          median(hidden_frames), median(host_frames));
+    }
     if (!lowres_latency.empty()) {
       std::printf(
           "  iso change to surface on screen, low resolution: median %.2f ms (extract %.2f ms) "
