@@ -1,0 +1,101 @@
+# The external renderer: camera math (no OpenGL needed) and the headless pixel test, which opens
+# a GLFW window: under xvfb-run when it is installed (Mesa's llvmpipe gives OpenGL 4.5 core), else
+# on $DISPLAY. Without a display the pixel test exits 77, which ctest reports as skipped.
+fleet_add_test(test_render_camera SOURCES test_render_camera.cpp LIBS fleet::render)
+vtk_module_autoinit(TARGETS test_render_camera MODULES VTK::RenderingOpenGL2)
+
+add_executable(test_render_headless test_render_headless.cpp)
+target_link_libraries(test_render_headless PRIVATE
+  GTest::gtest fleet::render fleet::vtk fleet::data_gen glfw GLEW::GLEW OpenGL::GL VTK::IOImage
+  fleet_build_flags)
+vtk_module_autoinit(TARGETS test_render_headless
+  MODULES VTK::RenderingOpenGL2 VTK::IOImage VTK::RenderingCore)
+
+# The environment of the tests that open an OpenGL context. Under ASan, leak checking is off for
+# them only: Mesa's GLX driver leaks two 56-byte blocks at every exit (a plain vtkRenderWindow
+# does the same), and by then the driver is unloaded, so LSan cannot name the frames and no
+# suppression can match them. ASan's other checks stay on; the tests above keep leak checking.
+set(fleet_gl_environment "${FLEET_TEST_ENVIRONMENT}")
+if(FLEET_SANITIZER STREQUAL "address")
+  string(REPLACE "detect_leaks=1" "detect_leaks=0" fleet_gl_environment "${FLEET_TEST_ENVIRONMENT}")
+elseif(FLEET_SANITIZER STREQUAL "thread")
+  # Under TSan: the project's suppressions plus Mesa's (tsan_gl.supp explains them).
+  file(READ ${PROJECT_SOURCE_DIR}/tests/tsan.supp fleet_tsan_common)
+  file(READ ${CMAKE_CURRENT_SOURCE_DIR}/tsan_gl.supp fleet_tsan_gl)
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/tsan_gl_all.supp "${fleet_tsan_common}\n${fleet_tsan_gl}")
+  string(REPLACE "${PROJECT_SOURCE_DIR}/tests/tsan.supp" "${CMAKE_CURRENT_BINARY_DIR}/tsan_gl_all.supp"
+    fleet_gl_environment "${FLEET_TEST_ENVIRONMENT}")
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+    ${PROJECT_SOURCE_DIR}/tests/tsan.supp ${CMAKE_CURRENT_SOURCE_DIR}/tsan_gl.supp)
+endif()
+
+find_program(FLEET_XVFB_RUN xvfb-run)
+set(fleet_display_wrapper "")
+if(FLEET_XVFB_RUN)
+  set(fleet_display_wrapper ${FLEET_XVFB_RUN} -a -s "-screen 0 1024x768x24")
+endif()
+add_test(NAME render.headless
+  COMMAND ${fleet_display_wrapper} $<TARGET_FILE:test_render_headless>)
+set_tests_properties(render.headless PROPERTIES
+  SKIP_RETURN_CODE 77
+  TIMEOUT 300
+  ENVIRONMENT "FLEET_TEST_OUTPUT_DIR=${CMAKE_CURRENT_BINARY_DIR};${fleet_gl_environment}")
+
+# fleet-host: renders frames and writes a screenshot; the sweep reports the latency numbers; a
+# translucent surface read from a .vti file (written by "fleet gen"); bad input exits non-zero
+# with a clear message and writes nothing.
+if(TARGET fleet_host)
+  set(host $<TARGET_FILE:fleet_host>)
+  add_test(NAME host.screenshot
+    COMMAND ${fleet_display_wrapper} ${host} --field sphere --size 40 --frames 3 --width 320
+            --height 160 --screenshot ${CMAKE_CURRENT_BINARY_DIR}/fleet-host.png)
+  set_tests_properties(host.screenshot PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
+    ENVIRONMENT "${fleet_gl_environment}"
+    PASS_REGULAR_EXPRESSION "wrote .*fleet-host\\.png")
+  add_test(NAME host.sweep
+    COMMAND ${fleet_display_wrapper} ${host} --field tangle --size 48 --frames 8 --sweep --quiet
+            --width 320 --height 160)
+  set_tests_properties(host.sweep PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
+    ENVIRONMENT "${fleet_gl_environment}"
+    PASS_REGULAR_EXPRESSION "low resolution: median .*value held to full-resolution surface on screen: median")
+  if(TARGET fleet_cli AND TARGET fleet_io)
+    add_test(NAME host.make_vti
+      COMMAND fleet_cli gen sphere --dims 24,20,18 --type int16 -o ${CMAKE_CURRENT_BINARY_DIR}/host_input.vti)
+    set_tests_properties(host.make_vti PROPERTIES FIXTURES_SETUP fleet_host_vti)
+    add_test(NAME host.vti_translucent
+      COMMAND ${fleet_display_wrapper} ${host} --volume ${CMAKE_CURRENT_BINARY_DIR}/host_input.vti
+              --opacity 0.5 --frames 2 --width 320 --height 160
+              --screenshot ${CMAKE_CURRENT_BINARY_DIR}/fleet-host-vti.png)
+    set_tests_properties(host.vti_translucent PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
+    ENVIRONMENT "${fleet_gl_environment}"
+      FIXTURES_REQUIRED fleet_host_vti
+      PASS_REGULAR_EXPRESSION "host_input\\.vti \\(24x20x18 int16\\).*translucent surface")
+  endif()
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/not_a_volume.vti "this is not VTK XML\n")
+  # fleet_host_expect(<name> <exit status> <text in the output> <argument>...)
+  function(fleet_host_expect name status expect)
+    add_test(NAME host.error_${name}
+      COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:fleet_host> "-DARGS=${ARGN}"
+              -DEXPECT_STATUS=${status} "-DEXPECT_OUTPUT=${expect}"
+              -P ${PROJECT_SOURCE_DIR}/tests/cli/expect_exit.cmake)
+  endfunction()
+  fleet_host_expect(unknown_option 2 "unknown option '--no-such-flag'" --no-such-flag)
+  fleet_host_expect(screenshot_needs_frames 2 "--screenshot needs --frames" --screenshot x.png)
+  fleet_host_expect(screenshot_not_png 2 "must end in .png" --frames 1 --screenshot x.jpg)
+  fleet_host_expect(screenshot_missing_folder 2 "does not exist"
+    --frames 1 --screenshot ${CMAKE_CURRENT_BINARY_DIR}/no/such/x.png)
+  fleet_host_expect(bad_opacity 2 "--opacity must be in (0, 1]" --opacity 0)
+  fleet_host_expect(bad_size 2 "--size needs an integer" --size 1)
+  fleet_host_expect(unknown_field 1 "teapot" --field teapot)
+  fleet_host_expect(missing_volume 1 "no such file" --volume ${CMAKE_CURRENT_BINARY_DIR}/missing.vti)
+  fleet_host_expect(not_a_volume 1 "not a VTK XML image data"
+    --volume ${CMAKE_CURRENT_BINARY_DIR}/not_a_volume.vti)
+endif()
+
+# fleet-host's low-resolution strided view and poly data sink against vtkExtractVOI and
+# vtkFlyingEdges3D (no display needed).
+if(TARGET fleet_host_surface)
+  fleet_add_test(test_host_surface SOURCES test_host_surface.cpp
+    LIBS fleet_host_surface VTK::FiltersCore VTK::ImagingCore VTK::CommonDataModel)
+  vtk_module_autoinit(TARGETS test_host_surface MODULES VTK::FiltersCore VTK::ImagingCore)
+endif()
