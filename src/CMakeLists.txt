@@ -40,6 +40,7 @@ target_compile_definitions(fleet_core PRIVATE
   FLEET_HAVE_OPENMP=${FLEET_HAVE_OPENMP} FLEET_HAVE_TBB=${FLEET_HAVE_TBB} FLEET_HAVE_AVX2_PATH=1
   FLEET_VERSION_STRING="${PROJECT_VERSION}")
 target_link_libraries(fleet_core PRIVATE $<BUILD_INTERFACE:fleet_build_flags>)
+add_subdirectory(interactive)
 
 if(FLEET_HAVE_VTK AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/vtk/CMakeLists.txt)
   add_subdirectory(vtk)

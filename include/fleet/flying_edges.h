@@ -27,6 +27,7 @@
 // output coordinate is ever NaN. Normals whose gradient is not finite or zero are (0, 0, 0).
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -36,6 +37,8 @@
 #include "fleet/volume.h"
 
 namespace fleet {
+
+class row_minmax;
 
 /// What to extract and which arrays to produce. Defaults are vtkFlyingEdges3D's.
 struct contour_options {
@@ -53,6 +56,15 @@ struct contour_options {
   /// (several times per contour value) with the fraction of the work done, rising to 1. Returning
   /// false cancels the call, which then throws fleet::cancelled before the next pass starts.
   std::function<bool(double fraction)> progress;
+  /// Optional cancellation flag, for a caller on another thread (fleet/interactive.h's
+  /// progressive_contour uses it). Every task of every pass reads it (relaxed) before each slice
+  /// of about 16 K samples of work, so once it is set the call throws fleet::cancelled after at
+  /// most one such slice per thread, not at the end of a pass. Must outlive the call.
+  const std::atomic<bool>* cancel = nullptr;
+  /// Optional per-row value ranges of exactly this volume (row_minmax): pass 1 then skips, without
+  /// reading their samples, the rows whose range shows that every sample is on one side of the
+  /// contour value. The output is identical with and without it.
+  const row_minmax* ranges = nullptr;
 };
 
 /// Thrown when contour_options::progress asked to stop. The sink's buffers (if allocate() was
@@ -69,6 +81,38 @@ struct contour_stats {
   /// Wall time of each pass, in seconds.
   double seconds_classify = 0, seconds_count = 0, seconds_allocate = 0, seconds_generate = 0;
   double seconds_total = 0;
+  /// x-rows (summed over the contour values) that pass 1 classified from row_minmax alone,
+  /// without reading their samples.
+  std::int64_t rows_skipped = 0;
+};
+
+/// The smallest and largest sample of every x-row (j, k) of a volume (the contoured component),
+/// computed once so that re-extraction at another contour value can skip the rows that cannot
+/// hold the surface (contour_options::ranges). A NaN sample never counts as inside, so a row
+/// that holds one is never classified as all inside.
+/// Memory: two samples of the volume's type per row (a 512^3 float volume: 2 MiB).
+class row_minmax {
+public:
+  row_minmax() = default;
+  /// Reads every sample of @p volume once, in parallel on the current SMP backend. The view is
+  /// kept (not its samples): the samples must not change while this object is used with them.
+  /// @throw fleet::error for an invalid view (volume_view::validate()); std::bad_alloc.
+  explicit row_minmax(const volume_view& volume);
+  /// True when @p volume is the view this was computed for (same data, type, component, dims
+  /// and increments).
+  bool matches(const volume_view& volume) const noexcept;
+  /// Rows (dims[1] * dims[2]); 0 for a default-constructed object.
+  std::int64_t rows() const noexcept { return rows_; }
+  /// Bytes held.
+  std::size_t bytes() const noexcept { return ranges_.size(); }
+  /// Row r = k * dims[1] + j: {min, max} as two values of the volume's scalar type (a NaN-holding
+  /// float row has min = -infinity; an all-NaN row has max = -infinity).
+  const void* data() const noexcept { return ranges_.data(); }
+
+private:
+  volume_view view_{};
+  std::int64_t rows_ = 0;
+  buffer<std::byte> ranges_;
 };
 
 /// Scratch memory of the core (edge cases and per-row counts, about one byte per sample). Keeping
@@ -96,7 +140,9 @@ private:
 /// Runs on the SMP backend in force on the calling thread (fleet/smp.h).
 /// @pre volume.dims are all >= 2 (a volume one sample thick is a 2D image: use flying_edges_2d).
 /// @throw fleet::error for an invalid view (volume_view::validate()), a dimension < 2, no
-///        contour values, a non-finite contour value, or an attribute array with a bad layout;
+///        contour values, a non-finite contour value, an attribute array with a bad layout, or
+///        options.ranges computed for another view; fleet::cancelled (see options.progress and
+///        options.cancel);
 ///        whatever the sink's allocate() throws. Nothing is written to the sink on error, except
 ///        that allocate() has been called when the error comes from a later step.
 /// @param workspace scratch memory to reuse, or null for a temporary one.

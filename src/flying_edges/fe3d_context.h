@@ -54,6 +54,9 @@ struct fe3d_context {
   bool none_inside = false;
   grid_geometry geo{};
   std::vector<attribute_binding> attributes;
+  /// Per-row {min, max} (row_minmax), or null: pass 1 classifies a row from them alone when
+  /// they put every sample on one side of the threshold.
+  const T* ranges = nullptr;
 
   // Scratch.
   /// Inside flags, one bit per sample: row r's sample i is bit (i & 63) of

@@ -5,6 +5,7 @@
 #error "define FLEET_FE_ISA (the instruction set's namespace) before including this file"
 #endif
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -104,7 +105,26 @@ struct fe3d_driver {
   /// recount (all but the first) and the generation, which weighs as much as both counts.
   double done = 0, total = 1;
 
+  /// Runs body(b, e) over [begin, end) in parallel, in slices of at most @p grain items, reading
+  /// the cancellation flag before each slice: a cancelled call stops after one slice per thread,
+  /// however large the sub-ranges the backend hands out.
+  template <class Body>
+  void sliced_for(std::int64_t begin, std::int64_t end, std::int64_t grain, Body&& body) {
+    const std::atomic<bool>* cancel = opt->cancel;
+    smp::parallel_for(begin, end, grain, [&](std::int64_t b, std::int64_t e) {
+      for (std::int64_t s = b; s < e; s += grain) {
+        if (cancel && cancel->load(std::memory_order_relaxed)) throw cancelled();
+        body(s, std::min(e, s + grain));
+      }
+    });
+  }
+
+  void check_cancel() const {
+    if (opt->cancel && opt->cancel->load(std::memory_order_relaxed)) throw cancelled();
+  }
+
   void report(double units) {
+    check_cancel();
     done += units;
     if (opt->progress && !opt->progress(std::min(1.0, done / total))) throw cancelled();
   }
@@ -114,13 +134,17 @@ struct fe3d_driver {
   std::pair<std::int64_t, std::int64_t> count(double value, contour_stats& st) {
     set_threshold(c, value);
     auto t0 = clock::now();
-    smp::parallel_for(0, rows, row_grain(c.nx),
-                      [this](std::int64_t b, std::int64_t e) { pass1_classify(c, b, e); });
+    std::atomic<std::int64_t> skipped{0};
+    sliced_for(0, rows, row_grain(c.nx), [this, &skipped](std::int64_t b, std::int64_t e) {
+      if (const std::int64_t n = pass1_classify(c, b, e))
+        skipped.fetch_add(n, std::memory_order_relaxed);
+    });
+    st.rows_skipped += skipped.load();
     st.seconds_classify += seconds_since(t0);
     report(1);
     t0 = clock::now();
-    smp::parallel_for(0, cell_rows, row_grain(c.nx),
-                      [this](std::int64_t b, std::int64_t e) { pass2_count(c, b, e); });
+    sliced_for(0, cell_rows, row_grain(c.nx),
+               [this](std::int64_t b, std::int64_t e) { pass2_count(c, b, e); });
     smp::parallel_for(0, rows, 4096, [this](std::int64_t b, std::int64_t e) {
       for (std::int64_t r = b; r < e; ++r)
         c.point_base[r] = std::int64_t{c.rows[r].xpts} + c.rows[r].ypts + c.rows[r].zpts;
@@ -134,8 +158,8 @@ struct fe3d_driver {
 
   void generate(contour_stats& st) {
     const auto t0 = clock::now();
-    smp::parallel_for(0, cell_rows, row_grain(c.nx),
-                      [this](std::int64_t b, std::int64_t e) { pass4_generate(c, b, e); });
+    sliced_for(0, cell_rows, row_grain(c.nx),
+               [this](std::int64_t b, std::int64_t e) { pass4_generate(c, b, e); });
     st.seconds_generate += seconds_since(t0);
     report(2);
   }
@@ -155,6 +179,7 @@ contour_stats run_typed(const volume_view& v, const contour_options& opt, mesh_s
   const auto inc = v.effective_increments();
   for (int a = 0; a < 3; ++a) c.inc[a] = inc[a];
   c.geo = make_geometry(v);
+  if (opt.ranges) c.ranges = static_cast<const T*>(opt.ranges->data());
   d.rows = c.ny * c.nz;
   d.cell_rows = (c.ny - 1) * (c.nz - 1);
 

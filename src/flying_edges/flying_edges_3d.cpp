@@ -44,6 +44,8 @@ void check_options(const volume_view& v, const contour_options& opt) {
   if (opt.values.empty()) throw error("fleet: no contour values given");
   for (double x : opt.values)
     if (!std::isfinite(x)) throw error("fleet: contour values must be finite");
+  if (opt.ranges && !opt.ranges->matches(v))
+    throw error("fleet: contour_options::ranges were computed for another volume view");
   for (const point_array_view& a : opt.interpolate) {
     if (!a.data) throw error("fleet: attribute array '" + a.name + "' has no data");
     if (a.components < 1)

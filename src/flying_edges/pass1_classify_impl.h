@@ -57,10 +57,13 @@ inline void trim_row(const std::uint64_t* row, std::int64_t words, std::int64_t 
                                              (((row[lastsample >> 6] >> (lastsample & 63)) & 1) << 1));
 }
 
+/// Classifies rows [row_begin, row_end); returns how many of them were classified from the
+/// row ranges alone (c.ranges), without reading their samples.
 template <class T>
-void pass1_classify(fe3d_context<T>& c, std::int64_t row_begin, std::int64_t row_end) {
+std::int64_t pass1_classify(fe3d_context<T>& c, std::int64_t row_begin, std::int64_t row_end) {
   const std::int64_t nx = c.nx, edges = nx - 1;
   const std::int64_t words = (nx + 63) / 64;
+  std::int64_t skipped = 0;
   for (std::int64_t r = row_begin; r < row_end; ++r) {
     const std::int64_t j = r % c.ny, k = r / c.ny;
     std::uint64_t* row = c.inside_bits + r * c.row_words;
@@ -68,8 +71,17 @@ void pass1_classify(fe3d_context<T>& c, std::int64_t row_begin, std::int64_t row
     m.ypts = m.zpts = 0;
     m.cell_xl = m.cell_xr = 0;
     c.tri_base[r] = 0;
-    if (c.none_inside) {
+    // A row whose largest sample is below the threshold is all outside, one whose smallest
+    // sample reaches it all inside (row_minmax makes a NaN-holding row's minimum -infinity, so
+    // such a row never takes the second branch; NaN is never inside).
+    const bool all_out = c.none_inside || (c.ranges && c.ranges[2 * r + 1] < c.threshold);
+    const bool all_in = !all_out && c.ranges && c.ranges[2 * r] >= c.threshold;
+    if (all_out) {
       std::fill(row, row + c.row_words, std::uint64_t{0});
+      skipped += c.ranges != nullptr;
+    } else if (all_in) {
+      for (std::int64_t w = 0; w < words; ++w) row[w] = low_bits(nx - 64 * w);
+      ++skipped;
     } else if (c.inc[0] == 1) {
       const T* p = &c.at(0, j, k);
       for (std::int64_t w = 0; w < words; ++w)
@@ -87,6 +99,7 @@ void pass1_classify(fe3d_context<T>& c, std::int64_t row_begin, std::int64_t row
     row[words] = 0;
     trim_row(row, words, edges, m);
   }
+  return skipped;
 }
 
 }  // namespace fleet::detail::FLEET_FE_ISA

@@ -1,0 +1,226 @@
+// Interactive mode: low-resolution surfaces while the user drags an iso-value slider, the full
+// surface as soon as it is ready, and a frame budget (a VR frame lasts 11.1 ms at 90 fps).
+//
+//  - strided_view(): every k-th sample along each axis, in place (no copy): the view's increments
+//    times k, its spacing times k, the same origin and direction;
+//  - volume_pyramid: box-averaged levels (the mean of each k0 x k1 x k2 block), built once per
+//    volume on first use and kept;
+//  - progressive_contour: request(value) returns the low-resolution surface at once and computes
+//    the full one on a background thread; a newer request cancels older work within a slice of
+//    work (contour_options::cancel); poll() hands over only the newest request's full surface;
+//  - frame budget: progressive_contour picks the finest factor whose predicted time (a cost model
+//    measured on this machine) fits the budget, and says which one it used.
+//
+// Re-extraction when only the value changes is fast: every level carries a row_minmax
+// (fleet/flying_edges.h), so pass 1 skips the rows that cannot hold the new surface, and the
+// scratch memory and output meshes are reused.
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <thread>
+#include <vector>
+
+#include "fleet/flying_edges.h"
+#include "fleet/mesh.h"
+#include "fleet/smp.h"
+#include "fleet/volume.h"
+
+namespace fleet {
+
+/// Downsampling factors along x, y, z; each >= 1 ({1, 1, 1} is full resolution).
+using sample_rate = std::array<int, 3>;
+
+/// Samples per axis of a volume of @p dims downsampled by @p rate in strided mode:
+/// (n - 1) / k + 1, i.e. fine samples 0, k, 2k, ... up to the last that fits. When k does not
+/// divide n - 1, the last partial coarse cell (fewer than k fine cells) is left out, so the
+/// coarse bounds lie inside the fine ones and fall short of them by less than one coarse cell.
+/// That is what vtkExtractVOI does with a sample rate (IncludeBoundary off).
+/// @throw fleet::error if a factor is < 1 or a dimension < 1.
+std::array<std::int64_t, 3> strided_dims(const std::array<std::int64_t, 3>& dims, sample_rate rate);
+
+/// Samples per axis of the box-averaged level: n / k (whole blocks only; the partial block at the
+/// end is left out, so the coarse bounds fall short of the fine ones by less than one coarse cell
+/// at each end).
+/// @throw fleet::error if a factor is < 1 or a dimension < 1.
+std::array<std::int64_t, 3> averaged_dims(const std::array<std::int64_t, 3>& dims, sample_rate rate);
+
+/// Every k-th sample of @p volume along each axis, without copying: dims strided_dims(), the
+/// increments times k, the spacing times k, the same data pointer, direction, type and
+/// component. Its extent_begin is 0 and its origin is the world position of the first sample
+/// (origin + direction * spacing * extent_begin: for the default extent_begin of 0 the origin is
+/// unchanged), so every coarse sample lies exactly where its fine sample does. Contouring it gives,
+/// triangle for triangle, the surface of the volume that vtkExtractVOI with this sample rate
+/// produces.
+/// @throw fleet::error for an invalid view (volume_view::validate()) or a factor < 1.
+volume_view strided_view(const volume_view& volume, sample_rate rate);
+
+/// How a low-resolution level is made.
+enum class downsample_mode {
+  strided,   ///< every k-th sample, in place (no memory, no preprocessing)
+  averaged,  ///< mean of each k-block (volume_pyramid: smoother, costs memory and a build)
+};
+
+/// Box-averaged levels of one volume, built on first use and kept. Level k holds, at coarse
+/// sample (I, J, K), the mean of the fine samples [I k0, I k0 + k0) x [J k1, ...) x [K k2, ...):
+/// summed in double in x-fastest order, divided by k0 k1 k2, stored as float64 for a float64
+/// volume and as float32 for every other type. The mean of a block represents the block's
+/// centre, so the level's origin is moved by (k - 1) / 2 fine spacings along each axis (through
+/// the direction matrix): the surface lies where the averaged data put it, not shifted by half a
+/// block. Spacing is times k, direction unchanged. NaN samples make their block's mean NaN.
+///
+/// Threading: level() may be called from several threads; a level is built once (by the first
+/// caller, in parallel on its SMP backend) and the views it returns stay valid for the life of
+/// the pyramid.
+class volume_pyramid {
+public:
+  /// Keeps @p volume (the view, not a copy of its samples: they must outlive the pyramid and
+  /// not change). Builds nothing yet.
+  /// @throw fleet::error for an invalid view.
+  explicit volume_pyramid(const volume_view& volume);
+  ~volume_pyramid();
+  volume_pyramid(const volume_pyramid&) = delete;
+  volume_pyramid& operator=(const volume_pyramid&) = delete;
+
+  /// The full-resolution view given to the constructor.
+  const volume_view& full() const noexcept { return full_; }
+  /// The averaged level for @p rate ({1, 1, 1}: full()); built on the first call for that rate.
+  /// @throw fleet::error if a factor is < 1 or averaged_dims() has an axis < 2 (nothing to
+  ///        contour); std::bad_alloc.
+  volume_view level(sample_rate rate);
+  /// Bytes held by the built levels.
+  std::size_t bytes() const;
+
+private:
+  struct stored_level;
+  volume_view full_;
+  mutable std::mutex mutex_;
+  std::vector<std::unique_ptr<stored_level>> levels_;
+};
+
+/// Options of a progressive_contour session.
+struct interactive_options {
+  downsample_mode mode = downsample_mode::strided;
+  /// The factor of the immediate surface when frame_budget is 0.
+  sample_rate preview_rate{4, 4, 4};
+  /// Seconds for the immediate surface (e.g. 0.0111). When > 0 the session picks, for each
+  /// request, the finest uniform factor among 1, 2, 4, 8 (and further powers of two while the
+  /// level keeps at least 2 samples per axis) whose predicted time fits; the coarsest when none
+  /// fits. The prediction is  c + a * samples + b * triangles, fitted from extractions timed on
+  /// this machine (two calibration extractions at the coarsest factors on the first request,
+  /// then every extraction the session runs).
+  double frame_budget = 0.0;
+  /// Compute the full-resolution surface on the background thread after each request (when the
+  /// immediate surface was not already full resolution).
+  bool refine = true;
+  bool compute_normals = true;
+  bool compute_gradients = false;
+  bool compute_scalars = false;
+  /// Per-row min/max metadata on every level (computed once per level), so that pass 1 skips
+  /// rows that cannot hold the surface.
+  bool skip_rows = true;
+};
+
+/// One surface delivered by a progressive_contour.
+struct interactive_result {
+  /// The request it answers: 1 for the first request(), then 2, 3, ...
+  std::uint64_t generation = 0;
+  double value = 0.0;
+  /// The factor used ({1, 1, 1} for full resolution).
+  sample_rate rate{1, 1, 1};
+  bool full_resolution() const noexcept { return rate[0] == 1 && rate[1] == 1 && rate[2] == 1; }
+  /// The factor's predicted seconds (0 when no budget was set) and what it took.
+  double predicted_seconds = 0.0;
+  contour_stats stats;
+  /// The surface, in the full volume's world coordinates. The session reuses a mesh's memory
+  /// for a later result once every copy of this pointer is gone.
+  std::shared_ptr<const triangle_mesh> mesh;
+};
+
+/// A progressive, cancellable extraction session over one volume (core API, no VTK).
+///
+/// request(v) extracts the low-resolution surface on the calling thread and returns it; the
+/// full-resolution surface of v is then computed on the session's own background thread and
+/// handed over by poll() or wait(). A newer request cancels the older background work (it stops
+/// within one slice of about 16 K samples per thread, see contour_options::cancel) and its result
+/// is never delivered: after request() returned generation g, poll() and wait() return nothing
+/// older than g, so results reach the caller in request order.
+///
+/// Threading: request(), poll() and wait() may be called from any thread (they are serialized);
+/// the background thread uses the SMP backend and thread count in force on the thread that
+/// called request(), as the immediate extraction does. The destructor cancels the background
+/// work and joins the thread.
+class progressive_contour {
+public:
+  /// Computes the row metadata (and, in averaged mode, the pyramid levels) the session needs: a
+  /// read of the volume per level. The samples must outlive the session and not change.
+  /// @throw fleet::error for an invalid view, a dimension < 2, or a preview factor < 1 or one
+  ///        that leaves an axis with fewer than 2 samples.
+  explicit progressive_contour(const volume_view& volume, interactive_options options = {});
+  ~progressive_contour();
+  progressive_contour(const progressive_contour&) = delete;
+  progressive_contour& operator=(const progressive_contour&) = delete;
+
+  /// Extracts the surface at @p value at the preview factor (or the one the frame budget
+  /// picks) and returns it; schedules the full-resolution surface (options.refine) and cancels
+  /// the previous request's background work.
+  /// @throw fleet::error for a non-finite value; what flying_edges_3d throws.
+  interactive_result request(double value);
+  /// The newest request's full-resolution result, if it is ready and was not taken yet.
+  std::optional<interactive_result> poll();
+  /// Waits up to @p timeout_seconds for the newest request's full-resolution result; returns
+  /// it (once), or nothing when the time ran out or nothing is scheduled. A failure of the
+  /// background extraction (other than cancellation) is rethrown here.
+  std::optional<interactive_result> wait(double timeout_seconds);
+
+  /// Background extractions that a newer request cancelled before they finished.
+  std::uint64_t cancelled_count() const noexcept { return cancelled_.load(); }
+  /// Seconds from a cancellation request to the background thread's stop, the largest seen.
+  double max_cancel_latency() const noexcept;
+  /// The factor the frame budget would pick now for @p budget_seconds among the levels the
+  /// session holds (calibrating on the first call if needed, at @p value), and its predicted
+  /// time. @throw fleet::error for a non-finite value.
+  std::pair<sample_rate, double> choose_rate(double budget_seconds, double value);
+
+private:
+  struct level;
+  struct job;
+  struct mesh_pool;
+  level& level_for(sample_rate rate);
+  void worker_main();
+  void calibrate(double value);
+  std::pair<sample_rate, double> pick_rate(double budget_seconds, double value);
+  double predict(const level& l) const;
+  void learn(const level& l, const contour_stats& st);
+
+  volume_view full_;
+  interactive_options opt_;
+  std::unique_ptr<volume_pyramid> pyramid_;
+  std::vector<std::unique_ptr<level>> levels_;  // all built by the constructor
+  const level* full_level_ = nullptr;
+  std::shared_ptr<mesh_pool> preview_pool_, full_pool_;
+
+  std::mutex request_mutex_;  // serializes request() (the preview levels' workspaces)
+  // Cost model: seconds = c + a * samples + b * triangles.
+  double cost_c_ = 0, cost_a_ = 0, cost_b_ = 0;
+  double tri_density_ = 0;  // triangles of the last extraction times its factor squared
+  bool calibrated_ = false;
+
+  mutable std::mutex mutex_;  // guards everything below
+  std::condition_variable wake_, done_;
+  std::uint64_t generation_ = 0;
+  std::shared_ptr<job> pending_, running_;
+  std::optional<interactive_result> ready_;
+  std::exception_ptr failure_;
+  bool stop_ = false;
+  double max_cancel_latency_ = 0;
+  std::atomic<std::uint64_t> cancelled_{0};
+  std::thread worker_;
+};
+
+}  // namespace fleet

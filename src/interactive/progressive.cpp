@@ -1,0 +1,346 @@
+// progressive_contour: the immediate low-resolution surface, the full surface on a background
+// thread, cancellation of stale work, and the frame-budget cost model.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <string>
+
+#include "fleet/interactive.h"
+
+namespace fleet {
+namespace {
+
+using clock = std::chrono::steady_clock;
+
+double seconds_between(clock::time_point a, clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+/// The geometric mean factor: triangles scale with its square (a surface), samples with its cube.
+double mean_factor(sample_rate r) { return std::cbrt(double(r[0]) * r[1] * r[2]); }
+
+}  // namespace
+
+/// One resolution of the volume, with its metadata and the scratch of the immediate extraction.
+struct progressive_contour::level {
+  sample_rate rate{1, 1, 1};
+  volume_view view{};
+  row_minmax ranges;
+  contour_workspace workspace;  // used by request() only (the worker has its own)
+  std::int64_t samples = 0;
+};
+
+/// A background extraction: its request and its cancellation flag.
+struct progressive_contour::job {
+  std::uint64_t generation = 0;
+  double value = 0;
+  smp::Backend backend = smp::Backend::sequential;
+  int threads = 0;
+  std::atomic<bool> cancel{false};
+  clock::time_point cancel_time{};  // guarded by the session's mutex_
+};
+
+/// Meshes whose memory is reused once the caller drops every copy of a result: the shared
+/// pointer's deleter hands the mesh back here (under the pool's lock, so a later writer is
+/// ordered after the last reader). The pool outlives the session while results are held.
+struct progressive_contour::mesh_pool : std::enable_shared_from_this<mesh_pool> {
+  std::mutex m;
+  std::vector<std::unique_ptr<triangle_mesh>> spare;
+
+  std::unique_ptr<triangle_mesh> take() {
+    std::lock_guard lock(m);
+    if (spare.empty()) return std::make_unique<triangle_mesh>();
+    auto p = std::move(spare.back());
+    spare.pop_back();
+    return p;
+  }
+  void give_back(std::unique_ptr<triangle_mesh> p) {
+    std::lock_guard lock(m);
+    if (spare.size() < 2) spare.push_back(std::move(p));  // at most two spare meshes kept
+  }
+  std::shared_ptr<const triangle_mesh> share(std::unique_ptr<triangle_mesh> p) {
+    std::shared_ptr<mesh_pool> self = shared_from_this();
+    return std::shared_ptr<const triangle_mesh>(p.release(), [self](const triangle_mesh* q) {
+      self->give_back(std::unique_ptr<triangle_mesh>(const_cast<triangle_mesh*>(q)));
+    });
+  }
+};
+
+progressive_contour::progressive_contour(const volume_view& volume, interactive_options options)
+    : full_(volume), opt_(options) {
+  volume.validate();
+  for (int a = 0; a < 3; ++a)
+    if (volume.dims[a] < 2)
+      throw error("fleet: progressive_contour needs at least 2 samples along every axis");
+  if (!(opt_.frame_budget >= 0.0) || !std::isfinite(opt_.frame_budget))
+    throw error("fleet: frame_budget must be a finite number of seconds >= 0");
+  if (opt_.mode == downsample_mode::averaged) pyramid_ = std::make_unique<volume_pyramid>(volume);
+  preview_pool_ = std::make_shared<mesh_pool>();
+  full_pool_ = std::make_shared<mesh_pool>();
+  full_level_ = &level_for({1, 1, 1});
+  level_for(opt_.preview_rate);  // checks it
+  if (opt_.frame_budget > 0)
+    for (int k = 2; k <= 8; k *= 2) {
+      const auto d = opt_.mode == downsample_mode::strided ? strided_dims(full_.dims, {k, k, k})
+                                                           : averaged_dims(full_.dims, {k, k, k});
+      if (std::min({d[0], d[1], d[2]}) >= 2) level_for({k, k, k});
+    }
+  worker_ = std::thread([this] { worker_main(); });
+}
+
+progressive_contour::~progressive_contour() {
+  {
+    std::lock_guard lock(mutex_);
+    stop_ = true;
+    pending_.reset();
+    if (running_) running_->cancel.store(true);
+  }
+  wake_.notify_all();
+  worker_.join();
+}
+
+progressive_contour::level& progressive_contour::level_for(sample_rate rate) {
+  for (auto& l : levels_)
+    if (l->rate == rate) return *l;
+  auto l = std::make_unique<level>();
+  l->rate = rate;
+  if (rate == sample_rate{1, 1, 1})
+    l->view = full_;
+  else if (opt_.mode == downsample_mode::strided)
+    l->view = strided_view(full_, rate);
+  else
+    l->view = pyramid_->level(rate);
+  for (int a = 0; a < 3; ++a)
+    if (l->view.dims[a] < 2)
+      throw error("fleet: sample rate " + std::to_string(rate[a]) + " leaves axis " +
+                  std::to_string(a) + " with fewer than 2 samples");
+  if (opt_.skip_rows) l->ranges = row_minmax(l->view);
+  l->samples = l->view.sample_count();
+  levels_.push_back(std::move(l));
+  return *levels_.back();
+}
+
+double progressive_contour::predict(const level& l) const {
+  // Triangles at this level from the last measured density (triangles times factor^2).
+  const double k = mean_factor(l.rate);
+  return cost_c_ + cost_a_ * double(l.samples) + cost_b_ * (tri_density_ / (k * k));
+}
+
+void progressive_contour::learn(const level& l, const contour_stats& st) {
+  const double k = mean_factor(l.rate);
+  tri_density_ = double(st.cells) * k * k;
+  const double t = st.seconds_total;
+  // Per-triangle cost from the generation pass, where there are enough triangles to time.
+  if (st.cells >= 20000)
+    cost_b_ = 0.5 * cost_b_ + 0.5 * (st.seconds_generate + st.seconds_allocate) / double(st.cells);
+  // Per-sample cost from the rest, on levels large enough that the fixed cost does not dominate.
+  if (l.samples >= (1 << 20)) {
+    const double a = std::max(0.0, (t - cost_c_ - cost_b_ * double(st.cells)) / double(l.samples));
+    cost_a_ = 0.5 * cost_a_ + 0.5 * a;
+  }
+}
+
+void progressive_contour::calibrate(double value) {
+  // Time the two coarsest levels (cheap: 1/512 and 1/64 of the volume at k = 8 and 4), each
+  // twice, keeping the faster: a fixed cost c and a per-sample cost a from the two, a per-triangle
+  // cost b from the generation pass.
+  std::vector<level*> order;
+  for (auto& l : levels_)
+    if (l->rate[0] == l->rate[1] && l->rate[1] == l->rate[2]) order.push_back(l.get());
+  std::sort(order.begin(), order.end(),
+            [](const level* x, const level* y) { return x->samples < y->samples; });
+  contour_options o;
+  o.values = {value};
+  o.compute_normals = opt_.compute_normals;
+  o.compute_gradients = opt_.compute_gradients;
+  o.compute_scalars = opt_.compute_scalars;
+  auto time_level = [&](level& l, contour_stats& best) {
+    o.ranges = opt_.skip_rows ? &l.ranges : nullptr;
+    auto mesh = preview_pool_->take();
+    for (int rep = 0; rep < 2; ++rep) {
+      const contour_stats st = flying_edges_3d(l.view, o, *mesh, &l.workspace);
+      if (rep == 0 || st.seconds_total < best.seconds_total) best = st;
+    }
+    preview_pool_->give_back(std::move(mesh));
+  };
+  contour_stats s0, s1;
+  level& l0 = *order[0];
+  time_level(l0, s0);
+  if (order.size() < 2) {
+    cost_c_ = 0;
+    cost_a_ = s0.seconds_total / double(l0.samples);
+    cost_b_ = 0;
+  } else {
+    level& l1 = *order[1];
+    time_level(l1, s1);
+    cost_b_ = s1.cells > 0 ? (s1.seconds_generate + s1.seconds_allocate) / double(s1.cells) : 0.0;
+    const double r0 = std::max(0.0, s0.seconds_total - cost_b_ * double(s0.cells));
+    const double r1 = std::max(0.0, s1.seconds_total - cost_b_ * double(s1.cells));
+    cost_a_ = std::max(0.0, (r1 - r0) / double(l1.samples - l0.samples));
+    if (cost_a_ == 0.0) cost_a_ = r1 / double(l1.samples);
+    cost_c_ = std::max(0.0, r0 - cost_a_ * double(l0.samples));
+    tri_density_ = double(s1.cells) * mean_factor(l1.rate) * mean_factor(l1.rate);
+  }
+  calibrated_ = true;
+}
+
+std::pair<sample_rate, double> progressive_contour::choose_rate(double budget, double value) {
+  if (!std::isfinite(value)) throw error("fleet: contour values must be finite");
+  std::lock_guard serial(request_mutex_);
+  return pick_rate(budget, value);
+}
+
+std::pair<sample_rate, double> progressive_contour::pick_rate(double budget, double value) {
+  if (!calibrated_) calibrate(value);
+  // Finest first: the full level, then k = 2, 4, 8.
+  const level* best = nullptr;
+  const level* coarsest = nullptr;
+  for (const auto& l : levels_) {
+    if (l->rate[0] != l->rate[1] || l->rate[1] != l->rate[2]) continue;
+    if (!coarsest || l->samples < coarsest->samples) coarsest = l.get();
+    if (predict(*l) <= budget && (!best || l->samples > best->samples)) best = l.get();
+  }
+  if (!best) best = coarsest;
+  return {best->rate, predict(*best)};
+}
+
+interactive_result progressive_contour::request(double value) {
+  if (!std::isfinite(value)) throw error("fleet: contour values must be finite");
+  std::lock_guard serial(request_mutex_);
+  std::uint64_t gen;
+  {
+    std::lock_guard lock(mutex_);
+    gen = ++generation_;
+    ready_.reset();
+    failure_ = nullptr;
+    pending_.reset();
+    if (running_ && !running_->cancel.load()) {
+      running_->cancel_time = clock::now();
+      running_->cancel.store(true);
+    }
+  }
+
+  interactive_result res;
+  res.generation = gen;
+  res.value = value;
+  level* l = nullptr;
+  if (opt_.frame_budget > 0) {
+    const auto [rate, predicted] = pick_rate(opt_.frame_budget, value);
+    l = &level_for(rate);
+    res.predicted_seconds = predicted;
+  } else {
+    l = &level_for(opt_.preview_rate);
+  }
+  res.rate = l->rate;
+  contour_options o;
+  o.values = {value};
+  o.compute_normals = opt_.compute_normals;
+  o.compute_gradients = opt_.compute_gradients;
+  o.compute_scalars = opt_.compute_scalars;
+  o.ranges = opt_.skip_rows ? &l->ranges : nullptr;
+  auto mesh = preview_pool_->take();
+  try {
+    res.stats = flying_edges_3d(l->view, o, *mesh, &l->workspace);
+  } catch (...) {
+    preview_pool_->give_back(std::move(mesh));
+    throw;
+  }
+  res.mesh = preview_pool_->share(std::move(mesh));
+  learn(*l, res.stats);
+
+  if (opt_.refine && !res.full_resolution()) {
+    auto j = std::make_shared<job>();
+    j->generation = gen;
+    j->value = value;
+    j->backend = smp::current_backend();
+    j->threads = smp::configured_threads();
+    {
+      std::lock_guard lock(mutex_);
+      pending_ = std::move(j);
+    }
+    wake_.notify_one();
+  }
+  return res;
+}
+
+void progressive_contour::worker_main() {
+  contour_workspace ws;  // the background extraction's own scratch
+  const level& full = *full_level_;
+  for (;;) {
+    std::shared_ptr<job> j;
+    {
+      std::unique_lock lock(mutex_);
+      wake_.wait(lock, [this] { return stop_ || pending_; });
+      if (stop_) return;
+      j = std::move(pending_);
+      running_ = j;
+    }
+    contour_options o;
+    o.values = {j->value};
+    o.compute_normals = opt_.compute_normals;
+    o.compute_gradients = opt_.compute_gradients;
+    o.compute_scalars = opt_.compute_scalars;
+    o.ranges = opt_.skip_rows ? &full.ranges : nullptr;
+    o.cancel = &j->cancel;
+    auto mesh = full_pool_->take();
+    try {
+      smp::scoped_backend scope(j->backend, j->threads);
+      interactive_result res;
+      res.generation = j->generation;
+      res.value = j->value;
+      res.rate = {1, 1, 1};
+      res.stats = flying_edges_3d(full.view, o, *mesh, &ws);
+      res.mesh = full_pool_->share(std::move(mesh));
+      std::lock_guard lock(mutex_);
+      running_.reset();
+      if (j->generation == generation_ && !j->cancel.load()) {
+        ready_ = std::move(res);
+      } else {
+        cancelled_.fetch_add(1);  // finished, but a newer request came first: never delivered
+      }
+      done_.notify_all();
+    } catch (const cancelled&) {
+      if (mesh) full_pool_->give_back(std::move(mesh));
+      std::lock_guard lock(mutex_);
+      running_.reset();
+      cancelled_.fetch_add(1);
+      max_cancel_latency_ =
+          std::max(max_cancel_latency_, seconds_between(j->cancel_time, clock::now()));
+      done_.notify_all();
+    } catch (...) {
+      if (mesh) full_pool_->give_back(std::move(mesh));
+      std::lock_guard lock(mutex_);
+      running_.reset();
+      if (j->generation == generation_) failure_ = std::current_exception();
+      done_.notify_all();
+    }
+  }
+}
+
+std::optional<interactive_result> progressive_contour::poll() {
+  std::lock_guard lock(mutex_);
+  if (failure_) std::rethrow_exception(std::exchange(failure_, nullptr));
+  std::optional<interactive_result> out = std::move(ready_);
+  ready_.reset();
+  return out;
+}
+
+std::optional<interactive_result> progressive_contour::wait(double timeout_seconds) {
+  std::unique_lock lock(mutex_);
+  auto scheduled = [this] {
+    return pending_ || (running_ && running_->generation == generation_);
+  };
+  done_.wait_for(lock, std::chrono::duration<double>(std::max(0.0, timeout_seconds)),
+                 [&] { return ready_ || failure_ || !scheduled(); });
+  if (failure_) std::rethrow_exception(std::exchange(failure_, nullptr));
+  std::optional<interactive_result> out = std::move(ready_);
+  ready_.reset();
+  return out;
+}
+
+double progressive_contour::max_cancel_latency() const noexcept {
+  std::lock_guard lock(mutex_);
+  return max_cancel_latency_;
+}
+
+}  // namespace fleet
