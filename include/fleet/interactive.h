@@ -178,9 +178,11 @@ public:
   /// background extraction (other than cancellation) is rethrown here.
   std::optional<interactive_result> wait(double timeout_seconds);
 
-  /// Background extractions that a newer request cancelled before they finished.
+  /// Background extractions that a newer request dropped (not started yet) or cancelled
+  /// (running, or finished but not yet handed over).
   std::uint64_t cancelled_count() const noexcept { return cancelled_.load(); }
-  /// Seconds from a cancellation request to the background thread's stop, the largest seen.
+  /// Seconds from a request that cancelled a running background extraction to that
+  /// extraction's stop, the largest seen (0 when none was ever cancelled while running).
   double max_cancel_latency() const noexcept;
   /// The factor the frame budget would pick now for @p budget_seconds among the levels the
   /// session holds (calibrating on the first call if needed, at @p value), and its predicted

@@ -213,7 +213,10 @@ interactive_result progressive_contour::request(double value) {
     gen = ++generation_;
     ready_.reset();
     failure_ = nullptr;
-    pending_.reset();
+    if (pending_) {
+      pending_.reset();  // never started: dropped
+      cancelled_.fetch_add(1);
+    }
     if (running_ && !running_->cancel.load()) {
       running_->cancel_time = clock::now();
       running_->cancel.store(true);

@@ -1,0 +1,480 @@
+// Interactive mode, checked against independent references: the strided surface against the
+// surface of an explicitly copied every-k-th-sample volume, the averaged one against an
+// explicitly averaged volume (both built here with plain loops), row skipping against the same
+// call without metadata (which reads every sample), and the progressive session's results
+// against direct calls. Cancellation, ordering and backends are tested here too; this file runs
+// in the thread-sanitizer build.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <thread>
+#include <vector>
+
+#include "fleet/data_gen.h"
+#include "fleet/flying_edges.h"
+#include "fleet/interactive.h"
+#include "fleet/smp.h"
+
+namespace {
+
+using fleet::contour_options;
+using fleet::sample_rate;
+using fleet::scalar_type;
+using fleet::triangle_mesh;
+using fleet::volume_view;
+namespace dg = fleet::data_gen;
+
+dg::volume field(dg::field_kind kind, std::array<std::int64_t, 3> dims,
+                 scalar_type type = scalar_type::float32) {
+  dg::field_params p;
+  p.kind = kind;
+  p.dims = dims;
+  p.type = type;
+  p.periods = 3;
+  p.spacing = {0.5, 0.75, 1.25};
+  p.origin = {-3.0, 2.0, 0.5};
+  return dg::make_field(p);
+}
+
+double iso_of(dg::field_kind kind, const dg::volume& v) {
+  dg::field_params p;
+  p.kind = kind;
+  p.dims = v.dims();
+  p.type = v.type();
+  p.periods = 3;
+  p.spacing = v.spacing();
+  return dg::suggested_iso_value(p);
+}
+
+/// Every array of two meshes equal, bit for bit.
+void expect_same_mesh(const triangle_mesh& a, const triangle_mesh& b, const char* what) {
+  ASSERT_EQ(a.point_count(), b.point_count()) << what;
+  ASSERT_EQ(a.cell_count(), b.cell_count()) << what;
+  const std::size_t np = static_cast<std::size_t>(3 * a.point_count());
+  EXPECT_EQ(0, std::memcmp(a.points.data(), b.points.data(), np * sizeof(float))) << what;
+  if (a.layout.normals && b.layout.normals) {
+    EXPECT_EQ(0, std::memcmp(a.normals.data(), b.normals.data(), np * sizeof(float))) << what;
+  }
+  for (std::int64_t c = 0; c < a.cell_count(); ++c)
+    for (int v = 0; v < 3; ++v)
+      ASSERT_EQ(a.cell_vertex(c, v), b.cell_vertex(c, v)) << what << " cell " << c;
+}
+
+triangle_mesh extract(const volume_view& v, double value, const fleet::row_minmax* ranges = nullptr,
+                      fleet::contour_stats* stats = nullptr) {
+  contour_options o;
+  o.values = {value};
+  o.ranges = ranges;
+  triangle_mesh m;
+  const auto st = fleet::flying_edges_3d(v, o, m);
+  if (stats) *stats = st;
+  return m;
+}
+
+/// A contiguous copy of samples 0, k, 2k, ... of a float volume (plain loops, no Fleet code).
+struct copied_volume {
+  std::vector<float> samples;
+  volume_view view;
+};
+
+copied_volume copy_every_kth(const dg::volume& v, sample_rate r) {
+  copied_volume out;
+  const auto d = v.dims();
+  std::array<std::int64_t, 3> n{};
+  for (int a = 0; a < 3; ++a) {
+    n[a] = 0;
+    for (std::int64_t i = 0; i < d[a]; i += r[a]) ++n[a];
+  }
+  const float* s = v.data_as<float>();
+  for (std::int64_t k = 0; k < n[2]; ++k)
+    for (std::int64_t j = 0; j < n[1]; ++j)
+      for (std::int64_t i = 0; i < n[0]; ++i)
+        out.samples.push_back(s[v.index(i * r[0], j * r[1], k * r[2])]);
+  out.view.data = out.samples.data();
+  out.view.type = scalar_type::float32;
+  out.view.dims = n;
+  for (int a = 0; a < 3; ++a) {
+    out.view.spacing[a] = v.spacing()[a] * r[a];
+    out.view.origin[a] = v.origin()[a] + v.spacing()[a] * double(v.extent_begin()[a]);
+  }
+  return out;
+}
+
+TEST(StridedView, DimsAndGeometry) {
+  EXPECT_EQ((std::array<std::int64_t, 3>{128, 64, 33}),
+            fleet::strided_dims({255, 255, 257}, {2, 4, 8}));
+  EXPECT_EQ((std::array<std::int64_t, 3>{127, 63, 32}),
+            fleet::averaged_dims({255, 255, 257}, {2, 4, 8}));
+  EXPECT_THROW(fleet::strided_dims({10, 10, 10}, {0, 1, 1}), fleet::error);
+  const dg::volume v = field(dg::field_kind::sphere, {21, 22, 23});
+  const volume_view s = fleet::strided_view(v.view(), {2, 3, 4});
+  EXPECT_EQ(s.data, v.view().data);  // no copy
+  EXPECT_EQ((std::array<std::int64_t, 3>{11, 8, 6}), s.dims);
+  EXPECT_EQ((std::array<std::int64_t, 3>{2, 3 * 21, 4 * 21 * 22}), s.increments);
+  EXPECT_DOUBLE_EQ(1.0, s.spacing[0]);
+  EXPECT_DOUBLE_EQ(2.25, s.spacing[1]);
+  EXPECT_DOUBLE_EQ(5.0, s.spacing[2]);
+  EXPECT_EQ(v.view().origin, s.origin);
+}
+
+TEST(StridedView, EqualsExtractionOfCopiedSubsample) {
+  // Sizes that k does not divide (the last partial cell) and per-axis factors.
+  const sample_rate rates[] = {{2, 2, 2}, {4, 4, 4}, {8, 8, 8}, {3, 1, 2}, {1, 5, 2}};
+  for (auto kind : {dg::field_kind::sphere, dg::field_kind::gyroid, dg::field_kind::tangle,
+                    dg::field_kind::noise}) {
+    const dg::volume v = field(kind, {45, 38, 41});
+    const double iso = iso_of(kind, v);
+    const triangle_mesh full = extract(v.view(), iso);
+    for (const sample_rate& r : rates) {
+      SCOPED_TRACE(std::string(dg::field_kind_name(kind)) + " rate " + std::to_string(r[0]) +
+                   "," + std::to_string(r[1]) + "," + std::to_string(r[2]));
+      const copied_volume ref = copy_every_kth(v, r);
+      const triangle_mesh expected = extract(ref.view, iso);
+      const triangle_mesh got = extract(fleet::strided_view(v.view(), r), iso);
+      expect_same_mesh(expected, got, "strided vs copied");
+      // The low-resolution bounds lie within one coarse cell of the full ones.
+      if (got.point_count() == 0 || full.point_count() == 0) continue;
+      for (int a = 0; a < 3; ++a) {
+        double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
+        for (int m = 0; m < 2; ++m) {
+          const triangle_mesh& mm = m ? got : full;
+          for (std::int64_t p = 0; p < mm.point_count(); ++p) {
+            lo[m] = std::min(lo[m], double(mm.points[3 * p + a]));
+            hi[m] = std::max(hi[m], double(mm.points[3 * p + a]));
+          }
+        }
+        const double cell = v.spacing()[a] * r[a];
+        EXPECT_LE(std::abs(lo[0] - lo[1]), cell + 1e-4) << "axis " << a;
+        EXPECT_LE(std::abs(hi[0] - hi[1]), cell + 1e-4) << "axis " << a;
+      }
+    }
+  }
+}
+
+TEST(StridedView, StridedInputAndExtentStart) {
+  // A two-component volume whose extent starts at (-3, 5, 2): the strided view of component 1
+  // equals the copied subsample placed at the first sample.
+  dg::field_params p;
+  p.kind = dg::field_kind::tangle;
+  p.dims = {30, 31, 29};
+  p.extent_begin = std::array<std::int64_t, 3>{-3, 5, 2};
+  const dg::volume v = dg::make_field(p);
+  std::vector<float> two(static_cast<std::size_t>(2 * v.sample_count()));
+  for (std::int64_t n = 0; n < v.sample_count(); ++n) {
+    two[2 * n] = 1e6f;
+    two[2 * n + 1] = v.data_as<float>()[n];
+  }
+  volume_view vv = v.view();
+  vv.data = two.data();
+  vv.components = 2;
+  vv.component = 1;
+  const sample_rate r{3, 2, 4};
+  const copied_volume ref = copy_every_kth(v, r);
+  expect_same_mesh(extract(ref.view, 0.0), extract(fleet::strided_view(vv, r), 0.0),
+                   "two-component strided");
+}
+
+/// The block means, summed in double in x-fastest order (dz, dy, dx), as float; centred.
+copied_volume average_blocks(const dg::volume& v, sample_rate r) {
+  copied_volume out;
+  const auto d = v.dims();
+  const std::array<std::int64_t, 3> n{d[0] / r[0], d[1] / r[1], d[2] / r[2]};
+  for (std::int64_t K = 0; K < n[2]; ++K)
+    for (std::int64_t J = 0; J < n[1]; ++J)
+      for (std::int64_t I = 0; I < n[0]; ++I) {
+        double sum = 0;
+        for (int dz = 0; dz < r[2]; ++dz)
+          for (int dy = 0; dy < r[1]; ++dy)
+            for (int dx = 0; dx < r[0]; ++dx)
+              sum += v.value(I * r[0] + dx, J * r[1] + dy, K * r[2] + dz);
+        out.samples.push_back(static_cast<float>(sum * (1.0 / (double(r[0]) * r[1] * r[2]))));
+      }
+  out.view.data = out.samples.data();
+  out.view.type = scalar_type::float32;
+  out.view.dims = n;
+  for (int a = 0; a < 3; ++a) {
+    out.view.spacing[a] = v.spacing()[a] * r[a];
+    out.view.origin[a] =
+        v.origin()[a] + v.spacing()[a] * (double(v.extent_begin()[a]) + 0.5 * (r[a] - 1));
+  }
+  return out;
+}
+
+TEST(VolumePyramid, EqualsExtractionOfAveragedVolume) {
+  for (auto type : {scalar_type::float32, scalar_type::int16, scalar_type::uint8}) {
+    const dg::volume v = field(dg::field_kind::gyroid, {43, 40, 37}, type);
+    fleet::volume_pyramid pyr(v.view());
+    for (const sample_rate& r : {sample_rate{2, 2, 2}, sample_rate{4, 4, 4}, sample_rate{3, 2, 1}}) {
+      SCOPED_TRACE(std::string(fleet::scalar_type_name(type)) + " rate " + std::to_string(r[0]));
+      const copied_volume ref = average_blocks(v, r);
+      const volume_view lv = pyr.level(r);
+      EXPECT_EQ(ref.view.dims, lv.dims);
+      for (int a = 0; a < 3; ++a) {
+        EXPECT_DOUBLE_EQ(ref.view.origin[a], lv.origin[a]);
+        EXPECT_DOUBLE_EQ(ref.view.spacing[a], lv.spacing[a]);
+      }
+      ASSERT_EQ(0, std::memcmp(ref.samples.data(), lv.data, ref.samples.size() * sizeof(float)));
+      const double iso = type == scalar_type::float32 ? 0.1 : 0.5 * (ref.samples[0] + ref.samples[7]);
+      expect_same_mesh(extract(ref.view, iso), extract(lv, iso), "averaged vs explicit");
+      EXPECT_EQ(lv.data, pyr.level(r).data);  // built once, kept
+    }
+    EXPECT_GT(pyr.bytes(), 0u);
+    EXPECT_THROW(pyr.level({64, 1, 1}), fleet::error);  // fewer than 2 samples left
+  }
+}
+
+TEST(RowMinmax, SkippingGivesIdenticalOutput) {
+  for (auto type : {scalar_type::float32, scalar_type::float64, scalar_type::int16,
+                    scalar_type::uint8}) {
+    for (auto kind : {dg::field_kind::sphere, dg::field_kind::tangle, dg::field_kind::wavelet}) {
+      const dg::volume v = field(kind, {40, 36, 33}, type);
+      const fleet::row_minmax ranges(v.view());
+      EXPECT_TRUE(ranges.matches(v.view()));
+      EXPECT_EQ(36 * 33, ranges.rows());
+      double lo = 1e300, hi = -1e300;
+      for (std::int64_t n = 0; n < v.sample_count(); ++n) {
+        const double x = v.value(n % 40, (n / 40) % 36, n / (40 * 36));
+        lo = std::min(lo, x);
+        hi = std::max(hi, x);
+      }
+      std::int64_t skipped = 0;
+      for (int step = 0; step <= 20; ++step) {  // a scrub over the whole range, ends included
+        const double iso = lo + (hi - lo) * (step / 20.0) + (type == scalar_type::float32 ? 0 : 0.5);
+        fleet::contour_stats st;
+        const triangle_mesh with = extract(v.view(), iso, &ranges, &st);
+        skipped += st.rows_skipped;
+        expect_same_mesh(extract(v.view(), iso), with, "with row ranges");
+      }
+      EXPECT_GT(skipped, 0) << fleet::scalar_type_name(type);
+    }
+  }
+}
+
+TEST(RowMinmax, NaNRowsAndMismatch) {
+  // A row that is all above the value except one NaN must not be classified all inside.
+  const std::array<std::int64_t, 3> d{20, 6, 5};
+  std::vector<float> s(static_cast<std::size_t>(d[0] * d[1] * d[2]), 10.0f);
+  for (std::int64_t i = 0; i < d[0]; ++i) s[static_cast<std::size_t>(i + d[0] * (1 + d[1] * 0))] = -1.0f;
+  s[static_cast<std::size_t>(7 + d[0] * (3 + d[1] * 2))] = std::numeric_limits<float>::quiet_NaN();
+  for (std::int64_t i = 0; i < d[0]; ++i)  // an all-NaN row
+    s[static_cast<std::size_t>(i + d[0] * (4 + d[1] * 3))] = std::numeric_limits<float>::quiet_NaN();
+  volume_view v;
+  v.data = s.data();
+  v.dims = d;
+  const fleet::row_minmax r(v);
+  for (double iso : {0.0, 5.0, 10.0, 11.0}) {
+    fleet::contour_stats st;
+    const triangle_mesh with = extract(v, iso, &r, &st);
+    expect_same_mesh(extract(v, iso), with, "NaN rows");
+    EXPECT_GT(with.cell_count() + st.rows_skipped, 0);
+  }
+  std::vector<float> other = s;
+  volume_view w = v;
+  w.data = other.data();
+  EXPECT_FALSE(r.matches(w));
+  contour_options o;
+  o.values = {1.0};
+  o.ranges = &r;
+  triangle_mesh m;
+  EXPECT_THROW(fleet::flying_edges_3d(w, o, m), fleet::error);
+}
+
+TEST(Cancellation, FlagStopsWithinASlice) {
+  const dg::volume v = field(dg::field_kind::gyroid, {160, 160, 160});
+  contour_options o;
+  o.values = {-0.4, -0.2, 0.0, 0.2, 0.4, 0.6};
+  triangle_mesh m;
+  // Set before the call: nothing runs.
+  std::atomic<bool> flag{true};
+  o.cancel = &flag;
+  EXPECT_THROW(fleet::flying_edges_3d(v.view(), o, m), fleet::cancelled);
+  // Uncancelled time, then a cancellation from another thread once the first pass is done
+  // (the progress report after it says so), with five and a half values' work still to come.
+  flag = false;
+  const auto t0 = std::chrono::steady_clock::now();
+  fleet::flying_edges_3d(v.view(), o, m);
+  const double whole = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::atomic<bool> started{false};
+  o.progress = [&](double) {
+    started = true;
+    return true;
+  };
+  using clock = std::chrono::steady_clock;
+  std::atomic<clock::rep> set_at{0};
+  std::thread canceller([&] {
+    while (!started) std::this_thread::yield();
+    set_at = clock::now().time_since_epoch().count();
+    flag = true;
+  });
+  bool threw = false;
+  try {
+    fleet::flying_edges_3d(v.view(), o, m);
+  } catch (const fleet::cancelled&) {
+    threw = true;
+  }
+  const auto end = clock::now();
+  canceller.join();
+  ASSERT_TRUE(threw) << "the call finished before the flag was set (whole call " << whole << " s)";
+  const double latency =
+      std::chrono::duration<double>(end - clock::time_point(clock::duration(set_at.load()))).count();
+  // Far sooner than the rest of the call (a slice is ~16 K samples of a 4 M-sample volume).
+  EXPECT_LT(latency, 0.1 * whole) << "whole " << whole << " s";
+}
+
+fleet::interactive_options preview(sample_rate r) {
+  fleet::interactive_options o;
+  o.preview_rate = r;
+  return o;
+}
+
+TEST(Progressive, ImmediateThenFullResolution) {
+  const dg::volume v = field(dg::field_kind::tangle, {70, 66, 61});
+  fleet::progressive_contour s(v.view(), preview({4, 4, 4}));
+  const fleet::interactive_result low = s.request(0.0);
+  EXPECT_EQ(1u, low.generation);
+  EXPECT_EQ((sample_rate{4, 4, 4}), low.rate);
+  expect_same_mesh(extract(fleet::strided_view(v.view(), {4, 4, 4}), 0.0), *low.mesh, "preview");
+  const auto full = s.wait(30.0);
+  ASSERT_TRUE(full.has_value());
+  EXPECT_TRUE(full->full_resolution());
+  EXPECT_EQ(1u, full->generation);
+  expect_same_mesh(extract(v.view(), 0.0), *full->mesh, "full");
+  EXPECT_FALSE(s.poll().has_value());  // handed over once
+  EXPECT_FALSE(s.wait(0.01).has_value());
+  EXPECT_THROW(s.request(std::numeric_limits<double>::quiet_NaN()), fleet::error);
+}
+
+TEST(Progressive, NeverAStaleResultAndCancelsOlderWork) {
+  const dg::volume v = field(dg::field_kind::gyroid, {150, 150, 150});
+  fleet::interactive_options o = preview({8, 8, 8});
+  fleet::progressive_contour s(v.view(), o);
+  std::uint64_t last = 0;
+  for (int step = 0; step < 12; ++step) {
+    const double iso = -0.3 + 0.05 * step;
+    const auto low = s.request(iso);
+    EXPECT_EQ(last + 1, low.generation);
+    last = low.generation;
+    if (auto r = s.poll()) {  // only ever the newest request's surface
+      EXPECT_EQ(last, r->generation);
+      EXPECT_DOUBLE_EQ(iso, r->value);
+    }
+  }
+  const auto final_result = s.wait(60.0);
+  ASSERT_TRUE(final_result.has_value());
+  EXPECT_EQ(last, final_result->generation);
+  expect_same_mesh(extract(v.view(), -0.3 + 0.05 * 11), *final_result->mesh, "final");
+  EXPECT_GE(s.cancelled_count(), 1u);  // twelve requests, back to back: older work dropped
+
+  // A request while the background extraction runs stops it within a slice of work. The
+  // background time is the fastest of three (memory warm); the second request comes after a
+  // growing fraction of it, until one finds the worker running.
+  double full = 1e300;
+  for (int rep = 0; rep < 3; ++rep) {
+    const auto t0 = std::chrono::steady_clock::now();
+    s.request(0.05 * rep);
+    ASSERT_TRUE(s.wait(60.0).has_value());
+    full = std::min(full, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  bool cancelled_running = s.max_cancel_latency() > 0.0;
+  for (int attempt = 1; attempt <= 8 && !cancelled_running; ++attempt) {
+    const std::uint64_t before = s.cancelled_count();
+    s.request(0.1);
+    std::this_thread::sleep_for(std::chrono::duration<double>(0.08 * attempt * full));
+    s.request(0.2);
+    ASSERT_TRUE(s.wait(60.0).has_value());
+    cancelled_running = s.cancelled_count() > before && s.max_cancel_latency() > 0.0;
+  }
+  ASSERT_TRUE(cancelled_running) << "no request ever found the worker running";
+  EXPECT_LT(s.max_cancel_latency(), 0.25 * full) << "full extraction " << full << " s";
+}
+
+TEST(Progressive, SameOutputOnEveryBackend) {
+  const dg::volume v = field(dg::field_kind::wavelet, {60, 57, 55});
+  const double iso = 150.0;
+  triangle_mesh ref_low, ref_full;
+  {
+    fleet::smp::scoped_backend seq(fleet::smp::Backend::sequential, 1);
+    ref_low = extract(fleet::strided_view(v.view(), {2, 2, 2}), iso);
+    ref_full = extract(v.view(), iso);
+  }
+  for (auto b : fleet::smp::available_backends())
+    for (int threads : {1, 2, 4}) {
+      SCOPED_TRACE(std::string(fleet::smp::backend_name(b)) + " x" + std::to_string(threads));
+      fleet::smp::scoped_backend scope(b, threads);
+      for (auto mode : {fleet::downsample_mode::strided, fleet::downsample_mode::averaged}) {
+        fleet::interactive_options o = preview({2, 2, 2});
+        o.mode = mode;
+        fleet::progressive_contour s(v.view(), o);
+        const auto low = s.request(iso);
+        if (mode == fleet::downsample_mode::strided) expect_same_mesh(ref_low, *low.mesh, "low");
+        const auto full = s.wait(30.0);
+        ASSERT_TRUE(full.has_value());
+        expect_same_mesh(ref_full, *full->mesh, "full");
+      }
+    }
+}
+
+TEST(Progressive, MeshMemoryIsReused) {
+  const dg::volume v = field(dg::field_kind::sphere, {48, 48, 48});
+  fleet::progressive_contour s(v.view(), preview({2, 2, 2}));
+  const float* first = nullptr;
+  {
+    const auto a = s.request(5.5);
+    first = a.mesh->points.data();
+    s.wait(30.0);
+  }  // every copy dropped: the mesh goes back to the session
+  const auto b = s.request(5.0);  // a smaller surface: fits in the same memory
+  EXPECT_EQ(first, b.mesh->points.data());
+}
+
+TEST(FrameBudget, PicksTheFinestFactorThatFits) {
+  const dg::volume v = field(dg::field_kind::tangle, {129, 129, 129});
+  fleet::interactive_options o;
+  o.frame_budget = 1000.0;  // everything fits: full resolution, nothing left to refine
+  {
+    fleet::progressive_contour s(v.view(), o);
+    const auto r = s.request(0.0);
+    EXPECT_TRUE(r.full_resolution());
+    EXPECT_GT(r.predicted_seconds, 0.0);
+    EXPECT_FALSE(s.wait(0.01).has_value());
+    expect_same_mesh(extract(v.view(), 0.0), *r.mesh, "budget: full");
+  }
+  o.frame_budget = 1e-12;  // nothing fits: the coarsest level
+  {
+    fleet::progressive_contour s(v.view(), o);
+    const auto r = s.request(0.0);
+    EXPECT_EQ((sample_rate{8, 8, 8}), r.rate);
+    expect_same_mesh(extract(fleet::strided_view(v.view(), {8, 8, 8}), 0.0), *r.mesh,
+                     "budget: coarsest");
+    EXPECT_TRUE(s.wait(30.0).has_value());
+  }
+  {
+    // The predicted time rises as the factor falls; a budget between two predictions picks the
+    // finer one that fits.
+    o.frame_budget = 1.0;
+    fleet::progressive_contour s(v.view(), o);
+    const auto [r8, t8] = s.choose_rate(1e-12, 0.0);
+    const auto [r1, t1] = s.choose_rate(1000.0, 0.0);
+    EXPECT_EQ((sample_rate{8, 8, 8}), r8);
+    EXPECT_EQ((sample_rate{1, 1, 1}), r1);
+    EXPECT_LT(t8, t1);
+    const auto [rm, tm] = s.choose_rate(0.5 * (t8 + t1), 0.0);
+    EXPECT_LE(tm, 0.5 * (t8 + t1));
+    EXPECT_NE((sample_rate{1, 1, 1}), rm);
+  }
+}
+
+TEST(Progressive, RejectsBadOptions) {
+  const dg::volume v = field(dg::field_kind::sphere, {16, 16, 16});
+  EXPECT_THROW(fleet::progressive_contour(v.view(), preview({0, 1, 1})), fleet::error);
+  EXPECT_THROW(fleet::progressive_contour(v.view(), preview({16, 1, 1})), fleet::error);
+  fleet::interactive_options o;
+  o.frame_budget = -1;
+  EXPECT_THROW(fleet::progressive_contour(v.view(), o), fleet::error);
+}
+
+}  // namespace
