@@ -4,6 +4,7 @@ add_library(fleet_vtk
   image_view.cxx
   polydata_sink.cxx
   vtkFleetFlyingEdges3D.cxx
+  vtkFleetLowResInteraction.cxx
 )
 add_library(fleet::vtk ALIAS fleet_vtk)
 set_target_properties(fleet_vtk PROPERTIES EXPORT_NAME vtk OUTPUT_NAME fleet_vtk)

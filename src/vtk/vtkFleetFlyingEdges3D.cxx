@@ -10,10 +10,13 @@
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
 
+#include <algorithm>
+#include <array>
 #include <exception>
 #include <optional>
 
 #include "fleet/flying_edges.h"
+#include "fleet/interactive.h"
 #include "fleet/smp.h"
 #include "vtk/image_view.h"
 #include "vtk/polydata_sink.h"
@@ -23,7 +26,48 @@ vtkStandardNewMacro(vtkFleetFlyingEdges3D);
 struct vtkFleetFlyingEdges3D::Internals {
   fleet::contour_workspace workspace;
   fleet::vtk_adapter::polydata_arrays arrays;
+
+  // What the last execution read: the same array, unmodified, at the same rate and mode means
+  // only the contour value changed, so the per-row min/max and the averaged level pay off.
+  const void* data = nullptr;
+  vtkMTimeType array_mtime = 0;
+  std::array<std::int64_t, 3> dims{0, 0, 0};
+  int component = -1;
+  fleet::sample_rate rate{1, 1, 1};
+  int mode = 0;
+  int repeats = 0;
+  std::unique_ptr<fleet::volume_pyramid> pyramid;
+  std::unique_ptr<fleet::row_minmax> ranges;
+
+  /// Forgets the metadata when the input or the sampling changed; counts repeats otherwise.
+  void track(const fleet::volume_view& full, vtkMTimeType mtime, fleet::sample_rate r, int m) {
+    if (full.data != data || mtime != array_mtime || full.dims != dims ||
+        full.component != component) {
+      pyramid.reset();
+      ranges.reset();
+      repeats = 0;
+    } else if (r != rate || m != mode) {
+      ranges.reset();
+      repeats = 0;
+    } else {
+      ++repeats;
+    }
+    data = full.data;
+    array_mtime = mtime;
+    dims = full.dims;
+    component = full.component;
+    rate = r;
+    mode = m;
+  }
 };
+
+void vtkFleetFlyingEdges3D::SetSampleRate(int i, int j, int k) {
+  const int r[3] = {std::max(1, i), std::max(1, j), std::max(1, k)};
+  if (r[0] != this->SampleRate[0] || r[1] != this->SampleRate[1] || r[2] != this->SampleRate[2]) {
+    for (int a = 0; a < 3; ++a) this->SampleRate[a] = r[a];
+    this->Modified();
+  }
+}
 
 vtkFleetFlyingEdges3D::vtkFleetFlyingEdges3D() : Impl(std::make_unique<Internals>()) {}
 vtkFleetFlyingEdges3D::~vtkFleetFlyingEdges3D() = default;
@@ -73,13 +117,33 @@ int vtkFleetFlyingEdges3D::RequestData(vtkInformation*, vtkInformationVector** i
 
   try {
     vtkSmartPointer<vtkDataArray> holder;
-    const fleet::volume_view view =
+    const fleet::volume_view full =
         fleet::vtk_adapter::make_volume_view(input, scalars, this->ArrayComponent, holder);
     for (int a = 0; a < 3; ++a)
-      if (view.dims[a] < 2)
+      if (full.dims[a] < 2)
         throw fleet::error(
             "the input is one sample thick along axis " + std::to_string(a) +
             "; contour lines of a single slice come with Fleet's 2D filter");
+
+    // Downsampling: a strided view of the same samples, or the averaged level.
+    const fleet::sample_rate rate{this->SampleRate[0], this->SampleRate[1], this->SampleRate[2]};
+    const bool lowres = rate != fleet::sample_rate{1, 1, 1};
+    const bool averaged = lowres && this->SampleMode == VTK_FLEET_SAMPLE_AVERAGED;
+    Internals& in = *this->Impl;
+    // A copied (non-AOS) array is new memory on every execution: never "unchanged".
+    in.track(full, holder ? 0 : scalars->GetMTime(), rate, averaged ? 1 : 0);
+    if (holder) in.data = nullptr;
+    fleet::volume_view view = full;
+    if (averaged) {
+      if (!in.pyramid) in.pyramid = std::make_unique<fleet::volume_pyramid>(full);
+      view = in.pyramid->level(rate);
+    } else if (lowres) {
+      view = fleet::strided_view(full, rate);
+      for (int a = 0; a < 3; ++a)
+        if (view.dims[a] < 2)
+          throw fleet::error("sample rate " + std::to_string(rate[a]) + " leaves axis " +
+                             std::to_string(a) + " with fewer than 2 samples");
+    }
 
     fleet::contour_options opt;
     opt.values.assign(this->ContourValues->GetValues(),
@@ -94,14 +158,20 @@ int vtkFleetFlyingEdges3D::RequestData(vtkInformation*, vtkInformationVector** i
         vtkDataArray* arr = pd->GetArray(n);
         if (!arr || arr == scalars || !fleet::vtk_adapter::to_fleet_type(arr->GetDataType()))
           continue;  // VTK's filter skips the contoured array and non-numeric arrays too
+        if (averaged) {
+          vtkWarningMacro(<< "point arrays are not interpolated in averaged sample mode");
+          break;
+        }
         vtkSmartPointer<vtkDataArray> h;
-        const fleet::volume_view av = fleet::vtk_adapter::make_volume_view(input, arr, 0, h);
+        fleet::volume_view av = fleet::vtk_adapter::make_volume_view(input, arr, 0, h);
+        if (lowres) av = fleet::strided_view(av, rate);  // the same samples as the scalars
         holders.push_back(h);
         fleet::point_array_view pa;
         pa.name = arr->GetName() ? arr->GetName() : "";
         pa.data = av.data;
         pa.type = av.type;
         pa.components = av.components;
+        pa.increments = av.increments;
         opt.interpolate.push_back(pa);
       }
     }
@@ -121,10 +191,15 @@ int vtkFleetFlyingEdges3D::RequestData(vtkInformation*, vtkInformationVector** i
     fleet::vtk_adapter::polydata_sink sink(output, this->Impl->arrays,
                                            scalars->GetName() ? scalars->GetName() : "values",
                                            scalars->GetDataType());
+    // From the second execution on an unchanged input: per-row min/max, read once.
+    if (in.data && in.repeats >= 1 && !in.ranges)
+      in.ranges = std::make_unique<fleet::row_minmax>(view);
+    opt.ranges = in.ranges.get();
     const fleet::contour_stats st =
         fleet::flying_edges_3d(view, opt, sink, &this->Impl->workspace);
     sink.finish();
     this->LastExecutionTime = st.seconds_total;
+    this->LastRowsSkipped = st.rows_skipped;
   } catch (const fleet::cancelled&) {
     output->Initialize();  // aborted (SetAbortExecute): an empty output, not an error
     vtkDebugMacro(<< "aborted");
@@ -137,6 +212,9 @@ int vtkFleetFlyingEdges3D::RequestData(vtkInformation*, vtkInformationVector** i
   if (!this->ReuseBuffers) {
     this->Impl->workspace.release();
     this->Impl->arrays.clear();
+    this->Impl->ranges.reset();
+    this->Impl->pyramid.reset();
+    this->Impl->data = nullptr;
   }
   return 1;
 }
@@ -146,4 +224,7 @@ void vtkFleetFlyingEdges3D::PrintSelf(ostream& os, vtkIndent indent) {
   os << indent << "Backend: " << (this->Backend.empty() ? "(default)" : this->Backend) << "\n";
   os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
   os << indent << "ReuseBuffers: " << (this->ReuseBuffers ? "On" : "Off") << "\n";
+  os << indent << "SampleRate: " << this->SampleRate[0] << ", " << this->SampleRate[1] << ", "
+     << this->SampleRate[2] << "\n";
+  os << indent << "SampleMode: " << (this->SampleMode ? "Averaged" : "Strided") << "\n";
 }

@@ -1,3 +1,6 @@
 # The VTK filters against VTK's own filters.
 fleet_add_test(test_vtk_filter SOURCES test_vtk_filter.cpp
   LIBS fleet::vtk fleet::data_gen fleet_test_support VTK::IOImage VTK::FiltersCore)
+# SetSampleRate and the interaction helper against vtkExtractVOI + vtkFlyingEdges3D.
+fleet_add_test(test_vtk_sample_rate SOURCES test_vtk_sample_rate.cpp
+  LIBS fleet::vtk fleet::data_gen fleet_test_support VTK::ImagingCore VTK::IOImage VTK::FiltersCore)

@@ -20,6 +20,18 @@
  *  - triangles are the same polygons as vtkMarchingCubes cuts every cell into, but a polygon
  *    of four or more vertices may be split along other diagonals.
  *
+ * Low resolution: SetSampleRate(k) (or one factor per axis) contours every k-th sample in
+ * place, giving directly, triangle for triangle, the surface that vtkExtractVOI with that sample
+ * rate followed by vtkFlyingEdges3D gives, with no separate filter and no copy;
+ * SetSampleModeToAveraged() contours the mean of each k-block instead (a box-filtered level kept
+ * by the filter while the input does not change; fleet/interactive.h). A sample rate of 1, the
+ * default, is full resolution. vtkFleetLowResInteraction switches the rate on VTK's
+ * StartInteractionEvent / EndInteractionEvent.
+ *
+ * Re-executing on an unchanged input (a new contour value, an iso-value slider) builds per-row
+ * min/max metadata on the second execution and uses it from then on, so that rows that cannot
+ * hold the surface are skipped without being read.
+ *
  * Progress events are sent between the core's passes, and AbortExecuteOn() (from a progress
  * observer, say) stops the execution before the next pass, leaving an empty output.
  *
@@ -35,6 +47,9 @@
 #define vtkFleetFlyingEdges3D_h
 
 #include <vtkFlyingEdges3D.h>
+
+#define VTK_FLEET_SAMPLE_STRIDED 0
+#define VTK_FLEET_SAMPLE_AVERAGED 1
 
 #include <memory>
 #include <string>
@@ -68,6 +83,29 @@ public:
   vtkGetMacro(ReuseBuffers, bool);
   vtkBooleanMacro(ReuseBuffers, bool);
 
+  /**
+   * Downsampling factor along each axis (default 1, 1, 1: full resolution). Factors below 1 are
+   * taken as 1. A factor that leaves an axis with fewer than 2 samples is an error at execution.
+   */
+  void SetSampleRate(int i, int j, int k);
+  void SetSampleRate(const int rate[3]) { this->SetSampleRate(rate[0], rate[1], rate[2]); }
+  /** The same factor on every axis. */
+  void SetSampleRate(int k) { this->SetSampleRate(k, k, k); }
+  vtkGetVector3Macro(SampleRate, int);
+
+  /**
+   * How a sample rate other than 1 downsamples: VTK_FLEET_SAMPLE_STRIDED (0, the default: every
+   * k-th sample, as vtkExtractVOI) or VTK_FLEET_SAMPLE_AVERAGED (1: the mean of each k-block,
+   * placed at the block's centre; interpolated attributes are then not produced).
+   */
+  vtkSetClampMacro(SampleMode, int, 0, 1);
+  vtkGetMacro(SampleMode, int);
+  void SetSampleModeToStrided() { this->SetSampleMode(0); }
+  void SetSampleModeToAveraged() { this->SetSampleMode(1); }
+
+  /** Rows of x-samples that the last execution skipped thanks to the row min/max metadata. */
+  vtkGetMacro(LastRowsSkipped, vtkIdType);
+
   /** Wall time of the last execution's core (seconds). */
   vtkGetMacro(LastExecutionTime, double);
 
@@ -81,6 +119,9 @@ protected:
   int NumberOfThreads = 0;
   bool ReuseBuffers = true;
   double LastExecutionTime = 0.0;
+  int SampleRate[3] = {1, 1, 1};
+  int SampleMode = 0;
+  vtkIdType LastRowsSkipped = 0;
 
 private:
   struct Internals;
