@@ -56,3 +56,11 @@ if(FLEET_HAVE_VTK AND FLEET_HAVE_OPENVDB)
   target_link_libraries(bench_compare_methods PRIVATE fleet::vtk fleet::data_gen fleet_bench_vtk_smp
     VTK::FiltersCore OpenVDB::openvdb fleet_build_flags)
 endif()
+
+# Interactive mode (issue 6): low-resolution latency, scrubbing and the frame budget, beside
+# vtkExtractVOI + vtkFlyingEdges3D (a driver with medians, like bench_fe3d_vs_vtk).
+if(FLEET_HAVE_VTK AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_interactive.cpp)
+  add_executable(bench_interactive bench_interactive.cpp)
+  target_link_libraries(bench_interactive PRIVATE fleet::vtk fleet::data_gen fleet_bench_vtk_smp
+    VTK::ImagingCore VTK::IOImage VTK::FiltersCore fleet_build_flags)
+endif()

@@ -87,13 +87,17 @@ std::int64_t pass1_classify(fe3d_context<T>& c, std::int64_t row_begin, std::int
       for (std::int64_t w = 0; w < words; ++w)
         row[w] = inside_word<T>(p + 64 * w, std::min<std::int64_t>(64, nx - 64 * w), c.threshold);
     } else {
+      // Strided along x (multi-component data, or a strided low-resolution view): gather 64
+      // samples into a contiguous block first, so that the comparison is the vectorized one.
       const T* p = &c.at(0, j, k);
+      const std::int64_t sx = c.inc[0];
+      alignas(64) T block[64];
       for (std::int64_t w = 0; w < words; ++w) {
-        std::uint64_t bits = 0;
         const std::int64_t n = std::min<std::int64_t>(64, nx - 64 * w);
-        for (std::int64_t b = 0; b < n; ++b)
-          bits |= static_cast<std::uint64_t>(p[(64 * w + b) * c.inc[0]] >= c.threshold) << b;
-        row[w] = bits;
+        const T* q = p + 64 * w * sx;
+        for (std::int64_t b = 0; b < n; ++b) block[b] = q[b * sx];
+        for (std::int64_t b = n; b < 64; ++b) block[b] = T{};  // masked off by inside_word
+        row[w] = inside_word<T>(block, n, c.threshold);
       }
     }
     row[words] = 0;

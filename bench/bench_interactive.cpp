@@ -1,0 +1,313 @@
+// Interactive mode (issue 6): latency of the low-resolution surface at k = 2, 4, 8 (strided and
+// averaged), of the full-resolution surface, of an iso-value scrub (20 values in small steps,
+// with row min/max and reused buffers) against cold extractions, and of VTK's way (vtkExtractVOI
+// with the same sample rate, then vtkFlyingEdges3D), all in one process on the same volume at
+// the same thread count (VTK's TBB backend set to it).
+//
+//   bench_interactive [--sizes 256,512,768] [--fields sphere,gyroid,wavelet,tangle,mri]
+//                     [--threads 2] [--reps 5] [--vtk-reps 3] [--no-vtk] [--normals on|off]
+//
+// "mri" is the int16 MRI head of insighttoolkit5-examples resampled up (trilinear) to N^3.
+// Medians of the repetitions (after one warm-up); the scrub's per-step median and worst step.
+// The 20 scrub values step by 0.25% of the volume's value range from its suggested iso value.
+#include <malloc.h>
+#include <sys/resource.h>
+
+#include <vtkExtractVOI.h>
+#include <vtkFlyingEdges3D.h>
+#include <vtkImageData.h>
+#include <vtkNIFTIImageReader.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPolyData.h>
+#include <vtkShortArray.h>
+#include <vtkFloatArray.h>
+#include <vtkSmartPointer.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <functional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "fleet/data_gen.h"
+#include "fleet/flying_edges.h"
+#include "fleet/interactive.h"
+#include "fleet/smp.h"
+#include "vtk_smp_shim.h"
+
+namespace {
+
+using clock_type = std::chrono::steady_clock;
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  for (std::string item; std::getline(ss, item, ',');)
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+long peak_rss_mib() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss / 1024;
+}
+
+template <class F>
+double time_ms(F&& f) {
+  const auto t0 = clock_type::now();
+  f();
+  return std::chrono::duration<double, std::milli>(clock_type::now() - t0).count();
+}
+
+/// Median of @p reps timed runs after one warm-up.
+template <class F>
+double median_ms(int reps, F&& f) {
+  f();
+  std::vector<double> t;
+  for (int r = 0; r < reps; ++r) t.push_back(time_ms(f));
+  return median(t);
+}
+
+struct volume_case {
+  std::string name;
+  fleet::data_gen::volume storage;
+  double iso = 0, lo = 0, hi = 1;
+};
+
+/// The MRI head, resampled up to n^3 by trilinear interpolation (rounded to int16), in parallel.
+volume_case make_mri(int n) {
+  const std::string path = fleet::data_gen::find_mri_volume();
+  if (path.empty()) throw std::runtime_error("no MRI volume found (insighttoolkit5-examples)");
+  vtkNew<vtkNIFTIImageReader> r;
+  r->SetFileName(path.c_str());
+  r->Update();
+  vtkImageData* img = r->GetOutput();
+  int d[3];
+  img->GetDimensions(d);
+  vtkDataArray* a = img->GetPointData()->GetScalars();
+  std::vector<float> src(static_cast<std::size_t>(a->GetNumberOfTuples()));
+  for (vtkIdType i = 0; i < a->GetNumberOfTuples(); ++i) src[i] = float(a->GetComponent(i, 0));
+  volume_case c;
+  c.storage = fleet::data_gen::volume({n, n, n}, fleet::scalar_type::int16);
+  std::int16_t* out = c.storage.data_as<std::int16_t>();
+  fleet::smp::parallel_for(0, std::int64_t(n) * n, 16, [&](std::int64_t b, std::int64_t e) {
+    for (std::int64_t row = b; row < e; ++row) {
+      const std::int64_t j = row % n, k = row / n;
+      const double y = double(j) * (d[1] - 1) / (n - 1), z = double(k) * (d[2] - 1) / (n - 1);
+      const int y0 = std::min(int(y), d[1] - 2), z0 = std::min(int(z), d[2] - 2);
+      const double fy = y - y0, fz = z - z0;
+      for (std::int64_t i = 0; i < n; ++i) {
+        const double x = double(i) * (d[0] - 1) / (n - 1);
+        const int x0 = std::min(int(x), d[0] - 2);
+        const double fx = x - x0;
+        auto at = [&](int xi, int yi, int zi) {
+          return double(src[std::size_t(xi + d[0] * (yi + std::int64_t(d[1]) * zi))]);
+        };
+        const double c00 = at(x0, y0, z0) * (1 - fx) + at(x0 + 1, y0, z0) * fx;
+        const double c10 = at(x0, y0 + 1, z0) * (1 - fx) + at(x0 + 1, y0 + 1, z0) * fx;
+        const double c01 = at(x0, y0, z0 + 1) * (1 - fx) + at(x0 + 1, y0, z0 + 1) * fx;
+        const double c11 = at(x0, y0 + 1, z0 + 1) * (1 - fx) + at(x0 + 1, y0 + 1, z0 + 1) * fx;
+        const double v = (c00 * (1 - fy) + c10 * fy) * (1 - fz) + (c01 * (1 - fy) + c11 * fy) * fz;
+        out[i + n * row] = static_cast<std::int16_t>(std::lround(v));
+      }
+    }
+  });
+  c.name = "mri(up) " + std::to_string(n) + "^3";
+  c.iso = 30.0;
+  double lo, hi;
+  a->GetRange(&lo);
+  const double* rg = a->GetRange();
+  lo = rg[0];
+  hi = rg[1];
+  c.lo = lo;
+  c.hi = hi;
+  return c;
+}
+
+volume_case make_case(const std::string& field, int n) {
+  if (field == "mri") return make_mri(n);
+  fleet::data_gen::field_params p;
+  p.kind = fleet::data_gen::parse_field_kind(field);
+  p.dims = {n, n, n};
+  p.periods = 8;
+  volume_case c;
+  c.storage = fleet::data_gen::make_field(p);
+  c.iso = fleet::data_gen::suggested_iso_value(p);
+  const auto r = fleet::data_gen::field_range(p);
+  c.lo = r[0];
+  c.hi = r[1];
+  c.name = field + " " + std::to_string(n) + "^3";
+  return c;
+}
+
+/// A vtkImageData over the same samples (no copy).
+vtkSmartPointer<vtkImageData> to_image(const fleet::volume_view& v) {
+  auto img = vtkSmartPointer<vtkImageData>::New();
+  img->SetDimensions(int(v.dims[0]), int(v.dims[1]), int(v.dims[2]));
+  vtkSmartPointer<vtkDataArray> a;
+  if (v.type == fleet::scalar_type::int16) {
+    auto s = vtkSmartPointer<vtkShortArray>::New();
+    s->SetArray(static_cast<short*>(const_cast<void*>(v.data)), v.sample_count(), 1);
+    a = s;
+  } else {
+    auto f = vtkSmartPointer<vtkFloatArray>::New();
+    f->SetArray(static_cast<float*>(const_cast<void*>(v.data)), v.sample_count(), 1);
+    a = f;
+  }
+  a->SetName("scalars");
+  img->GetPointData()->SetScalars(a);
+  return img;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<int> sizes{512, 768};
+  std::vector<std::string> fields{"sphere", "gyroid", "wavelet", "mri"};
+  int threads = 2, reps = 5, vtk_reps = 3;
+  bool run_vtk = true, normals = true;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&]() -> std::string {
+      if (i + 1 >= argc) throw std::runtime_error("missing value after " + a);
+      return argv[++i];
+    };
+    if (a == "--sizes") { sizes.clear(); for (auto& s : split(next())) sizes.push_back(std::stoi(s)); }
+    else if (a == "--fields") fields = split(next());
+    else if (a == "--threads") threads = std::stoi(next());
+    else if (a == "--reps") reps = std::stoi(next());
+    else if (a == "--vtk-reps") vtk_reps = std::stoi(next());
+    else if (a == "--no-vtk") run_vtk = false;
+    else if (a == "--normals") normals = next() != "off";
+    else {
+      std::puts("bench_interactive [--sizes 512,768] [--fields sphere,gyroid,wavelet,tangle,mri] "
+                "[--threads 2] [--reps 5] [--vtk-reps 3] [--no-vtk] [--normals on|off]");
+      return a == "--help" ? 0 : 2;
+    }
+  }
+  // As bench_fe3d_vs_vtk: glibc keeps freed memory, so VTK's fresh arrays come from warm pages.
+  mallopt(M_MMAP_MAX, 0);
+  mallopt(M_TRIM_THRESHOLD, -1);
+  fleet::smp::scoped_backend scope(fleet::smp::Backend::tbb, threads);
+  if (run_vtk && !fleet_bench::vtk_smp_use("TBB", threads)) {
+    std::fprintf(stderr, "VTK's TBB backend is not available\n");
+    return 1;
+  }
+  std::printf("threads %d, normals %s, reps %d (VTK %d), medians in ms\n", threads,
+              normals ? "on" : "off", reps, vtk_reps);
+  try {
+    for (int n : sizes)
+      for (const std::string& field : fields) {
+        volume_case c = make_case(field, n);
+        const fleet::volume_view full = c.storage.view();
+        fleet::contour_options o;
+        o.values = {c.iso};
+        o.compute_normals = normals;
+        o.compute_scalars = false;
+        fleet::triangle_mesh mesh;
+        fleet::contour_workspace ws;
+        std::printf("\n%s  iso %g\n", c.name.c_str(), c.iso);
+
+        // Full resolution, warm buffers, no metadata.
+        fleet::contour_stats st;
+        const double t_full = median_ms(reps, [&] { st = fleet::flying_edges_3d(full, o, mesh, &ws); });
+        std::printf("  %-34s %9.2f ms  %10lld tris\n", "full resolution (k=1)", t_full,
+                    (long long)st.cells);
+
+        // Low resolution, strided and averaged, with the level's row metadata (as a session).
+        fleet::volume_pyramid pyr(full);
+        for (int k : {2, 4, 8}) {
+          const fleet::sample_rate r{k, k, k};
+          const fleet::volume_view sv = fleet::strided_view(full, r);
+          const fleet::row_minmax sr(sv);
+          fleet::contour_options ol = o;
+          ol.ranges = &sr;
+          fleet::triangle_mesh m;
+          fleet::contour_workspace w;
+          const double t_s = median_ms(reps, [&] { st = fleet::flying_edges_3d(sv, ol, m, &w); });
+          const long long tris_s = st.cells;
+          fleet::volume_view av;
+          const double t_build = time_ms([&] { av = pyr.level(r); });
+          const fleet::row_minmax ar(av);
+          ol.ranges = &ar;
+          const double t_a = median_ms(reps, [&] { st = fleet::flying_edges_3d(av, ol, m, &w); });
+          std::printf("  k=%d strided %8.3f ms (%lld tris)   averaged %8.3f ms (%lld tris; level built once in %.0f ms)\n",
+                      k, t_s, tris_s, t_a, (long long)st.cells, t_build);
+          if (run_vtk) {
+            auto img = to_image(full);
+            std::vector<double> tv;
+            long long vtk_tris = 0;
+            for (int rep = 0; rep <= vtk_reps; ++rep) {
+              vtkNew<vtkExtractVOI> voi;
+              voi->SetInputData(img);
+              voi->SetVOI(img->GetExtent());
+              voi->SetSampleRate(k, k, k);
+              vtkNew<vtkFlyingEdges3D> fe;
+              fe->SetInputConnection(voi->GetOutputPort());
+              fe->SetValue(0, c.iso);
+              fe->SetComputeNormals(normals);
+              fe->SetComputeScalars(false);
+              const double t = time_ms([&] { fe->Update(); });
+              vtk_tris = fe->GetOutput()->GetNumberOfPolys();
+              if (rep > 0) tv.push_back(t);
+            }
+            std::printf("        vtkExtractVOI + vtkFlyingEdges3D %8.3f ms (%lld tris)  -> Fleet strided %.1fx faster\n",
+                        median(tv), vtk_tris, median(tv) / t_s);
+          }
+        }
+
+        // Scrub: 20 values in small steps, with metadata and reused buffers, against cold calls.
+        const fleet::row_minmax ranges(full);
+        const double t_meta = time_ms([&] { fleet::row_minmax again(full); });
+        std::vector<double> warm, cold;
+        fleet::contour_options os = o;
+        os.ranges = &ranges;
+        for (int rep = 0; rep < std::max(1, reps / 2); ++rep)
+          for (int s = 0; s < 20; ++s) {
+            os.values = {c.iso + (c.hi - c.lo) * 0.0025 * s};
+            warm.push_back(time_ms([&] { fleet::flying_edges_3d(full, os, mesh, &ws); }));
+            fleet::contour_options oc = os;
+            oc.ranges = nullptr;
+            cold.push_back(time_ms([&] {
+              fleet::triangle_mesh fresh;
+              fleet::flying_edges_3d(full, oc, fresh);
+            }));
+          }
+        std::printf("  scrub, 20 values: per step median %.2f ms, worst %.2f ms (row min/max + reused buffers; metadata built once in %.0f ms)\n",
+                    median(warm), *std::max_element(warm.begin(), warm.end()), t_meta);
+        std::printf("                    cold extractions: median %.2f ms, worst %.2f ms  -> %.2fx\n",
+                    median(cold), *std::max_element(cold.begin(), cold.end()),
+                    median(cold) / median(warm));
+
+        // The frame budget: what a session picks for 11.1 ms.
+        fleet::interactive_options io;
+        io.frame_budget = 0.0111;
+        io.refine = false;
+        io.compute_normals = normals;
+        fleet::progressive_contour session(full, io);
+        const auto res = session.request(c.iso);
+        std::vector<double> tb;
+        for (int rep = 0; rep < reps; ++rep)
+          tb.push_back(time_ms([&] { session.request(c.iso + (c.hi - c.lo) * 0.001 * rep); }));
+        std::printf("  frame budget 11.1 ms: k=%d chosen (predicted %.2f ms), request median %.2f ms\n",
+                    res.rate[0], res.predicted_seconds * 1e3, median(tb));
+        std::printf("  peak RSS so far %ld MiB\n", peak_rss_mib());
+      }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_interactive: %s\n", e.what());
+    return 1;
+  }
+  std::printf("\npeak RSS %ld MiB\n", peak_rss_mib());
+  return 0;
+}
