@@ -125,13 +125,9 @@ volume_case make_mri(int n) {
   });
   c.name = "mri(up) " + std::to_string(n) + "^3";
   c.iso = 30.0;
-  double lo, hi;
-  a->GetRange(&lo);
   const double* rg = a->GetRange();
-  lo = rg[0];
-  hi = rg[1];
-  c.lo = lo;
-  c.hi = hi;
+  c.lo = rg[0];
+  c.hi = rg[1];
   return c;
 }
 
@@ -298,10 +294,17 @@ int main(int argc, char** argv) {
         fleet::progressive_contour session(full, io);
         const auto res = session.request(c.iso);
         std::vector<double> tb;
-        for (int rep = 0; rep < reps; ++rep)
-          tb.push_back(time_ms([&] { session.request(c.iso + (c.hi - c.lo) * 0.001 * rep); }));
-        std::printf("  frame budget 11.1 ms: k=%d chosen (predicted %.2f ms), request median %.2f ms\n",
-                    res.rate[0], res.predicted_seconds * 1e3, median(tb));
+        std::string chosen = std::to_string(res.rate[0]);
+        for (int rep = 0; rep < 2 * reps; ++rep)
+          tb.push_back(time_ms([&] {
+            const auto r = session.request(c.iso + (c.hi - c.lo) * 0.001 * rep);
+            chosen += ',';
+            chosen += std::to_string(r.rate[0]);
+          }));
+        std::printf("  frame budget 11.1 ms: first request k=%d (predicted %.2f ms); k per request %s; "
+                    "request median %.2f ms, worst %.2f ms\n",
+                    res.rate[0], res.predicted_seconds * 1e3, chosen.c_str(), median(tb),
+                    *std::max_element(tb.begin(), tb.end()));
         std::printf("  peak RSS so far %ld MiB\n", peak_rss_mib());
       }
   } catch (const std::exception& e) {
