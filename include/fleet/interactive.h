@@ -113,7 +113,8 @@ struct interactive_options {
   /// level keeps at least 2 samples per axis) whose predicted time fits; the coarsest when none
   /// fits. The prediction is  c + a * samples + b * triangles, fitted from extractions timed on
   /// this machine (two calibration extractions at the coarsest factors on the first request,
-  /// then every extraction the session runs).
+  /// then every extraction the session runs). A request goes finer than the previous one only
+  /// when the finer level is predicted to take at most 3/4 of the budget (no flip-flopping).
   double frame_budget = 0.0;
   /// Compute the full-resolution surface on the background thread after each request (when the
   /// immediate surface was not already full resolution).
@@ -196,7 +197,7 @@ private:
   level& level_for(sample_rate rate);
   void worker_main();
   void calibrate(double value);
-  std::pair<sample_rate, double> pick_rate(double budget_seconds, double value);
+  std::pair<sample_rate, double> pick_rate(double budget_seconds, double value, bool hysteresis);
   double predict(const level& l) const;
   void learn(const level& l, const contour_stats& st);
 
@@ -212,6 +213,7 @@ private:
   double cost_c_ = 0, cost_a_ = 0, cost_b_ = 0;
   double tri_density_ = 0;  // triangles of the last extraction times its factor squared
   bool calibrated_ = false;
+  const level* last_level_ = nullptr;  // the budget's last choice
 
   mutable std::mutex mutex_;  // guards everything below
   std::condition_variable wake_, done_;

@@ -187,10 +187,11 @@ void progressive_contour::calibrate(double value) {
 std::pair<sample_rate, double> progressive_contour::choose_rate(double budget, double value) {
   if (!std::isfinite(value)) throw error("fleet: contour values must be finite");
   std::lock_guard serial(request_mutex_);
-  return pick_rate(budget, value);
+  return pick_rate(budget, value, false);
 }
 
-std::pair<sample_rate, double> progressive_contour::pick_rate(double budget, double value) {
+std::pair<sample_rate, double> progressive_contour::pick_rate(double budget, double value,
+                                                              bool hysteresis) {
   if (!calibrated_) calibrate(value);
   // Finest first: the full level, then k = 2, 4, 8.
   const level* best = nullptr;
@@ -201,6 +202,11 @@ std::pair<sample_rate, double> progressive_contour::pick_rate(double budget, dou
     if (predict(*l) <= budget && (!best || l->samples > best->samples)) best = l.get();
   }
   if (!best) best = coarsest;
+  // Hysteresis for a run of requests: go finer than the last request only with a margin, so
+  // that timing noise does not make the factor flip between two levels from frame to frame.
+  if (hysteresis && last_level_ && best->samples > last_level_->samples &&
+      predict(*best) > 0.75 * budget && predict(*last_level_) <= budget)
+    best = last_level_;
   return {best->rate, predict(*best)};
 }
 
@@ -228,8 +234,9 @@ interactive_result progressive_contour::request(double value) {
   res.value = value;
   level* l = nullptr;
   if (opt_.frame_budget > 0) {
-    const auto [rate, predicted] = pick_rate(opt_.frame_budget, value);
+    const auto [rate, predicted] = pick_rate(opt_.frame_budget, value, true);
     l = &level_for(rate);
+    last_level_ = l;
     res.predicted_seconds = predicted;
   } else {
     l = &level_for(opt_.preview_rate);

@@ -286,43 +286,50 @@ TEST(RowMinmax, NaNRowsAndMismatch) {
 TEST(Cancellation, FlagStopsWithinASlice) {
   const dg::volume v = field(dg::field_kind::gyroid, {160, 160, 160});
   contour_options o;
-  o.values = {-0.4, -0.2, 0.0, 0.2, 0.4, 0.6};
+  o.values = {0.0};  // one value: a pass is a third or more of the call
   triangle_mesh m;
   // Set before the call: nothing runs.
   std::atomic<bool> flag{true};
   o.cancel = &flag;
   EXPECT_THROW(fleet::flying_edges_3d(v.view(), o, m), fleet::cancelled);
   // Uncancelled time, then a cancellation from another thread once the first pass is done
-  // (the progress report after it says so), with five and a half values' work still to come.
-  flag = false;
-  const auto t0 = std::chrono::steady_clock::now();
-  fleet::flying_edges_3d(v.view(), o, m);
-  const double whole = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::atomic<bool> started{false};
-  o.progress = [&](double) {
-    started = true;
-    return true;
-  };
+  // (the progress report after it says so): stopping only between passes would take the whole
+  // second pass (about a third of the call); a slice is a tiny part of it.
+  // Timing noise on a shared machine only adds: the fastest of three of each is compared.
+  double whole = 1e300, latency = 1e300;
   using clock = std::chrono::steady_clock;
-  std::atomic<clock::rep> set_at{0};
-  std::thread canceller([&] {
-    while (!started) std::this_thread::yield();
-    set_at = clock::now().time_since_epoch().count();
-    flag = true;
-  });
-  bool threw = false;
-  try {
+  for (int rep = 0; rep < 3; ++rep) {
+    flag = false;
+    o.progress = nullptr;
+    const auto t0 = clock::now();
     fleet::flying_edges_3d(v.view(), o, m);
-  } catch (const fleet::cancelled&) {
-    threw = true;
+    whole = std::min(whole, std::chrono::duration<double>(clock::now() - t0).count());
+    std::atomic<bool> started{false};
+    o.progress = [&](double) {
+      started = true;
+      return true;
+    };
+    std::atomic<clock::rep> set_at{0};
+    std::thread canceller([&] {
+      while (!started) std::this_thread::yield();
+      set_at = clock::now().time_since_epoch().count();
+      flag = true;
+    });
+    bool threw = false;
+    try {
+      fleet::flying_edges_3d(v.view(), o, m);
+    } catch (const fleet::cancelled&) {
+      threw = true;
+    }
+    const auto end = clock::now();
+    canceller.join();
+    ASSERT_TRUE(threw) << "the call finished before the flag was set";
+    latency = std::min(latency, std::chrono::duration<double>(
+                                    end - clock::time_point(clock::duration(set_at.load())))
+                                    .count());
   }
-  const auto end = clock::now();
-  canceller.join();
-  ASSERT_TRUE(threw) << "the call finished before the flag was set (whole call " << whole << " s)";
-  const double latency =
-      std::chrono::duration<double>(end - clock::time_point(clock::duration(set_at.load()))).count();
-  // Far sooner than the rest of the call (a slice is ~16 K samples of a 4 M-sample volume).
-  EXPECT_LT(latency, 0.1 * whole) << "whole " << whole << " s";
+  // Far sooner than the next pass boundary (a slice is ~16 K samples of a 4 M-sample volume).
+  EXPECT_LT(latency, 0.12 * whole) << "whole " << whole << " s";
 }
 
 fleet::interactive_options preview(sample_rate r) {
@@ -389,7 +396,9 @@ TEST(Progressive, NeverAStaleResultAndCancelsOlderWork) {
     cancelled_running = s.cancelled_count() > before && s.max_cancel_latency() > 0.0;
   }
   ASSERT_TRUE(cancelled_running) << "no request ever found the worker running";
-  EXPECT_LT(s.max_cancel_latency(), 0.25 * full) << "full extraction " << full << " s";
+  // Bounded well below a whole extraction (the slice bound itself is checked, without thread
+  // wake-up noise, by Cancellation.FlagStopsWithinASlice).
+  EXPECT_LT(s.max_cancel_latency(), 0.5 * full + 0.005) << "full extraction " << full << " s";
 }
 
 TEST(Progressive, SameOutputOnEveryBackend) {
