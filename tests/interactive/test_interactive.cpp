@@ -9,8 +9,10 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <cstring>
 #include <limits>
+#include <mutex>
 #include <thread>
 #include <vector>
 
@@ -284,7 +286,13 @@ TEST(RowMinmax, NaNRowsAndMismatch) {
 }
 
 TEST(Cancellation, FlagStopsWithinASlice) {
-  const dg::volume v = field(dg::field_kind::gyroid, {160, 160, 160});
+  // Large and dense enough that the generation pass outlasts the scheduler's time slices on a
+  // loaded machine by far.
+  dg::field_params p;
+  p.kind = dg::field_kind::gyroid;
+  p.dims = {224, 224, 224};
+  p.periods = 6;
+  const dg::volume v = dg::make_field(p);
   contour_options o;
   o.values = {0.0};  // one value: a pass is a third or more of the call
   triangle_mesh m;
@@ -292,9 +300,9 @@ TEST(Cancellation, FlagStopsWithinASlice) {
   std::atomic<bool> flag{true};
   o.cancel = &flag;
   EXPECT_THROW(fleet::flying_edges_3d(v.view(), o, m), fleet::cancelled);
-  // Uncancelled time, then a cancellation from another thread once the first pass is done
-  // (the progress report after it says so): stopping only between passes would take the whole
-  // second pass (about a third of the call); a slice is a tiny part of it.
+  // Uncancelled time, then a cancellation from another thread once counting is done (the second
+  // progress report says so): stopping only between passes would take the whole generation pass
+  // (most of the call on this dense surface); a slice is a tiny part of it.
   // Timing noise on a shared machine only adds: the fastest of three of each is compared.
   double whole = 1e300, latency = 1e300;
   using clock = std::chrono::steady_clock;
@@ -304,14 +312,22 @@ TEST(Cancellation, FlagStopsWithinASlice) {
     const auto t0 = clock::now();
     fleet::flying_edges_3d(v.view(), o, m);
     whole = std::min(whole, std::chrono::duration<double>(clock::now() - t0).count());
-    std::atomic<bool> started{false};
+    std::mutex mu;
+    std::condition_variable cv;
+    bool started = false;
+    int reports = 0;
     o.progress = [&](double) {
-      started = true;
+      if (++reports == 2) {  // counting done: generation, the longest pass, comes next
+        std::lock_guard lock(mu);
+        started = true;
+        cv.notify_one();
+      }
       return true;
     };
     std::atomic<clock::rep> set_at{0};
-    std::thread canceller([&] {
-      while (!started) std::this_thread::yield();
+    std::thread canceller([&] {  // blocked (not spinning, not taking a core) until then
+      std::unique_lock lock(mu);
+      cv.wait(lock, [&] { return started; });
       set_at = clock::now().time_since_epoch().count();
       flag = true;
     });
@@ -328,8 +344,8 @@ TEST(Cancellation, FlagStopsWithinASlice) {
                                     end - clock::time_point(clock::duration(set_at.load())))
                                     .count());
   }
-  // Far sooner than the next pass boundary (a slice is ~16 K samples of a 4 M-sample volume).
-  EXPECT_LT(latency, 0.12 * whole) << "whole " << whole << " s";
+  // Far sooner than the end of the pass (a slice is ~16 K samples of an 11 M-sample volume).
+  EXPECT_LT(latency, 0.1 * whole) << "whole " << whole << " s";
 }
 
 fleet::interactive_options preview(sample_rate r) {
