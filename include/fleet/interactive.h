@@ -109,9 +109,9 @@ struct interactive_options {
   /// The factor of the immediate surface when frame_budget is 0.
   sample_rate preview_rate{4, 4, 4};
   /// Seconds for the immediate surface (e.g. 0.0111). When > 0 the session picks, for each
-  /// request, the finest uniform factor among 1, 2, 4, 8 (and further powers of two while the
-  /// level keeps at least 2 samples per axis) whose predicted time fits; the coarsest when none
-  /// fits. The prediction is  c + a * samples + b * triangles, fitted from extractions timed on
+  /// request, the finest uniform factor among 1, 2, 4 and 8 (those that leave at least 2 samples
+  /// per axis; also preview_rate when it is uniform) whose predicted time fits; the coarsest when
+  /// none fits. The prediction is  c + a * samples + b * triangles, fitted from extractions timed on
   /// this machine (two calibration extractions at the coarsest factors on the first request,
   /// then every extraction the session runs). A request goes finer than the previous one only
   /// when the finer level is predicted to take at most 3/4 of the budget (no flip-flopping).
