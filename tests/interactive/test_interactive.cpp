@@ -57,6 +57,7 @@ void expect_same_mesh(const triangle_mesh& a, const triangle_mesh& b, const char
   ASSERT_EQ(a.point_count(), b.point_count()) << what;
   ASSERT_EQ(a.cell_count(), b.cell_count()) << what;
   const std::size_t np = static_cast<std::size_t>(3 * a.point_count());
+  if (np == 0) return;  // empty buffers may be null
   EXPECT_EQ(0, std::memcmp(a.points.data(), b.points.data(), np * sizeof(float))) << what;
   if (a.layout.normals && b.layout.normals) {
     EXPECT_EQ(0, std::memcmp(a.normals.data(), b.normals.data(), np * sizeof(float))) << what;
