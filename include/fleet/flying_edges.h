@@ -62,8 +62,8 @@ struct contour_options {
   /// most one such slice per thread, not at the end of a pass. Must outlive the call.
   const std::atomic<bool>* cancel = nullptr;
   /// Optional per-row value ranges of exactly this volume (row_minmax): pass 1 then skips, without
-  /// reading their samples, the rows whose range shows that every sample is on one side of the
-  /// contour value. The output is identical with and without it.
+  /// reading their samples, the rows (and 64-sample segments) whose range shows that every sample
+  /// is on one side of the contour value. The output is identical with and without it.
   const row_minmax* ranges = nullptr;
 };
 
@@ -87,10 +87,12 @@ struct contour_stats {
 };
 
 /// The smallest and largest sample of every x-row (j, k) of a volume (the contoured component),
-/// computed once so that re-extraction at another contour value can skip the rows that cannot
-/// hold the surface (contour_options::ranges). A NaN sample never counts as inside, so a row
-/// that holds one is never classified as all inside.
-/// Memory: two samples of the volume's type per row (a 512^3 float volume: 2 MiB).
+/// and of every 64-sample segment of it, computed once so that re-extraction at another contour
+/// value can skip the rows, and the segments of the rows it crosses, that cannot hold the
+/// surface, without reading them (contour_options::ranges). A NaN sample never counts as
+/// inside, so a row or segment that holds one is never classified as all inside.
+/// Memory: two samples of the volume's type per row plus two per 64 samples (a 512^3 float
+/// volume: 18 MiB, 1/32 of the volume).
 class row_minmax {
 public:
   row_minmax() = default;
@@ -105,8 +107,9 @@ public:
   std::int64_t rows() const noexcept { return rows_; }
   /// Bytes held.
   std::size_t bytes() const noexcept { return ranges_.size(); }
-  /// Row r = k * dims[1] + j: {min, max} as two values of the volume's scalar type (a NaN-holding
-  /// float row has min = -infinity; an all-NaN row has max = -infinity).
+  /// Row r = k * dims[1] + j at value offset r * (2 + 2 * ceil(dims[0] / 64)): the row's
+  /// {min, max}, then each 64-sample segment's {min, max}, as values of the volume's scalar type
+  /// (a NaN-holding float row or segment has min = -infinity; an all-NaN one max = -infinity).
   const void* data() const noexcept { return ranges_.data(); }
 
 private:

@@ -54,9 +54,11 @@ struct fe3d_context {
   bool none_inside = false;
   grid_geometry geo{};
   std::vector<attribute_binding> attributes;
-  /// Per-row {min, max} (row_minmax), or null: pass 1 classifies a row from them alone when
-  /// they put every sample on one side of the threshold.
+  /// Per-row {min, max} then one {min, max} per 64-sample segment (row_minmax), range_stride
+  /// values a row, or null: pass 1 classifies a row, or a segment, from them alone when they put
+  /// every sample on one side of the threshold.
   const T* ranges = nullptr;
+  std::int64_t range_stride = 0;
 
   // Scratch.
   /// Inside flags, one bit per sample: row r's sample i is bit (i & 63) of

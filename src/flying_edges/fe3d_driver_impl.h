@@ -179,7 +179,10 @@ contour_stats run_typed(const volume_view& v, const contour_options& opt, mesh_s
   const auto inc = v.effective_increments();
   for (int a = 0; a < 3; ++a) c.inc[a] = inc[a];
   c.geo = make_geometry(v);
-  if (opt.ranges) c.ranges = static_cast<const T*>(opt.ranges->data());
+  if (opt.ranges) {
+    c.ranges = static_cast<const T*>(opt.ranges->data());
+    c.range_stride = 2 + 2 * ((c.nx + 63) / 64);
+  }
   d.rows = c.ny * c.nz;
   d.cell_rows = (c.ny - 1) * (c.nz - 1);
 

@@ -73,31 +73,44 @@ std::int64_t pass1_classify(fe3d_context<T>& c, std::int64_t row_begin, std::int
     c.tri_base[r] = 0;
     // A row whose largest sample is below the threshold is all outside, one whose smallest
     // sample reaches it all inside (row_minmax makes a NaN-holding row's minimum -infinity, so
-    // such a row never takes the second branch; NaN is never inside).
-    const bool all_out = c.none_inside || (c.ranges && c.ranges[2 * r + 1] < c.threshold);
-    const bool all_in = !all_out && c.ranges && c.ranges[2 * r] >= c.threshold;
+    // such a row never takes the second branch; NaN is never inside). The same holds for each
+    // 64-sample segment of a row that the surface crosses: segments far from it are not read.
+    const T* rr = c.ranges ? c.ranges + r * c.range_stride : nullptr;
+    const bool all_out = c.none_inside || (rr && rr[1] < c.threshold);
+    const bool all_in = !all_out && rr && rr[0] >= c.threshold;
+    const T* p = &c.at(0, j, k);
+    const std::int64_t sx = c.inc[0];
     if (all_out) {
       std::fill(row, row + c.row_words, std::uint64_t{0});
-      skipped += c.ranges != nullptr;
+      skipped += rr != nullptr;
     } else if (all_in) {
       for (std::int64_t w = 0; w < words; ++w) row[w] = low_bits(nx - 64 * w);
       ++skipped;
-    } else if (c.inc[0] == 1) {
-      const T* p = &c.at(0, j, k);
-      for (std::int64_t w = 0; w < words; ++w)
-        row[w] = inside_word<T>(p + 64 * w, std::min<std::int64_t>(64, nx - 64 * w), c.threshold);
     } else {
-      // Strided along x (multi-component data, or a strided low-resolution view): gather 64
-      // samples into a contiguous block first, so that the comparison is the vectorized one.
-      const T* p = &c.at(0, j, k);
-      const std::int64_t sx = c.inc[0];
-      alignas(64) T block[64];
       for (std::int64_t w = 0; w < words; ++w) {
         const std::int64_t n = std::min<std::int64_t>(64, nx - 64 * w);
-        const T* q = p + 64 * w * sx;
-        for (std::int64_t b = 0; b < n; ++b) block[b] = q[b * sx];
-        for (std::int64_t b = n; b < 64; ++b) block[b] = T{};  // masked off by inside_word
-        row[w] = inside_word<T>(block, n, c.threshold);
+        if (rr) {
+          const T* wr = rr + 2 + 2 * w;
+          if (wr[1] < c.threshold) {
+            row[w] = 0;
+            continue;
+          }
+          if (wr[0] >= c.threshold) {
+            row[w] = low_bits(n);
+            continue;
+          }
+        }
+        if (sx == 1) {
+          row[w] = inside_word<T>(p + 64 * w, n, c.threshold);
+        } else {
+          // Strided along x (multi-component data, or a strided low-resolution view): gather
+          // the samples into a contiguous block first, so that the comparison is vectorized.
+          alignas(64) T block[64];
+          const T* q = p + 64 * w * sx;
+          for (std::int64_t b = 0; b < n; ++b) block[b] = q[b * sx];
+          for (std::int64_t b = n; b < 64; ++b) block[b] = T{};  // masked off by inside_word
+          row[w] = inside_word<T>(block, n, c.threshold);
+        }
       }
     }
     row[words] = 0;

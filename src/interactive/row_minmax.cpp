@@ -12,40 +12,60 @@
 namespace fleet {
 namespace {
 
+/// {min, max} of n samples p[0], p[sx], ...: a NaN makes the minimum -infinity (a segment or
+/// row holding one is never "all inside", since a NaN sample is never inside) and leaves the
+/// maximum that of the other samples (NaN is outside at every value, so "all outside" stays
+/// right; an all-NaN segment has maximum -infinity).
+template <class T>
+void range_of(const T* p, std::int64_t n, std::int64_t sx, T& lo, T& hi) {
+  if constexpr (std::is_floating_point_v<T>) {
+    bool nan = false;
+    lo = std::numeric_limits<T>::infinity();
+    hi = -std::numeric_limits<T>::infinity();
+    for (std::int64_t i = 0; i < n; ++i) {
+      const T x = p[i * sx];
+      lo = x < lo ? x : lo;  // NaN compares false: leaves lo and hi alone
+      hi = x > hi ? x : hi;
+      nan |= x != x;
+    }
+    if (nan) lo = -std::numeric_limits<T>::infinity();
+  } else {
+    lo = std::numeric_limits<T>::max();
+    hi = std::numeric_limits<T>::lowest();
+    for (std::int64_t i = 0; i < n; ++i) {
+      const T x = p[i * sx];
+      lo = std::min(lo, x);
+      hi = std::max(hi, x);
+    }
+  }
+}
+
 template <class T>
 void compute_ranges(const volume_view& v, T* out) {
   const T* s = static_cast<const T*>(v.data) + v.component;
   const auto inc = v.effective_increments();
   const std::int64_t nx = v.dims[0], ny = v.dims[1], rows = v.dims[1] * v.dims[2];
+  const std::int64_t words = (nx + 63) / 64, stride = 2 + 2 * words;
   const std::int64_t grain = std::max<std::int64_t>(1, 65536 / nx);
   smp::parallel_for(0, rows, grain, [&](std::int64_t b, std::int64_t e) {
     for (std::int64_t r = b; r < e; ++r) {
       const T* p = s + (r % ny) * inc[1] + (r / ny) * inc[2];
+      T* o = out + r * stride;
       T lo = std::numeric_limits<T>::max(), hi = std::numeric_limits<T>::lowest();
       if constexpr (std::is_floating_point_v<T>) {
-        // NaN compares false both ways, so it leaves lo and hi alone; it is counted apart and
-        // makes the minimum -infinity: a row holding a NaN is never "all inside", since a NaN
-        // sample is never inside. Its maximum stays that of the other samples (NaN is outside
-        // at every value, so "all outside" stays right).
-        bool nan = false;
-        hi = -std::numeric_limits<T>::infinity();
         lo = std::numeric_limits<T>::infinity();
-        for (std::int64_t i = 0; i < nx; ++i) {
-          const T x = p[i * inc[0]];
-          lo = x < lo ? x : lo;
-          hi = x > hi ? x : hi;
-          nan |= x != x;
-        }
-        if (nan) lo = -std::numeric_limits<T>::infinity();
-      } else {
-        for (std::int64_t i = 0; i < nx; ++i) {
-          const T x = p[i * inc[0]];
-          lo = std::min(lo, x);
-          hi = std::max(hi, x);
-        }
+        hi = -std::numeric_limits<T>::infinity();
       }
-      out[2 * r] = lo;
-      out[2 * r + 1] = hi;
+      for (std::int64_t w = 0; w < words; ++w) {
+        T wl, wh;
+        range_of(p + 64 * w * inc[0], std::min<std::int64_t>(64, nx - 64 * w), inc[0], wl, wh);
+        o[2 + 2 * w] = wl;
+        o[3 + 2 * w] = wh;
+        lo = wl < lo ? wl : lo;  // -infinity (NaN segment) carries over to the row
+        hi = wh > hi ? wh : hi;
+      }
+      o[0] = lo;
+      o[1] = hi;
     }
   });
 }
@@ -55,7 +75,9 @@ void compute_ranges(const volume_view& v, T* out) {
 row_minmax::row_minmax(const volume_view& volume) : view_(volume) {
   volume.validate();
   rows_ = volume.dims[1] * volume.dims[2];
-  const std::size_t bytes = static_cast<std::size_t>(rows_) * 2 * scalar_type_size(volume.type);
+  const std::int64_t stride = 2 + 2 * ((volume.dims[0] + 63) / 64);
+  const std::size_t bytes =
+      static_cast<std::size_t>(rows_ * stride) * scalar_type_size(volume.type);
   ranges_.resize(bytes);
   detail::visit_scalar_type(volume.type, [&](auto tag) {
     using T = typename decltype(tag)::type;

@@ -257,6 +257,34 @@ TEST(RowMinmax, SkippingGivesIdenticalOutput) {
   }
 }
 
+TEST(RowMinmax, SegmentsOfLongRows) {
+  // Rows of 200 samples: four 64-sample segments, the last partial; NaNs in some segments.
+  for (auto type : {scalar_type::float32, scalar_type::int16}) {
+    for (auto kind : {dg::field_kind::sphere, dg::field_kind::tangle, dg::field_kind::noise}) {
+      dg::volume v = field(kind, {200, 24, 22}, type);
+      if (type == scalar_type::float32) {
+        float* s = v.data_as<float>();
+        for (std::int64_t n = 0; n < v.sample_count(); n += 997)
+          s[n] = std::numeric_limits<float>::quiet_NaN();
+      }
+      const fleet::row_minmax ranges(v.view());
+      double lo = 1e300, hi = -1e300;
+      for (std::int64_t k = 0; k < 22; ++k)
+        for (std::int64_t j = 0; j < 24; ++j)
+          for (std::int64_t i = 0; i < 200; ++i) {
+            const double x = v.value(i, j, k);
+            if (x == x) lo = std::min(lo, x), hi = std::max(hi, x);
+          }
+      for (int step = 0; step <= 20; ++step) {
+        const double iso = lo + (hi - lo) * (step / 20.0);
+        SCOPED_TRACE(std::string(dg::field_kind_name(kind)) + " " +
+                     fleet::scalar_type_name(type) + " iso " + std::to_string(iso));
+        expect_same_mesh(extract(v.view(), iso), extract(v.view(), iso, &ranges), "segments");
+      }
+    }
+  }
+}
+
 TEST(RowMinmax, NaNRowsAndMismatch) {
   // A row that is all above the value except one NaN must not be classified all inside.
   const std::array<std::int64_t, 3> d{20, 6, 5};
