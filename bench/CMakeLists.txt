@@ -64,3 +64,10 @@ if(FLEET_HAVE_VTK AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_interactive.cpp)
   target_link_libraries(bench_interactive PRIVATE fleet::vtk fleet::data_gen fleet_bench_vtk_smp
     VTK::ImagingCore VTK::IOImage VTK::FiltersCore fleet_build_flags)
 endif()
+
+# vtkFleetFlyingEdges2D against vtkFlyingEdges2D and vtkMarchingSquares (issue 4's table).
+if(FLEET_HAVE_VTK)
+  add_executable(bench_fe2d_vs_vtk fe2d_vs_vtk.cpp)
+  target_link_libraries(bench_fe2d_vs_vtk PRIVATE fleet::vtk fleet::data_gen fleet_bench_vtk_smp
+    VTK::FiltersCore fleet_build_flags)
+endif()

@@ -1,5 +1,5 @@
 // The Flying Edges 3D driver: runs the four passes on the SMP layer for one scalar type. This
-// file is compiled once per instruction set (fe3d_isa_*.cpp), each time inside its own namespace
+// file is compiled once per instruction set (fe_isa_*.cpp), each time inside its own namespace
 // fleet::detail::FLEET_FE_ISA, and flying_edges_3d.cpp picks one at run time. Internal.
 #ifndef FLEET_FE_ISA
 #error "define FLEET_FE_ISA (the instruction set's namespace) before including this file"
@@ -13,6 +13,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "core/memory_limit.h"
 #include "core/scalar_dispatch.h"
 #include "fleet/flying_edges.h"
 #include "fleet/smp.h"
@@ -27,6 +28,7 @@
 // Every header the passes include is included here first, before the target pragma below, so
 // that none of their inline code is compiled for AVX2.
 #include "flying_edges/bits.h"
+#include "flying_edges/crossing.h"
 
 // Everything defined from here on is this instruction set's own copy, in its own namespace:
 // code from the headers above stays baseline, so the linker can never pick an AVX2 copy of a
@@ -93,6 +95,19 @@ grid_geometry make_geometry(const volume_view& v) {
   return g;
 }
 
+/// Refuses scratch memory (inside bits, row records, two id arrays) beyond @p limit, counting
+/// only what the workspace does not hold already.
+void check_scratch(const contour_workspace::impl& ws, std::int64_t rows, std::int64_t row_words,
+                   std::uint64_t limit) {
+  const std::uint64_t r = static_cast<std::uint64_t>(rows);
+  const std::uint64_t need =
+      saturating_mul(saturating_mul(r, static_cast<std::uint64_t>(row_words)), 8) +
+      saturating_mul(r, sizeof(row_meta) + 2 * sizeof(std::int64_t));
+  const std::uint64_t held = ws.inside_bits.capacity() * 8 + ws.rows.capacity() * sizeof(row_meta) +
+                             (ws.point_base.capacity() + ws.tri_base.capacity()) * 8;
+  if (need > held) check_memory(need - held, limit, "the scratch memory");
+}
+
 /// Rows per task: enough samples (about 16 K) that a task outweighs its scheduling.
 std::int64_t row_grain(std::int64_t nx) { return std::max<std::int64_t>(1, 16384 / nx); }
 
@@ -132,7 +147,7 @@ struct fe3d_driver {
   /// Passes 1 to 3 for one contour value: returns its point and triangle totals, and leaves the
   /// per-row first ids in c.point_base and c.tri_base.
   std::pair<std::int64_t, std::int64_t> count(double value, contour_stats& st) {
-    set_threshold(c, value);
+    set_threshold<T>(c, value);
     auto t0 = clock::now();
     std::atomic<std::int64_t> skipped{0};
     sliced_for(0, rows, row_grain(c.nx), [this, &skipped](std::int64_t b, std::int64_t e) {
@@ -212,6 +227,7 @@ contour_stats run_typed(const volume_view& v, const contour_options& opt, mesh_s
 
   auto t0 = clock::now();
   c.row_words = (c.nx + 63) / 64 + 1;
+  check_scratch(ws, d.rows, c.row_words, opt.memory_limit);
   ws.inside_bits.resize(static_cast<std::size_t>(c.row_words * d.rows));
   ws.rows.resize(static_cast<std::size_t>(d.rows));
   ws.point_base.resize(static_cast<std::size_t>(d.rows));
@@ -237,6 +253,9 @@ contour_stats run_typed(const volume_view& v, const contour_options& opt, mesh_s
   layout.points = st.points;
   layout.cells = st.cells;
 
+  check_memory(output_bytes(layout), opt.memory_limit,
+               "the output (" + std::to_string(layout.points) + " points, " +
+                   std::to_string(layout.cells) + " cells)");
   t0 = clock::now();
   c.out = sink.allocate(layout);
   if (st.points > 0 &&

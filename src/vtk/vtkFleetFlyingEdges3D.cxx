@@ -16,8 +16,10 @@
 #include <optional>
 
 #include "fleet/flying_edges.h"
+#include "fleet/flying_edges_2d.h"
 #include "fleet/interactive.h"
 #include "fleet/smp.h"
+#include "vtk/filter_common.h"
 #include "vtk/image_view.h"
 #include "vtk/polydata_sink.h"
 
@@ -74,13 +76,9 @@ vtkFleetFlyingEdges3D::~vtkFleetFlyingEdges3D() = default;
 
 void vtkFleetFlyingEdges3D::SetBackend(const char* name) {
   const std::string value = name ? name : "";
-  if (!value.empty()) {
-    try {
-      fleet::smp::parse_backend(value);
-    } catch (const std::exception& e) {
-      vtkErrorMacro(<< e.what());
-      return;
-    }
+  if (const std::string problem = fleet::vtk_adapter::backend_name_error(value); !problem.empty()) {
+    vtkErrorMacro(<< problem);
+    return;
   }
   if (value != this->Backend) {
     this->Backend = value;
@@ -119,16 +117,25 @@ int vtkFleetFlyingEdges3D::RequestData(vtkInformation*, vtkInformationVector** i
     vtkSmartPointer<vtkDataArray> holder;
     const fleet::volume_view full =
         fleet::vtk_adapter::make_volume_view(input, scalars, this->ArrayComponent, holder);
-    for (int a = 0; a < 3; ++a)
-      if (full.dims[a] < 2)
-        throw fleet::error(
-            "the input is one sample thick along axis " + std::to_string(a) +
-            "; contour lines of a single slice come with Fleet's 2D filter");
+    // A single slice gives its contour lines (as vtkContourFilter does); fewer than two axes of
+    // two samples or more hold no cell at all.
+    const bool slice = fleet::image_normal_axis(full) >= 0;
+    int thick_axes = 0;
+    for (int a = 0; a < 3; ++a) thick_axes += full.dims[a] >= 2;
+    if (thick_axes < 2) {
+      vtkWarningMacro(<< "input image " << full.dims[0] << " x " << full.dims[1] << " x "
+                      << full.dims[2] << " has no cells to contour");
+      return 1;
+    }
 
     // Downsampling: a strided view of the same samples, or the averaged level.
     const fleet::sample_rate rate{this->SampleRate[0], this->SampleRate[1], this->SampleRate[2]};
     const bool lowres = rate != fleet::sample_rate{1, 1, 1};
-    const bool averaged = lowres && this->SampleMode == VTK_FLEET_SAMPLE_AVERAGED;
+    bool averaged = lowres && this->SampleMode == VTK_FLEET_SAMPLE_AVERAGED;
+    if (averaged && slice) {
+      vtkWarningMacro(<< "averaged sample mode needs a volume; a single slice is sampled strided");
+      averaged = false;
+    }
     Internals& in = *this->Impl;
     // A copied (non-AOS) array is new memory on every execution: never "unchanged".
     in.track(full, holder ? 0 : scalars->GetMTime(), rate, averaged ? 1 : 0);
@@ -140,7 +147,7 @@ int vtkFleetFlyingEdges3D::RequestData(vtkInformation*, vtkInformationVector** i
     } else if (lowres) {
       view = fleet::strided_view(full, rate);
       for (int a = 0; a < 3; ++a)
-        if (view.dims[a] < 2)
+        if (full.dims[a] >= 2 && view.dims[a] < 2)
           throw fleet::error("sample rate " + std::to_string(rate[a]) + " leaves axis " +
                              std::to_string(a) + " with fewer than 2 samples");
     }
@@ -176,27 +183,27 @@ int vtkFleetFlyingEdges3D::RequestData(vtkInformation*, vtkInformationVector** i
       }
     }
 
-    std::optional<fleet::smp::scoped_backend> scope;
-    if (!this->Backend.empty() || this->NumberOfThreads > 0)
-      scope.emplace(this->Backend.empty() ? fleet::smp::current_backend()
-                                          : fleet::smp::parse_backend(this->Backend),
-                    this->NumberOfThreads);
-
+    const auto scope = fleet::vtk_adapter::filter_smp_scope(this->Backend, this->NumberOfThreads);
     // VTK's progress events and abort flag, checked between the core's passes.
-    opt.progress = [this](double fraction) {
-      this->UpdateProgress(fraction);
-      return !this->GetAbortExecute();
-    };
+    opt.progress = fleet::vtk_adapter::progress_bridge(this);
 
     fleet::vtk_adapter::polydata_sink sink(output, this->Impl->arrays,
                                            scalars->GetName() ? scalars->GetName() : "values",
                                            scalars->GetDataType());
-    // From the second execution on an unchanged input: per-row min/max, read once.
-    if (in.data && in.repeats >= 1 && !in.ranges)
-      in.ranges = std::make_unique<fleet::row_minmax>(view);
-    opt.ranges = in.ranges.get();
-    const fleet::contour_stats st =
-        fleet::flying_edges_3d(view, opt, sink, &this->Impl->workspace);
+    fleet::contour_stats st;
+    if (slice) {
+      fleet::contour_2d_options lines;
+      lines.values = opt.values;
+      lines.compute_scalars = opt.compute_scalars;
+      lines.progress = opt.progress;
+      st = fleet::flying_edges_2d(view, lines, sink, &this->Impl->workspace);
+    } else {
+      // From the second execution on an unchanged input: per-row min/max, read once.
+      if (in.data && in.repeats >= 1 && !in.ranges)
+        in.ranges = std::make_unique<fleet::row_minmax>(view);
+      opt.ranges = in.ranges.get();
+      st = fleet::flying_edges_3d(view, opt, sink, &this->Impl->workspace);
+    }
     sink.finish();
     this->LastExecutionTime = st.seconds_total;
     this->LastRowsSkipped = st.rows_skipped;

@@ -4,3 +4,6 @@ fleet_add_test(test_vtk_filter SOURCES test_vtk_filter.cpp
 # SetSampleRate and the interaction helper against vtkExtractVOI + vtkFlyingEdges3D.
 fleet_add_test(test_vtk_sample_rate SOURCES test_vtk_sample_rate.cpp
   LIBS fleet::vtk fleet::data_gen fleet_test_support VTK::ImagingCore VTK::IOImage VTK::FiltersCore)
+fleet_add_test(test_vtk_filter2d SOURCES test_vtk_filter2d.cpp
+  LIBS fleet::vtk fleet::data_gen fleet_test_support VTK::IOImage VTK::FiltersCore
+       VTK::FiltersGeneral VTK::ImagingCore)

@@ -32,11 +32,16 @@
  * min/max metadata on the second execution and uses it from then on, so that rows that cannot
  * hold the surface are skipped without being read.
  *
+ * An input one sample thick along one axis (a single slice) gives that slice's contour lines
+ * through Fleet's 2D core, as vtkContourFilter does (vtkFlyingEdges3D 9.1 fails on it): line
+ * segments with the per-point scalars, no normals or gradients. An image with fewer than two
+ * axes of two samples or more has no cells: an empty output and a warning.
+ *
  * Progress events are sent between the core's passes, and AbortExecuteOn() (from a progress
  * observer, say) stops the execution before the next pass, leaving an empty output.
  *
  * Errors (no image input, no scalars, a component out of range, an unsupported array type, an
- * unknown backend, a volume one sample thick) are reported with vtkErrorMacro and the request
+ * unknown backend) are reported with vtkErrorMacro and the request
  * fails, leaving an empty output.
  *
  * @sa vtkFlyingEdges3D vtkMarchingCubes
