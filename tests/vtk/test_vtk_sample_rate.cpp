@@ -331,3 +331,41 @@ TEST(VtkLowResInteraction, FrameBudgetAdaptsTheFactor) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(VtkSampleRate, SingleSliceGivesTheSubsampledSlicesLines) {
+  // A 1-sample-thick image goes through the 2D core; the sample rate applies in its plane.
+  const auto vol = image_of(dg::field_kind::sphere, {45, 38, 1});
+  vtkNew<vtkFleetFlyingEdges3D> ours;
+  ours->SetInputData(vol);
+  ours->SetValue(0, 7.0);
+  ours->SetSampleRate(3);
+  ours->Update();
+  vtkNew<vtkExtractVOI> voi;
+  voi->SetInputData(vol);
+  voi->SetVOI(vol->GetExtent());
+  voi->SetSampleRate(3, 3, 3);
+  vtkNew<vtkFleetFlyingEdges3D> ref;
+  ref->SetInputConnection(voi->GetOutputPort());
+  ref->SetValue(0, 7.0);
+  ref->Update();
+  vtkPolyData* a = ours->GetOutput();
+  vtkPolyData* b = ref->GetOutput();
+  ASSERT_GT(a->GetNumberOfLines(), 0);
+  ASSERT_EQ(b->GetNumberOfLines(), a->GetNumberOfLines());
+  ASSERT_EQ(b->GetNumberOfPoints(), a->GetNumberOfPoints());
+  for (vtkIdType i = 0; i < a->GetNumberOfPoints(); ++i) {
+    double p[3], q[3];
+    a->GetPoint(i, p);
+    b->GetPoint(i, q);
+    ASSERT_TRUE(p[0] == q[0] && p[1] == q[1] && p[2] == q[2]) << "point " << i;
+  }
+  // Averaged mode on a slice falls back to strided (with a warning): the same lines.
+  ours->SetSampleModeToAveraged();
+  ours->GlobalWarningDisplayOff();
+  ours->Update();
+  EXPECT_EQ(b->GetNumberOfLines(), ours->GetOutput()->GetNumberOfLines());
+}
+
+}  // namespace
