@@ -35,10 +35,13 @@ inline void trim_row(const std::uint64_t* row, std::int64_t words, std::int64_t 
                                              (((row[lastsample >> 6] >> (lastsample & 63)) & 1) << 1));
 }
 
+/// Classifies rows [row_begin, row_end); returns how many of them were classified from the
+/// row ranges alone (c.ranges), without reading their samples.
 template <class T>
-void pass1_classify(fe3d_context<T>& c, std::int64_t row_begin, std::int64_t row_end) {
+std::int64_t pass1_classify(fe3d_context<T>& c, std::int64_t row_begin, std::int64_t row_end) {
   const std::int64_t nx = c.nx, edges = nx - 1;
   const std::int64_t words = (nx + 63) / 64;
+  std::int64_t skipped = 0;
   for (std::int64_t r = row_begin; r < row_end; ++r) {
     const std::int64_t j = r % c.ny, k = r / c.ny;
     std::uint64_t* row = c.inside_bits + r * c.row_words;
@@ -46,25 +49,52 @@ void pass1_classify(fe3d_context<T>& c, std::int64_t row_begin, std::int64_t row
     m.ypts = m.zpts = 0;
     m.cell_xl = m.cell_xr = 0;
     c.tri_base[r] = 0;
-    if (c.none_inside) {
+    // A row whose largest sample is below the threshold is all outside, one whose smallest
+    // sample reaches it all inside (row_minmax makes a NaN-holding row's minimum -infinity, so
+    // such a row never takes the second branch; NaN is never inside). The same holds for each
+    // 64-sample segment of a row that the surface crosses: segments far from it are not read.
+    const T* rr = c.ranges ? c.ranges + r * c.range_stride : nullptr;
+    const bool all_out = c.none_inside || (rr && rr[1] < c.threshold);
+    const bool all_in = !all_out && rr && rr[0] >= c.threshold;
+    const T* p = &c.at(0, j, k);
+    const std::int64_t sx = c.inc[0];
+    if (all_out) {
       std::fill(row, row + c.row_words, std::uint64_t{0});
-    } else if (c.inc[0] == 1) {
-      const T* p = &c.at(0, j, k);
-      for (std::int64_t w = 0; w < words; ++w)
-        row[w] = inside_word<T>(p + 64 * w, std::min<std::int64_t>(64, nx - 64 * w), c.threshold);
+      skipped += rr != nullptr;
+    } else if (all_in) {
+      for (std::int64_t w = 0; w < words; ++w) row[w] = low_bits(nx - 64 * w);
+      ++skipped;
     } else {
-      const T* p = &c.at(0, j, k);
       for (std::int64_t w = 0; w < words; ++w) {
-        std::uint64_t bits = 0;
         const std::int64_t n = std::min<std::int64_t>(64, nx - 64 * w);
-        for (std::int64_t b = 0; b < n; ++b)
-          bits |= static_cast<std::uint64_t>(p[(64 * w + b) * c.inc[0]] >= c.threshold) << b;
-        row[w] = bits;
+        if (rr) {
+          const T* wr = rr + 2 + 2 * w;
+          if (wr[1] < c.threshold) {
+            row[w] = 0;
+            continue;
+          }
+          if (wr[0] >= c.threshold) {
+            row[w] = low_bits(n);
+            continue;
+          }
+        }
+        if (sx == 1) {
+          row[w] = inside_word<T>(p + 64 * w, n, c.threshold);
+        } else {
+          // Strided along x (multi-component data, or a strided low-resolution view): gather
+          // the samples into a contiguous block first, so that the comparison is vectorized.
+          alignas(64) T block[64];
+          const T* q = p + 64 * w * sx;
+          for (std::int64_t b = 0; b < n; ++b) block[b] = q[b * sx];
+          for (std::int64_t b = n; b < 64; ++b) block[b] = T{};  // masked off by inside_word
+          row[w] = inside_word<T>(block, n, c.threshold);
+        }
       }
     }
     row[words] = 0;
     trim_row(row, words, edges, m);
   }
+  return skipped;
 }
 
 }  // namespace fleet::detail::FLEET_FE_ISA
