@@ -1,5 +1,7 @@
 #include "host_surface.h"
 
+#include "fleet/interactive.h"
+
 #include <vtkCellArray.h>
 #include <vtkDataArray.h>
 #include <vtkFloatArray.h>
@@ -130,28 +132,14 @@ loaded_volume load_vti(const std::string& path) {
 }
 
 fleet::volume_view strided_view(const fleet::volume_view& volume, int stride) {
-  if (stride <= 1) {
-    return volume;
-  }
-  fleet::volume_view s = volume;
-  const auto inc = volume.effective_increments();
-  // The strided sample i' is sample extent_begin + k i' of the original: start the new view at
-  // index 0 with the origin at the original first sample, and stretch the spacing by k.
-  std::array<double, 3> first{};
-  for (int a = 0; a < 3; ++a) first[a] = double(volume.extent_begin[a]) * volume.spacing[a];
-  for (int r = 0; r < 3; ++r) {
-    s.origin[r] = volume.origin[r];
-    for (int c = 0; c < 3; ++c) s.origin[r] += volume.direction[r * 3 + c] * first[c];
-  }
-  for (int a = 0; a < 3; ++a) {
-    const std::int64_t k =
-        std::max<std::int64_t>(1, std::min<std::int64_t>(stride, volume.dims[a] - 1));
-    s.dims[a] = (volume.dims[a] - 1) / k + 1;
-    s.increments[a] = inc[a] * k;
-    s.spacing[a] = volume.spacing[a] * double(k);
-    s.extent_begin[a] = 0;
-  }
-  return s;
+  if (stride <= 1) return volume;
+  // Fleet's interactive mode does the striding (fleet/interactive.h); an axis too short for the
+  // stride takes the largest one it allows, so that it keeps two samples.
+  fleet::sample_rate rate{};
+  for (int a = 0; a < 3; ++a)
+    rate[a] = static_cast<int>(
+        std::max<std::int64_t>(1, std::min<std::int64_t>(stride, volume.dims[a] - 1)));
+  return fleet::strided_view(volume, rate);
 }
 
 namespace {

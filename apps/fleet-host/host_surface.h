@@ -36,8 +36,8 @@ loaded_volume load_generated(const std::string& field, int size);
 ///        or has a scalar type the core does not read.
 loaded_volume load_vti(const std::string& path);
 
-/// The low-resolution mode, kept in this one function until the interactive-mode API (issue 6)
-/// lands: every @p stride-th sample along each axis, by strides in the view (no copy):
+/// The host's low-resolution view, through fleet::strided_view (fleet/interactive.h): every
+/// @p stride-th sample along each axis, by strides in the view (no copy):
 /// dims' = (dims - 1) / stride + 1, increments * stride, spacing * stride, the origin moved to the
 /// first sample. An axis with fewer than stride + 1 samples uses the largest stride it allows.
 /// Samples past the last full stride are dropped (up to stride - 1 layers at the far faces).
