@@ -1,0 +1,85 @@
+// The .vtp and .vtk mesh writers, on VTK's own writers. The mesh's arrays are handed to VTK
+// without copying (the writers only read them).
+#include <vtkCellArray.h>
+#include <vtkDataArray.h>
+#include <vtkFloatArray.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataWriter.h>
+#include <vtkSmartPointer.h>
+#include <vtkTypeInt32Array.h>
+#include <vtkTypeInt64Array.h>
+#include <vtkXMLPolyDataWriter.h>
+
+#include "io/mesh_writer.h"
+#include "vtk/vtk_types.h"
+
+namespace fleet::io::detail {
+namespace {
+
+vtkSmartPointer<vtkFloatArray> float3(const char* name, const float* p, std::int64_t n) {
+  auto a = vtkSmartPointer<vtkFloatArray>::New();
+  a->SetNumberOfComponents(3);
+  if (name) a->SetName(name);
+  // save = 1: VTK must not free the mesh's memory.
+  a->SetArray(const_cast<float*>(p), n * 3, 1);
+  return a;
+}
+
+}  // namespace
+
+void write_vtk_mesh(const std::string& tmp, const std::string& path, const triangle_mesh& m,
+                    mesh_format format, const mesh_write_options& options) {
+  const std::int64_t np = m.point_count(), nt = m.cell_count();
+  vtkNew<vtkPolyData> pd;
+  vtkNew<vtkPoints> points;
+  points->SetData(float3(nullptr, m.points.data(), np));
+  pd->SetPoints(points);
+  // VTK 9's cell array is offsets + connectivity; the offsets are made here (3 per triangle), the
+  // connectivity is the mesh's own.
+  vtkNew<vtkCellArray> cells;
+  if (m.use_64bit_ids) {
+    vtkNew<vtkTypeInt64Array> offsets, conn;
+    offsets->SetNumberOfValues(nt + 1);
+    for (std::int64_t t = 0; t <= nt; ++t) offsets->SetValue(t, 3 * t);
+    conn->SetArray(reinterpret_cast<vtkTypeInt64*>(const_cast<std::int64_t*>(m.cells64.data())), 3 * nt, 1);
+    cells->SetData(offsets, conn);
+  } else {
+    vtkNew<vtkTypeInt32Array> offsets, conn;
+    offsets->SetNumberOfValues(nt + 1);
+    for (std::int64_t t = 0; t <= nt; ++t) offsets->SetValue(t, static_cast<std::int32_t>(3 * t));
+    conn->SetArray(const_cast<std::int32_t*>(m.cells.data()), 3 * nt, 1);
+    cells->SetData(offsets, conn);
+  }
+  pd->SetPolys(cells);
+  if (m.layout.normals) pd->GetPointData()->SetNormals(float3("Normals", m.normals.data(), np));
+  if (m.layout.gradients)
+    pd->GetPointData()->SetVectors(float3("Gradients", m.gradients.data(), np));
+  if (m.layout.scalars) {
+    vtkSmartPointer<vtkDataArray> s;
+    s.TakeReference(vtkDataArray::CreateDataArray(vtk_adapter::to_vtk_type(m.layout.scalars_type)));
+    s->SetName(options.scalars_name.c_str());
+    s->SetVoidArray(const_cast<std::byte*>(m.scalars.data()), np, 1);
+    pd->GetPointData()->SetScalars(s);
+  }
+  int ok = 0;
+  if (format == mesh_format::vtp) {
+    vtkNew<vtkXMLPolyDataWriter> w;
+    w->SetFileName(tmp.c_str());
+    w->SetInputData(pd);
+    w->SetDataModeToAppended();
+    w->EncodeAppendedDataOff();  // raw binary: smaller and faster than base64
+    ok = w->Write();
+  } else {
+    vtkNew<vtkPolyDataWriter> w;
+    w->SetFileName(tmp.c_str());
+    w->SetInputData(pd);
+    w->SetFileTypeToBinary();
+    ok = w->Write();
+  }
+  if (!ok) throw error("fleet: VTK could not write '" + path + "' (disk full or not writable?)");
+}
+
+}  // namespace fleet::io::detail

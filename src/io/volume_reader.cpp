@@ -1,0 +1,650 @@
+#include "io/volume_reader.h"
+
+#include <vtkAlgorithm.h>
+#include <vtkDICOMImageReader.h>
+#include <vtkDataArray.h>
+#include <vtkDataSetReader.h>
+#include <vtkImageData.h>
+#include <vtkMatrix4x4.h>
+#include <vtkMetaImageReader.h>
+#include <vtkNIFTIImageHeader.h>
+#include <vtkNIFTIImageReader.h>
+#include <vtkNew.h>
+#include <vtkNrrdReader.h>
+#include <vtkObjectFactory.h>
+#include <vtkOutputWindow.h>
+#include <vtkPointData.h>
+#include <vtkSmartPointer.h>
+#include <vtkXMLImageDataReader.h>
+
+#include <openvdb/openvdb.h>
+#include <openvdb/tools/Dense.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <mutex>
+#include <sstream>
+
+#include "core/scalar_dispatch.h"
+#include "vtk/image_view.h"
+
+namespace fleet::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+bool ends_with(const std::string& s, std::string_view suffix) {
+  return s.size() >= suffix.size() &&
+         std::equal(suffix.begin(), suffix.end(), s.end() - std::ptrdiff_t(suffix.size()),
+                    [](char a, char b) { return std::tolower(static_cast<unsigned char>(a)) == b; });
+}
+
+struct known_suffix {
+  const char* suffix;
+  input_format format;
+};
+constexpr known_suffix kSuffixes[] = {
+    {".nii.gz", input_format::nifti}, {".nii", input_format::nifti},
+    {".vti", input_format::vti},      {".vtk", input_format::vtk_legacy},
+    {".mha", input_format::metaimage}, {".mhd", input_format::metaimage},
+    {".nrrd", input_format::nrrd},    {".nhdr", input_format::nrrd},
+    {".raw", input_format::raw},      {".bin", input_format::raw},
+    {".vdb", input_format::vdb},
+};
+
+[[noreturn]] void fail(const std::string& path, const std::string& what) {
+  throw error("fleet: cannot read '" + path + "': " + what);
+}
+
+// ---------------------------------------------------------------------------------------------
+// VTK's readers report most problems by printing through vtkOutputWindow and returning an empty
+// (or partly filled) image. While a reader runs, this window collects what they print instead, so
+// that it can become the message of an exception.
+class capture_window : public vtkOutputWindow {
+public:
+  static capture_window* New();
+  vtkTypeMacro(capture_window, vtkOutputWindow);
+  void DisplayText(const char* t) override { other += t ? t : ""; }
+  void DisplayErrorText(const char* t) override { errors += t ? t : ""; }
+  void DisplayWarningText(const char* t) override { warnings += t ? t : ""; }
+  void DisplayGenericWarningText(const char* t) override { warnings += t ? t : ""; }
+  void DisplayDebugText(const char*) override {}
+  std::string errors, warnings, other;
+};
+vtkStandardNewMacro(capture_window);
+
+/// Installs a capture_window for its lifetime (one at a time: the window is process-wide).
+class capture_vtk_output {
+public:
+  capture_vtk_output() : lock_(mutex()) {
+    previous_ = vtkOutputWindow::GetInstance();
+    vtkOutputWindow::SetInstance(window_);
+  }
+  ~capture_vtk_output() { vtkOutputWindow::SetInstance(previous_); }
+  capture_vtk_output(const capture_vtk_output&) = delete;
+  capture_vtk_output& operator=(const capture_vtk_output&) = delete;
+  /// The first error VTK printed, without VTK's "ERROR: In file, line N\nclass (0x...): " prefix.
+  std::string first_error() const {
+    std::string e = window_->errors;
+    // VTK's messages look like "ERROR: In /path/x.cxx, line 12\nvtkFoo (0x...): the message".
+    const auto paren = e.find("): ");
+    if (paren != std::string::npos) e = e.substr(paren + 3);
+    while (!e.empty() && std::isspace(static_cast<unsigned char>(e.back()))) e.pop_back();
+    const auto nl = e.find('\n');
+    if (nl != std::string::npos) e = e.substr(0, nl);
+    return e;
+  }
+  bool had_error() const { return !window_->errors.empty(); }
+
+private:
+  static std::mutex& mutex() {
+    static std::mutex m;
+    return m;
+  }
+  std::lock_guard<std::mutex> lock_;
+  vtkSmartPointer<vtkOutputWindow> previous_;
+  vtkNew<capture_window> window_;
+};
+
+/// What a VTK-read volume keeps alive.
+struct vtk_owner {
+  vtkSmartPointer<vtkImageData> image;
+  vtkSmartPointer<vtkDataArray> holder;  // a contiguous copy of a non-AOS array
+};
+
+bool numeric(vtkDataArray* a) {
+  return a && vtk_adapter::to_fleet_type(a->GetDataType()).has_value();
+}
+
+/// Makes a volume of one point array of @p image (already read), checking what VTK does not.
+volume volume_from_image(const std::string& path, vtkImageData* image, const read_options& opt,
+                         input_format format) {
+  if (!image || image->GetNumberOfPoints() == 0)
+    fail(path, "the file holds no image data (empty, truncated or not in the format its name says)");
+  vtkPointData* pd = image->GetPointData();
+  volume out;
+  out.format = format;
+  for (int n = 0; n < pd->GetNumberOfArrays(); ++n)
+    if (vtkDataArray* a = pd->GetArray(n); a && a->GetName()) out.available_arrays.push_back(a->GetName());
+  vtkDataArray* array = nullptr;
+  if (!opt.array.empty()) {
+    array = pd->GetArray(opt.array.c_str());
+    if (!array) {
+      std::string names;
+      for (const auto& n : out.available_arrays) names += (names.empty() ? "" : ", ") + n;
+      fail(path, "no point array named '" + opt.array + "' (the file has: " +
+                     (names.empty() ? "none" : names) + ")");
+    }
+  } else {
+    array = pd->GetScalars();
+    for (int n = 0; !array && n < pd->GetNumberOfArrays(); ++n)
+      if (pd->GetArray(n)) array = pd->GetArray(n);
+    if (!array) fail(path, "the image has no point data array to contour");
+  }
+  if (!numeric(array))
+    fail(path, std::string("array '") + (array->GetName() ? array->GetName() : "") +
+                   "' has unsupported type " + array->GetDataTypeAsString() +
+                   " (Fleet reads int8 ... uint64, float and double)");
+  auto owner = std::make_shared<vtk_owner>();
+  owner->image = image;
+  try {
+    out.view = vtk_adapter::make_volume_view(image, array, 0, owner->holder);
+  } catch (const error& e) {
+    fail(path, e.what());
+  }
+  out.array_name = array->GetName() ? array->GetName() : "";
+  out.size_bytes = std::size_t(array->GetNumberOfValues()) * std::size_t(array->GetDataTypeSize());
+  out.owner = owner;
+  return out;
+}
+
+/// Runs @p reader with VTK's messages captured; any error it printed becomes an exception.
+void update_reader(const std::string& path, vtkAlgorithm* reader) {
+  capture_vtk_output capture;
+  reader->Update();
+  if (capture.had_error()) fail(path, capture.first_error());
+}
+
+volume read_vti(const std::string& path, const read_options& opt) {
+  vtkNew<vtkXMLImageDataReader> r;
+  {
+    capture_vtk_output capture;
+    if (!r->CanReadFile(path.c_str())) fail(path, "not a VTK XML image data (.vti) file");
+  }
+  r->SetFileName(path.c_str());
+  update_reader(path, r);
+  return volume_from_image(path, r->GetOutput(), opt, input_format::vti);
+}
+
+volume read_vtk_legacy(const std::string& path, const read_options& opt) {
+  vtkNew<vtkDataSetReader> r;
+  r->SetFileName(path.c_str());
+  r->ReadAllScalarsOn();
+  update_reader(path, r);
+  vtkDataSet* ds = r->GetOutput();
+  auto* image = vtkImageData::SafeDownCast(ds);
+  if (ds && !image)
+    fail(path, std::string("the file holds a ") + ds->GetClassName() +
+                   ", not image data (STRUCTURED_POINTS)");
+  return volume_from_image(path, image, opt, input_format::vtk_legacy);
+}
+
+volume read_metaimage(const std::string& path, const read_options& opt) {
+  vtkNew<vtkMetaImageReader> r;
+  {
+    capture_vtk_output capture;
+    if (!r->CanReadFile(path.c_str())) fail(path, "not a MetaImage (.mha/.mhd) file");
+  }
+  r->SetFileName(path.c_str());
+  update_reader(path, r);
+  return volume_from_image(path, r->GetOutput(), opt, input_format::metaimage);
+}
+
+volume read_nrrd(const std::string& path, const read_options& opt) {
+  vtkNew<vtkNrrdReader> r;
+  {
+    capture_vtk_output capture;
+    if (!r->CanReadFile(path.c_str())) fail(path, "not a NRRD file");
+  }
+  r->SetFileName(path.c_str());
+  update_reader(path, r);
+  return volume_from_image(path, r->GetOutput(), opt, input_format::nrrd);
+}
+
+/// Applies the 4x4 index-to-world matrix @p m (acting on VTK's data coordinates
+/// origin + spacing * ijk) to the view: the new origin is m applied to the old one, and each axis's
+/// direction and spacing come from m's 3x3 part times the old spacing.
+void apply_affine(volume_view& v, const vtkMatrix4x4* m) {
+  const double* e = m->GetData();  // row-major
+  std::array<double, 3> o{};
+  for (int r = 0; r < 3; ++r)
+    o[r] = e[4 * r + 0] * v.origin[0] + e[4 * r + 1] * v.origin[1] + e[4 * r + 2] * v.origin[2] +
+           e[4 * r + 3];
+  // Sample with structured index idx is at VTK coordinate origin + spacing * idx, and so at
+  // (A origin + t) + A spacing idx in the world: extent_begin stays as it is.
+  std::array<double, 9> dir{};
+  std::array<double, 3> spacing{};
+  for (int a = 0; a < 3; ++a) {
+    const double c[3] = {e[4 * 0 + a] * v.spacing[a], e[4 * 1 + a] * v.spacing[a],
+                         e[4 * 2 + a] * v.spacing[a]};
+    const double len = std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+    spacing[a] = len;
+    for (int r = 0; r < 3; ++r) dir[3 * r + a] = len > 0 ? c[r] / len : 0.0;
+  }
+  v.origin = o;
+  v.spacing = spacing;
+  v.direction = dir;
+}
+
+volume read_nifti(const std::string& path, const read_options& opt) {
+  vtkNew<vtkNIFTIImageReader> r;
+  {
+    capture_vtk_output capture;
+    if (!r->CanReadFile(path.c_str())) fail(path, "not a NIfTI-1 or NIfTI-2 file");
+  }
+  r->SetFileName(path.c_str());
+  update_reader(path, r);
+  volume out = volume_from_image(path, r->GetOutput(), opt, input_format::nifti);
+  vtkNIFTIImageHeader* h = r->GetNIFTIHeader();
+  // NIfTI's rule: the sform (a general affine) when its code says it is set, else the qform (a
+  // rotation, offset and the voxel sizes). vtkNIFTIImageReader gives both as matrices on its
+  // data coordinates (having flipped the slices itself when qfac is -1) but leaves them out of the
+  // image, so Fleet applies the one in force.
+  if (h && h->GetSFormCode() > 0 && r->GetSFormMatrix()) {
+    apply_affine(out.view, r->GetSFormMatrix());
+    out.notes.push_back("placed by the NIfTI sform (code " + std::to_string(h->GetSFormCode()) + ")");
+  } else if (h && h->GetQFormCode() > 0 && r->GetQFormMatrix()) {
+    apply_affine(out.view, r->GetQFormMatrix());
+    out.notes.push_back("placed by the NIfTI qform (code " + std::to_string(h->GetQFormCode()) + ")");
+  } else {
+    out.notes.push_back("no NIfTI qform or sform: origin 0, axis-aligned");
+  }
+  if (r->GetRescaleSlope() != 1.0 || r->GetRescaleIntercept() != 0.0) {
+    std::ostringstream s;
+    s << "the NIfTI intensity scaling (slope " << r->GetRescaleSlope() << ", intercept "
+      << r->GetRescaleIntercept() << ") is not applied: iso values are in stored units";
+    out.notes.push_back(s.str());
+  }
+  return out;
+}
+
+volume read_dicom(const std::string& path, const read_options& opt) {
+  std::error_code ec;
+  bool any = false;
+  for (const auto& entry : fs::directory_iterator(path, ec))
+    if (entry.is_regular_file()) any = true;
+  if (ec || !any) fail(path, "the directory holds no files (a DICOM series is read from a directory)");
+  vtkNew<vtkDICOMImageReader> r;
+  r->SetDirectoryName(path.c_str());
+  update_reader(path, r);
+  volume out = volume_from_image(path, r->GetOutput(), opt, input_format::dicom);
+  out.notes.push_back("DICOM: placed by vtkDICOMImageReader (origin and spacing; axis-aligned)");
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Raw samples and the JSON sidecar. The sidecar is a flat object of numbers, strings and arrays
+// of numbers (what `fleet gen` writes); this small parser reads exactly that and rejects the rest.
+struct sidecar {
+  std::optional<std::array<std::int64_t, 3>> dims;
+  std::optional<scalar_type> type;
+  std::array<double, 3> spacing{1, 1, 1}, origin{0, 0, 0};
+  std::array<std::int64_t, 3> extent_begin{0, 0, 0};
+  bool big_endian = false;
+  std::uint64_t offset = 0;
+};
+
+class json_reader {
+public:
+  json_reader(std::string text, std::string path) : s_(std::move(text)), path_(std::move(path)) {}
+
+  sidecar parse() {
+    sidecar out;
+    expect('{');
+    if (peek() == '}') {
+      ++i_;
+    } else {
+      for (;;) {
+        const std::string key = string_value();
+        expect(':');
+        member(key, out);
+        if (peek() == ',') {
+          ++i_;
+          continue;
+        }
+        expect('}');
+        break;
+      }
+    }
+    if (peek() != '\0') bad("text after the closing brace");
+    return out;
+  }
+
+private:
+  [[noreturn]] void bad(const std::string& what) {
+    throw error("fleet: cannot read the sidecar '" + path_ + "': " + what + " (at byte " +
+                std::to_string(i_) + ")");
+  }
+  char peek() {
+    while (i_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[i_]))) ++i_;
+    return i_ < s_.size() ? s_[i_] : '\0';
+  }
+  void expect(char c) {
+    if (peek() != c) bad(std::string("expected '") + c + "'");
+    ++i_;
+  }
+  std::string string_value() {
+    expect('"');
+    std::string out;
+    while (i_ < s_.size() && s_[i_] != '"') {
+      if (s_[i_] == '\\') bad("escapes are not supported");
+      out += s_[i_++];
+    }
+    if (i_ >= s_.size()) bad("unterminated string");
+    ++i_;
+    return out;
+  }
+  double number() {
+    peek();
+    const char* b = s_.c_str() + i_;
+    char* e = nullptr;
+    const double v = std::strtod(b, &e);
+    if (e == b) bad("expected a number");
+    i_ += std::size_t(e - b);
+    return v;
+  }
+  std::vector<double> numbers() {
+    std::vector<double> out;
+    expect('[');
+    if (peek() == ']') {
+      ++i_;
+      return out;
+    }
+    for (;;) {
+      out.push_back(number());
+      if (peek() == ',') {
+        ++i_;
+        continue;
+      }
+      expect(']');
+      return out;
+    }
+  }
+  std::array<double, 3> three(const std::string& key) {
+    const auto v = numbers();
+    if (v.size() != 3) bad("'" + key + "' needs 3 numbers");
+    return {v[0], v[1], v[2]};
+  }
+  std::array<std::int64_t, 3> three_int(const std::string& key) {
+    const auto d = three(key);
+    std::array<std::int64_t, 3> out{};
+    for (int a = 0; a < 3; ++a) {
+      if (d[a] != std::floor(d[a]) || std::abs(d[a]) > 9.0e15) bad("'" + key + "' needs integers");
+      out[a] = static_cast<std::int64_t>(d[a]);
+    }
+    return out;
+  }
+  void member(const std::string& key, sidecar& out) {
+    if (key == "dims") {
+      out.dims = three_int(key);
+    } else if (key == "type") {
+      const std::string t = string_value();
+      for (scalar_type st : {scalar_type::int8, scalar_type::uint8, scalar_type::int16,
+                             scalar_type::uint16, scalar_type::int32, scalar_type::uint32,
+                             scalar_type::int64, scalar_type::uint64, scalar_type::float32,
+                             scalar_type::float64})
+        if (t == scalar_type_name(st)) out.type = st;
+      if (!out.type) bad("unsupported type '" + t + "'");
+    } else if (key == "byte_order") {
+      const std::string b = string_value();
+      if (b != "little" && b != "big") bad("byte_order must be \"little\" or \"big\"");
+      out.big_endian = b == "big";
+    } else if (key == "spacing") {
+      out.spacing = three(key);
+    } else if (key == "origin") {
+      out.origin = three(key);
+    } else if (key == "extent_begin") {
+      out.extent_begin = three_int(key);
+    } else if (key == "offset") {
+      const double o = number();
+      if (o < 0 || o != std::floor(o)) bad("offset must be a non-negative integer");
+      out.offset = static_cast<std::uint64_t>(o);
+    } else {
+      // Unknown keys are skipped, so that later versions can add some.
+      if (peek() == '"') string_value();
+      else if (peek() == '[') numbers();
+      else number();
+    }
+  }
+
+  std::string s_, path_;
+  std::size_t i_ = 0;
+};
+
+volume read_raw(const std::string& path, const read_options& opt) {
+  sidecar layout;
+  if (opt.raw_dims) {
+    layout.dims = opt.raw_dims;
+    layout.type = opt.raw_type;
+    layout.spacing = opt.raw_spacing;
+    layout.origin = opt.raw_origin;
+    layout.offset = opt.raw_offset;
+  } else {
+    const std::string json = path + ".json";
+    std::ifstream j(json);
+    if (!j)
+      fail(path, "a raw file needs its layout: --dims NX,NY,NZ and --type T (with --spacing), or "
+                 "a sidecar '" + json + "'");
+    std::stringstream ss;
+    ss << j.rdbuf();
+    layout = json_reader(ss.str(), json).parse();
+    if (!layout.dims || !layout.type)
+      throw error("fleet: cannot read the sidecar '" + json + "': it needs \"dims\" and \"type\"");
+  }
+  volume_view v;
+  v.type = *layout.type;
+  v.dims = *layout.dims;
+  v.spacing = layout.spacing;
+  v.origin = layout.origin;
+  v.extent_begin = layout.extent_begin;
+  for (int a = 0; a < 3; ++a)
+    if (v.dims[a] < 1) fail(path, "dims must be >= 1 each");
+  const std::size_t tsize = scalar_type_size(v.type);
+  std::uint64_t count = 1;
+  for (int a = 0; a < 3; ++a) {
+    if (count > std::numeric_limits<std::uint64_t>::max() / std::uint64_t(v.dims[a]))
+      fail(path, "dims overflow");
+    count *= std::uint64_t(v.dims[a]);
+  }
+  if (count > std::numeric_limits<std::uint64_t>::max() / tsize) fail(path, "dims overflow");
+  const std::uint64_t bytes = count * tsize;
+  std::error_code ec;
+  const std::uint64_t size = fs::file_size(path, ec);
+  if (ec) fail(path, ec.message());
+  if (size < layout.offset || size - layout.offset != bytes)
+    fail(path, "the file has " + std::to_string(size) + " bytes but " +
+                   std::to_string(v.dims[0]) + "x" + std::to_string(v.dims[1]) + "x" +
+                   std::to_string(v.dims[2]) + " " + scalar_type_name(v.type) + " samples" +
+                   (layout.offset ? " after a " + std::to_string(layout.offset) + "-byte header" : "") +
+                   " need " + std::to_string(bytes + layout.offset) +
+                   (size - layout.offset < bytes ? " (truncated?)" : ""));
+  auto data = std::make_shared<std::vector<std::byte>>(static_cast<std::size_t>(bytes));
+  std::ifstream f(path, std::ios::binary);
+  f.seekg(static_cast<std::streamoff>(layout.offset));
+  f.read(reinterpret_cast<char*>(data->data()), static_cast<std::streamsize>(bytes));
+  if (!f) fail(path, "reading failed");
+  if (layout.big_endian && tsize > 1)
+    for (std::size_t n = 0; n < data->size(); n += tsize) std::reverse(&(*data)[n], &(*data)[n] + tsize);
+  v.data = data->data();
+  v.validate();
+  volume out;
+  out.view = v;
+  out.format = input_format::raw;
+  out.owner = data;
+  out.size_bytes = data->size();
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+// OpenVDB: a sparse grid becomes the dense box of its active voxels.
+template <class GridT>
+volume dense_from_grid(const std::string& path, const GridT& grid) {
+  using T = typename GridT::ValueType;
+  const openvdb::CoordBBox box = grid.evalActiveVoxelBoundingBox();
+  if (box.empty()) fail(path, "grid '" + grid.getName() + "' has no active voxels");
+  if (!grid.transform().isLinear())
+    fail(path, "grid '" + grid.getName() + "' has a non-linear (frustum) transform");
+  const openvdb::Coord d = box.dim();
+  auto data = std::make_shared<std::vector<T>>(std::size_t(d.x()) * std::size_t(d.y()) *
+                                               std::size_t(d.z()));
+  openvdb::tools::Dense<T, openvdb::tools::LayoutXYZ> dense(box, data->data());
+  openvdb::tools::copyToDense(grid, dense);
+  volume out;
+  volume_view& v = out.view;
+  v.data = data->data();
+  v.type = scalar_type_of<T>();
+  v.dims = {d.x(), d.y(), d.z()};
+  // World position of voxel min + ijk is the affine map of the index: its origin is the map of the
+  // box's first voxel, and each axis's direction and spacing the map's change along that axis.
+  const openvdb::Vec3d o = grid.transform().indexToWorld(box.min());
+  v.origin = {o.x(), o.y(), o.z()};
+  for (int a = 0; a < 3; ++a) {
+    openvdb::Coord c = box.min();
+    c[a] += 1;
+    const openvdb::Vec3d col = grid.transform().indexToWorld(c) - o;
+    const double len = col.length();
+    v.spacing[a] = len;
+    for (int r = 0; r < 3; ++r) v.direction[3 * r + a] = len > 0 ? col[r] / len : 0.0;
+  }
+  out.owner = data;
+  out.size_bytes = data->size() * sizeof(T);
+  out.array_name = grid.getName();
+  out.format = input_format::vdb;
+  return out;
+}
+
+volume read_vdb(const std::string& path, const read_options& opt) {
+  openvdb::initialize();
+  try {
+    openvdb::io::File file(path);
+    file.open(false);  // no delayed loading: a truncated file fails here or in readGrid
+    std::vector<std::string> names, usable;
+    openvdb::GridPtrVecPtr meta = file.readAllGridMetadata();
+    for (const auto& g : *meta) {
+      names.push_back(g->getName());
+      if (g->isType<openvdb::FloatGrid>() || g->isType<openvdb::DoubleGrid>())
+        usable.push_back(g->getName());
+    }
+    std::string name = opt.array;
+    if (name.empty()) {
+      if (usable.empty()) {
+        std::string all;
+        for (const auto& g : *meta) all += (all.empty() ? "" : ", ") + g->getName() + " (" + g->type() + ")";
+        fail(path, "no float or double grid (unsupported type; the file has: " +
+                       (all.empty() ? "no grids" : all) + ")");
+      }
+      name = usable.front();
+    } else if (std::find(names.begin(), names.end(), name) == names.end()) {
+      std::string all;
+      for (const auto& n : names) all += (all.empty() ? "" : ", ") + n;
+      fail(path, "no grid named '" + name + "' (the file has: " + all + ")");
+    }
+    openvdb::GridBase::Ptr base = file.readGrid(name);
+    file.close();
+    volume out;
+    if (auto f = openvdb::gridPtrCast<openvdb::FloatGrid>(base)) out = dense_from_grid(path, *f);
+    else if (auto d = openvdb::gridPtrCast<openvdb::DoubleGrid>(base)) out = dense_from_grid(path, *d);
+    else fail(path, "grid '" + name + "' has unsupported type " + base->type() +
+                        " (Fleet reads float and double grids)");
+    out.available_arrays = names;
+    return out;
+  } catch (const openvdb::Exception& e) {
+    fail(path, std::string("OpenVDB: ") + e.what());
+  } catch (const std::bad_alloc&) {
+    fail(path, "OpenVDB ran out of memory reading it (corrupt?)");
+  }
+}
+
+}  // namespace
+
+const char* input_format_name(input_format f) noexcept {
+  switch (f) {
+    case input_format::vti: return "vti";
+    case input_format::vtk_legacy: return "vtk";
+    case input_format::metaimage: return "metaimage";
+    case input_format::nrrd: return "nrrd";
+    case input_format::nifti: return "nifti";
+    case input_format::dicom: return "dicom";
+    case input_format::raw: return "raw";
+    case input_format::vdb: return "vdb";
+  }
+  return "unknown";
+}
+
+input_format parse_input_format(std::string_view name) {
+  for (input_format f : {input_format::vti, input_format::vtk_legacy, input_format::metaimage,
+                         input_format::nrrd, input_format::nifti, input_format::dicom,
+                         input_format::raw, input_format::vdb})
+    if (name == input_format_name(f)) return f;
+  throw error("fleet: unknown input format '" + std::string(name) +
+              "'; known: vti, vtk, metaimage, nrrd, nifti, dicom, raw, vdb");
+}
+
+input_format input_format_for_path(const std::string& path) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) return input_format::dicom;
+  for (const auto& k : kSuffixes)
+    if (ends_with(path, k.suffix)) return k.format;
+  throw error("fleet: cannot tell the format of '" + path +
+              "'; use .vti, .vtk, .mha, .mhd, .nrrd, .nhdr, .nii, .nii.gz, .raw, .bin, .vdb or a "
+              "DICOM directory (or --input-format)");
+}
+
+volume read_volume(const std::string& path, const read_options& opt) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw error("fleet: '" + path + "' does not exist");
+  const input_format f = opt.format ? *opt.format : input_format_for_path(path);
+  if (f != input_format::dicom && fs::is_directory(path, ec))
+    fail(path, "is a directory (only a DICOM series is read from a directory)");
+  if (f == input_format::dicom && !fs::is_directory(path, ec))
+    fail(path, "a DICOM series is read from the directory that holds its files");
+  switch (f) {
+    case input_format::vti: return read_vti(path, opt);
+    case input_format::vtk_legacy: return read_vtk_legacy(path, opt);
+    case input_format::metaimage: return read_metaimage(path, opt);
+    case input_format::nrrd: return read_nrrd(path, opt);
+    case input_format::nifti: return read_nifti(path, opt);
+    case input_format::dicom: return read_dicom(path, opt);
+    case input_format::raw: return read_raw(path, opt);
+    case input_format::vdb: return read_vdb(path, opt);
+  }
+  fail(path, "unknown format");
+}
+
+std::array<double, 2> value_range(const volume_view& v) {
+  const auto inc = v.effective_increments();
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  detail::visit_scalar_type(v.type, [&](auto tag) {
+    using T = typename decltype(tag)::type;
+    const T* base = static_cast<const T*>(v.data) + v.component;
+    for (std::int64_t k = 0; k < v.dims[2]; ++k)
+      for (std::int64_t j = 0; j < v.dims[1]; ++j) {
+        const T* row = base + j * inc[1] + k * inc[2];
+        for (std::int64_t i = 0; i < v.dims[0]; ++i) {
+          const double x = static_cast<double>(row[i * inc[0]]);
+          if (!std::isfinite(x)) continue;
+          lo = std::min(lo, x);
+          hi = std::max(hi, x);
+        }
+      }
+  });
+  if (lo > hi) return {std::nan(""), std::nan("")};
+  return {lo, hi};
+}
+
+}  // namespace fleet::io
