@@ -6,6 +6,9 @@ add_executable(fleet_cli
   cmd_demo.cpp
   cmd_gen.cpp
 )
+if(FLEET_HAVE_VTK AND FLEET_HAVE_OPENVDB)
+  target_sources(fleet_cli PRIVATE cmd_info.cpp cmd_contour.cpp input_options.cpp)
+endif()
 set_target_properties(fleet_cli PROPERTIES OUTPUT_NAME fleet)
 # fleet demo generates its volume (fleet::data_gen) and writes PLY (fleet_io).
 target_link_libraries(fleet_cli PRIVATE fleet::core fleet::data_gen fleet_io fleet_build_flags)

@@ -36,5 +36,7 @@ int cmd_version(int argc, char** argv);
 int cmd_help(int argc, char** argv);
 int cmd_demo(int argc, char** argv);
 int cmd_gen(int argc, char** argv);
+int cmd_info(int argc, char** argv);
+int cmd_contour(int argc, char** argv);
 
 }  // namespace fleet::cli

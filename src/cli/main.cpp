@@ -12,6 +12,10 @@ namespace {
 // To add a subcommand: write cmd_<name>.cpp, declare it in commands.h, add one line here and the
 // file to src/cli/CMakeLists.txt.
 constexpr command kCommands[] = {
+#if FLEET_HAVE_VOLUME_READERS
+    {"contour", "extract iso-surfaces from a volume file and write the mesh", cmd_contour},
+    {"info", "print what a volume file holds: dims, placement, type, range", cmd_info},
+#endif
     {"demo", "contour a generated volume and print what came out", cmd_demo},
 #if FLEET_HAVE_VOLUME_WRITERS
     {"gen", "generate a volume and write it (.vti, .nii, .mha, .raw, .vdb)", cmd_gen},

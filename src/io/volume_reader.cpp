@@ -5,6 +5,7 @@
 #include <vtkDataArray.h>
 #include <vtkDataSetReader.h>
 #include <vtkImageData.h>
+#include <vtkLogger.h>
 #include <vtkMatrix4x4.h>
 #include <vtkMetaImageReader.h>
 #include <vtkNIFTIImageHeader.h>
@@ -84,8 +85,15 @@ public:
   capture_vtk_output() : lock_(mutex()) {
     previous_ = vtkOutputWindow::GetInstance();
     vtkOutputWindow::SetInstance(window_);
+    // VTK 9 also logs errors to stderr through vtkLogger, beside the output window: silence it
+    // while capturing (the message comes back in the exception).
+    previous_verbosity_ = vtkLogger::GetCurrentVerbosityCutoff();
+    vtkLogger::SetStderrVerbosity(vtkLogger::VERBOSITY_OFF);
   }
-  ~capture_vtk_output() { vtkOutputWindow::SetInstance(previous_); }
+  ~capture_vtk_output() {
+    vtkLogger::SetStderrVerbosity(previous_verbosity_);
+    vtkOutputWindow::SetInstance(previous_);
+  }
   capture_vtk_output(const capture_vtk_output&) = delete;
   capture_vtk_output& operator=(const capture_vtk_output&) = delete;
   /// The first error VTK printed, without VTK's "ERROR: In file, line N\nclass (0x...): " prefix.
@@ -109,6 +117,7 @@ private:
   std::lock_guard<std::mutex> lock_;
   vtkSmartPointer<vtkOutputWindow> previous_;
   vtkNew<capture_window> window_;
+  vtkLogger::Verbosity previous_verbosity_ = vtkLogger::VERBOSITY_WARNING;
 };
 
 /// What a VTK-read volume keeps alive.
@@ -194,6 +203,50 @@ volume read_vtk_legacy(const std::string& path, const read_options& opt) {
   return volume_from_image(path, image, opt, input_format::vtk_legacy);
 }
 
+/// vtkMetaImageReader reads a truncated uncompressed file without a word and leaves the missing
+/// samples as whatever memory held. The header is text up to the ElementDataFile line; the
+/// samples follow it (LOCAL) or are in the file it names: their byte count must be the image's.
+void check_metaimage_size(const std::string& path, std::uint64_t expected) {
+  std::ifstream f(path, std::ios::binary);
+  std::string line, data_file;
+  bool compressed = false;
+  std::uint64_t header = 0, compressed_size = 0;
+  while (std::getline(f, line) && header < (1u << 20)) {
+    header += line.size() + 1;
+    const auto eq = line.find('=');
+    if (eq == std::string::npos) continue;
+    auto trim = [](std::string t) {
+      while (!t.empty() && std::isspace(static_cast<unsigned char>(t.back()))) t.pop_back();
+      while (!t.empty() && std::isspace(static_cast<unsigned char>(t.front()))) t.erase(t.begin());
+      return t;
+    };
+    const std::string key = trim(line.substr(0, eq)), value = trim(line.substr(eq + 1));
+    if (key == "CompressedData") compressed = value == "True" || value == "true";
+    if (key == "CompressedDataSize") compressed_size = std::strtoull(value.c_str(), nullptr, 10);
+    if (key == "ElementDataFile") {
+      data_file = value;
+      break;
+    }
+  }
+  // A compressed stream must be as long as its header says; lists of slice files are not checked.
+  if (compressed) expected = compressed_size;
+  if (data_file.empty() || data_file == "LIST" || data_file.find('%') != std::string::npos)
+    return;
+  std::error_code ec;
+  std::uint64_t have = 0;
+  if (data_file == "LOCAL") {
+    const std::uint64_t size = fs::file_size(path, ec);
+    have = size > header ? size - header : 0;
+  } else {
+    const fs::path p = fs::path(path).parent_path() / data_file;
+    have = fs::file_size(p, ec);
+    if (ec) fail(path, "its data file '" + p.string() + "' cannot be read");
+  }
+  if (have < expected)
+    fail(path, std::string("truncated: the ") + (compressed ? "compressed " : "") + "samples need " + std::to_string(expected) + " bytes, the file has " +
+                   std::to_string(have));
+}
+
 volume read_metaimage(const std::string& path, const read_options& opt) {
   vtkNew<vtkMetaImageReader> r;
   {
@@ -202,7 +255,10 @@ volume read_metaimage(const std::string& path, const read_options& opt) {
   }
   r->SetFileName(path.c_str());
   update_reader(path, r);
-  return volume_from_image(path, r->GetOutput(), opt, input_format::metaimage);
+  volume out = volume_from_image(path, r->GetOutput(), opt, input_format::metaimage);
+  vtkDataArray* a = r->GetOutput()->GetPointData()->GetArray(out.array_name.c_str());
+  check_metaimage_size(path, a ? std::uint64_t(a->GetNumberOfValues()) * std::uint64_t(a->GetDataTypeSize()) : 0);
+  return out;
 }
 
 volume read_nrrd(const std::string& path, const read_options& opt) {

@@ -1,0 +1,244 @@
+// fleet contour: reads a volume, extracts the iso-surfaces at the given values with Flying Edges
+// (fleet::flying_edges_3d on a view of the samples) and writes the mesh in the format its name
+// asks for. A progress bar goes to stderr when stderr is a terminal; --verbose prints the time of
+// each phase; nothing is left at the output path when anything fails.
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "commands.h"
+#include "fleet/flying_edges.h"
+#include "fleet/smp.h"
+#include "input_options.h"
+#include "io/mesh_writer.h"
+#include "io/volume_reader.h"
+
+namespace fleet::cli {
+namespace {
+
+void contour_usage(std::FILE* out) {
+  std::fputs(
+      "usage: fleet contour INPUT -v VALUE [-v VALUE ...] -o OUTPUT [options]\n"
+      "\n"
+      "Extracts the iso-surfaces of a volume at the given values and writes them.\n"
+      "  -v, --value V     an iso value (repeat for several surfaces)\n"
+      "  -o, --output F    the mesh: .vtp .ply .stl .obj .vtk .gltf (by extension)\n"
+      "  --format F        vtp | ply | stl | obj | vtk | gltf (overrides the extension)\n"
+      "  --normals         per-point normals (in .vtp .vtk .ply .obj .gltf)\n"
+      "  --gradients       per-point gradients (in .vtp .vtk)\n"
+      "  --scalars         per-point iso value, of the input's type (in .vtp .vtk)\n"
+      "  --component C     the component of a multi-component array (default 0)\n"
+      "  --sample-rate K   contour every K-th sample per axis (a quick low-resolution look)\n"
+      "  --backend B       sequential | openmp | tbb (default: $FLEET_BACKEND or the best)\n"
+      "  --threads N       threads (default: $FLEET_NUM_THREADS or all)\n"
+      "  --quiet           no progress bar and no summary\n"
+      "  --verbose         the time of each phase, on stderr\n",
+      out);
+  print_input_options_help(out);
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+/// A one-line bar on stderr, redrawn in place; only used when stderr is a terminal.
+class progress_bar {
+public:
+  explicit progress_bar(bool on) : on_(on) {}
+  ~progress_bar() { finish(); }
+  void update(const char* phase, double fraction) {
+    if (!on_) return;
+    const int percent = static_cast<int>(std::lround(std::clamp(fraction, 0.0, 1.0) * 100));
+    if (percent == last_ && phase == phase_) return;
+    last_ = percent;
+    phase_ = phase;
+    constexpr int width = 30;
+    char bar[width + 1];
+    for (int n = 0; n < width; ++n) bar[n] = n < percent * width / 100 ? '#' : '.';
+    bar[width] = '\0';
+    std::fprintf(stderr, "\r%-10s [%s] %3d%%", phase, bar, percent);
+    std::fflush(stderr);
+    drawn_ = true;
+  }
+  void finish() {
+    if (on_ && drawn_) std::fputs("\r\033[K", stderr);  // clear the line
+    drawn_ = false;
+  }
+
+private:
+  bool on_;
+  bool drawn_ = false;
+  int last_ = -1;
+  const char* phase_ = nullptr;
+};
+
+}  // namespace
+
+int cmd_contour(int argc, char** argv) {
+  io::read_options ropt;
+  std::string input, output, backend;
+  std::vector<double> values;
+  std::optional<io::mesh_format> format;
+  bool normals = false, gradients = false, scalars = false, quiet = false, verbose = false;
+  int component = 0, threads = 0, sample_rate = 1;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&]() -> const char* {
+      if (i + 1 >= argc) throw usage_error(a + " needs a value");
+      return argv[++i];
+    };
+    if (a == "--help" || a == "-h") {
+      contour_usage(stdout);
+      return 0;
+    } else if (a == "-v" || a == "--value") {
+      values.push_back(parse_number(a, next()));
+    } else if (a == "-o" || a == "--output") {
+      output = next();
+    } else if (a == "--format") {
+      try {
+        format = io::parse_mesh_format(next());
+      } catch (const error& e) {
+        throw usage_error(e.what());
+      }
+    } else if (a == "--normals") {
+      normals = true;
+    } else if (a == "--gradients") {
+      gradients = true;
+    } else if (a == "--scalars") {
+      scalars = true;
+    } else if (a == "--component") {
+      component = static_cast<int>(parse_integer(a, next(), 0, 1 << 20));
+    } else if (a == "--sample-rate") {
+      sample_rate = static_cast<int>(parse_integer(a, next(), 1, 1 << 20));
+    } else if (a == "--backend") {
+      backend = next();
+    } else if (a == "--threads") {
+      threads = static_cast<int>(parse_integer(a, next(), 1, 1024));
+    } else if (a == "--quiet" || a == "-q") {
+      quiet = true;
+    } else if (a == "--verbose") {
+      verbose = true;
+    } else if (parse_input_option(argc, argv, i, ropt)) {
+      continue;
+    } else if (!a.empty() && a[0] == '-') {
+      throw usage_error("unknown option '" + a + "'");
+    } else if (input.empty()) {
+      input = a;
+    } else {
+      throw usage_error("unexpected argument '" + a + "'");
+    }
+  }
+  if (input.empty()) throw usage_error("which volume? (fleet contour INPUT -v VALUE -o OUTPUT)");
+  if (values.empty()) throw usage_error("no iso value (-v VALUE)");
+  if (output.empty()) throw usage_error("no output file (-o OUTPUT)");
+  // Everything about the output is checked before the (possibly long) read.
+  if (!format) {
+    try {
+      format = io::mesh_format_for_path(output);
+    } catch (const error& e) {
+      throw usage_error(e.what());
+    }
+  }
+  if (!io::can_write_mesh_format(*format))
+    throw error(std::string("this build cannot write .") + io::mesh_format_name(*format) + " (no VTK)");
+  {
+    const std::filesystem::path p(output);
+    const auto dir = p.has_parent_path() ? p.parent_path() : std::filesystem::path(".");
+    std::error_code ec;
+    if (!std::filesystem::is_directory(dir, ec))
+      throw error("output folder '" + dir.string() + "' does not exist");
+  }
+  std::optional<smp::scoped_backend> scope;
+  try {
+    if (!backend.empty() || threads > 0)
+      scope.emplace(backend.empty() ? smp::current_backend() : smp::parse_backend(backend), threads);
+  } catch (const std::invalid_argument& e) {
+    throw usage_error(e.what());
+  }
+
+  const bool bar_on = !quiet && ::isatty(STDERR_FILENO);
+  progress_bar bar(bar_on);
+  auto t0 = std::chrono::steady_clock::now();
+  bar.update("reading", 0.0);
+  const io::volume vol = io::read_volume(input, ropt);
+  const double read_s = seconds_since(t0);
+
+  volume_view v = vol.view;
+  if (component >= v.components)
+    throw error("--component " + std::to_string(component) + " is out of range: '" + input +
+                "' has " + std::to_string(v.components) + " component(s)");
+  v.component = component;
+  for (int a = 0; a < 3; ++a)
+    if (v.dims[a] < 2)
+      throw error("'" + input + "' is one sample thick (" + std::to_string(v.dims[0]) + "x" +
+                  std::to_string(v.dims[1]) + "x" + std::to_string(v.dims[2]) +
+                  "): a 2D image; fleet contour extracts surfaces from 3D volumes only (2D "
+                  "contouring is not built yet)");
+  v = strided_view(v, sample_rate);
+  for (int a = 0; a < 3; ++a)
+    if (v.dims[a] < 2)
+      throw error("--sample-rate " + std::to_string(sample_rate) + " leaves fewer than 2 samples along an axis of '" +
+                  input + "'");
+
+  t0 = std::chrono::steady_clock::now();
+  const auto range = io::value_range(v);
+  const double range_s = seconds_since(t0);
+  for (double iso : values)
+    if (std::isnan(range[0]) || iso < range[0] || iso > range[1]) {
+      bar.finish();
+      std::fprintf(stderr,
+                   "fleet contour: warning: iso value %g is outside the data range [%g, %g]: its "
+                   "surface is empty\n",
+                   iso, range[0], range[1]);
+    }
+
+  contour_options opt;
+  opt.values = values;
+  opt.compute_normals = normals;
+  opt.compute_gradients = gradients;
+  opt.compute_scalars = scalars;
+  if (bar_on)
+    opt.progress = [&bar](double f) {
+      bar.update("contouring", f);
+      return true;
+    };
+  triangle_mesh mesh;
+  const contour_stats st = flying_edges_3d(v, opt, mesh);
+
+  t0 = std::chrono::steady_clock::now();
+  bar.update("writing", 1.0);
+  io::mesh_write_options wopt;
+  if (!vol.array_name.empty()) wopt.scalars_name = vol.array_name;
+  io::write_mesh(output, mesh, format, wopt);
+  const double write_s = seconds_since(t0);
+  bar.finish();
+
+  if (verbose) {
+    std::fprintf(stderr,
+                 "fleet contour: read %.2f ms, range %.2f ms, contour %.2f ms (classify %.2f, "
+                 "count %.2f, allocate %.2f, generate %.2f), write %.2f ms; backend %s, %d "
+                 "thread(s)\n",
+                 read_s * 1e3, range_s * 1e3, st.seconds_total * 1e3, st.seconds_classify * 1e3,
+                 st.seconds_count * 1e3, st.seconds_allocate * 1e3, st.seconds_generate * 1e3,
+                 write_s * 1e3, smp::backend_name(smp::current_backend()), smp::max_threads());
+    for (const auto& n : vol.notes) std::fprintf(stderr, "fleet contour: note: %s\n", n.c_str());
+  }
+  if (!quiet)
+    std::printf("fleet contour: %s %lldx%lldx%lld %s%s -> %lld triangles, %lld points, wrote %s (%s)\n",
+                input.c_str(), static_cast<long long>(v.dims[0]), static_cast<long long>(v.dims[1]),
+                static_cast<long long>(v.dims[2]), scalar_type_name(v.type),
+                sample_rate > 1 ? (" (every " + std::to_string(sample_rate) + "th sample)").c_str() : "",
+                static_cast<long long>(st.cells), static_cast<long long>(st.points), output.c_str(),
+                io::mesh_format_name(*format));
+  return 0;
+}
+
+}  // namespace fleet::cli
