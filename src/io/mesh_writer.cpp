@@ -87,7 +87,7 @@ private:
 bool ends_with_ci(const std::string& s, std::string_view suffix) {
   return s.size() >= suffix.size() &&
          std::equal(suffix.begin(), suffix.end(), s.end() - std::ptrdiff_t(suffix.size()),
-                    [](char a, char b) { return std::tolower(static_cast<unsigned char>(a)) == b; });
+                    [](char suffix_char, char c) { return std::tolower(static_cast<unsigned char>(c)) == suffix_char; });
 }
 
 constexpr mesh_format kFormats[] = {mesh_format::vtp, mesh_format::ply, mesh_format::stl,

@@ -42,7 +42,7 @@ namespace fs = std::filesystem;
 bool ends_with(const std::string& s, std::string_view suffix) {
   return s.size() >= suffix.size() &&
          std::equal(suffix.begin(), suffix.end(), s.end() - std::ptrdiff_t(suffix.size()),
-                    [](char a, char b) { return std::tolower(static_cast<unsigned char>(a)) == b; });
+                    [](char suffix_char, char c) { return std::tolower(static_cast<unsigned char>(c)) == suffix_char; });
 }
 
 struct known_suffix {
@@ -172,6 +172,72 @@ volume volume_from_image(const std::string& path, vtkImageData* image, const rea
   return out;
 }
 
+/// The first @p n bytes of a file (fewer when it is shorter).
+std::string file_head(const std::string& path, std::size_t n) {
+  std::ifstream f(path, std::ios::binary);
+  std::string s(n, '\0');
+  f.read(s.data(), std::streamsize(n));
+  s.resize(std::size_t(f.gcount()));
+  return s;
+}
+
+/// Bytes of the samples of the array that was read.
+std::uint64_t array_bytes(const volume& v) {
+  return std::uint64_t(v.view.sample_count()) * std::uint64_t(v.view.components) *
+         scalar_type_size(v.view.type);
+}
+
+/// vtkXMLImageDataReader reads a .vti cut inside its appended data without a word. A complete
+/// file ends with the closing </VTKFile> tag.
+void check_vti_complete(const std::string& path) {
+  std::error_code ec;
+  const std::uint64_t size = fs::file_size(path, ec);
+  std::ifstream f(path, std::ios::binary);
+  const std::uint64_t tail = std::min<std::uint64_t>(size, 256);
+  f.seekg(std::streamoff(size - tail));
+  std::string t(tail, '\0');
+  f.read(t.data(), std::streamsize(tail));
+  while (!t.empty() && std::isspace(static_cast<unsigned char>(t.back()))) t.pop_back();
+  if (t.size() < 10 || t.compare(t.size() - 10, 10, "</VTKFile>") != 0)
+    fail(path, "truncated: the file does not end with </VTKFile>");
+}
+
+/// vtkDataReader reads a binary legacy file cut inside its samples without a word. The samples
+/// of the array named @p name start after its SCALARS line and the LOOKUP_TABLE line below it.
+void check_legacy_complete(const std::string& path, const std::string& name, std::uint64_t bytes) {
+  const std::string head = file_head(path, 1 << 16);
+  const auto binary = head.find("\nBINARY");
+  if (binary == std::string::npos || binary > 512) return;  // ASCII: VTK reports short reads
+  const auto scalars = head.find("\nSCALARS " + name + " ");
+  if (scalars == std::string::npos) return;
+  const auto table = head.find("\nLOOKUP_TABLE", scalars + 1);
+  if (table == std::string::npos) return;
+  const auto start = head.find('\n', table + 1);
+  if (start == std::string::npos) return;
+  std::error_code ec;
+  const std::uint64_t size = fs::file_size(path, ec);
+  if (size < start + 1 + bytes)
+    fail(path, "truncated: the samples need " + std::to_string(bytes) + " bytes after the header, the file has " +
+                   std::to_string(size > start + 1 ? size - start - 1 : 0));
+}
+
+/// vtkNrrdReader reads an attached raw NRRD cut short without a word: the header ends at the
+/// first empty line, and the samples follow it.
+void check_nrrd_complete(const std::string& path, std::uint64_t bytes) {
+  const std::string head = file_head(path, 1 << 16);
+  const auto end = head.find("\n\n");
+  if (end == std::string::npos) return;
+  const std::string header = head.substr(0, end);
+  if (header.find("\ndata file:") != std::string::npos || header.find("\ndatafile:") != std::string::npos ||
+      header.find("encoding: raw") == std::string::npos)
+    return;
+  std::error_code ec;
+  const std::uint64_t size = fs::file_size(path, ec);
+  if (size < end + 2 + bytes)
+    fail(path, "truncated: the samples need " + std::to_string(bytes) + " bytes after the header, the file has " +
+                   std::to_string(size > end + 2 ? size - end - 2 : 0));
+}
+
 /// Runs @p reader with VTK's messages captured; any error it printed becomes an exception.
 void update_reader(const std::string& path, vtkAlgorithm* reader) {
   capture_vtk_output capture;
@@ -187,7 +253,9 @@ volume read_vti(const std::string& path, const read_options& opt) {
   }
   r->SetFileName(path.c_str());
   update_reader(path, r);
-  return volume_from_image(path, r->GetOutput(), opt, input_format::vti);
+  volume out = volume_from_image(path, r->GetOutput(), opt, input_format::vti);
+  check_vti_complete(path);
+  return out;
 }
 
 volume read_vtk_legacy(const std::string& path, const read_options& opt) {
@@ -200,7 +268,9 @@ volume read_vtk_legacy(const std::string& path, const read_options& opt) {
   if (ds && !image)
     fail(path, std::string("the file holds a ") + ds->GetClassName() +
                    ", not image data (STRUCTURED_POINTS)");
-  return volume_from_image(path, image, opt, input_format::vtk_legacy);
+  volume out = volume_from_image(path, image, opt, input_format::vtk_legacy);
+  check_legacy_complete(path, out.array_name, array_bytes(out));
+  return out;
 }
 
 /// vtkMetaImageReader reads a truncated uncompressed file without a word and leaves the missing
@@ -269,7 +339,9 @@ volume read_nrrd(const std::string& path, const read_options& opt) {
   }
   r->SetFileName(path.c_str());
   update_reader(path, r);
-  return volume_from_image(path, r->GetOutput(), opt, input_format::nrrd);
+  volume out = volume_from_image(path, r->GetOutput(), opt, input_format::nrrd);
+  check_nrrd_complete(path, array_bytes(out));
+  return out;
 }
 
 /// Applies the 4x4 index-to-world matrix @p m (acting on VTK's data coordinates

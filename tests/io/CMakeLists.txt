@@ -3,3 +3,9 @@ if(TARGET fleet_io AND FLEET_HAVE_OPENVDB)
   fleet_add_test(test_volume_writer SOURCES test_volume_writer.cpp
     LIBS fleet_io fleet::data_gen VTK::IOXML VTK::IOImage OpenVDB::openvdb)
 endif()
+# Volume readers: files from VTK's own writers, OpenVDB, hand-written NRRD and raw, and Fleet's
+# writers read back; every bad input gives a fleet::error.
+if(TARGET fleet_io AND FLEET_HAVE_OPENVDB AND FLEET_HAVE_VTK)
+  fleet_add_test(test_volume_reader SOURCES test_volume_reader.cpp
+    LIBS fleet_io fleet::data_gen VTK::IOXML VTK::IOImage VTK::IOLegacy OpenVDB::openvdb)
+endif()

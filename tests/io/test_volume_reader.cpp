@@ -1,0 +1,472 @@
+// fleet::io::read_volume against files written by VTK's own writers, by OpenVDB, by hand (NRRD,
+// raw) and by Fleet's write_volume: the same samples as the generated volume they came from, and
+// the placement the writer was given. And every bad input gives a fleet::error, never a crash.
+#include <gtest/gtest.h>
+
+#include <vtkDoubleArray.h>
+#include <vtkImageData.h>
+#include <vtkMatrix4x4.h>
+#include <vtkMetaImageWriter.h>
+#include <vtkNIFTIImageWriter.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkShortArray.h>
+#include <vtkStringArray.h>
+#include <vtkStructuredPointsWriter.h>
+#include <vtkXMLImageDataWriter.h>
+
+#include <openvdb/openvdb.h>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "fleet/data_gen.h"
+#include "io/volume_reader.h"
+#include "io/volume_writer.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using fleet::io::read_volume;
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d =
+      fs::temp_directory_path() / ("fleet_reader_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+/// The reference: an int16 gyroid, not cubic, anisotropic spacing, origin off zero.
+fleet::data_gen::volume make(fleet::scalar_type t = fleet::scalar_type::int16) {
+  fleet::data_gen::field_params p;
+  p.kind = fleet::data_gen::field_kind::gyroid;
+  p.periods = 2;
+  p.dims = {13, 11, 9};
+  p.type = t;
+  p.spacing = {0.5, 0.75, 1.25};
+  p.origin = {-3.0, 2.0, 1.5};
+  return fleet::data_gen::make_field(p);
+}
+
+/// A vtkImageData holding a copy of @p vol (as VTK's writers want it).
+vtkSmartPointer<vtkImageData> to_image(const fleet::data_gen::volume& vol, bool placed = true) {
+  const fleet::volume_view v = vol.view();
+  auto img = vtkSmartPointer<vtkImageData>::New();
+  img->SetDimensions(int(v.dims[0]), int(v.dims[1]), int(v.dims[2]));
+  if (placed) {
+    img->SetSpacing(v.spacing.data());
+    img->SetOrigin(v.origin.data());
+  }
+  vtkNew<vtkShortArray> a;
+  a->SetName("density");
+  a->SetNumberOfValues(v.sample_count());
+  std::memcpy(a->GetPointer(0), v.data, std::size_t(v.sample_count()) * 2);
+  img->GetPointData()->SetScalars(a);
+  return img;
+}
+
+/// Every sample of @p r equals the reference's, in the same order.
+void expect_same_samples(const fleet::io::volume& r, const fleet::data_gen::volume& ref,
+                         const std::string& what) {
+  const fleet::volume_view& v = r.view;
+  const fleet::volume_view w = ref.view();
+  ASSERT_EQ(v.type, w.type) << what;
+  ASSERT_EQ(v.dims, w.dims) << what;
+  const auto inc = v.effective_increments();
+  const auto size = fleet::scalar_type_size(v.type);
+  const auto* base = static_cast<const unsigned char*>(v.data);
+  for (std::int64_t k = 0; k < v.dims[2]; ++k)
+    for (std::int64_t j = 0; j < v.dims[1]; ++j)
+      for (std::int64_t i = 0; i < v.dims[0]; ++i) {
+        const auto* s = base + (i * inc[0] + j * inc[1] + k * inc[2] + v.component) * std::int64_t(size);
+        double x = 0;
+        if (v.type == fleet::scalar_type::int16) {
+          std::int16_t t;
+          std::memcpy(&t, s, 2);
+          x = t;
+        } else if (v.type == fleet::scalar_type::float32) {
+          float t;
+          std::memcpy(&t, s, 4);
+          x = t;
+        } else {
+          std::memcpy(&x, s, 8);
+        }
+        ASSERT_EQ(x, ref.value(i, j, k)) << what << " at " << i << "," << j << "," << k;
+      }
+}
+
+/// World position of sample (i, j, k) of a view, as volume_view documents it.
+std::array<double, 3> world(const fleet::volume_view& v, double i, double j, double k) {
+  const double idx[3] = {(double(v.extent_begin[0]) + i) * v.spacing[0],
+                         (double(v.extent_begin[1]) + j) * v.spacing[1],
+                         (double(v.extent_begin[2]) + k) * v.spacing[2]};
+  std::array<double, 3> p{};
+  for (int r = 0; r < 3; ++r)
+    p[r] = v.origin[r] + v.direction[3 * r] * idx[0] + v.direction[3 * r + 1] * idx[1] +
+           v.direction[3 * r + 2] * idx[2];
+  return p;
+}
+
+void expect_axis_aligned_placement(const fleet::io::volume& r, const fleet::data_gen::volume& ref,
+                                   const std::string& what) {
+  const fleet::volume_view w = ref.view();
+  for (int a = 0; a < 3; ++a) EXPECT_NEAR(r.view.spacing[a], w.spacing[a], 1e-6) << what;
+  const auto p = world(r.view, 3, 4, 5), q = world(w, 3, 4, 5);
+  for (int a = 0; a < 3; ++a) EXPECT_NEAR(p[a], q[a], 1e-5) << what;
+  EXPECT_TRUE(r.view.axis_aligned()) << what;
+}
+
+TEST(VolumeReader, VtkWrittenFilesReadBackWithTheSameSamplesAndPlacement) {
+  const fs::path d = fresh_dir("vtk");
+  const auto ref = make();
+  const auto img = to_image(ref);
+  {
+    vtkNew<vtkXMLImageDataWriter> w;
+    w->SetFileName((d / "a.vti").c_str());
+    w->SetInputData(img);
+    ASSERT_EQ(w->Write(), 1);
+  }
+  for (bool binary : {true, false}) {
+    vtkNew<vtkStructuredPointsWriter> w;
+    w->SetFileName((d / (binary ? "b.vtk" : "t.vtk")).c_str());
+    w->SetInputData(img);
+    if (binary) w->SetFileTypeToBinary();
+    ASSERT_EQ(w->Write(), 1);
+  }
+  for (const char* name : {"a.mha", "a.mhd"}) {
+    vtkNew<vtkMetaImageWriter> w;
+    w->SetFileName((d / name).c_str());
+    w->SetInputData(img);
+    w->Write();
+  }
+  for (const char* name : {"a.vti", "b.vtk", "t.vtk", "a.mha", "a.mhd"}) {
+    const auto r = read_volume((d / name).string());
+    expect_same_samples(r, ref, name);
+    expect_axis_aligned_placement(r, ref, name);
+  }
+  EXPECT_EQ(read_volume((d / "a.vti").string()).array_name, "density");
+  EXPECT_EQ(read_volume((d / "a.vti").string()).format, fleet::io::input_format::vti);
+  EXPECT_EQ(read_volume((d / "a.mhd").string()).format, fleet::io::input_format::metaimage);
+  fs::remove_all(d);
+}
+
+TEST(VolumeReader, FleetWrittenFilesReadBack) {
+  const fs::path d = fresh_dir("fleet");
+  for (fleet::scalar_type t : {fleet::scalar_type::int16, fleet::scalar_type::float32}) {
+    const auto ref = make(t);
+    for (const char* ext : {".vti", ".mha", ".nii", ".nii.gz", ".raw"}) {
+      const fs::path f = d / (std::string("v_") + fleet::scalar_type_name(t) + ext);
+      fleet::io::write_volume(f.string(), ref.view());
+      const auto r = read_volume(f.string());
+      expect_same_samples(r, ref, f.string());
+      // NIfTI from write_volume stores spacing only (origin 0 unless a qform is written).
+      if (std::string(ext).find(".nii") == std::string::npos)
+        expect_axis_aligned_placement(r, ref, f.string());
+    }
+  }
+  fs::remove_all(d);
+}
+
+TEST(VolumeReader, NiftiQformAndSformAreApplied) {
+  const fs::path d = fresh_dir("nifti");
+  const auto ref = make();
+  const auto img = to_image(ref, false);  // NIfTI keeps spacing; placement is in the q/sform
+  img->SetSpacing(ref.spacing().data());
+  // qform: 30 degrees about z, then a shift.
+  const double c = std::cos(M_PI / 6), s = std::sin(M_PI / 6);
+  vtkNew<vtkMatrix4x4> q;
+  const double qe[16] = {c, -s, 0, 10, s, c, 0, -20, 0, 0, 1, 5, 0, 0, 0, 1};
+  q->DeepCopy(qe);
+  // sform: a general affine (rotation about x with a shear), then another shift.
+  vtkNew<vtkMatrix4x4> sf;
+  const double se[16] = {1, 0.2, 0, -7, 0, c, -s, 3, 0, s, c, 11, 0, 0, 0, 1};
+  sf->DeepCopy(se);
+  {
+    vtkNew<vtkNIFTIImageWriter> w;
+    w->SetFileName((d / "q.nii.gz").c_str());
+    w->SetInputData(img);
+    w->SetQFormMatrix(q);
+    w->Write();
+  }
+  {
+    vtkNew<vtkNIFTIImageWriter> w;
+    w->SetFileName((d / "s.nii").c_str());
+    w->SetInputData(img);
+    w->SetQFormMatrix(q);
+    w->SetSFormMatrix(sf);
+    w->Write();
+  }
+  auto expect_placed = [&](const fs::path& f, const double* m) {
+    const auto r = read_volume(f.string());
+    expect_same_samples(r, ref, f.string());
+    // The analytic position: the matrix applied to VTK's data coordinates spacing * ijk.
+    for (const auto& ijk : {std::array<double, 3>{0, 0, 0}, std::array<double, 3>{12, 0, 0},
+                            std::array<double, 3>{3, 7, 2}, std::array<double, 3>{12, 10, 8}}) {
+      const double x[3] = {ijk[0] * ref.spacing()[0], ijk[1] * ref.spacing()[1], ijk[2] * ref.spacing()[2]};
+      const auto p = world(r.view, ijk[0], ijk[1], ijk[2]);
+      for (int row = 0; row < 3; ++row)
+        EXPECT_NEAR(p[row], m[4 * row] * x[0] + m[4 * row + 1] * x[1] + m[4 * row + 2] * x[2] + m[4 * row + 3],
+                    1e-4)
+            << f << " row " << row;
+    }
+    return r;
+  };
+  const auto rq = expect_placed(d / "q.nii.gz", qe);
+  EXPECT_FALSE(rq.view.axis_aligned());
+  expect_placed(d / "s.nii", se);  // the sform wins when both are set
+  fs::remove_all(d);
+}
+
+TEST(VolumeReader, NrrdWrittenByHand) {
+  const fs::path d = fresh_dir("nrrd");
+  const auto ref = make();
+  const fleet::volume_view v = ref.view();
+  const fs::path f = d / "a.nrrd";
+  {
+    std::ofstream o(f, std::ios::binary);
+    o << "NRRD0004\ntype: short\ndimension: 3\nsizes: 13 11 9\nspacings: 0.5 0.75 1.25\n"
+         "encoding: raw\nendian: little\n\n";
+    o.write(static_cast<const char*>(v.data), std::streamsize(v.sample_count() * 2));
+  }
+  const auto r = read_volume(f.string());
+  expect_same_samples(r, ref, "nrrd");
+  for (int a = 0; a < 3; ++a) EXPECT_NEAR(r.view.spacing[a], v.spacing[a], 1e-9);
+  // Cut short: an error, not garbage.
+  const fs::path t = d / "t.nrrd";
+  fs::copy_file(f, t);
+  fs::resize_file(t, fs::file_size(f) - 100);
+  EXPECT_THROW(read_volume(t.string()), fleet::error);
+  fs::remove_all(d);
+}
+
+TEST(VolumeReader, RawWithSidecarOrOptions) {
+  const fs::path d = fresh_dir("raw");
+  const auto ref = make();
+  const fs::path f = d / "a.raw";
+  fleet::io::write_volume(f.string(), ref.view());  // and a.raw.json
+  expect_same_samples(read_volume(f.string()), ref, "sidecar");
+  // Without the sidecar, the layout comes from the options; a .bin name is raw too.
+  const fs::path b = d / "b.bin";
+  fs::copy_file(f, b);
+  fleet::io::read_options o;
+  o.raw_dims = std::array<std::int64_t, 3>{13, 11, 9};
+  o.raw_type = fleet::scalar_type::int16;
+  o.raw_spacing = {0.5, 0.75, 1.25};
+  o.raw_origin = {-3.0, 2.0, 1.5};
+  const auto r = read_volume(b.string(), o);
+  expect_same_samples(r, ref, "options");
+  expect_axis_aligned_placement(r, ref, "options");
+  EXPECT_THROW(read_volume(b.string()), fleet::error);  // no layout at all
+  o.raw_dims = std::array<std::int64_t, 3>{13, 11, 10};
+  EXPECT_THROW(read_volume(b.string(), o), fleet::error);  // size does not match
+  // A broken sidecar.
+  std::ofstream(d / "c.raw") << "x";
+  std::ofstream(d / "c.raw.json") << "{\"dims\": [1, 2], \"type\": \"int16\"}";
+  EXPECT_THROW(read_volume((d / "c.raw").string()), fleet::error);
+  std::ofstream(d / "c.raw.json", std::ios::trunc) << "{\"dims\": [1, 1, 1], \"type\": \"complex\"}";
+  EXPECT_THROW(read_volume((d / "c.raw").string()), fleet::error);
+  fs::remove_all(d);
+}
+
+#if defined(__SANITIZE_THREAD__)
+#define FLEET_SKIP_OPENVDB_UNDER_TSAN() \
+  GTEST_SKIP() << "OpenVDB and oneTBB are not built with ThreadSanitizer (see test_volume_writer)"
+#else
+#define FLEET_SKIP_OPENVDB_UNDER_TSAN() (void)0
+#endif
+
+template <class GridT>
+void vdb_round_trip(const fs::path& f) {
+  using T = typename GridT::ValueType;
+  openvdb::initialize();
+  auto grid = GridT::create(T(-1));
+  grid->setName("phi");
+  // An affine transform: scale 0.5, 30 degrees about z, a shift.
+  openvdb::math::Mat4d m = openvdb::math::Mat4d::identity();
+  const double c = std::cos(M_PI / 6), s = std::sin(M_PI / 6);
+  // OpenVDB multiplies row vectors: world = index * M.
+  m(0, 0) = 0.5 * c; m(0, 1) = 0.5 * s;
+  m(1, 0) = -0.5 * s; m(1, 1) = 0.5 * c;
+  m(2, 2) = 0.5;
+  m(3, 0) = 1; m(3, 1) = 2; m(3, 2) = 3;
+  grid->setTransform(openvdb::math::Transform::createLinearTransform(m));
+  auto acc = grid->getAccessor();
+  auto value = [](int i, int j, int k) { return T(i * 100 + j * 10 + k) + T(0.25); };
+  // Active voxels in [-3, 4] x [2, 7] x [5, 9], but one left inactive (it reads as background).
+  for (int i = -3; i <= 4; ++i)
+    for (int j = 2; j <= 7; ++j)
+      for (int k = 5; k <= 9; ++k)
+        if (!(i == 0 && j == 4 && k == 7)) acc.setValue(openvdb::Coord(i, j, k), value(i, j, k));
+  auto other = openvdb::Int32Grid::create(0);
+  other->setName("labels");
+  openvdb::io::File out(f.string());
+  out.write({other, grid});
+  out.close();
+
+  const auto r = read_volume(f.string());
+  EXPECT_EQ(r.array_name, "phi");
+  ASSERT_EQ(r.view.type, fleet::scalar_type_of<T>());
+  ASSERT_EQ(r.view.dims, (std::array<std::int64_t, 3>{8, 6, 5}));
+  const T* data = static_cast<const T*>(r.view.data);
+  for (int k = 0; k < 5; ++k)
+    for (int j = 0; j < 6; ++j)
+      for (int i = 0; i < 8; ++i) {
+        const T want = (i - 3 == 0 && j + 2 == 4 && k + 5 == 7) ? T(-1) : value(i - 3, j + 2, k + 5);
+        ASSERT_EQ(data[i + 8 * (j + 6 * k)], want) << i << "," << j << "," << k;
+        if ((i + j + k) % 5) continue;
+        const openvdb::Vec3d w = grid->transform().indexToWorld(openvdb::Coord(i - 3, j + 2, k + 5));
+        const auto p = world(r.view, i, j, k);
+        for (int a = 0; a < 3; ++a) ASSERT_NEAR(p[a], w[a], 1e-9);
+      }
+  // A grid asked by name that is not float or double: unsupported type.
+  fleet::io::read_options o;
+  o.array = "labels";
+  EXPECT_THROW(read_volume(f.string(), o), fleet::error);
+  o.array = "nope";
+  EXPECT_THROW(read_volume(f.string(), o), fleet::error);
+}
+
+TEST(VolumeReader, OpenVdbFloatAndDoubleGridsActiveBoxAndTransform) {
+  FLEET_SKIP_OPENVDB_UNDER_TSAN();
+  const fs::path d = fresh_dir("vdb");
+  vdb_round_trip<openvdb::FloatGrid>(d / "f.vdb");
+  vdb_round_trip<openvdb::DoubleGrid>(d / "d.vdb");
+  // fleet gen's grid reads back too.
+  const auto ref = make(fleet::scalar_type::float32);
+  fleet::io::write_volume((d / "g.vdb").string(), ref.view());
+  const auto r = read_volume((d / "g.vdb").string());
+  EXPECT_EQ(r.view.type, fleet::scalar_type::float32);
+  // Only Int32 grids: unsupported type.
+  {
+    auto g = openvdb::Int32Grid::create(0);
+    g->tree().setValue(openvdb::Coord(1, 1, 1), 5);
+    openvdb::io::File out((d / "i.vdb").string());
+    out.write({g});
+  }
+  EXPECT_THROW(read_volume((d / "i.vdb").string()), fleet::error);
+  // Truncated.
+  fs::copy_file(d / "f.vdb", d / "t.vdb");
+  fs::resize_file(d / "t.vdb", fs::file_size(d / "f.vdb") / 2);
+  EXPECT_THROW(read_volume((d / "t.vdb").string()), fleet::error);
+  fs::remove_all(d);
+}
+
+/// read_volume must throw fleet::error for @p f, with @p words in the message.
+void expect_read_error(const fs::path& f, const std::string& words,
+                       const fleet::io::read_options& o = {}) {
+  try {
+    read_volume(f.string(), o);
+    ADD_FAILURE() << f << ": no error";
+  } catch (const fleet::error& e) {
+    EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << f << ": " << e.what();
+  }
+}
+
+TEST(VolumeReader, BadInputsGiveClearErrors) {
+  const fs::path d = fresh_dir("bad");
+  const auto ref = make();
+  expect_read_error(d / "missing.vti", "does not exist");
+  std::ofstream(d / "a.xyz") << "hello";
+  expect_read_error(d / "a.xyz", "cannot tell the format");
+  for (const char* ext : {".vti", ".vtk", ".mha", ".nrrd", ".nii", ".nii.gz", ".vdb"}) {
+    std::ofstream(d / (std::string("garbage") + ext)) << "this is not a volume\n";
+    expect_read_error(d / (std::string("garbage") + ext), "cannot read");
+    std::ofstream(d / (std::string("empty") + ext));
+    expect_read_error(d / (std::string("empty") + ext), "cannot read");
+  }
+  // Truncated files from every writer: each cut to half its size.
+  const auto img = to_image(ref);
+  {
+    vtkNew<vtkXMLImageDataWriter> w;
+    w->SetFileName((d / "full.vti").c_str());
+    w->SetInputData(img);
+    w->SetDataModeToAppended();
+    w->EncodeAppendedDataOff();
+    w->SetCompressorTypeToNone();
+    w->Write();
+    vtkNew<vtkStructuredPointsWriter> l;
+    l->SetFileName((d / "full.vtk").c_str());
+    l->SetInputData(img);
+    l->SetFileTypeToBinary();
+    l->Write();
+    for (bool compress : {true, false}) {
+      vtkNew<vtkMetaImageWriter> m;
+      m->SetFileName((d / (compress ? "full.mha" : "fullu.mha")).c_str());
+      m->SetCompression(compress);
+      m->SetInputData(img);
+      m->Write();
+    }
+  }
+  fleet::io::write_volume((d / "full.nii").string(), ref.view());
+  fleet::io::write_volume((d / "full.nii.gz").string(), ref.view());
+  for (const char* name : {"full.vti", "full.vtk", "full.mha", "fullu.mha", "full.nii", "full.nii.gz"}) {
+    const std::string cut = std::string("cut_") + name;
+    fs::copy_file(d / name, d / cut);
+    fs::resize_file(d / cut, fs::file_size(d / name) / 2);
+    expect_read_error(d / cut, "cannot read");
+  }
+  // An array of an unsupported type (strings are not numbers); an array that is not there.
+  {
+    auto simg = vtkSmartPointer<vtkImageData>::New();
+    simg->SetDimensions(3, 3, 3);
+    vtkNew<vtkStringArray> sa;
+    sa->SetName("names");
+    sa->SetNumberOfValues(27);
+    simg->GetPointData()->AddArray(sa);
+    vtkNew<vtkXMLImageDataWriter> w;
+    w->SetFileName((d / "strings.vti").c_str());
+    w->SetInputData(simg);
+    w->Write();
+  }
+  expect_read_error(d / "strings.vti", "no point data array");
+  fleet::io::read_options o;
+  o.array = "nope";
+  expect_read_error(d / "full.vti", "no point array named 'nope'", o);
+  // A DICOM "series" that is a file, and an empty directory.
+  fleet::io::read_options dicom;
+  dicom.format = fleet::io::input_format::dicom;
+  expect_read_error(d / "full.vti", "directory", dicom);
+  fs::create_directories(d / "empty_series");
+  expect_read_error(d / "empty_series", "no files");
+  // Only the files this test made are there (nothing half-read was written anywhere).
+  fs::remove_all(d);
+}
+
+TEST(VolumeReader, ValueRangeMatchesBruteForce) {
+  const auto ref = make(fleet::scalar_type::float32);
+  const fleet::volume_view v = ref.view();
+  double lo = 1e300, hi = -1e300;
+  for (std::int64_t k = 0; k < v.dims[2]; ++k)
+    for (std::int64_t j = 0; j < v.dims[1]; ++j)
+      for (std::int64_t i = 0; i < v.dims[0]; ++i) {
+        lo = std::min(lo, ref.value(i, j, k));
+        hi = std::max(hi, ref.value(i, j, k));
+      }
+  const auto r = fleet::io::value_range(v);
+  EXPECT_EQ(r[0], lo);
+  EXPECT_EQ(r[1], hi);
+  std::vector<float> nan(8, std::nanf(""));
+  nan[3] = 2.5f;
+  fleet::volume_view n;
+  n.data = nan.data();
+  n.dims = {2, 2, 2};
+  const auto rn = fleet::io::value_range(n);
+  EXPECT_EQ(rn[0], 2.5);
+  EXPECT_EQ(rn[1], 2.5);
+}
+
+TEST(VolumeReader, FormatNames) {
+  using fleet::io::input_format;
+  EXPECT_EQ(fleet::io::input_format_for_path("x.NII.GZ"), input_format::nifti);
+  EXPECT_EQ(fleet::io::input_format_for_path("x.nhdr"), input_format::nrrd);
+  EXPECT_EQ(fleet::io::parse_input_format("vtk"), input_format::vtk_legacy);
+  EXPECT_THROW(fleet::io::parse_input_format("png"), fleet::error);
+}
+
+}  // namespace
