@@ -9,3 +9,8 @@ if(TARGET fleet_io AND FLEET_HAVE_OPENVDB AND FLEET_HAVE_VTK)
   fleet_add_test(test_volume_reader SOURCES test_volume_reader.cpp
     LIBS fleet_io fleet::data_gen VTK::IOXML VTK::IOImage VTK::IOLegacy OpenVDB::openvdb)
 endif()
+# Mesh writers, read back with VTK's readers (glTF parsed in the test).
+if(TARGET fleet_io AND FLEET_HAVE_VTK)
+  fleet_add_test(test_mesh_writer SOURCES test_mesh_writer.cpp
+    LIBS fleet_io fleet::data_gen VTK::IOXML VTK::IOLegacy VTK::IOGeometry VTK::IOPLY)
+endif()
