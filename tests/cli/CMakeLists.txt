@@ -48,3 +48,13 @@ if(TARGET fleet_io AND FLEET_HAVE_OPENVDB)
             "-DARGS=gen;sphere;-o;${CMAKE_CURRENT_BINARY_DIR}/no/such/dir/gen.vti" "-DEXPECT_STATUS=1"
             "-DEXPECT_OUTPUT=does not exist" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
 endif()
+
+# fleet contour and fleet info, run as processes: against vtkFlyingEdges3D on the same file, every
+# output format and flag, and every bad input (message, exit status, no output left).
+if(TARGET fleet_io AND FLEET_HAVE_VTK AND FLEET_HAVE_OPENVDB)
+  fleet_add_test(test_cli_contour SOURCES test_cli_contour.cpp
+    LIBS fleet_io fleet::data_gen VTK::IOXML VTK::IOPLY VTK::FiltersCore VTK::FiltersExtraction
+         VTK::FiltersModeling VTK::ImagingCore)
+  target_compile_definitions(test_cli_contour PRIVATE FLEET_CLI_PATH="$<TARGET_FILE:fleet_cli>")
+  add_dependencies(test_cli_contour fleet_cli)
+endif()
