@@ -21,6 +21,8 @@ FLEET_APT_PACKAGES=(
   xauth
   libgl1-mesa-dri
   python3
+  python3-dev
+  python3-vtk9
   gnuplot-nox
   insighttoolkit5-examples
 )

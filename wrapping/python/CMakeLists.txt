@@ -1,0 +1,50 @@
+# Python wrapping of Fleet's VTK filters for the VTK that Debian's python3-vtk9 is built from, with
+# VTK's own wrapping tools (vtk_module_wrap_python): `import fleet` then gives
+# fleet.vtkFleetFlyingEdges3D. The result is the package folder ${CMAKE_BINARY_DIR}/python/fleet;
+# put ${CMAKE_BINARY_DIR}/python on PYTHONPATH.
+#
+# It must be the Python that python3-vtk9 is built for (Debian's /usr/bin/python3), not another
+# interpreter first on PATH: its vtkmodules package is only on that one's path.
+set(FLEET_PYTHON_EXECUTABLE "/usr/bin/python3" CACHE FILEPATH
+  "The Python whose vtkmodules (python3-vtk9) the wrapping is built for")
+set(Python3_EXECUTABLE "${FLEET_PYTHON_EXECUTABLE}")
+# GLOBAL: VTK's imported targets were made at the top level (cmake/FleetDependencies.cmake), and
+# the link interfaces of VTK::Python (Python3::Module) and VTK::mpi (MPI::MPI_C) are resolved
+# there.
+find_package(Python3 QUIET COMPONENTS Interpreter Development.Module GLOBAL)
+find_package(MPI QUIET COMPONENTS C GLOBAL)
+fleet_require(Python3_Development.Module_FOUND "Python 3 headers" python3-dev FLEET_ENABLE_PYTHON)
+find_package(VTK 9.1 QUIET COMPONENTS WrappingPythonCore Python)
+fleet_require(VTK_FOUND "VTK's Python wrapping tools" python3-vtk9 FLEET_ENABLE_PYTHON)
+execute_process(COMMAND "${Python3_EXECUTABLE}" -c "import vtkmodules.vtkFiltersCore"
+  RESULT_VARIABLE fleet_vtk_python_rc OUTPUT_QUIET ERROR_QUIET)
+if(NOT fleet_vtk_python_rc EQUAL 0)
+  set(fleet_vtk_python_found FALSE)
+else()
+  set(fleet_vtk_python_found TRUE)
+endif()
+fleet_require(fleet_vtk_python_found "VTK for ${Python3_EXECUTABLE} (vtkmodules)" python3-vtk9
+  FLEET_ENABLE_PYTHON)
+
+vtk_module_scan(
+  MODULE_FILES "${CMAKE_CURRENT_SOURCE_DIR}/module/vtk.module"
+  REQUEST_MODULES Fleet::vtkFleetFilters
+  PROVIDES_MODULES fleet_python_modules
+  WANT_BY_DEFAULT ON
+  ENABLE_TESTS OFF)
+vtk_module_build(
+  MODULES ${fleet_python_modules}
+  INSTALL_HEADERS OFF
+  PACKAGE FleetPython
+  LIBRARY_DESTINATION "${CMAKE_INSTALL_LIBDIR}")
+vtk_module_wrap_python(
+  MODULES ${fleet_python_modules}
+  TARGET Fleet::vtkFleetPython
+  PYTHON_PACKAGE fleet
+  MODULE_DESTINATION python
+  LIBRARY_DESTINATION "${CMAKE_INSTALL_LIBDIR}"
+  BUILD_STATIC OFF
+  INSTALL_HEADERS OFF)
+configure_file(__init__.py.in "${CMAKE_BINARY_DIR}/python/fleet/__init__.py" @ONLY)
+set(FLEET_PYTHON_PATH "${CMAKE_BINARY_DIR}/python" PARENT_SCOPE)
+set(FLEET_HAVE_PYTHON 1 PARENT_SCOPE)
