@@ -411,7 +411,12 @@ volume read_dicom(const std::string& path, const read_options& opt) {
   r->SetDirectoryName(path.c_str());
   update_reader(path, r);
   volume out = volume_from_image(path, r->GetOutput(), opt, input_format::dicom);
-  out.notes.push_back("DICOM: placed by vtkDICOMImageReader (origin and spacing; axis-aligned)");
+  // DICOM's PixelSpacing is "row spacing \ column spacing": the first value is the distance
+  // between rows (along y), the second between columns (along x). vtkDICOMImageReader 9.1 takes
+  // them the other way round; Fleet follows the standard.
+  std::swap(out.view.spacing[0], out.view.spacing[1]);
+  out.notes.push_back("DICOM: as vtkDICOMImageReader orders it (rows and slices reversed, a 180-degree "
+                      "rotation about x); patient position and orientation are not applied");
   return out;
 }
 
