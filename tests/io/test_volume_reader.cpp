@@ -18,6 +18,9 @@
 #include <openvdb/openvdb.h>
 
 #include <unistd.h>
+#if defined(__SANITIZE_ADDRESS__)
+#include <sanitizer/lsan_interface.h>
+#endif
 
 #include <cmath>
 #include <cstring>
@@ -353,7 +356,14 @@ TEST(VolumeReader, OpenVdbFloatAndDoubleGridsActiveBoxAndTransform) {
   // Truncated.
   fs::copy_file(d / "f.vdb", d / "t.vdb");
   fs::resize_file(d / "t.vdb", fs::file_size(d / "f.vdb") / 2);
-  EXPECT_THROW(read_volume((d / "t.vdb").string()), fleet::error);
+  {
+    // OpenVDB 10 leaks the node it was reading when a truncated stream throws (RootNode::
+    // readTopology); that is OpenVDB's, not Fleet's, so LeakSanitizer ignores this one read.
+#if defined(__SANITIZE_ADDRESS__)
+    __lsan::ScopedDisabler no_leak_check;
+#endif
+    EXPECT_THROW(read_volume((d / "t.vdb").string()), fleet::error);
+  }
   fs::remove_all(d);
 }
 
@@ -542,6 +552,9 @@ TEST(VolumeReader, BadInputsGiveClearErrors) {
   expect_read_error(d / "full.vti", "directory", dicom);
   fs::create_directories(d / "empty_series");
   expect_read_error(d / "empty_series", "no files");
+  fs::create_directories(d / "bad_series");
+  std::ofstream(d / "bad_series" / "x.dcm") << "not DICOM";
+  expect_read_error(d / "bad_series", "cannot read");
   // Only the files this test made are there (nothing half-read was written anywhere).
   fs::remove_all(d);
 }
