@@ -276,10 +276,12 @@ volume read_vtk_legacy(const std::string& path, const read_options& opt) {
 /// vtkMetaImageReader reads a truncated uncompressed file without a word and leaves the missing
 /// samples as whatever memory held. The header is text up to the ElementDataFile line; the
 /// samples follow it (LOCAL) or are in the file it names: their byte count must be the image's.
-void check_metaimage_size(const std::string& path, std::uint64_t expected) {
+/// Returns whether the header has a TransformMatrix other than the identity (VTK 9.1's reader
+/// drops it).
+bool check_metaimage_size(const std::string& path, std::uint64_t expected) {
   std::ifstream f(path, std::ios::binary);
   std::string line, data_file;
-  bool compressed = false;
+  bool compressed = false, rotated = false;
   std::uint64_t header = 0, compressed_size = 0;
   while (std::getline(f, line) && header < (1u << 20)) {
     header += line.size() + 1;
@@ -293,6 +295,11 @@ void check_metaimage_size(const std::string& path, std::uint64_t expected) {
     const std::string key = trim(line.substr(0, eq)), value = trim(line.substr(eq + 1));
     if (key == "CompressedData") compressed = value == "True" || value == "true";
     if (key == "CompressedDataSize") compressed_size = std::strtoull(value.c_str(), nullptr, 10);
+    if (key == "TransformMatrix" || key == "Rotation" || key == "Orientation") {
+      std::istringstream m(value);
+      double x = 0;
+      for (int n = 0; m >> x; ++n) rotated = rotated || x != ((n % 4 == 0) ? 1.0 : 0.0);
+    }
     if (key == "ElementDataFile") {
       data_file = value;
       break;
@@ -301,7 +308,7 @@ void check_metaimage_size(const std::string& path, std::uint64_t expected) {
   // A compressed stream must be as long as its header says; lists of slice files are not checked.
   if (compressed) expected = compressed_size;
   if (data_file.empty() || data_file == "LIST" || data_file.find('%') != std::string::npos)
-    return;
+    return rotated;
   std::error_code ec;
   std::uint64_t have = 0;
   if (data_file == "LOCAL") {
@@ -315,6 +322,7 @@ void check_metaimage_size(const std::string& path, std::uint64_t expected) {
   if (have < expected)
     fail(path, std::string("truncated: the ") + (compressed ? "compressed " : "") + "samples need " + std::to_string(expected) + " bytes, the file has " +
                    std::to_string(have));
+  return rotated;
 }
 
 volume read_metaimage(const std::string& path, const read_options& opt) {
@@ -327,7 +335,9 @@ volume read_metaimage(const std::string& path, const read_options& opt) {
   update_reader(path, r);
   volume out = volume_from_image(path, r->GetOutput(), opt, input_format::metaimage);
   vtkDataArray* a = r->GetOutput()->GetPointData()->GetArray(out.array_name.c_str());
-  check_metaimage_size(path, a ? std::uint64_t(a->GetNumberOfValues()) * std::uint64_t(a->GetDataTypeSize()) : 0);
+  if (check_metaimage_size(path, a ? std::uint64_t(a->GetNumberOfValues()) * std::uint64_t(a->GetDataTypeSize()) : 0))
+    out.notes.push_back("the MetaImage TransformMatrix is not applied (vtkMetaImageReader 9.1 drops "
+                        "it): the volume is placed axis-aligned");
   return out;
 }
 
