@@ -44,7 +44,7 @@ with tempfile.TemporaryDirectory() as d:
         subprocess.run([a.fleet, "gen", a.field, "--size", str(a.size), "--type", a.type, "-o", path],
                        check=True, capture_output=True)
         inputs[ext] = path
-    common = ["-v", a.value, "--normals", "--threads", str(a.threads), "--verbose", "--quiet"]
+    common = ["-v", a.value, "--normals", "--threads", str(a.threads), "--verbose"]
     print(f"{a.field} {a.size}^3 {a.type}, iso {a.value}, normals on, {a.threads} thread(s), "
           f"median of {a.reps}")
     print("input formats (output .ply):")

@@ -71,6 +71,9 @@ void write_vtk_mesh(const std::string& tmp, const std::string& path, const trian
     w->SetInputData(pd);
     w->SetDataModeToAppended();
     w->EncodeAppendedDataOff();  // raw binary: smaller and faster than base64
+    // No compression: zlib made writing a 5-million-triangle mesh take tens of seconds, 50 times
+    // the time of the other formats, for a file half the size.
+    w->SetCompressorTypeToNone();
     ok = w->Write();
   } else {
     vtkNew<vtkPolyDataWriter> w;

@@ -53,7 +53,7 @@ endif()
 # output format and flag, and every bad input (message, exit status, no output left).
 if(TARGET fleet_io AND FLEET_HAVE_VTK AND FLEET_HAVE_OPENVDB)
   fleet_add_test(test_cli_contour SOURCES test_cli_contour.cpp
-    LIBS fleet_io fleet::data_gen VTK::IOXML VTK::IOPLY VTK::FiltersCore VTK::FiltersExtraction
+    LIBS fleet_io fleet::data_gen VTK::IOXML VTK::IOPLY VTK::FiltersCore
          VTK::FiltersModeling VTK::ImagingCore)
   target_compile_definitions(test_cli_contour PRIVATE FLEET_CLI_PATH="$<TARGET_FILE:fleet_cli>")
   add_dependencies(test_cli_contour fleet_cli)

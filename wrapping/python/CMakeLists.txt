@@ -9,10 +9,8 @@ set(FLEET_PYTHON_EXECUTABLE "/usr/bin/python3" CACHE FILEPATH
   "The Python whose vtkmodules (python3-vtk9) the wrapping is built for")
 set(Python3_EXECUTABLE "${FLEET_PYTHON_EXECUTABLE}")
 # GLOBAL: VTK's imported targets were made at the top level (cmake/FleetDependencies.cmake), and
-# the link interfaces of VTK::Python (Python3::Module) and VTK::mpi (MPI::MPI_C) are resolved
-# there.
+# the link interface of VTK::Python (Python3::Module) is resolved there.
 find_package(Python3 QUIET COMPONENTS Interpreter Development.Module GLOBAL)
-find_package(MPI QUIET COMPONENTS C GLOBAL)
 fleet_require(Python3_Development.Module_FOUND "Python 3 headers" python3-dev FLEET_ENABLE_PYTHON)
 find_package(VTK 9.1 QUIET COMPONENTS WrappingPythonCore Python)
 fleet_require(VTK_FOUND "VTK's Python wrapping tools" python3-vtk9 FLEET_ENABLE_PYTHON)
