@@ -23,6 +23,7 @@ option(FLEET_ENABLE_TBB "Build the oneTBB SMP backend (libtbb-dev)" ON)
 option(FLEET_ENABLE_VTK "Build the VTK filters (libvtk9-dev)" ON)
 option(FLEET_ENABLE_RENDER "Build the external renderer and fleet-host (VTK rendering, GLFW)" ON)
 option(FLEET_ENABLE_OPENVDB "Build the OpenVDB comparison (libopenvdb-dev)" ON)
+option(FLEET_ENABLE_PYTHON "Build the Python wrapping of the VTK filters (python3-vtk9, python3-dev)" ON)
 option(FLEET_BUILD_TESTS "Build the test suite" ${FLEET_TOP_LEVEL})
 option(FLEET_BUILD_BENCHMARKS "Build the benchmarks" ${FLEET_TOP_LEVEL})
 set(FLEET_SANITIZER "" CACHE STRING
@@ -39,6 +40,11 @@ endif()
 
 if(FLEET_HAVE_RENDER AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/apps/fleet-host/CMakeLists.txt)
   add_subdirectory(apps/fleet-host)
+endif()
+# The Python wrapping loads into an uninstrumented interpreter: not in the sanitizer builds.
+set(FLEET_HAVE_PYTHON 0)
+if(FLEET_ENABLE_PYTHON AND FLEET_HAVE_VTK AND NOT FLEET_SANITIZER)
+  add_subdirectory(wrapping/python)
 endif()
 
 if(FLEET_BUILD_TESTS)

@@ -23,6 +23,8 @@ FLEET_APT_PACKAGES=(
   libglfw3-dev
   libglew-dev
   python3
+  python3-dev
+  python3-vtk9
   gnuplot-nox
   insighttoolkit5-examples
   clang
