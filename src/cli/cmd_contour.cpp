@@ -16,6 +16,7 @@
 
 #include "commands.h"
 #include "fleet/flying_edges.h"
+#include "fleet/flying_edges_2d.h"
 #include "fleet/smp.h"
 #include "input_options.h"
 #include "io/mesh_writer.h"
@@ -176,15 +177,17 @@ int cmd_contour(int argc, char** argv) {
     throw error("--component " + std::to_string(component) + " is out of range: '" + input +
                 "' has " + std::to_string(v.components) + " component(s)");
   v.component = component;
-  for (int a = 0; a < 3; ++a)
-    if (v.dims[a] < 2)
-      throw error("'" + input + "' is one sample thick (" + std::to_string(v.dims[0]) + "x" +
-                  std::to_string(v.dims[1]) + "x" + std::to_string(v.dims[2]) +
-                  "): a 2D image; fleet contour extracts surfaces from 3D volumes only (2D "
-                  "contouring is not built yet)");
+  // An image one sample thick along one axis gets its contour lines (flying_edges_2d).
+  const bool image = image_normal_axis(v) >= 0;
+  int thick_axes = 0;
+  for (int a = 0; a < 3; ++a) thick_axes += v.dims[a] >= 2;
+  if (thick_axes < 2)
+    throw error("'" + input + "' is " + std::to_string(v.dims[0]) + "x" +
+                std::to_string(v.dims[1]) + "x" + std::to_string(v.dims[2]) +
+                ": fewer than two axes of two samples or more, nothing to contour");
   v = strided_view(v, sample_rate);
   for (int a = 0; a < 3; ++a)
-    if (v.dims[a] < 2)
+    if (v.dims[a] < 2 && !(image && a == image_normal_axis(vol.view)))
       throw error("--sample-rate " + std::to_string(sample_rate) + " leaves fewer than 2 samples along an axis of '" +
                   input + "'");
 
@@ -211,7 +214,19 @@ int cmd_contour(int argc, char** argv) {
       return true;
     };
   triangle_mesh mesh;
-  const contour_stats st = flying_edges_3d(v, opt, mesh);
+  contour_stats st;
+  if (image) {
+    if (normals || gradients)
+      std::fprintf(stderr, "fleet contour: note: contour lines of an image have no normals or "
+                           "gradients; --normals and --gradients are ignored\n");
+    contour_2d_options lines;
+    lines.values = opt.values;
+    lines.compute_scalars = opt.compute_scalars;
+    lines.progress = opt.progress;
+    st = flying_edges_2d(v, lines, mesh);
+  } else {
+    st = flying_edges_3d(v, opt, mesh);
+  }
 
   t0 = std::chrono::steady_clock::now();
   bar.update("writing", 1.0);
@@ -232,11 +247,12 @@ int cmd_contour(int argc, char** argv) {
     for (const auto& n : vol.notes) std::fprintf(stderr, "fleet contour: note: %s\n", n.c_str());
   }
   if (!quiet)
-    std::printf("fleet contour: %s %lldx%lldx%lld %s%s -> %lld triangles, %lld points, wrote %s (%s)\n",
+    std::printf("fleet contour: %s %lldx%lldx%lld %s%s -> %lld %s, %lld points, wrote %s (%s)\n",
                 input.c_str(), static_cast<long long>(v.dims[0]), static_cast<long long>(v.dims[1]),
                 static_cast<long long>(v.dims[2]), scalar_type_name(v.type),
                 sample_rate > 1 ? (" (every " + std::to_string(sample_rate) + "th sample)").c_str() : "",
-                static_cast<long long>(st.cells), static_cast<long long>(st.points), output.c_str(),
+                static_cast<long long>(st.cells), image ? "line segments" : "triangles",
+                static_cast<long long>(st.points), output.c_str(),
                 io::mesh_format_name(*format));
   return 0;
 }

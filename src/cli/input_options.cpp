@@ -1,5 +1,7 @@
 #include "input_options.h"
 
+#include "fleet/interactive.h"
+
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
@@ -106,22 +108,7 @@ void print_input_options_help(std::FILE* out) {
 
 volume_view strided_view(const volume_view& v, int k) {
   if (k <= 1) return v;
-  volume_view s = v;
-  const auto inc = v.effective_increments();
-  // The first sample keeps its place: its world position becomes the origin, and the extent
-  // starts at 0 (a strided extent start would not be an integer).
-  for (int r = 0; r < 3; ++r) {
-    double p = v.origin[r];
-    for (int a = 0; a < 3; ++a) p += v.direction[3 * r + a] * double(v.extent_begin[a]) * v.spacing[a];
-    s.origin[r] = p;
-  }
-  for (int a = 0; a < 3; ++a) {
-    s.dims[a] = (v.dims[a] - 1) / k + 1;
-    s.increments[a] = inc[a] * k;
-    s.spacing[a] = v.spacing[a] * k;
-    s.extent_begin[a] = 0;
-  }
-  return s;
+  return fleet::strided_view(v, {k, k, k});  // the interactive mode's strided view (no copy)
 }
 
 }  // namespace fleet::cli

@@ -26,7 +26,7 @@ long parse_integer(const std::string& flag, const char* text, long lo, long hi);
 /// Every k-th sample of @p v along each axis, as a view of the same memory: dims (n - 1) / k + 1,
 /// increments and spacing times k, the first sample where it was (the extent start folded into
 /// the origin), same direction. k = 1 returns @p v unchanged.
-/// This is the stand-in for the interactive low-resolution API (issue 6): the one place to rewire.
+/// Done by fleet::strided_view (fleet/interactive.h).
 /// @pre k >= 1.
 volume_view strided_view(const volume_view& v, int k);
 

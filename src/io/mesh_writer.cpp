@@ -93,8 +93,12 @@ bool ends_with_ci(const std::string& s, std::string_view suffix) {
 constexpr mesh_format kFormats[] = {mesh_format::vtp, mesh_format::ply, mesh_format::stl,
                                     mesh_format::obj, mesh_format::vtk, mesh_format::gltf};
 
-void check_triangles(const triangle_mesh& m) {
-  if (m.layout.vertices_per_cell != 3) throw error("fleet: the mesh writers need triangles");
+/// Triangles (3) or line segments (2, from flying_edges_2d): the writers take both.
+void check_cells(const triangle_mesh& m) {
+  const int k = m.layout.vertices_per_cell;
+  if (k != 3 && k != 2)
+    throw error("fleet: the mesh writers take triangles or line segments, not cells of " +
+                std::to_string(k) + " vertices");
 }
 
 void write_ply_file(const std::string& path, const triangle_mesh& m) {
@@ -106,12 +110,26 @@ void write_ply_file(const std::string& path, const triangle_mesh& m) {
   header += "element vertex " + std::to_string(m.point_count()) + "\n";
   header += "property float x\nproperty float y\nproperty float z\n";
   if (normals) header += "property float nx\nproperty float ny\nproperty float nz\n";
-  header += "element face " + std::to_string(m.cell_count()) + "\n";
-  header += "property list uchar int vertex_indices\nend_header\n";
+  const bool lines = m.layout.vertices_per_cell == 2;
+  if (lines)  // contour lines: PLY's standard edge element
+    header += "element edge " + std::to_string(m.cell_count()) +
+              "\nproperty int vertex1\nproperty int vertex2\nend_header\n";
+  else
+    header += "element face " + std::to_string(m.cell_count()) +
+              "\nproperty list uchar int vertex_indices\nend_header\n";
   f.write(header);
   for (std::int64_t i = 0; i < m.point_count(); ++i) {
     f.write(&m.points[3 * i], 3 * sizeof(float));
     if (normals) f.write(&m.normals[3 * i], 3 * sizeof(float));
+  }
+  if (lines) {
+    for (std::int64_t t = 0; t < m.cell_count(); ++t) {
+      const std::int32_t e[2] = {static_cast<std::int32_t>(m.cell_vertex(t, 0)),
+                                 static_cast<std::int32_t>(m.cell_vertex(t, 1))};
+      f.write(e, sizeof e);
+    }
+    f.commit();
+    return;
   }
   unsigned char face[13];
   face[0] = 3;
@@ -126,6 +144,9 @@ void write_ply_file(const std::string& path, const triangle_mesh& m) {
 }
 
 void write_stl(const std::string& path, const triangle_mesh& m) {
+  if (m.layout.vertices_per_cell != 3)
+    throw error("fleet: STL holds triangles only; write contour lines as .vtp, .vtk, .ply, .obj "
+                "or .gltf");
   if (m.cell_count() > std::int64_t(std::numeric_limits<std::uint32_t>::max()))
     throw error("fleet: binary STL counts triangles in 32 bits; this mesh has too many");
   atomic_file f(path);
@@ -188,6 +209,18 @@ void write_obj(const std::string& path, const triangle_mesh& m) {
       }
       f.write(line);
     }
+  if (m.layout.vertices_per_cell == 2) {  // contour lines: OBJ's line element
+    for (std::int64_t t = 0; t < m.cell_count(); ++t) {
+      line = "l ";
+      append_int(line, m.cell_vertex(t, 0) + 1);
+      line += ' ';
+      append_int(line, m.cell_vertex(t, 1) + 1);
+      line += '\n';
+      f.write(line);
+    }
+    f.commit();
+    return;
+  }
   for (std::int64_t t = 0; t < m.cell_count(); ++t) {
     line = "f ";
     for (int c = 0; c < 3; ++c) {
@@ -238,8 +271,9 @@ std::string json_float(double v) {
 
 void write_gltf(const std::string& path, const triangle_mesh& m) {
   const std::int64_t np = m.point_count(), nt = m.cell_count();
+  const int k = m.layout.vertices_per_cell;  // 3: TRIANGLES (mode 4); 2: LINES (mode 1)
   if (np > std::int64_t(std::numeric_limits<std::uint32_t>::max()) ||
-      3 * nt > std::int64_t(std::numeric_limits<std::uint32_t>::max()))
+      k * nt > std::int64_t(std::numeric_limits<std::uint32_t>::max()))
     throw error("fleet: this glTF writer stores 32-bit indices; this mesh is too large");
   atomic_file f(path);
   if (nt == 0) {
@@ -251,16 +285,16 @@ void write_gltf(const std::string& path, const triangle_mesh& m) {
   }
   const bool normals = m.layout.normals;
   // One buffer: positions, then normals, then indices (all 4-byte aligned).
-  const std::size_t pos_bytes = std::size_t(np) * 12, idx_bytes = std::size_t(nt) * 12;
+  const std::size_t pos_bytes = std::size_t(np) * 12, idx_bytes = std::size_t(nt) * 4 * std::size_t(k);
   const std::size_t nrm_bytes = normals ? pos_bytes : 0;
   std::vector<unsigned char> buf(pos_bytes + nrm_bytes + idx_bytes);
   std::memcpy(buf.data(), m.points.data(), pos_bytes);
   if (normals) std::memcpy(buf.data() + pos_bytes, m.normals.data(), nrm_bytes);
   unsigned char* idx = buf.data() + pos_bytes + nrm_bytes;
   for (std::int64_t t = 0; t < nt; ++t)
-    for (int c = 0; c < 3; ++c) {
+    for (int c = 0; c < k; ++c) {
       const std::uint32_t id = static_cast<std::uint32_t>(m.cell_vertex(t, c));
-      std::memcpy(idx + 12 * t + 4 * c, &id, 4);
+      std::memcpy(idx + 4 * (k * t + c), &id, 4);
     }
   // glTF requires min and max on POSITION.
   float lo[3], hi[3];
@@ -274,7 +308,7 @@ void write_gltf(const std::string& path, const triangle_mesh& m) {
                   "\"scenes\":[{\"nodes\":[0]}],\"nodes\":[{\"mesh\":0}],";
   j += "\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":0";
   if (normals) j += ",\"NORMAL\":1";
-  j += "},\"indices\":" + std::to_string(normals ? 2 : 1) + ",\"mode\":4}]}],";
+  j += "},\"indices\":" + std::to_string(normals ? 2 : 1) + ",\"mode\":" + std::string(k == 3 ? "4" : "1") + "}]}],";
   j += "\"bufferViews\":[{\"buffer\":0,\"byteOffset\":0,\"byteLength\":" + std::to_string(pos_bytes) +
        ",\"byteStride\":12,\"target\":34962}";
   if (normals)
@@ -290,7 +324,7 @@ void write_gltf(const std::string& path, const triangle_mesh& m) {
     j += ",{\"bufferView\":1,\"componentType\":5126,\"count\":" + std::to_string(np) +
          ",\"type\":\"VEC3\"}";
   j += ",{\"bufferView\":" + std::to_string(normals ? 2 : 1) +
-       ",\"componentType\":5125,\"count\":" + std::to_string(3 * nt) + ",\"type\":\"SCALAR\"}],";
+       ",\"componentType\":5125,\"count\":" + std::to_string(k * nt) + ",\"type\":\"SCALAR\"}],";
   j += "\"buffers\":[{\"byteLength\":" + std::to_string(buf.size()) +
        ",\"uri\":\"data:application/octet-stream;base64,";
   f.write(j);
@@ -345,7 +379,7 @@ bool can_write_mesh_format(mesh_format f) noexcept {
 
 void write_mesh(const std::string& path, const triangle_mesh& mesh,
                 std::optional<mesh_format> format, const mesh_write_options& options) {
-  check_triangles(mesh);
+  check_cells(mesh);
   const mesh_format f = format ? *format : mesh_format_for_path(path);
   switch (f) {
     case mesh_format::ply: return write_ply_file(path, mesh);

@@ -37,23 +37,27 @@ void write_vtk_mesh(const std::string& tmp, const std::string& path, const trian
   vtkNew<vtkPoints> points;
   points->SetData(float3(nullptr, m.points.data(), np));
   pd->SetPoints(points);
-  // VTK 9's cell array is offsets + connectivity; the offsets are made here (3 per triangle), the
-  // connectivity is the mesh's own.
+  // VTK 9's cell array is offsets + connectivity; the offsets are made here (k per cell: 3 for
+  // triangles, 2 for contour lines), the connectivity is the mesh's own.
+  const int k = m.layout.vertices_per_cell;
   vtkNew<vtkCellArray> cells;
   if (m.use_64bit_ids) {
     vtkNew<vtkTypeInt64Array> offsets, conn;
     offsets->SetNumberOfValues(nt + 1);
-    for (std::int64_t t = 0; t <= nt; ++t) offsets->SetValue(t, 3 * t);
-    conn->SetArray(reinterpret_cast<vtkTypeInt64*>(const_cast<std::int64_t*>(m.cells64.data())), 3 * nt, 1);
+    for (std::int64_t t = 0; t <= nt; ++t) offsets->SetValue(t, k * t);
+    conn->SetArray(reinterpret_cast<vtkTypeInt64*>(const_cast<std::int64_t*>(m.cells64.data())), k * nt, 1);
     cells->SetData(offsets, conn);
   } else {
     vtkNew<vtkTypeInt32Array> offsets, conn;
     offsets->SetNumberOfValues(nt + 1);
-    for (std::int64_t t = 0; t <= nt; ++t) offsets->SetValue(t, static_cast<std::int32_t>(3 * t));
-    conn->SetArray(const_cast<std::int32_t*>(m.cells.data()), 3 * nt, 1);
+    for (std::int64_t t = 0; t <= nt; ++t) offsets->SetValue(t, static_cast<std::int32_t>(k * t));
+    conn->SetArray(const_cast<std::int32_t*>(m.cells.data()), k * nt, 1);
     cells->SetData(offsets, conn);
   }
-  pd->SetPolys(cells);
+  if (k == 3)
+    pd->SetPolys(cells);
+  else
+    pd->SetLines(cells);
   if (m.layout.normals) pd->GetPointData()->SetNormals(float3("Normals", m.normals.data(), np));
   if (m.layout.gradients)
     pd->GetPointData()->SetVectors(float3("Gradients", m.gradients.data(), np));

@@ -8,6 +8,8 @@
 
 #include <vtkDoubleArray.h>
 #include <vtkExtractVOI.h>
+#include <vtkCellArray.h>
+#include <vtkFlyingEdges2D.h>
 #include <vtkFlyingEdges3D.h>
 #include <vtkImageData.h>
 #include <vtkImageExtractComponents.h>
@@ -26,6 +28,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <set>
 #include <sstream>
 #include <string>
 
@@ -269,9 +273,11 @@ TEST_F(CliContour, BadInputsFailClearlyAndLeaveNoOutput) {
   fs::copy_file(in, path("cut.vti"));
   fs::resize_file(path("cut.vti"), fs::file_size(in) * 2 / 3);
   {
-    // One sample thick: a 2D image.
+    // One sample thick along two axes: no cells. A 2D image: contour lines, which STL cannot hold.
     fleet::data_gen::field_params p;
     p.kind = fleet::data_gen::field_kind::sphere;
+    p.dims = {16, 1, 1};
+    fleet::io::write_volume(path("line.vti"), fleet::data_gen::make_field(p).view());
     p.dims = {16, 16, 1};
     fleet::io::write_volume(path("flat.vti"), fleet::data_gen::make_field(p).view());
     // A string array only: unsupported type.
@@ -298,7 +304,8 @@ TEST_F(CliContour, BadInputsFailClearlyAndLeaveNoOutput) {
       {path("strings.vti") + " -v 0 -o " + out, 1, "no point data array"},
       {in + " --array nope -v 0 -o " + out, 1, "no point array named 'nope'"},
       {in + " -v 0 -o " + path("no/such/dir/out.ply"), 1, "does not exist"},
-      {path("flat.vti") + " -v 3 -o " + out, 1, "one sample thick"},
+      {path("line.vti") + " -v 3 -o " + out, 1, "nothing to contour"},
+      {path("flat.vti") + " -v 3 -o " + path("out.stl"), 1, "STL holds triangles only"},
       {in + " -v 0 --sample-rate 30 -o " + out, 1, "fewer than 2 samples"},
       {in + " -o " + out, 2, "no iso value"},
       {in + " -v abc -o " + out, 2, "needs a finite number"},
@@ -311,8 +318,74 @@ TEST_F(CliContour, BadInputsFailClearlyAndLeaveNoOutput) {
     EXPECT_EQ(r.status, c.status) << c.args << "\n" << r.err;
     EXPECT_NE(r.err.find(c.words), std::string::npos) << c.args << "\n" << r.err;
     EXPECT_FALSE(fs::exists(out)) << c.args;
+    EXPECT_FALSE(fs::exists(path("out.stl"))) << c.args;
   }
-  expect_only({"in.vti", "garbage.vti", "garbage.nii", "in.xyz", "cut.vti", "flat.vti", "strings.vti"});
+  expect_only({"in.vti", "garbage.vti", "garbage.nii", "in.xyz", "cut.vti", "line.vti", "flat.vti",
+               "strings.vti"});
+}
+
+TEST_F(CliContour, ImagesGiveTheContourLinesOfVtkFlyingEdges2D) {
+  // An XY image (where vtkFlyingEdges2D 9.1 places points right) through fleet contour into
+  // .vtp, read back with VTK's reader: the same segments as vtkFlyingEdges2D on the same file.
+  fleet::data_gen::field_params p;
+  p.kind = fleet::data_gen::field_kind::gyroid;
+  p.dims = {70, 50, 1};
+  p.spacing = {0.5, 0.25, 1.0};
+  p.periods = 3;
+  const std::string in = path("image.vti");
+  fleet::io::write_volume(in, fleet::data_gen::make_field(p).view());
+  const std::string out = path("lines.vtp");
+  const result r = run("contour " + in + " -v 0.2 -v -0.4 -o " + out);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("line segments"), std::string::npos) << r.out;
+  vtkNew<vtkXMLPolyDataReader> lines;
+  lines->SetFileName(out.c_str());
+  lines->Update();
+  vtkNew<vtkXMLImageDataReader> image;
+  image->SetFileName(in.c_str());
+  vtkNew<vtkFlyingEdges2D> vtk;
+  vtk->SetInputConnection(image->GetOutputPort());
+  vtk->SetValue(0, 0.2);
+  vtk->SetValue(1, -0.4);
+  vtk->Update();
+  vtkPolyData* ours = lines->GetOutput();
+  vtkPolyData* ref = vtk->GetOutput();
+  ASSERT_GT(ref->GetNumberOfLines(), 100);
+  EXPECT_EQ(ours->GetNumberOfLines(), ref->GetNumberOfLines());
+  EXPECT_EQ(ours->GetNumberOfPoints(), ref->GetNumberOfPoints());
+  EXPECT_EQ(ours->GetNumberOfPolys(), 0);
+  // Segments as unordered pairs of points, rounded: the same multiset.
+  auto segments = [](vtkPolyData* pd) {
+    std::multiset<std::array<long long, 6>> set;
+    vtkCellArray* ca = pd->GetLines();
+    vtkIdType n;
+    const vtkIdType* ids;
+    for (ca->InitTraversal(); ca->GetNextCell(n, ids);) {
+      double a[3], b[3];
+      pd->GetPoint(ids[0], a);
+      pd->GetPoint(ids[1], b);
+      std::array<long long, 3> pa, pb;
+      for (int c = 0; c < 3; ++c) {
+        pa[c] = std::llround(a[c] * 1e4);
+        pb[c] = std::llround(b[c] * 1e4);
+      }
+      if (pb < pa) std::swap(pa, pb);
+      set.insert({pa[0], pa[1], pa[2], pb[0], pb[1], pb[2]});
+    }
+    return set;
+  };
+  EXPECT_TRUE(segments(ours) == segments(ref));
+  // .obj and .ply hold the lines too.
+  for (const char* ext : {"obj", "ply", "gltf", "vtk"}) {
+    const std::string o = path(std::string("lines.") + ext);
+    const result w = run("contour " + in + " -v 0.2 -o " + o);
+    EXPECT_EQ(w.status, 0) << ext << ": " << w.err;
+    EXPECT_TRUE(fs::exists(o)) << ext;
+  }
+  std::ifstream obj(path("lines.obj"));
+  std::string text((std::istreambuf_iterator<char>(obj)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("\nl "), std::string::npos);
+  EXPECT_EQ(text.find("\nf "), std::string::npos);
 }
 
 TEST_F(CliContour, InfoDescribesTheVolume) {
