@@ -7,15 +7,19 @@ set(fleet_fuzz_support
   ${PROJECT_SOURCE_DIR}/tests/support/brute_force.cpp
   ${PROJECT_SOURCE_DIR}/tests/support/line_compare.cpp)
 
+# fleet_add_fuzz_target(<name> [LIBS <target>...])
 function(fleet_add_fuzz_target name)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "LIBS")
   if(FLEET_BUILD_TESTS)
     add_executable(${name}_replay ${name}.cpp replay_main.cpp ${fleet_fuzz_support})
     target_include_directories(${name}_replay PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-    target_link_libraries(${name}_replay PRIVATE fleet::core fleet_build_flags)
+    target_link_libraries(${name}_replay PRIVATE fleet::core fleet_build_flags ${arg_LIBS})
     file(MAKE_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
     add_test(NAME Fuzz.${name}.CorpusAndRegressions
       COMMAND ${name}_replay ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name}
               ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
+    # A regression that hangs again must fail, not stall the suite.
+    set_tests_properties(Fuzz.${name}.CorpusAndRegressions PROPERTIES TIMEOUT 300)
     if(FLEET_TEST_ENVIRONMENT)
       set_tests_properties(Fuzz.${name}.CorpusAndRegressions PROPERTIES
         ENVIRONMENT "${FLEET_TEST_ENVIRONMENT}")
@@ -24,9 +28,13 @@ function(fleet_add_fuzz_target name)
   if(FLEET_SANITIZER STREQUAL "fuzzer")
     add_executable(${name} ${name}.cpp ${fleet_fuzz_support})
     target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-    target_link_libraries(${name} PRIVATE fleet::core fleet_build_flags)
+    target_link_libraries(${name} PRIVATE fleet::core fleet_build_flags ${arg_LIBS})
     target_link_options(${name} PRIVATE -fsanitize=fuzzer)
   endif()
 endfunction()
 
 fleet_add_fuzz_target(fuzz_contour)
+# The readers exist with VTK and OpenVDB (src/io).
+if(TARGET fleet_io AND FLEET_HAVE_VTK AND FLEET_HAVE_OPENVDB)
+  fleet_add_fuzz_target(fuzz_read_volume LIBS fleet_io)
+endif()

@@ -14,6 +14,7 @@ FLEET_APT_PACKAGES=(
   libtbb-dev
   libopenvdb-dev
   libboost-iostreams-dev
+  zlib1g-dev
   googletest
   libgtest-dev
   libbenchmark-dev

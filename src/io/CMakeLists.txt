@@ -6,8 +6,10 @@ target_link_libraries(fleet_io PUBLIC fleet::core PRIVATE fleet_build_flags)
 if(FLEET_HAVE_VTK AND FLEET_HAVE_OPENVDB)
   # Volume readers (fleet info, fleet contour) and writers (fleet gen); the VTK mesh formats.
   target_sources(fleet_io PRIVATE volume_writer.cpp volume_reader.cpp)
+  # zlib: the NIfTI header check reads .nii.gz headers itself.
+  find_package(ZLIB REQUIRED)
   target_link_libraries(fleet_io PRIVATE fleet::vtk VTK::IOXML VTK::IOImage VTK::IOLegacy
-    VTK::CommonDataModel OpenVDB::openvdb)
+    VTK::CommonDataModel OpenVDB::openvdb ZLIB::ZLIB)
   target_compile_definitions(fleet_io PUBLIC FLEET_HAVE_VOLUME_WRITERS=1 FLEET_HAVE_VOLUME_READERS=1)
 endif()
 if(FLEET_HAVE_VTK)

@@ -23,6 +23,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -30,6 +31,8 @@
 #include <limits>
 #include <mutex>
 #include <sstream>
+
+#include <zlib.h>
 
 #include "core/scalar_dispatch.h"
 #include "vtk/image_view.h"
@@ -341,7 +344,101 @@ volume read_metaimage(const std::string& path, const read_options& opt) {
   return out;
 }
 
+/// vtkNrrdReader 9.1 loops forever or crashes on corrupt headers (found by fuzz/fuzz_read_volume:
+/// a header line holding NUL bytes; a "sizes:" line that is not numbers), so the header is checked
+/// first: text lines (printable ASCII and tabs) after the "NRRD000n" magic, up to the empty line
+/// that ends it (or the end of a detached .nhdr), within 64 KiB; every other line a comment (#)
+/// or "key: value" / "key:=value"; "dimension" an integer in [1, 16] given before "sizes" and
+/// "spacings", which must hold that many positive integers and numbers; "type" and "encoding"
+/// present, with values NRRD defines.
+void check_nrrd_header(const std::string& path) {
+  const std::string head = file_head(path, 1 << 16);
+  if (head.rfind("NRRD000", 0) != 0) fail(path, "not a NRRD file (no NRRD000n magic)");
+  const std::size_t end = head.find("\n\n");
+  const bool detached = ends_with(path, ".nhdr") || ends_with(path, ".NHDR");
+  if (end == std::string::npos && !(detached && head.size() < (1u << 16)))
+    fail(path, "corrupt NRRD header: no empty line ends it within 64 KiB");
+  const std::size_t n = end == std::string::npos ? head.size() : end;
+  for (std::size_t i = 0; i < n; ++i) {
+    const unsigned char c = static_cast<unsigned char>(head[i]);
+    if (c != '\n' && c != '\t' && c != '\r' && (c < 0x20 || c > 0x7e))
+      fail(path, "corrupt NRRD header: byte " + std::to_string(i) + " is not text");
+  }
+  auto bad = [&](const std::string& what) { fail(path, "corrupt NRRD header: " + what); };
+  auto words = [](const std::string& v) {
+    std::vector<std::string> out;
+    std::istringstream in(v);
+    for (std::string w; in >> w;) out.push_back(w);
+    return out;
+  };
+  auto integer = [](const std::string& w, long long& x) {
+    const char* b = w.data();
+    const auto r = std::from_chars(b, b + w.size(), x);
+    return r.ec == std::errc() && r.ptr == b + w.size();
+  };
+  long long dimension = -1;
+  bool has_sizes = false, has_type = false, has_encoding = false;
+  std::istringstream lines(head.substr(0, n));
+  std::string line;
+  std::getline(lines, line);  // the magic
+  while (std::getline(lines, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty() || line[0] == '#') continue;
+    const std::size_t colon = line.find(':');
+    if (colon == std::string::npos || colon == 0) bad("line '" + line + "' is not 'key: value'");
+    if (line.compare(colon, 2, ":=") == 0) continue;  // key/value pairs: free text
+    if (colon + 1 >= line.size() || line[colon + 1] != ' ') bad("line '" + line + "' is not 'key: value'");
+    const std::string key = line.substr(0, colon), value = line.substr(colon + 2);
+    const auto w = words(value);
+    if (key == "dimension") {
+      if (w.size() != 1 || !integer(w[0], dimension) || dimension < 1 || dimension > 16)
+        bad("dimension '" + value + "'");
+    } else if (key == "sizes") {
+      has_sizes = true;
+      if (dimension < 0 || static_cast<long long>(w.size()) != dimension) bad("sizes '" + value + "'");
+      for (const auto& x : w) {
+        long long v = 0;
+        if (!integer(x, v) || v < 1) bad("sizes '" + value + "'");
+      }
+    } else if (key == "spacings") {
+      if (dimension < 0 || static_cast<long long>(w.size()) != dimension) bad("spacings '" + value + "'");
+      for (const auto& x : w) {
+        if (x == "nan" || x == "NaN") continue;
+        char* e = nullptr;
+        const double d = std::strtod(x.c_str(), &e);
+        if (!e || *e || !std::isfinite(d)) bad("spacings '" + value + "'");
+      }
+    } else if (key == "type") {
+      has_type = true;
+      static const char* kTypes[] = {"signed char", "int8", "int8_t", "uchar", "unsigned char",
+                                     "uint8", "uint8_t", "short", "short int", "signed short",
+                                     "signed short int", "int16", "int16_t", "ushort",
+                                     "unsigned short", "unsigned short int", "uint16", "uint16_t",
+                                     "int", "signed int", "int32", "int32_t", "uint",
+                                     "unsigned int", "uint32", "uint32_t", "longlong", "long long",
+                                     "long long int", "signed long long", "signed long long int",
+                                     "int64", "int64_t", "ulonglong", "unsigned long long",
+                                     "unsigned long long int", "uint64", "uint64_t", "float",
+                                     "double"};
+      bool known = false;
+      for (const char* t : kTypes) known |= value == t;
+      if (!known) bad("type '" + value + "'");
+    } else if (key == "encoding") {
+      has_encoding = true;
+      static const char* kEnc[] = {"raw", "txt", "text", "ascii", "hex", "gz", "gzip", "bz2", "bzip2"};
+      bool known = false;
+      for (const char* t : kEnc) known |= value == t;
+      if (!known) bad("encoding '" + value + "'");
+    }
+  }
+  if (dimension < 0) bad("no dimension");
+  if (!has_sizes || !has_type || !has_encoding)
+    bad(std::string("no ") + (!has_sizes ? "sizes" : !has_type ? "type" : "encoding") +
+        " field (NRRD requires dimension, sizes, type and encoding)");
+}
+
 volume read_nrrd(const std::string& path, const read_options& opt) {
+  check_nrrd_header(path);
   vtkNew<vtkNrrdReader> r;
   {
     capture_vtk_output capture;
@@ -379,7 +476,88 @@ void apply_affine(volume_view& v, const vtkMatrix4x4* m) {
   v.direction = dir;
 }
 
+/// vtkNIFTIImageReader 9.1 crashes (SIGBUS) on some corrupt headers (found by
+/// fuzz/fuzz_read_volume: a 348-byte header without the magic, datatype 0, vox_offset 0), so a
+/// single-file NIfTI-1 header is checked first: sizeof_hdr 348 (either byte order), the magic
+/// "n+1", 1 to 7 dimensions each >= 1, a known datatype whose bitpix matches, a finite
+/// vox_offset >= 352, and (uncompressed) a file long enough for the samples. NIfTI-2 headers
+/// (sizeof_hdr 540) get the magic and dimension checks.
+void check_nifti_header(const std::string& path) {
+  unsigned char h[540] = {};
+  int got = 0;
+  if (gzFile g = gzopen(path.c_str(), "rb")) {  // reads plain files too
+    got = gzread(g, h, sizeof h);
+    gzclose(g);
+  }
+  if (got < 348) fail(path, "not a NIfTI file: shorter than a NIfTI-1 header");
+  auto i32 = [&](int at, bool swap) {
+    std::uint32_t v;
+    std::memcpy(&v, h + at, 4);
+    if (swap) v = __builtin_bswap32(v);
+    return static_cast<std::int32_t>(v);
+  };
+  auto i16 = [&](int at, bool swap) {
+    std::uint16_t v;
+    std::memcpy(&v, h + at, 2);
+    if (swap) v = __builtin_bswap16(v);
+    return static_cast<std::int16_t>(v);
+  };
+  auto i64 = [&](int at, bool swap) {
+    std::uint64_t v;
+    std::memcpy(&v, h + at, 8);
+    if (swap) v = __builtin_bswap64(v);
+    return static_cast<std::int64_t>(v);
+  };
+  const bool swap1 = i32(0, false) != 348 && i32(0, true) == 348;
+  const bool swap2 = i32(0, false) != 540 && i32(0, true) == 540;
+  if (i32(0, swap1) == 348) {
+    if (std::memcmp(h + 344, "n+1\0", 4) != 0)
+      fail(path, "corrupt NIfTI-1 header: no \"n+1\" magic (a single-file .nii must have it)");
+    const int nd = i16(40, swap1);
+    if (nd < 1 || nd > 7) fail(path, "corrupt NIfTI-1 header: " + std::to_string(nd) + " dimensions");
+    std::uint64_t count = 1;
+    for (int d = 1; d <= nd; ++d) {
+      const int n = i16(40 + 2 * d, swap1);
+      if (n < 1) fail(path, "corrupt NIfTI-1 header: dimension " + std::to_string(d) + " is " + std::to_string(n));
+      count *= static_cast<std::uint64_t>(n);
+    }
+    const int datatype = i16(70, swap1), bitpix = i16(72, swap1);
+    static const std::pair<int, int> kTypes[] = {{2, 8},    {4, 16},   {8, 32},   {16, 32},
+                                                 {64, 64},  {256, 8},  {512, 16}, {768, 32},
+                                                 {1024, 64}, {1280, 64}, {128, 24}, {2304, 32}};
+    bool known = false;
+    for (const auto& [t, b] : kTypes) known |= t == datatype && b == bitpix;
+    if (!known)
+      fail(path, "corrupt or unsupported NIfTI-1 header: datatype " + std::to_string(datatype) +
+                     " with " + std::to_string(bitpix) + " bits per voxel");
+    std::uint32_t bits;
+    std::memcpy(&bits, h + 108, 4);
+    if (swap1) bits = __builtin_bswap32(bits);
+    float vox;
+    std::memcpy(&vox, &bits, 4);
+    if (!std::isfinite(vox) || vox < 352.0f)
+      fail(path, "corrupt NIfTI-1 header: vox_offset " + std::to_string(vox));
+    if (!ends_with(path, ".gz") && !ends_with(path, ".GZ")) {
+      std::error_code ec;
+      const std::uint64_t size = fs::file_size(path, ec);
+      const std::uint64_t need = static_cast<std::uint64_t>(vox) + count * static_cast<std::uint64_t>(bitpix) / 8;
+      if (!ec && size < need)
+        fail(path, "truncated: the header asks for " + std::to_string(need) + " bytes, the file has " +
+                       std::to_string(size));
+    }
+  } else if (got >= 540 && i32(0, swap2) == 540) {
+    if (std::memcmp(h + 4, "n+2\0", 4) != 0) fail(path, "corrupt NIfTI-2 header: no \"n+2\" magic");
+    const std::int64_t nd = i64(16, swap2);
+    if (nd < 1 || nd > 7) fail(path, "corrupt NIfTI-2 header: " + std::to_string(nd) + " dimensions");
+    for (int d = 1; d <= nd; ++d)
+      if (i64(16 + 8 * d, swap2) < 1) fail(path, "corrupt NIfTI-2 header: dimension " + std::to_string(d));
+  } else {
+    fail(path, "not a NIfTI-1 or NIfTI-2 file (sizeof_hdr is neither 348 nor 540)");
+  }
+}
+
 volume read_nifti(const std::string& path, const read_options& opt) {
+  check_nifti_header(path);
   vtkNew<vtkNIFTIImageReader> r;
   {
     capture_vtk_output capture;

@@ -65,14 +65,27 @@ segment_diff compare_segments(const plain_lines& a, const plain_lines& b, double
   for (std::int64_t s = 0; s < static_cast<std::int64_t>(a.segments.size()); ++s) {
     const auto& p = a.points[a.segments[s][0]];
     const auto& q = a.points[a.segments[s][1]];
+    // The closest unmatched candidate, not the first one within tol: tiny segments near one
+    // corner (crossings at t ~ 1e-4) are all within tol of each other.
     std::int64_t match = -1;
+    double best = 0;
     starts.for_near(p, [&](std::int64_t t) {
-      if (match >= 0 || used[t]) return;
+      if (used[t]) return;
       const auto& u = b.points[b.segments[t][0]];
       const auto& v = b.points[b.segments[t][1]];
-      if ((near(p, u, tol) && near(q, v, tol)) ||
-          (!directed && near(p, v, tol) && near(q, u, tol)))
+      auto err = [](const std::array<double, 3>& x, const std::array<double, 3>& y) {
+        return std::max({std::abs(x[0] - y[0]), std::abs(x[1] - y[1]), std::abs(x[2] - y[2])});
+      };
+      double e = -1;
+      if (near(p, u, tol) && near(q, v, tol)) e = std::max(err(p, u), err(q, v));
+      if (!directed && near(p, v, tol) && near(q, u, tol)) {
+        const double e2 = std::max(err(p, v), err(q, u));
+        if (e < 0 || e2 < e) e = e2;
+      }
+      if (e >= 0 && (match < 0 || e < best)) {
         match = t;
+        best = e;
+      }
     });
     if (match >= 0) {
       used[match] = 1;

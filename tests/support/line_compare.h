@@ -26,7 +26,8 @@ struct segment_diff {
 
 /// Matches the segments of @p a and @p b one to one: two segments match when their endpoints
 /// are within @p tol (per coordinate) of each other, in the same order when @p directed, in
-/// either order otherwise. Zero-length segments are compared like any other.
+/// either order otherwise; each segment of @p a takes the closest such segment of @p b still free.
+/// Zero-length segments are compared like any other.
 segment_diff compare_segments(const plain_lines& a, const plain_lines& b, double tol,
                               bool directed);
 
