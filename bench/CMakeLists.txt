@@ -53,7 +53,7 @@ endif()
 # OpenVDB, with the memory floors.
 if(FLEET_HAVE_VTK AND FLEET_HAVE_OPENVDB)
   add_executable(bench_compare_methods compare_methods.cpp)
-  target_link_libraries(bench_compare_methods PRIVATE fleet::vtk fleet::data_gen fleet_bench_vtk_smp
+  target_link_libraries(bench_compare_methods PRIVATE fleet::vtk fleet::data_gen fleet_io fleet_bench_vtk_smp
     VTK::FiltersCore OpenVDB::openvdb fleet_build_flags)
 endif()
 

@@ -6,7 +6,12 @@
 // output.
 //
 //   bench_compare_methods [--field KIND] [--size N] [--threads T] [--reps R] [--value V]
-//                         [--csv FILE] [--json FILE]
+//                         [--input FILE [--array NAME]] [--csv FILE] [--json FILE]
+//
+// --input reads the volume from a file instead (any format `fleet contour` reads: .vti, .vtk,
+// .mha, .nrrd, .nii/.nii.gz, DICOM, raw with its sidecar, .vdb); it is converted to float32, the
+// type every method here is given, and contoured at --value (default: the middle of its range).
+// Its origin and spacing are kept; a direction matrix is dropped (it changes no method's work).
 //
 // Repetitions are interleaved across methods after one warm-up run of each. Reported per method:
 // median and minimum ms, million triangles per second, voxels per second, triangles, and the
@@ -44,11 +49,32 @@
 #include "fleet/flying_edges.h"
 #include "fleet/smp.h"
 #include "fleet/vtk/vtkFleetFlyingEdges3D.h"
+#include "io/volume_reader.h"
 #include "vtk_smp_shim.h"
 
 namespace {
 
 using clock_type = std::chrono::steady_clock;
+
+/// Value @p at (in values from v.data) of a view of any scalar type, as double.
+double sample_as_double(const fleet::volume_view& v, std::int64_t at) {
+  switch (v.type) {
+#define FLEET_CASE(E, T) \
+  case fleet::scalar_type::E: return static_cast<double>(static_cast<const T*>(v.data)[at]);
+    FLEET_CASE(int8, std::int8_t)
+    FLEET_CASE(uint8, std::uint8_t)
+    FLEET_CASE(int16, std::int16_t)
+    FLEET_CASE(uint16, std::uint16_t)
+    FLEET_CASE(int32, std::int32_t)
+    FLEET_CASE(uint32, std::uint32_t)
+    FLEET_CASE(int64, std::int64_t)
+    FLEET_CASE(uint64, std::uint64_t)
+    FLEET_CASE(float32, float)
+    FLEET_CASE(float64, double)
+#undef FLEET_CASE
+  }
+  return 0;
+}
 
 struct method {
   method(std::string n, std::function<long long()> f) : name(std::move(n)), run(std::move(f)) {}
@@ -86,7 +112,7 @@ int main(int argc, char** argv) {
   int threads = 2, reps = 5;
   double iso = 0;
   bool iso_set = false;
-  std::string csv, json;
+  std::string csv, json, input, array;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string {
@@ -98,11 +124,13 @@ int main(int argc, char** argv) {
     else if (a == "--threads") threads = std::stoi(next());
     else if (a == "--reps") reps = std::stoi(next());
     else if (a == "--value") { iso = std::stod(next()); iso_set = true; }
+    else if (a == "--input") input = next();
+    else if (a == "--array") array = next();
     else if (a == "--csv") csv = next();
     else if (a == "--json") json = next();
     else if (a == "--help" || a == "-h") {
       std::puts("bench_compare_methods [--field KIND] [--size N] [--threads T] [--reps R] "
-                "[--value V] [--csv FILE] [--json FILE]");
+                "[--value V] [--input FILE [--array NAME]] [--csv FILE] [--json FILE]");
       return 0;
     } else {
       std::fprintf(stderr, "unknown argument %s (try --help)\n", a.c_str());
@@ -113,12 +141,40 @@ int main(int argc, char** argv) {
   mallopt(M_TRIM_THRESHOLD, -1);
   p.dims = {n, n, n};
   p.periods = 8;
-  const fleet::data_gen::volume vol = fleet::data_gen::make_field(p);
-  if (!iso_set) iso = fleet::data_gen::suggested_iso_value(p);
+  fleet::data_gen::volume vol;
+  std::string volume_name;
+  double background = 0;  // OpenVDB's background: below every sample
+  if (input.empty()) {
+    vol = fleet::data_gen::make_field(p);
+    if (!iso_set) iso = fleet::data_gen::suggested_iso_value(p);
+    volume_name = fleet::data_gen::field_kind_name(p.kind);
+    background = fleet::data_gen::field_range(p)[0] - 1.0;
+  } else {
+    fleet::io::read_options ro;
+    if (!array.empty()) ro.array = array;
+    const fleet::io::volume file = fleet::io::read_volume(input, ro);
+    const fleet::volume_view fv = file.view;
+    vol = fleet::data_gen::volume(fv.dims, fleet::scalar_type::float32, fv.spacing, fv.origin);
+    float* out = vol.data_as<float>();
+    const auto inc = fv.effective_increments();
+    for (std::int64_t k = 0; k < fv.dims[2]; ++k)
+      for (std::int64_t j = 0; j < fv.dims[1]; ++j)
+        for (std::int64_t i = 0; i < fv.dims[0]; ++i) {
+          const std::int64_t at = fv.component + i * inc[0] + j * inc[1] + k * inc[2];
+          out[vol.index(i, j, k)] = static_cast<float>(sample_as_double(fv, at));
+        }
+    const auto range = fleet::io::value_range(vol.view());
+    if (!iso_set) iso = 0.5 * (range[0] + range[1]);
+    background = range[0] - 1.0;
+    volume_name = input;
+  }
   const fleet::volume_view view = vol.view();
+  const long nx = long(view.dims[0]), ny = long(view.dims[1]), nz = long(view.dims[2]);
   auto img = vtkSmartPointer<vtkImageData>::New();
-  img->SetExtent(int(view.extent_begin[0]), int(view.extent_begin[0] + n - 1), int(view.extent_begin[1]),
-                 int(view.extent_begin[1] + n - 1), int(view.extent_begin[2]), int(view.extent_begin[2] + n - 1));
+  img->SetExtent(int(view.extent_begin[0]), int(view.extent_begin[0] + nx - 1), int(view.extent_begin[1]),
+                 int(view.extent_begin[1] + ny - 1), int(view.extent_begin[2]), int(view.extent_begin[2] + nz - 1));
+  img->SetSpacing(view.spacing.data());
+  img->SetOrigin(view.origin.data());
   vtkNew<vtkFloatArray> arr;
   arr->SetName("scalars");
   arr->SetArray(static_cast<float*>(const_cast<void*>(view.data)), view.sample_count(), 1);
@@ -130,9 +186,9 @@ int main(int argc, char** argv) {
   // OpenVDB: the conversion from the dense volume, then the meshing, timed apart.
   openvdb::initialize();
   const auto t_conv = clock_type::now();
-  auto grid = openvdb::FloatGrid::create(float(fleet::data_gen::field_range(p)[0]) - 1.0f);
+  auto grid = openvdb::FloatGrid::create(float(background));
   {
-    const openvdb::CoordBBox box(openvdb::Coord(0, 0, 0), openvdb::Coord(int(n - 1), int(n - 1), int(n - 1)));
+    const openvdb::CoordBBox box(openvdb::Coord(0, 0, 0), openvdb::Coord(int(nx - 1), int(ny - 1), int(nz - 1)));
     openvdb::tools::Dense<float, openvdb::tools::LayoutXYZ> dense(
         box, static_cast<float*>(const_cast<void*>(view.data)));
     openvdb::tools::copyFromDense(dense, *grid, 0.0f);
@@ -229,11 +285,11 @@ int main(int argc, char** argv) {
   double ref = 0;
   for (auto& m : methods)
     if (m.name == "vtkFlyingEdges3D (TBB)") ref = median(m.ms);
-  const double voxels = double(n - 1) * double(n - 1) * double(n - 1);
+  const double voxels = double(nx - 1) * double(ny - 1) * double(nz - 1);
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
-  std::printf("%s %ld^3 float32, iso %g, %d thread(s), %d reps; OpenVDB dense-to-grid %.1f ms\n",
-              fleet::data_gen::field_kind_name(p.kind), n, iso, threads, reps, conversion_ms);
+  std::printf("%s %ldx%ldx%ld float32, iso %g, %d thread(s), %d reps; OpenVDB dense-to-grid %.1f ms\n",
+              volume_name.c_str(), nx, ny, nz, iso, threads, reps, conversion_ms);
   std::printf("%-42s %10s %10s %10s %10s %12s %9s\n", "method", "median ms", "min ms", "Mtri/s",
               "Gvox/s", "triangles", "vs FE3D");
   for (auto& m : methods) {
@@ -254,7 +310,8 @@ int main(int argc, char** argv) {
   }
   if (!json.empty()) {
     std::ofstream f(json);
-    f << "{\n  \"field\": \"" << fleet::data_gen::field_kind_name(p.kind) << "\", \"size\": " << n
+    f << "{\n  \"field\": \"" << volume_name << "\", \"dims\": [" << nx << ", " << ny << ", " << nz
+      << "], \"size\": " << n
       << ", \"threads\": " << threads << ", \"reps\": " << reps << ", \"iso\": " << iso
       << ", \"openvdb_conversion_ms\": " << conversion_ms << ", \"peak_rss_mib\": " << u.ru_maxrss / 1024
       << ",\n  \"methods\": [\n";
