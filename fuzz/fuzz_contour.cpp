@@ -6,7 +6,8 @@
 //  - 3D: one point per crossed grid edge, at the brute-force position, every triangle on three
 //    distinct points of one cell's edges, and each cell's triangle count;
 //  - both: no NaN coordinate, unit or zero normals, and output bitwise identical to the
-//    sequential backend's.
+//    sequential backend's (in 3D, half the runs with row/segment skipping by row_minmax, which
+//    must change nothing).
 // Invalid inputs it builds on purpose (a non-finite contour value) must throw fleet::error.
 // Any failed check aborts with a message, which libFuzzer reports as a crash.
 #include <cmath>
@@ -176,8 +177,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   o.compute_normals = in.next(2);
   o.compute_gradients = in.next(2);
   o.compute_scalars = in.next(2);
+  // Half the runs skip rows and segments by their min/max (the interactive mode's re-extraction):
+  // the output must not change at all (compared with the sequential run below, made without).
+  fleet::row_minmax ranges;
+  const bool skip = in.next(2);
   try {
     fleet::smp::scoped_backend scope(backend, threads);
+    if (skip) {
+      ranges = fleet::row_minmax(v);
+      o.ranges = &ranges;
+    }
     fleet::flying_edges_3d(v, o, out);
     FUZZ_CHECK(!bad_value, "a NaN contour value was accepted");
   } catch (const fleet::error&) {
@@ -186,9 +195,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   {
     fleet::smp::scoped_backend scope(fleet::smp::Backend::sequential, 1);
+    o.ranges = nullptr;
     fleet::flying_edges_3d(v, o, seq);
   }
-  FUZZ_CHECK(same_bytes(out, seq), "3D output differs from the sequential backend's", threads);
+  FUZZ_CHECK(same_bytes(out, seq),
+             skip ? "3D output with row/segment skipping differs from the sequential run without"
+                  : "3D output differs from the sequential backend's",
+             threads);
   const fleet::test::cell_reference ref = fleet::test::brute_force_cells(v, values);
   FUZZ_CHECK(out.point_count() == std::int64_t(ref.points.size()), "3D point count",
              out.point_count(), (long long)ref.points.size());
