@@ -49,6 +49,7 @@
 #include "fleet/flying_edges.h"
 #include "fleet/smp.h"
 #include "fleet/vtk/vtkFleetFlyingEdges3D.h"
+#include "core/scalar_dispatch.h"
 #include "io/volume_reader.h"
 #include "vtk_smp_shim.h"
 
@@ -56,25 +57,6 @@ namespace {
 
 using clock_type = std::chrono::steady_clock;
 
-/// Value @p at (in values from v.data) of a view of any scalar type, as double.
-double sample_as_double(const fleet::volume_view& v, std::int64_t at) {
-  switch (v.type) {
-#define FLEET_CASE(E, T) \
-  case fleet::scalar_type::E: return static_cast<double>(static_cast<const T*>(v.data)[at]);
-    FLEET_CASE(int8, std::int8_t)
-    FLEET_CASE(uint8, std::uint8_t)
-    FLEET_CASE(int16, std::int16_t)
-    FLEET_CASE(uint16, std::uint16_t)
-    FLEET_CASE(int32, std::int32_t)
-    FLEET_CASE(uint32, std::uint32_t)
-    FLEET_CASE(int64, std::int64_t)
-    FLEET_CASE(uint64, std::uint64_t)
-    FLEET_CASE(float32, float)
-    FLEET_CASE(float64, double)
-#undef FLEET_CASE
-  }
-  return 0;
-}
 
 struct method {
   method(std::string n, std::function<long long()> f) : name(std::move(n)), run(std::move(f)) {}
@@ -157,12 +139,14 @@ int main(int argc, char** argv) {
     vol = fleet::data_gen::volume(fv.dims, fleet::scalar_type::float32, fv.spacing, fv.origin);
     float* out = vol.data_as<float>();
     const auto inc = fv.effective_increments();
-    for (std::int64_t k = 0; k < fv.dims[2]; ++k)
-      for (std::int64_t j = 0; j < fv.dims[1]; ++j)
-        for (std::int64_t i = 0; i < fv.dims[0]; ++i) {
-          const std::int64_t at = fv.component + i * inc[0] + j * inc[1] + k * inc[2];
-          out[vol.index(i, j, k)] = static_cast<float>(sample_as_double(fv, at));
-        }
+    fleet::detail::visit_scalar_type(fv.type, [&](auto tag) {
+      using T = typename decltype(tag)::type;
+      const T* in = static_cast<const T*>(fv.data) + fv.component;
+      for (std::int64_t k = 0; k < fv.dims[2]; ++k)
+        for (std::int64_t j = 0; j < fv.dims[1]; ++j)
+          for (std::int64_t i = 0; i < fv.dims[0]; ++i)
+            out[vol.index(i, j, k)] = static_cast<float>(in[i * inc[0] + j * inc[1] + k * inc[2]]);
+    });
     const auto range = fleet::io::value_range(vol.view());
     if (!iso_set) iso = 0.5 * (range[0] + range[1]);
     background = range[0] - 1.0;
