@@ -11,6 +11,7 @@ add_library(fleet_core
   flying_edges/flying_edges_2d.cpp
   flying_edges/flying_edges_3d.cpp
   flying_edges/fe_isa_generic.cpp
+  distributed/pieces.cpp
 )
 # The AVX2 copy relies on GCC's target pragma; other compilers (clang, for the fuzz build) get
 # the baseline copy only.

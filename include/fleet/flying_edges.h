@@ -27,6 +27,7 @@
 // output coordinate is ever NaN. Normals whose gradient is not finite or zero are (0, 0, 0).
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <functional>
@@ -48,6 +49,19 @@ struct contour_options {
   bool compute_gradients = false;
   /// Per-point scalar equal to the contour value, of the input's scalar type.
   bool compute_scalars = true;
+  /// Per-point id of the grid edge the point lies on (mesh_layout::edge_ids): for the edge from
+  /// sample (i, j, k) of the view (counted from its first sample) one step along axis a,
+  /// 3 * (i + dims[0] * (j + dims[1] * k)) + a. Two calls on views of the same samples give a
+  /// point on the same edge the same id, which is how pieces of a distributed run are welded.
+  bool compute_edge_ids = false;
+  /// For a view that is a piece of a larger volume (a distributed run): the faces beyond which
+  /// the larger volume has one more sample, readable through the view's increments (index -1
+  /// along axis a for halo_below[a], index dims[a] for halo_above[a]). Gradients and normals on
+  /// such a face take central differences through that sample, exactly as in the whole volume,
+  /// instead of one-sided ones. Only the view's own cells are extracted either way.
+  /// @pre the halo samples exist and are readable (they cannot be checked).
+  std::array<bool, 3> halo_below{false, false, false};
+  std::array<bool, 3> halo_above{false, false, false};
   /// Extra point arrays interpolated onto the contour points (one tuple per sample each). The
   /// output of a float64 array is float64; of any other type, float32 (integers are promoted,
   /// as vtkFlyingEdges3D does).

@@ -26,6 +26,8 @@ struct mesh_layout {
   /// Per-point contour value, of type scalar_type (the input's type).
   bool scalars = false;
   scalar_type scalars_type = scalar_type::float32;
+  /// Per-point int64 id of the grid edge the point lies on (contour_options::compute_edge_ids).
+  bool edge_ids = false;
   /// One entry per interpolated point array: its name, type and component count.
   struct attribute {
     std::string name;
@@ -41,6 +43,7 @@ struct mesh_buffers {
   float* normals = nullptr;    ///< 3 * points floats, unit length (or 0 where undefined).
   float* gradients = nullptr;  ///< 3 * points floats.
   void* scalars = nullptr;     ///< points values of layout.scalars_type.
+  std::int64_t* edge_ids = nullptr;  ///< points ids when layout.edge_ids.
   std::vector<void*> attributes;  ///< points * components values of each attribute's type.
   /// Connectivity, vertices_per_cell ids per cell: exactly one of the two is set. 32-bit ids are
   /// only allowed when points <= 2^31 - 1.
@@ -154,6 +157,7 @@ public:
   buffer<float> normals;     ///< 3 per point when layout.normals
   buffer<float> gradients;   ///< 3 per point when layout.gradients
   buffer<std::byte> scalars; ///< one layout.scalars_type value per point when layout.scalars
+  buffer<std::int64_t> edge_ids; ///< one per point when layout.edge_ids
   std::vector<buffer<std::byte>> attributes;
   buffer<std::int32_t> cells; ///< vertices_per_cell ids per cell (32-bit; see use_64bit_ids)
   buffer<std::int64_t> cells64;

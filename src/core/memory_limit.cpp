@@ -56,6 +56,7 @@ std::uint64_t output_bytes(const mesh_layout& l) noexcept {
   if (l.normals) per_point += 3 * sizeof(float);
   if (l.gradients) per_point += 3 * sizeof(float);
   if (l.scalars) per_point += scalar_type_size(l.scalars_type);
+  if (l.edge_ids) per_point += sizeof(std::int64_t);
   for (const auto& a : l.attributes)
     per_point += std::uint64_t(a.components) * scalar_type_size(a.type);
   const std::uint64_t id_bytes =

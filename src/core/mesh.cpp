@@ -175,6 +175,12 @@ mesh_buffers triangle_mesh::allocate(const mesh_layout& l) {
   } else {
     scalars.resize(0);
   }
+  if (l.edge_ids) {
+    edge_ids.resize(np);
+    b.edge_ids = edge_ids.data();
+  } else {
+    edge_ids.resize(0);
+  }
   attributes.resize(l.attributes.size());
   for (std::size_t i = 0; i < l.attributes.size(); ++i) {
     const auto& a = l.attributes[i];

@@ -23,13 +23,15 @@ struct fe2d_point_writer {
   void write(std::int64_t id, double qa, double qb) const {
     const grid_geometry& g = c.geo;
     float* x = c.out.points + 3 * id;
+    const double q[3] = {g.base[0] + qa, g.base[1] + qb, g.base[2]};
     if constexpr (Diag) {
-      x[0] = static_cast<float>(g.offset[0] + g.A[0] * qa);
-      x[1] = static_cast<float>(g.offset[1] + g.A[4] * qb);
-      x[2] = static_cast<float>(g.offset[2]);
+      x[0] = static_cast<float>(g.offset[0] + g.A[0] * q[0]);
+      x[1] = static_cast<float>(g.offset[1] + g.A[4] * q[1]);
+      x[2] = static_cast<float>(g.offset[2] + g.A[8] * q[2]);
     } else {
       for (int r = 0; r < 3; ++r)
-        x[r] = static_cast<float>(g.offset[r] + g.A[3 * r] * qa + g.A[3 * r + 1] * qb);
+        x[r] = static_cast<float>(g.offset[r] + g.A[3 * r] * q[0] + g.A[3 * r + 1] * q[1] +
+                                  g.A[3 * r + 2] * q[2]);
     }
     if (c.out.scalars) static_cast<T*>(c.out.scalars)[id] = static_cast<T>(c.value);
   }

@@ -33,10 +33,14 @@ struct attribute_binding {
   attribute_fn interpolate;
 };
 
-/// Geometry: world = offset + A * (i, j, k), gradients to world by G (= D^-T scaled).
+/// Geometry: world = offset + A * (base + (i, j, k)), gradients to world by G (= D^-T scaled).
+/// The structured index base + i is formed first (exact in double), so a sample's world
+/// position does not depend on where the view starts: a piece of a volume (a distributed run)
+/// places its points bitwise where the whole volume does.
 struct grid_geometry {
   double A[9];       // direction * diag(spacing)
-  double offset[3];  // origin + A * extent_begin
+  double offset[3];  // origin
+  double base[3];    // extent_begin
   double G[9];       // D^-T: rotates gradients computed along the index axes (in world units)
   double inv_h2[3];  // 1 / (2 spacing): central differences
   double inv_h[3];   // 1 / spacing: one-sided differences at the border
@@ -53,6 +57,9 @@ struct fe3d_context {
   T threshold{};         // inside <=> s >= threshold (exact equivalent of s >= value)
   bool none_inside = false;
   grid_geometry geo{};
+  /// Gradients take central differences at index n on axis a when grad_lo[a] < n < grad_hi[a]:
+  /// {0, dims - 1} for a whole volume; one further on a face with a halo (contour_options).
+  std::int64_t grad_lo[3]{0, 0, 0}, grad_hi[3]{0, 0, 0};
   std::vector<attribute_binding> attributes;
   /// Per-row {min, max} then one {min, max} per 64-sample segment (row_minmax), range_stride
   /// values a row, or null: pass 1 classifies a row, or a segment, from them alone when they put

@@ -74,8 +74,7 @@ grid_geometry make_geometry(const volume_view& v) {
     for (int col = 0; col < 3; ++col) g.A[3 * r + col] = D[3 * r + col] * v.spacing[col];
   for (int r = 0; r < 3; ++r) {
     g.offset[r] = v.origin[r];
-    for (int col = 0; col < 3; ++col)
-      g.offset[r] += g.A[3 * r + col] * static_cast<double>(v.extent_begin[col]);
+    g.base[r] = static_cast<double>(v.extent_begin[r]);
   }
   // Gradients transform with the inverse transpose of the direction matrix (the spacing is
   // already in the differences); for a rotation that is the matrix itself.
@@ -194,6 +193,10 @@ contour_stats run_typed(const volume_view& v, const contour_options& opt, mesh_s
   const auto inc = v.effective_increments();
   for (int a = 0; a < 3; ++a) c.inc[a] = inc[a];
   c.geo = make_geometry(v);
+  for (int a = 0; a < 3; ++a) {
+    c.grad_lo[a] = opt.halo_below[a] ? -1 : 0;
+    c.grad_hi[a] = opt.halo_above[a] ? v.dims[a] : v.dims[a] - 1;
+  }
   if (opt.ranges) {
     c.ranges = static_cast<const T*>(opt.ranges->data());
     c.range_stride = 2 + 2 * ((c.nx + 63) / 64);
@@ -207,6 +210,7 @@ contour_stats run_typed(const volume_view& v, const contour_options& opt, mesh_s
   layout.gradients = opt.compute_gradients;
   layout.scalars = opt.compute_scalars;
   layout.scalars_type = v.type;
+  layout.edge_ids = opt.compute_edge_ids;
   for (const point_array_view& a : opt.interpolate) {
     layout.attributes.push_back({a.name,
                                  a.type == scalar_type::float64 ? scalar_type::float64
@@ -261,7 +265,7 @@ contour_stats run_typed(const volume_view& v, const contour_options& opt, mesh_s
   if (st.points > 0 &&
       (!c.out.points || (layout.normals && !c.out.normals) ||
        (layout.gradients && !c.out.gradients) || (layout.scalars && !c.out.scalars) ||
-       c.out.attributes.size() < layout.attributes.size() || (!c.out.cells32 && !c.out.cells64)))
+       (layout.edge_ids && !c.out.edge_ids) || c.out.attributes.size() < layout.attributes.size() || (!c.out.cells32 && !c.out.cells64)))
     throw error("fleet: mesh sink returned incomplete buffers");
   if (st.points == 0) {  // nothing to generate
     if (opt.progress) opt.progress(1.0);
@@ -274,6 +278,7 @@ contour_stats run_typed(const volume_view& v, const contour_options& opt, mesh_s
   if (!layout.normals) c.out.normals = nullptr;
   if (!layout.gradients) c.out.gradients = nullptr;
   if (!layout.scalars) c.out.scalars = nullptr;
+  if (!layout.edge_ids) c.out.edge_ids = nullptr;
   if (c.out.cells64) c.out.cells32 = nullptr;
   st.seconds_allocate += seconds_since(t0);
 

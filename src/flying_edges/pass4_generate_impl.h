@@ -33,7 +33,8 @@ struct fe3d_point_writer {
   /// The gradient at sample (i, j, k) into @p g. (Remembering the last few samples' gradients,
   /// which neighbouring edges share, was measured to cost more than it saves.)
   void vertex_gradient(std::int64_t i, std::int64_t j, std::int64_t k, G g[3]) const {
-    if (i > 0 && j > 0 && k > 0 && i < c.nx - 1 && j < c.ny - 1 && k < c.nz - 1) {
+    if (i > c.grad_lo[0] && j > c.grad_lo[1] && k > c.grad_lo[2] && i < c.grad_hi[0] &&
+        j < c.grad_hi[1] && k < c.grad_hi[2]) {
       // Inside the volume: central differences only, without the border tests (the same
       // arithmetic as sample_gradient, so the result does not depend on the path).
       const T* p = &c.at(i, j, k);
@@ -47,17 +48,17 @@ struct fe3d_point_writer {
   }
 
   /// Index-space gradient (in world units along each index axis) at sample (i, j, k): central
-  /// differences inside, one-sided on the border; computed in G (float or double).
+  /// differences inside, one-sided on the border (but not on a face with a halo); computed in G
+  /// (float or double).
   template <class G>
   void sample_gradient(std::int64_t i, std::int64_t j, std::int64_t k, G g[3]) const {
     const std::int64_t idx[3] = {i, j, k};
-    const std::int64_t n[3] = {c.nx, c.ny, c.nz};
     const T* p = &c.at(i, j, k);
     for (int a = 0; a < 3; ++a) {
       const std::int64_t st = c.inc[a];
-      if (idx[a] == 0) {
+      if (idx[a] <= c.grad_lo[a]) {
         g[a] = (static_cast<G>(p[st]) - static_cast<G>(p[0])) * static_cast<G>(c.geo.inv_h[a]);
-      } else if (idx[a] == n[a] - 1) {
+      } else if (idx[a] >= c.grad_hi[a]) {
         g[a] = (static_cast<G>(p[0]) - static_cast<G>(p[-st])) * static_cast<G>(c.geo.inv_h[a]);
       } else {
         g[a] = (static_cast<G>(p[st]) - static_cast<G>(p[-st])) * static_cast<G>(c.geo.inv_h2[a]);
@@ -83,10 +84,10 @@ struct fe3d_point_writer {
     const T* p = &c.at(i, j, k);
     const double a = static_cast<double>(p[0]), b = static_cast<double>(p[step]);
     const double t = crossing_t(c.value, a, b);
-    const double q[3] = {static_cast<double>(i) + (axis == 0 ? t : 0.0),
-                         static_cast<double>(j) + (axis == 1 ? t : 0.0),
-                         static_cast<double>(k) + (axis == 2 ? t : 0.0)};
     const grid_geometry& g = c.geo;
+    const double q[3] = {(g.base[0] + static_cast<double>(i)) + (axis == 0 ? t : 0.0),
+                         (g.base[1] + static_cast<double>(j)) + (axis == 1 ? t : 0.0),
+                         (g.base[2] + static_cast<double>(k)) + (axis == 2 ? t : 0.0)};
     float* x = c.out.points + 3 * id;
     if constexpr (Diag) {
       x[0] = static_cast<float>(g.offset[0] + g.A[0] * q[0]);
@@ -135,6 +136,7 @@ struct fe3d_point_writer {
       }
     }
     if (c.out.scalars) static_cast<T*>(c.out.scalars)[id] = static_cast<T>(c.value);
+    if (c.out.edge_ids) c.out.edge_ids[id] = 3 * (i + c.nx * (j + c.ny * k)) + axis;
     for (std::size_t n = 0; n < c.attributes.size(); ++n) {
       const attribute_binding& ab = c.attributes[n];
       const std::int64_t t0 = i * ab.inc[0] + j * ab.inc[1] + k * ab.inc[2];
