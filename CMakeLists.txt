@@ -24,6 +24,7 @@ option(FLEET_ENABLE_VTK "Build the VTK filters (libvtk9-dev)" ON)
 option(FLEET_ENABLE_RENDER "Build the external renderer and fleet-host (VTK rendering, GLFW)" ON)
 option(FLEET_ENABLE_OPENVDB "Build the OpenVDB comparison (libopenvdb-dev)" ON)
 option(FLEET_ENABLE_PYTHON "Build the Python wrapping of the VTK filters (python3-vtk9, python3-dev)" ON)
+option(FLEET_ENABLE_MPI "Build fleet-mpi, the MPI-distributed extraction (libopenmpi-dev, openmpi-bin)" ON)
 option(FLEET_BUILD_TESTS "Build the test suite" ${FLEET_TOP_LEVEL})
 option(FLEET_BUILD_BENCHMARKS "Build the benchmarks" ${FLEET_TOP_LEVEL})
 set(FLEET_SANITIZER "" CACHE STRING

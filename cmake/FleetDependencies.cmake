@@ -57,6 +57,15 @@ if(FLEET_ENABLE_OPENVDB)
   set(FLEET_HAVE_OPENVDB 1)
 endif()
 
+# MPI (OpenMPI from Debian) for fleet-mpi, the distributed extraction. Not in the sanitizer
+# builds: OpenMPI's own allocations and threads are not instrumented.
+set(FLEET_HAVE_MPI 0)
+if(FLEET_ENABLE_MPI AND FLEET_HAVE_VTK AND FLEET_HAVE_OPENVDB AND NOT FLEET_SANITIZER)
+  find_package(MPI QUIET COMPONENTS CXX)
+  fleet_require(MPI_CXX_FOUND "MPI (OpenMPI)" "libopenmpi-dev openmpi-bin" FLEET_ENABLE_MPI)
+  set(FLEET_HAVE_MPI 1)
+endif()
+
 if(FLEET_BUILD_TESTS)
   find_package(GTest QUIET)
   fleet_require(GTest_FOUND "GoogleTest" "googletest libgtest-dev" FLEET_BUILD_TESTS)

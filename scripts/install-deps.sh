@@ -30,6 +30,8 @@ FLEET_APT_PACKAGES=(
   insighttoolkit5-examples
   clang
   libclang-rt-14-dev
+  libopenmpi-dev
+  openmpi-bin
 )
 
 fleet_install_deps() {

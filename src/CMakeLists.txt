@@ -60,3 +60,6 @@ if(FLEET_HAVE_RENDER AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/render/CMakeLists.tx
 endif()
 add_subdirectory(io)
 add_subdirectory(cli)
+if(FLEET_HAVE_MPI)
+  add_subdirectory(mpi)
+endif()

@@ -88,19 +88,22 @@ void store_row(const double* in, std::int64_t n, T* out, const detail::linear_ma
   }
 }
 
+/// Fills the samples [b, e) of the field (counted from its first sample) into @p out, x fastest.
 template <class T>
-void fill(const detail::row_evaluator& ev, const field_params& p, T* out) {
-  const std::int64_t nx = p.dims[0];
-  const std::int64_t ny = p.dims[1];
-  const std::int64_t rows = p.dims[1] * p.dims[2];
+void fill(const detail::row_evaluator& ev, const field_params& p, T* out,
+          const std::array<std::int64_t, 3>& b, const std::array<std::int64_t, 3>& e) {
+  const std::int64_t nx = e[0] - b[0];
+  const std::int64_t ny = e[1] - b[1];
+  const std::int64_t rows = ny * (e[2] - b[2]);
   const detail::linear_map m = detail::stored_map(p);
   // Rows rather than z-slices, so that thin volumes (one slice) still split; ~16K samples a task.
   const std::int64_t grain = std::max<std::int64_t>(1, 16384 / nx);
-  smp::parallel_for(0, rows, grain, [&](std::int64_t b, std::int64_t e) {
-    std::vector<double> row(static_cast<std::size_t>(nx));
-    for (std::int64_t r = b; r < e; ++r) {
-      ev.row(r % ny, r / ny, row.data());
-      store_row(row.data(), nx, out + r * nx, m);
+  smp::parallel_for(0, rows, grain, [&](std::int64_t rb, std::int64_t re) {
+    // Evaluators make whole rows of the field; a box narrower in x keeps its part.
+    std::vector<double> row(static_cast<std::size_t>(p.dims[0]));
+    for (std::int64_t r = rb; r < re; ++r) {
+      ev.row(b[1] + r % ny, b[2] + r / ny, row.data());
+      store_row(row.data() + b[0], nx, out + r * nx, m);
     }
   });
 }
@@ -219,22 +222,33 @@ double evaluate_field(const field_params& p, std::int64_t i, std::int64_t j, std
   return row[static_cast<std::size_t>(i)];
 }
 
-volume make_field(const field_params& p) {
+volume make_field(const field_params& p) { return make_field_box(p, {0, 0, 0}, p.dims); }
+
+volume make_field_box(const field_params& p, const std::array<std::int64_t, 3>& begin,
+                      const std::array<std::int64_t, 3>& end) {
   p.validate();
+  for (int a = 0; a < 3; ++a)
+    if (begin[a] < 0 || end[a] > p.dims[a] || begin[a] >= end[a])
+      throw error("data_gen: the box [" + std::to_string(begin[a]) + ", " +
+                  std::to_string(end[a]) + ") on axis " + std::to_string(a) +
+                  " is outside the field's " + std::to_string(p.dims[a]) + " samples");
   const auto ev = detail::make_evaluator(p);
-  volume v(p.dims, p.type, p.spacing, p.origin, p.effective_extent_begin());
+  auto eb = p.effective_extent_begin();
+  for (int a = 0; a < 3; ++a) eb[a] += begin[a];
+  volume v({end[0] - begin[0], end[1] - begin[1], end[2] - begin[2]}, p.type, p.spacing,
+           p.origin, eb);
   void* d = v.data();
   switch (p.type) {
-    case scalar_type::int8: fill(*ev, p, static_cast<std::int8_t*>(d)); break;
-    case scalar_type::uint8: fill(*ev, p, static_cast<std::uint8_t*>(d)); break;
-    case scalar_type::int16: fill(*ev, p, static_cast<std::int16_t*>(d)); break;
-    case scalar_type::uint16: fill(*ev, p, static_cast<std::uint16_t*>(d)); break;
-    case scalar_type::int32: fill(*ev, p, static_cast<std::int32_t*>(d)); break;
-    case scalar_type::uint32: fill(*ev, p, static_cast<std::uint32_t*>(d)); break;
-    case scalar_type::int64: fill(*ev, p, static_cast<std::int64_t*>(d)); break;
-    case scalar_type::uint64: fill(*ev, p, static_cast<std::uint64_t*>(d)); break;
-    case scalar_type::float32: fill(*ev, p, static_cast<float*>(d)); break;
-    case scalar_type::float64: fill(*ev, p, static_cast<double*>(d)); break;
+    case scalar_type::int8: fill(*ev, p, static_cast<std::int8_t*>(d), begin, end); break;
+    case scalar_type::uint8: fill(*ev, p, static_cast<std::uint8_t*>(d), begin, end); break;
+    case scalar_type::int16: fill(*ev, p, static_cast<std::int16_t*>(d), begin, end); break;
+    case scalar_type::uint16: fill(*ev, p, static_cast<std::uint16_t*>(d), begin, end); break;
+    case scalar_type::int32: fill(*ev, p, static_cast<std::int32_t*>(d), begin, end); break;
+    case scalar_type::uint32: fill(*ev, p, static_cast<std::uint32_t*>(d), begin, end); break;
+    case scalar_type::int64: fill(*ev, p, static_cast<std::int64_t*>(d), begin, end); break;
+    case scalar_type::uint64: fill(*ev, p, static_cast<std::uint64_t*>(d), begin, end); break;
+    case scalar_type::float32: fill(*ev, p, static_cast<float*>(d), begin, end); break;
+    case scalar_type::float64: fill(*ev, p, static_cast<double*>(d), begin, end); break;
   }
   return v;
 }

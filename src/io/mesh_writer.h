@@ -5,6 +5,7 @@
 // partial file.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -33,6 +34,11 @@ bool can_write_mesh_format(mesh_format f) noexcept;
 struct mesh_write_options {
   /// Name of the per-point scalars (.vtp, .vtk), when the mesh has them.
   std::string scalars_name = "scalars";
+  /// .vtp and .vtk only, for a piece of a distributed run: one flag per point, written as VTK's
+  /// ghost array (vtkGhostType; 1 = DUPLICATEPOINT, a point another piece owns), and one global
+  /// id per point (GlobalPointIds, set as the global ids). Null: not written.
+  const std::uint8_t* ghost = nullptr;
+  const std::int64_t* global_ids = nullptr;
 };
 
 /// Writes the triangles of @p mesh to @p path in @p format (default: by extension).

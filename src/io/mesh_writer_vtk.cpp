@@ -2,6 +2,9 @@
 // without copying (the writers only read them).
 #include <vtkCellArray.h>
 #include <vtkDataArray.h>
+#include <vtkDataSetAttributes.h>
+#include <vtkIdTypeArray.h>
+#include <vtkUnsignedCharArray.h>
 #include <vtkFloatArray.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
@@ -67,6 +70,19 @@ void write_vtk_mesh(const std::string& tmp, const std::string& path, const trian
     s->SetName(options.scalars_name.c_str());
     s->SetVoidArray(const_cast<std::byte*>(m.scalars.data()), np, 1);
     pd->GetPointData()->SetScalars(s);
+  }
+  if (options.ghost) {
+    vtkNew<vtkUnsignedCharArray> g;
+    g->SetName(vtkDataSetAttributes::GhostArrayName());
+    g->SetArray(const_cast<std::uint8_t*>(options.ghost), np, 1);
+    pd->GetPointData()->AddArray(g);
+  }
+  if (options.global_ids) {
+    static_assert(sizeof(vtkIdType) == sizeof(std::int64_t), "VTK built with 64-bit ids");
+    vtkNew<vtkIdTypeArray> ids;
+    ids->SetName("GlobalPointIds");
+    ids->SetArray(reinterpret_cast<vtkIdType*>(const_cast<std::int64_t*>(options.global_ids)), np, 1);
+    pd->GetPointData()->SetGlobalIds(ids);
   }
   int ok = 0;
   if (format == mesh_format::vtp) {

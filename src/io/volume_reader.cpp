@@ -17,12 +17,17 @@
 #include <vtkPointData.h>
 #include <vtkSmartPointer.h>
 #include <vtkXMLImageDataReader.h>
+#include <vtkXMLPImageDataReader.h>
+#include <vtkStreamingDemandDrivenPipeline.h>
+#include <vtkInformation.h>
 
 #include <openvdb/openvdb.h>
 #include <openvdb/tools/Dense.h>
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
+#include <cstdio>
 #include <charconv>
 #include <cmath>
 #include <cstring>
@@ -54,7 +59,8 @@ struct known_suffix {
 };
 constexpr known_suffix kSuffixes[] = {
     {".nii.gz", input_format::nifti}, {".nii", input_format::nifti},
-    {".vti", input_format::vti},      {".vtk", input_format::vtk_legacy},
+    {".vti", input_format::vti},      {".pvti", input_format::pvti},
+    {".vtk", input_format::vtk_legacy},
     {".mha", input_format::metaimage}, {".mhd", input_format::metaimage},
     {".nrrd", input_format::nrrd},    {".nhdr", input_format::nrrd},
     {".raw", input_format::raw},      {".bin", input_format::raw},
@@ -259,6 +265,17 @@ volume read_vti(const std::string& path, const read_options& opt) {
   volume out = volume_from_image(path, r->GetOutput(), opt, input_format::vti);
   check_vti_complete(path);
   return out;
+}
+
+volume read_pvti(const std::string& path, const read_options& opt) {
+  vtkNew<vtkXMLPImageDataReader> r;
+  {
+    capture_vtk_output capture;
+    if (!r->CanReadFile(path.c_str())) fail(path, "not a VTK XML parallel image data (.pvti) file");
+  }
+  r->SetFileName(path.c_str());
+  update_reader(path, r);
+  return volume_from_image(path, r->GetOutput(), opt, input_format::pvti);
 }
 
 volume read_vtk_legacy(const std::string& path, const read_options& opt) {
@@ -556,6 +573,8 @@ void check_nifti_header(const std::string& path) {
   }
 }
 
+void place_nifti(volume& out, vtkNIFTIImageReader* r);
+
 volume read_nifti(const std::string& path, const read_options& opt) {
   check_nifti_header(path);
   vtkNew<vtkNIFTIImageReader> r;
@@ -566,6 +585,12 @@ volume read_nifti(const std::string& path, const read_options& opt) {
   r->SetFileName(path.c_str());
   update_reader(path, r);
   volume out = volume_from_image(path, r->GetOutput(), opt, input_format::nifti);
+  place_nifti(out, r);
+  return out;
+}
+
+/// Applies the NIfTI placement rules to a volume @p r has read.
+void place_nifti(volume& out, vtkNIFTIImageReader* r) {
   vtkNIFTIImageHeader* h = r->GetNIFTIHeader();
   // NIfTI's rule: the sform (a general affine) when its code says it is set, else the qform (a
   // rotation, offset and the voxel sizes). vtkNIFTIImageReader gives both as matrices on its
@@ -586,7 +611,6 @@ volume read_nifti(const std::string& path, const read_options& opt) {
       << r->GetRescaleIntercept() << ") is not applied: iso values are in stored units";
     out.notes.push_back(s.str());
   }
-  return out;
 }
 
 volume read_dicom(const std::string& path, const read_options& opt) {
@@ -747,7 +771,15 @@ private:
   std::size_t i_ = 0;
 };
 
-volume read_raw(const std::string& path, const read_options& opt) {
+/// A raw file's layout (the view without data), from the options or the sidecar, checked
+/// against the file's size.
+struct raw_source {
+  volume_view view;
+  std::uint64_t offset = 0;
+  bool big_endian = false;
+};
+
+raw_source raw_layout(const std::string& path, const read_options& opt) {
   sidecar layout;
   if (opt.raw_dims) {
     layout.dims = opt.raw_dims;
@@ -794,14 +826,41 @@ volume read_raw(const std::string& path, const read_options& opt) {
                    (layout.offset ? " after a " + std::to_string(layout.offset) + "-byte header" : "") +
                    " need " + std::to_string(bytes + layout.offset) +
                    (size - layout.offset < bytes ? " (truncated?)" : ""));
-  auto data = std::make_shared<std::vector<std::byte>>(static_cast<std::size_t>(bytes));
-  std::ifstream f(path, std::ios::binary);
-  f.seekg(static_cast<std::streamoff>(layout.offset));
-  f.read(reinterpret_cast<char*>(data->data()), static_cast<std::streamsize>(bytes));
-  if (!f) fail(path, "reading failed");
-  if (layout.big_endian && tsize > 1)
+  return {v, layout.offset, layout.big_endian};
+}
+
+/// Reads the samples of box [b, e) of a raw file: one read per run of samples that is
+/// contiguous in the file (the whole box when it spans x and y).
+volume read_raw_box(const std::string& path, const raw_source& src, const std::array<std::int64_t, 3>& b,
+                    const std::array<std::int64_t, 3>& e) {
+  volume_view v = src.view;
+  const std::size_t tsize = scalar_type_size(v.type);
+  const std::array<std::int64_t, 3> d{e[0] - b[0], e[1] - b[1], e[2] - b[2]};
+  const std::size_t bytes = std::size_t(d[0] * d[1] * d[2]) * tsize;
+  auto data = std::make_shared<std::vector<std::byte>>(bytes);
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) fail(path, std::strerror(errno));
+  const bool full_x = d[0] == v.dims[0], full_xy = full_x && d[1] == v.dims[1];
+  const std::int64_t run = full_xy ? d[0] * d[1] * d[2] : full_x ? d[0] * d[1] : d[0];
+  std::size_t at = 0;
+  bool ok = true;
+  for (std::int64_t k = b[2]; ok && k < e[2]; k += full_xy ? d[2] : 1)
+    for (std::int64_t j = b[1]; ok && j < e[1]; j += full_x ? d[1] : 1) {
+      const std::uint64_t off =
+          src.offset + std::uint64_t(b[0] + v.dims[0] * (j + v.dims[1] * k)) * tsize;
+      const std::size_t n = std::size_t(run) * tsize;
+      ok = ::fseeko(f, static_cast<off_t>(off), SEEK_SET) == 0 &&
+           std::fread(data->data() + at, 1, n, f) == n;
+      at += n;
+    }
+  std::fclose(f);
+  if (!ok) fail(path, "reading failed");
+  if (src.big_endian && tsize > 1)
     for (std::size_t n = 0; n < data->size(); n += tsize) std::reverse(&(*data)[n], &(*data)[n] + tsize);
   v.data = data->data();
+  v.dims = d;
+  v.increments = {0, 0, 0};
+  for (int a = 0; a < 3; ++a) v.extent_begin[a] += b[a];
   v.validate();
   volume out;
   out.view = v;
@@ -809,6 +868,11 @@ volume read_raw(const std::string& path, const read_options& opt) {
   out.owner = data;
   out.size_bytes = data->size();
   return out;
+}
+
+volume read_raw(const std::string& path, const read_options& opt) {
+  const raw_source src = raw_layout(path, opt);
+  return read_raw_box(path, src, {0, 0, 0}, src.view.dims);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -896,6 +960,7 @@ volume read_vdb(const std::string& path, const read_options& opt) {
 const char* input_format_name(input_format f) noexcept {
   switch (f) {
     case input_format::vti: return "vti";
+    case input_format::pvti: return "pvti";
     case input_format::vtk_legacy: return "vtk";
     case input_format::metaimage: return "metaimage";
     case input_format::nrrd: return "nrrd";
@@ -908,12 +973,13 @@ const char* input_format_name(input_format f) noexcept {
 }
 
 input_format parse_input_format(std::string_view name) {
-  for (input_format f : {input_format::vti, input_format::vtk_legacy, input_format::metaimage,
+  for (input_format f : {input_format::vti, input_format::pvti, input_format::vtk_legacy,
+                         input_format::metaimage,
                          input_format::nrrd, input_format::nifti, input_format::dicom,
                          input_format::raw, input_format::vdb})
     if (name == input_format_name(f)) return f;
   throw error("fleet: unknown input format '" + std::string(name) +
-              "'; known: vti, vtk, metaimage, nrrd, nifti, dicom, raw, vdb");
+              "'; known: vti, pvti, vtk, metaimage, nrrd, nifti, dicom, raw, vdb");
 }
 
 input_format input_format_for_path(const std::string& path) {
@@ -922,7 +988,7 @@ input_format input_format_for_path(const std::string& path) {
   for (const auto& k : kSuffixes)
     if (ends_with(path, k.suffix)) return k.format;
   throw error("fleet: cannot tell the format of '" + path +
-              "'; use .vti, .vtk, .mha, .mhd, .nrrd, .nhdr, .nii, .nii.gz, .raw, .bin, .vdb or a "
+              "'; use .vti, .pvti, .vtk, .mha, .mhd, .nrrd, .nhdr, .nii, .nii.gz, .raw, .bin, .vdb or a "
               "DICOM directory (or --input-format)");
 }
 
@@ -936,6 +1002,7 @@ volume read_volume(const std::string& path, const read_options& opt) {
     fail(path, "a DICOM series is read from the directory that holds its files");
   switch (f) {
     case input_format::vti: return read_vti(path, opt);
+    case input_format::pvti: return read_pvti(path, opt);
     case input_format::vtk_legacy: return read_vtk_legacy(path, opt);
     case input_format::metaimage: return read_metaimage(path, opt);
     case input_format::nrrd: return read_nrrd(path, opt);
@@ -945,6 +1012,131 @@ volume read_volume(const std::string& path, const read_options& opt) {
     case input_format::vdb: return read_vdb(path, opt);
   }
   fail(path, "unknown format");
+}
+
+namespace {
+
+/// The samples [b, e) (counted from the first sample of the whole volume, @p whole_begin being
+/// its structured index) of a volume that holds at least them: a view into the same memory.
+volume crop(const std::string& path, volume v, const std::array<std::int64_t, 3>& whole_begin,
+            const std::array<std::int64_t, 3>& b, const std::array<std::int64_t, 3>& e) {
+  const auto inc = v.view.effective_increments();
+  std::int64_t shift = 0;
+  for (int a = 0; a < 3; ++a) {
+    const std::int64_t lo = whole_begin[a] + b[a] - v.view.extent_begin[a];
+    if (lo < 0 || lo + (e[a] - b[a]) > v.view.dims[a])
+      fail(path, "the reader returned samples that do not cover the requested box");
+    shift += lo * inc[a];
+    v.view.dims[a] = e[a] - b[a];
+    v.view.extent_begin[a] += lo;
+  }
+  v.view.increments = inc;
+  v.view.data = static_cast<const std::byte*>(v.view.data) +
+                shift * std::int64_t(scalar_type_size(v.view.type));
+  return v;
+}
+
+/// Whole extent of a VTK reader's output, from its information pass alone.
+std::array<int, 6> whole_extent(const std::string& path, vtkAlgorithm* reader) {
+  capture_vtk_output capture;
+  reader->UpdateInformation();
+  if (capture.had_error()) fail(path, capture.first_error());
+  std::array<int, 6> w{0, -1, 0, -1, 0, -1};
+  vtkInformation* info = reader->GetOutputInformation(0);
+  if (!info || !info->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
+    fail(path, "the reader gives no extent (not an image file?)");
+  info->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), w.data());
+  for (int a = 0; a < 3; ++a)
+    if (w[2 * a + 1] < w[2 * a]) fail(path, "the file holds no samples");
+  return w;
+}
+
+/// A VTK reader set up for @p path (the formats whose readers honour an update extent).
+vtkSmartPointer<vtkAlgorithm> extent_reader(const std::string& path, input_format f) {
+  if (f == input_format::nifti) {
+    check_nifti_header(path);
+    auto r = vtkSmartPointer<vtkNIFTIImageReader>::New();
+    r->SetFileName(path.c_str());
+    return r;
+  }
+  if (f == input_format::vti) {
+    auto r = vtkSmartPointer<vtkXMLImageDataReader>::New();
+    r->SetFileName(path.c_str());
+    return r;
+  }
+  auto r = vtkSmartPointer<vtkXMLPImageDataReader>::New();
+  r->SetFileName(path.c_str());
+  return r;
+}
+
+bool reads_boxes(input_format f) {
+  return f == input_format::raw || f == input_format::vti || f == input_format::pvti ||
+         (f == input_format::nifti);
+}
+
+input_format format_of(const std::string& path, const read_options& opt) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw error("fleet: '" + path + "' does not exist");
+  return opt.format ? *opt.format : input_format_for_path(path);
+}
+
+}  // namespace
+
+volume_info probe_volume(const std::string& path, const read_options& opt) {
+  volume_info info;
+  info.format = format_of(path, opt);
+  info.partial_reads = reads_boxes(info.format) &&
+                       !(info.format == input_format::nifti && ends_with(path, ".gz"));
+  if (info.format == input_format::raw) {
+    const raw_source src = raw_layout(path, opt);
+    info.dims = src.view.dims;
+    info.extent_begin = src.view.extent_begin;
+  } else if (reads_boxes(info.format)) {
+    const auto w = whole_extent(path, extent_reader(path, info.format));
+    for (int a = 0; a < 3; ++a) {
+      info.dims[a] = std::int64_t(w[2 * a + 1]) - w[2 * a] + 1;
+      info.extent_begin[a] = w[2 * a];
+    }
+  } else {
+    const volume v = read_volume(path, opt);
+    info.dims = v.view.dims;
+    info.extent_begin = v.view.extent_begin;
+  }
+  return info;
+}
+
+volume read_volume_box(const std::string& path, const read_options& opt,
+                       const std::array<std::int64_t, 3>& begin,
+                       const std::array<std::int64_t, 3>& end) {
+  const volume_info info = probe_volume(path, opt);
+  for (int a = 0; a < 3; ++a)
+    if (begin[a] < 0 || end[a] > info.dims[a] || begin[a] >= end[a])
+      fail(path, "the box [" + std::to_string(begin[a]) + ", " + std::to_string(end[a]) +
+                     ") on axis " + std::to_string(a) + " is outside its " +
+                     std::to_string(info.dims[a]) + " samples");
+  if (info.format == input_format::raw)
+    return read_raw_box(path, raw_layout(path, opt), begin, end);
+  if (!reads_boxes(info.format)) {
+    volume whole = read_volume(path, opt);
+    whole.notes.push_back("read whole: this format has no partial reads");
+    return crop(path, std::move(whole), info.extent_begin, begin, end);
+  }
+  vtkSmartPointer<vtkAlgorithm> r = extent_reader(path, info.format);
+  whole_extent(path, r);
+  int ext[6];
+  for (int a = 0; a < 3; ++a) {
+    ext[2 * a] = static_cast<int>(info.extent_begin[a] + begin[a]);
+    ext[2 * a + 1] = static_cast<int>(info.extent_begin[a] + end[a] - 1);
+  }
+  {
+    capture_vtk_output capture;
+    r->UpdateExtent(ext);
+    if (capture.had_error()) fail(path, capture.first_error());
+  }
+  auto* image = vtkImageData::SafeDownCast(r->GetOutputDataObject(0));
+  volume out = volume_from_image(path, image, opt, info.format);
+  if (info.format == input_format::nifti) place_nifti(out, vtkNIFTIImageReader::SafeDownCast(r));
+  return crop(path, std::move(out), info.extent_begin, begin, end);
 }
 
 std::array<double, 2> value_range(const volume_view& v) {

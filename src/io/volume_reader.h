@@ -16,9 +16,9 @@
 
 namespace fleet::io {
 
-enum class input_format { vti, vtk_legacy, metaimage, nrrd, nifti, dicom, raw, vdb };
+enum class input_format { vti, pvti, vtk_legacy, metaimage, nrrd, nifti, dicom, raw, vdb };
 
-/// "vti", "vtk", "metaimage", "nrrd", "nifti", "dicom", "raw", "vdb".
+/// "vti", "pvti", "vtk", "metaimage", "nrrd", "nifti", "dicom", "raw", "vdb".
 const char* input_format_name(input_format f) noexcept;
 
 /// Parses a format name as input_format_name() spells it.
@@ -26,7 +26,7 @@ const char* input_format_name(input_format f) noexcept;
 input_format parse_input_format(std::string_view name);
 
 /// The format @p path asks for: a directory is a DICOM series; otherwise by extension (.vti, .vtk,
-/// .mha, .mhd, .nrrd, .nhdr, .nii, .nii.gz, .raw, .bin, .vdb).
+/// .pvti, .mha, .mhd, .nrrd, .nhdr, .nii, .nii.gz, .raw, .bin, .vdb).
 /// @throw fleet::error for any other extension, listing the supported ones.
 input_format input_format_for_path(const std::string& path);
 
@@ -85,6 +85,31 @@ struct volume {
 ///        float and double); a raw file whose size does not match its layout; a raw file with no
 ///        layout (no dims and no sidecar); a non-linear OpenVDB transform; an empty grid.
 volume read_volume(const std::string& path, const read_options& options = {});
+
+/// What a file holds, from as little of it as its format allows.
+struct volume_info {
+  input_format format = input_format::raw;
+  /// Samples per axis and the structured index of the first one (as read_volume() gives them).
+  std::array<std::int64_t, 3> dims{0, 0, 0};
+  std::array<std::int64_t, 3> extent_begin{0, 0, 0};
+  /// True when read_volume_box() reads only (about) the box: raw files, .vti, .pvti (only the
+  /// piece files the box touches) and uncompressed .nii (through the readers' update extent).
+  /// Other formats are read whole and cropped.
+  bool partial_reads = false;
+};
+
+/// The format, dims and first index of the volume at @p path: from the header (raw sidecar, VTK
+/// readers' information pass), or, for formats without one, by reading it.
+/// @throw fleet::error as read_volume().
+volume_info probe_volume(const std::string& path, const read_options& options = {});
+
+/// Reads the samples [begin, end) (counted from the first sample) of the volume at @p path, placed
+/// in the world as read_volume() places the whole volume (the view's extent_begin is the whole
+/// one's plus @p begin), reading as little of the file as its format allows (volume_info).
+/// @throw fleet::error for a box outside the volume, and as read_volume().
+volume read_volume_box(const std::string& path, const read_options& options,
+                       const std::array<std::int64_t, 3>& begin,
+                       const std::array<std::int64_t, 3>& end);
 
 /// Smallest and largest finite value of component v.component over every sample; {NaN, NaN}
 /// when no sample is finite.

@@ -248,6 +248,14 @@ private:
 ///        std::bad_alloc when memory runs out.
 volume make_field(const field_params& p);
 
+/// The samples [begin, end) (counted from the first sample) of the field make_field(p) makes,
+/// bitwise equal to the same samples of it, without making the rest: a piece of a volume too
+/// large for one machine. The volume has the box's dims and extent_begin
+/// p.effective_extent_begin() + begin (origin and spacing as p).
+/// @throw fleet::error as make_field(), or for a box that is empty or outside p.dims.
+volume make_field_box(const field_params& p, const std::array<std::int64_t, 3>& begin,
+                      const std::array<std::int64_t, 3>& end);
+
 /// A 2x2x2 volume for marching-cubes case @p case_index: corner c (VTK's voxel order,
 /// c = x + 2y + 4z, which is also the volume's memory order) holds 1 when bit c of case_index is
 /// set and 0 otherwise, so contouring at 0.5 produces exactly that case. Spacing 1, origin 0.
