@@ -63,6 +63,8 @@ set(FLEET_HAVE_MPI 0)
 if(FLEET_ENABLE_MPI AND FLEET_HAVE_VTK AND FLEET_HAVE_OPENVDB AND NOT FLEET_SANITIZER)
   find_package(MPI QUIET COMPONENTS CXX)
   fleet_require(MPI_CXX_FOUND "MPI (OpenMPI)" "libopenmpi-dev openmpi-bin" FLEET_ENABLE_MPI)
+  # The MPI tests write a .pvti with VTK's parallel XML writer.
+  find_package(VTK 9.1 QUIET COMPONENTS IOParallelXML)
   set(FLEET_HAVE_MPI 1)
 endif()
 

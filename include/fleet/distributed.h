@@ -39,7 +39,8 @@ enum class decomposition {
   /// cell layers as even as integers allow.
   slab,
   /// A grid of px x py x pz boxes with px py pz = pieces, chosen to minimize the seam area (the
-  /// halo samples read twice), cells split as evenly as integers allow on each axis.
+  /// halo samples read twice; a cut across x, which splits every row, counts double), cells
+  /// split as evenly as integers allow on each axis.
   block,
 };
 

@@ -90,9 +90,10 @@ std::vector<piece> decompose(const std::array<std::int64_t, 3>& dims, int pieces
         if ((pieces / px) % py) continue;
         const std::int64_t pz = pieces / px / py;
         if (px > cells[0] || py > cells[1] || pz > cells[2]) continue;
-        // Cuts across x cost a little more than their area (rows are read in parts), so on a
-        // tie z is split first, then y.
-        const double area = double(px - 1) * double(dims[1]) * double(dims[2]) * 1.001 +
+        // A cut across x splits every row, which a file then gives in short pieces (one read
+        // per row instead of one per slab): it counts twice its area. On a tie z is split
+        // first, then y.
+        const double area = double(px - 1) * double(dims[1]) * double(dims[2]) * 2.0 +
                             double(py - 1) * double(dims[0]) * double(dims[2]) * 1.0005 +
                             double(pz - 1) * double(dims[0]) * double(dims[1]);
         if (area < best) {

@@ -1,8 +1,10 @@
 #include "io/volume_reader.h"
+#include "fleet/mesh.h"
 
 #include <vtkAlgorithm.h>
 #include <vtkDICOMImageReader.h>
 #include <vtkDataArray.h>
+#include <vtkDataObject.h>
 #include <vtkDataSetReader.h>
 #include <vtkImageData.h>
 #include <vtkLogger.h>
@@ -28,6 +30,8 @@
 #include <cctype>
 #include <cerrno>
 #include <cstdio>
+#include <fcntl.h>
+#include <unistd.h>
 #include <charconv>
 #include <cmath>
 #include <cstring>
@@ -837,23 +841,31 @@ volume read_raw_box(const std::string& path, const raw_source& src, const std::a
   const std::size_t tsize = scalar_type_size(v.type);
   const std::array<std::int64_t, 3> d{e[0] - b[0], e[1] - b[1], e[2] - b[2]};
   const std::size_t bytes = std::size_t(d[0] * d[1] * d[2]) * tsize;
-  auto data = std::make_shared<std::vector<std::byte>>(bytes);
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) fail(path, std::strerror(errno));
+  // fleet::buffer: no zero fill of memory the reads overwrite at once.
+  auto data = std::make_shared<fleet::buffer<std::byte>>();
+  data->resize(bytes);
+  // Unbuffered reads: a buffered stream would read a whole buffer around every short run.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) fail(path, std::strerror(errno));
   const bool full_x = d[0] == v.dims[0], full_xy = full_x && d[1] == v.dims[1];
   const std::int64_t run = full_xy ? d[0] * d[1] * d[2] : full_x ? d[0] * d[1] : d[0];
   std::size_t at = 0;
   bool ok = true;
   for (std::int64_t k = b[2]; ok && k < e[2]; k += full_xy ? d[2] : 1)
     for (std::int64_t j = b[1]; ok && j < e[1]; j += full_x ? d[1] : 1) {
-      const std::uint64_t off =
-          src.offset + std::uint64_t(b[0] + v.dims[0] * (j + v.dims[1] * k)) * tsize;
-      const std::size_t n = std::size_t(run) * tsize;
-      ok = ::fseeko(f, static_cast<off_t>(off), SEEK_SET) == 0 &&
-           std::fread(data->data() + at, 1, n, f) == n;
-      at += n;
+      std::uint64_t off = src.offset + std::uint64_t(b[0] + v.dims[0] * (j + v.dims[1] * k)) * tsize;
+      for (std::size_t left = std::size_t(run) * tsize; ok && left > 0;) {
+        const ssize_t got = ::pread(fd, data->data() + at, left, static_cast<off_t>(off));
+        if (got < 0 && errno == EINTR) continue;
+        ok = got > 0;
+        if (ok) {
+          at += std::size_t(got);
+          off += std::uint64_t(got);
+          left -= std::size_t(got);
+        }
+      }
     }
-  std::fclose(f);
+  ::close(fd);
   if (!ok) fail(path, "reading failed");
   if (src.big_endian && tsize > 1)
     for (std::size_t n = 0; n < data->size(); n += tsize) std::reverse(&(*data)[n], &(*data)[n] + tsize);
@@ -1123,6 +1135,41 @@ volume read_volume_box(const std::string& path, const read_options& opt,
   }
   vtkSmartPointer<vtkAlgorithm> r = extent_reader(path, info.format);
   whole_extent(path, r);
+  if (info.format == input_format::nifti && info.partial_reads) {
+    // vtkNIFTIImageReader reads a file from its start up to the last slice asked for; an
+    // uncompressed file with positive qfac (VTK flips the slices otherwise) and a plain scalar
+    // type is read by Fleet itself, a run of samples at a time, then placed as VTK places it.
+    auto* nr = vtkNIFTIImageReader::SafeDownCast(r);
+    vtkNIFTIImageHeader* h = nr->GetNIFTIHeader();
+    static const std::pair<int, scalar_type> kTypes[] = {
+        {2, scalar_type::uint8},    {4, scalar_type::int16},    {8, scalar_type::int32},
+        {16, scalar_type::float32}, {64, scalar_type::float64}, {256, scalar_type::int8},
+        {512, scalar_type::uint16}, {768, scalar_type::uint32}, {1024, scalar_type::int64},
+        {1280, scalar_type::uint64}};
+    std::optional<scalar_type> type;
+    for (const auto& [code, t] : kTypes)
+      if (h && h->GetDataType() == code) type = t;
+    bool plain = h && type && nr->GetQFac() > 0;
+    for (int d = 4; plain && d <= 7 && d <= h->GetDim(0); ++d) plain = h->GetDim(d) <= 1;
+    if (plain) {
+      raw_source src;
+      src.offset = std::uint64_t(h->GetVoxOffset());
+      src.big_endian = nr->GetSwapBytes() != 0;  // "swap" relative to this little-endian machine
+      src.view.type = *type;
+      src.view.dims = info.dims;
+      src.view.extent_begin = info.extent_begin;
+      vtkInformation* oi = r->GetOutputInformation(0);
+      double sp[3] = {1, 1, 1}, org[3] = {0, 0, 0};
+      if (oi->Has(vtkDataObject::SPACING())) oi->Get(vtkDataObject::SPACING(), sp);
+      if (oi->Has(vtkDataObject::ORIGIN())) oi->Get(vtkDataObject::ORIGIN(), org);
+      src.view.spacing = {sp[0], sp[1], sp[2]};
+      src.view.origin = {org[0], org[1], org[2]};
+      volume out = read_raw_box(path, src, begin, end);
+      out.format = input_format::nifti;
+      place_nifti(out, nr);
+      return out;
+    }
+  }
   int ext[6];
   for (int a = 0; a < 3; ++a) {
     ext[2 * a] = static_cast<int>(info.extent_begin[a] + begin[a]);

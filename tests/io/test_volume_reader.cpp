@@ -586,3 +586,73 @@ TEST(VolumeReader, FormatNames) {
 }
 
 }  // namespace
+
+namespace {
+
+/// read_volume_box() against the whole file read and cut: the same samples, bitwise, the same
+/// placement (origin, spacing, direction; extent_begin moved by the box's begin).
+void expect_box_is_crop_of_whole(const fs::path& f, const std::array<std::int64_t, 3>& b,
+                                 const std::array<std::int64_t, 3>& e) {
+  SCOPED_TRACE(f.string());
+  const auto whole = read_volume(f.string());
+  const auto box = fleet::io::read_volume_box(f.string(), {}, b, e);
+  const fleet::volume_view& w = whole.view;
+  const fleet::volume_view& v = box.view;
+  ASSERT_EQ(v.type, w.type);
+  for (int a = 0; a < 3; ++a) {
+    ASSERT_EQ(v.dims[a], e[a] - b[a]);
+    EXPECT_EQ(v.extent_begin[a], w.extent_begin[a] + b[a]);
+    EXPECT_EQ(v.spacing[a], w.spacing[a]);
+    EXPECT_EQ(v.origin[a], w.origin[a]);
+  }
+  EXPECT_EQ(v.direction, w.direction);
+  const auto wi = w.effective_increments(), vi = v.effective_increments();
+  const auto size = std::int64_t(fleet::scalar_type_size(v.type));
+  for (std::int64_t k = 0; k < v.dims[2]; ++k)
+    for (std::int64_t j = 0; j < v.dims[1]; ++j)
+      for (std::int64_t i = 0; i < v.dims[0]; ++i) {
+        const auto* p = static_cast<const unsigned char*>(v.data) +
+                        (i * vi[0] + j * vi[1] + k * vi[2] + v.component) * size;
+        const auto* q = static_cast<const unsigned char*>(w.data) +
+                        ((i + b[0]) * wi[0] + (j + b[1]) * wi[1] + (k + b[2]) * wi[2] + w.component) * size;
+        ASSERT_EQ(std::memcmp(p, q, std::size_t(size)), 0) << i << "," << j << "," << k;
+      }
+}
+
+}  // namespace
+
+TEST(VolumeReader, BoxesAreExactlyTheCropOfTheWholeVolume) {
+  const fs::path d = fresh_dir("box");
+  const auto ref = make();
+  fleet::io::write_volume((d / "g.raw").string(), ref.view());
+  fleet::io::write_volume((d / "g.vti").string(), ref.view());
+  fleet::io::write_volume((d / "g.nii").string(), ref.view());
+  fleet::io::write_volume((d / "g.mha").string(), ref.view());
+  {  // a NIfTI file placed by a rotated qform
+    const auto img = to_image(ref, false);
+    img->SetSpacing(ref.spacing().data());
+    const double c = std::cos(0.3), s = std::sin(0.3);
+    vtkNew<vtkMatrix4x4> q;
+    const double qe[16] = {c, -s, 0, 10, s, c, 0, -20, 0, 0, 1, 5, 0, 0, 0, 1};
+    q->DeepCopy(qe);
+    vtkNew<vtkNIFTIImageWriter> w;
+    w->SetFileName((d / "q.nii").c_str());
+    w->SetInputData(img);
+    w->SetQFormMatrix(q);
+    w->Write();
+  }
+  for (const char* name : {"g.raw", "g.vti", "g.nii", "q.nii", "g.mha"}) {
+    expect_box_is_crop_of_whole(d / name, {0, 0, 0}, {13, 11, 9});  // the whole
+    expect_box_is_crop_of_whole(d / name, {2, 3, 4}, {9, 11, 7});   // inside, x cut too
+    expect_box_is_crop_of_whole(d / name, {0, 0, 5}, {13, 11, 9});  // a slab
+  }
+  const auto info = fleet::io::probe_volume((d / "g.raw").string());
+  EXPECT_EQ(info.dims, (std::array<std::int64_t, 3>{13, 11, 9}));
+  EXPECT_TRUE(info.partial_reads);
+  EXPECT_FALSE(fleet::io::probe_volume((d / "g.mha").string()).partial_reads);
+  EXPECT_THROW(fleet::io::read_volume_box((d / "g.raw").string(), {}, {0, 0, 0}, {14, 11, 9}),
+               fleet::error);
+  EXPECT_THROW(fleet::io::read_volume_box((d / "g.vti").string(), {}, {3, 0, 0}, {3, 11, 9}),
+               fleet::error);
+  fs::remove_all(d);
+}
