@@ -12,3 +12,10 @@ foreach(n 1 2 3 4)
     ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;FLEET_NUM_THREADS=1;OMPI_MCA_rmaps_base_oversubscribe=1"
     PASS_REGULAR_EXPRESSION "PASSED: 0 failure")
 endforeach()
+
+add_test(NAME Mpi.CommandLine
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fleet_mpi_cli.sh ${MPIEXEC_EXECUTABLE}
+    $<TARGET_FILE:fleet_mpi_cli> $<TARGET_FILE:fleet_cli>)
+set_tests_properties(Mpi.CommandLine PROPERTIES TIMEOUT 300 PROCESSORS 2
+  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;FLEET_NUM_THREADS=1;OMPI_MCA_rmaps_base_oversubscribe=1"
+  PASS_REGULAR_EXPRESSION "all checks passed")

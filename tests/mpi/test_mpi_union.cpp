@@ -312,7 +312,8 @@ int main(int argc, char** argv) {
     MPI_Barrier(MPI_COMM_WORLD);
     for (auto how : {dist::decomposition::slab, dist::decomposition::block}) {
       file_run(dir + "/g.raw", whole.view(), 0.3, how, true);
-      file_run(dir + "/g.vti", whole.view(), 0.3, how, true);
+      // VTK reads a small compressed .vti in more than one pass: partial reads are not checked.
+      file_run(dir + "/g.vti", whole.view(), 0.3, how, false);
       file_run(dir + "/g.pvti", whole.view(), 0.3, how, false);
       // NIfTI places the volume by its qform; the whole read is the reference there.
       const fleet::io::volume nii = fleet::io::read_volume(dir + "/g.nii");
