@@ -71,3 +71,8 @@ if(FLEET_HAVE_VTK)
   target_link_libraries(bench_fe2d_vs_vtk PRIVATE fleet::vtk fleet::data_gen fleet_bench_vtk_smp
     VTK::FiltersCore fleet_build_flags)
 endif()
+
+# Pieces of a volume too big for one machine (fleet/distributed.h), generated and contoured one
+# at a time: what one rank of a distributed run does (see README, "Beyond one machine").
+add_executable(bench_pieces bench_pieces.cpp)
+target_link_libraries(bench_pieces PRIVATE fleet::core fleet::data_gen fleet_build_flags)
