@@ -258,28 +258,30 @@ void update_reader(const std::string& path, vtkAlgorithm* reader) {
   if (capture.had_error()) fail(path, capture.first_error());
 }
 
-volume read_vti(const std::string& path, const read_options& opt) {
-  vtkNew<vtkXMLImageDataReader> r;
+/// Reads a VTK XML image (.vti, or .pvti with its piece files) with @p Reader.
+template <class Reader>
+volume read_xml_image(const std::string& path, const read_options& opt, input_format format,
+                      const char* what) {
+  vtkNew<Reader> r;
   {
     capture_vtk_output capture;
-    if (!r->CanReadFile(path.c_str())) fail(path, "not a VTK XML image data (.vti) file");
+    if (!r->CanReadFile(path.c_str())) fail(path, std::string("not a ") + what + " file");
   }
   r->SetFileName(path.c_str());
   update_reader(path, r);
-  volume out = volume_from_image(path, r->GetOutput(), opt, input_format::vti);
+  return volume_from_image(path, r->GetOutput(), opt, format);
+}
+
+volume read_vti(const std::string& path, const read_options& opt) {
+  volume out = read_xml_image<vtkXMLImageDataReader>(path, opt, input_format::vti,
+                                                     "VTK XML image data (.vti)");
   check_vti_complete(path);
   return out;
 }
 
 volume read_pvti(const std::string& path, const read_options& opt) {
-  vtkNew<vtkXMLPImageDataReader> r;
-  {
-    capture_vtk_output capture;
-    if (!r->CanReadFile(path.c_str())) fail(path, "not a VTK XML parallel image data (.pvti) file");
-  }
-  r->SetFileName(path.c_str());
-  update_reader(path, r);
-  return volume_from_image(path, r->GetOutput(), opt, input_format::pvti);
+  return read_xml_image<vtkXMLPImageDataReader>(path, opt, input_format::pvti,
+                                                "VTK XML parallel image data (.pvti)");
 }
 
 volume read_vtk_legacy(const std::string& path, const read_options& opt) {
