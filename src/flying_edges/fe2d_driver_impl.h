@@ -51,33 +51,111 @@ struct fe2d_driver {
     if (opt->progress && !opt->progress(std::min(1.0, done / total))) throw cancelled();
   }
 
-  /// Passes 1 to 3 for one contour value: its point and segment totals; leaves each row's first
-  /// ids in c.point_base and c.tri_base.
-  std::pair<std::int64_t, std::int64_t> count(double value, contour_stats& st) {
-    const std::int64_t rows = c.ny;
-    set_threshold<T>(c, value);
-    auto t0 = clock::now();
-    smp::parallel_for(0, rows, row_grain(c.nx),
+  /// Points the context at @p v, an image already relabelled by as_plane() (its axis 2 the
+  /// collapsed one), and returns the output's layout less its totals.
+  mesh_layout bind_input(const volume_view& v, const contour_2d_options& options) {
+    opt = &options;
+    c.s = static_cast<const T*>(v.data) + v.component;
+    c.nx = v.dims[0];
+    c.ny = v.dims[1];
+    c.nz = 1;
+    for (int a = 0; a < 3; ++a) c.inc[a] = v.increments[a];
+    c.geo = make_geometry(v);
+    mesh_layout layout;
+    layout.vertices_per_cell = 2;
+    layout.scalars = options.compute_scalars;
+    layout.scalars_type = v.type;
+    return layout;
+  }
+
+  /// Sizes @p ws for this image (within opt->memory_limit) and points the context's scratch at
+  /// it. After bind_input().
+  void bind_scratch(contour_workspace::impl& ws) {
+    c.row_words = (c.nx + 63) / 64 + 1;
+    check_scratch(ws, c.ny, c.row_words, opt->memory_limit);
+    ws.inside_bits.resize(static_cast<std::size_t>(c.row_words * c.ny));
+    ws.rows.resize(static_cast<std::size_t>(c.ny));
+    ws.point_base.resize(static_cast<std::size_t>(c.ny));
+    ws.tri_base.resize(static_cast<std::size_t>(c.ny));
+    c.inside_bits = ws.inside_bits.data();
+    c.rows = ws.rows.data();
+    c.point_base = ws.point_base.data();
+    c.tri_base = ws.tri_base.data();
+  }
+
+  // The passes, each alone (count() and generate() run them in order; fe_pass_bench.h runs
+  // them one at a time for bench/bench_flying_edges.cpp).
+
+  /// Pass 1 (the 3D core's) on every row, against the threshold set_threshold() left.
+  void classify() {
+    smp::parallel_for(0, c.ny, row_grain(c.nx),
                       [this](std::int64_t b, std::int64_t e) { pass1_classify(c, b, e); });
-    st.seconds_classify += seconds_since(t0);
-    report(1);
-    t0 = clock::now();
+  }
+
+  /// Pass 2 on every row of pixels: trims, b-crossings and segments per row.
+  void count_pixels() {
     // The last row starts no pixel row: pass 1 left its b-crossings and segments at zero.
-    smp::parallel_for(0, rows - 1, row_grain(c.nx),
+    smp::parallel_for(0, c.ny - 1, row_grain(c.nx),
                       [this](std::int64_t b, std::int64_t e) { fe2d_pass2_count(c, b, e); });
+  }
+
+  /// Pass 3, its scans: per-row counts into first ids (c.tri_base scanned in place). Returns the
+  /// point and segment totals.
+  std::pair<std::int64_t, std::int64_t> prefix_sums() {
+    const std::int64_t rows = c.ny;
     for (std::int64_t j = 0; j < rows; ++j)
       c.point_base[j] = std::int64_t{c.rows[j].xpts} + c.rows[j].ypts;
     const std::int64_t points = smp::exclusive_scan(c.point_base, rows);
     const std::int64_t segs = smp::exclusive_scan(c.tri_base, rows);
+    return {points, segs};
+  }
+
+  /// Pass 3, the allocation: checks the memory limit, asks @p sink for @p layout once, and
+  /// checks and trims what it gave into c.out.
+  void allocate_output(mesh_sink& sink, const mesh_layout& layout) {
+    check_memory(output_bytes(layout), opt->memory_limit,
+                 "the output (" + std::to_string(layout.points) + " points, " +
+                     std::to_string(layout.cells) + " cells)");
+    c.out = sink.allocate(layout);
+    if (layout.points > 0 && (!c.out.points || (layout.scalars && !c.out.scalars) ||
+                              (!c.out.cells32 && !c.out.cells64)))
+      throw error("fleet: mesh sink returned incomplete buffers");
+    if (!c.out.cells64 && layout.points > std::numeric_limits<std::int32_t>::max())
+      throw error("fleet: " + std::to_string(layout.points) +
+                  " points need 64-bit connectivity, but the sink gave 32-bit ids");
+    c.out.normals = c.out.gradients = nullptr;
+    if (!layout.scalars) c.out.scalars = nullptr;
+    if (c.out.cells64) c.out.cells32 = nullptr;
+  }
+
+  /// Pass 4 on every row: points and segments into c.out. Writes nothing but the output.
+  void generate_rows() {
+    smp::parallel_for(0, c.ny, row_grain(c.nx),
+                      [this](std::int64_t b, std::int64_t e) { fe2d_pass4_generate(c, b, e); });
+  }
+
+  /// Passes 1 to 3 for one contour value: its point and segment totals; leaves each row's first
+  /// ids in c.point_base and c.tri_base.
+  std::pair<std::int64_t, std::int64_t> count(double value, contour_stats& st) {
+    set_threshold<T>(c, value);
+    auto t0 = clock::now();
+    // Pass 1: classify a-edges.
+    classify();
+    st.seconds_classify += seconds_since(t0);
+    report(1);
+    t0 = clock::now();
+    // Pass 2: count b-crossings and segments; pass 3: prefix sums.
+    count_pixels();
+    const auto totals = prefix_sums();
     st.seconds_count += seconds_since(t0);
     report(1);
-    return {points, segs};
+    return totals;
   }
 
   void generate(contour_stats& st) {
     const auto t0 = clock::now();
-    smp::parallel_for(0, c.ny, row_grain(c.nx),
-                      [this](std::int64_t b, std::int64_t e) { fe2d_pass4_generate(c, b, e); });
+    // Pass 4: generate points and segments.
+    generate_rows();
     st.seconds_generate += seconds_since(t0);
     report(2);
   }
@@ -89,38 +167,16 @@ contour_stats run_typed_2d(const volume_view& image, int normal_axis,
                            contour_workspace::impl& ws) {
   const auto t_start = clock::now();
   contour_stats st;
-  const volume_view v = as_plane(image, normal_axis);
   fe2d_driver<T> d;
-  fe3d_context<T>& c = d.c;
-  c.s = static_cast<const T*>(v.data) + v.component;
-  c.nx = v.dims[0];
-  c.ny = v.dims[1];
-  c.nz = 1;
-  for (int a = 0; a < 3; ++a) c.inc[a] = v.increments[a];
-  c.geo = make_geometry(v);
-
-  mesh_layout layout;
-  layout.vertices_per_cell = 2;
-  layout.scalars = opt.compute_scalars;
-  layout.scalars_type = v.type;
+  mesh_layout layout = d.bind_input(as_plane(image, normal_axis), opt);
 
   auto t0 = clock::now();
-  c.row_words = (c.nx + 63) / 64 + 1;
-  check_scratch(ws, c.ny, c.row_words, opt.memory_limit);
-  ws.inside_bits.resize(static_cast<std::size_t>(c.row_words * c.ny));
-  ws.rows.resize(static_cast<std::size_t>(c.ny));
-  ws.point_base.resize(static_cast<std::size_t>(c.ny));
-  ws.tri_base.resize(static_cast<std::size_t>(c.ny));
-  c.inside_bits = ws.inside_bits.data();
-  c.rows = ws.rows.data();
-  c.point_base = ws.point_base.data();
-  c.tri_base = ws.tri_base.data();
+  d.bind_scratch(ws);
   st.seconds_allocate += seconds_since(t0);
 
   // As in 3D: count every value so that the sink allocates once, generate the last value
   // counted first (its counts are still in the scratch), then recount and generate the others.
   const std::size_t nv = opt.values.size();
-  d.opt = &opt;
   d.total = 2.0 * double(nv) + 2.0 * double(nv - 1) + 2.0 * double(nv);
   std::vector<std::int64_t> first_point(nv + 1, 0), first_seg(nv + 1, 0);
   for (std::size_t n = 0; n < nv; ++n) {
@@ -131,27 +187,16 @@ contour_stats run_typed_2d(const volume_view& image, int normal_axis,
   st.points = layout.points = first_point[nv];
   st.cells = layout.cells = first_seg[nv];
 
-  check_memory(output_bytes(layout), opt.memory_limit,
-               "the output (" + std::to_string(layout.points) + " points, " +
-                   std::to_string(layout.cells) + " cells)");
   t0 = clock::now();
-  c.out = sink.allocate(layout);
-  if (st.points > 0 && (!c.out.points || (layout.scalars && !c.out.scalars) ||
-                        (!c.out.cells32 && !c.out.cells64)))
-    throw error("fleet: mesh sink returned incomplete buffers");
+  d.allocate_output(sink, layout);
   if (st.points == 0) {
     if (opt.progress) opt.progress(1.0);
     st.seconds_total = seconds_since(t_start);
     return st;
   }
-  if (!c.out.cells64 && st.points > std::numeric_limits<std::int32_t>::max())
-    throw error("fleet: " + std::to_string(st.points) +
-                " points need 64-bit connectivity, but the sink gave 32-bit ids");
-  c.out.normals = c.out.gradients = nullptr;
-  if (!layout.scalars) c.out.scalars = nullptr;
-  if (c.out.cells64) c.out.cells32 = nullptr;
   st.seconds_allocate += seconds_since(t0);
 
+  fe3d_context<T>& c = d.c;
   for (std::size_t step = 0; step < nv; ++step) {
     const std::size_t n = step == 0 ? nv - 1 : step - 1;
     if (step != 0) d.count(opt.values[n], st);

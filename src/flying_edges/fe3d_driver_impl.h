@@ -144,37 +144,150 @@ struct fe3d_driver {
     if (opt->progress && !opt->progress(std::min(1.0, done / total))) throw cancelled();
   }
 
-  /// Passes 1 to 3 for one contour value: returns its point and triangle totals, and leaves the
-  /// per-row first ids in c.point_base and c.tri_base.
-  std::pair<std::int64_t, std::int64_t> count(double value, contour_stats& st) {
-    set_threshold<T>(c, value);
-    auto t0 = clock::now();
+  /// Points the context at @p v (first sample of the chosen component, dims, increments,
+  /// geometry, row ranges, interpolated arrays) and returns the output's layout, less its
+  /// point and cell totals, which the counting passes give.
+  mesh_layout bind_input(const volume_view& v, const contour_options& options) {
+    opt = &options;
+    c.s = static_cast<const T*>(v.data) + v.component;
+    c.nx = v.dims[0];
+    c.ny = v.dims[1];
+    c.nz = v.dims[2];
+    const auto inc = v.effective_increments();
+    for (int a = 0; a < 3; ++a) c.inc[a] = inc[a];
+    c.geo = make_geometry(v);
+    if (options.ranges) {
+      c.ranges = static_cast<const T*>(options.ranges->data());
+      c.range_stride = 2 + 2 * ((c.nx + 63) / 64);
+    }
+    rows = c.ny * c.nz;
+    cell_rows = (c.ny - 1) * (c.nz - 1);
+
+    mesh_layout layout;
+    layout.vertices_per_cell = 3;
+    layout.normals = options.compute_normals;
+    layout.gradients = options.compute_gradients;
+    layout.scalars = options.compute_scalars;
+    layout.scalars_type = v.type;
+    for (const point_array_view& a : options.interpolate) {
+      layout.attributes.push_back({a.name,
+                                   a.type == scalar_type::float64 ? scalar_type::float64
+                                                                  : scalar_type::float32,
+                                   a.components});
+      attribute_binding b{};
+      b.data = a.data;
+      b.components = a.components;
+      if (a.increments[0] == 0 && a.increments[1] == 0 && a.increments[2] == 0)
+        b.inc = {a.components, a.components * c.nx, a.components * c.nx * c.ny};
+      else
+        b.inc = a.increments;
+      b.interpolate = visit_scalar_type(a.type, [](auto tag) -> attribute_fn {
+        return &interpolate_attribute<typename decltype(tag)::type>;
+      });
+      c.attributes.push_back(b);
+    }
+    return layout;
+  }
+
+  /// Sizes @p ws for this volume (within opt->memory_limit) and points the context's scratch
+  /// at it. After bind_input().
+  void bind_scratch(contour_workspace::impl& ws) {
+    c.row_words = (c.nx + 63) / 64 + 1;
+    check_scratch(ws, rows, c.row_words, opt->memory_limit);
+    ws.inside_bits.resize(static_cast<std::size_t>(c.row_words * rows));
+    ws.rows.resize(static_cast<std::size_t>(rows));
+    ws.point_base.resize(static_cast<std::size_t>(rows));
+    ws.tri_base.resize(static_cast<std::size_t>(rows));
+    c.inside_bits = ws.inside_bits.data();
+    c.rows = ws.rows.data();
+    c.point_base = ws.point_base.data();
+    c.tri_base = ws.tri_base.data();
+  }
+
+  // The passes, each alone (count() and generate() run them in order, with the timing and the
+  // progress reports; bench/bench_flying_edges.cpp runs them one at a time through
+  // fe_pass_bench.h). Each reads only what the passes before it wrote.
+
+  /// Pass 1 on every row, against the threshold set_threshold() left in the context: inside
+  /// bits, per-row trims and crossing counts. Returns the rows classified from c.ranges alone.
+  std::int64_t classify() {
     std::atomic<std::int64_t> skipped{0};
     sliced_for(0, rows, row_grain(c.nx), [this, &skipped](std::int64_t b, std::int64_t e) {
       if (const std::int64_t n = pass1_classify(c, b, e))
         skipped.fetch_add(n, std::memory_order_relaxed);
     });
-    st.rows_skipped += skipped.load();
-    st.seconds_classify += seconds_since(t0);
-    report(1);
-    t0 = clock::now();
+    return skipped.load();
+  }
+
+  /// Pass 2 on every row of cells: cell trims, y- and z-crossings, triangles per row.
+  void count_cells() {
     sliced_for(0, cell_rows, row_grain(c.nx),
                [this](std::int64_t b, std::int64_t e) { pass2_count(c, b, e); });
+  }
+
+  /// Pass 3, its scans: per-row point and triangle counts into first ids (c.tri_base is
+  /// scanned in place). Returns the point and triangle totals.
+  std::pair<std::int64_t, std::int64_t> prefix_sums() {
     smp::parallel_for(0, rows, 4096, [this](std::int64_t b, std::int64_t e) {
       for (std::int64_t r = b; r < e; ++r)
         c.point_base[r] = std::int64_t{c.rows[r].xpts} + c.rows[r].ypts + c.rows[r].zpts;
     });
     const std::int64_t points = smp::exclusive_scan(c.point_base, rows);
     const std::int64_t tris = smp::exclusive_scan(c.tri_base, rows);
+    return {points, tris};
+  }
+
+  /// Pass 3, the allocation: checks the memory limit, asks @p sink for @p layout (totals
+  /// filled in) once, and checks and trims what it gave into c.out.
+  void allocate_output(mesh_sink& sink, const mesh_layout& layout) {
+    check_memory(output_bytes(layout), opt->memory_limit,
+                 "the output (" + std::to_string(layout.points) + " points, " +
+                     std::to_string(layout.cells) + " cells)");
+    c.out = sink.allocate(layout);
+    if (layout.points > 0 &&
+        (!c.out.points || (layout.normals && !c.out.normals) ||
+         (layout.gradients && !c.out.gradients) || (layout.scalars && !c.out.scalars) ||
+         c.out.attributes.size() < layout.attributes.size() || (!c.out.cells32 && !c.out.cells64)))
+      throw error("fleet: mesh sink returned incomplete buffers");
+    if (!c.out.cells64 && layout.points > std::numeric_limits<std::int32_t>::max())
+      throw error("fleet: " + std::to_string(layout.points) +
+                  " points need 64-bit connectivity, but the sink gave 32-bit ids");
+    if (!layout.normals) c.out.normals = nullptr;
+    if (!layout.gradients) c.out.gradients = nullptr;
+    if (!layout.scalars) c.out.scalars = nullptr;
+    if (c.out.cells64) c.out.cells32 = nullptr;
+  }
+
+  /// Pass 4 on every row of cells: points and triangles into c.out, at c.point_offset and
+  /// c.tri_offset plus the first ids of pass 3. Writes nothing but the output.
+  void generate_cells() {
+    sliced_for(0, cell_rows, row_grain(c.nx),
+               [this](std::int64_t b, std::int64_t e) { pass4_generate(c, b, e); });
+  }
+
+  /// Passes 1 to 3 for one contour value: returns its point and triangle totals, and leaves the
+  /// per-row first ids in c.point_base and c.tri_base.
+  std::pair<std::int64_t, std::int64_t> count(double value, contour_stats& st) {
+    set_threshold<T>(c, value);
+    auto t0 = clock::now();
+    // Pass 1: classify x-edges.
+    st.rows_skipped += classify();
+    st.seconds_classify += seconds_since(t0);
+    report(1);
+    t0 = clock::now();
+    // Pass 2: count y- and z-crossings and triangles per row of cells.
+    count_cells();
+    // Pass 3: prefix sums (the allocation follows once every value is counted).
+    const auto totals = prefix_sums();
     st.seconds_count += seconds_since(t0);
     report(1);
-    return {points, tris};
+    return totals;
   }
 
   void generate(contour_stats& st) {
     const auto t0 = clock::now();
-    sliced_for(0, cell_rows, row_grain(c.nx),
-               [this](std::int64_t b, std::int64_t e) { pass4_generate(c, b, e); });
+    // Pass 4: generate points and triangles.
+    generate_cells();
     st.seconds_generate += seconds_since(t0);
     report(2);
   }
@@ -186,61 +299,14 @@ contour_stats run_typed(const volume_view& v, const contour_options& opt, mesh_s
   const auto t_start = clock::now();
   contour_stats st;
   fe3d_driver<T> d;
-  fe3d_context<T>& c = d.c;
-  c.s = static_cast<const T*>(v.data) + v.component;
-  c.nx = v.dims[0];
-  c.ny = v.dims[1];
-  c.nz = v.dims[2];
-  const auto inc = v.effective_increments();
-  for (int a = 0; a < 3; ++a) c.inc[a] = inc[a];
-  c.geo = make_geometry(v);
-  if (opt.ranges) {
-    c.ranges = static_cast<const T*>(opt.ranges->data());
-    c.range_stride = 2 + 2 * ((c.nx + 63) / 64);
-  }
-  d.rows = c.ny * c.nz;
-  d.cell_rows = (c.ny - 1) * (c.nz - 1);
-
-  mesh_layout layout;
-  layout.vertices_per_cell = 3;
-  layout.normals = opt.compute_normals;
-  layout.gradients = opt.compute_gradients;
-  layout.scalars = opt.compute_scalars;
-  layout.scalars_type = v.type;
-  for (const point_array_view& a : opt.interpolate) {
-    layout.attributes.push_back({a.name,
-                                 a.type == scalar_type::float64 ? scalar_type::float64
-                                                                : scalar_type::float32,
-                                 a.components});
-    attribute_binding b{};
-    b.data = a.data;
-    b.components = a.components;
-    if (a.increments[0] == 0 && a.increments[1] == 0 && a.increments[2] == 0)
-      b.inc = {a.components, a.components * c.nx, a.components * c.nx * c.ny};
-    else
-      b.inc = a.increments;
-    b.interpolate = visit_scalar_type(a.type, [](auto tag) -> attribute_fn {
-      return &interpolate_attribute<typename decltype(tag)::type>;
-    });
-    c.attributes.push_back(b);
-  }
+  mesh_layout layout = d.bind_input(v, opt);
 
   auto t0 = clock::now();
-  c.row_words = (c.nx + 63) / 64 + 1;
-  check_scratch(ws, d.rows, c.row_words, opt.memory_limit);
-  ws.inside_bits.resize(static_cast<std::size_t>(c.row_words * d.rows));
-  ws.rows.resize(static_cast<std::size_t>(d.rows));
-  ws.point_base.resize(static_cast<std::size_t>(d.rows));
-  ws.tri_base.resize(static_cast<std::size_t>(d.rows));
-  c.inside_bits = ws.inside_bits.data();
-  c.rows = ws.rows.data();
-  c.point_base = ws.point_base.data();
-  c.tri_base = ws.tri_base.data();
+  d.bind_scratch(ws);
   st.seconds_allocate += seconds_since(t0);
 
   // Count every value first, so that the sink allocates once.
   const std::size_t nv = opt.values.size();
-  d.opt = &opt;
   d.total = 2.0 * double(nv) + 2.0 * double(nv - 1) + 2.0 * double(nv);
   std::vector<std::int64_t> value_points(nv), value_tris(nv);
   for (std::size_t n = 0; n < nv; ++n) {
@@ -253,32 +319,18 @@ contour_stats run_typed(const volume_view& v, const contour_options& opt, mesh_s
   layout.points = st.points;
   layout.cells = st.cells;
 
-  check_memory(output_bytes(layout), opt.memory_limit,
-               "the output (" + std::to_string(layout.points) + " points, " +
-                   std::to_string(layout.cells) + " cells)");
   t0 = clock::now();
-  c.out = sink.allocate(layout);
-  if (st.points > 0 &&
-      (!c.out.points || (layout.normals && !c.out.normals) ||
-       (layout.gradients && !c.out.gradients) || (layout.scalars && !c.out.scalars) ||
-       c.out.attributes.size() < layout.attributes.size() || (!c.out.cells32 && !c.out.cells64)))
-    throw error("fleet: mesh sink returned incomplete buffers");
+  d.allocate_output(sink, layout);
   if (st.points == 0) {  // nothing to generate
     if (opt.progress) opt.progress(1.0);
     st.seconds_total = seconds_since(t_start);
     return st;
   }
-  if (!c.out.cells64 && st.points > std::numeric_limits<std::int32_t>::max())
-    throw error("fleet: " + std::to_string(st.points) +
-                " points need 64-bit connectivity, but the sink gave 32-bit ids");
-  if (!layout.normals) c.out.normals = nullptr;
-  if (!layout.gradients) c.out.gradients = nullptr;
-  if (!layout.scalars) c.out.scalars = nullptr;
-  if (c.out.cells64) c.out.cells32 = nullptr;
   st.seconds_allocate += seconds_since(t0);
 
   // Every value's ids start at a known offset, so the values can be generated in any order: the
   // last one first, while the scratch still holds its counts; the others are counted again.
+  fe3d_context<T>& c = d.c;
   std::vector<std::int64_t> first_point(nv, 0), first_tri(nv, 0);
   for (std::size_t n = 1; n < nv; ++n) {
     first_point[n] = first_point[n - 1] + value_points[n - 1];

@@ -7,3 +7,4 @@
 #define FLEET_FE_AVX2 1
 #include "flying_edges/fe3d_driver_impl.h"
 #include "flying_edges/fe2d_driver_impl.h"
+#include "flying_edges/fe_pass_bench_impl.h"  // the passes alone, for the per-pass benchmarks

@@ -10,3 +10,4 @@
 #define FLEET_FE_AVX2 0
 #include "flying_edges/fe3d_driver_impl.h"
 #include "flying_edges/fe2d_driver_impl.h"
+#include "flying_edges/fe_pass_bench_impl.h"  // the passes alone, for the per-pass benchmarks

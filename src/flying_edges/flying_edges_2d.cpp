@@ -6,6 +6,7 @@
 #include <limits>
 #include <string>
 
+#include "flying_edges/fe_pass_bench.h"
 #include "flying_edges/isa.h"
 #include "flying_edges/workspace_impl.h"
 
@@ -54,6 +55,19 @@ contour_stats flying_edges_2d(const volume_view& image, const contour_2d_options
     return detail::avx2::run_2d(image, normal, options, sink, ws);
 #endif
   return detail::generic::run_2d(image, normal, options, sink, ws);
+}
+
+// Beside flying_edges_2d() so that the passes alone get the same checks and the same copy.
+std::unique_ptr<detail::fe_passes> detail::make_fe2d_passes(const volume_view& image,
+                                                            const contour_2d_options& options,
+                                                            mesh_sink& sink) {
+  const int normal = check_image(image, options);
+  if (options.values.size() != 1)
+    throw error("fleet: the passes run alone take exactly one contour value");
+#if FLEET_HAVE_AVX2_PATH
+  if (selected_isa() == isa::avx2) return avx2::make_fe2d_passes(image, normal, options, sink);
+#endif
+  return generic::make_fe2d_passes(image, normal, options, sink);
 }
 
 }  // namespace fleet

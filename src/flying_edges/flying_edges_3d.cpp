@@ -9,6 +9,7 @@
 #include <string>
 
 #include "fleet/flying_edges.h"
+#include "flying_edges/fe_pass_bench.h"
 #include "flying_edges/isa.h"
 #include "flying_edges/workspace_impl.h"
 
@@ -76,6 +77,18 @@ isa selected_isa() noexcept {
 }
 
 void set_isa(isa i) noexcept { isa_override() = i; }
+
+// Beside flying_edges_3d() so that the passes alone get the same checks and the same copy.
+std::unique_ptr<fe_passes> make_fe3d_passes(const volume_view& volume,
+                                            const contour_options& options, mesh_sink& sink) {
+  check_options(volume, options);
+  if (options.values.size() != 1)
+    throw error("fleet: the passes run alone take exactly one contour value");
+#if FLEET_HAVE_AVX2_PATH
+  if (selected_isa() == isa::avx2) return avx2::make_fe3d_passes(volume, options, sink);
+#endif
+  return generic::make_fe3d_passes(volume, options, sink);
+}
 
 }  // namespace detail
 
