@@ -36,6 +36,9 @@ fleet_add_benchmark(bench_smp SOURCES bench_smp.cpp)
 #   bench_compare.cpp       Fleet vs vtkFlyingEdges3D / OpenVDB on the same volumes
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_flying_edges.cpp)
   fleet_add_benchmark(bench_flying_edges SOURCES bench_flying_edges.cpp LIBS fleet::data_gen)
+  # Each pass alone goes through the core's internal entry point for it
+  # (src/flying_edges/fe_pass_bench.h), which fleet::core builds but does not install.
+  target_include_directories(bench_flying_edges PRIVATE ${PROJECT_SOURCE_DIR}/src)
 endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_compare.cpp)
   fleet_add_benchmark(bench_compare SOURCES bench_compare.cpp)
