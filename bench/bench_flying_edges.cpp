@@ -330,9 +330,11 @@ public:
       row& rw = rows_[key];
       rw.image = image;
       const bool normals = p.args["normals"] == "1";
-      if (p.family == "BM_FlyingEdges3D" || p.family == "BM_FlyingEdges2D")
+      if (p.family == "BM_FlyingEdges3D" || p.family == "BM_FlyingEdges2D") {
         rw.whole[normals] = ms;
-      else
+        const auto it = r.counters.find(image ? "segments" : "triangles");
+        if (it != r.counters.end()) rw.cells = it->second.value;
+      } else
         store(rw, p.family.substr(8), normals, ms);
     }
   }
@@ -344,9 +346,9 @@ public:
     out << "\nPasses run alone against the whole call (ms; medians where repeated). "
            "sum = pass 1 + 2 + 3 + 4; ratio = sum / whole.\n";
     char line[256];
-    std::snprintf(line, sizeof line, "%-4s %-14s %7s %7s | %8s %8s %8s %8s | %8s %8s %6s\n", "core",
-                  "volume", "threads", "normals", "pass 1", "pass 2", "pass 3", "pass 4", "sum",
-                  "whole", "ratio");
+    std::snprintf(line, sizeof line, "%-4s %-14s %7s %7s %10s | %8s %8s %8s %8s | %8s %8s %6s\n",
+                  "core", "volume", "threads", "normals", "cells", "pass 1", "pass 2", "pass 3",
+                  "pass 4", "sum", "whole", "ratio");
     out << line;
     for (const std::string& k : order_) {
       const row& rw = rows_.at(k);
@@ -357,10 +359,10 @@ public:
         const double sum = rw.pass[0] + rw.pass[1] + rw.pass[2] + p4;
         const double whole = rw.whole[normals];
         std::snprintf(line, sizeof line,
-                      "%-4s %-14s %7s %7s | %8.3f %8.3f %8.3f %8.3f | %8.3f %8.3f %6.2f\n",
+                      "%-4s %-14s %7s %7s %10.0f | %8.3f %8.3f %8.3f %8.3f | %8.3f %8.3f %6.2f\n",
                       rw.image ? "2D" : "3D", volume.c_str(), threads.c_str(),
-                      rw.image ? "-" : (normals ? "on" : "off"), rw.pass[0], rw.pass[1], rw.pass[2],
-                      p4, sum, whole, whole > 0 ? sum / whole : 0.0);
+                      rw.image ? "-" : (normals ? "on" : "off"), rw.cells, rw.pass[0], rw.pass[1],
+                      rw.pass[2], p4, sum, whole, whole > 0 ? sum / whole : 0.0);
         out << line;
       }
     }
@@ -372,6 +374,7 @@ private:
     bool image = false;
     double pass[5] = {0, 0, 0, 0, 0};  // passes 1-3, pass 4 normals off, pass 4 normals on
     double whole[2] = {0, 0};          // normals off, on
+    double cells = 0;                  // triangles (segments) of the whole call
   };
 
   static void store(row& rw, const std::string& pass, bool normals, double ms) {
