@@ -4,8 +4,10 @@
 Runs `mpirun -np R fleet-mpi FILE --value V --threads T --decompose D --stats S -q` for every
 combination, REPS times each (the median run by total time is kept), and prints a Markdown
 table: total wall time, the slowest rank's read and contour times, cells and MiB read per rank.
-Ranks beyond the cores are oversubscribed, with OpenMPI told to yield when idle (its ranks
-otherwise spin in collectives and steal the cores the others compute on).
+Ranks are not bound to cores (OpenMPI binds each to one core by default, which would leave a
+rank's SMP threads one core); ranks beyond the cores are oversubscribed, with OpenMPI told to
+yield when idle (its ranks otherwise spin in collectives and steal the cores the others compute
+on).
 
   python3 bench/mpi_scaling.py --fleet-mpi build/release/src/mpi/fleet-mpi --input g.raw \
       --value 0 --configs 1x1,1x2,2x1,2x2,4x1 --reps 3
@@ -38,7 +40,8 @@ def main():
             runs = []
             for _ in range(args.reps):
                 with tempfile.NamedTemporaryFile(suffix=".json") as st:
-                    cmd = ["mpirun", "--oversubscribe", "--mca", "mpi_yield_when_idle", "1",
+                    cmd = ["mpirun", "--oversubscribe", "--bind-to", "none",
+                           "--mca", "mpi_yield_when_idle", "1",
                            "-np", str(ranks), args.fleet_mpi, args.input, "--value", args.value,
                            "--threads", str(threads), "--decompose", how, "--stats", st.name,
                            "-q"]
