@@ -104,8 +104,11 @@ public:
   row_minmax() = default;
   /// Reads every sample of @p volume once, in parallel on the current SMP backend. The view is
   /// kept (not its samples): the samples must not change while this object is used with them.
-  /// @throw fleet::error for an invalid view (volume_view::validate()); std::bad_alloc.
-  explicit row_minmax(const volume_view& volume);
+  /// @p memory_limit is the most bytes the ranges may take (bytes() after construction), 0 (the
+  /// default) meaning what the machine has available, as contour_options::memory_limit.
+  /// @throw fleet::error for an invalid view (volume_view::validate()), or, before anything is
+  ///        allocated, for ranges larger than the limit; std::bad_alloc.
+  explicit row_minmax(const volume_view& volume, std::uint64_t memory_limit = 0);
   /// True when @p volume is the view this was computed for (same data, type, component, dims
   /// and increments).
   bool matches(const volume_view& volume) const noexcept;

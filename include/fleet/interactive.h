@@ -80,9 +80,11 @@ enum class downsample_mode {
 class volume_pyramid {
 public:
   /// Keeps @p volume (the view, not a copy of its samples: they must outlive the pyramid and
-  /// not change). Builds nothing yet.
+  /// not change). Builds nothing yet. @p memory_limit is the most bytes one level may take
+  /// (checked by level() before it allocates the level), 0 (the default) meaning what the
+  /// machine has available when the level is built, as contour_options::memory_limit.
   /// @throw fleet::error for an invalid view.
-  explicit volume_pyramid(const volume_view& volume);
+  explicit volume_pyramid(const volume_view& volume, std::uint64_t memory_limit = 0);
   ~volume_pyramid();
   volume_pyramid(const volume_pyramid&) = delete;
   volume_pyramid& operator=(const volume_pyramid&) = delete;
@@ -90,8 +92,10 @@ public:
   /// The full-resolution view given to the constructor.
   const volume_view& full() const noexcept { return full_; }
   /// The averaged level for @p rate ({1, 1, 1}: full()); built on the first call for that rate.
+  /// A level holds one float32 (float64 for a float64 volume) per averaged sample.
   /// @throw fleet::error if a factor is < 1 or averaged_dims() has an axis < 2 (nothing to
-  ///        contour); std::bad_alloc.
+  ///        contour), or, before anything is allocated, if the level would take more than the
+  ///        memory limit; std::bad_alloc.
   volume_view level(sample_rate rate);
   /// Bytes held by the built levels.
   std::size_t bytes() const;
@@ -99,6 +103,7 @@ public:
 private:
   struct stored_level;
   volume_view full_;
+  std::uint64_t memory_limit_ = 0;
   mutable std::mutex mutex_;
   std::vector<std::unique_ptr<stored_level>> levels_;
 };
@@ -125,6 +130,11 @@ struct interactive_options {
   /// Per-row min/max metadata on every level (computed once per level), so that pass 1 skips
   /// rows that cannot hold the surface.
   bool skip_rows = true;
+  /// Most bytes each of the session's allocations may take: an averaged pyramid level
+  /// (volume_pyramid), a level's row metadata (row_minmax), and each extraction's output and
+  /// scratch (contour_options::memory_limit). 0 (the default): what the machine has available
+  /// at the time. A larger allocation is refused with fleet::error before it is made.
+  std::uint64_t memory_limit = 0;
 };
 
 /// One surface delivered by a progressive_contour.
@@ -161,7 +171,8 @@ public:
   /// Computes the row metadata (and, in averaged mode, the pyramid levels) the session needs: a
   /// read of the volume per level. The samples must outlive the session and not change.
   /// @throw fleet::error for an invalid view, a dimension < 2, or a preview factor < 1 or one
-  ///        that leaves an axis with fewer than 2 samples.
+  ///        that leaves an axis with fewer than 2 samples; for a level or its row metadata
+  ///        beyond options.memory_limit.
   explicit progressive_contour(const volume_view& volume, interactive_options options = {});
   ~progressive_contour();
   progressive_contour(const progressive_contour&) = delete;

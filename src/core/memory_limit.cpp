@@ -68,13 +68,14 @@ std::uint64_t effective_memory_limit(std::uint64_t limit) noexcept {
   return limit != 0 ? limit : available_memory_bytes();
 }
 
-void check_memory(std::uint64_t bytes, std::uint64_t limit, const std::string& what) {
+void check_memory(std::uint64_t bytes, std::uint64_t limit, const std::string& what,
+                  const char* setting) {
   const std::uint64_t allowed = effective_memory_limit(limit);
   if (bytes <= allowed) return;
   throw error("fleet: " + what + " would need " + gib(bytes) + ", more than the " +
               (limit != 0 ? "memory limit of " + gib(allowed)
                           : gib(allowed) + " this machine has available") +
-              " (contour_options::memory_limit sets the limit)");
+              (setting ? std::string(" (") + setting + " sets the limit)" : std::string()));
 }
 
 }  // namespace fleet::detail

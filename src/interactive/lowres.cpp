@@ -4,6 +4,7 @@
 #include <string>
 #include <type_traits>
 
+#include "core/memory_limit.h"
 #include "core/scalar_dispatch.h"
 #include "fleet/interactive.h"
 #include "fleet/smp.h"
@@ -111,7 +112,10 @@ void average_blocks(const volume_view& v, sample_rate rate, const std::array<std
 
 }  // namespace
 
-volume_pyramid::volume_pyramid(const volume_view& volume) : full_(volume) { volume.validate(); }
+volume_pyramid::volume_pyramid(const volume_view& volume, std::uint64_t memory_limit)
+    : full_(volume), memory_limit_(memory_limit) {
+  volume.validate();
+}
 volume_pyramid::~volume_pyramid() = default;
 
 volume_view volume_pyramid::level(sample_rate rate) {
@@ -128,8 +132,13 @@ volume_view volume_pyramid::level(sample_rate rate) {
   auto l = std::make_unique<stored_level>();
   l->rate = rate;
   const bool dbl = full_.type == scalar_type::float64;
-  const std::size_t n = static_cast<std::size_t>(d[0] * d[1] * d[2]);
-  l->samples.resize(n * (dbl ? sizeof(double) : sizeof(float)));
+  const std::uint64_t n = detail::saturating_mul(detail::saturating_mul(std::uint64_t(d[0]), std::uint64_t(d[1])),
+                                                 std::uint64_t(d[2]));
+  const std::uint64_t bytes = detail::saturating_mul(n, dbl ? sizeof(double) : sizeof(float));
+  detail::check_memory(bytes, memory_limit_, "averaged pyramid level " + std::to_string(rate[0]) + "x" +
+                                                 std::to_string(rate[1]) + "x" + std::to_string(rate[2]),
+                       "the pyramid's memory limit (interactive_options::memory_limit)");
+  l->samples.resize(static_cast<std::size_t>(bytes));
   detail::visit_scalar_type(full_.type, [&](auto tag) {
     using T = typename decltype(tag)::type;
     if (dbl)

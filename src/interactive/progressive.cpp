@@ -19,6 +19,18 @@ double seconds_between(clock::time_point a, clock::time_point b) {
 /// The geometric mean factor: triangles scale with its square (a surface), samples with its cube.
 double mean_factor(sample_rate r) { return std::cbrt(double(r[0]) * r[1] * r[2]); }
 
+/// What every extraction of a session asks for: one value, the session's arrays and its memory
+/// limit (the row ranges and the cancellation flag are set per call).
+contour_options extraction_options(const interactive_options& opt, double value) {
+  contour_options o;
+  o.values = {value};
+  o.compute_normals = opt.compute_normals;
+  o.compute_gradients = opt.compute_gradients;
+  o.compute_scalars = opt.compute_scalars;
+  o.memory_limit = opt.memory_limit;
+  return o;
+}
+
 }  // namespace
 
 /// One resolution of the volume, with its metadata and the scratch of the immediate extraction.
@@ -74,7 +86,8 @@ progressive_contour::progressive_contour(const volume_view& volume, interactive_
       throw error("fleet: progressive_contour needs at least 2 samples along every axis");
   if (!(opt_.frame_budget >= 0.0) || !std::isfinite(opt_.frame_budget))
     throw error("fleet: frame_budget must be a finite number of seconds >= 0");
-  if (opt_.mode == downsample_mode::averaged) pyramid_ = std::make_unique<volume_pyramid>(volume);
+  if (opt_.mode == downsample_mode::averaged)
+    pyramid_ = std::make_unique<volume_pyramid>(volume, opt_.memory_limit);
   preview_pool_ = std::make_shared<mesh_pool>();
   full_pool_ = std::make_shared<mesh_pool>();
   full_level_ = &level_for({1, 1, 1});
@@ -114,7 +127,7 @@ progressive_contour::level& progressive_contour::level_for(sample_rate rate) {
     if (l->view.dims[a] < 2)
       throw error("fleet: sample rate " + std::to_string(rate[a]) + " leaves axis " +
                   std::to_string(a) + " with fewer than 2 samples");
-  if (opt_.skip_rows) l->ranges = row_minmax(l->view);
+  if (opt_.skip_rows) l->ranges = row_minmax(l->view, opt_.memory_limit);
   l->samples = l->view.sample_count();
   levels_.push_back(std::move(l));
   return *levels_.back();
@@ -149,11 +162,7 @@ void progressive_contour::calibrate(double value) {
     if (l->rate[0] == l->rate[1] && l->rate[1] == l->rate[2]) order.push_back(l.get());
   std::sort(order.begin(), order.end(),
             [](const level* x, const level* y) { return x->samples < y->samples; });
-  contour_options o;
-  o.values = {value};
-  o.compute_normals = opt_.compute_normals;
-  o.compute_gradients = opt_.compute_gradients;
-  o.compute_scalars = opt_.compute_scalars;
+  contour_options o = extraction_options(opt_, value);
   auto time_level = [&](level& l, contour_stats& best) {
     o.ranges = opt_.skip_rows ? &l.ranges : nullptr;
     auto mesh = preview_pool_->take();
@@ -242,11 +251,7 @@ interactive_result progressive_contour::request(double value) {
     l = &level_for(opt_.preview_rate);
   }
   res.rate = l->rate;
-  contour_options o;
-  o.values = {value};
-  o.compute_normals = opt_.compute_normals;
-  o.compute_gradients = opt_.compute_gradients;
-  o.compute_scalars = opt_.compute_scalars;
+  contour_options o = extraction_options(opt_, value);
   o.ranges = opt_.skip_rows ? &l->ranges : nullptr;
   auto mesh = preview_pool_->take();
   try {
@@ -285,11 +290,7 @@ void progressive_contour::worker_main() {
       j = std::move(pending_);
       running_ = j;
     }
-    contour_options o;
-    o.values = {j->value};
-    o.compute_normals = opt_.compute_normals;
-    o.compute_gradients = opt_.compute_gradients;
-    o.compute_scalars = opt_.compute_scalars;
+    contour_options o = extraction_options(opt_, j->value);
     o.ranges = opt_.skip_rows ? &full.ranges : nullptr;
     o.cancel = &j->cancel;
     auto mesh = full_pool_->take();

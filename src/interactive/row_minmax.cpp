@@ -5,6 +5,7 @@
 #include <limits>
 #include <type_traits>
 
+#include "core/memory_limit.h"
 #include "core/scalar_dispatch.h"
 #include "fleet/flying_edges.h"
 #include "fleet/smp.h"
@@ -72,13 +73,16 @@ void compute_ranges(const volume_view& v, T* out) {
 
 }  // namespace
 
-row_minmax::row_minmax(const volume_view& volume) : view_(volume) {
+row_minmax::row_minmax(const volume_view& volume, std::uint64_t memory_limit) : view_(volume) {
   volume.validate();
-  rows_ = volume.dims[1] * volume.dims[2];
+  const std::int64_t rows = volume.dims[1] * volume.dims[2];
   const std::int64_t stride = 2 + 2 * ((volume.dims[0] + 63) / 64);
-  const std::size_t bytes =
-      static_cast<std::size_t>(rows_ * stride) * scalar_type_size(volume.type);
-  ranges_.resize(bytes);
+  // Saturating: a view validate() accepts can still ask for more than 2^64 bytes here.
+  const std::uint64_t bytes = detail::saturating_mul(
+      detail::saturating_mul(std::uint64_t(rows), std::uint64_t(stride)), scalar_type_size(volume.type));
+  detail::check_memory(bytes, memory_limit, "the row min/max metadata", "the row_minmax memory limit");
+  rows_ = rows;
+  ranges_.resize(static_cast<std::size_t>(bytes));
   detail::visit_scalar_type(volume.type, [&](auto tag) {
     using T = typename decltype(tag)::type;
     compute_ranges<T>(volume, reinterpret_cast<T*>(ranges_.data()));

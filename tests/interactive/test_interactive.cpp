@@ -230,6 +230,70 @@ TEST(VolumePyramid, EqualsExtractionOfAveragedVolume) {
   }
 }
 
+/// Runs @p f, which must throw a fleet::error whose message holds @p a and @p b.
+template <class F>
+void expect_error_mentioning(F f, const char* a, const char* b) {
+  try {
+    f();
+    ADD_FAILURE() << "no error";
+  } catch (const fleet::error& e) {
+    EXPECT_NE(std::string(e.what()).find(a), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(b), std::string::npos) << e.what();
+  }
+}
+
+/// A view of 2^50 float samples whose rows all alias @p one sample's row: never read, since the
+/// memory checks come first (a read past the one float is what AddressSanitizer would report).
+volume_view huge_view(const float* one) {
+  volume_view v;
+  v.data = one;
+  v.dims = {std::int64_t(1) << 20, std::int64_t(1) << 20, std::int64_t(1) << 10};
+  v.increments = {1, 0, 0};
+  return v;
+}
+
+TEST(VolumePyramid, LevelBeyondTheMemoryLimitIsRefusedBeforeAllocating) {
+  for (auto type : {scalar_type::float32, scalar_type::float64, scalar_type::int16}) {
+    SCOPED_TRACE(fleet::scalar_type_name(type));
+    const dg::volume v = field(dg::field_kind::gyroid, {43, 40, 37}, type);
+    // The documented size, counted here: floor(n / k) samples per axis, one float32 each
+    // (float64 for a float64 volume).
+    const std::uint64_t bytes = std::uint64_t(43 / 2) * (40 / 2) * (37 / 2) *
+                                (type == scalar_type::float64 ? 8 : 4);
+    fleet::volume_pyramid refused(v.view(), bytes - 1);
+    expect_error_mentioning([&] { refused.level({2, 2, 2}); }, "memory limit", "pyramid level");
+    EXPECT_EQ(0u, refused.bytes());
+    fleet::volume_pyramid exact(v.view(), bytes);
+    const volume_view lv = exact.level({2, 2, 2});
+    EXPECT_EQ(bytes, exact.bytes());
+    // The same level as without a limit.
+    fleet::volume_pyramid unlimited(v.view());
+    const volume_view uv = unlimited.level({2, 2, 2});
+    EXPECT_EQ(0, std::memcmp(uv.data, lv.data, bytes));
+  }
+  // Limit 0: what the machine has, which 2^47 averaged samples exceed.
+  const float one = 0.0f;
+  fleet::volume_pyramid huge(huge_view(&one));
+  expect_error_mentioning([&] { huge.level({2, 2, 2}); }, "pyramid level", "available");
+}
+
+TEST(RowMinmax, BeyondTheMemoryLimitIsRefusedBeforeAllocating) {
+  for (auto type : {scalar_type::float32, scalar_type::int16}) {
+    SCOPED_TRACE(fleet::scalar_type_name(type));
+    const dg::volume v = field(dg::field_kind::sphere, {130, 7, 5}, type);
+    // The documented size, counted here: per row 2 values plus 2 per 64-sample segment (3 of
+    // them for 130 samples), 35 rows, of the volume's type.
+    const std::uint64_t bytes = 35 * (2 + 2 * 3) * (type == scalar_type::int16 ? 2 : 4);
+    expect_error_mentioning([&] { fleet::row_minmax r(v.view(), bytes - 1); }, "memory limit",
+                            "row min/max");
+    const fleet::row_minmax exact(v.view(), bytes);
+    EXPECT_EQ(bytes, exact.bytes());
+    EXPECT_TRUE(exact.matches(v.view()));
+  }
+  const float one = 0.0f;
+  expect_error_mentioning([&] { fleet::row_minmax r(huge_view(&one)); }, "row min/max", "available");
+}
+
 TEST(RowMinmax, SkippingGivesIdenticalOutput) {
   for (auto type : {scalar_type::float32, scalar_type::float64, scalar_type::int16,
                     scalar_type::uint8}) {
@@ -519,6 +583,32 @@ TEST(FrameBudget, PicksTheFinestFactorThatFits) {
     const auto [rm, tm] = s.choose_rate(0.5 * (t8 + t1), 0.0);
     EXPECT_LE(tm, 0.5 * (t8 + t1));
     EXPECT_NE((sample_rate{1, 1, 1}), rm);
+  }
+}
+
+TEST(Progressive, HonoursTheMemoryLimit) {
+  const dg::volume v = field(dg::field_kind::sphere, {32, 32, 32});
+  const double iso = iso_of(dg::field_kind::sphere, v);
+  for (auto mode : {fleet::downsample_mode::strided, fleet::downsample_mode::averaged}) {
+    fleet::interactive_options o = preview({4, 4, 4});
+    o.mode = mode;
+    // The full level's row metadata alone: 32 * 32 rows of (2 + 2) floats = 16 KiB.
+    o.memory_limit = 32 * 32 * 4 * 4 - 1;
+    expect_error_mentioning([&] { fleet::progressive_contour s(v.view(), o); }, "memory limit",
+                            "row min/max");
+    // Room for the metadata and levels but not for the full surface: the preview comes, the
+    // full-resolution extraction is refused (its output or scratch), rethrown by wait().
+    o.memory_limit = 32 * 32 * 4 * 4;
+    fleet::progressive_contour s(v.view(), o);
+    ASSERT_TRUE(s.request(iso).mesh);
+    expect_error_mentioning([&] { s.wait(60.0); }, "memory limit", "would need");
+    // The control: without a limit the same request gives its full surface.
+    o.memory_limit = 0;
+    fleet::progressive_contour unlimited(v.view(), o);
+    unlimited.request(iso);
+    const auto full = unlimited.wait(60.0);
+    ASSERT_TRUE(full.has_value());
+    EXPECT_GT(full->mesh->cell_count(), 0);
   }
 }
 
