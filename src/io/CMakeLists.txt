@@ -5,7 +5,7 @@ target_include_directories(fleet_io PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(fleet_io PUBLIC fleet::core PRIVATE fleet_build_flags)
 if(FLEET_HAVE_VTK AND FLEET_HAVE_OPENVDB)
   # Volume readers (fleet info, fleet contour) and writers (fleet gen); the VTK mesh formats.
-  target_sources(fleet_io PRIVATE volume_writer.cpp volume_reader.cpp)
+  target_sources(fleet_io PRIVATE volume_writer.cpp volume_reader.cpp vdb_check.cpp)
   # zlib: the NIfTI header check reads .nii.gz headers itself.
   find_package(ZLIB REQUIRED)
   target_link_libraries(fleet_io PRIVATE fleet::vtk VTK::IOXML VTK::IOImage VTK::IOLegacy

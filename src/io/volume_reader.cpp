@@ -34,7 +34,9 @@
 
 #include <zlib.h>
 
+#include "core/memory_limit.h"
 #include "core/scalar_dispatch.h"
+#include "io/vdb_check.h"
 #include "vtk/image_view.h"
 
 namespace fleet::io {
@@ -821,8 +823,20 @@ volume dense_from_grid(const std::string& path, const GridT& grid) {
   if (!grid.transform().isLinear())
     fail(path, "grid '" + grid.getName() + "' has a non-linear (frustum) transform");
   const openvdb::Coord d = box.dim();
-  auto data = std::make_shared<std::vector<T>>(std::size_t(d.x()) * std::size_t(d.y()) *
-                                               std::size_t(d.z()));
+  // Active tiles can span far more voxels than the file holds (one root tile: 4096^3): the dense
+  // copy must fit before it is made. The dims of an int32 box are at most 2^32 each.
+  const std::uint64_t count = fleet::detail::saturating_mul(
+      fleet::detail::saturating_mul(std::uint64_t(std::uint32_t(d.x())), std::uint64_t(std::uint32_t(d.y()))),
+      std::uint64_t(std::uint32_t(d.z())));
+  try {
+    fleet::detail::check_memory(fleet::detail::saturating_mul(count, sizeof(T)), 0,
+                         "the dense copy of grid '" + grid.getName() + "' (" + std::to_string(d.x()) + "x" +
+                             std::to_string(d.y()) + "x" + std::to_string(d.z()) + " voxels)",
+                         nullptr);
+  } catch (const error& e) {
+    fail(path, std::string(e.what()).substr(std::strlen("fleet: ")));
+  }
+  auto data = std::make_shared<std::vector<T>>(static_cast<std::size_t>(count));
   openvdb::tools::Dense<T, openvdb::tools::LayoutXYZ> dense(box, data->data());
   openvdb::tools::copyToDense(grid, dense);
   volume out;
@@ -851,6 +865,9 @@ volume dense_from_grid(const std::string& path, const GridT& grid) {
 
 volume read_vdb(const std::string& path, const read_options& opt) {
   openvdb::initialize();
+  // OpenVDB 10 trusts the lengths and counts in the file (see io/vdb_check.h): Fleet walks them
+  // first, so that a corrupt file is refused instead of running for minutes through gigabytes.
+  detail::check_vdb_file(path);
   try {
     openvdb::io::File file(path);
     file.open(false);  // no delayed loading: a truncated file fails here or in readGrid
@@ -950,7 +967,7 @@ volume read_volume(const std::string& path, const read_options& opt) {
 std::array<double, 2> value_range(const volume_view& v) {
   const auto inc = v.effective_increments();
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  detail::visit_scalar_type(v.type, [&](auto tag) {
+  fleet::detail::visit_scalar_type(v.type, [&](auto tag) {
     using T = typename decltype(tag)::type;
     const T* base = static_cast<const T*>(v.data) + v.component;
     for (std::int64_t k = 0; k < v.dims[2]; ++k)

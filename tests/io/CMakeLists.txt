@@ -7,7 +7,9 @@ endif()
 # writers read back; every bad input gives a fleet::error.
 if(TARGET fleet_io AND FLEET_HAVE_OPENVDB AND FLEET_HAVE_VTK)
   fleet_add_test(test_volume_reader SOURCES test_volume_reader.cpp
+    ${PROJECT_SOURCE_DIR}/tests/support/dicom_slice.cpp
     LIBS fleet_io fleet::data_gen VTK::IOXML VTK::IOImage VTK::IOLegacy OpenVDB::openvdb)
+  target_include_directories(test_volume_reader PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 endif()
 # Mesh writers, read back with VTK's readers (glTF parsed in the test).
 if(TARGET fleet_io AND FLEET_HAVE_VTK)

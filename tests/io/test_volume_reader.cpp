@@ -19,15 +19,18 @@
 
 #include <unistd.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 #include "fleet/data_gen.h"
 #include "io/volume_reader.h"
 #include "io/volume_writer.h"
+#include "support/dicom_slice.h"
 
 namespace {
 
@@ -362,89 +365,121 @@ TEST(VolumeReader, OpenVdbFloatAndDoubleGridsActiveBoxAndTransform) {
   fs::remove_all(d);
 }
 
-// A DICOM series written here, byte by byte (explicit VR little endian, the minimal set of
-// elements an image needs): VTK has no DICOM writer, and none is installed.
-class dicom_writer {
-public:
-  void str(std::uint16_t g, std::uint16_t e, const char* vr, std::string v, char pad = ' ') {
-    if (v.size() % 2) v += pad;
-    tag(g, e, vr);
-    u16(std::uint16_t(v.size()));
-    out_ += v;
-  }
-  void us(std::uint16_t g, std::uint16_t e, std::uint16_t v) {
-    tag(g, e, "US");
-    u16(2);
-    u16(v);
-  }
-  void ul(std::uint16_t g, std::uint16_t e, std::uint32_t v) {
-    tag(g, e, "UL");
-    u16(4);
-    u32(v);
-  }
-  void ow(std::uint16_t g, std::uint16_t e, const void* data, std::uint32_t bytes) {
-    tag(g, e, "OW");
-    u16(0);
-    u32(bytes);
-    out_.append(static_cast<const char*>(data), bytes);
-  }
-  std::string take() { return std::move(out_); }
+/// The bytes of @p f.
+std::string file_bytes(const fs::path& f) {
+  std::ifstream in(f, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
 
-private:
-  void tag(std::uint16_t g, std::uint16_t e, const char* vr) {
-    u16(g);
-    u16(e);
-    out_.append(vr, 2);
+/// Expects read_volume() on @p bytes (written as a .vdb) to throw a fleet::error that mentions
+/// @p words, and to do so at once: OpenVDB 10 itself spends minutes on some of these files.
+void expect_vdb_refused(const fs::path& dir, const std::string& name, const std::string& bytes,
+                        const std::string& words) {
+  const fs::path f = dir / (name + ".vdb");
+  std::ofstream(f, std::ios::binary) << bytes;
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    read_volume(f.string());
+    ADD_FAILURE() << name << ": no error";
+  } catch (const fleet::error& e) {
+    EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << name << ": " << e.what();
   }
-  void u16(std::uint16_t v) { out_.append(reinterpret_cast<const char*>(&v), 2); }
-  void u32(std::uint32_t v) { out_.append(reinterpret_cast<const char*>(&v), 4); }
-  std::string out_;
-};
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0) << name;
+}
+
+template <class T>
+void put(std::string& s, std::size_t at, T v) {
+  std::memcpy(s.data() + at, &v, sizeof v);
+}
+
+TEST(VolumeReader, CorruptVdbIsRefusedBeforeOpenVdbReadsIt) {
+  FLEET_SKIP_OPENVDB_UNDER_TSAN();
+  const fs::path d = fresh_dir("vdb_corrupt");
+  fleet::io::write_volume((d / "g.vdb").string(), make(fleet::scalar_type::float32).view());
+  const std::string good = file_bytes(d / "g.vdb");
+  ASSERT_NO_THROW(read_volume((d / "g.vdb").string()));
+  // The layout, from OpenVDB's file format: magic (8), file version (4), library version (8),
+  // grid-offsets flag (1), UUID (36), file metadata count (4, Fleet writes none), grid count (4),
+  // then the first descriptor: name, type, parent (32-bit length + bytes each), three offsets.
+  ASSERT_EQ(0, good.compare(0, 4, "\x20\x42\x44\x56", 4));
+  const std::size_t grid_count = 8 + 4 + 8 + 1 + 36 + 4;
+  ASSERT_EQ(good.substr(grid_count + 8, 7), "density");
+  std::string s = good;
+  s[1] = 'X';
+  expect_vdb_refused(d, "magic", s, "magic");
+  s = good;
+  put<std::uint32_t>(s, 8, 300);
+  expect_vdb_refused(d, "version", s, "file version 300");
+  s = good;
+  put<std::uint32_t>(s, 12, 0);
+  expect_vdb_refused(d, "library", s, "library version 0");
+  s = good;
+  s[20] = 0;
+  expect_vdb_refused(d, "no_offsets", s, "without grid offsets");
+  s = good;
+  s[30] = 'g';
+  expect_vdb_refused(d, "uuid", s, "UUID");
+  s = good;
+  put<std::uint32_t>(s, grid_count - 4, 1000000);
+  expect_vdb_refused(d, "file_metadata", s, "metadata entries");
+  s = good;
+  put<std::int32_t>(s, grid_count, 1 << 30);
+  expect_vdb_refused(d, "grid_count", s, "grid count");
+  s = good;
+  put<std::uint32_t>(s, grid_count + 4, 1u << 31);  // the grid name's length
+  expect_vdb_refused(d, "grid_name", s, "name in grid descriptor 0");
+  // Offsets: the end past the file, and the block before the grid.
+  const std::size_t offsets = grid_count + 4 + (4 + 7) + (4 + 16) + 4;
+  ASSERT_EQ(good.substr(offsets - 4 - 16, 16), "Tree_float_5_4_3");
+  s = good;
+  put<std::int64_t>(s, offsets + 16, std::int64_t(good.size()) + 1);
+  expect_vdb_refused(d, "end_offset", s, "offsets");
+  s = good;
+  put<std::int64_t>(s, offsets + 8, 10);
+  expect_vdb_refused(d, "block_offset", s, "offsets");
+  expect_vdb_refused(d, "truncated", good.substr(0, good.size() - 100), "offsets");
+  // The bit flip fuzzing found (fuzz/regressions/fuzz_read_vdb/openvdb-hang-*): the 4 of the
+  // grid metadata name "name" made 0x14, so that its type name's length comes from the text
+  // after it (1.9 GB). OpenVDB 10 then allocates string after string of that size.
+  const std::size_t meta = good.find(std::string("\x04\0\0\0name", 8));
+  ASSERT_NE(meta, std::string::npos);
+  s = good;
+  s[meta] = 0x14;
+  expect_vdb_refused(d, "name_length", s, "bytes long");
+  // A metadata value of a fixed-size type with another size: OpenVDB reads the type's size and
+  // the rest out of step.
+  const std::size_t bbox = good.find("file_bbox_max");
+  ASSERT_NE(bbox, std::string::npos);
+  s = good;
+  put<std::uint32_t>(s, bbox + 13 + 4 + 5, 13);  // vec3i: 12 bytes
+  expect_vdb_refused(d, "fixed_size", s, "its type has 12");
+  // The root's tile and child counts, after the transform (the map type's name, then its
+  // doubles), the buffer count and the background value.
+  std::size_t map = std::string::npos, map_bytes = 0;
+  for (const auto& [name, bytes] : {std::pair<std::string, std::size_t>{"UniformScaleTranslateMap", 144},
+                                    {"ScaleTranslateMap", 144}, {"UniformScaleMap", 120},
+                                    {"ScaleMap", 120}, {"TranslationMap", 24}, {"AffineMap", 128}})
+    if (map == std::string::npos && (map = good.find(name)) != std::string::npos) map_bytes = name.size() + bytes;
+  ASSERT_NE(map, std::string::npos);
+  const std::size_t tiles = map + map_bytes + 4 + 4;
+  s = good;
+  put<std::uint32_t>(s, tiles, 0x7fffffff);
+  expect_vdb_refused(d, "root_tiles", s, "tiles");
+  s = good;
+  put<std::uint32_t>(s, tiles + 4, 100000);
+  expect_vdb_refused(d, "root_children", s, "children");
+  // The first internal node's value chunk (after its two 4096-byte masks and a metadata
+  // byte): a size of 2^40 bytes, which OpenVDB would allocate before reading.
+  s = good;
+  put<std::int64_t>(s, tiles + 8 + 12 + 8192 + 1, std::int64_t(1) << 40);
+  expect_vdb_refused(d, "chunk_size", s, "compressed chunk");
+  fs::remove_all(d);
+}
 
 /// Writes slice k of @p ref (int16) as one DICOM file of a series in @p dir.
 void write_dicom_slice(const fs::path& dir, const fleet::data_gen::volume& ref, int k) {
-  const fleet::volume_view v = ref.view();
-  const int cols = int(v.dims[0]), rows = int(v.dims[1]);
-  const auto* samples = static_cast<const std::int16_t*>(v.data) + std::size_t(k) * cols * rows;
-  const std::string syntax = "1.2.840.10008.1.2.1";  // explicit VR little endian
-  const std::string sop_class = "1.2.840.10008.5.1.4.1.1.2";  // CT image storage
-  const std::string instance = "1.2.3.4.5." + std::to_string(k + 1);
-  dicom_writer meta;
-  meta.str(0x0002, 0x0002, "UI", sop_class, '\0');
-  meta.str(0x0002, 0x0003, "UI", instance, '\0');
-  meta.str(0x0002, 0x0010, "UI", syntax, '\0');
-  const std::string meta_body = meta.take();
-  dicom_writer head;
-  head.ul(0x0002, 0x0000, std::uint32_t(meta_body.size()));
-  dicom_writer ds;
-  ds.str(0x0008, 0x0016, "UI", sop_class, '\0');
-  ds.str(0x0008, 0x0018, "UI", instance, '\0');
-  ds.str(0x0008, 0x0060, "CS", "CT");
-  char buf[128];
-  std::snprintf(buf, sizeof buf, "%g", v.spacing[2]);
-  ds.str(0x0018, 0x0050, "DS", buf);
-  ds.str(0x0020, 0x000d, "UI", "1.2.3.4", '\0');
-  ds.str(0x0020, 0x000e, "UI", "1.2.3.4.5", '\0');
-  ds.str(0x0020, 0x0013, "IS", std::to_string(k + 1));
-  std::snprintf(buf, sizeof buf, "%g\\%g\\%g", v.origin[0], v.origin[1], v.origin[2] + k * v.spacing[2]);
-  ds.str(0x0020, 0x0032, "DS", buf);
-  ds.str(0x0020, 0x0037, "DS", "1\\0\\0\\0\\1\\0");
-  std::snprintf(buf, sizeof buf, "%g", v.origin[2] + k * v.spacing[2]);
-  ds.str(0x0020, 0x1041, "DS", buf);
-  ds.us(0x0028, 0x0002, 1);
-  ds.str(0x0028, 0x0004, "CS", "MONOCHROME2");
-  ds.us(0x0028, 0x0010, std::uint16_t(rows));
-  ds.us(0x0028, 0x0011, std::uint16_t(cols));
-  std::snprintf(buf, sizeof buf, "%g\\%g", v.spacing[1], v.spacing[0]);  // row spacing, column spacing
-  ds.str(0x0028, 0x0030, "DS", buf);
-  ds.us(0x0028, 0x0100, 16);
-  ds.us(0x0028, 0x0101, 16);
-  ds.us(0x0028, 0x0102, 15);
-  ds.us(0x0028, 0x0103, 1);
-  ds.ow(0x7fe0, 0x0010, samples, std::uint32_t(cols * rows * 2));
   std::ofstream f(dir / ("slice" + std::to_string(100 + k) + ".dcm"), std::ios::binary);
-  const std::string preamble(128, '\0');
-  f << preamble << "DICM" << head.take() << meta_body << ds.take();
+  f << fleet::test::dicom_slice(ref.view(), k);
 }
 
 TEST(VolumeReader, DicomSeriesDirectory) {
