@@ -9,7 +9,7 @@ if(FLEET_HAVE_VTK AND FLEET_HAVE_OPENVDB)
   # zlib: the NIfTI header check reads .nii.gz headers itself.
   find_package(ZLIB REQUIRED)
   target_link_libraries(fleet_io PRIVATE fleet::vtk VTK::IOXML VTK::IOImage VTK::IOLegacy
-    VTK::CommonDataModel OpenVDB::openvdb ZLIB::ZLIB)
+    VTK::CommonDataModel VTK::DICOMParser OpenVDB::openvdb ZLIB::ZLIB)
   target_compile_definitions(fleet_io PUBLIC FLEET_HAVE_VOLUME_WRITERS=1 FLEET_HAVE_VOLUME_READERS=1)
 endif()
 if(FLEET_HAVE_VTK)

@@ -1,5 +1,7 @@
 #include "io/volume_reader.h"
 
+#include <DICOMAppHelper.h>
+#include <DICOMParser.h>
 #include <vtkAlgorithm.h>
 #include <vtkDICOMImageReader.h>
 #include <vtkDataArray.h>
@@ -28,8 +30,10 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <mutex>
+#include <optional>
 #include <sstream>
 
 #include <zlib.h>
@@ -207,6 +211,95 @@ void check_vti_complete(const std::string& path) {
     fail(path, "truncated: the file does not end with </VTKFile>");
 }
 
+/// The bytes that the base64 text at @p p (up to @p end) encodes, as far as @p n bytes.
+std::string base64_prefix(const std::string& s, std::size_t p, std::size_t n) {
+  static const std::string kDigits = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  std::uint32_t acc = 0;
+  int bits = 0;
+  for (; p < s.size() && out.size() < n; ++p) {
+    const auto d = kDigits.find(s[p]);
+    if (std::isspace(static_cast<unsigned char>(s[p]))) continue;
+    if (d == std::string::npos) break;  // '=' or the end of the text
+    acc = (acc << 6) | std::uint32_t(d);
+    bits += 6;
+    if (bits >= 8) {
+      bits -= 8;
+      out += char((acc >> bits) & 0xff);
+    }
+  }
+  return out;
+}
+
+/// vtkXMLDataParser 9.1 sizes its block tables and buffers by the compression header of each
+/// compressed array (block count, block size, last block size, then a compressed size per
+/// block) before reading any of it: a block count or size from a corrupt file makes it allocate
+/// gigabytes (fuzz/fuzz_read_vti: minutes, then out of memory). So each array's header is read
+/// here first, appended (raw or base64) or inline (base64): the block table must fit in the file
+/// and the uncompressed bytes it describes in the memory available.
+void check_vti_compression_headers(const std::string& path) {
+  std::error_code ec;
+  const std::uint64_t size = fs::file_size(path, ec);
+  std::string text;
+  {
+    std::ifstream f(path, std::ios::binary);
+    text.assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+  }
+  const std::size_t xml_end = std::min(text.find("<AppendedData"), text.size());
+  const std::size_t root = text.find("<VTKFile");
+  if (root == std::string::npos || text.find("compressor=", root) > text.find('>', root)) return;
+  const std::string root_tag = text.substr(root, text.find('>', root) - root);
+  const std::uint64_t word = root_tag.find("header_type=\"UInt64\"") != std::string::npos ? 8 : 4;
+  std::size_t data = std::string::npos;
+  bool appended_base64 = false;
+  if (xml_end < text.size()) {
+    const std::size_t tag_end = text.find('>', xml_end);
+    appended_base64 = text.substr(xml_end, tag_end - xml_end).find("base64") != std::string::npos;
+    data = text.find('_', tag_end);
+  }
+  auto attribute = [](const std::string& tag, const std::string& name) -> std::string {
+    const std::size_t a = tag.find(" " + name + "=\"");
+    if (a == std::string::npos) return "";
+    const std::size_t b = a + name.size() + 3;
+    return tag.substr(b, tag.find('"', b) - b);
+  };
+  for (std::size_t at = text.find("<DataArray"); at < xml_end; at = text.find("<DataArray", at + 1)) {
+    const std::size_t close = text.find('>', at);
+    if (close == std::string::npos) return;
+    const std::string tag = text.substr(at, close - at);
+    const std::string format = attribute(tag, "format"), name = attribute(tag, "Name");
+    std::string header;
+    std::uint64_t left = 0;
+    const double scale = format == "binary" || appended_base64 ? 4.0 / 3.0 : 1.0;
+    if (format == "binary") {
+      header = base64_prefix(text, close + 1, 3 * word);
+      left = text.size() - close;
+    } else if (format == "appended" && data != std::string::npos) {
+      const std::uint64_t off = std::strtoull(attribute(tag, "offset").c_str(), nullptr, 10);
+      if (off >= size - data - 1) fail(path, "corrupt .vti: array '" + name + "' starts past the end of the file");
+      const std::size_t p = data + 1 + std::size_t(off);
+      header = appended_base64 ? base64_prefix(text, p, 3 * word) : text.substr(p, 3 * word);
+      left = size - p;
+    } else {
+      continue;  // ASCII
+    }
+    if (header.size() < 3 * word) fail(path, "corrupt .vti: array '" + name + "' has no complete compression header");
+    std::uint64_t h[3] = {0, 0, 0};
+    for (int n = 0; n < 3; ++n) std::memcpy(&h[n], header.data() + n * word, word);  // little-endian
+    // The block table: 3 + blocks words.
+    if (h[0] > (left / scale) / word || (3 + h[0]) * word * scale > double(left))
+      fail(path, "corrupt .vti: array '" + name + "' claims " + std::to_string(h[0]) + " compressed blocks, more than the file holds");
+    const std::uint64_t bytes =
+        h[0] == 0 ? 0 : fleet::detail::saturating_mul(h[0] - 1, h[1]) + std::min<std::uint64_t>(h[2] ? h[2] : h[1], h[1]);
+    if (h[2] > h[1]) fail(path, "corrupt .vti: array '" + name + "' has a last block larger than its blocks");
+    try {
+      fleet::detail::check_memory(std::max(bytes, h[1]), 0, "array '" + name + "'", nullptr);
+    } catch (const error& e) {
+      fail(path, "corrupt .vti: " + std::string(e.what()).substr(std::strlen("fleet: ")));
+    }
+  }
+}
+
 /// vtkDataReader reads a binary legacy file cut inside its samples without a word. The samples
 /// of the array named @p name start after its SCALARS line and the LOOKUP_TABLE line below it.
 void check_legacy_complete(const std::string& path, const std::string& name, std::uint64_t bytes) {
@@ -256,6 +349,7 @@ volume read_vti(const std::string& path, const read_options& opt) {
     capture_vtk_output capture;
     if (!r->CanReadFile(path.c_str())) fail(path, "not a VTK XML image data (.vti) file");
   }
+  check_vti_compression_headers(path);
   r->SetFileName(path.c_str());
   update_reader(path, r);
   volume out = volume_from_image(path, r->GetOutput(), opt, input_format::vti);
@@ -591,12 +685,51 @@ volume read_nifti(const std::string& path, const read_options& opt) {
   return out;
 }
 
+/// vtkDICOMImageReader 9.1 sizes the image by the first slice's header and then copies every
+/// slice's pixel data with the first slice's byte count: a slice with less pixel data makes it
+/// read past that slice's buffer (a heap overflow, found by fuzz/fuzz_read_dicom), one with more
+/// write past the image. So each DICOM file of the directory is read here first, with the same
+/// parser the reader uses (DICOMParser and DICOMAppHelper), and must hold exactly width x height
+/// x components x bits-allocated / 8 bytes of pixel data, with the same dims and sample layout as
+/// the others.
+void check_dicom_slices(const std::string& path, const std::vector<fs::path>& files) {
+  std::optional<std::array<long long, 4>> layout;  // width, height, components, bits
+  for (const auto& f : files) {
+    DICOMParser parser;
+    if (!parser.OpenFile(f.string())) continue;
+    if (!parser.IsDICOMFile()) continue;  // the reader leaves such files out too
+    DICOMAppHelper helper;
+    helper.RegisterCallbacks(&parser);
+    helper.RegisterPixelDataCallback(&parser);
+    parser.ReadHeader();
+    void* data = nullptr;
+    DICOMParser::VRTypes type{};
+    unsigned long bytes = 0;
+    helper.GetImageData(data, type, bytes);
+    const std::array<long long, 4> l{helper.GetWidth(), helper.GetHeight(), helper.GetNumberOfComponents(),
+                                     helper.GetBitsAllocated()};
+    const std::string name = f.filename().string();
+    if (l[0] < 1 || l[1] < 1 || l[2] < 1 || (l[3] != 8 && l[3] != 16 && l[3] != 32))
+      fail(path, "DICOM file '" + name + "': " + std::to_string(l[0]) + "x" + std::to_string(l[1]) +
+                     " pixels of " + std::to_string(l[2]) + " component(s), " + std::to_string(l[3]) +
+                     " bits allocated (Fleet reads 8, 16 or 32 bits)");
+    if (layout && *layout != l)
+      fail(path, "DICOM file '" + name + "' has another image size or sample layout than the series' others");
+    layout = l;
+    const unsigned long long due = static_cast<unsigned long long>(l[0] * l[1] * l[2]) * (l[3] / 8);
+    if (!data || bytes != due)
+      fail(path, "DICOM file '" + name + "' holds " + std::to_string(bytes) + " bytes of pixel data, its header asks for " +
+                     std::to_string(due));
+  }
+}
+
 volume read_dicom(const std::string& path, const read_options& opt) {
   std::error_code ec;
-  bool any = false;
+  std::vector<fs::path> files;
   for (const auto& entry : fs::directory_iterator(path, ec))
-    if (entry.is_regular_file()) any = true;
-  if (ec || !any) fail(path, "the directory holds no files (a DICOM series is read from a directory)");
+    if (entry.is_regular_file()) files.push_back(entry.path());
+  if (ec || files.empty()) fail(path, "the directory holds no files (a DICOM series is read from a directory)");
+  check_dicom_slices(path, files);
   vtkNew<vtkDICOMImageReader> r;
   r->SetDirectoryName(path.c_str());
   update_reader(path, r);
