@@ -336,10 +336,16 @@ void check_nrrd_complete(const std::string& path, std::uint64_t bytes) {
                    std::to_string(size > end + 2 ? size - end - 2 : 0));
 }
 
-/// Runs @p reader with VTK's messages captured; any error it printed becomes an exception.
+/// Runs @p reader with VTK's messages captured; any error it printed, and any exception that
+/// escapes it (VTK's bundled parsers throw std::logic_error on some corrupt files), becomes a
+/// fleet::error.
 void update_reader(const std::string& path, vtkAlgorithm* reader) {
   capture_vtk_output capture;
-  reader->Update();
+  try {
+    reader->Update();
+  } catch (const std::exception& e) {
+    fail(path, std::string("the reader failed: ") + e.what());
+  }
   if (capture.had_error()) fail(path, capture.first_error());
 }
 
@@ -692,16 +698,26 @@ volume read_nifti(const std::string& path, const read_options& opt) {
 /// parser the reader uses (DICOMParser and DICOMAppHelper), and must hold exactly width x height
 /// x components x bits-allocated / 8 bytes of pixel data, with the same dims and sample layout as
 /// the others.
+/// DICOMParser::ReadHeader() on @p f. DICOMAppHelper 9.1's callbacks make a std::string of a
+/// value without looking at its length: an empty or unreadable one (a null pointer) throws
+/// std::logic_error out of the parser (found by fuzz/fuzz_read_dicom), which becomes a fleet::error.
+void read_dicom_header(const std::string& path, const fs::path& f, DICOMParser& parser) {
+  try {
+    parser.ReadHeader();
+  } catch (const std::exception& e) {
+    fail(path, "DICOM file '" + f.filename().string() + "': " + e.what());
+  }
+}
+
 void check_dicom_slices(const std::string& path, const std::vector<fs::path>& files) {
   std::optional<std::array<long long, 4>> layout;  // width, height, components, bits
   for (const auto& f : files) {
     DICOMParser parser;
-    if (!parser.OpenFile(f.string())) continue;
-    if (!parser.IsDICOMFile()) continue;  // the reader leaves such files out too
+    if (!parser.OpenFile(f.string()) || !parser.IsDICOMFile()) continue;  // the reader skips them too
     DICOMAppHelper helper;
     helper.RegisterCallbacks(&parser);
     helper.RegisterPixelDataCallback(&parser);
-    parser.ReadHeader();
+    read_dicom_header(path, f, parser);
     void* data = nullptr;
     DICOMParser::VRTypes type{};
     unsigned long bytes = 0;
