@@ -430,12 +430,60 @@ bool check_metaimage_size(const std::string& path, std::uint64_t expected) {
   return rotated;
 }
 
+/// VTK 9.1's MetaIO sizes its buffers from the header before reading: a compressed file whose
+/// CompressedDataSize it cannot read makes it ask for 2^63 bytes (found by fuzz/fuzz_read_mha),
+/// and DimSize, ElementNumberOfChannels and ElementType set the image's allocation. So the
+/// header (text lines up to ElementDataFile, within 1 MiB) is read here first: a compressed file
+/// needs a CompressedDataSize of at least 1 byte, and the image must fit in the memory available.
+void check_metaimage_header(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::string line;
+  std::uint64_t header = 0, samples = 1, channels = 1, type_bytes = 1, compressed_size = 0;
+  bool compressed = false;
+  while (std::getline(f, line) && header < (1u << 20)) {
+    header += line.size() + 1;
+    const auto eq = line.find('=');
+    if (eq == std::string::npos) continue;
+    std::istringstream key_in(line.substr(0, eq)), value_in(line.substr(eq + 1));
+    std::string key, value;
+    key_in >> key;
+    value_in >> value;
+    if (key == "CompressedData") compressed = value == "True" || value == "true";
+    if (key == "CompressedDataSize") compressed_size = std::strtoull(value.c_str(), nullptr, 10);
+    if (key == "ElementNumberOfChannels") channels = std::max<std::uint64_t>(1, std::strtoull(value.c_str(), nullptr, 10));
+    if (key == "ElementType") {
+      static const std::pair<const char*, std::uint64_t> kTypes[] = {
+          {"MET_DOUBLE", 8}, {"MET_LONG_LONG", 8}, {"MET_ULONG_LONG", 8}, {"MET_LONG", 8}, {"MET_ULONG", 8},
+          {"MET_FLOAT", 4},  {"MET_INT", 4},       {"MET_UINT", 4},        {"MET_SHORT", 2}, {"MET_USHORT", 2}};
+      for (const auto& [name, bytes] : kTypes)
+        if (value == name) type_bytes = bytes;
+    }
+    if (key == "DimSize") {
+      std::istringstream dims(line.substr(eq + 1));
+      samples = 1;
+      for (double d; dims >> d;)
+        samples = fleet::detail::saturating_mul(samples, d >= 1 && d < 1e18 ? std::uint64_t(d) : ~0ull);
+    }
+    if (key == "ElementDataFile") break;
+  }
+  if (compressed && compressed_size == 0)
+    fail(path, "corrupt MetaImage header: CompressedData without a CompressedDataSize");
+  try {
+    fleet::detail::check_memory(
+        fleet::detail::saturating_mul(fleet::detail::saturating_mul(samples, channels), type_bytes), 0,
+        "the image its header describes", nullptr);
+  } catch (const error& e) {
+    fail(path, "corrupt MetaImage header: " + std::string(e.what()).substr(std::strlen("fleet: ")));
+  }
+}
+
 volume read_metaimage(const std::string& path, const read_options& opt) {
   vtkNew<vtkMetaImageReader> r;
   {
     capture_vtk_output capture;
     if (!r->CanReadFile(path.c_str())) fail(path, "not a MetaImage (.mha/.mhd) file");
   }
+  check_metaimage_header(path);
   r->SetFileName(path.c_str());
   update_reader(path, r);
   volume out = volume_from_image(path, r->GetOutput(), opt, input_format::metaimage);
@@ -617,11 +665,11 @@ void check_nifti_header(const std::string& path) {
       fail(path, "corrupt NIfTI-1 header: no \"n+1\" magic (a single-file .nii must have it)");
     const int nd = i16(40, swap1);
     if (nd < 1 || nd > 7) fail(path, "corrupt NIfTI-1 header: " + std::to_string(nd) + " dimensions");
-    std::uint64_t count = 1;
+    std::uint64_t count = 1;  // saturating: seven dimensions of 32767 overflow 64 bits
     for (int d = 1; d <= nd; ++d) {
       const int n = i16(40 + 2 * d, swap1);
       if (n < 1) fail(path, "corrupt NIfTI-1 header: dimension " + std::to_string(d) + " is " + std::to_string(n));
-      count *= static_cast<std::uint64_t>(n);
+      count = fleet::detail::saturating_mul(count, static_cast<std::uint64_t>(n));
     }
     const int datatype = i16(70, swap1), bitpix = i16(72, swap1);
     static const std::pair<int, int> kTypes[] = {{2, 8},    {4, 16},   {8, 32},   {16, 32},
@@ -637,12 +685,14 @@ void check_nifti_header(const std::string& path) {
     if (swap1) bits = __builtin_bswap32(bits);
     float vox;
     std::memcpy(&vox, &bits, 4);
-    if (!std::isfinite(vox) || vox < 352.0f)
+    // Also bounded above: converting a float beyond 2^64 to an integer is undefined.
+    if (!std::isfinite(vox) || vox < 352.0f || vox > 0x1p62f)
       fail(path, "corrupt NIfTI-1 header: vox_offset " + std::to_string(vox));
     if (!ends_with(path, ".gz") && !ends_with(path, ".GZ")) {
       std::error_code ec;
       const std::uint64_t size = fs::file_size(path, ec);
-      const std::uint64_t need = static_cast<std::uint64_t>(vox) + count * static_cast<std::uint64_t>(bitpix) / 8;
+      const std::uint64_t need =
+          static_cast<std::uint64_t>(vox) + fleet::detail::saturating_mul(count, static_cast<std::uint64_t>(bitpix)) / 8;
       if (!ec && size < need)
         fail(path, "truncated: the header asks for " + std::to_string(need) + " bytes, the file has " +
                        std::to_string(size));
@@ -709,15 +759,58 @@ void read_dicom_header(const std::string& path, const fs::path& f, DICOMParser& 
   }
 }
 
+/// DICOMAppHelper whose callbacks first look at the value: 9.1's own read a number or a string
+/// from it without looking at its length, and the parser passes a null pointer for an empty or
+/// unreadable value (a SIGSEGV in HeightCallback, found by fuzz/fuzz_read_dicom). The callbacks
+/// are virtual, and RegisterCallbacks() binds them by member pointer, so these overrides run.
+class checked_dicom_helper : public DICOMAppHelper {
+public:
+  /// The first element whose value was missing, as (group, element).
+  std::optional<std::pair<unsigned, unsigned>> missing;
+
+#define FLEET_CHECKED_CALLBACK(name)                                                          \
+  void name(DICOMParser* p, doublebyte g, doublebyte e, DICOMParser::VRTypes t, unsigned char* v, \
+            quadbyte l) override {                                                            \
+    if (!v || l <= 0) {                                                                       \
+      if (!missing) missing = std::pair<unsigned, unsigned>(g, e);                            \
+      return;                                                                                 \
+    }                                                                                         \
+    DICOMAppHelper::name(p, g, e, t, v, l);                                                   \
+  }
+  FLEET_CHECKED_CALLBACK(RescaleSlopeCallback)
+  FLEET_CHECKED_CALLBACK(ArrayCallback)
+  FLEET_CHECKED_CALLBACK(SliceNumberCallback)
+  FLEET_CHECKED_CALLBACK(SliceLocationCallback)
+  FLEET_CHECKED_CALLBACK(ImagePositionPatientCallback)
+  FLEET_CHECKED_CALLBACK(ImageOrientationPatientCallback)
+  FLEET_CHECKED_CALLBACK(SeriesUIDCallback)
+  FLEET_CHECKED_CALLBACK(TransferSyntaxCallback)
+  FLEET_CHECKED_CALLBACK(BitsAllocatedCallback)
+  FLEET_CHECKED_CALLBACK(ToggleSwapBytesCallback)
+  FLEET_CHECKED_CALLBACK(PixelSpacingCallback)
+  FLEET_CHECKED_CALLBACK(HeightCallback)
+  FLEET_CHECKED_CALLBACK(WidthCallback)
+  FLEET_CHECKED_CALLBACK(PixelRepresentationCallback)
+  FLEET_CHECKED_CALLBACK(PhotometricInterpretationCallback)
+  FLEET_CHECKED_CALLBACK(RescaleOffsetCallback)
+#undef FLEET_CHECKED_CALLBACK
+};
+
 void check_dicom_slices(const std::string& path, const std::vector<fs::path>& files) {
   std::optional<std::array<long long, 4>> layout;  // width, height, components, bits
   for (const auto& f : files) {
     DICOMParser parser;
     if (!parser.OpenFile(f.string()) || !parser.IsDICOMFile()) continue;  // the reader skips them too
-    DICOMAppHelper helper;
+    checked_dicom_helper helper;
     helper.RegisterCallbacks(&parser);
     helper.RegisterPixelDataCallback(&parser);
     read_dicom_header(path, f, parser);
+    if (helper.missing) {
+      char tag[16];
+      std::snprintf(tag, sizeof tag, "(%04x,%04x)", helper.missing->first, helper.missing->second);
+      fail(path, "DICOM file '" + f.filename().string() + "': element " + tag +
+                     " has no value (vtkDICOMImageReader 9.1 cannot read it then)");
+    }
     void* data = nullptr;
     DICOMParser::VRTypes type{};
     unsigned long bytes = 0;

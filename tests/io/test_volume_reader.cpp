@@ -482,6 +482,31 @@ void write_dicom_slice(const fs::path& dir, const fleet::data_gen::volume& ref, 
   f << fleet::test::dicom_slice(ref.view(), k);
 }
 
+TEST(VolumeReader, DicomSlicesOfAnotherSizeOrShortPixelDataAreRefused) {
+  // vtkDICOMImageReader 9.1 copies every slice with the first slice's byte count: a smaller
+  // slice would be read past its end (heap overflow), a larger one written past the image.
+  const fs::path d = fresh_dir("dicom_bad");
+  const auto ref = make();
+  fleet::data_gen::field_params p;
+  p.type = fleet::scalar_type::int16;
+  p.dims = {5, 4, 1};
+  const auto small = fleet::data_gen::make_field(p);
+  write_dicom_slice(d, small, 0);  // as slice100.dcm: renamed, then the series' slices
+  fs::rename(d / "slice100.dcm", d / "small.dcm");
+  write_dicom_slice(d, ref, 0);
+  write_dicom_slice(d, ref, 1);
+  EXPECT_THROW(read_volume(d.string()), fleet::error);
+  // The same with the larger slice first: the smaller one would be read past its end.
+  fs::rename(d / "small.dcm", d / "zz-small.dcm");
+  try {
+    read_volume(d.string());
+    ADD_FAILURE() << "no error";
+  } catch (const fleet::error& e) {
+    EXPECT_NE(std::string(e.what()).find("image size"), std::string::npos) << e.what();
+  }
+  fs::remove_all(d);
+}
+
 TEST(VolumeReader, DicomSeriesDirectory) {
   const fs::path d = fresh_dir("dicom");
   const auto ref = make();
