@@ -7,26 +7,27 @@ set(fleet_fuzz_support
   ${PROJECT_SOURCE_DIR}/tests/support/brute_force.cpp
   ${PROJECT_SOURCE_DIR}/tests/support/line_compare.cpp)
 
-# fleet_add_fuzz_target(<name> [LIBS <target>...])
+# fleet_add_fuzz_target(<name> [SOURCES <file>...] [LIBS <target>...])
 function(fleet_add_fuzz_target name)
-  cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "LIBS")
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "SOURCES;LIBS")
   if(FLEET_BUILD_TESTS)
-    add_executable(${name}_replay ${name}.cpp replay_main.cpp ${fleet_fuzz_support})
+    add_executable(${name}_replay ${name}.cpp replay_main.cpp ${arg_SOURCES} ${fleet_fuzz_support})
     target_include_directories(${name}_replay PRIVATE ${PROJECT_SOURCE_DIR}/tests)
     target_link_libraries(${name}_replay PRIVATE fleet::core fleet_build_flags ${arg_LIBS})
     file(MAKE_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
     add_test(NAME Fuzz.${name}.CorpusAndRegressions
       COMMAND ${name}_replay ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name}
               ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
-    # A regression that hangs again must fail, not stall the suite.
-    set_tests_properties(Fuzz.${name}.CorpusAndRegressions PROPERTIES TIMEOUT 300)
+    # A regression that hangs again must fail, not stall the suite. A replay takes seconds
+    # (under the sanitizers too); the limit leaves room for a loaded 2-core machine.
+    set_tests_properties(Fuzz.${name}.CorpusAndRegressions PROPERTIES TIMEOUT 120)
     if(FLEET_TEST_ENVIRONMENT)
       set_tests_properties(Fuzz.${name}.CorpusAndRegressions PROPERTIES
         ENVIRONMENT "${FLEET_TEST_ENVIRONMENT}")
     endif()
   endif()
   if(FLEET_SANITIZER STREQUAL "fuzzer")
-    add_executable(${name} ${name}.cpp ${fleet_fuzz_support})
+    add_executable(${name} ${name}.cpp ${arg_SOURCES} ${fleet_fuzz_support})
     target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
     target_link_libraries(${name} PRIVATE fleet::core fleet_build_flags ${arg_LIBS})
     target_link_options(${name} PRIVATE -fsanitize=fuzzer)
@@ -34,7 +35,17 @@ function(fleet_add_fuzz_target name)
 endfunction()
 
 fleet_add_fuzz_target(fuzz_contour)
-# The readers exist with VTK and OpenVDB (src/io).
+# One target per volume reader (src/io), each with its own corpus and regressions; they share
+# read_harness.cpp. The readers exist with VTK and OpenVDB.
 if(TARGET fleet_io AND FLEET_HAVE_VTK AND FLEET_HAVE_OPENVDB)
-  fleet_add_fuzz_target(fuzz_read_volume LIBS fleet_io)
+  foreach(format vti vtk mha nrrd nifti raw dicom vdb)
+    fleet_add_fuzz_target(fuzz_read_${format} SOURCES read_harness.cpp LIBS fleet_io)
+  endforeach()
+  # The generator of the seeds that are not text (fuzz/corpus/fuzz_read_{dicom,vdb,nifti}).
+  if(FLEET_BUILD_TESTS)
+    add_executable(fuzz_make_seeds make_seeds.cpp read_harness.cpp
+      ${PROJECT_SOURCE_DIR}/tests/support/dicom_slice.cpp)
+    target_include_directories(fuzz_make_seeds PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+    target_link_libraries(fuzz_make_seeds PRIVATE fleet_io fleet::data_gen fleet_build_flags)
+  endif()
 endif()

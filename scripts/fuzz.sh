@@ -3,13 +3,15 @@
 # fuzzer: coverage, address and undefined-behaviour instrumentation of Fleet's own code; VTK and
 # OpenVDB, which the readers call, are Debian's uninstrumented libraries) and runs each for a fixed
 # time on a scratch copy of its seed corpus (fuzz/corpus/<target>): fuzz_contour (the core against
-# brute force) and fuzz_read_volume (every volume reader on mutated files). A crash is copied into
+# brute force) and one target per volume reader, fuzz_read_<format> for vti, vtk, mha, nrrd,
+# nifti, raw, dicom and vdb (mutated files; fuzz/read_harness.h). A crash is copied into
 # fuzz/regressions/<target>/, which the test suite replays from then on, and the script fails.
 #
-#   bash scripts/fuzz.sh [SECONDS_PER_TARGET]   (default 60)
+#   bash scripts/fuzz.sh [SECONDS_PER_TARGET] [TARGET...]   (default 60, every target)
 #
 # With FLEET_FUZZ_SEED=N the runs are reproducible: a fixed seed and a fixed number of inputs per
-# target (fuzz_contour 20000, fuzz_read_volume 3000; SECONDS stays a time limit), so that CI tries
+# target (the runs table below, sized so that each target takes at most about 40 s on a loaded
+# 2-core machine and all of them about 5 minutes; SECONDS stays a time limit), so that CI tries
 # exactly the inputs a developer tried before pushing. Without it, each run explores anew.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -24,7 +26,13 @@ CC=clang CXX=clang++ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DFLEET_ENABLE_VTK=ON -DFLEET_ENABLE_OPENVDB=ON -DFLEET_ENABLE_RENDER=OFF -DFLEET_ENABLE_PYTHON=OFF \
   -DFLEET_ENABLE_OPENMP=OFF > "$build.log" 2>&1 ||
   { cat "$build.log"; exit 1; }
-targets=(fuzz_contour fuzz_read_volume)
+targets=(fuzz_contour fuzz_read_vti fuzz_read_vtk fuzz_read_mha fuzz_read_nrrd fuzz_read_nifti
+         fuzz_read_raw fuzz_read_dicom fuzz_read_vdb)
+[ "$#" -gt 1 ] && targets=("${@:2}")
+# Inputs per target under FLEET_FUZZ_SEED (measured: see README, "Fuzzing").
+declare -A runs=([fuzz_contour]=10000 [fuzz_read_vti]=8000 [fuzz_read_vtk]=8000
+                 [fuzz_read_mha]=8000 [fuzz_read_nrrd]=8000 [fuzz_read_nifti]=8000
+                 [fuzz_read_raw]=40000 [fuzz_read_dicom]=4000 [fuzz_read_vdb]=60000)
 cmake --build "$build" -j2 --target "${targets[@]}" >> "$build.log" 2>&1 || { tail -50 "$build.log"; exit 1; }
 
 status=0
@@ -37,14 +45,16 @@ for t in "${targets[@]}"; do
   # bundled MetaIO leaks a buffer on some corrupt .mha headers, and OpenVDB keeps a one-time
   # registry allocation; neither is Fleet's memory.
   leaks=1
-  [ "$t" = fuzz_read_volume ] && leaks=0
+  [[ "$t" == fuzz_read_* ]] && leaks=0
+  # A .vdb holds at least a 5-4-3 tree's node masks (about 10 KB); every other seed is < 2 KB.
+  max_len=4096
+  [ "$t" = fuzz_read_vdb ] && max_len=16384
   fixed=()
   if [ -n "${FLEET_FUZZ_SEED:-}" ]; then
-    runs=20000
-    [ "$t" = fuzz_read_volume ] && runs=3000
-    fixed=(-seed="$FLEET_FUZZ_SEED" -runs="$runs")
+    fixed=(-seed="$FLEET_FUZZ_SEED" -runs="${runs[$t]}")
   fi
-  if ! ASAN_OPTIONS="detect_leaks=$leaks" "$build/fuzz/$t" "${fixed[@]}" -detect_leaks="$leaks" -max_total_time="$seconds" -max_len=4096 -timeout=10 -rss_limit_mb=4096 \
+  start=$SECONDS
+  if ! ASAN_OPTIONS="detect_leaks=$leaks" "$build/fuzz/$t" "${fixed[@]}" -detect_leaks="$leaks" -max_total_time="$seconds" -max_len="$max_len" -timeout=10 -rss_limit_mb=4096 \
       -print_final_stats=1 -artifact_prefix="$work/artifacts/" "$work/corpus" 2> "$work/log"; then
     tail -40 "$work/log"
     for f in "$work/artifacts"/*; do
@@ -55,6 +65,7 @@ for t in "${targets[@]}"; do
     status=1
   else
     grep -E "stat::number_of_executed_units|stat::peak_rss_mb" "$work/log" || true
+    echo "fleet fuzz: $t took $((SECONDS - start)) s"
   fi
   rm -rf "$work"
 done

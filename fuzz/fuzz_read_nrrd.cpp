@@ -1,0 +1,11 @@
+// Fuzz target for reading a NRRD file (Fleet's header check, then vtkNrrdReader): the input is the
+// file, written as input.nrrd and read by fleet::io::read_volume() under the checks of
+// read_harness.h.
+#include <cstddef>
+#include <cstdint>
+
+#include "read_harness.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  return fleet::fuzz::fuzz_file(data, size, "input.nrrd");
+}

@@ -1,0 +1,68 @@
+#include "read_harness.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <fstream>
+
+#include "fleet/volume.h"
+#include "io/volume_reader.h"
+
+namespace fleet::fuzz {
+
+namespace {
+/// The folder, removed with everything in it when the process exits normally (libFuzzer's
+/// -runs and -max_total_time end that way; a crash leaves it for a look).
+struct scratch_folder {
+  std::filesystem::path path;
+  ~scratch_folder() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+};
+}  // namespace
+
+const std::filesystem::path& scratch() {
+  static const scratch_folder dir = [] {
+    char tmpl[] = "/tmp/fleet-fuzz-XXXXXX";
+    const char* d = ::mkdtemp(tmpl);
+    if (!d) std::abort();
+    return scratch_folder{std::filesystem::path(d)};
+  }();
+  return dir.path;
+}
+
+void write_file(const std::filesystem::path& path, std::string_view bytes) {
+  std::ofstream f(path, std::ios::binary | std::ios::trunc);
+  f.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+}
+
+two_parts split_input(const std::uint8_t* data, std::size_t size) {
+  if (size < 2) return {};
+  const std::size_t n =
+      std::min<std::size_t>(size - 2, std::size_t(data[0]) | (std::size_t(data[1]) << 8));
+  const char* p = reinterpret_cast<const char*>(data) + 2;
+  return {std::string_view(p, n), std::string_view(p + n, size - 2 - n)};
+}
+
+int read_and_check(const std::string& path) {
+  try {
+    const fleet::io::volume v = fleet::io::read_volume(path);
+    v.view.validate();  // a volume the reader returns must be one the core accepts
+    // Touch every value: a view that promises more samples than the reader allocated is a bug
+    // that AddressSanitizer reports here.
+    (void)fleet::io::value_range(v.view);
+  } catch (const fleet::error&) {
+    // a clear refusal: the expected outcome for most inputs
+  }
+  return 0;
+}
+
+int fuzz_file(const std::uint8_t* data, std::size_t size, const std::string& file_name) {
+  const std::filesystem::path file = scratch() / file_name;
+  write_file(file, std::string_view(reinterpret_cast<const char*>(data), size));
+  return read_and_check(file.string());
+}
+
+}  // namespace fleet::fuzz
