@@ -235,16 +235,14 @@ std::string base64_prefix(const std::string& s, std::size_t p, std::size_t n) {
 /// compressed array (block count, block size, last block size, then a compressed size per
 /// block) before reading any of it: a block count or size from a corrupt file makes it allocate
 /// gigabytes (fuzz/fuzz_read_vti: minutes, then out of memory). So each array's header is read
-/// here first, appended (raw or base64) or inline (base64): the block table must fit in the file
-/// and the uncompressed bytes it describes in the memory available.
+/// here first, appended (raw or base64) or inline (base64, within the first 64 MiB): the block
+/// table must fit in the file and the uncompressed bytes it describes in the memory available.
 void check_vti_compression_headers(const std::string& path) {
   std::error_code ec;
   const std::uint64_t size = fs::file_size(path, ec);
-  std::string text;
-  {
-    std::ifstream f(path, std::ios::binary);
-    text.assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
-  }
+  // The XML part and the start of the appended data: headers are read from here, and an
+  // appended array's header from the file at its offset (the samples are not read twice).
+  const std::string text = file_head(path, std::size_t(std::min<std::uint64_t>(size, 64u << 20)));
   const std::size_t xml_end = std::min(text.find("<AppendedData"), text.size());
   const std::size_t root = text.find("<VTKFile");
   if (root == std::string::npos || text.find("compressor=", root) > text.find('>', root)) return;
@@ -277,8 +275,13 @@ void check_vti_compression_headers(const std::string& path) {
     } else if (format == "appended" && data != std::string::npos) {
       const std::uint64_t off = std::strtoull(attribute(tag, "offset").c_str(), nullptr, 10);
       if (off >= size - data - 1) fail(path, "corrupt .vti: array '" + name + "' starts past the end of the file");
-      const std::size_t p = data + 1 + std::size_t(off);
-      header = appended_base64 ? base64_prefix(text, p, 3 * word) : text.substr(p, 3 * word);
+      const std::uint64_t p = data + 1 + off;
+      std::ifstream f(path, std::ios::binary);
+      f.seekg(std::streamoff(p));
+      std::string raw(std::size_t(4 * word), '\0');  // 3 words, base64 or not
+      f.read(raw.data(), std::streamsize(raw.size()));
+      raw.resize(std::size_t(f.gcount()));
+      header = appended_base64 ? base64_prefix(raw, 0, 3 * word) : raw.substr(0, 3 * word);
       left = size - p;
     } else {
       continue;  // ASCII
@@ -448,7 +451,8 @@ void check_metaimage_header(const std::string& path) {
     std::string key, value;
     key_in >> key;
     value_in >> value;
-    if (key == "CompressedData") compressed = value == "True" || value == "true";
+    // MetaIO takes any value starting with T (or t) as true.
+    if (key == "CompressedData") compressed = !value.empty() && (value[0] == 'T' || value[0] == 't');
     if (key == "CompressedDataSize") compressed_size = std::strtoull(value.c_str(), nullptr, 10);
     if (key == "ElementNumberOfChannels") channels = std::max<std::uint64_t>(1, std::strtoull(value.c_str(), nullptr, 10));
     if (key == "ElementType") {
