@@ -800,11 +800,36 @@ public:
 #undef FLEET_CHECKED_CALLBACK
 };
 
+/// DICOMParser 9.1 compares the transfer syntax (0002,0010) with strcmp() on the pointer it
+/// read, null when the value is empty or lies past the end of the file (a SIGSEGV, found by
+/// fuzz/fuzz_read_dicom). The file meta group after the "DICM" magic is explicit VR little endian
+/// by the standard: each of its elements must lie within the file and the transfer syntax must
+/// have a value.
+void check_dicom_meta(const std::string& path, const fs::path& f) {
+  const std::string h = file_head(f.string(), 1 << 16);
+  if (h.size() < 132 || h.compare(128, 4, "DICM") != 0) return;
+  std::error_code ec;
+  const std::uint64_t size = fs::file_size(f, ec);
+  auto u16 = [&](std::size_t at) { return std::uint16_t(std::uint8_t(h[at]) | std::uint8_t(h[at + 1]) << 8); };
+  for (std::size_t pos = 132; pos + 8 <= h.size() && u16(pos) == 0x0002;) {
+    const std::string vr = h.substr(pos + 4, 2);
+    const bool long_form = vr == "OB" || vr == "OW" || vr == "OF" || vr == "SQ" || vr == "UT" || vr == "UN";
+    if (long_form && pos + 12 > h.size()) break;
+    const std::uint64_t len = long_form ? std::uint64_t(u16(pos + 8)) | std::uint64_t(u16(pos + 10)) << 16 : u16(pos + 6);
+    const std::uint64_t header = long_form ? 12 : 8;
+    if (pos + header + len > size || (u16(pos + 2) == 0x0010 && len == 0))
+      fail(path, "DICOM file '" + f.filename().string() + "': its meta element (0002," +
+                     std::to_string(u16(pos + 2)) + ") is empty or runs past the end of the file");
+    pos += std::size_t(header + len);
+  }
+}
+
 void check_dicom_slices(const std::string& path, const std::vector<fs::path>& files) {
   std::optional<std::array<long long, 4>> layout;  // width, height, components, bits
   for (const auto& f : files) {
     DICOMParser parser;
     if (!parser.OpenFile(f.string()) || !parser.IsDICOMFile()) continue;  // the reader skips them too
+    check_dicom_meta(path, f);
     checked_dicom_helper helper;
     helper.RegisterCallbacks(&parser);
     helper.RegisterPixelDataCallback(&parser);
