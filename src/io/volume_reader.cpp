@@ -1,6 +1,8 @@
 #include "io/volume_reader.h"
 #include "fleet/mesh.h"
 
+#include <DICOMAppHelper.h>
+#include <DICOMParser.h>
 #include <vtkAlgorithm.h>
 #include <vtkDICOMImageReader.h>
 #include <vtkDataArray.h>
@@ -37,13 +39,17 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <mutex>
+#include <optional>
 #include <sstream>
 
 #include <zlib.h>
 
+#include "core/memory_limit.h"
 #include "core/scalar_dispatch.h"
+#include "io/vdb_check.h"
 #include "vtk/image_view.h"
 
 namespace fleet::io {
@@ -215,6 +221,98 @@ void check_vti_complete(const std::string& path) {
     fail(path, "truncated: the file does not end with </VTKFile>");
 }
 
+/// The bytes that the base64 text at @p p (up to @p end) encodes, as far as @p n bytes.
+std::string base64_prefix(const std::string& s, std::size_t p, std::size_t n) {
+  static const std::string kDigits = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  std::uint32_t acc = 0;
+  int bits = 0;
+  for (; p < s.size() && out.size() < n; ++p) {
+    const auto d = kDigits.find(s[p]);
+    if (std::isspace(static_cast<unsigned char>(s[p]))) continue;
+    if (d == std::string::npos) break;  // '=' or the end of the text
+    acc = (acc << 6) | std::uint32_t(d);
+    bits += 6;
+    if (bits >= 8) {
+      bits -= 8;
+      out += char((acc >> bits) & 0xff);
+    }
+  }
+  return out;
+}
+
+/// vtkXMLDataParser 9.1 sizes its block tables and buffers by the compression header of each
+/// compressed array (block count, block size, last block size, then a compressed size per
+/// block) before reading any of it: a block count or size from a corrupt file makes it allocate
+/// gigabytes (fuzz/fuzz_read_vti: minutes, then out of memory). So each array's header is read
+/// here first, appended (raw or base64) or inline (base64, within the first 64 MiB): the block
+/// table must fit in the file and the uncompressed bytes it describes in the memory available.
+void check_vti_compression_headers(const std::string& path) {
+  std::error_code ec;
+  const std::uint64_t size = fs::file_size(path, ec);
+  // The XML part and the start of the appended data: headers are read from here, and an
+  // appended array's header from the file at its offset (the samples are not read twice).
+  const std::string text = file_head(path, std::size_t(std::min<std::uint64_t>(size, 64u << 20)));
+  const std::size_t xml_end = std::min(text.find("<AppendedData"), text.size());
+  const std::size_t root = text.find("<VTKFile");
+  if (root == std::string::npos || text.find("compressor=", root) > text.find('>', root)) return;
+  const std::string root_tag = text.substr(root, text.find('>', root) - root);
+  const std::uint64_t word = root_tag.find("header_type=\"UInt64\"") != std::string::npos ? 8 : 4;
+  std::size_t data = std::string::npos;
+  bool appended_base64 = false;
+  if (xml_end < text.size()) {
+    const std::size_t tag_end = text.find('>', xml_end);
+    appended_base64 = text.substr(xml_end, tag_end - xml_end).find("base64") != std::string::npos;
+    data = text.find('_', tag_end);
+  }
+  auto attribute = [](const std::string& tag, const std::string& name) -> std::string {
+    const std::size_t a = tag.find(" " + name + "=\"");
+    if (a == std::string::npos) return "";
+    const std::size_t b = a + name.size() + 3;
+    return tag.substr(b, tag.find('"', b) - b);
+  };
+  for (std::size_t at = text.find("<DataArray"); at < xml_end; at = text.find("<DataArray", at + 1)) {
+    const std::size_t close = text.find('>', at);
+    if (close == std::string::npos) return;
+    const std::string tag = text.substr(at, close - at);
+    const std::string format = attribute(tag, "format"), name = attribute(tag, "Name");
+    std::string header;
+    std::uint64_t left = 0;
+    const double scale = format == "binary" || appended_base64 ? 4.0 / 3.0 : 1.0;
+    if (format == "binary") {
+      header = base64_prefix(text, close + 1, 3 * word);
+      left = text.size() - close;
+    } else if (format == "appended" && data != std::string::npos) {
+      const std::uint64_t off = std::strtoull(attribute(tag, "offset").c_str(), nullptr, 10);
+      if (off >= size - data - 1) fail(path, "corrupt .vti: array '" + name + "' starts past the end of the file");
+      const std::uint64_t p = data + 1 + off;
+      std::ifstream f(path, std::ios::binary);
+      f.seekg(std::streamoff(p));
+      std::string raw(std::size_t(4 * word), '\0');  // 3 words, base64 or not
+      f.read(raw.data(), std::streamsize(raw.size()));
+      raw.resize(std::size_t(f.gcount()));
+      header = appended_base64 ? base64_prefix(raw, 0, 3 * word) : raw.substr(0, 3 * word);
+      left = size - p;
+    } else {
+      continue;  // ASCII
+    }
+    if (header.size() < 3 * word) fail(path, "corrupt .vti: array '" + name + "' has no complete compression header");
+    std::uint64_t h[3] = {0, 0, 0};
+    for (int n = 0; n < 3; ++n) std::memcpy(&h[n], header.data() + n * word, word);  // little-endian
+    // The block table: 3 + blocks words.
+    if (h[0] > (left / scale) / word || (3 + h[0]) * word * scale > double(left))
+      fail(path, "corrupt .vti: array '" + name + "' claims " + std::to_string(h[0]) + " compressed blocks, more than the file holds");
+    const std::uint64_t bytes =
+        h[0] == 0 ? 0 : fleet::detail::saturating_mul(h[0] - 1, h[1]) + std::min<std::uint64_t>(h[2] ? h[2] : h[1], h[1]);
+    if (h[2] > h[1]) fail(path, "corrupt .vti: array '" + name + "' has a last block larger than its blocks");
+    try {
+      fleet::detail::check_memory(std::max(bytes, h[1]), 0, "array '" + name + "'", nullptr);
+    } catch (const error& e) {
+      fail(path, "corrupt .vti: " + std::string(e.what()).substr(std::strlen("fleet: ")));
+    }
+  }
+}
+
 /// vtkDataReader reads a binary legacy file cut inside its samples without a word. The samples
 /// of the array named @p name start after its SCALARS line and the LOOKUP_TABLE line below it.
 void check_legacy_complete(const std::string& path, const std::string& name, std::uint64_t bytes) {
@@ -251,10 +349,16 @@ void check_nrrd_complete(const std::string& path, std::uint64_t bytes) {
                    std::to_string(size > end + 2 ? size - end - 2 : 0));
 }
 
-/// Runs @p reader with VTK's messages captured; any error it printed becomes an exception.
+/// Runs @p reader with VTK's messages captured; any error it printed, and any exception that
+/// escapes it (VTK's bundled parsers throw std::logic_error on some corrupt files), becomes a
+/// fleet::error.
 void update_reader(const std::string& path, vtkAlgorithm* reader) {
   capture_vtk_output capture;
-  reader->Update();
+  try {
+    reader->Update();
+  } catch (const std::exception& e) {
+    fail(path, std::string("the reader failed: ") + e.what());
+  }
   if (capture.had_error()) fail(path, capture.first_error());
 }
 
@@ -267,6 +371,7 @@ volume read_xml_image(const std::string& path, const read_options& opt, input_fo
     capture_vtk_output capture;
     if (!r->CanReadFile(path.c_str())) fail(path, std::string("not a ") + what + " file");
   }
+  check_vti_compression_headers(path);
   r->SetFileName(path.c_str());
   update_reader(path, r);
   return volume_from_image(path, r->GetOutput(), opt, format);
@@ -351,12 +456,61 @@ bool check_metaimage_size(const std::string& path, std::uint64_t expected) {
   return rotated;
 }
 
+/// VTK 9.1's MetaIO sizes its buffers from the header before reading: a compressed file whose
+/// CompressedDataSize it cannot read makes it ask for 2^63 bytes (found by fuzz/fuzz_read_mha),
+/// and DimSize, ElementNumberOfChannels and ElementType set the image's allocation. So the
+/// header (text lines up to ElementDataFile, within 1 MiB) is read here first: a compressed file
+/// needs a CompressedDataSize of at least 1 byte, and the image must fit in the memory available.
+void check_metaimage_header(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::string line;
+  std::uint64_t header = 0, samples = 1, channels = 1, type_bytes = 1, compressed_size = 0;
+  bool compressed = false;
+  while (std::getline(f, line) && header < (1u << 20)) {
+    header += line.size() + 1;
+    const auto eq = line.find('=');
+    if (eq == std::string::npos) continue;
+    std::istringstream key_in(line.substr(0, eq)), value_in(line.substr(eq + 1));
+    std::string key, value;
+    key_in >> key;
+    value_in >> value;
+    // MetaIO takes any value starting with T (or t) as true.
+    if (key == "CompressedData") compressed = !value.empty() && (value[0] == 'T' || value[0] == 't');
+    if (key == "CompressedDataSize") compressed_size = std::strtoull(value.c_str(), nullptr, 10);
+    if (key == "ElementNumberOfChannels") channels = std::max<std::uint64_t>(1, std::strtoull(value.c_str(), nullptr, 10));
+    if (key == "ElementType") {
+      static const std::pair<const char*, std::uint64_t> kTypes[] = {
+          {"MET_DOUBLE", 8}, {"MET_LONG_LONG", 8}, {"MET_ULONG_LONG", 8}, {"MET_LONG", 8}, {"MET_ULONG", 8},
+          {"MET_FLOAT", 4},  {"MET_INT", 4},       {"MET_UINT", 4},        {"MET_SHORT", 2}, {"MET_USHORT", 2}};
+      for (const auto& [name, bytes] : kTypes)
+        if (value == name) type_bytes = bytes;
+    }
+    if (key == "DimSize") {
+      std::istringstream dims(line.substr(eq + 1));
+      samples = 1;
+      for (double d; dims >> d;)
+        samples = fleet::detail::saturating_mul(samples, d >= 1 && d < 1e18 ? std::uint64_t(d) : ~0ull);
+    }
+    if (key == "ElementDataFile") break;
+  }
+  if (compressed && compressed_size == 0)
+    fail(path, "corrupt MetaImage header: CompressedData without a CompressedDataSize");
+  try {
+    fleet::detail::check_memory(
+        fleet::detail::saturating_mul(fleet::detail::saturating_mul(samples, channels), type_bytes), 0,
+        "the image its header describes", nullptr);
+  } catch (const error& e) {
+    fail(path, "corrupt MetaImage header: " + std::string(e.what()).substr(std::strlen("fleet: ")));
+  }
+}
+
 volume read_metaimage(const std::string& path, const read_options& opt) {
   vtkNew<vtkMetaImageReader> r;
   {
     capture_vtk_output capture;
     if (!r->CanReadFile(path.c_str())) fail(path, "not a MetaImage (.mha/.mhd) file");
   }
+  check_metaimage_header(path);
   r->SetFileName(path.c_str());
   update_reader(path, r);
   volume out = volume_from_image(path, r->GetOutput(), opt, input_format::metaimage);
@@ -538,11 +692,11 @@ void check_nifti_header(const std::string& path) {
       fail(path, "corrupt NIfTI-1 header: no \"n+1\" magic (a single-file .nii must have it)");
     const int nd = i16(40, swap1);
     if (nd < 1 || nd > 7) fail(path, "corrupt NIfTI-1 header: " + std::to_string(nd) + " dimensions");
-    std::uint64_t count = 1;
+    std::uint64_t count = 1;  // saturating: seven dimensions of 32767 overflow 64 bits
     for (int d = 1; d <= nd; ++d) {
       const int n = i16(40 + 2 * d, swap1);
       if (n < 1) fail(path, "corrupt NIfTI-1 header: dimension " + std::to_string(d) + " is " + std::to_string(n));
-      count *= static_cast<std::uint64_t>(n);
+      count = fleet::detail::saturating_mul(count, static_cast<std::uint64_t>(n));
     }
     const int datatype = i16(70, swap1), bitpix = i16(72, swap1);
     static const std::pair<int, int> kTypes[] = {{2, 8},    {4, 16},   {8, 32},   {16, 32},
@@ -558,12 +712,14 @@ void check_nifti_header(const std::string& path) {
     if (swap1) bits = __builtin_bswap32(bits);
     float vox;
     std::memcpy(&vox, &bits, 4);
-    if (!std::isfinite(vox) || vox < 352.0f)
+    // Also bounded above: converting a float beyond 2^64 to an integer is undefined.
+    if (!std::isfinite(vox) || vox < 352.0f || vox > 0x1p62f)
       fail(path, "corrupt NIfTI-1 header: vox_offset " + std::to_string(vox));
     if (!ends_with(path, ".gz") && !ends_with(path, ".GZ")) {
       std::error_code ec;
       const std::uint64_t size = fs::file_size(path, ec);
-      const std::uint64_t need = static_cast<std::uint64_t>(vox) + count * static_cast<std::uint64_t>(bitpix) / 8;
+      const std::uint64_t need =
+          static_cast<std::uint64_t>(vox) + fleet::detail::saturating_mul(count, static_cast<std::uint64_t>(bitpix)) / 8;
       if (!ec && size < need)
         fail(path, "truncated: the header asks for " + std::to_string(need) + " bytes, the file has " +
                        std::to_string(size));
@@ -619,12 +775,129 @@ void place_nifti(volume& out, vtkNIFTIImageReader* r) {
   }
 }
 
+/// vtkDICOMImageReader 9.1 sizes the image by the first slice's header and then copies every
+/// slice's pixel data with the first slice's byte count: a slice with less pixel data makes it
+/// read past that slice's buffer (a heap overflow, found by fuzz/fuzz_read_dicom), one with more
+/// write past the image. So each DICOM file of the directory is read here first, with the same
+/// parser the reader uses (DICOMParser and DICOMAppHelper), and must hold exactly width x height
+/// x components x bits-allocated / 8 bytes of pixel data, with the same dims and sample layout as
+/// the others.
+/// DICOMParser::ReadHeader() on @p f. DICOMAppHelper 9.1's callbacks make a std::string of a
+/// value without looking at its length: an empty or unreadable one (a null pointer) throws
+/// std::logic_error out of the parser (found by fuzz/fuzz_read_dicom), which becomes a fleet::error.
+void read_dicom_header(const std::string& path, const fs::path& f, DICOMParser& parser) {
+  try {
+    parser.ReadHeader();
+  } catch (const std::exception& e) {
+    fail(path, "DICOM file '" + f.filename().string() + "': " + e.what());
+  }
+}
+
+/// DICOMAppHelper whose callbacks first look at the value: 9.1's own read a number or a string
+/// from it without looking at its length, and the parser passes a null pointer for an empty or
+/// unreadable value (a SIGSEGV in HeightCallback, found by fuzz/fuzz_read_dicom). The callbacks
+/// are virtual, and RegisterCallbacks() binds them by member pointer, so these overrides run.
+class checked_dicom_helper : public DICOMAppHelper {
+public:
+  /// The first element whose value was missing, as (group, element).
+  std::optional<std::pair<unsigned, unsigned>> missing;
+
+#define FLEET_CHECKED_CALLBACK(name)                                                          \
+  void name(DICOMParser* p, doublebyte g, doublebyte e, DICOMParser::VRTypes t, unsigned char* v, \
+            quadbyte l) override {                                                            \
+    if (!v || l <= 0) {                                                                       \
+      if (!missing) missing = std::pair<unsigned, unsigned>(g, e);                            \
+      return;                                                                                 \
+    }                                                                                         \
+    DICOMAppHelper::name(p, g, e, t, v, l);                                                   \
+  }
+  FLEET_CHECKED_CALLBACK(RescaleSlopeCallback)
+  FLEET_CHECKED_CALLBACK(ArrayCallback)
+  FLEET_CHECKED_CALLBACK(SliceNumberCallback)
+  FLEET_CHECKED_CALLBACK(SliceLocationCallback)
+  FLEET_CHECKED_CALLBACK(ImagePositionPatientCallback)
+  FLEET_CHECKED_CALLBACK(ImageOrientationPatientCallback)
+  FLEET_CHECKED_CALLBACK(SeriesUIDCallback)
+  FLEET_CHECKED_CALLBACK(TransferSyntaxCallback)
+  FLEET_CHECKED_CALLBACK(BitsAllocatedCallback)
+  FLEET_CHECKED_CALLBACK(ToggleSwapBytesCallback)
+  FLEET_CHECKED_CALLBACK(PixelSpacingCallback)
+  FLEET_CHECKED_CALLBACK(HeightCallback)
+  FLEET_CHECKED_CALLBACK(WidthCallback)
+  FLEET_CHECKED_CALLBACK(PixelRepresentationCallback)
+  FLEET_CHECKED_CALLBACK(PhotometricInterpretationCallback)
+  FLEET_CHECKED_CALLBACK(RescaleOffsetCallback)
+#undef FLEET_CHECKED_CALLBACK
+};
+
+/// DICOMParser 9.1 compares the transfer syntax (0002,0010) with strcmp() on the pointer it
+/// read, null when the value is empty or lies past the end of the file (a SIGSEGV, found by
+/// fuzz/fuzz_read_dicom). The file meta group after the "DICM" magic is explicit VR little endian
+/// by the standard: each of its elements must lie within the file and the transfer syntax must
+/// have a value.
+void check_dicom_meta(const std::string& path, const fs::path& f) {
+  const std::string h = file_head(f.string(), 1 << 16);
+  if (h.size() < 132 || h.compare(128, 4, "DICM") != 0) return;
+  std::error_code ec;
+  const std::uint64_t size = fs::file_size(f, ec);
+  auto u16 = [&](std::size_t at) { return std::uint16_t(std::uint8_t(h[at]) | std::uint8_t(h[at + 1]) << 8); };
+  for (std::size_t pos = 132; pos + 8 <= h.size() && u16(pos) == 0x0002;) {
+    const std::string vr = h.substr(pos + 4, 2);
+    const bool long_form = vr == "OB" || vr == "OW" || vr == "OF" || vr == "SQ" || vr == "UT" || vr == "UN";
+    if (long_form && pos + 12 > h.size()) break;
+    const std::uint64_t len = long_form ? std::uint64_t(u16(pos + 8)) | std::uint64_t(u16(pos + 10)) << 16 : u16(pos + 6);
+    const std::uint64_t header = long_form ? 12 : 8;
+    if (pos + header + len > size || (u16(pos + 2) == 0x0010 && len == 0))
+      fail(path, "DICOM file '" + f.filename().string() + "': its meta element (0002," +
+                     std::to_string(u16(pos + 2)) + ") is empty or runs past the end of the file");
+    pos += std::size_t(header + len);
+  }
+}
+
+void check_dicom_slices(const std::string& path, const std::vector<fs::path>& files) {
+  std::optional<std::array<long long, 4>> layout;  // width, height, components, bits
+  for (const auto& f : files) {
+    DICOMParser parser;
+    if (!parser.OpenFile(f.string()) || !parser.IsDICOMFile()) continue;  // the reader skips them too
+    check_dicom_meta(path, f);
+    checked_dicom_helper helper;
+    helper.RegisterCallbacks(&parser);
+    helper.RegisterPixelDataCallback(&parser);
+    read_dicom_header(path, f, parser);
+    if (helper.missing) {
+      char tag[16];
+      std::snprintf(tag, sizeof tag, "(%04x,%04x)", helper.missing->first, helper.missing->second);
+      fail(path, "DICOM file '" + f.filename().string() + "': element " + tag +
+                     " has no value (vtkDICOMImageReader 9.1 cannot read it then)");
+    }
+    void* data = nullptr;
+    DICOMParser::VRTypes type{};
+    unsigned long bytes = 0;
+    helper.GetImageData(data, type, bytes);
+    const std::array<long long, 4> l{helper.GetWidth(), helper.GetHeight(), helper.GetNumberOfComponents(),
+                                     helper.GetBitsAllocated()};
+    const std::string name = f.filename().string();
+    if (l[0] < 1 || l[1] < 1 || l[2] < 1 || (l[3] != 8 && l[3] != 16 && l[3] != 32))
+      fail(path, "DICOM file '" + name + "': " + std::to_string(l[0]) + "x" + std::to_string(l[1]) +
+                     " pixels of " + std::to_string(l[2]) + " component(s), " + std::to_string(l[3]) +
+                     " bits allocated (Fleet reads 8, 16 or 32 bits)");
+    if (layout && *layout != l)
+      fail(path, "DICOM file '" + name + "' has another image size or sample layout than the series' others");
+    layout = l;
+    const unsigned long long due = static_cast<unsigned long long>(l[0] * l[1] * l[2]) * (l[3] / 8);
+    if (!data || bytes != due)
+      fail(path, "DICOM file '" + name + "' holds " + std::to_string(bytes) + " bytes of pixel data, its header asks for " +
+                     std::to_string(due));
+  }
+}
+
 volume read_dicom(const std::string& path, const read_options& opt) {
   std::error_code ec;
-  bool any = false;
+  std::vector<fs::path> files;
   for (const auto& entry : fs::directory_iterator(path, ec))
-    if (entry.is_regular_file()) any = true;
-  if (ec || !any) fail(path, "the directory holds no files (a DICOM series is read from a directory)");
+    if (entry.is_regular_file()) files.push_back(entry.path());
+  if (ec || files.empty()) fail(path, "the directory holds no files (a DICOM series is read from a directory)");
+  check_dicom_slices(path, files);
   vtkNew<vtkDICOMImageReader> r;
   r->SetDirectoryName(path.c_str());
   update_reader(path, r);
@@ -899,8 +1172,20 @@ volume dense_from_grid(const std::string& path, const GridT& grid) {
   if (!grid.transform().isLinear())
     fail(path, "grid '" + grid.getName() + "' has a non-linear (frustum) transform");
   const openvdb::Coord d = box.dim();
-  auto data = std::make_shared<std::vector<T>>(std::size_t(d.x()) * std::size_t(d.y()) *
-                                               std::size_t(d.z()));
+  // Active tiles can span far more voxels than the file holds (one root tile: 4096^3): the dense
+  // copy must fit before it is made. The dims of an int32 box are at most 2^32 each.
+  const std::uint64_t count = fleet::detail::saturating_mul(
+      fleet::detail::saturating_mul(std::uint64_t(std::uint32_t(d.x())), std::uint64_t(std::uint32_t(d.y()))),
+      std::uint64_t(std::uint32_t(d.z())));
+  try {
+    fleet::detail::check_memory(fleet::detail::saturating_mul(count, sizeof(T)), 0,
+                         "the dense copy of grid '" + grid.getName() + "' (" + std::to_string(d.x()) + "x" +
+                             std::to_string(d.y()) + "x" + std::to_string(d.z()) + " voxels)",
+                         nullptr);
+  } catch (const error& e) {
+    fail(path, std::string(e.what()).substr(std::strlen("fleet: ")));
+  }
+  auto data = std::make_shared<std::vector<T>>(static_cast<std::size_t>(count));
   openvdb::tools::Dense<T, openvdb::tools::LayoutXYZ> dense(box, data->data());
   openvdb::tools::copyToDense(grid, dense);
   volume out;
@@ -929,6 +1214,9 @@ volume dense_from_grid(const std::string& path, const GridT& grid) {
 
 volume read_vdb(const std::string& path, const read_options& opt) {
   openvdb::initialize();
+  // OpenVDB 10 trusts the lengths and counts in the file (see io/vdb_check.h): Fleet walks them
+  // first, so that a corrupt file is refused instead of running for minutes through gigabytes.
+  detail::check_vdb_file(path);
   try {
     openvdb::io::File file(path);
     file.open(false);  // no delayed loading: a truncated file fails here or in readGrid
@@ -1191,7 +1479,7 @@ volume read_volume_box(const std::string& path, const read_options& opt,
 std::array<double, 2> value_range(const volume_view& v) {
   const auto inc = v.effective_increments();
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  detail::visit_scalar_type(v.type, [&](auto tag) {
+  fleet::detail::visit_scalar_type(v.type, [&](auto tag) {
     using T = typename decltype(tag)::type;
     const T* base = static_cast<const T*>(v.data) + v.component;
     for (std::int64_t k = 0; k < v.dims[2]; ++k)
