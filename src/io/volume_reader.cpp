@@ -837,10 +837,25 @@ public:
 /// have a value.
 void check_dicom_meta(const std::string& path, const fs::path& f) {
   const std::string h = file_head(f.string(), 1 << 16);
-  if (h.size() < 132 || h.compare(128, 4, "DICM") != 0) return;
   std::error_code ec;
   const std::uint64_t size = fs::file_size(f, ec);
   auto u16 = [&](std::size_t at) { return std::uint16_t(std::uint8_t(h[at]) | std::uint8_t(h[at + 1]) << 8); };
+  // DICOMParser finds the transfer syntax by its own walk, which goes on past elements the walk
+  // below stops at (a group other than 2, a VR that is no VR, no "DICM" at byte 128) and then reads (0002,0010) with a
+  // length of its own making (found by fuzz_read_dicom). So wherever the tag's bytes stand
+  // before the pixel data, they must be what the standard says: VR "UI", a value of at least
+  // one byte, within the file.
+  const std::size_t pixels = h.find(std::string("\xe0\x7f\x10\x00", 4));
+  const std::string tag("\x02\x00\x10\x00", 4);
+  for (std::size_t at = h.find(tag); at != std::string::npos && at < pixels;
+       at = h.find(tag, at + 1)) {
+    const bool ok = at + 8 <= h.size() && h.compare(at + 4, 2, "UI") == 0 && u16(at + 6) > 0 &&
+                    at + 8 + u16(at + 6) <= size;
+    if (!ok)
+      fail(path, "DICOM file '" + f.filename().string() + "': a transfer syntax (0002,0010) at "
+                     "byte " + std::to_string(at) + " that is not a non-empty UI value");
+  }
+  if (h.size() < 132 || h.compare(128, 4, "DICM") != 0) return;
   for (std::size_t pos = 132; pos + 8 <= h.size() && u16(pos) == 0x0002;) {
     const std::string vr = h.substr(pos + 4, 2);
     const bool long_form = vr == "OB" || vr == "OW" || vr == "OF" || vr == "SQ" || vr == "UT" || vr == "UN";
