@@ -840,20 +840,54 @@ void check_dicom_meta(const std::string& path, const fs::path& f) {
   std::error_code ec;
   const std::uint64_t size = fs::file_size(f, ec);
   auto u16 = [&](std::size_t at) { return std::uint16_t(std::uint8_t(h[at]) | std::uint8_t(h[at + 1]) << 8); };
-  // DICOMParser finds the transfer syntax by its own walk, which goes on past elements the walk
-  // below stops at (a group other than 2, a VR that is no VR, no "DICM" at byte 128) and then reads (0002,0010) with a
-  // length of its own making (found by fuzz_read_dicom). So wherever the tag's bytes stand
-  // before the pixel data, they must be what the standard says: VR "UI", a value of at least
-  // one byte, within the file.
-  const std::size_t pixels = h.find(std::string("\xe0\x7f\x10\x00", 4));
-  const std::string tag("\x02\x00\x10\x00", 4);
-  for (std::size_t at = h.find(tag); at != std::string::npos && at < pixels;
-       at = h.find(tag, at + 1)) {
-    const bool ok = at + 8 <= h.size() && h.compare(at + 4, 2, "UI") == 0 && u16(at + 6) > 0 &&
-                    at + 8 + u16(at + 6) <= size;
-    if (!ok)
-      fail(path, "DICOM file '" + f.filename().string() + "': a transfer syntax (0002,0010) at "
-                     "byte " + std::to_string(at) + " that is not a non-empty UI value");
+  // DICOMParser reads the transfer syntax and the pixel data where its own walk of the records
+  // finds them, and that walk goes on past records the walk of the meta group below stops at (a
+  // group other than 2, a VR that is no VR, no "DICM" at byte 128): found by fuzz_read_dicom,
+  // which reached its strcmp() of a null transfer syntax that way. So its walk is followed here,
+  // as far as the first 64 KiB go: a record is a tag, then a VR with a 2-byte length, or OB, OW,
+  // UN or SQ with 2 reserved bytes and a 4-byte length, or no VR (implicit) and a 4-byte length;
+  // a length that is negative as a signed number is not skipped.
+  //  - (0002,0010) must have a value of at least one byte, within the file;
+  //  - the pixel data (7FE0,0010) must be within the file: DICOMParser keeps its stated length and
+  //    the reader copies what memory held for the bytes a cut file lacks.
+  auto u32 = [&](std::size_t at) { return std::uint32_t(u16(at)) | std::uint32_t(u16(at + 2)) << 16; };
+  auto one_of = [](const std::string& vr, std::initializer_list<const char*> set) {
+    for (const char* v : set)
+      if (vr == v) return true;
+    return false;
+  };
+  std::size_t at = h.size() >= 132 && h.compare(128, 4, "DICM") == 0 ? 132 : 0;
+  for (int records = 0; at + 8 <= h.size() && records < 100000; ++records) {
+    const std::uint16_t group = u16(at), element = u16(at + 2);
+    const std::string vr = h.substr(at + 4, 2);
+    std::uint32_t len;
+    std::size_t value;
+    if (one_of(vr, {"AW", "AE", "AS", "CS", "UI", "DA", "DS", "DT", "IS", "LO", "LT", "PN", "ST",
+                    "TM", "UT", "SH", "FL", "SL", "AT", "UL", "US", "SS", "FD"})) {
+      len = u16(at + 6);
+      value = at + 8;
+    } else if (one_of(vr, {"OB", "OW", "UN", "SQ"})) {
+      if (at + 12 > h.size()) break;
+      len = u32(at + 8);
+      value = at + 12;
+    } else {
+      len = u32(at + 4);
+      value = at + 8;
+    }
+    const bool undefined = len == 0xffffffffu;
+    if (group == 0x0002 && element == 0x0010 &&
+        (len == 0 || undefined || value + std::uint64_t(len) > size))
+      fail(path, "DICOM file '" + f.filename().string() + "': its transfer syntax (0002,0010) at "
+                     "byte " + std::to_string(at) + " is empty or runs past the end of the file");
+    if (group == 0x7fe0 && element == 0x0010) {
+      if (!undefined && value + std::uint64_t(len) > size)
+        fail(path, "DICOM file '" + f.filename().string() + "': its pixel data (" +
+                       std::to_string(len) + " bytes) runs past the end of the file (" +
+                       std::to_string(size) + " bytes): cut short?");
+      break;
+    }
+    if (undefined) break;  // a sequence of undefined length: the walk stops being followable
+    at = value + (static_cast<std::int32_t>(len) > 0 ? std::size_t(len) : 0);
   }
   if (h.size() < 132 || h.compare(128, 4, "DICM") != 0) return;
   for (std::size_t pos = 132; pos + 8 <= h.size() && u16(pos) == 0x0002;) {

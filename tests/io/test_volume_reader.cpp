@@ -507,6 +507,24 @@ TEST(VolumeReader, DicomSlicesOfAnotherSizeOrShortPixelDataAreRefused) {
   fs::remove_all(d);
 }
 
+TEST(VolumeReader, DicomSliceCutInsideItsPixelDataIsRefused) {
+  // DICOMParser would read the short slice and the reader copy what memory held for the rest.
+  const fs::path d = fresh_dir("dicom_cut");
+  const auto ref = make();
+  for (int k = 0; k < 3; ++k) write_dicom_slice(d, ref, k);
+  EXPECT_NO_THROW(read_volume(d.string()));
+  const fs::path victim = d / "slice101.dcm";
+  ASSERT_TRUE(fs::exists(victim));
+  fs::resize_file(victim, fs::file_size(victim) - 7);
+  try {
+    read_volume(d.string());
+    ADD_FAILURE() << "no error";
+  } catch (const fleet::error& e) {
+    EXPECT_NE(std::string(e.what()).find("pixel data"), std::string::npos) << e.what();
+  }
+  fs::remove_all(d);
+}
+
 TEST(VolumeReader, DicomSeriesDirectory) {
   const fs::path d = fresh_dir("dicom");
   const auto ref = make();
