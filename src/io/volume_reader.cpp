@@ -460,7 +460,8 @@ bool check_metaimage_size(const std::string& path, std::uint64_t expected) {
 /// CompressedDataSize it cannot read makes it ask for 2^63 bytes (found by fuzz/fuzz_read_mha),
 /// and DimSize, ElementNumberOfChannels and ElementType set the image's allocation. So the
 /// header (text lines up to ElementDataFile, within 1 MiB) is read here first: a compressed file
-/// needs a CompressedDataSize of at least 1 byte, and the image must fit in the memory available.
+/// needs a CompressedDataSize of at least 1 byte, the image must fit in the memory available, and
+/// the data must be LOCAL or in one file.
 void check_metaimage_header(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
   std::string line;
@@ -491,7 +492,18 @@ void check_metaimage_header(const std::string& path) {
       for (double d; dims >> d;)
         samples = fleet::detail::saturating_mul(samples, d >= 1 && d < 1e18 ? std::uint64_t(d) : ~0ull);
     }
-    if (key == "ElementDataFile") break;
+    if (key == "ElementDataFile") {
+      // A value with more than one word is a file pattern ("name%03d.raw min max step"), whose
+      // slice count MetaIO divides by a step it may not have read: a division by zero (SIGFPE,
+      // found by fuzz/fuzz_read_mha on a corrupt name). Fleet reads LOCAL data or one file.
+      std::istringstream words(line.substr(eq + 1));
+      std::string word, more;
+      words >> word >> more;
+      if (word.empty() || !more.empty() || word.find('%') != std::string::npos || word == "LIST")
+        fail(path, "MetaImage ElementDataFile '" + line.substr(eq + 1) +
+                       "' is not LOCAL or one file name (file lists and patterns are not read)");
+      break;
+    }
   }
   if (compressed && compressed_size == 0)
     fail(path, "corrupt MetaImage header: CompressedData without a CompressedDataSize");
