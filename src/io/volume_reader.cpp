@@ -467,10 +467,21 @@ void check_metaimage_header(const std::string& path) {
   std::string line;
   std::uint64_t header = 0, samples = 1, channels = 1, type_bytes = 1, compressed_size = 0;
   bool compressed = false;
+  int ndims = -1, dim_values = 0;
+  bool local = false;
   while (std::getline(f, line) && header < (1u << 20)) {
     header += line.size() + 1;
     const auto eq = line.find('=');
-    if (eq == std::string::npos) continue;
+    // MetaIO reads a field name up to its '=' (across line ends) into a fixed buffer with
+    // strcpy(): a long one overflows it (found by fuzz/fuzz_read_mha). A header line is
+    // "Key = Value" with a short key.
+    if (eq == std::string::npos) {
+      if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+      fail(path, "corrupt MetaImage header: a line without '=' (" + std::to_string(header) +
+                     " bytes in)");
+    }
+    if (eq > 64) fail(path, "corrupt MetaImage header: a field name of " + std::to_string(eq) + " bytes");
+
     std::istringstream key_in(line.substr(0, eq)), value_in(line.substr(eq + 1));
     std::string key, value;
     key_in >> key;
@@ -486,12 +497,21 @@ void check_metaimage_header(const std::string& path) {
       for (const auto& [name, bytes] : kTypes)
         if (value == name) type_bytes = bytes;
     }
+    if (key == "NDims") {
+      // MetaIO sizes its buffers by NDims and DimSize: NDims 0 made it read the samples into a
+      // buffer of one (a heap overflow, found by fuzz/fuzz_read_mha).
+      char* end = nullptr;
+      const long n = std::strtol(value.c_str(), &end, 10);
+      ndims = end && *end == '\0' && !value.empty() && n >= 1 && n <= 3 ? int(n) : 0;
+    }
     if (key == "DimSize") {
       std::istringstream dims(line.substr(eq + 1));
       samples = 1;
-      for (double d; dims >> d;)
+      dim_values = 0;
+      for (double d; dims >> d; ++dim_values)
         samples = fleet::detail::saturating_mul(samples, d >= 1 && d < 1e18 ? std::uint64_t(d) : ~0ull);
     }
+    if (key == "ElementDataFile") local = value == "LOCAL";
     if (key == "ElementDataFile") {
       // A value with more than one word is a file pattern ("name%03d.raw min max step"), whose
       // slice count MetaIO divides by a step it may not have read: a division by zero (SIGFPE,
@@ -507,6 +527,38 @@ void check_metaimage_header(const std::string& path) {
   }
   if (compressed && compressed_size == 0)
     fail(path, "corrupt MetaImage header: CompressedData without a CompressedDataSize");
+  if (ndims < 1 || dim_values != ndims)
+    fail(path, "corrupt MetaImage header: NDims must be 1, 2 or 3, with as many DimSize values");
+  // MetaIO inflates compressed LOCAL data in a loop that a corrupt stream can keep from ending
+  // (found by fuzz/fuzz_read_mha): the stream is inflated here first, bounded, and must give
+  // exactly the image's bytes.
+  const std::uint64_t expected =
+      fleet::detail::saturating_mul(fleet::detail::saturating_mul(samples, channels), type_bytes);
+  if (compressed && local && expected < (std::uint64_t(1) << 32)) {
+    std::ifstream data(path, std::ios::binary);
+    data.seekg(std::streamoff(header));
+    std::vector<unsigned char> in(std::size_t(std::min<std::uint64_t>(compressed_size, 1u << 30)));
+    data.read(reinterpret_cast<char*>(in.data()), std::streamsize(in.size()));
+    in.resize(std::size_t(data.gcount()));
+    z_stream z{};
+    if (inflateInit(&z) != Z_OK) fail(path, "zlib could not start");
+    std::vector<unsigned char> out(1 << 16);
+    z.next_in = in.data();
+    z.avail_in = static_cast<uInt>(in.size());
+    int rc = Z_OK;
+    std::uint64_t total = 0;
+    while (rc == Z_OK && total <= expected) {
+      z.next_out = out.data();
+      z.avail_out = static_cast<uInt>(out.size());
+      rc = inflate(&z, Z_NO_FLUSH);
+      total += out.size() - z.avail_out;
+      if (rc == Z_BUF_ERROR || (rc == Z_OK && z.avail_in == 0 && z.avail_out != 0)) break;
+    }
+    inflateEnd(&z);
+    if (rc != Z_STREAM_END || total != expected)
+      fail(path, "corrupt MetaImage: its compressed data does not inflate to the " +
+                     std::to_string(expected) + " bytes of the image");
+  }
   try {
     fleet::detail::check_memory(
         fleet::detail::saturating_mul(fleet::detail::saturating_mul(samples, channels), type_bytes), 0,
