@@ -25,6 +25,15 @@ struct scratch_folder {
 
 const std::filesystem::path& scratch() {
   static const scratch_folder dir = [] {
+    // A seeded run (scripts/fuzz.sh with FLEET_FUZZ_SEED) names the folder itself: the path
+    // reaches the readers' string comparisons, which libFuzzer turns into mutations, so a
+    // random name would make the same seed try different inputs on different machines.
+    if (const char* fixed = std::getenv("FLEET_FUZZ_SCRATCH"); fixed && *fixed) {
+      std::error_code ec;
+      std::filesystem::remove_all(fixed, ec);
+      if (!std::filesystem::create_directories(fixed, ec) || ec) std::abort();
+      return scratch_folder{std::filesystem::path(fixed)};
+    }
     char tmpl[] = "/tmp/fleet-fuzz-XXXXXX";
     const char* d = ::mkdtemp(tmpl);
     if (!d) std::abort();

@@ -13,7 +13,8 @@
 
 namespace fleet::fuzz {
 
-/// This process's scratch folder (/tmp/fleet-fuzz-XXXXXX), made on first use.
+/// This process's scratch folder (/tmp/fleet-fuzz-XXXXXX, or $FLEET_FUZZ_SCRATCH emptied), made on
+/// first use.
 /// Aborts when it cannot be made (the target cannot run at all then).
 const std::filesystem::path& scratch();
 

@@ -21,6 +21,7 @@ source scripts/install-deps.sh
 fleet_install_deps
 
 build=build/fuzz
+mkdir -p build
 CC=clang CXX=clang++ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DFLEET_SANITIZER=fuzzer -DFLEET_BUILD_TESTS=OFF -DFLEET_BUILD_BENCHMARKS=OFF \
   -DFLEET_ENABLE_VTK=ON -DFLEET_ENABLE_OPENVDB=ON -DFLEET_ENABLE_RENDER=OFF -DFLEET_ENABLE_PYTHON=OFF \
@@ -39,7 +40,10 @@ status=0
 for t in "${targets[@]}"; do
   work="$(mktemp -d)"
   mkdir -p "$work/corpus" "$work/artifacts" "fuzz/regressions/$t"
-  cp fuzz/corpus/"$t"/* "$work/corpus/"
+  # The seeds go in as a list in name order, the corpus folder starting empty: libFuzzer takes a
+  # folder's files in directory order, which differs between file systems, and under a fixed
+  # seed the order decides which inputs are tried.
+  seeds="$(find "$root/fuzz/corpus/$t" -type f | LC_ALL=C sort | paste -sd, -)"
   echo "fleet fuzz: $t for ${seconds}s"
   # The readers' target runs without leak detection (memory errors are still caught): VTK's
   # bundled MetaIO leaks a buffer on some corrupt .mha headers, and OpenVDB keeps a one-time
@@ -52,10 +56,12 @@ for t in "${targets[@]}"; do
   fixed=()
   if [ -n "${FLEET_FUZZ_SEED:-}" ]; then
     fixed=(-seed="$FLEET_FUZZ_SEED" -runs="${runs[$t]}")
+    # The readers see the scratch folder's path (fuzz/read_harness.cpp): a fixed one.
+    export FLEET_FUZZ_SCRATCH="/tmp/fleet-fuzz-seeded-$t"
   fi
   start=$SECONDS
   if ! ASAN_OPTIONS="detect_leaks=$leaks" "$build/fuzz/$t" "${fixed[@]}" -detect_leaks="$leaks" -max_total_time="$seconds" -max_len="$max_len" -timeout=10 -rss_limit_mb=4096 \
-      -print_final_stats=1 -artifact_prefix="$work/artifacts/" "$work/corpus" 2> "$work/log"; then
+      -print_final_stats=1 -artifact_prefix="$work/artifacts/" -seed_inputs="$seeds" "$work/corpus" 2> "$work/log"; then
     tail -40 "$work/log"
     for f in "$work/artifacts"/*; do
       [ -e "$f" ] || continue

@@ -282,7 +282,11 @@ void check_vti_compression_headers(const std::string& path) {
     if (format == "binary") {
       header = base64_prefix(text, close + 1, 3 * word);
       left = text.size() - close;
-    } else if (format == "appended" && data != std::string::npos) {
+    } else if (format == "appended") {
+      // VTK finds appended data after the '_' that opens it; without one it decodes whatever
+      // follows as the header.
+      if (data == std::string::npos)
+        fail(path, "corrupt .vti: array '" + name + "' is appended, but the file has no <AppendedData> section opened by '_'");
       const std::uint64_t off = std::strtoull(attribute(tag, "offset").c_str(), nullptr, 10);
       if (off >= size - data - 1) fail(path, "corrupt .vti: array '" + name + "' starts past the end of the file");
       const std::uint64_t p = data + 1 + off;
@@ -1284,6 +1288,15 @@ volume dense_from_grid(const std::string& path, const GridT& grid) {
   if (box.empty()) fail(path, "grid '" + grid.getName() + "' has no active voxels");
   if (!grid.transform().isLinear())
     fail(path, "grid '" + grid.getName() + "' has a non-linear (frustum) transform");
+  // OpenVDB's own int arithmetic on the box (its dims, the midpoints where copyToDense splits it)
+  // overflows for coordinates near the int32 limits; a grid that reaches past 2^30 voxels from
+  // the origin is refused (fuzz/regressions/fuzz_read_vdb).
+  constexpr int kReach = 1 << 30;
+  for (int a = 0; a < 3; ++a)
+    if (box.min()[a] <= -kReach || box.max()[a] >= kReach)
+      fail(path, "grid '" + grid.getName() + "' has active voxels " + std::to_string(kReach) +
+                     " or more from the origin (" + std::to_string(box.min()[a]) + " to " +
+                     std::to_string(box.max()[a]) + " along axis " + std::to_string(a) + ")");
   const openvdb::Coord d = box.dim();
   // Active tiles can span far more voxels than the file holds (one root tile: 4096^3): the dense
   // copy must fit before it is made. The dims of an int32 box are at most 2^32 each.
