@@ -27,8 +27,24 @@ struct fe3d_point_writer {
                                float, double>;
 
   const fe3d_context<T>& c;
+  // Copies of what every point reads, made once: the loops in write_row_points work on a local
+  // copy of the writer, whose members the compiler can then keep in registers (members read
+  // through the context might alias the float stores of the output, and were reloaded and
+  // converted, double to float, for every point).
+  std::int64_t inc[3];
+  G ih2[3];                  // 1 / (2 spacing), in G
+  float *points, *normals, *gradients;
+  bool extras;               // scalars, edge ids or attributes to write as well
 
-  explicit fe3d_point_writer(const fe3d_context<T>& context) : c(context) {}
+  explicit fe3d_point_writer(const fe3d_context<T>& context)
+      : c(context),
+        inc{context.inc[0], context.inc[1], context.inc[2]},
+        ih2{static_cast<G>(context.geo.inv_h2[0]), static_cast<G>(context.geo.inv_h2[1]),
+            static_cast<G>(context.geo.inv_h2[2])},
+        points(context.out.points),
+        normals(context.out.normals),
+        gradients(context.out.gradients),
+        extras(context.out.scalars || context.out.edge_ids || !context.attributes.empty()) {}
 
   /// The gradient at sample (i, j, k) into @p g. (Remembering the last few samples' gradients,
   /// which neighbouring edges share, was measured to cost more than it saves.)
@@ -37,14 +53,31 @@ struct fe3d_point_writer {
         j < c.grad_hi[1] && k < c.grad_hi[2]) {
       // Inside the volume: central differences only, without the border tests (the same
       // arithmetic as sample_gradient, so the result does not depend on the path).
-      const T* p = &c.at(i, j, k);
-      for (int r = 0; r < 3; ++r) {
-        const std::int64_t st = c.inc[r];
-        g[r] = (static_cast<G>(p[st]) - static_cast<G>(p[-st])) * static_cast<G>(c.geo.inv_h2[r]);
-      }
+      central_gradient(&c.at(i, j, k), g);
     } else {
       sample_gradient<G>(i, j, k, g);
     }
+  }
+
+  /// Central differences at sample @p p, which must lie strictly inside the central range on
+  /// every axis (the arithmetic of vertex_gradient's inner case).
+  void central_gradient(const T* p, G g[3]) const {
+    for (int r = 0; r < 3; ++r)
+      g[r] = (static_cast<G>(p[inc[r]]) - static_cast<G>(p[-inc[r]])) * ih2[r];
+  }
+
+  /// Whether both ends of every edge along @p Axis in sample row (j, k) have j and k strictly
+  /// inside the central range: then only i needs testing per point (interior_at).
+  template <int Axis>
+  bool row_interior(std::int64_t j, std::int64_t k) const {
+    return j > c.grad_lo[1] && k > c.grad_lo[2] && j + (Axis == 1) < c.grad_hi[1] &&
+           k + (Axis == 2) < c.grad_hi[2];
+  }
+
+  /// With row_interior<Axis>(j, k): whether both ends of the edge from sample i are interior.
+  template <int Axis>
+  bool interior_at(std::int64_t i) const {
+    return i > c.grad_lo[0] && i + (Axis == 0) < c.grad_hi[0];
   }
 
   /// Index-space gradient (in world units along each index axis) at sample (i, j, k): central
@@ -66,29 +99,21 @@ struct fe3d_point_writer {
     }
   }
 
-  /// Writes point @p id on the edge from sample (i, j, k) one step along @p axis.
-  void write(std::int64_t id, int axis, std::int64_t i, std::int64_t j, std::int64_t k) const {
-    // One copy per axis: with the axis a run-time index, q[axis] += t went through memory and
-    // stalled the vector load of q after it (a failed store-to-load forward, 18% of this pass).
-    switch (axis) {
-      case 0: write_on<0>(id, i, j, k); break;
-      case 1: write_on<1>(id, i, j, k); break;
-      default: write_on<2>(id, i, j, k); break;
-    }
-  }
-
+  /// Writes point @p id on the edge from sample (i, j, k) one step along @p Axis, with its
+  /// normal, gradient and extras. @p row_in: row_interior<Axis>(j, k).
   template <int Axis>
-  void write_on(std::int64_t id, std::int64_t i, std::int64_t j, std::int64_t k) const {
+  void write_on(std::int64_t id, std::int64_t i, std::int64_t j, std::int64_t k,
+                bool row_in = false) const {
     constexpr int axis = Axis;
-    const std::int64_t step = c.inc[axis];
-    const T* p = &c.at(i, j, k);
+    const std::int64_t step = inc[axis];
+    const T* p = c.s + (i * inc[0] + j * inc[1] + k * inc[2]);
     const double a = static_cast<double>(p[0]), b = static_cast<double>(p[step]);
     const double t = crossing_t(c.value, a, b);
     const grid_geometry& g = c.geo;
     const double q[3] = {(g.base[0] + static_cast<double>(i)) + (axis == 0 ? t : 0.0),
                          (g.base[1] + static_cast<double>(j)) + (axis == 1 ? t : 0.0),
                          (g.base[2] + static_cast<double>(k)) + (axis == 2 ? t : 0.0)};
-    float* x = c.out.points + 3 * id;
+    float* x = points + 3 * id;
     if constexpr (Diag) {
       x[0] = static_cast<float>(g.offset[0] + g.A[0] * q[0]);
       x[1] = static_cast<float>(g.offset[1] + g.A[4] * q[1]);
@@ -103,10 +128,15 @@ struct fe3d_point_writer {
       // integers, and within an ulp or two of double for floats, far below the 1e-5 that normals
       // are compared at. Wider types need double.
       G g0[3], g1[3];
-      vertex_gradient(i, j, k, g0);
-      std::int64_t ijk1[3] = {i, j, k};
-      ++ijk1[axis];
-      vertex_gradient(ijk1[0], ijk1[1], ijk1[2], g1);
+      if (row_in && interior_at<Axis>(i)) {
+        central_gradient(p, g0);
+        central_gradient(p + step, g1);
+      } else {
+        vertex_gradient(i, j, k, g0);
+        std::int64_t ijk1[3] = {i, j, k};
+        ++ijk1[axis];
+        vertex_gradient(ijk1[0], ijk1[1], ijk1[2], g1);
+      }
       const G tg = static_cast<G>(t);
       G gl[3];
       for (int r = 0; r < 3; ++r) gl[r] = g0[r] + tg * (g1[r] - g0[r]);
@@ -120,21 +150,32 @@ struct fe3d_point_writer {
           gw[r] = static_cast<G>(g.G[3 * r]) * gl[0] + static_cast<G>(g.G[3 * r + 1]) * gl[1] +
                   static_cast<G>(g.G[3 * r + 2]) * gl[2];
       }
-      if (c.out.gradients) {
-        float* o = c.out.gradients + 3 * id;
+      if (gradients) {
+        float* o = gradients + 3 * id;
         for (int r = 0; r < 3; ++r) o[r] = static_cast<float>(gw[r]);
       }
-      if (c.out.normals) {
-        float* o = c.out.normals + 3 * id;
-        const G len = std::sqrt(gw[0] * gw[0] + gw[1] * gw[1] + gw[2] * gw[2]);
-        if (len > G(0) && std::isfinite(len)) {
-          const G f = G(-1) / len;
-          for (int r = 0; r < 3; ++r) o[r] = static_cast<float>(gw[r] * f);
-        } else {
-          o[0] = o[1] = o[2] = 0.0f;
-        }
-      }
+      if (normals) write_normal(normals + 3 * id, gw[0], gw[1], gw[2]);
     }
+    if (extras) write_extras(id, axis, i, j, k, t);
+  }
+
+  /// The unit normal, against the gradient (gx, gy, gz), into @p o; 0 where the gradient is
+  /// zero or not finite.
+  static void write_normal(float* o, G gx, G gy, G gz) {
+    const G len = std::sqrt(gx * gx + gy * gy + gz * gz);
+    if (len > G(0) && std::isfinite(len)) {
+      const G f = G(-1) / len;
+      o[0] = static_cast<float>(gx * f);
+      o[1] = static_cast<float>(gy * f);
+      o[2] = static_cast<float>(gz * f);
+    } else {
+      o[0] = o[1] = o[2] = 0.0f;
+    }
+  }
+
+  /// Scalars, edge ids and attributes of point @p id (t: its crossing parameter).
+  void write_extras(std::int64_t id, int axis, std::int64_t i, std::int64_t j, std::int64_t k,
+                    double t) const {
     if (c.out.scalars) static_cast<T*>(c.out.scalars)[id] = static_cast<T>(c.value);
     if (c.out.edge_ids) c.out.edge_ids[id] = 3 * (i + c.nx * (j + c.ny * k)) + axis;
     for (std::size_t n = 0; n < c.attributes.size(); ++n) {
@@ -154,25 +195,136 @@ void prefetch_next_rows(const fe3d_context<T>& c, std::int64_t j, std::int64_t k
                         std::int64_t xr) {
   if (c.inc[0] != 1 || j + 2 >= c.ny) return;
   constexpr std::int64_t step = 64 / sizeof(T);
-  const T* a = &c.at(0, j + 2, k);
-  const T* b = &c.at(0, j + 2, k + 1);
-  for (std::int64_t x = xl; x <= xr; x += step) {
-    prefetch_line(a + x);
-    prefetch_line(b + x);
-  }
-  if ((c.out.normals || c.out.gradients)) {
-    // Gradients also read one more row along y, and the rows before and after along z.
-    const T* ya = j + 3 < c.ny ? &c.at(0, j + 3, k) : nullptr;
-    const T* yb = j + 3 < c.ny ? &c.at(0, j + 3, k + 1) : nullptr;
-    const T* zm = k > 0 ? &c.at(0, j + 2, k - 1) : nullptr;
-    const T* zp = k + 2 < c.nz ? &c.at(0, j + 2, k + 2) : nullptr;
+  if (!c.out.normals && !c.out.gradients) {
+    const T* a = &c.at(0, j + 2, k);
+    const T* b = &c.at(0, j + 2, k + 1);
     for (std::int64_t x = xl; x <= xr; x += step) {
-      if (ya) prefetch_line(ya + x);
-      if (yb) prefetch_line(yb + x);
-      if (zm) prefetch_line(zm + x);
-      if (zp) prefetch_line(zp + x);
+      prefetch_line(a + x);
+      prefetch_line(b + x);
+    }
+    return;
+  }
+  // Gradients also read one more row along y, and the rows before and after along z. Rows
+  // (j + 2, k) and (j + 2, k + 1) were asked for one row of cells ago, as this one's (j + 3).
+  const T* ya = j + 3 < c.ny ? &c.at(0, j + 3, k) : nullptr;
+  const T* yb = j + 3 < c.ny ? &c.at(0, j + 3, k + 1) : nullptr;
+  const T* zm = k > 0 ? &c.at(0, j + 2, k - 1) : nullptr;
+  const T* zp = k + 2 < c.nz ? &c.at(0, j + 2, k + 2) : nullptr;
+  for (std::int64_t x = xl; x <= xr; x += step) {
+    if (ya) prefetch_line(ya + x);
+    if (yb) prefetch_line(yb + x);
+    if (zm) prefetch_line(zm + x);
+    if (zp) prefetch_line(zp + x);
+  }
+}
+
+#if FLEET_FE_AVX2
+/// Per case, in bytes for the triangle writer below: which of the twelve edge ids each of the
+/// first twelve triangle ids is (zero past the case's triangles), what the case adds to the
+/// running ids to get its own edges' ids (edges 5, 7, 9 and 11 lie one crossing further along
+/// the rows of edges 4, 6, 8 and 10), and how far it advances them.
+struct triangle_lanes {
+  alignas(16) std::uint8_t source[16];
+  alignas(16) std::uint8_t plus[16];
+  alignas(16) std::uint8_t advance[16];
+};
+
+inline const std::array<triangle_lanes, 256>& triangle_lane_table() noexcept {
+  static const std::array<triangle_lanes, 256> table = [] {
+    std::array<triangle_lanes, 256> t{};
+    const auto& cases = cube_cases();
+    for (int k = 0; k < 256; ++k) {
+      const cube_case& cs = cases[k];
+      for (int n = 0; n < 12; ++n) t[k].source[n] = n < 3 * cs.triangles ? cs.edges[n] : 0;
+      // Lanes hold the ids of edges 0..11; running ids: x0 x1 x2 x3 y0 y0 y2 y2 z0 z0 z1 z1.
+      static constexpr int kRunner[12] = {0, 1, 2, 3, 4, 4, 6, 6, 8, 8, 10, 10};
+      for (int e = 0; e < 12; ++e) {
+        const int r = kRunner[e];
+        t[k].plus[e] = r != e ? static_cast<std::uint8_t>((cs.edge_mask >> r) & 1) : 0;
+        t[k].advance[e] = static_cast<std::uint8_t>((cs.edge_mask >> r) & 1);
+      }
+    }
+    return t;
+  }();
+  return table;
+}
+
+/// The twelve edge ids of a row's current cell, as 32-bit lanes (edges 0..7, then 8..11), and
+/// the four triangles' worth of 32-bit ids written from them with two permutes a half.
+struct triangle_ids32 {
+  __m256i lo;  // edges 0..7
+  __m256i hi;  // edges 8..11 in lanes 0..3
+
+  triangle_ids32(std::int64_t x0, std::int64_t x1, std::int64_t x2, std::int64_t x3,
+                 std::int64_t y0, std::int64_t y2, std::int64_t z0, std::int64_t z1) noexcept
+      : lo(_mm256_setr_epi32(int(x0), int(x1), int(x2), int(x3), int(y0), int(y0), int(y2), int(y2))),
+        hi(_mm256_setr_epi32(int(z0), int(z0), int(z1), int(z1), 0, 0, 0, 0)) {}
+
+  [[gnu::always_inline]] static __m256i bytes(const std::uint8_t* p) noexcept {
+    return _mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p)));
+  }
+
+  /// Writes twelve ids at @p out: the case's triangles, then padding ids.
+  [[gnu::always_inline]] void write(const triangle_lanes& t, std::int32_t* out) const noexcept {
+    const __m256i plo = _mm256_add_epi32(lo, bytes(t.plus)), phi = _mm256_add_epi32(hi, bytes(t.plus + 8));
+    const __m256i eight = _mm256_set1_epi32(8), seven = _mm256_set1_epi32(7);
+    const __m256i s0 = bytes(t.source), s1 = bytes(t.source + 8);
+    const __m256i a = _mm256_blendv_epi8(_mm256_permutevar8x32_epi32(plo, s0),
+                                         _mm256_permutevar8x32_epi32(phi, _mm256_sub_epi32(s0, eight)),
+                                         _mm256_cmpgt_epi32(s0, seven));
+    const __m256i b = _mm256_blendv_epi8(_mm256_permutevar8x32_epi32(plo, s1),
+                                         _mm256_permutevar8x32_epi32(phi, _mm256_sub_epi32(s1, eight)),
+                                         _mm256_cmpgt_epi32(s1, seven));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(out), a);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out + 8), _mm256_castsi256_si128(b));
+  }
+
+  /// Writes exactly the case's ids (near a row's end, where padding would reach the next row's).
+  void write_exact(const triangle_lanes& t, const cube_case& cs, std::int32_t* out) const noexcept {
+    alignas(32) std::int32_t e[16];
+    _mm256_store_si256(reinterpret_cast<__m256i*>(e), _mm256_add_epi32(lo, bytes(t.plus)));
+    _mm256_store_si256(reinterpret_cast<__m256i*>(e + 8), _mm256_add_epi32(hi, bytes(t.plus + 8)));
+    for (int n = 0; n < 3 * cs.triangles; ++n) out[n] = e[cs.edges[n]];
+  }
+
+  [[gnu::always_inline]] void advance(const triangle_lanes& t) noexcept {
+    lo = _mm256_add_epi32(lo, bytes(t.advance));
+    hi = _mm256_add_epi32(hi, bytes(t.advance + 8));
+  }
+};
+#endif
+
+/// Calls @p f(case) for each cell of the row of cells over rows @p rw that the surface cuts, in
+/// [xl, xr), in order.
+template <class F>
+void for_each_cut_cell(const cell_row_words& rw, std::int64_t xl, std::int64_t xr,
+                       std::int64_t edges, F&& f) {
+  for (std::int64_t w = xl >> 6, w_end = ((xr - 1) >> 6) + 1; w < w_end; ++w) {
+    const cell_word cw(rw, w);
+    const std::uint64_t act = cw.active() & positions_below(w, edges);
+    if (std::popcount(act) >= kDenseWord) {
+      word_cases wc;
+      all_cases(cw, wc);
+      for (std::uint64_t a = act; a; a &= a - 1) f(wc[std::countr_zero(a)]);
+    } else {
+      for (std::uint64_t a = act; a; a &= a - 1) f(cw.cell_case(std::countr_zero(a)));
     }
   }
+}
+
+/// Writes the points on the crossed edges along @p Axis of sample row (j, k), in sample order,
+/// with ids from @p id: @p cross(w) gives the crossing bits of word w, for words
+/// [w_begin, w_end). One tight loop per axis and row, rather than a cell's few points at a time:
+/// a cell's number of owned crossings (0 to 3) and their axes were a branch mispredicted about
+/// once a cell on dense surfaces.
+template <int Axis, class Writer, class Cross>
+void write_row_points(const Writer& writer, std::int64_t id, std::int64_t w_begin,
+                      std::int64_t w_end, std::int64_t j, std::int64_t k, Cross cross) {
+  const Writer local = writer;
+  const bool row_in = local.template row_interior<Axis>(j, k);
+  for (std::int64_t w = w_begin; w < w_end; ++w)
+    for (std::uint64_t bits = cross(w); bits; bits &= bits - 1)
+      local.template write_on<Axis>(id++, 64 * w + std::countr_zero(bits), j, k, row_in);
 }
 
 template <class T, bool Grad, bool Diag>
@@ -191,65 +343,104 @@ void pass4_generate_rows(const fe3d_context<T>& c, std::int64_t cell_row_begin,
     if (xl >= xr) continue;
     const cell_row_words rw{{c.row_bits(r0), c.row_bits(r1), c.row_bits(r2), c.row_bits(r3)}};
     prefetch_next_rows(c, j, k, xl, xr);
-    // Running ids: x-edges of the four rows; y-edges of rows (j, k) and (j, k+1); z-edges of
-    // rows (j, k) and (j+1, k). No row has a crossing left of xl, so each starts at its base,
-    // and only cells the surface cuts hold crossings, so only those need visiting.
+    // First ids: x-edges of the four rows; y-edges of rows (j, k) and (j, k+1); z-edges of rows
+    // (j, k) and (j+1, k).
     const std::int64_t po = c.point_offset;
-    std::int64_t x0 = po + c.point_base[r0], x1 = po + c.point_base[r1],
-                 x2 = po + c.point_base[r2], x3 = po + c.point_base[r3];
-    std::int64_t y0 = x0 + c.rows[r0].xpts, y2 = x2 + c.rows[r2].xpts;
-    std::int64_t z0 = y0 + c.rows[r0].ypts, z1 = x1 + c.rows[r1].xpts + c.rows[r1].ypts;
-    std::int64_t tri = c.tri_offset + c.tri_base[r0];
-    // Edges this row of cells writes: its own x-, y- and z-edges, and those on the volume's
-    // +y and +z faces that no other row of cells reaches.
+    const std::int64_t bx[4] = {po + c.point_base[r0], po + c.point_base[r1],
+                                po + c.point_base[r2], po + c.point_base[r3]};
+    const std::int64_t by0 = bx[0] + c.rows[r0].xpts, by2 = bx[2] + c.rows[r2].xpts;
+    const std::int64_t bz0 = by0 + c.rows[r0].ypts, bz1 = bx[1] + c.rows[r1].xpts + c.rows[r1].ypts;
+
+    // Points. This row of cells writes the edges of sample row (j, k), and those on the
+    // volume's +y and +z faces that no other row of cells reaches. y- and z-edges can cross
+    // only at samples [xl, xr] (pass 2), x-edges only within each row's own trim.
     const bool jend = j == c.ny - 2, kend = k == c.nz - 2;
-    unsigned owned = (1u << 0) | (1u << 4) | (1u << 8);
-    if (jend) owned |= (1u << 1) | (1u << 10);
-    if (kend) owned |= (1u << 2) | (1u << 6);
-    if (jend && kend) owned |= (1u << 3);
-    unsigned owned_last = owned | (1u << 5) | (1u << 9);
-    if (kend) owned_last |= (1u << 7);
-    if (jend) owned_last |= (1u << 11);
-    for (std::int64_t w = xl >> 6, w_end = ((xr - 1) >> 6) + 1; w < w_end; ++w) {
-      const cell_word cw(rw, w);
-      const std::uint64_t act = cw.active() & positions_below(w, edges);
-      const bool dense = std::popcount(act) >= kDenseWord;
-      word_cases wc;
-      if (dense) all_cases(cw, wc);
-      for (std::uint64_t a = act; a; a &= a - 1) {
-        const int o = std::countr_zero(a);
-        const std::int64_t i = 64 * w + o;
-        const cube_case& cs = cases[dense ? wc[o] : cw.cell_case(o)];
-        const unsigned mask = cs.edge_mask;
-        const std::int64_t ids[12] = {x0, x1, x2, x3,
-                                      y0, y0 + bit(mask, 4), y2, y2 + bit(mask, 6),
-                                      z0, z0 + bit(mask, 8), z1, z1 + bit(mask, 10)};
-        const unsigned own_here = i == edges - 1 ? owned_last : owned;
-        for (unsigned todo = mask & own_here; todo; todo &= todo - 1) {
-          const int e = std::countr_zero(todo);
-          const auto corner = kEdgeCorners[e][0];
-          writer.write(ids[e], e >> 2, i + (corner & 1), j + ((corner >> 1) & 1),
-                       k + ((corner >> 2) & 1));
-        }
-        if (c.out.cells32) {
-          std::int32_t* t = c.out.cells32 + 3 * tri;
+    const std::int64_t yz_begin = xl >> 6, yz_end = (xr >> 6) + 1;
+    auto x_edges = [&](int q, std::int64_t jj, std::int64_t kk) {
+      const row_meta& m = c.rows[c.row_index(jj, kk)];
+      if (m.xl >= m.xr) return;
+      const std::uint64_t* b = rw.b[q];
+      write_row_points<0>(writer, bx[q], m.xl >> 6, ((m.xr - 1) >> 6) + 1, jj, kk,
+                          [&](std::int64_t w) {
+                            return (b[w] ^ next_sample(b, w)) & positions_below(w, edges);
+                          });
+    };
+    auto across = [&](int q, int partner) {
+      const std::uint64_t *a = rw.b[q], *b = rw.b[partner];
+      return [a, b, n = c.nx](std::int64_t w) { return (a[w] ^ b[w]) & positions_below(w, n); };
+    };
+    x_edges(0, j, k);
+    write_row_points<1>(writer, by0, yz_begin, yz_end, j, k, across(0, 1));
+    write_row_points<2>(writer, bz0, yz_begin, yz_end, j, k, across(0, 2));
+    if (jend) {
+      x_edges(1, j + 1, k);
+      write_row_points<2>(writer, bz1, yz_begin, yz_end, j + 1, k, across(1, 3));
+    }
+    if (kend) {
+      x_edges(2, j, k + 1);
+      write_row_points<1>(writer, by2, yz_begin, yz_end, j, k + 1, across(2, 3));
+    }
+    if (jend && kend) x_edges(3, j + 1, k + 1);
+
+    // Triangles, in cell order. This row's triangles end where the next row's begin (pass 3
+    // scanned every row, and rows without cells count none); while four more fit before that
+    // end, a cell writes four triangles' worth of ids whatever its count, the ones past its own
+    // overwritten by the cells after it: a fixed-length copy instead of a loop whose length
+    // (1 to 4) was mispredicted about once a cell.
+    std::int64_t tri = c.tri_offset + c.tri_base[r0];
+    const std::int64_t tri_room_end = c.tri_offset + c.tri_base[r0 + 1] - 4;
+#if FLEET_FE_AVX2
+    if (c.out.cells32) {
+      const auto& lanes = triangle_lane_table();
+      triangle_ids32 ids(bx[0], bx[1], bx[2], bx[3], by0, by2, bz0, bz1);
+      std::int32_t* out = c.out.cells32;
+      for_each_cut_cell(rw, xl, xr, edges, [&](unsigned cc) {
+        const triangle_lanes& tl = lanes[cc];
+        const cube_case& cs = cases[cc];
+        if (tri <= tri_room_end && cs.triangles <= 4) ids.write(tl, out + 3 * tri);
+        else ids.write_exact(tl, cs, out + 3 * tri);
+        tri += cs.triangles;
+        ids.advance(tl);
+      });
+      continue;
+    }
+#endif
+    // Running ids of the twelve edges of each cut cell.
+    std::int64_t x0 = bx[0], x1 = bx[1], x2 = bx[2], x3 = bx[3];
+    std::int64_t y0 = by0, y2 = by2, z0 = bz0, z1 = bz1;
+    for_each_cut_cell(rw, xl, xr, edges, [&](unsigned cc) {
+      const cube_case& cs = cases[cc];
+      const unsigned mask = cs.edge_mask;
+      const std::int64_t ids[12] = {x0, x1, x2, x3,
+                                    y0, y0 + bit(mask, 4), y2, y2 + bit(mask, 6),
+                                    z0, z0 + bit(mask, 8), z1, z1 + bit(mask, 10)};
+      const bool room = tri <= tri_room_end && cs.triangles <= 4;
+      if (c.out.cells32) {
+        std::int32_t* t = c.out.cells32 + 3 * tri;
+        if (room) {
+          for (int n = 0; n < 12; ++n) t[n] = static_cast<std::int32_t>(ids[cs.edges[n]]);
+        } else {
           for (int n = 0; n < 3 * cs.triangles; ++n)
             t[n] = static_cast<std::int32_t>(ids[cs.edges[n]]);
+        }
+      } else {
+        std::int64_t* t = c.out.cells64 + 3 * tri;
+        if (room) {
+          for (int n = 0; n < 12; ++n) t[n] = ids[cs.edges[n]];
         } else {
-          std::int64_t* t = c.out.cells64 + 3 * tri;
           for (int n = 0; n < 3 * cs.triangles; ++n) t[n] = ids[cs.edges[n]];
         }
-        tri += cs.triangles;
-        x0 += bit(mask, 0);
-        x1 += bit(mask, 1);
-        x2 += bit(mask, 2);
-        x3 += bit(mask, 3);
-        y0 += bit(mask, 4);
-        y2 += bit(mask, 6);
-        z0 += bit(mask, 8);
-        z1 += bit(mask, 10);
       }
-    }
+      tri += cs.triangles;
+      x0 += bit(mask, 0);
+      x1 += bit(mask, 1);
+      x2 += bit(mask, 2);
+      x3 += bit(mask, 3);
+      y0 += bit(mask, 4);
+      y2 += bit(mask, 6);
+      z0 += bit(mask, 8);
+      z1 += bit(mask, 10);
+    });
   }
 }
 
