@@ -5,6 +5,7 @@
 
 #include <bit>
 #include <cmath>
+#include <limits>
 #include <type_traits>
 
 #include "flying_edges/crossing.h"
@@ -163,7 +164,9 @@ struct fe3d_point_writer {
   /// zero or not finite.
   static void write_normal(float* o, G gx, G gy, G gz) {
     const G len = std::sqrt(gx * gx + gy * gy + gz * gz);
-    if (len > G(0) && std::isfinite(len)) {
+    // A square root is never negative, so len < infinity is isfinite(len) with one compare (NaN
+    // fails both tests).
+    if (len > G(0) && len < std::numeric_limits<G>::infinity()) {
       const G f = G(-1) / len;
       o[0] = static_cast<float>(gx * f);
       o[1] = static_cast<float>(gy * f);
