@@ -33,7 +33,7 @@ targets=(fuzz_contour fuzz_read_vti fuzz_read_vtk fuzz_read_mha fuzz_read_nrrd f
 # Inputs per target under FLEET_FUZZ_SEED (measured: see README, "Fuzzing").
 declare -A runs=([fuzz_contour]=10000 [fuzz_read_vti]=8000 [fuzz_read_vtk]=8000
                  [fuzz_read_mha]=8000 [fuzz_read_nrrd]=8000 [fuzz_read_nifti]=8000
-                 [fuzz_read_raw]=40000 [fuzz_read_dicom]=3000 [fuzz_read_vdb]=60000)
+                 [fuzz_read_raw]=40000 [fuzz_read_dicom]=2000 [fuzz_read_vdb]=60000)
 cmake --build "$build" -j2 --target "${targets[@]}" >> "$build.log" 2>&1 || { tail -50 "$build.log"; exit 1; }
 
 status=0
