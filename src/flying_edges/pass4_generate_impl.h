@@ -104,7 +104,7 @@ struct fe3d_point_writer {
   /// normal, gradient and extras. @p row_in: row_interior<Axis>(j, k).
   template <int Axis>
   void write_on(std::int64_t id, std::int64_t i, std::int64_t j, std::int64_t k,
-                bool row_in = false) const {
+                bool row_in) const {
     constexpr int axis = Axis;
     const std::int64_t step = inc[axis];
     const T* p = c.s + (i * inc[0] + j * inc[1] + k * inc[2]);
@@ -418,22 +418,16 @@ void pass4_generate_rows(const fe3d_context<T>& c, std::int64_t cell_row_begin,
                                     y0, y0 + bit(mask, 4), y2, y2 + bit(mask, 6),
                                     z0, z0 + bit(mask, 8), z1, z1 + bit(mask, 10)};
       const bool room = tri <= tri_room_end && cs.triangles <= 4;
-      if (c.out.cells32) {
-        std::int32_t* t = c.out.cells32 + 3 * tri;
+      auto put = [&](auto* t) {
+        using Id = std::remove_pointer_t<decltype(t)>;
         if (room) {
-          for (int n = 0; n < 12; ++n) t[n] = static_cast<std::int32_t>(ids[cs.edges[n]]);
+          for (int n = 0; n < 12; ++n) t[n] = static_cast<Id>(ids[cs.edges[n]]);
         } else {
-          for (int n = 0; n < 3 * cs.triangles; ++n)
-            t[n] = static_cast<std::int32_t>(ids[cs.edges[n]]);
+          for (int n = 0; n < 3 * cs.triangles; ++n) t[n] = static_cast<Id>(ids[cs.edges[n]]);
         }
-      } else {
-        std::int64_t* t = c.out.cells64 + 3 * tri;
-        if (room) {
-          for (int n = 0; n < 12; ++n) t[n] = ids[cs.edges[n]];
-        } else {
-          for (int n = 0; n < 3 * cs.triangles; ++n) t[n] = ids[cs.edges[n]];
-        }
-      }
+      };
+      if (c.out.cells32) put(c.out.cells32 + 3 * tri);
+      else put(c.out.cells64 + 3 * tri);
       tri += cs.triangles;
       x0 += bit(mask, 0);
       x1 += bit(mask, 1);
