@@ -298,10 +298,13 @@ struct triangle_ids32 {
 #endif
 
 /// Calls @p f(case) for each cell of the row of cells over rows @p rw that the surface cuts, in
-/// [xl, xr), in order.
+/// [xl, xr), in order. @p f is taken by value: a mutable lambda's state (running ids, the next
+/// triangle) is then a local of this loop that the compiler keeps in registers. Captured by
+/// reference, it lived in the caller's frame, where every store of triangle ids might alias it,
+/// so each cell stored it and the next cell loaded it back.
 template <class F>
 void for_each_cut_cell(const cell_row_words& rw, std::int64_t xl, std::int64_t xr,
-                       std::int64_t edges, F&& f) {
+                       std::int64_t edges, F f) {
   for (std::int64_t w = xl >> 6, w_end = ((xr - 1) >> 6) + 1; w < w_end; ++w) {
     const cell_word cw(rw, w);
     const std::uint64_t act = cw.active() & positions_below(w, edges);
@@ -316,18 +319,24 @@ void for_each_cut_cell(const cell_row_words& rw, std::int64_t xl, std::int64_t x
 }
 
 /// Writes the points on the crossed edges along @p Axis of sample row (j, k), in sample order,
-/// with ids from @p id: @p cross(w) gives the crossing bits of word w, for words
-/// [w_begin, w_end). One tight loop per axis and row, rather than a cell's few points at a time:
-/// a cell's number of owned crossings (0 to 3) and their axes were a branch mispredicted about
-/// once a cell on dense surfaces.
-template <int Axis, class Writer, class Cross>
+/// with ids from @p id, for words [w_begin, w_end) of the rows' inside bits: x-edges where
+/// sample row @p a changes from one sample to the next, y- and z-edges where @p a and its
+/// partner row @p b differ; only at positions below @p limit. One tight loop per axis and row,
+/// rather than a cell's few points at a time: a cell's number of owned crossings (0 to 3) and
+/// their axes were a branch mispredicted about once a cell on dense surfaces. (The rows come as
+/// plain arguments: a functor of three words went through the stack, and each row's first load
+/// of it waited on a failed store-to-load forwarding.)
+template <int Axis, class Writer>
 void write_row_points(const Writer& writer, std::int64_t id, std::int64_t w_begin,
-                      std::int64_t w_end, std::int64_t j, std::int64_t k, Cross cross) {
+                      std::int64_t w_end, std::int64_t j, std::int64_t k, const std::uint64_t* a,
+                      const std::uint64_t* b, std::int64_t limit) {
   const Writer local = writer;
   const bool row_in = local.template row_interior<Axis>(j, k);
-  for (std::int64_t w = w_begin; w < w_end; ++w)
-    for (std::uint64_t bits = cross(w); bits; bits &= bits - 1)
+  for (std::int64_t w = w_begin; w < w_end; ++w) {
+    const std::uint64_t other = Axis == 0 ? next_sample(a, w) : b[w];
+    for (std::uint64_t bits = (a[w] ^ other) & positions_below(w, limit); bits; bits &= bits - 1)
       local.template write_on<Axis>(id++, 64 * w + std::countr_zero(bits), j, k, row_in);
+  }
 }
 
 template <class T, bool Grad, bool Diag>
@@ -362,26 +371,20 @@ void pass4_generate_rows(const fe3d_context<T>& c, std::int64_t cell_row_begin,
     auto x_edges = [&](int q, std::int64_t jj, std::int64_t kk) {
       const row_meta& m = c.rows[c.row_index(jj, kk)];
       if (m.xl >= m.xr) return;
-      const std::uint64_t* b = rw.b[q];
-      write_row_points<0>(writer, bx[q], m.xl >> 6, ((m.xr - 1) >> 6) + 1, jj, kk,
-                          [&](std::int64_t w) {
-                            return (b[w] ^ next_sample(b, w)) & positions_below(w, edges);
-                          });
+      write_row_points<0>(writer, bx[q], m.xl >> 6, ((m.xr - 1) >> 6) + 1, jj, kk, rw.b[q],
+                          nullptr, edges);
     };
-    auto across = [&](int q, int partner) {
-      const std::uint64_t *a = rw.b[q], *b = rw.b[partner];
-      return [a, b, n = c.nx](std::int64_t w) { return (a[w] ^ b[w]) & positions_below(w, n); };
-    };
+    const std::int64_t nx = c.nx;
     x_edges(0, j, k);
-    write_row_points<1>(writer, by0, yz_begin, yz_end, j, k, across(0, 1));
-    write_row_points<2>(writer, bz0, yz_begin, yz_end, j, k, across(0, 2));
+    write_row_points<1>(writer, by0, yz_begin, yz_end, j, k, rw.b[0], rw.b[1], nx);
+    write_row_points<2>(writer, bz0, yz_begin, yz_end, j, k, rw.b[0], rw.b[2], nx);
     if (jend) {
       x_edges(1, j + 1, k);
-      write_row_points<2>(writer, bz1, yz_begin, yz_end, j + 1, k, across(1, 3));
+      write_row_points<2>(writer, bz1, yz_begin, yz_end, j + 1, k, rw.b[1], rw.b[3], nx);
     }
     if (kend) {
       x_edges(2, j, k + 1);
-      write_row_points<1>(writer, by2, yz_begin, yz_end, j, k + 1, across(2, 3));
+      write_row_points<1>(writer, by2, yz_begin, yz_end, j, k + 1, rw.b[2], rw.b[3], nx);
     }
     if (jend && kend) x_edges(3, j + 1, k + 1);
 
@@ -390,29 +393,34 @@ void pass4_generate_rows(const fe3d_context<T>& c, std::int64_t cell_row_begin,
     // end, a cell writes four triangles' worth of ids whatever its count, the ones past its own
     // overwritten by the cells after it: a fixed-length copy instead of a loop whose length
     // (1 to 4) was mispredicted about once a cell.
-    std::int64_t tri = c.tri_offset + c.tri_base[r0];
+    const std::int64_t tri_begin = c.tri_offset + c.tri_base[r0];
     const std::int64_t tri_room_end = c.tri_offset + c.tri_base[r0 + 1] - 4;
+    const cube_case* const case_table = cases.data();
 #if FLEET_FE_AVX2
     if (c.out.cells32) {
-      const auto& lanes = triangle_lane_table();
-      triangle_ids32 ids(bx[0], bx[1], bx[2], bx[3], by0, by2, bz0, bz1);
-      std::int32_t* out = c.out.cells32;
-      for_each_cut_cell(rw, xl, xr, edges, [&](unsigned cc) {
-        const triangle_lanes& tl = lanes[cc];
-        const cube_case& cs = cases[cc];
-        if (tri <= tri_room_end && cs.triangles <= 4) ids.write(tl, out + 3 * tri);
-        else ids.write_exact(tl, cs, out + 3 * tri);
-        tri += cs.triangles;
-        ids.advance(tl);
-      });
+      const triangle_lanes* const lanes = triangle_lane_table().data();
+      std::int32_t* const out = c.out.cells32;
+      for_each_cut_cell(rw, xl, xr, edges,
+                        [lanes, case_table, out, tri_room_end, tri = tri_begin,
+                         ids = triangle_ids32(bx[0], bx[1], bx[2], bx[3], by0, by2, bz0, bz1)](
+                            unsigned cc) mutable {
+                          const triangle_lanes& tl = lanes[cc];
+                          const cube_case& cs = case_table[cc];
+                          if (tri <= tri_room_end && cs.triangles <= 4) ids.write(tl, out + 3 * tri);
+                          else ids.write_exact(tl, cs, out + 3 * tri);
+                          tri += cs.triangles;
+                          ids.advance(tl);
+                        });
       continue;
     }
 #endif
     // Running ids of the twelve edges of each cut cell.
-    std::int64_t x0 = bx[0], x1 = bx[1], x2 = bx[2], x3 = bx[3];
-    std::int64_t y0 = by0, y2 = by2, z0 = bz0, z1 = bz1;
-    for_each_cut_cell(rw, xl, xr, edges, [&](unsigned cc) {
-      const cube_case& cs = cases[cc];
+    for_each_cut_cell(rw, xl, xr, edges, [cells32 = c.out.cells32, cells64 = c.out.cells64,
+                                          case_table, tri_room_end, tri = tri_begin,
+                                          x0 = bx[0], x1 = bx[1], x2 = bx[2], x3 = bx[3],
+                                          y0 = by0, y2 = by2, z0 = bz0,
+                                          z1 = bz1](unsigned cc) mutable {
+      const cube_case& cs = case_table[cc];
       const unsigned mask = cs.edge_mask;
       const std::int64_t ids[12] = {x0, x1, x2, x3,
                                     y0, y0 + bit(mask, 4), y2, y2 + bit(mask, 6),
@@ -426,8 +434,8 @@ void pass4_generate_rows(const fe3d_context<T>& c, std::int64_t cell_row_begin,
           for (int n = 0; n < 3 * cs.triangles; ++n) t[n] = static_cast<Id>(ids[cs.edges[n]]);
         }
       };
-      if (c.out.cells32) put(c.out.cells32 + 3 * tri);
-      else put(c.out.cells64 + 3 * tri);
+      if (cells32) put(cells32 + 3 * tri);
+      else put(cells64 + 3 * tri);
       tri += cs.triangles;
       x0 += bit(mask, 0);
       x1 += bit(mask, 1);
