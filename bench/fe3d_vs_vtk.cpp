@@ -2,11 +2,13 @@
 // in one process, on the same volumes: the table of issue 3.
 //
 //   bench_fe3d_vs_vtk [--sizes 256,384] [--fields sphere,gyroid,wavelet,tangle,mri]
-//                     [--threads 1,2] [--reps 7] [--csv FILE] [--markdown FILE]
+//                     [--threads 1,2] [--reps 7] [--min-ms 250] [--csv FILE] [--markdown FILE]
 //
 // For each volume, thread count, normals off/on and buffer mode, the two filters run
 // interleaved (Fleet, VTK, Fleet, VTK, ...) after one warm-up each; the median and minimum of the
-// repetitions are reported with the ratio of medians. "reused" re-executes one filter object
+// repetitions are reported with the ratio of medians. A cell whose runs are short repeats more
+// (up to 51 times, an odd count) so that each filter's repetitions span about --min-ms: a few
+// runs of 1 to 4 ms (the MRI volume) moved by 10% and more from one run of the table to the next. "reused" re-executes one filter object
 // after Modified(); "fresh" builds a new filter (and so new output memory) for every run.
 // Triangle counts of the two filters must agree, or the run fails.
 //
@@ -28,6 +30,7 @@
 #include <vtkSmartPointer.h>
 
 #include <algorithm>
+#include <cmath>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -119,6 +122,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> fields{"sphere", "gyroid", "wavelet", "tangle", "mri"};
   std::vector<int> threads{1, 2};
   int reps = 7;
+  double min_ms = 250;
   std::string csv, markdown;
   bool glibc_default = false;
   for (int i = 1; i < argc; ++i) {
@@ -131,12 +135,14 @@ int main(int argc, char** argv) {
     else if (a == "--fields") fields = split(next());
     else if (a == "--threads") { threads.clear(); for (auto& s : split(next())) threads.push_back(std::stoi(s)); }
     else if (a == "--reps") reps = std::stoi(next());
+    else if (a == "--min-ms") min_ms = std::stod(next());
     else if (a == "--csv") csv = next();
     else if (a == "--markdown") markdown = next();
     else if (a == "--glibc-default") glibc_default = true;
     else if (a == "--help" || a == "-h") {
       std::puts("bench_fe3d_vs_vtk [--sizes 256,384] [--fields sphere,gyroid,wavelet,tangle,mri] "
-                "[--threads 1,2] [--reps 7] [--csv FILE] [--markdown FILE] [--glibc-default]");
+                "[--threads 1,2] [--reps 7] [--min-ms 250] [--csv FILE] [--markdown FILE] "
+                "[--glibc-default]");
       return 0;
     } else {
       std::fprintf(stderr, "unknown argument %s (try --help)\n", a.c_str());
@@ -190,10 +196,13 @@ int main(int argc, char** argv) {
               keep_v->Update();
               return std::chrono::duration<double, std::milli>(clock::now() - t0).count();
             };
-            run_fleet();
-            run_vtk();
+            const double warm_fleet = run_fleet();
+            const double warm = std::max(warm_fleet, run_vtk());
+            int cell_reps = reps;
+            if (warm > 0 && warm * reps < min_ms)
+              cell_reps = std::min(51, std::max(reps, static_cast<int>(std::ceil(min_ms / warm)))) | 1;
             std::vector<double> tf, tv;
-            for (int r = 0; r < reps; ++r) {
+            for (int r = 0; r < cell_reps; ++r) {
               if (r % 2 == 0) {
                 tf.push_back(run_fleet());
                 tv.push_back(run_vtk());

@@ -82,7 +82,7 @@ struct word_cases {
 #if FLEET_FE_AVX2
 /// All 64 cases at once: the eight corner bit-planes transposed into bytes with AVX2 (per 32
 /// cells: broadcast a plane, spread byte b to bytes 8b..8b+7, test bit o % 8 of each).
-inline void all_cases(const cell_word& cw, word_cases& out) noexcept {
+[[gnu::always_inline]] inline void all_cases(const cell_word& cw, word_cases& out) noexcept {
   const __m256i spread = _mm256_setr_epi8(0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 1, 1,
                                           2, 2, 2, 2, 2, 2, 2, 2, 3, 3, 3, 3, 3, 3, 3, 3);
   const __m256i select = _mm256_set1_epi64x(static_cast<long long>(0x8040201008040201ULL));
@@ -101,7 +101,7 @@ inline void all_cases(const cell_word& cw, word_cases& out) noexcept {
   }
 }
 #else
-inline void all_cases(const cell_word& cw, word_cases& out) noexcept {
+[[gnu::always_inline]] inline void all_cases(const cell_word& cw, word_cases& out) noexcept {
   for (int o = 0; o < 64; ++o) out.c[o] = static_cast<std::uint8_t>(cw.cell_case(o));
 }
 #endif
