@@ -13,6 +13,7 @@
 #include "flying_edges/bits.h"
 #include "flying_edges/classify_word_impl.h"
 #include "flying_edges/fe3d_context.h"
+#include "flying_edges/prefetch.h"
 
 namespace fleet::detail::FLEET_FE_ISA {
 
@@ -35,6 +36,27 @@ inline void trim_row(const std::uint64_t* row, std::int64_t words, std::int64_t 
                                              (((row[lastsample >> 6] >> (lastsample & 63)) & 1) << 1));
 }
 
+/// Asks for the samples of row @p r that pass 1 will read: those of the 64-sample segments its
+/// ranges do not decide. Skipped segments break the stream that the hardware prefetcher
+/// follows, and each segment read after a gap then waited for memory: on a scrub of wavelet
+/// 256^3 pass 1 took 3.4 ms with the ranges and 2.1 ms without them.
+/// @pre c.ranges is set, samples are contiguous along x, and r < ny * nz.
+template <class T>
+void prefetch_undecided(const fe3d_context<T>& c, std::int64_t r, std::int64_t words) {
+  const T* rr = c.ranges + r * c.range_stride;
+  if (c.none_inside || rr[1] < c.threshold || rr[0] >= c.threshold) return;  // not read at all
+  const char* p = reinterpret_cast<const char*>(&c.at(0, r % c.ny, r / c.ny));
+  constexpr std::int64_t segment = 64 * static_cast<std::int64_t>(sizeof(T));  // bytes
+  const std::int64_t row_bytes = c.nx * static_cast<std::int64_t>(sizeof(T));
+  for (std::int64_t w = 0; w < words; ++w) {
+    const T* wr = rr + 2 + 2 * w;
+    if (wr[1] < c.threshold || wr[0] >= c.threshold) continue;
+    const std::int64_t end = std::min(row_bytes, segment * (w + 1));
+    for (std::int64_t b = segment * w; b < end; b += 64) prefetch_line(p + b);
+    prefetch_line(p + end - 1);  // a row need not start on a line
+  }
+}
+
 /// Classifies rows [row_begin, row_end); returns how many of them were classified from the
 /// row ranges alone (c.ranges), without reading their samples.
 template <class T>
@@ -42,7 +64,16 @@ std::int64_t pass1_classify(fe3d_context<T>& c, std::int64_t row_begin, std::int
   const std::int64_t nx = c.nx, edges = nx - 1;
   const std::int64_t words = (nx + 63) / 64;
   std::int64_t skipped = 0;
+  // Rows ahead that prefetch_undecided asks for: a 256-sample row takes about 30 ns to classify,
+  // a miss to memory several times that.
+  constexpr std::int64_t kAhead = 4;
+  const bool prefetch = c.ranges && c.inc[0] == 1;
+  const std::int64_t rows_total = c.ny * c.nz;
+  if (prefetch)
+    for (std::int64_t r = row_begin; r < std::min(row_begin + kAhead, rows_total); ++r)
+      prefetch_undecided(c, r, words);
   for (std::int64_t r = row_begin; r < row_end; ++r) {
+    if (prefetch && r + kAhead < rows_total) prefetch_undecided(c, r + kAhead, words);
     const std::int64_t j = r % c.ny, k = r / c.ny;
     std::uint64_t* row = c.inside_bits + r * c.row_words;
     row_meta& m = c.rows[r];
