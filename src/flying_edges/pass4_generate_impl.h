@@ -3,6 +3,7 @@
 // assigned (LDAV 2015, section 4.4). Internal; included by flying_edges_3d.cpp.
 #pragma once
 
+#include <array>
 #include <bit>
 #include <cmath>
 #include <limits>
@@ -100,11 +101,24 @@ struct fe3d_point_writer {
     }
   }
 
-  /// Writes point @p id on the edge from sample (i, j, k) one step along @p Axis, with its
-  /// normal, gradient and extras. @p row_in: row_interior<Axis>(j, k).
+  /// The world coordinates that a row of edges along @p Axis in sample row (j, k) shares, for
+  /// an axis-aligned volume: [1] (y, from j) unless Axis is 1, [2] (z, from k) unless Axis is 2;
+  /// computed as write_on would, once per row instead of once per point.
   template <int Axis>
-  void write_on(std::int64_t id, std::int64_t i, std::int64_t j, std::int64_t k,
-                bool row_in) const {
+  std::array<float, 3> row_coordinates(std::int64_t j, std::int64_t k) const {
+    const grid_geometry& g = c.geo;
+    std::array<float, 3> f{0.0f, 0.0f, 0.0f};
+    if constexpr (Axis != 1) f[1] = static_cast<float>(g.offset[1] + g.A[4] * ((g.base[1] + static_cast<double>(j)) + 0.0));
+    if constexpr (Axis != 2) f[2] = static_cast<float>(g.offset[2] + g.A[8] * ((g.base[2] + static_cast<double>(k)) + 0.0));
+    return f;
+  }
+
+  /// Writes point @p id on the edge from sample (i, j, k) one step along @p Axis, with its
+  /// normal, gradient and extras. @p row_in: row_interior<Axis>(j, k); @p fixed:
+  /// row_coordinates<Axis>(j, k) (used when Diag).
+  template <int Axis>
+  void write_on(std::int64_t id, std::int64_t i, std::int64_t j, std::int64_t k, bool row_in,
+                const std::array<float, 3>& fixed) const {
     constexpr int axis = Axis;
     const std::int64_t step = inc[axis];
     const T* p = c.s + (i * inc[0] + j * inc[1] + k * inc[2]);
@@ -117,8 +131,8 @@ struct fe3d_point_writer {
     float* x = points + 3 * id;
     if constexpr (Diag) {
       x[0] = static_cast<float>(g.offset[0] + g.A[0] * q[0]);
-      x[1] = static_cast<float>(g.offset[1] + g.A[4] * q[1]);
-      x[2] = static_cast<float>(g.offset[2] + g.A[8] * q[2]);
+      x[1] = axis == 1 ? static_cast<float>(g.offset[1] + g.A[4] * q[1]) : fixed[1];
+      x[2] = axis == 2 ? static_cast<float>(g.offset[2] + g.A[8] * q[2]) : fixed[2];
     } else {
       for (int r = 0; r < 3; ++r)
         x[r] = static_cast<float>(g.offset[r] + g.A[3 * r] * q[0] + g.A[3 * r + 1] * q[1] +
@@ -332,10 +346,11 @@ void write_row_points(const Writer& writer, std::int64_t id, std::int64_t w_begi
                       const std::uint64_t* b, std::int64_t limit) {
   const Writer local = writer;
   const bool row_in = local.template row_interior<Axis>(j, k);
+  const std::array<float, 3> fixed = local.template row_coordinates<Axis>(j, k);
   for (std::int64_t w = w_begin; w < w_end; ++w) {
     const std::uint64_t other = Axis == 0 ? next_sample(a, w) : b[w];
     for (std::uint64_t bits = (a[w] ^ other) & positions_below(w, limit); bits; bits &= bits - 1)
-      local.template write_on<Axis>(id++, 64 * w + std::countr_zero(bits), j, k, row_in);
+      local.template write_on<Axis>(id++, 64 * w + std::countr_zero(bits), j, k, row_in, fixed);
   }
 }
 
