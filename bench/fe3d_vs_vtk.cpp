@@ -8,8 +8,9 @@
 // interleaved (Fleet, VTK, Fleet, VTK, ...) after one warm-up each; the median and minimum of the
 // repetitions are reported with the ratio of medians. A cell whose runs are short repeats more
 // (up to 51 times, an odd count) so that each filter's repetitions span about --min-ms: a few
-// runs of 1 to 4 ms (the MRI volume) moved by 10% and more from one run of the table to the next. "reused" re-executes one filter object
-// after Modified(); "fresh" builds a new filter (and so new output memory) for every run.
+// runs of 1 to 4 ms (the MRI volume) moved by 10% and more from one run of the table to the
+// next. "reused" re-executes one filter object after Modified(); "fresh" builds a new filter (and
+// so new output memory) for every run.
 // Triangle counts of the two filters must agree, or the run fails.
 //
 // Memory: by default glibc is told to keep freed memory (no mmap for large blocks, no trimming),

@@ -108,8 +108,10 @@ struct fe3d_point_writer {
   std::array<float, 3> row_coordinates(std::int64_t j, std::int64_t k) const {
     const grid_geometry& g = c.geo;
     std::array<float, 3> f{0.0f, 0.0f, 0.0f};
-    if constexpr (Axis != 1) f[1] = static_cast<float>(g.offset[1] + g.A[4] * ((g.base[1] + static_cast<double>(j)) + 0.0));
-    if constexpr (Axis != 2) f[2] = static_cast<float>(g.offset[2] + g.A[8] * ((g.base[2] + static_cast<double>(k)) + 0.0));
+    const double q1 = (g.base[1] + static_cast<double>(j)) + 0.0;  // write_on's q, term by term
+    const double q2 = (g.base[2] + static_cast<double>(k)) + 0.0;
+    if constexpr (Axis != 1) f[1] = static_cast<float>(g.offset[1] + g.A[4] * q1);
+    if constexpr (Axis != 2) f[2] = static_cast<float>(g.offset[2] + g.A[8] * q2);
     return f;
   }
 
@@ -348,7 +350,9 @@ void write_row_points(const Writer& writer, std::int64_t id, std::int64_t w_begi
   const bool row_in = local.template row_interior<Axis>(j, k);
   const std::array<float, 3> fixed = local.template row_coordinates<Axis>(j, k);
   for (std::int64_t w = w_begin; w < w_end; ++w) {
-    const std::uint64_t other = Axis == 0 ? next_sample(a, w) : b[w];
+    std::uint64_t other;
+    if constexpr (Axis == 0) other = next_sample(a, w);
+    else other = b[w];
     for (std::uint64_t bits = (a[w] ^ other) & positions_below(w, limit); bits; bits &= bits - 1)
       local.template write_on<Axis>(id++, 64 * w + std::countr_zero(bits), j, k, row_in, fixed);
   }
@@ -415,17 +419,17 @@ void pass4_generate_rows(const fe3d_context<T>& c, std::int64_t cell_row_begin,
     if (c.out.cells32) {
       const triangle_lanes* const lanes = triangle_lane_table().data();
       std::int32_t* const out = c.out.cells32;
-      for_each_cut_cell(rw, xl, xr, edges,
-                        [lanes, case_table, out, tri_room_end, tri = tri_begin,
+      auto write_cell = [lanes, case_table, out, tri_room_end, tri = tri_begin,
                          ids = triangle_ids32(bx[0], bx[1], bx[2], bx[3], by0, by2, bz0, bz1)](
                             unsigned cc) mutable {
-                          const triangle_lanes& tl = lanes[cc];
-                          const cube_case& cs = case_table[cc];
-                          if (tri <= tri_room_end && cs.triangles <= 4) ids.write(tl, out + 3 * tri);
-                          else ids.write_exact(tl, cs, out + 3 * tri);
-                          tri += cs.triangles;
-                          ids.advance(tl);
-                        });
+        const triangle_lanes& tl = lanes[cc];
+        const cube_case& cs = case_table[cc];
+        if (tri <= tri_room_end && cs.triangles <= 4) ids.write(tl, out + 3 * tri);
+        else ids.write_exact(tl, cs, out + 3 * tri);
+        tri += cs.triangles;
+        ids.advance(tl);
+      };
+      for_each_cut_cell(rw, xl, xr, edges, write_cell);
       continue;
     }
 #endif
