@@ -40,7 +40,7 @@ inline void trim_row(const std::uint64_t* row, std::int64_t words, std::int64_t 
 /// ranges do not decide. Skipped segments break the stream that the hardware prefetcher
 /// follows, and each segment read after a gap then waited for memory: on a scrub of wavelet
 /// 256^3 pass 1 took 3.4 ms with the ranges and 2.1 ms without them.
-/// @pre c.ranges is set, samples are contiguous along x, and r < ny * nz.
+/// @pre c.ranges is set, samples are contiguous along x, and r is a row of the volume.
 template <class T>
 void prefetch_undecided(const fe3d_context<T>& c, std::int64_t r, std::int64_t words) {
   const T* rr = c.ranges + r * c.range_stride;
@@ -64,16 +64,15 @@ std::int64_t pass1_classify(fe3d_context<T>& c, std::int64_t row_begin, std::int
   const std::int64_t nx = c.nx, edges = nx - 1;
   const std::int64_t words = (nx + 63) / 64;
   std::int64_t skipped = 0;
-  // Rows ahead that prefetch_undecided asks for: a 256-sample row takes about 30 ns to classify,
-  // a miss to memory several times that.
+  // Rows ahead that prefetch_undecided asks for (this task's own rows only): a 256-sample row
+  // takes about 30 ns to classify, a miss to memory several times that.
   constexpr std::int64_t kAhead = 4;
   const bool prefetch = c.ranges && c.inc[0] == 1;
-  const std::int64_t rows_total = c.ny * c.nz;
   if (prefetch)
-    for (std::int64_t r = row_begin; r < std::min(row_begin + kAhead, rows_total); ++r)
+    for (std::int64_t r = row_begin; r < std::min(row_begin + kAhead, row_end); ++r)
       prefetch_undecided(c, r, words);
   for (std::int64_t r = row_begin; r < row_end; ++r) {
-    if (prefetch && r + kAhead < rows_total) prefetch_undecided(c, r + kAhead, words);
+    if (prefetch && r + kAhead < row_end) prefetch_undecided(c, r + kAhead, words);
     const std::int64_t j = r % c.ny, k = r / c.ny;
     std::uint64_t* row = c.inside_bits + r * c.row_words;
     row_meta& m = c.rows[r];
