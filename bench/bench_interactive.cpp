@@ -8,7 +8,8 @@
 //                     [--threads 2] [--reps 5] [--vtk-reps 3] [--no-vtk] [--normals on|off]
 //
 // "mri" is the int16 MRI head of insighttoolkit5-examples resampled up (trilinear) to N^3.
-// Medians of the repetitions (after one warm-up); the scrub's per-step median and worst step.
+// Medians of the repetitions (after one warm-up); the scrub's per-step median and worst step,
+// and the same for a first drag from a new mesh (with how many steps reallocated it).
 // The 20 scrub values step by 0.25% of the volume's value range from its suggested iso value.
 #include <malloc.h>
 #include <sys/resource.h>
@@ -282,6 +283,25 @@ int main(int argc, char** argv) {
           }
         std::printf("  scrub, 20 values: per step median %.2f ms, worst %.2f ms (row min/max + reused buffers; metadata built once in %.0f ms)\n",
                     median(warm), *std::max_element(warm.begin(), warm.end()), t_meta);
+        {
+          // The same 20 steps once more, from a new mesh and workspace and without cold calls in
+          // between: a session's first drag, where a surface that grows at each step makes the
+          // mesh take new (not yet faulted-in) memory whenever it outgrows its buffers.
+          fleet::triangle_mesh first_mesh;
+          fleet::contour_workspace first_ws;
+          std::vector<double> first;
+          int regrown = 0;
+          for (int s = 0; s < 20; ++s) {
+            os.values = {c.iso + (c.hi - c.lo) * 0.0025 * s};
+            const std::size_t cap = first_mesh.cells.capacity(), pcap = first_mesh.points.capacity();
+            first.push_back(time_ms([&] { fleet::flying_edges_3d(full, os, first_mesh, &first_ws); }));
+            if (s > 0 && (first_mesh.cells.capacity() != cap || first_mesh.points.capacity() != pcap))
+              ++regrown;
+          }
+          std::printf("                    first drag (new mesh; step 0 is a cold call): steps 1-19 median %.2f ms, worst %.2f ms; %d of them reallocated the mesh\n",
+                      median(std::vector<double>(first.begin() + 1, first.end())),
+                      *std::max_element(first.begin() + 1, first.end()), regrown);
+        }
         std::printf("                    cold extractions: median %.2f ms, worst %.2f ms  -> %.2fx\n",
                     median(cold), *std::max_element(cold.begin(), cold.end()),
                     median(cold) / median(warm));

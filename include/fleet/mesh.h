@@ -88,7 +88,12 @@ public:
   ~buffer() { release(); }
 
   /// Sets the size to @p n elements; new elements are uninitialized. Grows capacity only when
-  /// needed; existing contents are not preserved when it grows.
+  /// needed; existing contents are not preserved when it grows. Capacity is what the block
+  /// holds (large blocks are whole huge pages), and a buffer that grows again gets a quarter
+  /// more than @p n, in a large block remapped with the pages it has: outputs that grow a
+  /// little at each call (an iso-value slider dragged toward a larger surface) then grow once
+  /// in a while rather than at every call, and fault in only what is new. Untouched room costs
+  /// no physical memory.
   /// @throw std::bad_alloc when the memory cannot be had.
   void resize(std::size_t n);
   /// Frees the memory.
@@ -113,13 +118,20 @@ private:
 };
 
 namespace detail {
-/// Allocates @p bytes aligned to 64 bytes. Blocks of 4 MiB and more are 2 MiB aligned, advised
+/// Allocates @p bytes aligned to 64 bytes. Blocks of 1 MiB and more are 2 MiB aligned, advised
 /// for transparent huge pages, and come from (and go back to) a process-wide cache of recently
 /// freed large blocks, whose pages are already faulted in: a new filter, or a new mesh, on a
 /// volume like the last one pays no page faults. The cache holds at most
 /// $FLEET_BUFFER_CACHE_MB MiB (default: 1/8 of physical memory, at most 2048; 0 disables it).
+/// If @p usable is not null it receives the block's size, at least @p bytes (large blocks are
+/// whole huge pages, and a cached block may be up to a third larger than asked for).
 /// @throw std::bad_alloc.
-void* allocate_bytes(std::size_t bytes);
+void* allocate_bytes(std::size_t bytes, std::size_t* usable = nullptr);
+/// Block @p p from allocate_bytes() (or null) grown to at least @p bytes, its size into
+/// @p usable (if not null); its contents are not kept. A large block is remapped, keeping the
+/// pages it has, so that only the new part is faulted in; otherwise a new block replaces it.
+/// On failure @p p is still valid. @throw std::bad_alloc.
+void* regrow_bytes(void* p, std::size_t bytes, std::size_t* usable = nullptr);
 /// Returns a block from allocate_bytes(); @p bytes is the size asked for.
 void free_bytes(void* p, std::size_t bytes) noexcept;
 /// Returns a block from allocate_bytes() whose size the caller does not know (a VTK array's
@@ -134,9 +146,14 @@ std::size_t block_cache_bytes() noexcept;
 template <class T>
 void buffer<T>::resize(std::size_t n) {
   if (n > capacity_) {
-    release();
-    data_ = static_cast<T*>(detail::allocate_bytes(n * sizeof(T)));
-    capacity_ = n;
+    std::size_t usable = 0;
+    if (data_) {
+      void* p = detail::regrow_bytes(data_, (n + n / 4) * sizeof(T), &usable);
+      data_ = static_cast<T*>(p);
+    } else {
+      data_ = static_cast<T*>(detail::allocate_bytes(n * sizeof(T), &usable));
+    }
+    capacity_ = usable / sizeof(T);
   }
   size_ = n;
 }

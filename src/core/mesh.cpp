@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <cstdlib>
 #include <iterator>
 #include <map>
@@ -19,7 +20,11 @@ namespace detail {
 
 namespace {
 constexpr std::size_t kHugePage = std::size_t{2} << 20;
-constexpr std::size_t kHugeThreshold = std::size_t{4} << 20;
+// From 1 MiB on, blocks are whole huge pages (at most one more than they need; untouched ones
+// cost nothing): a 3 MiB block of small pages takes 770 faults, about 8 ms on these machines,
+// against well under 1 ms in two huge pages, and output buffers of that size are what a mesh
+// of a few hundred thousand points grows by while an iso value is dragged.
+constexpr std::size_t kHugeThreshold = std::size_t{1} << 20;
 
 std::size_t cache_limit() {
   if (const char* env = std::getenv("FLEET_BUFFER_CACHE_MB"); env && *env) {
@@ -32,17 +37,68 @@ std::size_t cache_limit() {
   return std::min<std::size_t>(phys / 8, std::size_t{2048} << 20);
 }
 
-/// Large blocks: those handed out (with their rounded sizes) and those freed and kept. A freed
-/// block keeps its physical pages, so handing it out again costs no page faults; that is the
-/// point, since on these machines a fresh 4 KiB page costs about 10 us.
+/// The first 2 MiB boundary in mapping @p raw (which has kHugePage bytes to spare).
+std::uintptr_t aligned_in(void* raw) noexcept {
+  const auto r = reinterpret_cast<std::uintptr_t>(raw);
+  return (r + kHugePage - 1) & ~(std::uintptr_t{kHugePage} - 1);
+}
+
+/// Unmaps what lies outside [a, a + rounded) of the mapping @p raw (rounded + kHugePage bytes).
+void unmap_around(void* raw, std::uintptr_t a, std::size_t rounded) noexcept {
+  const auto r = reinterpret_cast<std::uintptr_t>(raw);
+  if (a > r) ::munmap(raw, a - r);
+  if (const std::size_t tail = kHugePage - (a - r); tail > 0)
+    ::munmap(reinterpret_cast<void*>(a + rounded), tail);
+}
+
+/// Maps @p rounded bytes (a multiple of kHugePage) at a 2 MiB boundary, advised for huge pages;
+/// null if the system refuses. Large blocks are mappings of their own so that a growing buffer
+/// can be remapped (regrow_bytes), keeping the pages it has.
+void* map_block(std::size_t rounded) noexcept {
+  void* raw = ::mmap(nullptr, rounded + kHugePage, PROT_READ | PROT_WRITE,
+                     MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  if (raw == MAP_FAILED) return nullptr;
+  const std::uintptr_t a = aligned_in(raw);
+  unmap_around(raw, a, rounded);
+  void* p = reinterpret_cast<void*>(a);
+  // A 2 MiB huge page covers 512 small pages with one fault. Advice only: where THP is off this
+  // is a no-op.
+  ::madvise(p, rounded, MADV_HUGEPAGE);
+  return p;
+}
+
+/// Moves block @p p (@p old bytes) to a new 2 MiB boundary with @p rounded bytes, its pages
+/// with it (the rest is new); null (and @p p untouched) if the system refuses.
+void* remap_block(void* p, std::size_t old, std::size_t rounded) noexcept {
+  // Reserve an address range with room to align, then move the block onto its aligned part
+  // (MREMAP_FIXED replaces the reservation there).
+  void* raw = ::mmap(nullptr, rounded + kHugePage, PROT_NONE,
+                     MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
+  if (raw == MAP_FAILED) return nullptr;
+  const std::uintptr_t a = aligned_in(raw);
+  void* q = ::mremap(p, old, rounded, MREMAP_MAYMOVE | MREMAP_FIXED, reinterpret_cast<void*>(a));
+  if (q == MAP_FAILED) {
+    ::munmap(raw, rounded + kHugePage);
+    return nullptr;
+  }
+  unmap_around(raw, a, rounded);
+  ::madvise(q, rounded, MADV_HUGEPAGE);
+  return q;
+}
+
+/// Large blocks: those handed out (with their sizes) and those freed and kept. A freed block
+/// keeps its physical pages, so handing it out again costs no page faults; that is the point,
+/// since on these machines a fresh 4 KiB page costs about 10 us.
 class block_cache {
 public:
-  void* take(std::size_t rounded) {
+  /// A cached block of at least @p rounded bytes, its size into @p size; null if none fits.
+  void* take(std::size_t rounded, std::size_t& size) {
     std::lock_guard<std::mutex> lock(mutex_);
     // The smallest cached block that fits, if it wastes at most a third of itself.
     auto it = free_.lower_bound(rounded);
     if (it != free_.end() && it->first - rounded <= it->first / 3) {
       void* p = it->second;
+      size = it->first;
       outstanding_[p] = it->first;
       cached_ -= it->first;
       free_.erase(it);
@@ -50,30 +106,42 @@ public:
     }
     return nullptr;
   }
-  void handed_out(void* p, std::size_t rounded) {
+  void handed_out(void* p, std::size_t size) {
     std::lock_guard<std::mutex> lock(mutex_);
-    outstanding_[p] = rounded;
+    outstanding_[p] = size;
+  }
+  /// The size of block @p p, which it handed out; 0 if it did not.
+  std::size_t size_of(void* p) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = outstanding_.find(p);
+    return it == outstanding_.end() ? 0 : it->second;
+  }
+  /// Block @p p, handed out, is now @p q of @p size bytes (regrow).
+  void moved(void* p, void* q, std::size_t size) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    outstanding_.erase(p);
+    outstanding_[q] = size;
   }
   /// Takes back a block it handed out; frees what does not fit under the limit.
   void give_back(void* p) noexcept {
-    std::vector<void*> release;
+    std::vector<std::pair<void*, std::size_t>> release;  // size 0: not a mapped block
     {
       std::lock_guard<std::mutex> lock(mutex_);
       auto it = outstanding_.find(p);
       if (it == outstanding_.end()) {
-        release.push_back(p);  // not a cached-size block: plain free
+        release.emplace_back(p, 0);  // a small block (a VTK array's): plain free
       } else {
         const std::size_t size = it->second;
         outstanding_.erase(it);
         if (size > limit_) {
-          release.push_back(p);
+          release.emplace_back(p, size);
         } else {
           // Make room by dropping the largest blocks first: they are the least likely to fit
           // the next request without waste.
           while (cached_ + size > limit_ && !free_.empty()) {
             auto last = std::prev(free_.end());
             cached_ -= last->first;
-            release.push_back(last->second);
+            release.emplace_back(last->second, last->first);
             free_.erase(last);
           }
           free_.emplace(size, p);
@@ -81,7 +149,10 @@ public:
         }
       }
     }
-    for (void* q : release) std::free(q);
+    for (auto [q, size] : release) {
+      if (size) ::munmap(q, size);
+      else std::free(q);
+    }
   }
   void trim() noexcept {
     std::multimap<std::size_t, void*> drop;
@@ -90,7 +161,7 @@ public:
       drop.swap(free_);
       cached_ = 0;
     }
-    for (auto& [size, p] : drop) std::free(p);
+    for (auto& [size, p] : drop) ::munmap(p, size);
   }
   std::size_t cached() noexcept {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -111,24 +182,56 @@ block_cache& cache() {
   return *c;
 }
 
+std::size_t round_to_huge(std::size_t bytes) {
+  if (bytes > std::numeric_limits<std::size_t>::max() - kHugePage) throw std::bad_alloc();
+  return (bytes + kHugePage - 1) / kHugePage * kHugePage;
+}
+
 }  // namespace
 
-void* allocate_bytes(std::size_t bytes) {
+void* allocate_bytes(std::size_t bytes, std::size_t* usable) {
   if (bytes == 0) bytes = 64;
   if (bytes < kHugeThreshold) {
     void* p = std::aligned_alloc(64, (bytes + 63) / 64 * 64);
     if (!p) throw std::bad_alloc();
+    // The size asked for, not the rounded one: free_bytes tells small blocks from cached ones
+    // by the size it is given.
+    if (usable) *usable = bytes;
     return p;
   }
-  const std::size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
-  if (void* p = cache().take(rounded)) return p;
-  void* p = std::aligned_alloc(kHugePage, rounded);
+  const std::size_t rounded = round_to_huge(bytes);
+  std::size_t size = rounded;
+  if (void* p = cache().take(rounded, size)) {
+    if (usable) *usable = size;
+    return p;
+  }
+  void* p = map_block(rounded);
   if (!p) throw std::bad_alloc();
-  // A 2 MiB huge page covers 512 small pages with one fault. Advice only: where THP is off this
-  // is a no-op.
-  ::madvise(p, rounded, MADV_HUGEPAGE);
   cache().handed_out(p, rounded);
+  if (usable) *usable = rounded;
   return p;
+}
+
+void* regrow_bytes(void* p, std::size_t bytes, std::size_t* usable) {
+  const std::size_t old = p ? cache().size_of(p) : 0;
+  if (old == 0 || bytes < kHugeThreshold) {
+    void* q = allocate_bytes(bytes, usable);
+    if (p) free_block(p);
+    return q;
+  }
+  if (bytes <= old) {
+    if (usable) *usable = old;
+    return p;
+  }
+  const std::size_t rounded = round_to_huge(bytes);
+  if (void* q = remap_block(p, old, rounded)) {
+    cache().moved(p, q, rounded);
+    if (usable) *usable = rounded;
+    return q;
+  }
+  void* q = allocate_bytes(bytes, usable);
+  free_block(p);
+  return q;
 }
 
 void free_bytes(void* p, std::size_t bytes) noexcept {

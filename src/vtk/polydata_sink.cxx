@@ -36,9 +36,12 @@ vtkDataArray* polydata_arrays::get(const std::string& key, int vtk_type, vtkIdTy
   vtkSmartPointer<vtkDataArray> a;
   a.TakeReference(make(vtk_type));
   a->SetNumberOfComponents(comps);
-  const vtkIdType capacity = with_headroom(values);
-  const std::size_t bytes = static_cast<std::size_t>(capacity) * a->GetDataTypeSize();
-  void* mem = fleet::detail::allocate_bytes(bytes);
+  const std::size_t value_size = static_cast<std::size_t>(a->GetDataTypeSize());
+  std::size_t usable = 0;
+  void* mem = fleet::detail::allocate_bytes(
+      static_cast<std::size_t>(with_headroom(values)) * value_size, &usable);
+  // All of the block is room: large blocks are whole huge pages.
+  const vtkIdType capacity = static_cast<vtkIdType>(usable / value_size) / comps * comps;
   // VTK takes ownership and hands the block back to Fleet's cache of large blocks when the
   // array dies, so that the next filter's output reuses its faulted-in pages.
   a->SetVoidArray(mem, capacity, 0, vtkAbstractArray::VTK_DATA_ARRAY_USER_DEFINED);

@@ -2,6 +2,7 @@
 // brute-force enumeration of crossed grid edges, exact linear fields, and topology. Comparisons
 // with VTK's filters live in tests/vtk.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 
 #include <cmath>
 #include <cstring>
@@ -589,6 +590,75 @@ TEST(FlyingEdges3D, ReusedWorkspaceAndMeshGiveTheSameResult) {
     EXPECT_TRUE(std::equal(fresh.cells.begin(), fresh.cells.end(), reused.cells.begin()));
   }
   EXPECT_GT(ws.bytes(), 0u);
+}
+
+TEST(MeshBuffer, GrowingAgainLeavesRoomAndLargeBlocksAreWholeHugePages) {
+  fleet::buffer<float> b;
+  b.resize(1000);
+  const std::size_t first = b.capacity();
+  EXPECT_GE(first, 1000u);
+  b.resize(first + 1);  // a buffer that grows again gets a quarter more than it needs
+  EXPECT_GE(b.capacity(), (first + 1) + (first + 1) / 4);
+  const float* p = b.data();
+  b.resize(b.capacity());  // within capacity: the same block
+  EXPECT_EQ(b.data(), p);
+  fleet::buffer<float> big;
+  big.resize((std::size_t{12} << 20) / sizeof(float) + 1);  // just over 12 MiB
+  EXPECT_EQ(big.capacity() * sizeof(float), std::size_t{14} << 20);  // seven 2 MiB pages
+}
+
+namespace {
+long thread_minor_faults() {
+  rusage ru{};
+  getrusage(RUSAGE_THREAD, &ru);
+  return ru.ru_minflt;
+}
+}  // namespace
+
+TEST(MeshBuffer, ALargeBufferThatGrowsKeepsThePagesItHad) {
+  fleet::buffer<std::byte> b;
+  const std::size_t old_bytes = std::size_t{16} << 20;
+  b.resize(old_bytes);
+  std::memset(b.data(), 1, old_bytes);  // faults every page in
+  b.resize(old_bytes + (std::size_t{4} << 20));
+  ASSERT_GE(b.capacity(), old_bytes + (std::size_t{4} << 20));
+  // The first 16 MiB are the pages written above (moved, not copied): writing them again
+  // faults nothing, where a new block would fault all of them (8 huge pages, or 4096 small).
+  const long before = thread_minor_faults();
+  std::memset(b.data(), 2, old_bytes);
+  EXPECT_EQ(thread_minor_faults() - before, 0);
+  // The new part is there and writable.
+  std::memset(b.data() + old_bytes, 3, b.capacity() - old_bytes);
+  EXPECT_EQ(b.data()[b.capacity() - 1], std::byte{3});
+}
+
+TEST(FlyingEdges3D, ASurfaceThatGrowsAtEachCallRarelyReallocatesItsMesh) {
+  // An iso-value slider dragged toward a larger sphere: the triangle count grows at every step.
+  const std::int64_t n = 64;
+  const std::array<std::int64_t, 3> d{n, n, n};
+  auto s = sample<float>(d, [&](auto i, auto j, auto k) {
+    const double x = i - 31.5, y = j - 31.5, z = k - 31.5;
+    return std::sqrt(x * x + y * y + z * z);
+  });
+  fleet::contour_workspace ws;
+  triangle_mesh reused;
+  int regrown = 0;
+  std::int64_t last_cells = 0;
+  for (int step = 0; step < 20; ++step) {
+    const double r = 10.0 + 0.5 * step;
+    const std::size_t cap = reused.cells.capacity(), pcap = reused.points.capacity();
+    fleet::flying_edges_3d(view_of(s, d), values({r}), reused, &ws);
+    ASSERT_GT(reused.cell_count(), last_cells);
+    last_cells = reused.cell_count();
+    if (step > 0 && (reused.cells.capacity() != cap || reused.points.capacity() != pcap)) ++regrown;
+    const triangle_mesh fresh = contour(view_of(s, d), values({r}));
+    ASSERT_EQ(reused.cell_count(), fresh.cell_count());
+    EXPECT_TRUE(std::equal(fresh.points.begin(), fresh.points.end(), reused.points.begin()));
+    EXPECT_TRUE(std::equal(fresh.cells.begin(), fresh.cells.end(), reused.cells.begin()));
+  }
+  // 19 growing calls, the surface 3.6 times larger in the end: a quarter more room at each
+  // reallocation allows at most about six (each buffer: log 3.6 / log 1.25), not 19.
+  EXPECT_LE(regrown, 12);
 }
 
 }  // namespace
