@@ -616,6 +616,10 @@ long thread_minor_faults() {
 }  // namespace
 
 TEST(MeshBuffer, ALargeBufferThatGrowsKeepsThePagesItHad) {
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  // The sanitizers' shadow memory of the block's new addresses faults in as it is written.
+  GTEST_SKIP() << "page faults are the sanitizer's shadow memory's here";
+#endif
   fleet::buffer<std::byte> b;
   const std::size_t old_bytes = std::size_t{16} << 20;
   b.resize(old_bytes);
