@@ -59,16 +59,31 @@ struct progressive_contour::mesh_pool : std::enable_shared_from_this<mesh_pool> 
   std::mutex m;
   std::vector<std::unique_ptr<triangle_mesh>> spare;
 
+  /// Room a mesh has (points and connectivity values): a mesh with more holds a finer level's
+  /// surface without growing, which would fault in new pages inside the frame.
+  static std::size_t room(const triangle_mesh& t) noexcept {
+    return t.points.capacity() + t.cells.capacity() + t.cells64.capacity();
+  }
+  /// The spare mesh with the most room, or a new one.
   std::unique_ptr<triangle_mesh> take() {
     std::lock_guard lock(m);
     if (spare.empty()) return std::make_unique<triangle_mesh>();
-    auto p = std::move(spare.back());
-    spare.pop_back();
+    auto best = std::max_element(spare.begin(), spare.end(),
+                                 [](const auto& a, const auto& b) { return room(*a) < room(*b); });
+    auto p = std::move(*best);
+    spare.erase(best);
     return p;
   }
+  /// Keeps at most two spare meshes, those with the most room.
   void give_back(std::unique_ptr<triangle_mesh> p) {
     std::lock_guard lock(m);
-    if (spare.size() < 2) spare.push_back(std::move(p));  // at most two spare meshes kept
+    if (spare.size() < 2) {
+      spare.push_back(std::move(p));
+      return;
+    }
+    auto least = std::min_element(spare.begin(), spare.end(),
+                                  [](const auto& a, const auto& b) { return room(*a) < room(*b); });
+    if (room(*p) > room(**least)) *least = std::move(p);
   }
   std::shared_ptr<const triangle_mesh> share(std::unique_ptr<triangle_mesh> p) {
     std::shared_ptr<mesh_pool> self = shared_from_this();

@@ -549,6 +549,30 @@ TEST(Progressive, MeshMemoryIsReused) {
   EXPECT_EQ(first, b.mesh->points.data());
 }
 
+TEST(Progressive, ALargeSurfaceGetsTheSpareMeshWithTheMostRoom) {
+  const dg::volume v = field(dg::field_kind::sphere, {48, 48, 48});
+  fleet::interactive_options o = preview({2, 2, 2});
+  o.refine = false;
+  fleet::progressive_contour s(v.view(), o);
+  const triangle_mesh* big = nullptr;
+  std::size_t big_cells = 0;
+  {
+    auto a = s.request(20.0);  // a large sphere
+    auto b = s.request(4.0);   // a small one, in a second mesh while the first is held
+    big = a.mesh.get();
+    big_cells = a.mesh->cells.capacity();
+    ASSERT_NE(big, b.mesh.get());
+    ASSERT_LT(b.mesh->cells.capacity(), big_cells);
+    a.mesh.reset();  // both go back to the session: the large one first, the small one last
+    b.mesh.reset();
+  }
+  // The large surface again: it gets the mesh it fits in (not the last one returned, which
+  // would have to grow and fault in new pages).
+  const auto c = s.request(20.0);
+  EXPECT_EQ(c.mesh.get(), big);
+  EXPECT_EQ(c.mesh->cells.capacity(), big_cells);
+}
+
 TEST(FrameBudget, PicksTheFinestFactorThatFits) {
   const dg::volume v = field(dg::field_kind::tangle, {129, 129, 129});
   fleet::interactive_options o;
