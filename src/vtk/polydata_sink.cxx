@@ -25,12 +25,27 @@ vtkDataArray* polydata_arrays::get(const std::string& key, int vtk_type, vtkIdTy
   if (it != cache_.end()) {
     vtkDataArray* a = it->second;
     if (a->GetReferenceCount() == 1 && a->GetDataType() == vtk_type &&
-        a->GetNumberOfComponents() == comps && a->GetSize() >= values) {
+        a->GetNumberOfComponents() == comps) {
+      if (a->GetSize() < values) {
+        // Too small (the surface grew past the room it had): the same array in a block grown
+        // from its own, which keeps the pages it has (only the new part faults in).
+        const std::size_t value_size = static_cast<std::size_t>(a->GetDataTypeSize());
+        std::size_t usable = 0;
+        void* mem = fleet::detail::regrow_bytes(
+            a->GetVoidPointer(0), static_cast<std::size_t>(with_headroom(values)) * value_size,
+            &usable);
+        // The old block is regrow_bytes' now (moved or freed): VTK must not free it too.
+        a->SetArrayFreeFunction(nullptr);
+        a->SetVoidArray(mem, static_cast<vtkIdType>(usable / value_size) / comps * comps, 0,
+                        vtkAbstractArray::VTK_DATA_ARRAY_USER_DEFINED);
+        a->SetArrayFreeFunction(&fleet::detail::free_block);
+        filled_.erase(key);  // the contents need not have been kept
+      }
       // Within capacity VTK only moves MaxId: no allocation, no page faults.
       a->SetNumberOfTuples(tuples);
       return a;
     }
-    cache_.erase(it);  // someone else still holds it, or it is too small: leave it to them
+    cache_.erase(it);  // someone else still holds it: leave it to them
     filled_.erase(key);
   }
   vtkSmartPointer<vtkDataArray> a;

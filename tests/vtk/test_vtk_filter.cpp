@@ -19,6 +19,7 @@
 #include <vtkMatrix3x3.h>
 #include <vtkNIFTIImageReader.h>
 #include <vtkNew.h>
+#include <vtkWeakPointer.h>
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
 #include <vtkShortArray.h>
@@ -399,6 +400,33 @@ TEST(VtkFleetFlyingEdges3D, ReExecutionReusesOutputBuffers) {
   f->Update();
   EXPECT_NE(f->GetOutput()->GetPoints()->GetData(), kept.GetPointer());
   EXPECT_EQ(0, std::memcmp(before.data(), kept->GetVoidPointer(0), before.size() * sizeof(float)));
+}
+
+TEST(VtkFleetFlyingEdges3D, ReExecutionOnALargerSurfaceGrowsTheSameArrays) {
+  fleet::data_gen::field_params p;
+  p.dims = {48, 48, 48};
+  auto img = to_image(fleet::data_gen::make_field(p));
+  vtkNew<vtkFleetFlyingEdges3D> f;
+  f->SetInputData(img);
+  f->SetValue(0, 6.0);
+  f->Update();
+  const vtkIdType n_small = f->GetOutput()->GetNumberOfPoints();
+  // Weak pointers: a new array could be allocated where a freed one stood.
+  vtkWeakPointer<vtkDataArray> pts = f->GetOutput()->GetPoints()->GetData();
+  vtkWeakPointer<vtkDataArray> conn = f->GetOutput()->GetPolys()->GetConnectivityArray();
+  f->SetValue(0, 16.0);  // about seven times the points: past the arrays' room
+  f->Update();
+  ASSERT_GT(f->GetOutput()->GetNumberOfPoints(), 4 * n_small);
+  // The same arrays, grown (their blocks keep the pages they had), not new ones.
+  ASSERT_NE(pts.GetPointer(), nullptr);
+  ASSERT_NE(conn.GetPointer(), nullptr);
+  EXPECT_EQ(f->GetOutput()->GetPoints()->GetData(), pts.GetPointer());
+  EXPECT_EQ(f->GetOutput()->GetPolys()->GetConnectivityArray(), conn.GetPointer());
+  auto ref = run<vtkFlyingEdges3D>(img, {16.0});
+  expect_same_surface(img, f->GetOutput(), ref, 1e-5, "after growing");
+  f->SetValue(0, 6.0);  // and back: fits
+  f->Update();
+  expect_same_surface(img, f->GetOutput(), run<vtkFlyingEdges3D>(img, {6.0}), 1e-5, "after shrinking");
 }
 
 TEST(VtkFleetFlyingEdges3D, BackendsAndThreadsGiveIdenticalOutput) {
