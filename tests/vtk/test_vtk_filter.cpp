@@ -374,14 +374,25 @@ TEST(VtkFleetFlyingEdges3D, SetInputArrayToProcessPicksANonActiveArray) {
   expect_same_surface(img, a->GetOutput(), b->GetOutput(), 1e-5, "array 'other'");
 }
 
-TEST(VtkFleetFlyingEdges3D, ReExecutionReusesOutputBuffers) {
+/// The distance field of a 48^3 sphere (data_gen's default field), for re-execution tests.
+vtkSmartPointer<vtkImageData> sphere_image_48() {
   fleet::data_gen::field_params p;
   p.dims = {48, 48, 48};
-  auto img = to_image(fleet::data_gen::make_field(p));
-  vtkNew<vtkFleetFlyingEdges3D> f;
+  return to_image(fleet::data_gen::make_field(p));
+}
+
+/// A filter on @p img at iso value @p v, executed once.
+vtkSmartPointer<vtkFleetFlyingEdges3D> executed_filter(vtkImageData* img, double v) {
+  auto f = vtkSmartPointer<vtkFleetFlyingEdges3D>::New();
   f->SetInputData(img);
-  f->SetValue(0, 12.0);
+  f->SetValue(0, v);
   f->Update();
+  return f;
+}
+
+TEST(VtkFleetFlyingEdges3D, ReExecutionReusesOutputBuffers) {
+  auto img = sphere_image_48();
+  auto f = executed_filter(img, 12.0);
   const void* pts = f->GetOutput()->GetPoints()->GetData()->GetVoidPointer(0);
   const void* conn = f->GetOutput()->GetPolys()->GetConnectivityArray()->GetVoidPointer(0);
   const vtkIdType n_big = f->GetOutput()->GetNumberOfPoints();
@@ -403,13 +414,8 @@ TEST(VtkFleetFlyingEdges3D, ReExecutionReusesOutputBuffers) {
 }
 
 TEST(VtkFleetFlyingEdges3D, ReExecutionOnALargerSurfaceGrowsTheSameArrays) {
-  fleet::data_gen::field_params p;
-  p.dims = {48, 48, 48};
-  auto img = to_image(fleet::data_gen::make_field(p));
-  vtkNew<vtkFleetFlyingEdges3D> f;
-  f->SetInputData(img);
-  f->SetValue(0, 6.0);
-  f->Update();
+  auto img = sphere_image_48();
+  auto f = executed_filter(img, 6.0);
   const vtkIdType n_small = f->GetOutput()->GetNumberOfPoints();
   // Weak pointers: a new array could be allocated where a freed one stood.
   vtkWeakPointer<vtkDataArray> pts = f->GetOutput()->GetPoints()->GetData();
