@@ -9,7 +9,8 @@
 //
 // "mri" is the int16 MRI head of insighttoolkit5-examples resampled up (trilinear) to N^3.
 // Medians of the repetitions (after one warm-up); the scrub's per-step median and worst step,
-// and the same for a first drag from a new mesh (with how many steps reallocated it).
+// and the same for a first drag from a new mesh (with how many steps reallocated it) and
+// through a new vtkFleetFlyingEdges3D.
 // The 20 scrub values step by 0.25% of the volume's value range from its suggested iso value.
 #include <malloc.h>
 #include <sys/resource.h>
@@ -39,6 +40,7 @@
 #include "fleet/flying_edges.h"
 #include "fleet/interactive.h"
 #include "fleet/smp.h"
+#include "fleet/vtk/vtkFleetFlyingEdges3D.h"
 #include "vtk_smp_shim.h"
 
 namespace {
@@ -301,6 +303,25 @@ int main(int argc, char** argv) {
           std::printf("                    first drag (new mesh; step 0 is a cold call): steps 1-19 median %.2f ms, worst %.2f ms; %d of them reallocated the mesh\n",
                       median(std::vector<double>(first.begin() + 1, first.end())),
                       *std::max_element(first.begin() + 1, first.end()), regrown);
+        }
+        {
+          // The same first drag through a new vtkFleetFlyingEdges3D (the filter builds its row
+          // min/max on its second execution, and grows its output arrays when they are full).
+          auto img = to_image(full);
+          vtkNew<vtkFleetFlyingEdges3D> f;
+          f->SetInputData(img);
+          f->SetComputeNormals(normals);
+          f->SetComputeScalars(false);
+          f->SetBackend("tbb");
+          f->SetNumberOfThreads(threads);
+          std::vector<double> steps;
+          for (int s = 0; s < 20; ++s) {
+            f->SetValue(0, c.iso + (c.hi - c.lo) * 0.0025 * s);
+            steps.push_back(time_ms([&] { f->Update(); }));
+          }
+          std::printf("                    first drag, vtkFleetFlyingEdges3D: step 0 %.2f ms, step 1 %.2f ms, steps 2-19 median %.2f ms, worst %.2f ms\n",
+                      steps[0], steps[1], median(std::vector<double>(steps.begin() + 2, steps.end())),
+                      *std::max_element(steps.begin() + 2, steps.end()));
         }
         std::printf("                    cold extractions: median %.2f ms, worst %.2f ms  -> %.2fx\n",
                     median(cold), *std::max_element(cold.begin(), cold.end()),
