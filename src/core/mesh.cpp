@@ -213,24 +213,21 @@ void* allocate_bytes(std::size_t bytes, std::size_t* usable) {
 }
 
 void* regrow_bytes(void* p, std::size_t bytes, std::size_t* usable) {
-  const std::size_t old = p ? cache().size_of(p) : 0;
-  if (old == 0 || bytes < kHugeThreshold) {
-    void* q = allocate_bytes(bytes, usable);
-    if (p) free_block(p);
-    return q;
+  if (const std::size_t old = p ? cache().size_of(p) : 0; old > 0) {  // a large block
+    if (bytes <= old) {
+      if (usable) *usable = old;
+      return p;
+    }
+    const std::size_t rounded = round_to_huge(bytes);
+    if (void* q = remap_block(p, old, rounded)) {
+      cache().moved(p, q, rounded);
+      if (usable) *usable = rounded;
+      return q;
+    }
   }
-  if (bytes <= old) {
-    if (usable) *usable = old;
-    return p;
-  }
-  const std::size_t rounded = round_to_huge(bytes);
-  if (void* q = remap_block(p, old, rounded)) {
-    cache().moved(p, q, rounded);
-    if (usable) *usable = rounded;
-    return q;
-  }
+  // A small block, or the system refused the remap: a new block replaces it.
   void* q = allocate_bytes(bytes, usable);
-  free_block(p);
+  if (p) free_block(p);
   return q;
 }
 

@@ -16,6 +16,23 @@ namespace {
 // every reallocation costs fresh pages.
 vtkIdType with_headroom(vtkIdType values) { return values + values / 4 + 64; }
 
+/// Makes block @p mem (@p usable bytes, from allocate_bytes or regrow_bytes) the memory of @p a,
+/// all of it as room (large blocks are whole huge pages); VTK hands it back to Fleet's cache of
+/// large blocks when the array dies, so that the next filter's output reuses its pages.
+void adopt_block(vtkDataArray* a, void* mem, std::size_t usable) {
+  const int comps = a->GetNumberOfComponents();
+  const auto size = static_cast<std::size_t>(a->GetDataTypeSize());
+  const auto values = static_cast<vtkIdType>(usable / size);
+  a->SetVoidArray(mem, values / comps * comps, 0, vtkAbstractArray::VTK_DATA_ARRAY_USER_DEFINED);
+  a->SetArrayFreeFunction(&fleet::detail::free_block);
+}
+
+/// Bytes for @p values values of @p a's type, with room to grow.
+std::size_t block_bytes(vtkDataArray* a, vtkIdType values) {
+  return static_cast<std::size_t>(with_headroom(values)) *
+         static_cast<std::size_t>(a->GetDataTypeSize());
+}
+
 }  // namespace
 
 vtkDataArray* polydata_arrays::get(const std::string& key, int vtk_type, vtkIdType tuples,
@@ -29,16 +46,12 @@ vtkDataArray* polydata_arrays::get(const std::string& key, int vtk_type, vtkIdTy
       if (a->GetSize() < values) {
         // Too small (the surface grew past the room it had): the same array in a block grown
         // from its own, which keeps the pages it has (only the new part faults in).
-        const std::size_t value_size = static_cast<std::size_t>(a->GetDataTypeSize());
         std::size_t usable = 0;
-        void* mem = fleet::detail::regrow_bytes(
-            a->GetVoidPointer(0), static_cast<std::size_t>(with_headroom(values)) * value_size,
-            &usable);
+        void* mem =
+            fleet::detail::regrow_bytes(a->GetVoidPointer(0), block_bytes(a, values), &usable);
         // The old block is regrow_bytes' now (moved or freed): VTK must not free it too.
         a->SetArrayFreeFunction(nullptr);
-        a->SetVoidArray(mem, static_cast<vtkIdType>(usable / value_size) / comps * comps, 0,
-                        vtkAbstractArray::VTK_DATA_ARRAY_USER_DEFINED);
-        a->SetArrayFreeFunction(&fleet::detail::free_block);
+        adopt_block(a, mem, usable);
         filled_.erase(key);  // the contents need not have been kept
       }
       // Within capacity VTK only moves MaxId: no allocation, no page faults.
@@ -51,16 +64,9 @@ vtkDataArray* polydata_arrays::get(const std::string& key, int vtk_type, vtkIdTy
   vtkSmartPointer<vtkDataArray> a;
   a.TakeReference(make(vtk_type));
   a->SetNumberOfComponents(comps);
-  const std::size_t value_size = static_cast<std::size_t>(a->GetDataTypeSize());
   std::size_t usable = 0;
-  void* mem = fleet::detail::allocate_bytes(
-      static_cast<std::size_t>(with_headroom(values)) * value_size, &usable);
-  // All of the block is room: large blocks are whole huge pages.
-  const vtkIdType capacity = static_cast<vtkIdType>(usable / value_size) / comps * comps;
-  // VTK takes ownership and hands the block back to Fleet's cache of large blocks when the
-  // array dies, so that the next filter's output reuses its faulted-in pages.
-  a->SetVoidArray(mem, capacity, 0, vtkAbstractArray::VTK_DATA_ARRAY_USER_DEFINED);
-  a->SetArrayFreeFunction(&fleet::detail::free_block);
+  void* mem = fleet::detail::allocate_bytes(block_bytes(a, values), &usable);
+  adopt_block(a, mem, usable);
   a->SetNumberOfTuples(tuples);
   cache_[key] = a;
   return a;
