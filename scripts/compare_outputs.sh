@@ -23,14 +23,20 @@ status=0
 while read -r field type value; do
   vol="$work/${field}_${type}.vti"
   "$new" gen "$field" --size "$size" --type "$type" -o "$vol" > /dev/null
-  "$new" contour "$vol" -v "$value" --normals --gradients --scalars -o "$work/new.vtp" --quiet
-  "$old" contour "$vol" -v "$value" --normals --gradients --scalars -o "$work/old.vtp" --quiet
-  if cmp -s "$work/new.vtp" "$work/old.vtp"; then
-    echo "same    $field $type at $value ($(stat -c %s "$work/new.vtp") bytes)"
-  else
-    echo "DIFFER  $field $type at $value"
-    status=1
-  fi
+  # With scalars, and with normals or gradients alone (a pass-4 path specialized for "no extra
+  # arrays" would otherwise go unchecked).
+  for arrays in "--normals --gradients --scalars" "--normals" "--gradients"; do
+    # shellcheck disable=SC2086
+    "$new" contour "$vol" -v "$value" $arrays -o "$work/new.vtp" --quiet
+    # shellcheck disable=SC2086
+    "$old" contour "$vol" -v "$value" $arrays -o "$work/old.vtp" --quiet
+    if cmp -s "$work/new.vtp" "$work/old.vtp"; then
+      echo "same    $field $type at $value, $arrays ($(stat -c %s "$work/new.vtp") bytes)"
+    else
+      echo "DIFFER  $field $type at $value, $arrays"
+      status=1
+    fi
+  done
 done <<'CASES'
 gyroid float32 0.1
 sphere uint8 100

@@ -40,6 +40,9 @@
 namespace fleet {
 
 class row_minmax;
+namespace detail {
+struct row_minmax_access;
+}
 
 /// What to extract and which arrays to produce. Defaults are vtkFlyingEdges3D's.
 struct contour_options {
@@ -79,6 +82,14 @@ struct contour_options {
   /// reading their samples, the rows (and 64-sample segments) whose range shows that every sample
   /// is on one side of the contour value. The output is identical with and without it.
   const row_minmax* ranges = nullptr;
+  /// Optional, with ranges null: pass 1 of the first contour value also computes this volume's
+  /// row_minmax into *build_ranges, from the samples it reads anyway (instead of the separate
+  /// read of the whole volume that row_minmax's constructor makes), and the later values of the
+  /// call already skip rows with it. Whatever the object held is replaced. Once pass 1 has
+  /// finished it matches(volume), even if a later step fails; before that it is left empty.
+  /// Its bytes count against memory_limit, as the scratch memory does. The output is the same
+  /// with and without it.
+  row_minmax* build_ranges = nullptr;
   /// Most bytes the call may allocate, for its output (what the sink is asked for: points,
   /// arrays and connectivity) and, separately, for its scratch memory; 0 (the default) means
   /// what the machine has available when the call starts (MemAvailable plus Fleet's own cache
@@ -136,6 +147,7 @@ public:
   const void* data() const noexcept { return ranges_.data(); }
 
 private:
+  friend struct detail::row_minmax_access;  // the core's fused build (contour_options::build_ranges)
   volume_view view_{};
   std::int64_t rows_ = 0;
   buffer<std::byte> ranges_;

@@ -6,6 +6,9 @@
 #include <emmintrin.h>
 
 #include <cstdint>
+#include <cstring>
+#include <limits>
+#include <type_traits>
 
 namespace fleet::detail::FLEET_FE_ISA {
 
@@ -28,6 +31,48 @@ FLEET_FE_CLONES std::uint64_t inside_word(
          << (16 * q);
   }
   return w;
+}
+
+/// {min, max} of n <= 64 contiguous samples, exactly as row_minmax defines them: a NaN makes the
+/// minimum -infinity and leaves the maximum that of the other samples (-infinity if all are
+/// NaN). A full segment runs on 32-byte vectors (GCC's vector extensions: AVX2 registers in the
+/// AVX2 copy, pairs of SSE2 ones in the baseline), whose lanes are combined once at the end. (A
+/// single running minimum is a chain the compiler may not vectorize for floats, since
+/// reordering it could change which of -0 and +0 it returns; it took 0.7 ns a sample.)
+template <class T>
+FLEET_FE_CLONES void segment_range(const T* __restrict s, std::int64_t n, T& lo_out, T& hi_out) {
+  constexpr bool fp = std::is_floating_point_v<T>;
+  constexpr T lo0 = fp ? std::numeric_limits<T>::infinity() : std::numeric_limits<T>::max();
+  constexpr T hi0 = fp ? -std::numeric_limits<T>::infinity() : std::numeric_limits<T>::lowest();
+  T lo = lo0, hi = hi0;
+  bool nan = false;
+  if (n == 64) {
+    typedef T vec __attribute__((vector_size(32)));
+    constexpr int kLanes = 32 / sizeof(T);
+    vec vlo = vec{} + lo0, vhi = vec{} + hi0;
+    decltype(vlo != vlo) vnan{};
+    for (int k = 0; k < 64; k += kLanes) {
+      vec x;
+      std::memcpy(&x, s + k, sizeof x);
+      vlo = x < vlo ? x : vlo;  // NaN compares false: leaves lo and hi alone
+      vhi = x > vhi ? x : vhi;
+      if constexpr (fp) vnan |= x != x;
+    }
+    for (int l = 0; l < kLanes; ++l) {
+      lo = vlo[l] < lo ? vlo[l] : lo;
+      hi = vhi[l] > hi ? vhi[l] : hi;
+      if constexpr (fp) nan |= vnan[l] != 0;
+    }
+  } else {
+    for (std::int64_t k = 0; k < n; ++k) {
+      const T x = s[k];
+      lo = x < lo ? x : lo;
+      hi = x > hi ? x : hi;
+      if constexpr (fp) nan |= x != x;
+    }
+  }
+  lo_out = nan ? -std::numeric_limits<T>::infinity() : lo;
+  hi_out = hi;
 }
 
 }  // namespace fleet::detail::FLEET_FE_ISA

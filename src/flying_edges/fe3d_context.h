@@ -66,6 +66,9 @@ struct fe3d_context {
   /// every sample on one side of the threshold.
   const T* ranges = nullptr;
   std::int64_t range_stride = 0;
+  /// Where pass 1 also writes the row ranges, in c.ranges' layout (contour_options::
+  /// build_ranges), or null. Set only while c.ranges is null.
+  T* ranges_out = nullptr;
 
   // Scratch.
   /// Inside flags, one bit per sample: row r's sample i is bit (i & 63) of

@@ -19,6 +19,7 @@
 #include "fleet/smp.h"
 #include "flying_edges/fe3d_context.h"
 #include "flying_edges/workspace_impl.h"
+#include "interactive/row_minmax_access.h"
 
 #include <immintrin.h>
 
@@ -115,6 +116,7 @@ struct fe3d_driver {
   fe3d_context<T> c;
   std::int64_t rows = 0, cell_rows = 0;
   const contour_options* opt = nullptr;
+  const volume_view* view = nullptr;
   /// Work units done and in all: two counting passes per value, then, per value generated, a
   /// recount (all but the first) and the generation, which weighs as much as both counts.
   double done = 0, total = 1;
@@ -159,6 +161,7 @@ struct fe3d_driver {
       c.grad_lo[a] = options.halo_below[a] ? -1 : 0;
       c.grad_hi[a] = options.halo_above[a] ? v.dims[a] : v.dims[a] - 1;
     }
+    view = &v;
     if (options.ranges) {
       c.ranges = static_cast<const T*>(options.ranges->data());
       c.range_stride = 2 + 2 * ((c.nx + 63) / 64);
@@ -278,6 +281,13 @@ struct fe3d_driver {
     auto t0 = clock::now();
     // Pass 1: classify x-edges.
     st.rows_skipped += classify();
+    if (c.ranges_out) {
+      // The ranges it built (contour_options::build_ranges) are complete: the later values skip
+      // rows with them.
+      row_minmax_access::publish(*opt->build_ranges, *view);
+      c.ranges = c.ranges_out;
+      c.ranges_out = nullptr;
+    }
     st.seconds_classify += seconds_since(t0);
     report(1);
     t0 = clock::now();
@@ -309,6 +319,11 @@ contour_stats run_typed(const volume_view& v, const contour_options& opt, mesh_s
 
   auto t0 = clock::now();
   d.bind_scratch(ws);
+  if (opt.build_ranges && !opt.ranges) {
+    d.c.ranges_out = static_cast<T*>(row_minmax_access::prepare(
+        *opt.build_ranges, v, opt.memory_limit, "contour_options::memory_limit"));
+    d.c.range_stride = 2 + 2 * ((d.c.nx + 63) / 64);
+  }
   st.seconds_allocate += seconds_since(t0);
 
   // Count every value first, so that the sink allocates once.

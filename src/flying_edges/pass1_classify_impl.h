@@ -88,9 +88,29 @@ std::int64_t pass1_classify(fe3d_context<T>& c, std::int64_t row_begin, std::int
     const bool all_in = !all_out && rr && rr[0] >= c.threshold;
     const T* p = &c.at(0, j, k);
     const std::int64_t sx = c.inc[0];
+    // Segment w's samples, contiguous: in place, or (strided along x: multi-component data, or
+    // a strided low-resolution view) gathered into @p block, so that the loops over them are
+    // vectorized.
+    auto segment = [p, sx, nx](std::int64_t w, T* block) -> const T* {
+      const std::int64_t n = std::min<std::int64_t>(64, nx - 64 * w);
+      if (sx == 1) return p + 64 * w;
+      const T* q = p + 64 * w * sx;
+      for (std::int64_t b = 0; b < n; ++b) block[b] = q[b * sx];
+      for (std::int64_t b = n; b < 64; ++b) block[b] = T{};  // masked off by inside_word
+      return block;
+    };
+    // Building the row ranges (c.ranges_out; c.ranges is then null): every segment is read.
+    T* const ro = c.ranges_out ? c.ranges_out + r * c.range_stride : nullptr;
     if (all_out) {
       std::fill(row, row + c.row_words, std::uint64_t{0});
       skipped += rr != nullptr;
+      if (ro) {  // no value of T reaches the threshold: read for the ranges alone
+        for (std::int64_t w = 0; w < words; ++w) {
+          alignas(64) T block[64];
+          segment_range<T>(segment(w, block), std::min<std::int64_t>(64, nx - 64 * w),
+                           ro[2 + 2 * w], ro[3 + 2 * w]);
+        }
+      }
     } else if (all_in) {
       for (std::int64_t w = 0; w < words; ++w) row[w] = low_bits(nx - 64 * w);
       ++skipped;
@@ -108,18 +128,21 @@ std::int64_t pass1_classify(fe3d_context<T>& c, std::int64_t row_begin, std::int
             continue;
           }
         }
-        if (sx == 1) {
-          row[w] = inside_word<T>(p + 64 * w, n, c.threshold);
-        } else {
-          // Strided along x (multi-component data, or a strided low-resolution view): gather
-          // the samples into a contiguous block first, so that the comparison is vectorized.
-          alignas(64) T block[64];
-          const T* q = p + 64 * w * sx;
-          for (std::int64_t b = 0; b < n; ++b) block[b] = q[b * sx];
-          for (std::int64_t b = n; b < 64; ++b) block[b] = T{};  // masked off by inside_word
-          row[w] = inside_word<T>(block, n, c.threshold);
-        }
+        alignas(64) T block[64];
+        const T* q = segment(w, block);
+        row[w] = inside_word<T>(q, n, c.threshold);
+        if (ro) segment_range<T>(q, n, ro[2 + 2 * w], ro[3 + 2 * w]);
       }
+    }
+    if (ro) {
+      // The row's range from its segments' (a NaN segment's -infinity carries over).
+      T lo = ro[2], hi = ro[3];
+      for (std::int64_t w = 1; w < words; ++w) {
+        lo = ro[2 + 2 * w] < lo ? ro[2 + 2 * w] : lo;
+        hi = ro[3 + 2 * w] > hi ? ro[3 + 2 * w] : hi;
+      }
+      ro[0] = lo;
+      ro[1] = hi;
     }
     row[words] = 0;
     trim_row(row, words, edges, m);

@@ -9,6 +9,7 @@
 #include "core/scalar_dispatch.h"
 #include "fleet/flying_edges.h"
 #include "fleet/smp.h"
+#include "interactive/row_minmax_access.h"
 
 namespace fleet {
 namespace {
@@ -73,20 +74,33 @@ void compute_ranges(const volume_view& v, T* out) {
 
 }  // namespace
 
-row_minmax::row_minmax(const volume_view& volume, std::uint64_t memory_limit) : view_(volume) {
-  volume.validate();
+void* detail::row_minmax_access::prepare(row_minmax& r, const volume_view& volume,
+                                         std::uint64_t memory_limit, const char* setting) {
+  r.rows_ = 0;
+  r.view_ = {};
   const std::int64_t rows = volume.dims[1] * volume.dims[2];
   const std::int64_t stride = 2 + 2 * ((volume.dims[0] + 63) / 64);
   // Saturating: a view validate() accepts can still ask for more than 2^64 bytes here.
   const std::uint64_t bytes = detail::saturating_mul(
       detail::saturating_mul(std::uint64_t(rows), std::uint64_t(stride)), scalar_type_size(volume.type));
-  detail::check_memory(bytes, memory_limit, "the row min/max metadata", "the row_minmax memory limit");
-  rows_ = rows;
-  ranges_.resize(static_cast<std::size_t>(bytes));
+  detail::check_memory(bytes, memory_limit, "the row min/max metadata", setting);
+  r.ranges_.resize(static_cast<std::size_t>(bytes));
+  return r.ranges_.data();
+}
+
+void detail::row_minmax_access::publish(row_minmax& r, const volume_view& volume) noexcept {
+  r.view_ = volume;
+  r.rows_ = volume.dims[1] * volume.dims[2];
+}
+
+row_minmax::row_minmax(const volume_view& volume, std::uint64_t memory_limit) {
+  volume.validate();
+  void* out = detail::row_minmax_access::prepare(*this, volume, memory_limit, "the row_minmax memory limit");
   detail::visit_scalar_type(volume.type, [&](auto tag) {
     using T = typename decltype(tag)::type;
-    compute_ranges<T>(volume, reinterpret_cast<T*>(ranges_.data()));
+    compute_ranges<T>(volume, static_cast<T*>(out));
   });
+  detail::row_minmax_access::publish(*this, volume);
 }
 
 bool row_minmax::matches(const volume_view& v) const noexcept {

@@ -198,10 +198,16 @@ int vtkFleetFlyingEdges3D::RequestData(vtkInformation*, vtkInformationVector** i
       lines.progress = opt.progress;
       st = fleet::flying_edges_2d(view, lines, sink, &this->Impl->workspace);
     } else {
-      // From the second execution on an unchanged input: per-row min/max, read once.
-      if (in.data && in.repeats >= 1 && !in.ranges)
-        in.ranges = std::make_unique<fleet::row_minmax>(view);
-      opt.ranges = in.ranges.get();
+      // From the second execution on an unchanged input: per-row min/max, computed by that
+      // execution's first pass from the samples it reads anyway, used by every later one.
+      if (in.data && in.repeats >= 1) {
+        if (in.ranges && in.ranges->matches(view)) {
+          opt.ranges = in.ranges.get();
+        } else {
+          if (!in.ranges) in.ranges = std::make_unique<fleet::row_minmax>();
+          opt.build_ranges = in.ranges.get();
+        }
+      }
       st = fleet::flying_edges_3d(view, opt, sink, &this->Impl->workspace);
     }
     sink.finish();

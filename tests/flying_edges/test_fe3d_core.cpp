@@ -552,6 +552,49 @@ TEST(FlyingEdges3D, BaselineAndAvx2CopiesGiveBitwiseIdenticalOutput) {
   EXPECT_TRUE(same(best.cells, base.cells));
 }
 
+// The AVX2 and baseline copies must also agree bit for bit on axis-aligned volumes (the test above
+// is rotated) of the types whose gradients are taken in float, with normals alone, gradients
+// alone and both, two contour values, an x size that is not a multiple of 8 or 64, spacing, an
+// origin and an extent that does not start at 0.
+template <class T>
+void expect_axis_aligned_copies_match(double scale, double shift) {
+  const std::array<std::int64_t, 3> d{77, 29, 23};
+  auto s = sample<T>(d, [&](auto i, auto j, auto k) {
+    return shift + scale * (std::sin(0.37 * i) * std::cos(0.41 * j) + std::sin(0.33 * k + 0.13 * i));
+  });
+  volume_view v = view_of(s, d);
+  v.spacing = {0.7, 1.1, 1.3};
+  v.origin = {-3.0, 2.5, 0.25};
+  v.extent_begin = {-5, 3, 0};
+  for (int arrays = 1; arrays <= 3; ++arrays) {
+    contour_options o = values({shift + 0.1 * scale, shift + 0.5 * scale});
+    o.compute_normals = arrays & 1;
+    o.compute_gradients = arrays & 2;
+    triangle_mesh best, base;
+    fleet::detail::set_isa(fleet::detail::isa::best);
+    fleet::flying_edges_3d(v, o, best);
+    fleet::detail::set_isa(fleet::detail::isa::generic);
+    fleet::flying_edges_3d(v, o, base);
+    fleet::detail::set_isa(fleet::detail::isa::best);
+    ASSERT_GT(base.cell_count(), 1000);
+    auto same = [](const auto& x, const auto& y) {
+      return x.size() == y.size() && std::memcmp(x.data(), y.data(), x.size() * sizeof(x[0])) == 0;
+    };
+    EXPECT_TRUE(same(best.points, base.points)) << arrays;
+    EXPECT_TRUE(same(best.normals, base.normals)) << arrays;
+    EXPECT_TRUE(same(best.gradients, base.gradients)) << arrays;
+    EXPECT_TRUE(same(best.cells, base.cells)) << arrays;
+  }
+}
+
+TEST(FlyingEdges3D, BaselineAndAvx2CopiesAgreeOnAxisAlignedVolumesOfFloatGradientTypes) {
+  expect_axis_aligned_copies_match<float>(1.0, 0.0);
+  expect_axis_aligned_copies_match<std::int16_t>(9000.0, -100.0);
+  expect_axis_aligned_copies_match<std::uint16_t>(30000.0, 32768.0);
+  expect_axis_aligned_copies_match<std::int8_t>(60.0, 0.0);
+  expect_axis_aligned_copies_match<std::uint8_t>(60.0, 128.0);
+}
+
 TEST(FlyingEdges3D, ProgressRisesToOneAndCanCancel) {
   const std::array<std::int64_t, 3> d{30, 30, 30};
   auto s = sample<float>(d, [](auto i, auto j, auto k) { return std::sin(0.3 * i) + 0.1 * j - 0.05 * k; });

@@ -107,6 +107,18 @@ copied_volume copy_every_kth(const dg::volume& v, sample_rate r) {
   return out;
 }
 
+/// A view of float volume @p v as component 1 of two interleaved components (component 0 all
+/// @p other), stored in @p storage.
+volume_view second_of_two_components(const dg::volume& v, float other, std::vector<float>& storage) {
+  storage.assign(2 * static_cast<std::size_t>(v.sample_count()), other);
+  for (std::int64_t n = 0; n < v.sample_count(); ++n) storage[2 * n + 1] = v.data_as<float>()[n];
+  volume_view vv = v.view();
+  vv.data = storage.data();
+  vv.components = 2;
+  vv.component = 1;
+  return vv;
+}
+
 TEST(StridedView, DimsAndGeometry) {
   EXPECT_EQ((std::array<std::int64_t, 3>{128, 64, 33}),
             fleet::strided_dims({255, 255, 257}, {2, 4, 8}));
@@ -166,15 +178,8 @@ TEST(StridedView, StridedInputAndExtentStart) {
   p.dims = {30, 31, 29};
   p.extent_begin = std::array<std::int64_t, 3>{-3, 5, 2};
   const dg::volume v = dg::make_field(p);
-  std::vector<float> two(static_cast<std::size_t>(2 * v.sample_count()));
-  for (std::int64_t n = 0; n < v.sample_count(); ++n) {
-    two[2 * n] = 1e6f;
-    two[2 * n + 1] = v.data_as<float>()[n];
-  }
-  volume_view vv = v.view();
-  vv.data = two.data();
-  vv.components = 2;
-  vv.component = 1;
+  std::vector<float> two;
+  const volume_view vv = second_of_two_components(v, 1e6f, two);
   const sample_rate r{3, 2, 4};
   const copied_volume ref = copy_every_kth(v, r);
   expect_same_mesh(extract(ref.view, 0.0), extract(fleet::strided_view(vv, r), 0.0),
@@ -376,6 +381,130 @@ TEST(RowMinmax, NaNRowsAndMismatch) {
   o.ranges = &r;
   triangle_mesh m;
   EXPECT_THROW(fleet::flying_edges_3d(w, o, m), fleet::error);
+}
+
+/// Row ranges against plain loops over the samples (@p at(i, j, k): the contoured component),
+/// in row_minmax::data()'s layout: per row {min, max}, then each 64-sample segment's; a NaN
+/// makes a minimum -infinity, and the maximum is that of the other samples.
+template <class T, class At>
+void expect_ranges_of_samples(const fleet::row_minmax& r, const std::array<std::int64_t, 3>& d, At at) {
+  ASSERT_EQ(d[1] * d[2], r.rows());
+  const std::int64_t words = (d[0] + 63) / 64, stride = 2 + 2 * words;
+  const T* got = static_cast<const T*>(r.data());
+  const double inf = std::numeric_limits<double>::infinity();
+  for (std::int64_t k = 0; k < d[2]; ++k)
+    for (std::int64_t j = 0; j < d[1]; ++j) {
+      const T* row = got + (k * d[1] + j) * stride;
+      double row_lo = inf, row_hi = -inf;
+      bool row_nan = false;
+      for (std::int64_t w = 0; w < words; ++w) {
+        double lo = inf, hi = -inf;
+        bool nan = false;
+        for (std::int64_t i = 64 * w; i < std::min(d[0], 64 * w + 64); ++i) {
+          const double x = at(i, j, k);
+          if (x != x) {
+            nan = true;
+            continue;
+          }
+          lo = std::min(lo, x);
+          hi = std::max(hi, x);
+        }
+        row_nan |= nan;
+        row_lo = std::min(row_lo, lo);
+        row_hi = std::max(row_hi, hi);
+        if (std::is_floating_point_v<T>) {
+          ASSERT_EQ(nan ? -inf : lo, double(row[2 + 2 * w])) << "segment " << w << " row " << j << "," << k;
+          ASSERT_EQ(hi, double(row[3 + 2 * w])) << "segment " << w << " row " << j << "," << k;
+        } else {
+          ASSERT_EQ(lo, double(row[2 + 2 * w])) << "segment " << w << " row " << j << "," << k;
+          ASSERT_EQ(hi, double(row[3 + 2 * w])) << "segment " << w << " row " << j << "," << k;
+        }
+      }
+      ASSERT_EQ(row_nan ? -inf : row_lo, double(row[0])) << "row " << j << "," << k;
+      ASSERT_EQ(row_hi, double(row[1])) << "row " << j << "," << k;
+    }
+}
+
+/// A call with contour_options::build_ranges: the same surface as without, the ranges right
+/// (plain loops) and bitwise those of row_minmax's own constructor; later values skip rows.
+template <class T>
+void expect_fused_build(const volume_view& v, std::vector<double> values, bool expect_skips) {
+  contour_options o;
+  o.values = values;
+  triangle_mesh plain;
+  fleet::flying_edges_3d(v, o, plain);
+  fleet::row_minmax built(v);  // filled for this view already: the call must replace it
+  o.build_ranges = &built;
+  triangle_mesh with;
+  const fleet::contour_stats st = fleet::flying_edges_3d(v, o, with);
+  expect_same_mesh(plain, with, "with build_ranges");
+  ASSERT_TRUE(built.matches(v));
+  const fleet::row_minmax reference(v);
+  ASSERT_EQ(reference.bytes(), built.bytes());
+  EXPECT_EQ(0, std::memcmp(reference.data(), built.data(), built.bytes()));
+  const std::int64_t inc0 = v.effective_increments()[0], inc1 = v.effective_increments()[1],
+                     inc2 = v.effective_increments()[2];
+  const T* s = static_cast<const T*>(v.data) + v.component;
+  expect_ranges_of_samples<T>(built, v.dims, [&](std::int64_t i, std::int64_t j, std::int64_t k) {
+    return double(s[i * inc0 + j * inc1 + k * inc2]);
+  });
+  if (expect_skips) {
+    EXPECT_GT(st.rows_skipped, 0);
+  }
+}
+
+TEST(RowMinmax, BuiltByPassOneEqualsPlainLoopsAndTheConstructor) {
+  // Rows of 200 samples (four segments, the last partial) and of 40; NaNs in some segments and
+  // an all-NaN segment; three values, so the second and third skip rows with the new ranges.
+  for (auto kind : {dg::field_kind::sphere, dg::field_kind::tangle}) {
+    for (const std::array<std::int64_t, 3> d : {std::array<std::int64_t, 3>{200, 24, 22},
+                                                std::array<std::int64_t, 3>{40, 36, 33}}) {
+      dg::volume f = field(kind, d, scalar_type::float32);
+      float* s = f.data_as<float>();
+      for (std::int64_t n = 0; n < f.sample_count(); n += 997) s[n] = std::numeric_limits<float>::quiet_NaN();
+      for (std::int64_t i = 0; i < std::min<std::int64_t>(64, d[0]); ++i)
+        s[f.index(i, 3, 2)] = std::numeric_limits<float>::quiet_NaN();
+      const double iso = iso_of(kind, f);
+      SCOPED_TRACE(std::string(dg::field_kind_name(kind)) + " nx " + std::to_string(d[0]));
+      expect_fused_build<float>(f.view(), {iso, 0.5 * iso, 2.0 * iso}, kind == dg::field_kind::sphere);
+      const dg::volume g = field(kind, d, scalar_type::float64);
+      expect_fused_build<double>(g.view(), {iso_of(kind, g)}, false);
+      const dg::volume h = field(kind, d, scalar_type::int16);
+      expect_fused_build<std::int16_t>(h.view(), {iso_of(kind, h), iso_of(kind, h) + 100.5}, false);
+      const dg::volume u = field(kind, d, scalar_type::uint8);
+      expect_fused_build<std::uint8_t>(u.view(), {iso_of(kind, u)}, false);
+      // No uint8 sample reaches 300: pass 1 reads the rows for the ranges alone.
+      expect_fused_build<std::uint8_t>(u.view(), {300.0, iso_of(kind, u)}, false);
+    }
+  }
+  // Strided along x: component 1 of two interleaved components.
+  const dg::volume f = field(dg::field_kind::tangle, {70, 20, 18});
+  std::vector<float> two;
+  expect_fused_build<float>(second_of_two_components(f, 1000.0f, two),
+                            {iso_of(dg::field_kind::tangle, f)}, false);
+}
+
+TEST(RowMinmax, ABuildStoppedBeforePassOneEndsLeavesItEmpty) {
+  const dg::volume v = field(dg::field_kind::sphere, {40, 36, 33});
+  fleet::row_minmax built(v.view());
+  contour_options o;
+  o.values = {iso_of(dg::field_kind::sphere, v)};
+  o.build_ranges = &built;
+  std::atomic<bool> stop{true};
+  o.cancel = &stop;
+  triangle_mesh m;
+  EXPECT_THROW(fleet::flying_edges_3d(v.view(), o, m), fleet::cancelled);
+  EXPECT_EQ(0, built.rows());
+  EXPECT_FALSE(built.matches(v.view()));
+  // Room for the scratch (about 5 KB) but not for the ranges (8.4 KB): refused before they are
+  // allocated, with a clear error.
+  const dg::volume wide = field(dg::field_kind::sphere, {2000, 4, 4}, scalar_type::float64);
+  o.values = {iso_of(dg::field_kind::sphere, wide)};
+  o.cancel = nullptr;
+  o.memory_limit = 7000;
+  expect_error_mentioning([&] { fleet::flying_edges_3d(wide.view(), o, m); }, "row min/max",
+                          "contour_options::memory_limit");
+  EXPECT_EQ(0, built.rows());
 }
 
 TEST(Cancellation, FlagStopsWithinASlice) {

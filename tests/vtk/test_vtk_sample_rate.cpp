@@ -227,8 +227,12 @@ TEST(VtkSampleRate, ScrubSkipsRowsAndStaysExact) {
     const double value = 4.0 + 0.5 * step;
     f->SetValue(0, value);
     f->Update();
-    if (step == 0) {
-      EXPECT_EQ(0, f->GetLastRowsSkipped());  // no metadata on a first execution
+    // No metadata on a first execution; the second builds it in its first pass (reading every
+    // row); the later ones skip rows with it.
+    if (step <= 1) {
+      EXPECT_EQ(0, f->GetLastRowsSkipped()) << step;
+    } else {
+      EXPECT_GT(f->GetLastRowsSkipped(), 0) << step;
     }
     skipped += f->GetLastRowsSkipped();
     vtkNew<vtkFlyingEdges3D> ref;
