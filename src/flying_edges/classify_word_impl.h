@@ -5,6 +5,7 @@
 
 #include <emmintrin.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <limits>
@@ -73,6 +74,33 @@ FLEET_FE_CLONES void segment_range(const T* __restrict s, std::int64_t n, T& lo_
   }
   lo_out = nan ? -std::numeric_limits<T>::infinity() : lo;
   hi_out = hi;
+}
+
+/// Samples 64 w .. 64 w + 63 (fewer at the row's end) of the row starting at @p p, whose samples
+/// are @p sx apart, as contiguous values: in place when sx is 1, else (multi-component data, or a
+/// strided low-resolution view) gathered into @p block, so that the loops over them are
+/// vectorized. The block's tail past the row's end is zero.
+template <class T>
+const T* contiguous_segment(const T* p, std::int64_t sx, std::int64_t nx, std::int64_t w, T* block) {
+  if (sx == 1) return p + 64 * w;
+  const std::int64_t n = std::min<std::int64_t>(64, nx - 64 * w);
+  const T* q = p + 64 * w * sx;
+  for (std::int64_t b = 0; b < n; ++b) block[b] = q[b * sx];
+  for (std::int64_t b = n; b < 64; ++b) block[b] = T{};
+  return block;
+}
+
+/// A row's {min, max} in @p ro[0], ro[1] from those of its @p words segments after them
+/// (row_minmax's layout; a NaN segment's -infinity carries over).
+template <class T>
+void row_range_from_segments(T* ro, std::int64_t words) {
+  T lo = ro[2], hi = ro[3];
+  for (std::int64_t w = 1; w < words; ++w) {
+    lo = ro[2 + 2 * w] < lo ? ro[2 + 2 * w] : lo;
+    hi = ro[3 + 2 * w] > hi ? ro[3 + 2 * w] : hi;
+  }
+  ro[0] = lo;
+  ro[1] = hi;
 }
 
 }  // namespace fleet::detail::FLEET_FE_ISA

@@ -370,6 +370,13 @@ contour_stats run_typed(const volume_view& v, const contour_options& opt, mesh_s
 
 }  // namespace
 
+void compute_ranges(const volume_view& volume, void* out) {
+  visit_scalar_type(volume.type, [&](auto tag) {
+    using T = typename decltype(tag)::type;
+    compute_row_ranges<T>(volume, static_cast<T*>(out));
+  });
+}
+
 contour_stats run_3d(const volume_view& volume, const contour_options& options, mesh_sink& sink,
                      contour_workspace::impl& ws) {
   return visit_scalar_type(volume.type, [&](auto tag) {

@@ -90,6 +90,13 @@ std::unique_ptr<fe_passes> make_fe3d_passes(const volume_view& volume,
   return generic::make_fe3d_passes(volume, options, sink);
 }
 
+void compute_row_ranges(const volume_view& volume, void* out) {
+#if FLEET_HAVE_AVX2_PATH
+  if (selected_isa() == isa::avx2) return avx2::compute_ranges(volume, out);
+#endif
+  generic::compute_ranges(volume, out);
+}
+
 }  // namespace detail
 
 contour_stats flying_edges_3d(const volume_view& volume, const contour_options& options,

@@ -16,7 +16,12 @@ isa selected_isa() noexcept;
 /// isa::generic forces the baseline copy; isa::best (or avx2) lets the CPU decide.
 void set_isa(isa i) noexcept;
 
+/// compute_ranges in the copy selected_isa() picks.
+void compute_row_ranges(const volume_view& volume, void* out);
+
 namespace generic {
+/// row_minmax's ranges of @p volume (validated) into @p out, laid out as row_minmax::data().
+void compute_ranges(const volume_view& volume, void* out);
 contour_stats run_3d(const volume_view& volume, const contour_options& options, mesh_sink& sink,
                      contour_workspace::impl& ws);
 /// @p image relabelled so that @p normal_axis is its collapsed one (checked by the caller).
@@ -24,6 +29,8 @@ contour_stats run_2d(const volume_view& image, int normal_axis, const contour_2d
                      mesh_sink& sink, contour_workspace::impl& ws);
 }
 namespace avx2 {
+/// row_minmax's ranges of @p volume (validated) into @p out, laid out as row_minmax::data().
+void compute_ranges(const volume_view& volume, void* out);
 contour_stats run_3d(const volume_view& volume, const contour_options& options, mesh_sink& sink,
                      contour_workspace::impl& ws);
 /// @p image relabelled so that @p normal_axis is its collapsed one (checked by the caller).

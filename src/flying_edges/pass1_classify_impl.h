@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <bit>
 
+#include "fleet/smp.h"
 #include "flying_edges/bits.h"
 #include "flying_edges/classify_word_impl.h"
 #include "flying_edges/fe3d_context.h"
@@ -88,17 +89,6 @@ std::int64_t pass1_classify(fe3d_context<T>& c, std::int64_t row_begin, std::int
     const bool all_in = !all_out && rr && rr[0] >= c.threshold;
     const T* p = &c.at(0, j, k);
     const std::int64_t sx = c.inc[0];
-    // Segment w's samples, contiguous: in place, or (strided along x: multi-component data, or
-    // a strided low-resolution view) gathered into @p block, so that the loops over them are
-    // vectorized.
-    auto segment = [p, sx, nx](std::int64_t w, T* block) -> const T* {
-      const std::int64_t n = std::min<std::int64_t>(64, nx - 64 * w);
-      if (sx == 1) return p + 64 * w;
-      const T* q = p + 64 * w * sx;
-      for (std::int64_t b = 0; b < n; ++b) block[b] = q[b * sx];
-      for (std::int64_t b = n; b < 64; ++b) block[b] = T{};  // masked off by inside_word
-      return block;
-    };
     // Building the row ranges (c.ranges_out; c.ranges is then null): every segment is read.
     T* const ro = c.ranges_out ? c.ranges_out + r * c.range_stride : nullptr;
     if (all_out) {
@@ -107,7 +97,7 @@ std::int64_t pass1_classify(fe3d_context<T>& c, std::int64_t row_begin, std::int
       if (ro) {  // no value of T reaches the threshold: read for the ranges alone
         for (std::int64_t w = 0; w < words; ++w) {
           alignas(64) T block[64];
-          segment_range<T>(segment(w, block), std::min<std::int64_t>(64, nx - 64 * w),
+          segment_range<T>(contiguous_segment(p, sx, nx, w, block), std::min<std::int64_t>(64, nx - 64 * w),
                            ro[2 + 2 * w], ro[3 + 2 * w]);
         }
       }
@@ -129,25 +119,38 @@ std::int64_t pass1_classify(fe3d_context<T>& c, std::int64_t row_begin, std::int
           }
         }
         alignas(64) T block[64];
-        const T* q = segment(w, block);
+        const T* q = contiguous_segment(p, sx, nx, w, block);  // tail masked off by inside_word
         row[w] = inside_word<T>(q, n, c.threshold);
         if (ro) segment_range<T>(q, n, ro[2 + 2 * w], ro[3 + 2 * w]);
       }
     }
-    if (ro) {
-      // The row's range from its segments' (a NaN segment's -infinity carries over).
-      T lo = ro[2], hi = ro[3];
-      for (std::int64_t w = 1; w < words; ++w) {
-        lo = ro[2 + 2 * w] < lo ? ro[2 + 2 * w] : lo;
-        hi = ro[3 + 2 * w] > hi ? ro[3 + 2 * w] : hi;
-      }
-      ro[0] = lo;
-      ro[1] = hi;
-    }
+    if (ro) row_range_from_segments(ro, words);
     row[words] = 0;
     trim_row(row, words, edges, m);
   }
   return skipped;
+}
+
+/// row_minmax's ranges of @p v into @p out (its layout), on the SMP layer: the same segment
+/// loops as pass 1's fused build, for a volume read for its ranges alone.
+template <class T>
+void compute_row_ranges(const volume_view& v, T* out) {
+  const T* s = static_cast<const T*>(v.data) + v.component;
+  const auto inc = v.effective_increments();
+  const std::int64_t nx = v.dims[0], ny = v.dims[1], rows = v.dims[1] * v.dims[2];
+  const std::int64_t words = (nx + 63) / 64, stride = 2 + 2 * words;
+  smp::parallel_for(0, rows, std::max<std::int64_t>(1, 65536 / nx), [&](std::int64_t b, std::int64_t e) {
+    for (std::int64_t r = b; r < e; ++r) {
+      const T* p = s + (r % ny) * inc[1] + (r / ny) * inc[2];
+      T* ro = out + r * stride;
+      for (std::int64_t w = 0; w < words; ++w) {
+        alignas(64) T block[64];
+        segment_range<T>(contiguous_segment(p, inc[0], nx, w, block),
+                         std::min<std::int64_t>(64, nx - 64 * w), ro[2 + 2 * w], ro[3 + 2 * w]);
+      }
+      row_range_from_segments(ro, words);
+    }
+  });
 }
 
 }  // namespace fleet::detail::FLEET_FE_ISA
