@@ -577,8 +577,9 @@ void expect_axis_aligned_copies_match(double scale, double shift) {
     fleet::flying_edges_3d(v, o, base);
     fleet::detail::set_isa(fleet::detail::isa::best);
     ASSERT_GT(base.cell_count(), 1000);
-    auto same = [](const auto& x, const auto& y) {
-      return x.size() == y.size() && std::memcmp(x.data(), y.data(), x.size() * sizeof(x[0])) == 0;
+    auto same = [](const auto& x, const auto& y) {  // an array not asked for is empty (null) in both
+      return x.size() == y.size() &&
+             (x.size() == 0 || std::memcmp(x.data(), y.data(), x.size() * sizeof(x[0])) == 0);
     };
     EXPECT_TRUE(same(best.points, base.points)) << arrays;
     EXPECT_TRUE(same(best.normals, base.normals)) << arrays;
