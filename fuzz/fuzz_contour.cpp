@@ -179,11 +179,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   o.compute_scalars = in.next(2);
   // Half the runs skip rows and segments by their min/max (the interactive mode's re-extraction):
   // the output must not change at all (compared with the sequential run below, made without).
+  // Of those, half build the min/max in the call's own pass 1 (contour_options::build_ranges),
+  // whose later values skip with it: the ranges must equal row_minmax's own, byte for byte.
   fleet::row_minmax ranges;
   const bool skip = in.next(2);
+  const bool fused = skip && in.next(2);
   try {
     fleet::smp::scoped_backend scope(backend, threads);
-    if (skip) {
+    if (fused) {
+      o.build_ranges = &ranges;
+    } else if (skip) {
       ranges = fleet::row_minmax(v);
       o.ranges = &ranges;
     }
@@ -192,6 +197,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   } catch (const fleet::error&) {
     FUZZ_CHECK(bad_value, "flying_edges_3d refused a valid volume");
     return 0;
+  }
+  if (fused) {
+    const fleet::row_minmax own(v);
+    FUZZ_CHECK(ranges.matches(v) && ranges.bytes() == own.bytes() &&
+                   std::memcmp(ranges.data(), own.data(), own.bytes()) == 0,
+               "ranges built by pass 1 differ from row_minmax's");
+    o.build_ranges = nullptr;
   }
   {
     fleet::smp::scoped_backend scope(fleet::smp::Backend::sequential, 1);
