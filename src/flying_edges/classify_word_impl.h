@@ -81,7 +81,8 @@ FLEET_FE_CLONES void segment_range(const T* __restrict s, std::int64_t n, T& lo_
 /// strided low-resolution view) gathered into @p block, so that the loops over them are
 /// vectorized. The block's tail past the row's end is zero.
 template <class T>
-const T* contiguous_segment(const T* p, std::int64_t sx, std::int64_t nx, std::int64_t w, T* block) {
+const T* contiguous_segment(const T* p, std::int64_t sx, std::int64_t nx, std::int64_t w,
+                            T* block) {
   if (sx == 1) return p + 64 * w;
   const std::int64_t n = std::min<std::int64_t>(64, nx - 64 * w);
   const T* q = p + 64 * w * sx;

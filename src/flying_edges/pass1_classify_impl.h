@@ -58,6 +58,19 @@ void prefetch_undecided(const fe3d_context<T>& c, std::int64_t r, std::int64_t w
   }
 }
 
+/// Row ranges (row_minmax's layout, at @p ro) of the @p nx samples from @p p, @p sx apart: each
+/// 64-sample segment's, then the row's.
+template <class T>
+void row_ranges(const T* p, std::int64_t sx, std::int64_t nx, T* ro) {
+  const std::int64_t words = (nx + 63) / 64;
+  for (std::int64_t w = 0; w < words; ++w) {
+    alignas(64) T block[64];
+    segment_range<T>(contiguous_segment(p, sx, nx, w, block),
+                     std::min<std::int64_t>(64, nx - 64 * w), ro[2 + 2 * w], ro[3 + 2 * w]);
+  }
+  row_range_from_segments(ro, words);
+}
+
 /// Classifies rows [row_begin, row_end); returns how many of them were classified from the
 /// row ranges alone (c.ranges), without reading their samples.
 template <class T>
@@ -94,13 +107,8 @@ std::int64_t pass1_classify(fe3d_context<T>& c, std::int64_t row_begin, std::int
     if (all_out) {
       std::fill(row, row + c.row_words, std::uint64_t{0});
       skipped += rr != nullptr;
-      if (ro) {  // no value of T reaches the threshold: read for the ranges alone
-        for (std::int64_t w = 0; w < words; ++w) {
-          alignas(64) T block[64];
-          segment_range<T>(contiguous_segment(p, sx, nx, w, block), std::min<std::int64_t>(64, nx - 64 * w),
-                           ro[2 + 2 * w], ro[3 + 2 * w]);
-        }
-      }
+      // No value of T reaches the threshold: the row is read for its ranges alone.
+      if (ro) row_ranges(p, sx, nx, ro);
     } else if (all_in) {
       for (std::int64_t w = 0; w < words; ++w) row[w] = low_bits(nx - 64 * w);
       ++skipped;
@@ -123,8 +131,8 @@ std::int64_t pass1_classify(fe3d_context<T>& c, std::int64_t row_begin, std::int
         row[w] = inside_word<T>(q, n, c.threshold);
         if (ro) segment_range<T>(q, n, ro[2 + 2 * w], ro[3 + 2 * w]);
       }
+      if (ro) row_range_from_segments(ro, words);
     }
-    if (ro) row_range_from_segments(ro, words);
     row[words] = 0;
     trim_row(row, words, edges, m);
   }
@@ -138,17 +146,11 @@ void compute_row_ranges(const volume_view& v, T* out) {
   const T* s = static_cast<const T*>(v.data) + v.component;
   const auto inc = v.effective_increments();
   const std::int64_t nx = v.dims[0], ny = v.dims[1], rows = v.dims[1] * v.dims[2];
-  const std::int64_t words = (nx + 63) / 64, stride = 2 + 2 * words;
-  smp::parallel_for(0, rows, std::max<std::int64_t>(1, 65536 / nx), [&](std::int64_t b, std::int64_t e) {
+  const std::int64_t stride = 2 + 2 * ((nx + 63) / 64);
+  const std::int64_t grain = std::max<std::int64_t>(1, 65536 / nx);
+  smp::parallel_for(0, rows, grain, [&](std::int64_t b, std::int64_t e) {
     for (std::int64_t r = b; r < e; ++r) {
-      const T* p = s + (r % ny) * inc[1] + (r / ny) * inc[2];
-      T* ro = out + r * stride;
-      for (std::int64_t w = 0; w < words; ++w) {
-        alignas(64) T block[64];
-        segment_range<T>(contiguous_segment(p, inc[0], nx, w, block),
-                         std::min<std::int64_t>(64, nx - 64 * w), ro[2 + 2 * w], ro[3 + 2 * w]);
-      }
-      row_range_from_segments(ro, words);
+      row_ranges(s + (r % ny) * inc[1] + (r / ny) * inc[2], inc[0], nx, out + r * stride);
     }
   });
 }

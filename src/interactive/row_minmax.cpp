@@ -15,7 +15,8 @@ void* detail::row_minmax_access::prepare(row_minmax& r, const volume_view& volum
   const std::int64_t stride = 2 + 2 * ((volume.dims[0] + 63) / 64);
   // Saturating: a view validate() accepts can still ask for more than 2^64 bytes here.
   const std::uint64_t bytes = detail::saturating_mul(
-      detail::saturating_mul(std::uint64_t(rows), std::uint64_t(stride)), scalar_type_size(volume.type));
+      detail::saturating_mul(std::uint64_t(rows), std::uint64_t(stride)),
+      scalar_type_size(volume.type));
   detail::check_memory(bytes, memory_limit, "the row min/max metadata", setting);
   r.ranges_.resize(static_cast<std::size_t>(bytes));
   return r.ranges_.data();
@@ -28,7 +29,8 @@ void detail::row_minmax_access::publish(row_minmax& r, const volume_view& volume
 
 row_minmax::row_minmax(const volume_view& volume, std::uint64_t memory_limit) {
   volume.validate();
-  void* out = detail::row_minmax_access::prepare(*this, volume, memory_limit, "the row_minmax memory limit");
+  void* out = detail::row_minmax_access::prepare(*this, volume, memory_limit,
+                                                 "the row_minmax memory limit");
   detail::compute_row_ranges(volume, out);  // in the core's copy for this CPU (AVX2 or baseline)
   detail::row_minmax_access::publish(*this, volume);
 }

@@ -109,7 +109,8 @@ copied_volume copy_every_kth(const dg::volume& v, sample_rate r) {
 
 /// A view of float volume @p v as component 1 of two interleaved components (component 0 all
 /// @p other), stored in @p storage.
-volume_view second_of_two_components(const dg::volume& v, float other, std::vector<float>& storage) {
+volume_view second_of_two_components(const dg::volume& v, float other,
+                                     std::vector<float>& storage) {
   storage.assign(2 * static_cast<std::size_t>(v.sample_count()), other);
   for (std::int64_t n = 0; n < v.sample_count(); ++n) storage[2 * n + 1] = v.data_as<float>()[n];
   volume_view vv = v.view();
@@ -387,7 +388,8 @@ TEST(RowMinmax, NaNRowsAndMismatch) {
 /// in row_minmax::data()'s layout: per row {min, max}, then each 64-sample segment's; a NaN
 /// makes a minimum -infinity, and the maximum is that of the other samples.
 template <class T, class At>
-void expect_ranges_of_samples(const fleet::row_minmax& r, const std::array<std::int64_t, 3>& d, At at) {
+void expect_ranges_of_samples(const fleet::row_minmax& r, const std::array<std::int64_t, 3>& d,
+                              At at) {
   ASSERT_EQ(d[1] * d[2], r.rows());
   const std::int64_t words = (d[0] + 63) / 64, stride = 2 + 2 * words;
   const T* got = static_cast<const T*>(r.data());
@@ -412,13 +414,10 @@ void expect_ranges_of_samples(const fleet::row_minmax& r, const std::array<std::
         row_nan |= nan;
         row_lo = std::min(row_lo, lo);
         row_hi = std::max(row_hi, hi);
-        if (std::is_floating_point_v<T>) {
-          ASSERT_EQ(nan ? -inf : lo, double(row[2 + 2 * w])) << "segment " << w << " row " << j << "," << k;
-          ASSERT_EQ(hi, double(row[3 + 2 * w])) << "segment " << w << " row " << j << "," << k;
-        } else {
-          ASSERT_EQ(lo, double(row[2 + 2 * w])) << "segment " << w << " row " << j << "," << k;
-          ASSERT_EQ(hi, double(row[3 + 2 * w])) << "segment " << w << " row " << j << "," << k;
-        }
+        const std::string where =
+            "segment " + std::to_string(w) + " of row " + std::to_string(j) + "," + std::to_string(k);
+        ASSERT_EQ(nan ? -inf : lo, double(row[2 + 2 * w])) << where;
+        ASSERT_EQ(hi, double(row[3 + 2 * w])) << where;
       }
       ASSERT_EQ(row_nan ? -inf : row_lo, double(row[0])) << "row " << j << "," << k;
       ASSERT_EQ(row_hi, double(row[1])) << "row " << j << "," << k;
@@ -461,12 +460,14 @@ TEST(RowMinmax, BuiltByPassOneEqualsPlainLoopsAndTheConstructor) {
                                                 std::array<std::int64_t, 3>{40, 36, 33}}) {
       dg::volume f = field(kind, d, scalar_type::float32);
       float* s = f.data_as<float>();
-      for (std::int64_t n = 0; n < f.sample_count(); n += 997) s[n] = std::numeric_limits<float>::quiet_NaN();
+      for (std::int64_t n = 0; n < f.sample_count(); n += 997)
+        s[n] = std::numeric_limits<float>::quiet_NaN();
       for (std::int64_t i = 0; i < std::min<std::int64_t>(64, d[0]); ++i)
         s[f.index(i, 3, 2)] = std::numeric_limits<float>::quiet_NaN();
       const double iso = iso_of(kind, f);
       SCOPED_TRACE(std::string(dg::field_kind_name(kind)) + " nx " + std::to_string(d[0]));
-      expect_fused_build<float>(f.view(), {iso, 0.5 * iso, 2.0 * iso}, kind == dg::field_kind::sphere);
+      expect_fused_build<float>(f.view(), {iso, 0.5 * iso, 2.0 * iso},
+                                kind == dg::field_kind::sphere);
       const dg::volume g = field(kind, d, scalar_type::float64);
       expect_fused_build<double>(g.view(), {iso_of(kind, g)}, false);
       const dg::volume h = field(kind, d, scalar_type::int16);
