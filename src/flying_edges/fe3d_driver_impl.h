@@ -162,10 +162,8 @@ struct fe3d_driver {
       c.grad_hi[a] = options.halo_above[a] ? v.dims[a] : v.dims[a] - 1;
     }
     view = &v;
-    if (options.ranges) {
-      c.ranges = static_cast<const T*>(options.ranges->data());
-      c.range_stride = 2 + 2 * ((c.nx + 63) / 64);
-    }
+    c.range_stride = row_minmax_access::stride(c.nx);
+    if (options.ranges) c.ranges = static_cast<const T*>(options.ranges->data());
     rows = c.ny * c.nz;
     cell_rows = (c.ny - 1) * (c.nz - 1);
 
@@ -319,11 +317,9 @@ contour_stats run_typed(const volume_view& v, const contour_options& opt, mesh_s
 
   auto t0 = clock::now();
   d.bind_scratch(ws);
-  if (opt.build_ranges && !opt.ranges) {
+  if (opt.build_ranges && !opt.ranges)
     d.c.ranges_out = static_cast<T*>(row_minmax_access::prepare(
         *opt.build_ranges, v, opt.memory_limit, "contour_options::memory_limit"));
-    d.c.range_stride = 2 + 2 * ((d.c.nx + 63) / 64);
-  }
   st.seconds_allocate += seconds_since(t0);
 
   // Count every value first, so that the sink allocates once.

@@ -15,6 +15,7 @@
 #include "flying_edges/classify_word_impl.h"
 #include "flying_edges/fe3d_context.h"
 #include "flying_edges/prefetch.h"
+#include "interactive/row_minmax_access.h"
 
 namespace fleet::detail::FLEET_FE_ISA {
 
@@ -146,7 +147,7 @@ void compute_row_ranges(const volume_view& v, T* out) {
   const T* s = static_cast<const T*>(v.data) + v.component;
   const auto inc = v.effective_increments();
   const std::int64_t nx = v.dims[0], ny = v.dims[1], rows = v.dims[1] * v.dims[2];
-  const std::int64_t stride = 2 + 2 * ((nx + 63) / 64);
+  const std::int64_t stride = row_minmax_access::stride(nx);
   const std::int64_t grain = std::max<std::int64_t>(1, 65536 / nx);
   smp::parallel_for(0, rows, grain, [&](std::int64_t b, std::int64_t e) {
     for (std::int64_t r = b; r < e; ++r) {

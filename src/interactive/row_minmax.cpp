@@ -12,7 +12,7 @@ void* detail::row_minmax_access::prepare(row_minmax& r, const volume_view& volum
   r.rows_ = 0;
   r.view_ = {};
   const std::int64_t rows = volume.dims[1] * volume.dims[2];
-  const std::int64_t stride = 2 + 2 * ((volume.dims[0] + 63) / 64);
+  const std::int64_t stride = row_minmax_access::stride(volume.dims[0]);
   // Saturating: a view validate() accepts can still ask for more than 2^64 bytes here.
   const std::uint64_t bytes = detail::saturating_mul(
       detail::saturating_mul(std::uint64_t(rows), std::uint64_t(stride)),

@@ -9,6 +9,11 @@
 namespace fleet::detail {
 
 struct row_minmax_access {
+  /// Values per row in row_minmax::data() for rows of @p nx samples: the row's {min, max}, then
+  /// one {min, max} per 64-sample segment.
+  static constexpr std::int64_t stride(std::int64_t nx) noexcept {
+    return 2 + 2 * ((nx + 63) / 64);
+  }
   /// Empties @p r and sizes its storage for @p volume (validated by the caller), within
   /// @p memory_limit (contour_options::memory_limit's meaning); returns the storage, laid out as
   /// row_minmax::data() documents, for the caller to fill.
