@@ -90,10 +90,10 @@ public:
   /// Sets the size to @p n elements; new elements are uninitialized. Grows capacity only when
   /// needed; existing contents are not preserved when it grows. Capacity is what the block
   /// holds (large blocks are whole huge pages), and a buffer that grows again gets a quarter
-  /// more than @p n, in a large block remapped with the pages it has: outputs that grow a
+  /// more than @p n, in a large block grown in place with the pages it has: outputs that grow a
   /// little at each call (an iso-value slider dragged toward a larger surface) then grow once
-  /// in a while rather than at every call, and fault in only what is new. Untouched room costs
-  /// no physical memory.
+  /// in a while rather than at every call, and fault in only what the cache of freed blocks
+  /// cannot give (detail::regrow_bytes). Untouched room costs no physical memory.
   /// @throw std::bad_alloc when the memory cannot be had.
   void resize(std::size_t n);
   /// Frees the memory.
@@ -121,16 +121,20 @@ namespace detail {
 /// Allocates @p bytes aligned to 64 bytes. Blocks of 1 MiB and more are 2 MiB aligned, advised
 /// for transparent huge pages, and come from (and go back to) a process-wide cache of recently
 /// freed large blocks, whose pages are already faulted in: a new filter, or a new mesh, on a
-/// volume like the last one pays no page faults. The cache holds at most
-/// $FLEET_BUFFER_CACHE_MB MiB (default: 1/8 of physical memory, at most 2048; 0 disables it).
-/// If @p usable is not null it receives the block's size, at least @p bytes (large blocks are
-/// whole huge pages, and a cached block may be up to a third larger than asked for).
+/// volume like the last one pays no page faults. Where no cached block fits, the new block is
+/// made of cached blocks' pages (moved, not copied) as far as they go, and fresh pages for the
+/// rest. The cache holds at most $FLEET_BUFFER_CACHE_MB MiB (default: 1/8 of physical memory, at
+/// most 2048; 0 disables it). If @p usable is not null it receives the block's size, at least
+/// @p bytes (large blocks are whole huge pages, and a cached block may be up to a third larger
+/// than asked for).
 /// @throw std::bad_alloc.
 void* allocate_bytes(std::size_t bytes, std::size_t* usable = nullptr);
 /// Block @p p from allocate_bytes() (or null) grown to at least @p bytes, its size into
-/// @p usable (if not null); its contents are not kept. A large block is remapped, keeping the
-/// pages it has, so that only the new part is faulted in; otherwise a new block replaces it.
-/// On failure @p p is still valid. @throw std::bad_alloc.
+/// @p usable (if not null); its contents are not kept. A large block grows in place, into
+/// address space reserved after it (as much again as it had, at least 32 MiB), keeping the pages
+/// it has; what it gains comes from cached blocks' pages first, so a growing output faults in
+/// only what the cache cannot give. Otherwise a new block replaces it. On failure @p p is still
+/// valid. @throw std::bad_alloc.
 void* regrow_bytes(void* p, std::size_t bytes, std::size_t* usable = nullptr);
 /// Returns a block from allocate_bytes(); @p bytes is the size asked for.
 void free_bytes(void* p, std::size_t bytes) noexcept;

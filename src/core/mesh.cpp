@@ -37,141 +37,265 @@ std::size_t cache_limit() {
   return std::min<std::size_t>(phys / 8, std::size_t{2048} << 20);
 }
 
-/// The first 2 MiB boundary in mapping @p raw (which has kHugePage bytes to spare).
-std::uintptr_t aligned_in(void* raw) noexcept {
-  const auto r = reinterpret_cast<std::uintptr_t>(raw);
-  return (r + kHugePage - 1) & ~(std::uintptr_t{kHugePage} - 1);
+/// A large block: [p, p + size) readable and writable, then [p + size, end) reserved address
+/// space (no access, no memory), into which the block can grow in place. Unmapping [p, end)
+/// frees all of it.
+struct block {
+  std::size_t size = 0;
+  std::uintptr_t end = 0;
+  /// Offsets in (0, size) where a mapping of its own may begin (pages moved in from other blocks,
+  /// or fresh ones after them): a move of the block's pages goes mapping by mapping, since
+  /// older kernels move only one mapping per mremap call.
+  std::vector<std::size_t> cuts;
+};
+
+/// At most this many mappings per block: pages are moved in from other blocks only while the
+/// block stays under it, so that the process's mappings stay few.
+constexpr std::size_t kMaxPieces = 16;
+
+/// Address space reserved after a block of @p rounded bytes, for growth in place: as much again,
+/// and at least 32 MiB. It costs no memory.
+std::size_t headroom(std::size_t rounded) noexcept {
+  const std::size_t h = std::max(rounded, std::size_t{16} * kHugePage);
+  return rounded > std::numeric_limits<std::size_t>::max() / 4 ? 0 : h;
 }
 
-/// Unmaps what lies outside [a, a + rounded) of the mapping @p raw (rounded + kHugePage bytes).
-void unmap_around(void* raw, std::uintptr_t a, std::size_t rounded) noexcept {
+/// Reserves @p len bytes of address space at a 2 MiB boundary (no access, no memory); 0 if the
+/// system refuses.
+std::uintptr_t reserve(std::size_t len) noexcept {
+  void* raw = ::mmap(nullptr, len + kHugePage, PROT_NONE,
+                     MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
+  if (raw == MAP_FAILED) return 0;
   const auto r = reinterpret_cast<std::uintptr_t>(raw);
+  const std::uintptr_t a = (r + kHugePage - 1) & ~(std::uintptr_t{kHugePage} - 1);
   if (a > r) ::munmap(raw, a - r);
   if (const std::size_t tail = kHugePage - (a - r); tail > 0)
-    ::munmap(reinterpret_cast<void*>(a + rounded), tail);
+    ::munmap(reinterpret_cast<void*>(a + len), tail);
+  return a;
 }
 
-/// Maps @p rounded bytes (a multiple of kHugePage) at a 2 MiB boundary, advised for huge pages;
-/// null if the system refuses. Large blocks are mappings of their own so that a growing buffer
-/// can be remapped (regrow_bytes), keeping the pages it has.
-void* map_block(std::size_t rounded) noexcept {
-  void* raw = ::mmap(nullptr, rounded + kHugePage, PROT_READ | PROT_WRITE,
-                     MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
-  if (raw == MAP_FAILED) return nullptr;
-  const std::uintptr_t a = aligned_in(raw);
-  unmap_around(raw, a, rounded);
-  void* p = reinterpret_cast<void*>(a);
+/// Maps fresh memory over [a, a + len) (inside a reservation), advised for huge pages.
+bool map_fresh(std::uintptr_t a, std::size_t len) noexcept {
+  void* p = ::mmap(reinterpret_cast<void*>(a), len, PROT_READ | PROT_WRITE,
+                   MAP_PRIVATE | MAP_ANONYMOUS | MAP_FIXED, -1, 0);
+  if (p == MAP_FAILED) return false;
   // A 2 MiB huge page covers 512 small pages with one fault. Advice only: where THP is off this
   // is a no-op.
-  ::madvise(p, rounded, MADV_HUGEPAGE);
-  return p;
+  ::madvise(p, len, MADV_HUGEPAGE);
+  return true;
 }
 
-/// Moves block @p p (@p old bytes) to a new 2 MiB boundary with @p rounded bytes, its pages
-/// with it (the rest is new); null (and @p p untouched) if the system refuses.
-void* remap_block(void* p, std::size_t old, std::size_t rounded) noexcept {
-  // Reserve an address range with room to align, then move the block onto its aligned part
-  // (MREMAP_FIXED replaces the reservation there).
-  void* raw = ::mmap(nullptr, rounded + kHugePage, PROT_NONE,
-                     MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
-  if (raw == MAP_FAILED) return nullptr;
-  const std::uintptr_t a = aligned_in(raw);
-  void* q = ::mremap(p, old, rounded, MREMAP_MAYMOVE | MREMAP_FIXED, reinterpret_cast<void*>(a));
-  if (q == MAP_FAILED) {
-    ::munmap(raw, rounded + kHugePage);
-    return nullptr;
-  }
-  unmap_around(raw, a, rounded);
-  ::madvise(q, rounded, MADV_HUGEPAGE);
-  return q;
-}
-
-/// Large blocks: those handed out (with their sizes) and those freed and kept. A freed block
-/// keeps its physical pages, so handing it out again costs no page faults; that is the point,
-/// since on these machines a fresh 4 KiB page costs about 10 us.
+/// Large blocks: those handed out and those freed and kept. A freed block keeps its physical
+/// pages, so handing it out again costs no page faults; that is the point, since on these
+/// machines a fresh 4 KiB page costs about 10 us (and a fresh 2 MiB huge page 1 to 7 ms). A new
+/// or growing block that no single cached block fits is made of the pages of cached blocks
+/// (moved, not copied: contents are not kept) as far as they go, and fresh pages for the rest.
 class block_cache {
 public:
-  /// A cached block of at least @p rounded bytes, its size into @p size; null if none fits.
-  void* take(std::size_t rounded, std::size_t& size) {
+  /// A block of at least @p rounded bytes (a multiple of kHugePage), its size into @p size:
+  /// a cached one if one fits, else a new one. Null if the system refuses.
+  void* allocate(std::size_t rounded, std::size_t& size) {
     std::lock_guard<std::mutex> lock(mutex_);
     // The smallest cached block that fits, if it wastes at most a third of itself.
     auto it = free_.lower_bound(rounded);
     if (it != free_.end() && it->first - rounded <= it->first / 3) {
       void* p = it->second;
       size = it->first;
-      outstanding_[p] = it->first;
       cached_ -= it->first;
       free_.erase(it);
+      blocks_.at(p).cached = false;
       return p;
     }
-    return nullptr;
+    const std::size_t room = headroom(rounded);
+    const std::uintptr_t a = room ? reserve(rounded + room) : 0;
+    if (!a) return nullptr;
+    entry e;
+    e.b.size = 0;
+    e.b.end = a + rounded + room;
+    if (!fill(a, rounded, e.b)) {
+      ::munmap(reinterpret_cast<void*>(a), rounded + room);
+      return nullptr;
+    }
+    e.b.size = rounded;
+    void* p = reinterpret_cast<void*>(a);
+    blocks_.emplace(p, std::move(e));
+    size = rounded;
+    return p;
   }
-  void handed_out(void* p, std::size_t size) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    outstanding_[p] = size;
-  }
+
   /// The size of block @p p, which it handed out; 0 if it did not.
   std::size_t size_of(void* p) {
     std::lock_guard<std::mutex> lock(mutex_);
-    auto it = outstanding_.find(p);
-    return it == outstanding_.end() ? 0 : it->second;
+    auto it = blocks_.find(p);
+    return it == blocks_.end() || it->second.cached ? 0 : it->second.b.size;
   }
-  /// Block @p p, handed out, is now @p q of @p size bytes (regrow).
-  void moved(void* p, void* q, std::size_t size) {
+
+  /// Block @p p, handed out, grown in place to @p rounded bytes (more than it has), within the
+  /// address space reserved after it. Null, with @p p as it was, where that reservation is too
+  /// small or the system refuses memory: the caller then takes a new block instead (and gives
+  /// this one back, for its pages to serve later blocks).
+  void* grow(void* p, std::size_t rounded) {
     std::lock_guard<std::mutex> lock(mutex_);
-    outstanding_.erase(p);
-    outstanding_[q] = size;
+    entry& e = blocks_.at(p);
+    const auto a = reinterpret_cast<std::uintptr_t>(p);
+    if (rounded > e.b.end - a || !fill(a + e.b.size, rounded - e.b.size, e.b)) return nullptr;
+    e.b.size = rounded;
+    return p;
   }
+
   /// Takes back a block it handed out; frees what does not fit under the limit.
   void give_back(void* p) noexcept {
     std::vector<std::pair<void*, std::size_t>> release;  // size 0: not a mapped block
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      auto it = outstanding_.find(p);
-      if (it == outstanding_.end()) {
+      auto it = blocks_.find(p);
+      if (it == blocks_.end()) {
         release.emplace_back(p, 0);  // a small block (a VTK array's): plain free
       } else {
-        const std::size_t size = it->second;
-        outstanding_.erase(it);
+        const std::size_t size = it->second.b.size;
         if (size > limit_) {
-          release.emplace_back(p, size);
+          release.emplace_back(p, it->second.b.end - reinterpret_cast<std::uintptr_t>(p));
+          blocks_.erase(it);
         } else {
           // Make room by dropping the largest blocks first: they are the least likely to fit
           // the next request without waste.
           while (cached_ + size > limit_ && !free_.empty()) {
             auto last = std::prev(free_.end());
-            cached_ -= last->first;
-            release.emplace_back(last->second, last->first);
-            free_.erase(last);
+            void* q = last->second;
+            release.emplace_back(q, drop(last));
           }
+          it->second.cached = true;
           free_.emplace(size, p);
           cached_ += size;
         }
       }
     }
-    for (auto [q, size] : release) {
-      if (size) ::munmap(q, size);
+    for (auto [q, len] : release) {
+      if (len) ::munmap(q, len);
       else std::free(q);
     }
   }
+
   void trim() noexcept {
-    std::multimap<std::size_t, void*> drop;
+    std::vector<std::pair<void*, std::size_t>> release;
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      drop.swap(free_);
-      cached_ = 0;
+      while (!free_.empty()) {
+        void* q = free_.begin()->second;
+        release.emplace_back(q, drop(free_.begin()));
+      }
     }
-    for (auto& [size, p] : drop) ::munmap(p, size);
+    for (auto [q, len] : release) ::munmap(q, len);
   }
+
   std::size_t cached() noexcept {
     std::lock_guard<std::mutex> lock(mutex_);
     return cached_;
   }
 
 private:
+  struct entry {
+    block b;
+    bool cached = false;
+  };
+  using free_list = std::multimap<std::size_t, void*>;
+
+  /// Forgets cached block @p it and returns the length to unmap at its address.
+  std::size_t drop(free_list::iterator it) {
+    void* p = it->second;
+    cached_ -= it->first;
+    free_.erase(it);
+    auto b = blocks_.find(p);
+    const std::size_t len = b->second.b.end - reinterpret_cast<std::uintptr_t>(p);
+    blocks_.erase(b);
+    return len;
+  }
+
+  /// Moves the first @p want bytes (a multiple of kHugePage, at most src.size) of block @p src
+  /// at @p a to @p dst, mapping by mapping, and records in @p into where the moved mappings
+  /// begin (dst is at offset into.size of it). Returns the bytes moved: @p want, or less where
+  /// the system refused a move.
+  static std::size_t move_prefix(const block& src, std::uintptr_t a, std::size_t want,
+                                 std::uintptr_t dst, block& into) {
+    std::size_t moved = 0, next_cut = 0;
+    while (moved < want) {
+      while (next_cut < src.cuts.size() && src.cuts[next_cut] <= moved) ++next_cut;
+      const std::size_t piece_end =
+          std::min(want, next_cut < src.cuts.size() ? src.cuts[next_cut] : src.size);
+      const std::size_t len = piece_end - moved;
+      if (::mremap(reinterpret_cast<void*>(a + moved), len, len, MREMAP_MAYMOVE | MREMAP_FIXED,
+                   reinterpret_cast<void*>(dst + moved)) == MAP_FAILED)
+        break;
+      if (into.size + moved > 0) into.cuts.push_back(into.size + moved);
+      moved = piece_end;
+    }
+    return moved;
+  }
+
+  /// Block @p p (entry @p e) after its first @p gone bytes were moved away: re-registered at its
+  /// new start, or forgotten (and its reservation unmapped) if nothing is left.
+  void* shrink_front(void* p, entry& e, std::size_t gone) {
+    if (gone == 0) return p;
+    const auto a = reinterpret_cast<std::uintptr_t>(p);
+    entry rest;
+    rest.cached = e.cached;
+    rest.b.end = e.b.end;
+    rest.b.size = e.b.size - gone;
+    for (std::size_t c : e.b.cuts)
+      if (c > gone) rest.b.cuts.push_back(c - gone);
+    blocks_.erase(p);
+    if (rest.b.size == 0) {
+      ::munmap(reinterpret_cast<void*>(a + gone), rest.b.end - (a + gone));
+      return nullptr;
+    }
+    void* q = reinterpret_cast<void*>(a + gone);
+    blocks_.emplace(q, std::move(rest));
+    return q;
+  }
+
+  /// Makes [a, a + len) of block @p b (which ends at a, b.size bytes from its start so far)
+  /// readable and writable: pages moved from cached blocks first (the smallest that covers what
+  /// is left, else the largest), fresh ones for the rest. False if the system refused fresh
+  /// memory.
+  bool fill(std::uintptr_t a, std::size_t len, block& b) {
+    const std::size_t start = b.size;
+    std::size_t done = 0;
+    while (done < len && !free_.empty()) {
+      auto it = free_.lower_bound(len - done);
+      if (it == free_.end()) it = std::prev(free_.end());
+      void* d = it->second;
+      entry& donor = blocks_.at(d);
+      const std::size_t want = std::min(len - done, donor.b.size);
+      if (b.cuts.size() + donor.b.cuts.size() + 2 > kMaxPieces) break;
+      b.size = start + done;  // where move_prefix's pieces begin
+      const std::size_t moved = move_prefix(donor.b, reinterpret_cast<std::uintptr_t>(d), want,
+                                            a + done, b);
+      if (moved == 0) break;
+      free_.erase(it);
+      cached_ -= donor.b.size;
+      if (void* rest = shrink_front(d, donor, moved)) {
+        const std::size_t left = blocks_.at(rest).b.size;
+        free_.emplace(left, rest);
+        cached_ += left;
+      }
+      done += moved;
+    }
+    b.size = start;
+    if (done < len) {
+      if (!map_fresh(a + done, len - done)) {
+        // The pages moved in lie past the block's size now, where a later fill or the block's
+        // unmapping replaces them; its cuts must stay within its size.
+        std::erase_if(b.cuts, [start](std::size_t c) { return c >= start; });
+        return false;
+      }
+      if (start + done > 0) b.cuts.push_back(start + done);
+    }
+    return true;
+  }
+
   std::mutex mutex_;
-  std::multimap<std::size_t, void*> free_;
-  std::unordered_map<void*, std::size_t> outstanding_;
+  free_list free_;
+  std::unordered_map<void*, entry> blocks_;
   std::size_t cached_ = 0;
   const std::size_t limit_ = cache_limit();
 };
@@ -199,16 +323,10 @@ void* allocate_bytes(std::size_t bytes, std::size_t* usable) {
     if (usable) *usable = bytes;
     return p;
   }
-  const std::size_t rounded = round_to_huge(bytes);
-  std::size_t size = rounded;
-  if (void* p = cache().take(rounded, size)) {
-    if (usable) *usable = size;
-    return p;
-  }
-  void* p = map_block(rounded);
+  std::size_t size = 0;
+  void* p = cache().allocate(round_to_huge(bytes), size);
   if (!p) throw std::bad_alloc();
-  cache().handed_out(p, rounded);
-  if (usable) *usable = rounded;
+  if (usable) *usable = size;
   return p;
 }
 
@@ -218,14 +336,12 @@ void* regrow_bytes(void* p, std::size_t bytes, std::size_t* usable) {
       if (usable) *usable = old;
       return p;
     }
-    const std::size_t rounded = round_to_huge(bytes);
-    if (void* q = remap_block(p, old, rounded)) {
-      cache().moved(p, q, rounded);
-      if (usable) *usable = rounded;
+    if (void* q = cache().grow(p, round_to_huge(bytes))) {
+      if (usable) *usable = cache().size_of(q);
       return q;
     }
   }
-  // A small block, or the system refused the remap: a new block replaces it.
+  // A small block, or the system refused: a new block replaces it.
   void* q = allocate_bytes(bytes, usable);
   if (p) free_block(p);
   return q;

@@ -636,50 +636,6 @@ TEST(FlyingEdges3D, ReusedWorkspaceAndMeshGiveTheSameResult) {
   EXPECT_GT(ws.bytes(), 0u);
 }
 
-TEST(MeshBuffer, GrowingAgainLeavesRoomAndLargeBlocksAreWholeHugePages) {
-  fleet::buffer<float> b;
-  b.resize(1000);
-  const std::size_t first = b.capacity();
-  EXPECT_GE(first, 1000u);
-  b.resize(first + 1);  // a buffer that grows again gets a quarter more than it needs
-  EXPECT_GE(b.capacity(), (first + 1) + (first + 1) / 4);
-  const float* p = b.data();
-  b.resize(b.capacity());  // within capacity: the same block
-  EXPECT_EQ(b.data(), p);
-  fleet::buffer<float> big;
-  big.resize((std::size_t{12} << 20) / sizeof(float) + 1);  // just over 12 MiB
-  EXPECT_EQ(big.capacity() * sizeof(float), std::size_t{14} << 20);  // seven 2 MiB pages
-}
-
-namespace {
-long thread_minor_faults() {
-  rusage ru{};
-  getrusage(RUSAGE_THREAD, &ru);
-  return ru.ru_minflt;
-}
-}  // namespace
-
-TEST(MeshBuffer, ALargeBufferThatGrowsKeepsThePagesItHad) {
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-  // The sanitizers' shadow memory of the block's new addresses faults in as it is written.
-  GTEST_SKIP() << "page faults are the sanitizer's shadow memory's here";
-#endif
-  fleet::buffer<std::byte> b;
-  const std::size_t old_bytes = std::size_t{16} << 20;
-  b.resize(old_bytes);
-  std::memset(b.data(), 1, old_bytes);  // faults every page in
-  b.resize(old_bytes + (std::size_t{4} << 20));
-  ASSERT_GE(b.capacity(), old_bytes + (std::size_t{4} << 20));
-  // The first 16 MiB are the pages written above (moved, not copied): writing them again
-  // faults nothing, where a new block would fault all of them (8 huge pages, or 4096 small).
-  const long before = thread_minor_faults();
-  std::memset(b.data(), 2, old_bytes);
-  EXPECT_EQ(thread_minor_faults() - before, 0);
-  // The new part is there and writable.
-  std::memset(b.data() + old_bytes, 3, b.capacity() - old_bytes);
-  EXPECT_EQ(b.data()[b.capacity() - 1], std::byte{3});
-}
-
 TEST(FlyingEdges3D, ASurfaceThatGrowsAtEachCallRarelyReallocatesItsMesh) {
   // An iso-value slider dragged toward a larger sphere: the triangle count grows at every step.
   const std::int64_t n = 64;

@@ -1,0 +1,181 @@
+// fleet::buffer and the large-block cache behind it (src/core/mesh.cpp). Page faults are counted
+// with getrusage (this thread's minor faults): a page that was written before, and moved rather
+// than copied, faults nothing; a fresh one faults at least once (a huge page) or 512 times.
+// Every test runs in a process of its own (gtest_discover_tests), so the cache starts empty.
+#include <gtest/gtest.h>
+#include <sys/resource.h>
+
+#include <cstddef>
+#include <cstring>
+#include <fstream>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "fleet/mesh.h"
+
+namespace {
+
+constexpr std::size_t MiB = std::size_t{1} << 20;
+
+long thread_minor_faults() {
+  rusage ru{};
+  getrusage(RUSAGE_THREAD, &ru);
+  return ru.ru_minflt;
+}
+
+/// Faults taken while writing every byte of @p b's capacity.
+long faults_writing(fleet::buffer<std::byte>& b, int value) {
+  const long before = thread_minor_faults();
+  std::memset(b.data(), value, b.capacity());
+  return thread_minor_faults() - before;
+}
+
+/// The process's memory mappings, in /proc/self/maps.
+int mapping_count() {
+  std::ifstream maps("/proc/self/maps");
+  int n = 0;
+  for (std::string line; std::getline(maps, line);) ++n;
+  return n;
+}
+
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+// The sanitizers' shadow memory of a block's new addresses faults in as it is written.
+#define SKIP_UNDER_SANITIZERS() GTEST_SKIP() << "page faults are the sanitizer's shadow memory's here"
+#else
+#define SKIP_UNDER_SANITIZERS() (void)0
+#endif
+
+}  // namespace
+
+TEST(MeshBuffer, GrowingAgainLeavesRoomAndLargeBlocksAreWholeHugePages) {
+  fleet::buffer<float> b;
+  b.resize(1000);
+  const std::size_t first = b.capacity();
+  EXPECT_GE(first, 1000u);
+  b.resize(first + 1);  // a buffer that grows again gets a quarter more than it needs
+  EXPECT_GE(b.capacity(), (first + 1) + (first + 1) / 4);
+  const float* p = b.data();
+  b.resize(b.capacity());  // within capacity: the same block
+  EXPECT_EQ(b.data(), p);
+  fleet::buffer<float> big;
+  big.resize((12 * MiB) / sizeof(float) + 1);  // just over 12 MiB
+  EXPECT_EQ(big.capacity() * sizeof(float), 14 * MiB);  // seven 2 MiB pages
+}
+
+TEST(MeshBuffer, ALargeBufferThatGrowsKeepsThePagesItHad) {
+  SKIP_UNDER_SANITIZERS();
+  fleet::buffer<std::byte> b;
+  const std::size_t old_bytes = 16 * MiB;
+  b.resize(old_bytes);
+  std::memset(b.data(), 1, old_bytes);  // faults every page in
+  const std::byte* p = b.data();
+  b.resize(old_bytes + 4 * MiB);
+  ASSERT_GE(b.capacity(), old_bytes + 4 * MiB);
+  EXPECT_EQ(b.data(), p);  // grown in place, in the address space reserved after it
+  // The first 16 MiB are the pages written above: writing them again faults nothing, where a
+  // new block would fault all of them (8 huge pages, or 4096 small).
+  const long before = thread_minor_faults();
+  std::memset(b.data(), 2, old_bytes);
+  EXPECT_EQ(thread_minor_faults() - before, 0);
+  // The new part is there and writable.
+  std::memset(b.data() + old_bytes, 3, b.capacity() - old_bytes);
+  EXPECT_EQ(b.data()[b.capacity() - 1], std::byte{3});
+}
+
+TEST(MeshBuffer, AGrowingBufferTakesTheFreedPagesOfAnotherBlock) {
+  SKIP_UNDER_SANITIZERS();
+  fleet::buffer<std::byte> a;
+  a.resize(16 * MiB);
+  std::memset(a.data(), 1, a.capacity());
+  {
+    fleet::buffer<std::byte> b;
+    b.resize(12 * MiB);
+    std::memset(b.data(), 2, b.capacity());
+  }  // its 12 MiB, written, go to the cache
+  ASSERT_EQ(fleet::detail::block_cache_bytes(), 12 * MiB);
+  // 20 MiB, with a quarter more room: 25 MiB, 26 in whole huge pages. The 10 MiB past the 16
+  // it had are b's pages, moved; 2 MiB of b stay in the cache.
+  a.resize(20 * MiB);
+  ASSERT_EQ(a.capacity(), 26 * MiB);
+  EXPECT_EQ(fleet::detail::block_cache_bytes(), 2 * MiB);
+  EXPECT_EQ(faults_writing(a, 3), 0);
+  EXPECT_EQ(a.data()[a.capacity() - 1], std::byte{3});
+}
+
+TEST(MeshBuffer, ANewBufferIsMadeOfCachedBlocksThatAreEachTooSmall) {
+  SKIP_UNDER_SANITIZERS();
+  {
+    fleet::buffer<std::byte> b, c;
+    b.resize(6 * MiB);
+    c.resize(6 * MiB);
+    std::memset(b.data(), 1, b.capacity());
+    std::memset(c.data(), 2, c.capacity());
+  }
+  ASSERT_EQ(fleet::detail::block_cache_bytes(), 12 * MiB);
+  fleet::buffer<std::byte> a;
+  a.resize(12 * MiB);
+  ASSERT_EQ(a.capacity(), 12 * MiB);
+  EXPECT_EQ(fleet::detail::block_cache_bytes(), 0u);
+  EXPECT_EQ(faults_writing(a, 3), 0);
+  // Freed again, the block of two mappings is one cached block, and serves a block like it.
+  const std::byte* p = a.data();
+  a.release();
+  EXPECT_EQ(fleet::detail::block_cache_bytes(), 12 * MiB);
+  a.resize(11 * MiB);
+  EXPECT_EQ(a.data(), p);
+  EXPECT_EQ(faults_writing(a, 4), 0);
+}
+
+TEST(MeshBuffer, ABufferThatOutgrowsItsReservedAddressSpaceMovesToANewBlock) {
+  fleet::buffer<std::byte> a;
+  a.resize(2 * MiB);  // 2 MiB, with 32 MiB of address space reserved after it
+  std::memset(a.data(), 1, a.capacity());
+  a.resize(48 * MiB);
+  ASSERT_GE(a.capacity(), 48 * MiB);
+  std::memset(a.data(), 2, a.capacity());
+  EXPECT_EQ(a.data()[0], std::byte{2});
+  EXPECT_EQ(a.data()[a.capacity() - 1], std::byte{2});
+  const std::size_t cap = a.capacity();
+  EXPECT_EQ(cap, 60 * MiB);  // 48 MiB and a quarter more
+  a.release();
+  // Both blocks, the first and the one that replaced it, are in the cache now.
+  EXPECT_EQ(fleet::detail::block_cache_bytes(), 2 * MiB + cap);
+}
+
+TEST(MeshBuffer, BuffersKeepTheirContentsWhileOthersGrowAndFree) {
+  // Random growth, shrinking and freeing of a few buffers, large and small, which move pages
+  // between blocks: the buffers an operation does not touch keep every byte.
+  const int mappings_before = mapping_count();
+  constexpr int kSlots = 6;
+  fleet::buffer<std::byte> slot[kSlots];
+  int fill[kSlots] = {};
+  std::mt19937 rng(7);
+  auto check = [&](int s) {
+    const fleet::buffer<std::byte>& b = slot[s];
+    for (std::size_t at = 0; at < b.size(); at += 4096)
+      if (b[at] != std::byte(fill[s])) return false;
+    return b.empty() || b[b.size() - 1] == std::byte(fill[s]);
+  };
+  for (int op = 0; op < 300; ++op) {
+    const int s = static_cast<int>(rng() % kSlots);
+    if (rng() % 4 == 0) {
+      slot[s].release();
+    } else {
+      const std::size_t sizes[] = {512 * 1024, 1 * MiB, 3 * MiB, 5 * MiB, 9 * MiB, 14 * MiB};
+      const std::size_t n = sizes[rng() % 6] + rng() % MiB;
+      slot[s].resize(n);
+      fill[s] = 1 + op % 250;
+      std::memset(slot[s].data(), fill[s], slot[s].size());
+    }
+    for (int t = 0; t < kSlots; ++t) ASSERT_TRUE(check(t)) << "slot " << t << " after op " << op;
+    // Pages moved between blocks leave blocks of a few mappings each, never many.
+    EXPECT_LT(mapping_count(), mappings_before + 400);
+  }
+  for (auto& b : slot) b.release();
+  fleet::detail::trim_block_cache();
+  EXPECT_EQ(fleet::detail::block_cache_bytes(), 0u);
+  // Every block and its reserved address space are unmapped (a few mappings of malloc's may be
+  // new).
+  EXPECT_LE(mapping_count(), mappings_before + 4);
+}
