@@ -343,9 +343,9 @@ int main(int argc, char** argv) {
             chosen += std::to_string(r.rate[0]);
           }));
         std::printf("  frame budget 11.1 ms: first request k=%d (predicted %.2f ms); k per request %s; "
-                    "request median %.2f ms, worst %.2f ms\n",
+                    "request median %.2f ms, worst %.2f ms; margin at the end %.2f\n",
                     res.rate[0], res.predicted_seconds * 1e3, chosen.c_str(), median(tb),
-                    *std::max_element(tb.begin(), tb.end()));
+                    *std::max_element(tb.begin(), tb.end()), session.budget_margin());
         std::printf("  peak RSS so far %ld MiB\n", peak_rss_mib());
       }
   } catch (const std::exception& e) {

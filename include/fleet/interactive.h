@@ -115,11 +115,16 @@ struct interactive_options {
   sample_rate preview_rate{4, 4, 4};
   /// Seconds for the immediate surface (e.g. 0.0111). When > 0 the session picks, for each
   /// request, the finest uniform factor among 1, 2, 4 and 8 (those that leave at least 2 samples
-  /// per axis; also preview_rate when it is uniform) whose predicted time fits; the coarsest when
-  /// none fits. The prediction is  c + a * samples + b * triangles, fitted from extractions timed on
-  /// this machine (two calibration extractions at the coarsest factors on the first request,
-  /// then every extraction the session runs). A request goes finer than the previous one only
-  /// when the finer level is predicted to take at most 3/4 of the budget (no flip-flopping).
+  /// per axis; also preview_rate when it is uniform) whose predicted time, times a margin, fits;
+  /// the coarsest when none fits. The prediction is  c + a * samples + b * triangles, fitted from
+  /// extractions timed on this machine (two calibration extractions at the coarsest factors on
+  /// the first request, then every extraction the session runs). The margin is how much slower
+  /// than predicted the session's requests ran: the 90th percentile of measured over predicted
+  /// time over the last 32 requests (between 1 and 2; 1.2 until 8 requests were timed), so
+  /// that a machine whose speed swings gets coarser levels rather than missed frames
+  /// (progressive_contour::budget_margin). A request goes finer than the previous one only when
+  /// the finer level, with the margin, is predicted to take at most 3/4 of the budget (no
+  /// flip-flopping).
   double frame_budget = 0.0;
   /// Compute the full-resolution surface on the background thread after each request (when the
   /// immediate surface was not already full resolution).
@@ -200,6 +205,9 @@ public:
   /// session holds (calibrating on the first call if needed, at @p value), and its predicted
   /// time. @throw fleet::error for a non-finite value.
   std::pair<sample_rate, double> choose_rate(double budget_seconds, double value);
+  /// The factor that the frame budget multiplies predicted times by before comparing them with
+  /// the budget (interactive_options::frame_budget): in [1, 2].
+  double budget_margin() const;
 
 private:
   struct level;
@@ -210,6 +218,7 @@ private:
   void calibrate(double value);
   std::pair<sample_rate, double> pick_rate(double budget_seconds, double value, bool hysteresis);
   double predict(const level& l) const;
+  double margin() const;  // budget_margin(), with request_mutex_ held
   void learn(const level& l, const contour_stats& st);
 
   volume_view full_;
@@ -219,12 +228,15 @@ private:
   const level* full_level_ = nullptr;
   std::shared_ptr<mesh_pool> preview_pool_, full_pool_;
 
-  std::mutex request_mutex_;  // serializes request() (the preview levels' workspaces)
+  mutable std::mutex request_mutex_;  // serializes request() (the preview levels' workspaces)
   // Cost model: seconds = c + a * samples + b * triangles.
   double cost_c_ = 0, cost_a_ = 0, cost_b_ = 0;
   double tri_density_ = 0;  // triangles of the last extraction times its factor squared
   bool calibrated_ = false;
   const level* last_level_ = nullptr;  // the budget's last choice
+  // Measured over predicted seconds of the last requests under the budget (a ring).
+  std::array<double, 32> slowdowns_{};
+  std::size_t slowdown_count_ = 0;
 
   mutable std::mutex mutex_;  // guards everything below
   std::condition_variable wake_, done_;

@@ -208,6 +208,22 @@ void progressive_contour::calibrate(double value) {
   calibrated_ = true;
 }
 
+double progressive_contour::margin() const {
+  const std::size_t n = std::min(slowdown_count_, slowdowns_.size());
+  if (n < 8) return 1.2;
+  std::array<double, 32> s = slowdowns_;
+  // The 90th percentile: the ceil(0.9 n)-th smallest.
+  const std::size_t q = (9 * n + 9) / 10 - 1;
+  std::nth_element(s.begin(), s.begin() + static_cast<std::ptrdiff_t>(q),
+                   s.begin() + static_cast<std::ptrdiff_t>(n));
+  return std::clamp(s[q], 1.0, 2.0);
+}
+
+double progressive_contour::budget_margin() const {
+  std::lock_guard serial(request_mutex_);
+  return margin();
+}
+
 std::pair<sample_rate, double> progressive_contour::choose_rate(double budget, double value) {
   if (!std::isfinite(value)) throw error("fleet: contour values must be finite");
   std::lock_guard serial(request_mutex_);
@@ -218,18 +234,19 @@ std::pair<sample_rate, double> progressive_contour::pick_rate(double budget, dou
                                                               bool hysteresis) {
   if (!calibrated_) calibrate(value);
   // Finest first: the full level, then k = 2, 4, 8.
+  const double m = margin();
   const level* best = nullptr;
   const level* coarsest = nullptr;
   for (const auto& l : levels_) {
     if (l->rate[0] != l->rate[1] || l->rate[1] != l->rate[2]) continue;
     if (!coarsest || l->samples < coarsest->samples) coarsest = l.get();
-    if (predict(*l) <= budget && (!best || l->samples > best->samples)) best = l.get();
+    if (m * predict(*l) <= budget && (!best || l->samples > best->samples)) best = l.get();
   }
   if (!best) best = coarsest;
-  // Hysteresis for a run of requests: go finer than the last request only with a margin, so
-  // that timing noise does not make the factor flip between two levels from frame to frame.
+  // Hysteresis for a run of requests: go finer than the last request only with room to spare,
+  // so that timing noise does not make the factor flip between two levels from frame to frame.
   if (hysteresis && last_level_ && best->samples > last_level_->samples &&
-      predict(*best) > 0.75 * budget && predict(*last_level_) <= budget)
+      m * predict(*best) > 0.75 * budget && m * predict(*last_level_) <= budget)
     best = last_level_;
   return {best->rate, predict(*best)};
 }
@@ -276,6 +293,12 @@ interactive_result progressive_contour::request(double value) {
     throw;
   }
   res.mesh = preview_pool_->share(std::move(mesh));
+  if (res.predicted_seconds > 0) {
+    // How much slower than predicted this request ran (before the model learns from it).
+    slowdowns_[slowdown_count_ % slowdowns_.size()] =
+        res.stats.seconds_total / res.predicted_seconds;
+    ++slowdown_count_;
+  }
   learn(*l, res.stats);
 
   if (opt_.refine && !res.full_resolution()) {

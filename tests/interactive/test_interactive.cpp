@@ -6,6 +6,7 @@
 // in the thread-sanitizer build.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -735,9 +736,39 @@ TEST(FrameBudget, PicksTheFinestFactorThatFits) {
     EXPECT_EQ((sample_rate{1, 1, 1}), r1);
     EXPECT_LT(t8, t1);
     const auto [rm, tm] = s.choose_rate(0.5 * (t8 + t1), 0.0);
-    EXPECT_LE(tm, 0.5 * (t8 + t1));
     EXPECT_NE((sample_rate{1, 1, 1}), rm);
+    // With the margin (1.2 before any request was timed): the finest whose time, times the
+    // margin, fits.
+    EXPECT_EQ(s.budget_margin(), 1.2);
+    if (rm != (sample_rate{8, 8, 8})) {
+      EXPECT_LE(1.2 * tm, 0.5 * (t8 + t1));
+    }
+    const auto [rf, tf] = s.choose_rate(1.2 * t1, 0.0);  // the full level just fits
+    EXPECT_EQ((sample_rate{1, 1, 1}), rf);
+    const auto [rn, tn] = s.choose_rate(1.19 * t1, 0.0);  // it fits only without the margin
+    EXPECT_NE((sample_rate{1, 1, 1}), rn);
   }
+}
+
+TEST(FrameBudget, TheMarginComesFromTheSessionsOwnRequests) {
+  const dg::volume v = field(dg::field_kind::tangle, {97, 97, 97});
+  fleet::interactive_options o;
+  o.frame_budget = 0.0111;
+  o.refine = false;
+  fleet::progressive_contour s(v.view(), o);
+  std::vector<double> slowdowns;
+  for (int n = 0; n < 12; ++n) {
+    if (n < 8) {
+      EXPECT_EQ(s.budget_margin(), 1.2);  // until 8 requests were timed
+    }
+    const auto r = s.request(0.01 * n);
+    ASSERT_GT(r.predicted_seconds, 0.0);
+    slowdowns.push_back(r.stats.seconds_total / r.predicted_seconds);
+  }
+  // Twelve requests timed: the 90th percentile of their measured over predicted times (the
+  // 11th smallest of 12), within [1, 2].
+  std::sort(slowdowns.begin(), slowdowns.end());
+  EXPECT_DOUBLE_EQ(s.budget_margin(), std::clamp(slowdowns[10], 1.0, 2.0));
 }
 
 TEST(Progressive, HonoursTheMemoryLimit) {
