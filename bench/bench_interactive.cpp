@@ -12,6 +12,9 @@
 // and the same for a first drag from a new mesh (with how many steps reallocated it) and
 // through a new vtkFleetFlyingEdges3D.
 // The 20 scrub values step by 0.25% of the volume's value range from its suggested iso value.
+// The frame budget (11.1 ms, strided, no refinement): a first request, then 20 (or 2 x reps)
+// requests at values 0.1% of the range apart; the factor of each, the median and worst request,
+// and the margin the session learned from them (interactive_options::frame_budget).
 #include <malloc.h>
 #include <sys/resource.h>
 
@@ -336,7 +339,7 @@ int main(int argc, char** argv) {
         const auto res = session.request(c.iso);
         std::vector<double> tb;
         std::string chosen = std::to_string(res.rate[0]);
-        for (int rep = 0; rep < 2 * reps; ++rep)
+        for (int rep = 0; rep < std::max(20, 2 * reps); ++rep)
           tb.push_back(time_ms([&] {
             const auto r = session.request(c.iso + (c.hi - c.lo) * 0.001 * rep);
             chosen += ',';

@@ -176,6 +176,9 @@ TEST(MeshBuffer, BuffersKeepTheirContentsWhileOthersGrowAndFree) {
   fleet::detail::trim_block_cache();
   EXPECT_EQ(fleet::detail::block_cache_bytes(), 0u);
   // Every block and its reserved address space are unmapped (a few mappings of malloc's may be
-  // new).
+  // new). Not under the thread sanitizer, which maps shadow memory of its own for the addresses
+  // the blocks used.
+#if !defined(__SANITIZE_THREAD__)
   EXPECT_LE(mapping_count(), mappings_before + 4);
+#endif
 }
