@@ -1,7 +1,7 @@
 // fleet::buffer and the large-block cache behind it (src/core/mesh.cpp). Page faults are counted
 // with getrusage (this thread's minor faults): a page that was written before, and moved rather
 // than copied, faults nothing; a fresh one faults at least once (a huge page) or 512 times.
-// Every test runs in a process of its own (gtest_discover_tests), so the cache starts empty.
+// Tests that count the cache's bytes empty it first (fleet::detail::trim_block_cache).
 #include <gtest/gtest.h>
 #include <sys/resource.h>
 
@@ -85,6 +85,7 @@ TEST(MeshBuffer, ALargeBufferThatGrowsKeepsThePagesItHad) {
 
 TEST(MeshBuffer, AGrowingBufferTakesTheFreedPagesOfAnotherBlock) {
   SKIP_UNDER_SANITIZERS();
+  fleet::detail::trim_block_cache();
   fleet::buffer<std::byte> a;
   a.resize(16 * MiB);
   std::memset(a.data(), 1, a.capacity());
@@ -105,6 +106,7 @@ TEST(MeshBuffer, AGrowingBufferTakesTheFreedPagesOfAnotherBlock) {
 
 TEST(MeshBuffer, ANewBufferIsMadeOfCachedBlocksThatAreEachTooSmall) {
   SKIP_UNDER_SANITIZERS();
+  fleet::detail::trim_block_cache();
   {
     fleet::buffer<std::byte> b, c;
     b.resize(6 * MiB);
@@ -128,6 +130,7 @@ TEST(MeshBuffer, ANewBufferIsMadeOfCachedBlocksThatAreEachTooSmall) {
 }
 
 TEST(MeshBuffer, ABufferThatOutgrowsItsReservedAddressSpaceMovesToANewBlock) {
+  fleet::detail::trim_block_cache();
   fleet::buffer<std::byte> a;
   a.resize(2 * MiB);  // 2 MiB, with 32 MiB of address space reserved after it
   std::memset(a.data(), 1, a.capacity());
