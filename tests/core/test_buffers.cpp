@@ -6,6 +6,7 @@
 #include <sys/resource.h>
 
 #include <cstddef>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <random>
@@ -38,6 +39,10 @@ int mapping_count() {
   for (std::string line; std::getline(maps, line);) ++n;
   return n;
 }
+
+/// Tests of what the cache keeps need its default size (1/8 of memory, at most 2 GiB).
+#define SKIP_UNLESS_DEFAULT_CACHE()                                                        \
+  if (std::getenv("FLEET_BUFFER_CACHE_MB")) GTEST_SKIP() << "FLEET_BUFFER_CACHE_MB is set"
 
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
 // The sanitizers' shadow memory of a block's new addresses faults in as it is written.
@@ -84,6 +89,7 @@ TEST(MeshBuffer, ALargeBufferThatGrowsKeepsThePagesItHad) {
 }
 
 TEST(MeshBuffer, AGrowingBufferTakesTheFreedPagesOfAnotherBlock) {
+  SKIP_UNLESS_DEFAULT_CACHE();
   SKIP_UNDER_SANITIZERS();
   fleet::detail::trim_block_cache();
   fleet::buffer<std::byte> a;
@@ -105,6 +111,7 @@ TEST(MeshBuffer, AGrowingBufferTakesTheFreedPagesOfAnotherBlock) {
 }
 
 TEST(MeshBuffer, ANewBufferIsMadeOfCachedBlocksThatAreEachTooSmall) {
+  SKIP_UNLESS_DEFAULT_CACHE();
   SKIP_UNDER_SANITIZERS();
   fleet::detail::trim_block_cache();
   {
@@ -130,6 +137,7 @@ TEST(MeshBuffer, ANewBufferIsMadeOfCachedBlocksThatAreEachTooSmall) {
 }
 
 TEST(MeshBuffer, ABufferThatOutgrowsItsReservedAddressSpaceMovesToANewBlock) {
+  SKIP_UNLESS_DEFAULT_CACHE();
   fleet::detail::trim_block_cache();
   fleet::buffer<std::byte> a;
   a.resize(2 * MiB);  // 2 MiB, with 32 MiB of address space reserved after it
@@ -178,10 +186,11 @@ TEST(MeshBuffer, BuffersKeepTheirContentsWhileOthersGrowAndFree) {
   for (auto& b : slot) b.release();
   fleet::detail::trim_block_cache();
   EXPECT_EQ(fleet::detail::block_cache_bytes(), 0u);
-  // Every block and its reserved address space are unmapped (a few mappings of malloc's may be
+  // Every block and its reserved address space are unmapped: a leak would leave one or two
+  // mappings per block, hundreds here (a few of malloc's, or of the address sanitizer's, may be
   // new). Not under the thread sanitizer, which maps shadow memory of its own for the addresses
   // the blocks used.
 #if !defined(__SANITIZE_THREAD__)
-  EXPECT_LE(mapping_count(), mappings_before + 4);
+  EXPECT_LE(mapping_count(), mappings_before + 16);
 #endif
 }
