@@ -45,11 +45,13 @@ vtkDataArray* polydata_arrays::get(const std::string& key, int vtk_type, vtkIdTy
         a->GetNumberOfComponents() == comps) {
       if (a->GetSize() < values) {
         // Too small (the surface grew past the room it had): the same array in a block grown
-        // from its own, which keeps the pages it has (only the new part faults in).
+        // from its own, which keeps the pages it has (what it gains comes from Fleet's cache of
+        // freed blocks first; only the rest faults in).
         std::size_t usable = 0;
         void* mem =
             fleet::detail::regrow_bytes(a->GetVoidPointer(0), block_bytes(a, values), &usable);
-        // The old block is regrow_bytes' now (moved or freed): VTK must not free it too.
+        // The old block is regrow_bytes' now (grown in place, or replaced and freed): VTK must
+        // not free it too.
         a->SetArrayFreeFunction(nullptr);
         adopt_block(a, mem, usable);
         filled_.erase(key);  // the contents need not have been kept
