@@ -110,7 +110,6 @@ public:
     const std::uintptr_t a = room ? reserve(rounded + room) : 0;
     if (!a) return nullptr;
     entry e;
-    e.b.size = 0;
     e.b.end = a + rounded + room;
     if (!fill(a, rounded, e.b)) {
       ::munmap(reinterpret_cast<void*>(a), rounded + room);

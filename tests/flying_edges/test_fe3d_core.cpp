@@ -2,7 +2,6 @@
 // brute-force enumeration of crossed grid edges, exact linear fields, and topology. Comparisons
 // with VTK's filters live in tests/vtk.
 #include <gtest/gtest.h>
-#include <sys/resource.h>
 
 #include <cmath>
 #include <cstring>
