@@ -265,10 +265,12 @@ void check_vti_compression_headers(const std::string& path) {
     appended_base64 = text.substr(xml_end, tag_end - xml_end).find("base64") != std::string::npos;
     data = text.find('_', tag_end);
   }
-  auto attribute = [](const std::string& tag, const std::string& name) -> std::string {
-    const std::size_t a = tag.find(" " + name + "=\"");
-    if (a == std::string::npos) return "";
-    const std::size_t b = a + name.size() + 3;
+  auto has_attribute = [](const std::string& tag, const std::string& name) {
+    return tag.find(" " + name + "=\"") != std::string::npos;
+  };
+  auto attribute = [&](const std::string& tag, const std::string& name) -> std::string {
+    if (!has_attribute(tag, name)) return "";
+    const std::size_t b = tag.find(" " + name + "=\"") + name.size() + 3;
     return tag.substr(b, tag.find('"', b) - b);
   };
   for (std::size_t at = text.find("<DataArray"); at < xml_end; at = text.find("<DataArray", at + 1)) {
@@ -278,11 +280,14 @@ void check_vti_compression_headers(const std::string& path) {
     const std::string format = attribute(tag, "format"), name = attribute(tag, "Name");
     std::string header;
     std::uint64_t left = 0;
-    const double scale = format == "binary" || appended_base64 ? 4.0 / 3.0 : 1.0;
-    if (format == "binary") {
+    // As VTK decides: an array with an offset is appended, whatever its format says; one
+    // without is ASCII unless its format is exactly "binary".
+    const bool appended = has_attribute(tag, "offset");
+    const double scale = !appended || appended_base64 ? 4.0 / 3.0 : 1.0;  // base64: 4 for 3
+    if (!appended && format == "binary") {
       header = base64_prefix(text, close + 1, 3 * word);
       left = text.size() - close;
-    } else if (format == "appended") {
+    } else if (appended) {
       // VTK finds appended data after the '_' that opens it; without one it decodes whatever
       // follows as the header.
       if (data == std::string::npos)

@@ -632,6 +632,41 @@ TEST(VolumeReader, BadInputsGiveClearErrors) {
   fs::remove_all(d);
 }
 
+TEST(VolumeReader, AnArrayWithAnOffsetIsCheckedAsAppendedWhateverItsFormatSays) {
+  // VTK 9.1 reads an array as appended when it has an offset attribute, whatever its format
+  // attribute says; its compression header must be checked then too (fuzz_read_vti: a mangled
+  // format and a huge block count made VTK allocate and fill gigabytes, a timeout).
+  const fs::path d = fresh_dir("offset_format");
+  const auto ref = make();
+  {
+    vtkNew<vtkXMLImageDataWriter> w;
+    w->SetFileName((d / "z.vti").c_str());
+    w->SetInputData(to_image(ref));
+    w->SetDataModeToAppended();  // base64-encoded appended data, zlib-compressed
+    w->SetHeaderTypeToUInt32();
+    w->SetCompressorTypeToZLib();
+    w->Write();
+  }
+  std::string text;
+  {
+    std::ifstream f(d / "z.vti", std::ios::binary);
+    text.assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+  }
+  const std::size_t fmt = text.find("format=\"appended\"");
+  ASSERT_NE(fmt, std::string::npos);
+  text.replace(fmt, 17, "format=\"apUended\"");
+  std::ofstream(d / "mangled.vti", std::ios::binary) << text;
+  // The format's name is not what VTK goes by: the file still reads, with the same samples.
+  expect_same_samples(read_volume((d / "mangled.vti").string()), ref, "mangled format");
+  // The first 3 bytes of the block count set (base64 "////"): 16777215 blocks claimed.
+  const std::size_t data = text.find('_', text.find("<AppendedData"));
+  ASSERT_NE(data, std::string::npos);
+  text.replace(data + 1, 4, "////");
+  std::ofstream(d / "huge.vti", std::ios::binary) << text;
+  expect_read_error(d / "huge.vti", "16777215 compressed blocks");
+  fs::remove_all(d);
+}
+
 TEST(VolumeReader, ValueRangeMatchesBruteForce) {
   const auto ref = make(fleet::scalar_type::float32);
   const fleet::volume_view v = ref.view();
