@@ -77,10 +77,12 @@ struct fe2d_driver {
     ws.rows.resize(static_cast<std::size_t>(c.ny));
     ws.point_base.resize(static_cast<std::size_t>(c.ny));
     ws.tri_base.resize(static_cast<std::size_t>(c.ny));
+    ws.row_state.resize(static_cast<std::size_t>(c.ny));  // pass 1 writes it (the 3D pass 2 reads it)
     c.inside_bits = ws.inside_bits.data();
     c.rows = ws.rows.data();
     c.point_base = ws.point_base.data();
     c.tri_base = ws.tri_base.data();
+    c.row_state = ws.row_state.data();
   }
 
   // The passes, each alone (count() and generate() run them in order; fe_pass_bench.h runs

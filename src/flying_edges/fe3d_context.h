@@ -22,6 +22,9 @@ struct row_meta {
   std::int32_t first_inside;      ///< bit 0: sample 0 is inside; bit 1: sample nx-1 is inside
 };
 
+/// fe3d_context::row_state values.
+inline constexpr std::uint8_t kRowOutside = 0, kRowInside = 1, kRowMixed = 2;
+
 /// Interpolates one point array onto an edge: out[out_id] = a[id0] + t (a[id1] - a[id0]).
 using attribute_fn = void (*)(const void* in, int components, std::int64_t id0, std::int64_t id1,
                               double t, void* out, std::int64_t out_id);
@@ -79,6 +82,10 @@ struct fe3d_context {
   row_meta* rows = nullptr;        // ny*nz
   std::int64_t* point_base = nullptr;  // per row: count, then first id after pass 3
   std::int64_t* tri_base = nullptr;    // per row (as the first row of a cell row)
+  /// Per row, from pass 1: kRowOutside or kRowInside when every sample is on that side (no
+  /// x-crossing), kRowMixed otherwise. Pass 2 finds the rows of cells that the surface misses
+  /// from four of these bytes (two 16-bit loads) instead of four 32-byte records.
+  std::uint8_t* row_state = nullptr;
 
   // Output.
   mesh_buffers out;

@@ -95,16 +95,17 @@ grid_geometry make_geometry(const volume_view& v) {
   return g;
 }
 
-/// Refuses scratch memory (inside bits, row records, two id arrays) beyond @p limit, counting
+/// Refuses scratch memory (inside bits, row records, two id arrays, row states) beyond @p limit, counting
 /// only what the workspace does not hold already.
 void check_scratch(const contour_workspace::impl& ws, std::int64_t rows, std::int64_t row_words,
                    std::uint64_t limit) {
   const std::uint64_t r = static_cast<std::uint64_t>(rows);
   const std::uint64_t need =
       saturating_mul(saturating_mul(r, static_cast<std::uint64_t>(row_words)), 8) +
-      saturating_mul(r, sizeof(row_meta) + 2 * sizeof(std::int64_t));
+      saturating_mul(r, sizeof(row_meta) + 2 * sizeof(std::int64_t) + 1);
   const std::uint64_t held = ws.inside_bits.capacity() * 8 + ws.rows.capacity() * sizeof(row_meta) +
-                             (ws.point_base.capacity() + ws.tri_base.capacity()) * 8;
+                             (ws.point_base.capacity() + ws.tri_base.capacity()) * 8 +
+                             ws.row_state.capacity();
   if (need > held) check_memory(need - held, limit, "the scratch memory");
 }
 
@@ -203,10 +204,12 @@ struct fe3d_driver {
     ws.rows.resize(static_cast<std::size_t>(rows));
     ws.point_base.resize(static_cast<std::size_t>(rows));
     ws.tri_base.resize(static_cast<std::size_t>(rows));
+    ws.row_state.resize(static_cast<std::size_t>(rows));
     c.inside_bits = ws.inside_bits.data();
     c.rows = ws.rows.data();
     c.point_base = ws.point_base.data();
     c.tri_base = ws.tri_base.data();
+    c.row_state = ws.row_state.data();
   }
 
   // The passes, each alone (count() and generate() run them in order, with the timing and the

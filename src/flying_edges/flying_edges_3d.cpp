@@ -24,10 +24,12 @@ void contour_workspace::release() noexcept {
   impl_->rows.release();
   impl_->point_base.release();
   impl_->tri_base.release();
+  impl_->row_state.release();
 }
 std::size_t contour_workspace::bytes() const noexcept {
   return impl_->inside_bits.capacity() * sizeof(std::uint64_t) + impl_->rows.capacity() * sizeof(detail::row_meta) +
-         (impl_->point_base.capacity() + impl_->tri_base.capacity()) * sizeof(std::int64_t);
+         (impl_->point_base.capacity() + impl_->tri_base.capacity()) * sizeof(std::int64_t) +
+         impl_->row_state.capacity();
 }
 
 namespace detail {

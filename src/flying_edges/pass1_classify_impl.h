@@ -42,12 +42,14 @@ inline void trim_row(const std::uint64_t* row, std::int64_t words, std::int64_t 
 /// ranges do not decide. Skipped segments break the stream that the hardware prefetcher
 /// follows, and each segment read after a gap then waited for memory: on a scrub of wavelet
 /// 256^3 pass 1 took 3.4 ms with the ranges and 2.1 ms without them.
-/// @pre c.ranges is set, samples are contiguous along x, and r is a row of the volume.
+/// @pre c.ranges is set, samples are contiguous along x, and r = c.row_index(j, k) is a row of
+/// the volume.
 template <class T>
-void prefetch_undecided(const fe3d_context<T>& c, std::int64_t r, std::int64_t words) {
+void prefetch_undecided(const fe3d_context<T>& c, std::int64_t r, std::int64_t j, std::int64_t k,
+                        std::int64_t words) {
   const T* rr = c.ranges + r * c.range_stride;
   if (c.none_inside || rr[1] < c.threshold || rr[0] >= c.threshold) return;  // not read at all
-  const char* p = reinterpret_cast<const char*>(&c.at(0, r % c.ny, r / c.ny));
+  const char* p = reinterpret_cast<const char*>(&c.at(0, j, k));
   constexpr std::int64_t segment = 64 * static_cast<std::int64_t>(sizeof(T));  // bytes
   const std::int64_t row_bytes = c.nx * static_cast<std::int64_t>(sizeof(T));
   for (std::int64_t w = 0; w < words; ++w) {
@@ -83,12 +85,26 @@ std::int64_t pass1_classify(fe3d_context<T>& c, std::int64_t row_begin, std::int
   // takes about 30 ns to classify, a miss to memory several times that.
   constexpr std::int64_t kAhead = 4;
   const bool prefetch = c.ranges && c.inc[0] == 1;
+  // (j, k) of row r, and of row r + kAhead, advance with r: a division per row showed in the
+  // passes' profiles.
+  std::int64_t j = row_begin % c.ny, k = row_begin / c.ny;
+  std::int64_t ja = j, ka = k;
+  auto advance = [ny = c.ny](std::int64_t& jj, std::int64_t& kk) {
+    if (++jj == ny) {
+      jj = 0;
+      ++kk;
+    }
+  };
   if (prefetch)
-    for (std::int64_t r = row_begin; r < std::min(row_begin + kAhead, row_end); ++r)
-      prefetch_undecided(c, r, words);
-  for (std::int64_t r = row_begin; r < row_end; ++r) {
-    if (prefetch && r + kAhead < row_end) prefetch_undecided(c, r + kAhead, words);
-    const std::int64_t j = r % c.ny, k = r / c.ny;
+    for (std::int64_t r = row_begin; r < std::min(row_begin + kAhead, row_end); ++r) {
+      prefetch_undecided(c, r, ja, ka, words);
+      advance(ja, ka);
+    }
+  for (std::int64_t r = row_begin; r < row_end; ++r, advance(j, k)) {
+    if (prefetch && r + kAhead < row_end) {
+      prefetch_undecided(c, r + kAhead, ja, ka, words);
+      advance(ja, ka);
+    }
     std::uint64_t* row = c.inside_bits + r * c.row_words;
     row_meta& m = c.rows[r];
     m.ypts = m.zpts = 0;
@@ -105,14 +121,23 @@ std::int64_t pass1_classify(fe3d_context<T>& c, std::int64_t row_begin, std::int
     const std::int64_t sx = c.inc[0];
     // Building the row ranges (c.ranges_out; c.ranges is then null): every segment is read.
     T* const ro = c.ranges_out ? c.ranges_out + r * c.range_stride : nullptr;
-    if (all_out) {
-      std::fill(row, row + c.row_words, std::uint64_t{0});
-      skipped += rr != nullptr;
-      // No value of T reaches the threshold: the row is read for its ranges alone.
-      if (ro) row_ranges(p, sx, nx, ro);
-    } else if (all_in) {
-      for (std::int64_t w = 0; w < words; ++w) row[w] = low_bits(nx - 64 * w);
-      ++skipped;
+    if (all_out || all_in) {
+      if (all_out) {
+        std::fill(row, row + c.row_words, std::uint64_t{0});
+        skipped += rr != nullptr;
+        // No value of T reaches the threshold: the row is read for its ranges alone.
+        if (ro) row_ranges(p, sx, nx, ro);
+      } else {
+        for (std::int64_t w = 0; w < words; ++w) row[w] = low_bits(nx - 64 * w);
+        row[words] = 0;
+        ++skipped;
+      }
+      // What trim_row would find in a row wholly on one side.
+      m.xl = static_cast<std::int32_t>(edges);
+      m.xr = m.xpts = 0;
+      m.first_inside = all_in ? 3 : 0;
+      c.row_state[r] = all_in ? kRowInside : kRowOutside;
+      continue;
     } else {
       for (std::int64_t w = 0; w < words; ++w) {
         const std::int64_t n = std::min<std::int64_t>(64, nx - 64 * w);
@@ -136,6 +161,7 @@ std::int64_t pass1_classify(fe3d_context<T>& c, std::int64_t row_begin, std::int
     }
     row[words] = 0;
     trim_row(row, words, edges, m);
+    c.row_state[r] = m.xpts ? kRowMixed : static_cast<std::uint8_t>(row[0] & 1);
   }
   return skipped;
 }

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cstring>
 
 #include "flying_edges/bits.h"
 #include "flying_edges/fe3d_context.h"
@@ -114,10 +115,20 @@ void pass2_count(fe3d_context<T>& c, std::int64_t cell_row_begin, std::int64_t c
   const std::int64_t edges = c.nx - 1;
   const auto& cases = cube_cases();
   const std::int64_t cell_rows_y = c.ny - 1;
-  for (std::int64_t cr = cell_row_begin; cr < cell_row_end; ++cr) {
-    const std::int64_t j = cr % cell_rows_y, k = cr / cell_rows_y;
+  std::int64_t j = cell_row_begin % cell_rows_y, k = cell_row_begin / cell_rows_y;
+  for (std::int64_t cr = cell_row_begin; cr < cell_row_end; ++cr, ++j) {
+    if (j == cell_rows_y) {  // (j, k) advance with the row of cells, without a division
+      j = 0;
+      ++k;
+    }
     const std::int64_t r0 = c.row_index(j, k), r1 = c.row_index(j + 1, k),
                        r2 = c.row_index(j, k + 1), r3 = c.row_index(j + 1, k + 1);
+    // Four rows wholly on the same side: the surface misses this row of cells. (Rows r0, r1 and
+    // r2, r3 are neighbours in row_state.)
+    std::uint16_t near, far;
+    std::memcpy(&near, c.row_state + r0, 2);
+    std::memcpy(&far, c.row_state + r2, 2);
+    if (near == far && (near == kRowOutside * 0x0101 || near == kRowInside * 0x0101)) continue;
     const row_meta* m[4] = {&c.rows[r0], &c.rows[r1], &c.rows[r2], &c.rows[r3]};
     std::int64_t xl, xr;
     cell_trim(m, edges, xl, xr);

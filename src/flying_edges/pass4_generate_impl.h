@@ -365,10 +365,21 @@ void pass4_generate_rows(const fe3d_context<T>& c, std::int64_t cell_row_begin,
   const auto& cases = cube_cases();
   const std::int64_t cell_rows_y = c.ny - 1;
   const fe3d_point_writer<T, Grad, Diag> writer(c);
-  for (std::int64_t cr = cell_row_begin; cr < cell_row_end; ++cr) {
-    const std::int64_t j = cr % cell_rows_y, k = cr / cell_rows_y;
-    const std::int64_t r0 = c.row_index(j, k), r1 = c.row_index(j + 1, k),
-                       r2 = c.row_index(j, k + 1), r3 = c.row_index(j + 1, k + 1);
+  // (j, k) advance with the row of cells: a division per row was a tenth of pass 4 on a sparse
+  // surface, where most rows of cells are empty.
+  std::int64_t j = cell_row_begin % cell_rows_y, k = cell_row_begin / cell_rows_y;
+  for (std::int64_t cr = cell_row_begin; cr < cell_row_end; ++cr, ++j) {
+    if (j == cell_rows_y) {
+      j = 0;
+      ++k;
+    }
+    const std::int64_t r0 = c.row_index(j, k);
+    // A row of cells without triangles writes no points either: every crossed edge it owns
+    // belongs to one of its cut cells, and a cut cell has a triangle. The first ids (8 bytes a
+    // row) tell such rows apart without reading their records (32 bytes a row).
+    if (c.tri_base[r0] == c.tri_base[r0 + 1]) continue;
+    const std::int64_t r1 = c.row_index(j + 1, k), r2 = c.row_index(j, k + 1),
+                       r3 = c.row_index(j + 1, k + 1);
     const row_meta& own = c.rows[r0];
     const std::int64_t xl = own.cell_xl, xr = own.cell_xr;
     if (xl >= xr) continue;

@@ -14,6 +14,7 @@ struct contour_workspace::impl {
   buffer<detail::row_meta> rows;
   buffer<std::int64_t> point_base;
   buffer<std::int64_t> tri_base;
+  buffer<std::uint8_t> row_state;
 };
 
 }  // namespace fleet
