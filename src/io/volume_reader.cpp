@@ -39,6 +39,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <vector>
 #include <iterator>
 #include <limits>
 #include <mutex>
@@ -322,6 +323,51 @@ void check_vti_compression_headers(const std::string& path) {
   }
 }
 
+/// vtkStructuredPointsReader (VTK 9.1) crashes on a FIELD block at the dataset level whose name
+/// or array count cannot be read: its field-data reader returns null, and the caller uses it.
+/// So the dataset-level keywords of a STRUCTURED_POINTS file are walked as that reader walks
+/// them (tokens compared by their lowercase prefix), up to POINT_DATA or CELL_DATA, and such a
+/// block is refused here. Keywords this walk does not know are left to VTK, which reports them.
+void check_legacy_field_blocks(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::string line;
+  // The version line and the title (free text), then the file type.
+  for (int n = 0; n < 2 && std::getline(f, line); ++n) {
+  }
+  std::vector<std::string> tokens;
+  std::string t;
+  std::size_t bytes = 0;
+  while (tokens.size() < 4096 && bytes < (1u << 20) && f >> t) {
+    bytes += t.size() + 1;
+    tokens.push_back(t);
+  }
+  auto lower = [](std::string v) {
+    for (char& ch : v) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    return v;
+  };
+  auto starts = [](const std::string& v, const char* prefix) { return v.rfind(prefix, 0) == 0; };
+  std::size_t i = 0;
+  while (i < tokens.size() && lower(tokens[i]) != "dataset") ++i;
+  if (i + 1 >= tokens.size() || !starts(lower(tokens[i + 1]), "structured_points")) return;
+  for (i += 2; i < tokens.size();) {
+    const std::string k = lower(tokens[i]);
+    if (starts(k, "dimensions") || starts(k, "spacing") || starts(k, "aspect_ratio") ||
+        starts(k, "origin")) {
+      i += 4;
+    } else if (starts(k, "field")) {
+      const bool named = i + 1 < tokens.size();
+      const bool counted = i + 2 < tokens.size() && !tokens[i + 2].empty() &&
+                           tokens[i + 2].find_first_not_of("0123456789") == std::string::npos;
+      if (!named || !counted)
+        fail(path, "corrupt legacy VTK file: a FIELD block without a name and an array count");
+      if (tokens[i + 2].find_first_not_of('0') != std::string::npos) return;  // arrays follow
+      i += 3;
+    } else {
+      return;  // POINT_DATA, CELL_DATA, or a keyword VTK itself reports
+    }
+  }
+}
+
 /// vtkDataReader reads a binary legacy file cut inside its samples without a word. The samples
 /// of the array named @p name start after its SCALARS line and the LOOKUP_TABLE line below it.
 void check_legacy_complete(const std::string& path, const std::string& name, std::uint64_t bytes) {
@@ -399,6 +445,7 @@ volume read_pvti(const std::string& path, const read_options& opt) {
 }
 
 volume read_vtk_legacy(const std::string& path, const read_options& opt) {
+  check_legacy_field_blocks(path);
   vtkNew<vtkDataSetReader> r;
   r->SetFileName(path.c_str());
   r->ReadAllScalarsOn();

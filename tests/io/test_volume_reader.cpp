@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <vtkDoubleArray.h>
+#include <vtkFieldData.h>
 #include <vtkImageData.h>
 #include <vtkMatrix4x4.h>
 #include <vtkMetaImageWriter.h>
@@ -664,6 +665,37 @@ TEST(VolumeReader, AnArrayWithAnOffsetIsCheckedAsAppendedWhateverItsFormatSays) 
   text.replace(data + 1, 4, "////");
   std::ofstream(d / "huge.vti", std::ios::binary) << text;
   expect_read_error(d / "huge.vti", "16777215 compressed blocks");
+  fs::remove_all(d);
+}
+
+TEST(VolumeReader, LegacyFieldBlocksWithoutAnArrayCountAreRefusedBeforeVtkReadsThem) {
+  // VTK 9.1's vtkStructuredPointsReader crashes (a null field data used) on a dataset-level FIELD
+  // block whose array count cannot be read (fuzz_read_vtk). A well-formed block still reads.
+  const fs::path d = fresh_dir("legacy_field");
+  const auto ref = make();
+  {
+    auto image = to_image(ref);
+    vtkNew<vtkDoubleArray> time;
+    time->SetName("TIME");
+    time->InsertNextValue(0.5);
+    image->GetFieldData()->AddArray(time);
+    vtkNew<vtkStructuredPointsWriter> w;
+    w->SetFileName((d / "field.vtk").c_str());
+    w->SetInputData(image);
+    w->SetFileTypeToASCII();
+    w->Write();
+  }
+  std::string text;
+  {
+    std::ifstream f(d / "field.vtk", std::ios::binary);
+    text.assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+  }
+  const std::size_t field = text.find("FIELD FieldData 1");
+  ASSERT_NE(field, std::string::npos) << text.substr(0, 400);
+  expect_same_samples(read_volume((d / "field.vtk").string()), ref, "dataset-level FIELD block");
+  text.replace(field, 17, "FIELD FieldData x");
+  std::ofstream(d / "uncounted.vtk", std::ios::binary) << text;
+  expect_read_error(d / "uncounted.vtk", "a FIELD block without a name and an array count");
   fs::remove_all(d);
 }
 
