@@ -77,7 +77,7 @@ struct fe2d_driver {
     ws.rows.resize(static_cast<std::size_t>(c.ny));
     ws.point_base.resize(static_cast<std::size_t>(c.ny));
     ws.tri_base.resize(static_cast<std::size_t>(c.ny));
-    ws.row_state.resize(static_cast<std::size_t>(c.ny));  // pass 1 writes it (the 3D pass 2 reads it)
+    ws.row_state.resize(static_cast<std::size_t>(c.ny));  // pass 1 writes it; only 3D reads it
     c.inside_bits = ws.inside_bits.data();
     c.rows = ws.rows.data();
     c.point_base = ws.point_base.data();

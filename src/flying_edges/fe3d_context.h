@@ -22,6 +22,15 @@ struct row_meta {
   std::int32_t first_inside;      ///< bit 0: sample 0 is inside; bit 1: sample nx-1 is inside
 };
 
+/// Steps (j, k) to the next row of a volume whose rows run j = 0 .. @p rows_y - 1 within each k:
+/// the passes walk their rows so instead of dividing each row's index.
+inline void next_row(std::int64_t& j, std::int64_t& k, std::int64_t rows_y) noexcept {
+  if (++j == rows_y) {
+    j = 0;
+    ++k;
+  }
+}
+
 /// fe3d_context::row_state values.
 inline constexpr std::uint8_t kRowOutside = 0, kRowInside = 1, kRowMixed = 2;
 

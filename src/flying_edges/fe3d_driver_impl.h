@@ -95,8 +95,8 @@ grid_geometry make_geometry(const volume_view& v) {
   return g;
 }
 
-/// Refuses scratch memory (inside bits, row records, two id arrays, row states) beyond @p limit, counting
-/// only what the workspace does not hold already.
+/// Refuses scratch memory (inside bits, row records, two id arrays, row states) beyond @p limit,
+/// counting only what the workspace does not hold already.
 void check_scratch(const contour_workspace::impl& ws, std::int64_t rows, std::int64_t row_words,
                    std::uint64_t limit) {
   const std::uint64_t r = static_cast<std::uint64_t>(rows);

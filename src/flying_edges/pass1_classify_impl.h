@@ -85,25 +85,19 @@ std::int64_t pass1_classify(fe3d_context<T>& c, std::int64_t row_begin, std::int
   // takes about 30 ns to classify, a miss to memory several times that.
   constexpr std::int64_t kAhead = 4;
   const bool prefetch = c.ranges && c.inc[0] == 1;
-  // (j, k) of row r, and of row r + kAhead, advance with r: a division per row showed in the
-  // passes' profiles.
+  // (j, k) of row r, and (ja, ka) of row r + kAhead, step with r (a division per row showed in
+  // the passes' profiles).
   std::int64_t j = row_begin % c.ny, k = row_begin / c.ny;
   std::int64_t ja = j, ka = k;
-  auto advance = [ny = c.ny](std::int64_t& jj, std::int64_t& kk) {
-    if (++jj == ny) {
-      jj = 0;
-      ++kk;
-    }
-  };
   if (prefetch)
     for (std::int64_t r = row_begin; r < std::min(row_begin + kAhead, row_end); ++r) {
       prefetch_undecided(c, r, ja, ka, words);
-      advance(ja, ka);
+      next_row(ja, ka, c.ny);
     }
-  for (std::int64_t r = row_begin; r < row_end; ++r, advance(j, k)) {
+  for (std::int64_t r = row_begin; r < row_end; ++r, next_row(j, k, c.ny)) {
     if (prefetch && r + kAhead < row_end) {
       prefetch_undecided(c, r + kAhead, ja, ka, words);
-      advance(ja, ka);
+      next_row(ja, ka, c.ny);
     }
     std::uint64_t* row = c.inside_bits + r * c.row_words;
     row_meta& m = c.rows[r];

@@ -116,11 +116,7 @@ void pass2_count(fe3d_context<T>& c, std::int64_t cell_row_begin, std::int64_t c
   const auto& cases = cube_cases();
   const std::int64_t cell_rows_y = c.ny - 1;
   std::int64_t j = cell_row_begin % cell_rows_y, k = cell_row_begin / cell_rows_y;
-  for (std::int64_t cr = cell_row_begin; cr < cell_row_end; ++cr, ++j) {
-    if (j == cell_rows_y) {  // (j, k) advance with the row of cells, without a division
-      j = 0;
-      ++k;
-    }
+  for (std::int64_t cr = cell_row_begin; cr < cell_row_end; ++cr, next_row(j, k, cell_rows_y)) {
     const std::int64_t r0 = c.row_index(j, k), r1 = c.row_index(j + 1, k),
                        r2 = c.row_index(j, k + 1), r3 = c.row_index(j + 1, k + 1);
     // Four rows wholly on the same side: the surface misses this row of cells. (Rows r0, r1 and

@@ -365,14 +365,10 @@ void pass4_generate_rows(const fe3d_context<T>& c, std::int64_t cell_row_begin,
   const auto& cases = cube_cases();
   const std::int64_t cell_rows_y = c.ny - 1;
   const fe3d_point_writer<T, Grad, Diag> writer(c);
-  // (j, k) advance with the row of cells: a division per row was a tenth of pass 4 on a sparse
+  // (j, k) step with the row of cells: a division per row was a tenth of pass 4 on a sparse
   // surface, where most rows of cells are empty.
   std::int64_t j = cell_row_begin % cell_rows_y, k = cell_row_begin / cell_rows_y;
-  for (std::int64_t cr = cell_row_begin; cr < cell_row_end; ++cr, ++j) {
-    if (j == cell_rows_y) {
-      j = 0;
-      ++k;
-    }
+  for (std::int64_t cr = cell_row_begin; cr < cell_row_end; ++cr, next_row(j, k, cell_rows_y)) {
     const std::int64_t r0 = c.row_index(j, k);
     // A row of cells without triangles writes no points either: every crossed edge it owns
     // belongs to one of its cut cells, and a cut cell has a triangle. The first ids (8 bytes a

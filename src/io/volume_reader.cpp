@@ -39,12 +39,12 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <vector>
 #include <iterator>
 #include <limits>
 #include <mutex>
 #include <optional>
 #include <sstream>
+#include <vector>
 
 #include <zlib.h>
 
@@ -331,9 +331,8 @@ void check_vti_compression_headers(const std::string& path) {
 void check_legacy_field_blocks(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
   std::string line;
-  // The version line and the title (free text), then the file type.
-  for (int n = 0; n < 2 && std::getline(f, line); ++n) {
-  }
+  std::getline(f, line);  // the version line
+  std::getline(f, line);  // the title: free text, not keywords
   std::vector<std::string> tokens;
   std::string t;
   std::size_t bytes = 0;

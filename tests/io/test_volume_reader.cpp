@@ -648,11 +648,7 @@ TEST(VolumeReader, AnArrayWithAnOffsetIsCheckedAsAppendedWhateverItsFormatSays) 
     w->SetCompressorTypeToZLib();
     w->Write();
   }
-  std::string text;
-  {
-    std::ifstream f(d / "z.vti", std::ios::binary);
-    text.assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
-  }
+  std::string text = file_bytes(d / "z.vti");
   const std::size_t fmt = text.find("format=\"appended\"");
   ASSERT_NE(fmt, std::string::npos);
   text.replace(fmt, 17, "format=\"apUended\"");
@@ -685,11 +681,7 @@ TEST(VolumeReader, LegacyFieldBlocksWithoutAnArrayCountAreRefusedBeforeVtkReadsT
     w->SetFileTypeToASCII();
     w->Write();
   }
-  std::string text;
-  {
-    std::ifstream f(d / "field.vtk", std::ios::binary);
-    text.assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
-  }
+  std::string text = file_bytes(d / "field.vtk");
   const std::size_t field = text.find("FIELD FieldData 1");
   ASSERT_NE(field, std::string::npos) << text.substr(0, 400);
   expect_same_samples(read_volume((d / "field.vtk").string()), ref, "dataset-level FIELD block");
