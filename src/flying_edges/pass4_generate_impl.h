@@ -255,6 +255,12 @@ void prefetch_next_rows(const fe3d_context<T>& c, const cell_row_words& rw, std:
   }
 }
 
+/// Volumes of at most this many bytes of samples are not prefetched by prefetch_next_rows: pass 1
+/// has just read them, they are still in the caches, and the requests only cost (measured at two
+/// threads, pass 4 with normals: wavelet 64^3 and 96^3 5 to 9% faster without them, 128^3 the
+/// same, 160^3 30% slower; the MRI volume, 2 MiB of int16, 5 to 7% faster without them).
+inline constexpr std::int64_t kPrefetchVolumeBytes = std::int64_t{8} << 20;
+
 /// Asks for the records of the rows of cells a few ahead (their inside bits, trims and first
 /// ids), which pass 4 reads row after row: with the sample rows, the outputs and these, too many
 /// streams run at once for the hardware prefetcher to follow them all (measured: pass 4 of
@@ -399,6 +405,8 @@ void pass4_generate_rows(const fe3d_context<T>& c, std::int64_t cell_row_begin,
   const auto& cases = cube_cases();
   const std::int64_t cell_rows_y = c.ny - 1;
   const fe3d_point_writer<T, Grad, Diag> writer(c);
+  const bool prefetch_samples =
+      c.nx * c.ny * c.nz * static_cast<std::int64_t>(sizeof(T)) > kPrefetchVolumeBytes;
   // (j, k) step with the row of cells: a division per row was a tenth of pass 4 on a sparse
   // surface, where most rows of cells are empty.
   std::int64_t j = cell_row_begin % cell_rows_y, k = cell_row_begin / cell_rows_y;
@@ -415,7 +423,7 @@ void pass4_generate_rows(const fe3d_context<T>& c, std::int64_t cell_row_begin,
     if (xl >= xr) continue;
     const cell_row_words rw{{c.row_bits(r0), c.row_bits(r1), c.row_bits(r2), c.row_bits(r3)}};
     prefetch_row_records(c, r0, r2);
-    prefetch_next_rows(c, rw, j, k, xl, xr);
+    if (prefetch_samples) prefetch_next_rows(c, rw, j, k, xl, xr);
     // First ids: x-edges of the four rows; y-edges of rows (j, k) and (j, k+1); z-edges of rows
     // (j, k) and (j+1, k).
     const std::int64_t po = c.point_offset;
