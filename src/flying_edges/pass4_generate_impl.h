@@ -209,49 +209,34 @@ struct fe3d_point_writer {
 /// Asks for the sample rows that the next row of cells (j+1, k) will read and this one did not:
 /// the surface touches them too sparsely for the hardware prefetcher, and a row's worth of
 /// misses issued at once overlap instead of waiting in turn. One row of cells ahead is enough
-/// (measured: 2 to 8 ahead is no better); on wavelet 256^3 this halves pass 4. Only the cache
-/// lines around this row's cut cells (one line either side) are asked for: the next row's
-/// surface lies close to this one's, and on a sparse surface (wavelet: 10 cut cells over 150
-/// samples a row) the lines between them were most of the requests, competing with the ones
-/// that are used (pass 4 of wavelet 256^3 with normals 1 to 4% faster).
+/// (measured: 2 to 8 ahead is no better); on wavelet 256^3 this halves pass 4. (Asking only for
+/// the lines around the row's cut cells, not its whole trim, was no faster for pass 4 alone and
+/// made the MRI volume's scrub 4% slower.)
 template <class T>
-void prefetch_next_rows(const fe3d_context<T>& c, const cell_row_words& rw, std::int64_t j,
-                        std::int64_t k, std::int64_t xl, std::int64_t xr) {
+void prefetch_next_rows(const fe3d_context<T>& c, std::int64_t j, std::int64_t k, std::int64_t xl,
+                        std::int64_t xr) {
   if (c.inc[0] != 1 || j + 2 >= c.ny) return;
-  const T* rows[4] = {nullptr, nullptr, nullptr, nullptr};
+  constexpr std::int64_t step = 64 / sizeof(T);
   if (!c.out.normals && !c.out.gradients) {
-    rows[0] = &c.at(0, j + 2, k);
-    rows[1] = &c.at(0, j + 2, k + 1);
-  } else {
-    // Gradients also read one more row along y, and the rows before and after along z. Rows
-    // (j + 2, k) and (j + 2, k + 1) were asked for one row of cells ago, as this one's (j + 3).
-    if (j + 3 < c.ny) {
-      rows[0] = &c.at(0, j + 3, k);
-      rows[1] = &c.at(0, j + 3, k + 1);
+    const T* a = &c.at(0, j + 2, k);
+    const T* b = &c.at(0, j + 2, k + 1);
+    for (std::int64_t x = xl; x <= xr; x += step) {
+      prefetch_line(a + x);
+      prefetch_line(b + x);
     }
-    if (k > 0) rows[2] = &c.at(0, j + 2, k - 1);
-    if (k + 2 < c.nz) rows[3] = &c.at(0, j + 2, k + 2);
+    return;
   }
-  constexpr int line = static_cast<int>(64 / sizeof(T));  // samples a cache line
-  constexpr int lines = 64 / line;                          // cache lines a word of samples
-  constexpr std::uint64_t line_bits = line == 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << line) - 1;
-  for (std::int64_t w = xl >> 6, w_end = (xr >> 6) + 1; w < w_end; ++w) {
-    std::uint64_t cut = cell_word(rw, w).active();
-    if (!cut) continue;
-    cut |= cut << 1;  // the cells' right corners (bit 63's lies in the next word's first line)
-    // Bit q + 1: line q of this word holds a cut cell's corner; bits 0 and lines + 1: the lines
-    // just before and after the word.
-    unsigned near = 0;
-    for (int q = 0; q < lines; ++q)
-      if ((cut >> (q * line)) & line_bits) near |= 2u << q;
-    if (cut >> 63) near |= 2u << lines;
-    near = (near | (near << 1) | (near >> 1)) & ((2u << (lines + 1)) - 1);
-    for (; near; near &= near - 1) {
-      const std::int64_t x = 64 * w + line * (std::countr_zero(near) - 1);
-      if (x < 0 || x >= c.nx) continue;
-      for (const T* r : rows)
-        if (r) prefetch_line(r + x);
-    }
+  // Gradients also read one more row along y, and the rows before and after along z. Rows
+  // (j + 2, k) and (j + 2, k + 1) were asked for one row of cells ago, as this one's (j + 3).
+  const T* ya = j + 3 < c.ny ? &c.at(0, j + 3, k) : nullptr;
+  const T* yb = j + 3 < c.ny ? &c.at(0, j + 3, k + 1) : nullptr;
+  const T* zm = k > 0 ? &c.at(0, j + 2, k - 1) : nullptr;
+  const T* zp = k + 2 < c.nz ? &c.at(0, j + 2, k + 2) : nullptr;
+  for (std::int64_t x = xl; x <= xr; x += step) {
+    if (ya) prefetch_line(ya + x);
+    if (yb) prefetch_line(yb + x);
+    if (zm) prefetch_line(zm + x);
+    if (zp) prefetch_line(zp + x);
   }
 }
 
@@ -423,7 +408,7 @@ void pass4_generate_rows(const fe3d_context<T>& c, std::int64_t cell_row_begin,
     if (xl >= xr) continue;
     const cell_row_words rw{{c.row_bits(r0), c.row_bits(r1), c.row_bits(r2), c.row_bits(r3)}};
     prefetch_row_records(c, r0, r2);
-    if (prefetch_samples) prefetch_next_rows(c, rw, j, k, xl, xr);
+    if (prefetch_samples) prefetch_next_rows(c, j, k, xl, xr);
     // First ids: x-edges of the four rows; y-edges of rows (j, k) and (j, k+1); z-edges of rows
     // (j, k) and (j+1, k).
     const std::int64_t po = c.point_offset;
