@@ -271,8 +271,9 @@ struct fe3d_driver {
   /// Pass 4 on every row of cells: points and triangles into c.out, at c.point_offset and
   /// c.tri_offset plus the first ids of pass 3. Writes nothing but the output.
   void generate_cells() {
-    sliced_for(0, cell_rows, row_grain(c.nx),
-               [this](std::int64_t b, std::int64_t e) { pass4_generate(c, b, e); });
+    const cell_tiles tiles(c.nx, c.ny, c.nz, sizeof(T), c.out.normals || c.out.gradients);
+    sliced_for(0, tiles.count, 1,
+               [this, &tiles](std::int64_t b, std::int64_t e) { pass4_generate(c, tiles, b, e); });
   }
 
   /// Passes 1 to 3 for one contour value: returns its point and triangle totals, and leaves the

@@ -262,6 +262,79 @@ void prefetch_row_records(const fe3d_context<T>& c, std::int64_t r0, std::int64_
   prefetch_line(&c.tri_base[std::min(r0 + 8, last)]);
 }
 
+/// The tiles pass 4 walks the rows of cells in: `height` rows of cells along y by `depth` along
+/// z, y fastest within each slice. With gradients, a row of cells reads sample rows from four
+/// slices (k - 1 .. k + 2); walked a whole slice at a time, each sample row came back for the
+/// next slice after a slice's worth of other rows (1 MiB at 256^2 floats: the size of L2), and
+/// was read from L3 each time. Within a tile it comes back after `height` rows. Without
+/// gradients a row of cells reads two slices, which a whole slice's walk keeps in L2, and there
+/// tiles were slower (shorter runs for the hardware prefetcher): tiles are then whole slices.
+/// Point and triangle ids come from pass 3, so the order changes nothing in the output.
+struct cell_tiles {
+  std::int64_t height = 1, depth = 1;  // rows of cells along y and z
+  std::int64_t across = 1;             // tiles along y
+  std::int64_t count = 0;
+
+  /// Tiles for rows of @p nx samples of @p sample_bytes each, over (ny - 1) x (nz - 1) rows of
+  /// cells (none when ny or nz is below 2); @p gradients: whether pass 4 takes gradients.
+  cell_tiles(std::int64_t nx, std::int64_t ny, std::int64_t nz, std::int64_t sample_bytes,
+             bool gradients) {
+    const std::int64_t rows_y = ny - 1, rows_z = nz - 1;
+    if (rows_y < 1 || rows_z < 1) return;
+    if (gradients) {
+      // About 64 KiB of samples per slice of a tile: the four slices of its rows in 256 KiB.
+      const std::int64_t row_bytes = std::max<std::int64_t>(1, nx * sample_bytes);
+      height = std::clamp<std::int64_t>((std::int64_t{64} << 10) / row_bytes, 1, rows_y);
+      // About half a million cells a tile (a millisecond or two at one thread, the slice of
+      // work a cancellation waits for), but 16 tiles or more where the volume allows, for
+      // balance. (Measured at 256^3 with normals against whole slices, one thread: wavelet 8%
+      // faster, gyroid 3 to 5%; two threads 1 to 3%.)
+      const std::int64_t cells = std::max<std::int64_t>(1, (std::int64_t{1} << 19) / nx);
+      const std::int64_t balanced = std::max<std::int64_t>(1, rows_y * rows_z / 16);
+      depth = std::clamp<std::int64_t>(std::min(cells, balanced) / height, 1, rows_z);
+    } else {
+      height = rows_y;
+      depth = 1;
+    }
+    across = (rows_y + height - 1) / height;
+    count = across * ((rows_z + depth - 1) / depth);
+  }
+
+  /// Rows of cells [j0, j1) x [k0, k1) of tile @p t (in [0, count)).
+  void bounds(std::int64_t t, std::int64_t rows_y, std::int64_t rows_z, std::int64_t& j0,
+              std::int64_t& j1, std::int64_t& k0, std::int64_t& k1) const {
+    j0 = (t % across) * height;
+    j1 = std::min(rows_y, j0 + height);
+    k0 = (t / across) * depth;
+    k1 = std::min(rows_z, k0 + depth);
+  }
+};
+
+/// Asks for sample row (j, k) over samples [xl, xr], where it exists.
+template <class T>
+void prefetch_row(const fe3d_context<T>& c, std::int64_t j, std::int64_t k, std::int64_t xl,
+                  std::int64_t xr) {
+  if (j < 0 || k < 0 || j >= c.ny || k >= c.nz) return;
+  constexpr std::int64_t step = 64 / sizeof(T);
+  const T* a = &c.at(0, j, k);
+  for (std::int64_t x = xl; x <= xr; x += step) prefetch_line(a + x);
+}
+
+/// Within a tile of rows [j0, j1) (cell_tiles, with gradients), asks for the sample rows that
+/// the row of cells (j, k + 1) will read and no row of cells of slice k did: row (j + 1, k + 3),
+/// and at the tile's first row also (j0, k + 3) and the y-neighbours beyond the tile's two sides.
+template <class T>
+void prefetch_next_slice(const fe3d_context<T>& c, std::int64_t j, std::int64_t k,
+                         std::int64_t j0, std::int64_t j1, std::int64_t xl, std::int64_t xr) {
+  if (c.inc[0] != 1) return;
+  prefetch_row(c, j + 1, k + 3, xl, xr);
+  if (j == j0) {
+    prefetch_row(c, j0, k + 3, xl, xr);
+    prefetch_row(c, j0 - 1, k + 2, xl, xr);
+    prefetch_row(c, j1 + 1, k + 2, xl, xr);
+  }
+}
+
 #if FLEET_FE_AVX2
 /// Per case, in bytes for the triangle writer below: which of the twelve edge ids each of the
 /// first twelve triangle ids is (zero past the case's triangles), what the case adds to the
@@ -384,135 +457,144 @@ void write_row_points(const Writer& writer, std::int64_t id, std::int64_t w_begi
 }
 
 template <class T, bool Grad, bool Diag>
-void pass4_generate_rows(const fe3d_context<T>& c, std::int64_t cell_row_begin,
-                         std::int64_t cell_row_end) {
+void pass4_generate_tile(const fe3d_context<T>& c, std::int64_t j0, std::int64_t j1,
+                         std::int64_t k0, std::int64_t k1) {
   const std::int64_t edges = c.nx - 1;
   const auto& cases = cube_cases();
-  const std::int64_t cell_rows_y = c.ny - 1;
   const fe3d_point_writer<T, Grad, Diag> writer(c);
   const bool prefetch_samples =
       c.nx * c.ny * c.nz * static_cast<std::int64_t>(sizeof(T)) > kPrefetchVolumeBytes;
-  // (j, k) step with the row of cells: a division per row was a tenth of pass 4 on a sparse
-  // surface, where most rows of cells are empty.
-  std::int64_t j = cell_row_begin % cell_rows_y, k = cell_row_begin / cell_rows_y;
-  for (std::int64_t cr = cell_row_begin; cr < cell_row_end; ++cr, next_row(j, k, cell_rows_y)) {
-    const std::int64_t r0 = c.row_index(j, k);
-    // A row of cells without triangles writes no points either: every crossed edge it owns
-    // belongs to one of its cut cells, and a cut cell has a triangle. The first ids (8 bytes a
-    // row) tell such rows apart without reading their records (32 bytes a row).
-    if (c.tri_base[r0] == c.tri_base[r0 + 1]) continue;
-    const std::int64_t r1 = c.row_index(j + 1, k), r2 = c.row_index(j, k + 1),
-                       r3 = c.row_index(j + 1, k + 1);
-    const row_meta& own = c.rows[r0];
-    const std::int64_t xl = own.cell_xl, xr = own.cell_xr;
-    if (xl >= xr) continue;
-    const cell_row_words rw{{c.row_bits(r0), c.row_bits(r1), c.row_bits(r2), c.row_bits(r3)}};
-    prefetch_row_records(c, r0, r2);
-    if (prefetch_samples) prefetch_next_rows(c, j, k, xl, xr);
-    // First ids: x-edges of the four rows; y-edges of rows (j, k) and (j, k+1); z-edges of rows
-    // (j, k) and (j+1, k).
-    const std::int64_t po = c.point_offset;
-    const std::int64_t bx[4] = {po + c.point_base[r0], po + c.point_base[r1],
-                                po + c.point_base[r2], po + c.point_base[r3]};
-    const std::int64_t by0 = bx[0] + c.rows[r0].xpts, by2 = bx[2] + c.rows[r2].xpts;
-    const std::int64_t bz0 = by0 + c.rows[r0].ypts, bz1 = bx[1] + c.rows[r1].xpts + c.rows[r1].ypts;
+  // Within the tile, y fastest (see cell_tiles).
+  for (std::int64_t k = k0; k < k1; ++k) {
+    for (std::int64_t j = j0; j < j1; ++j) {
+      const std::int64_t r0 = c.row_index(j, k);
+      // A row of cells without triangles writes no points either: every crossed edge it owns
+      // belongs to one of its cut cells, and a cut cell has a triangle. The first ids (8 bytes a
+      // row) tell such rows apart without reading their records (32 bytes a row).
+      if (c.tri_base[r0] == c.tri_base[r0 + 1]) continue;
+      const std::int64_t r1 = c.row_index(j + 1, k), r2 = c.row_index(j, k + 1),
+                         r3 = c.row_index(j + 1, k + 1);
+      const row_meta& own = c.rows[r0];
+      const std::int64_t xl = own.cell_xl, xr = own.cell_xr;
+      if (xl >= xr) continue;
+      const cell_row_words rw{{c.row_bits(r0), c.row_bits(r1), c.row_bits(r2), c.row_bits(r3)}};
+      prefetch_row_records(c, r0, r2);
+      if (prefetch_samples) {
+        // A tile's first slice comes in as whole slices do, row after row along y; each later
+        // slice needs one new sample row a row of cells, asked for a slice ahead.
+        if (k == k0) prefetch_next_rows(c, j, k, xl, xr);
+        if (k + 1 < k1) prefetch_next_slice(c, j, k, j0, j1, xl, xr);
+      }
+      // First ids: x-edges of the four rows; y-edges of rows (j, k) and (j, k+1); z-edges of rows
+      // (j, k) and (j+1, k).
+      const std::int64_t po = c.point_offset;
+      const std::int64_t bx[4] = {po + c.point_base[r0], po + c.point_base[r1],
+                                  po + c.point_base[r2], po + c.point_base[r3]};
+      const std::int64_t by0 = bx[0] + c.rows[r0].xpts, by2 = bx[2] + c.rows[r2].xpts;
+      const std::int64_t bz0 = by0 + c.rows[r0].ypts, bz1 = bx[1] + c.rows[r1].xpts + c.rows[r1].ypts;
 
-    // Points. This row of cells writes the edges of sample row (j, k), and those on the
-    // volume's +y and +z faces that no other row of cells reaches. y- and z-edges can cross
-    // only at samples [xl, xr] (pass 2), x-edges only within each row's own trim.
-    const bool jend = j == c.ny - 2, kend = k == c.nz - 2;
-    const std::int64_t yz_begin = xl >> 6, yz_end = (xr >> 6) + 1;
-    auto x_edges = [&](int q, std::int64_t jj, std::int64_t kk) {
-      const row_meta& m = c.rows[c.row_index(jj, kk)];
-      if (m.xl >= m.xr) return;
-      write_row_points<0>(writer, bx[q], m.xl >> 6, ((m.xr - 1) >> 6) + 1, jj, kk, rw.b[q],
-                          nullptr, edges);
-    };
-    const std::int64_t nx = c.nx;
-    x_edges(0, j, k);
-    write_row_points<1>(writer, by0, yz_begin, yz_end, j, k, rw.b[0], rw.b[1], nx);
-    write_row_points<2>(writer, bz0, yz_begin, yz_end, j, k, rw.b[0], rw.b[2], nx);
-    if (jend) {
-      x_edges(1, j + 1, k);
-      write_row_points<2>(writer, bz1, yz_begin, yz_end, j + 1, k, rw.b[1], rw.b[3], nx);
-    }
-    if (kend) {
-      x_edges(2, j, k + 1);
-      write_row_points<1>(writer, by2, yz_begin, yz_end, j, k + 1, rw.b[2], rw.b[3], nx);
-    }
-    if (jend && kend) x_edges(3, j + 1, k + 1);
+      // Points. This row of cells writes the edges of sample row (j, k), and those on the
+      // volume's +y and +z faces that no other row of cells reaches. y- and z-edges can cross
+      // only at samples [xl, xr] (pass 2), x-edges only within each row's own trim.
+      const bool jend = j == c.ny - 2, kend = k == c.nz - 2;
+      const std::int64_t yz_begin = xl >> 6, yz_end = (xr >> 6) + 1;
+      auto x_edges = [&](int q, std::int64_t jj, std::int64_t kk) {
+        const row_meta& m = c.rows[c.row_index(jj, kk)];
+        if (m.xl >= m.xr) return;
+        write_row_points<0>(writer, bx[q], m.xl >> 6, ((m.xr - 1) >> 6) + 1, jj, kk, rw.b[q],
+                            nullptr, edges);
+      };
+      const std::int64_t nx = c.nx;
+      x_edges(0, j, k);
+      write_row_points<1>(writer, by0, yz_begin, yz_end, j, k, rw.b[0], rw.b[1], nx);
+      write_row_points<2>(writer, bz0, yz_begin, yz_end, j, k, rw.b[0], rw.b[2], nx);
+      if (jend) {
+        x_edges(1, j + 1, k);
+        write_row_points<2>(writer, bz1, yz_begin, yz_end, j + 1, k, rw.b[1], rw.b[3], nx);
+      }
+      if (kend) {
+        x_edges(2, j, k + 1);
+        write_row_points<1>(writer, by2, yz_begin, yz_end, j, k + 1, rw.b[2], rw.b[3], nx);
+      }
+      if (jend && kend) x_edges(3, j + 1, k + 1);
 
-    // Triangles, in cell order. This row's triangles end where the next row's begin (pass 3
-    // scanned every row, and rows without cells count none); while four more fit before that
-    // end, a cell writes four triangles' worth of ids whatever its count, the ones past its own
-    // overwritten by the cells after it: a fixed-length copy instead of a loop whose length
-    // (1 to 4) was mispredicted about once a cell.
-    const std::int64_t tri_begin = c.tri_offset + c.tri_base[r0];
-    const std::int64_t tri_room_end = c.tri_offset + c.tri_base[r0 + 1] - 4;
-    const cube_case* const case_table = cases.data();
-#if FLEET_FE_AVX2
-    if (c.out.cells32) {
-      const triangle_lanes* const lanes = triangle_lane_table().data();
-      std::int32_t* const out = c.out.cells32;
-      auto write_cell = [lanes, case_table, out, tri_room_end, tri = tri_begin,
-                         ids = triangle_ids32(bx[0], bx[1], bx[2], bx[3], by0, by2, bz0, bz1)](
-                            unsigned cc) mutable {
-        const triangle_lanes& tl = lanes[cc];
+      // Triangles, in cell order. This row's triangles end where the next row's begin (pass 3
+      // scanned every row, and rows without cells count none); while four more fit before that
+      // end, a cell writes four triangles' worth of ids whatever its count, the ones past its own
+      // overwritten by the cells after it: a fixed-length copy instead of a loop whose length
+      // (1 to 4) was mispredicted about once a cell.
+      const std::int64_t tri_begin = c.tri_offset + c.tri_base[r0];
+      const std::int64_t tri_room_end = c.tri_offset + c.tri_base[r0 + 1] - 4;
+      const cube_case* const case_table = cases.data();
+  #if FLEET_FE_AVX2
+      if (c.out.cells32) {
+        const triangle_lanes* const lanes = triangle_lane_table().data();
+        std::int32_t* const out = c.out.cells32;
+        auto write_cell = [lanes, case_table, out, tri_room_end, tri = tri_begin,
+                           ids = triangle_ids32(bx[0], bx[1], bx[2], bx[3], by0, by2, bz0, bz1)](
+                              unsigned cc) mutable {
+          const triangle_lanes& tl = lanes[cc];
+          const cube_case& cs = case_table[cc];
+          if (tri <= tri_room_end && cs.triangles <= 4) ids.write(tl, out + 3 * tri);
+          else ids.write_exact(tl, cs, out + 3 * tri);
+          tri += cs.triangles;
+          ids.advance(tl);
+        };
+        for_each_cut_cell(rw, xl, xr, edges, write_cell);
+        continue;
+      }
+  #endif
+      // Running ids of the twelve edges of each cut cell.
+      for_each_cut_cell(rw, xl, xr, edges, [cells32 = c.out.cells32, cells64 = c.out.cells64,
+                                            case_table, tri_room_end, tri = tri_begin,
+                                            x0 = bx[0], x1 = bx[1], x2 = bx[2], x3 = bx[3],
+                                            y0 = by0, y2 = by2, z0 = bz0,
+                                            z1 = bz1](unsigned cc) mutable {
         const cube_case& cs = case_table[cc];
-        if (tri <= tri_room_end && cs.triangles <= 4) ids.write(tl, out + 3 * tri);
-        else ids.write_exact(tl, cs, out + 3 * tri);
+        const unsigned mask = cs.edge_mask;
+        const std::int64_t ids[12] = {x0, x1, x2, x3,
+                                      y0, y0 + bit(mask, 4), y2, y2 + bit(mask, 6),
+                                      z0, z0 + bit(mask, 8), z1, z1 + bit(mask, 10)};
+        const bool room = tri <= tri_room_end && cs.triangles <= 4;
+        auto put = [&](auto* t) {
+          using Id = std::remove_pointer_t<decltype(t)>;
+          if (room) {
+            for (int n = 0; n < 12; ++n) t[n] = static_cast<Id>(ids[cs.edges[n]]);
+          } else {
+            for (int n = 0; n < 3 * cs.triangles; ++n) t[n] = static_cast<Id>(ids[cs.edges[n]]);
+          }
+        };
+        if (cells32) put(cells32 + 3 * tri);
+        else put(cells64 + 3 * tri);
         tri += cs.triangles;
-        ids.advance(tl);
-      };
-      for_each_cut_cell(rw, xl, xr, edges, write_cell);
-      continue;
+        x0 += bit(mask, 0);
+        x1 += bit(mask, 1);
+        x2 += bit(mask, 2);
+        x3 += bit(mask, 3);
+        y0 += bit(mask, 4);
+        y2 += bit(mask, 6);
+        z0 += bit(mask, 8);
+        z1 += bit(mask, 10);
+      });
     }
-#endif
-    // Running ids of the twelve edges of each cut cell.
-    for_each_cut_cell(rw, xl, xr, edges, [cells32 = c.out.cells32, cells64 = c.out.cells64,
-                                          case_table, tri_room_end, tri = tri_begin,
-                                          x0 = bx[0], x1 = bx[1], x2 = bx[2], x3 = bx[3],
-                                          y0 = by0, y2 = by2, z0 = bz0,
-                                          z1 = bz1](unsigned cc) mutable {
-      const cube_case& cs = case_table[cc];
-      const unsigned mask = cs.edge_mask;
-      const std::int64_t ids[12] = {x0, x1, x2, x3,
-                                    y0, y0 + bit(mask, 4), y2, y2 + bit(mask, 6),
-                                    z0, z0 + bit(mask, 8), z1, z1 + bit(mask, 10)};
-      const bool room = tri <= tri_room_end && cs.triangles <= 4;
-      auto put = [&](auto* t) {
-        using Id = std::remove_pointer_t<decltype(t)>;
-        if (room) {
-          for (int n = 0; n < 12; ++n) t[n] = static_cast<Id>(ids[cs.edges[n]]);
-        } else {
-          for (int n = 0; n < 3 * cs.triangles; ++n) t[n] = static_cast<Id>(ids[cs.edges[n]]);
-        }
-      };
-      if (cells32) put(cells32 + 3 * tri);
-      else put(cells64 + 3 * tri);
-      tri += cs.triangles;
-      x0 += bit(mask, 0);
-      x1 += bit(mask, 1);
-      x2 += bit(mask, 2);
-      x3 += bit(mask, 3);
-      y0 += bit(mask, 4);
-      y2 += bit(mask, 6);
-      z0 += bit(mask, 8);
-      z1 += bit(mask, 10);
-    });
   }
 }
 
+/// Pass 4 on tiles [tile_begin, tile_end) of @p tiles (made for c's dimensions).
 template <class T>
-void pass4_generate(const fe3d_context<T>& c, std::int64_t cell_row_begin,
-                    std::int64_t cell_row_end) {
+void pass4_generate(const fe3d_context<T>& c, const cell_tiles& tiles, std::int64_t tile_begin,
+                    std::int64_t tile_end) {
   const bool grad = c.out.normals || c.out.gradients;
-  if (c.geo.diagonal) {
-    if (grad) pass4_generate_rows<T, true, true>(c, cell_row_begin, cell_row_end);
-    else pass4_generate_rows<T, false, true>(c, cell_row_begin, cell_row_end);
-  } else {
-    if (grad) pass4_generate_rows<T, true, false>(c, cell_row_begin, cell_row_end);
-    else pass4_generate_rows<T, false, false>(c, cell_row_begin, cell_row_end);
+  for (std::int64_t t = tile_begin; t < tile_end; ++t) {
+    std::int64_t j0, j1, k0, k1;
+    tiles.bounds(t, c.ny - 1, c.nz - 1, j0, j1, k0, k1);
+    if (c.geo.diagonal) {
+      if (grad) pass4_generate_tile<T, true, true>(c, j0, j1, k0, k1);
+      else pass4_generate_tile<T, false, true>(c, j0, j1, k0, k1);
+    } else {
+      if (grad) pass4_generate_tile<T, true, false>(c, j0, j1, k0, k1);
+      else pass4_generate_tile<T, false, false>(c, j0, j1, k0, k1);
+    }
   }
 }
 
