@@ -30,6 +30,7 @@
 // that none of their inline code is compiled for AVX2.
 #include "flying_edges/bits.h"
 #include "flying_edges/crossing.h"
+#include "flying_edges/cut_cell_cases.h"
 
 // Everything defined from here on is this instruction set's own copy, in its own namespace:
 // code from the headers above stays baseline, so the linker can never pick an AVX2 copy of a
@@ -102,10 +103,10 @@ void check_scratch(const contour_workspace::impl& ws, std::int64_t rows, std::in
   const std::uint64_t r = static_cast<std::uint64_t>(rows);
   const std::uint64_t need =
       saturating_mul(saturating_mul(r, static_cast<std::uint64_t>(row_words)), 8) +
-      saturating_mul(r, sizeof(row_meta) + 2 * sizeof(std::int64_t) + 1);
+      saturating_mul(r, sizeof(row_meta) + 2 * sizeof(std::int64_t) + 1 + sizeof(const std::uint8_t*));
   const std::uint64_t held = ws.inside_bits.capacity() * 8 + ws.rows.capacity() * sizeof(row_meta) +
                              (ws.point_base.capacity() + ws.tri_base.capacity()) * 8 +
-                             ws.row_state.capacity();
+                             ws.row_state.capacity() + ws.row_cases.capacity() * sizeof(const std::uint8_t*);
   if (need > held) check_memory(need - held, limit, "the scratch memory");
 }
 
@@ -127,11 +128,21 @@ struct fe3d_driver {
   /// however large the sub-ranges the backend hands out.
   template <class Body>
   void sliced_for(std::int64_t begin, std::int64_t end, std::int64_t grain, Body&& body) {
+    sliced_for_with(begin, end, grain, [] { return 0; },
+                    [&](int, std::int64_t b, std::int64_t e) { body(b, e); });
+  }
+
+  /// sliced_for, where each sub-range the backend hands out makes its own state (make_state())
+  /// and passes it to body(state, b, e) for each of its slices.
+  template <class MakeState, class Body>
+  void sliced_for_with(std::int64_t begin, std::int64_t end, std::int64_t grain,
+                       MakeState&& make_state, Body&& body) {
     const std::atomic<bool>* cancel = opt->cancel;
     smp::parallel_for(begin, end, grain, [&](std::int64_t b, std::int64_t e) {
+      auto state = make_state();
       for (std::int64_t s = b; s < e; s += grain) {
         if (cancel && cancel->load(std::memory_order_relaxed)) throw cancelled();
-        body(s, std::min(e, s + grain));
+        body(state, s, std::min(e, s + grain));
       }
     });
   }
@@ -205,11 +216,14 @@ struct fe3d_driver {
     ws.point_base.resize(static_cast<std::size_t>(rows));
     ws.tri_base.resize(static_cast<std::size_t>(rows));
     ws.row_state.resize(static_cast<std::size_t>(rows));
+    ws.row_cases.resize(static_cast<std::size_t>(rows));
     c.inside_bits = ws.inside_bits.data();
     c.rows = ws.rows.data();
     c.point_base = ws.point_base.data();
     c.tri_base = ws.tri_base.data();
     c.row_state = ws.row_state.data();
+    c.row_cases = ws.row_cases.data();
+    c.case_pool = &ws.cases;
   }
 
   // The passes, each alone (count() and generate() run them in order, with the timing and the
@@ -227,10 +241,14 @@ struct fe3d_driver {
     return skipped.load();
   }
 
-  /// Pass 2 on every row of cells: cell trims, y- and z-crossings, triangles per row.
+  /// Pass 2 on every row of cells: cell trims, y- and z-crossings, triangles and the list of cut
+  /// cells' cases per row.
   void count_cells() {
-    sliced_for(0, cell_rows, row_grain(c.nx),
-               [this](std::int64_t b, std::int64_t e) { pass2_count(c, b, e); });
+    c.case_pool->reset(case_chunks::size_for(c.nx));
+    sliced_for_with(0, cell_rows, row_grain(c.nx), [this] { return case_writer(*c.case_pool); },
+                    [this](case_writer& cases, std::int64_t b, std::int64_t e) {
+                      pass2_count(c, b, e, cases);
+                    });
   }
 
   /// Pass 3, its scans: per-row point and triangle counts into first ids (c.tri_base is

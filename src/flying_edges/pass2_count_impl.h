@@ -110,8 +110,12 @@ struct word_cases {
 /// Below this many cut cells in a word, cases are taken one by one; from it, all at once.
 inline constexpr int kDenseWord = FLEET_FE_AVX2 ? 6 : 65;
 
+/// Pass 2 on rows of cells [cell_row_begin, cell_row_end): writes each cut row's cell trim, its
+/// y- and z-crossing counts, its triangle count (c.tri_base) and, through @p lists, the list of
+/// its cut cells' cases (c.row_cases).
 template <class T>
-void pass2_count(fe3d_context<T>& c, std::int64_t cell_row_begin, std::int64_t cell_row_end) {
+void pass2_count(fe3d_context<T>& c, std::int64_t cell_row_begin, std::int64_t cell_row_end,
+                 case_writer& lists) {
   const std::int64_t edges = c.nx - 1;
   const auto& cases = cube_cases();
   const std::int64_t cell_rows_y = c.ny - 1;
@@ -136,6 +140,8 @@ void pass2_count(fe3d_context<T>& c, std::int64_t cell_row_begin, std::int64_t c
     // y- and z-edges cross where two rows disagree on a sample; outside [xl, xr] they agree.
     std::int64_t tris = 0, y0 = 0, z0 = 0, y2 = 0, z1 = 0;
     const std::int64_t w_end = (xr >> 6) + 1;  // sample xr is the last one that may differ
+    std::uint8_t* const list = lists.begin_row(64 * (w_end - (xl >> 6)));
+    std::uint8_t* listed = list;
     for (std::int64_t w = xl >> 6; w < w_end; ++w) {
       const std::uint64_t samples = positions_below(w, c.nx);
       const std::uint64_t b0 = rw.b[0][w], b1 = rw.b[1][w], b2 = rw.b[2][w], b3 = rw.b[3][w];
@@ -148,12 +154,20 @@ void pass2_count(fe3d_context<T>& c, std::int64_t cell_row_begin, std::int64_t c
       if (std::popcount(act) >= kDenseWord) {
         word_cases wc;
         all_cases(cw, wc);
-        for (std::uint64_t a = act; a; a &= a - 1) tris += cases[wc[std::countr_zero(a)]].triangles;
+        for (std::uint64_t a = act; a; a &= a - 1) {
+          const unsigned cc = wc[std::countr_zero(a)];
+          tris += cases[cc].triangles;
+          *listed++ = static_cast<std::uint8_t>(cc);
+        }
       } else {
-        for (std::uint64_t a = act; a; a &= a - 1)
-          tris += cases[cw.cell_case(std::countr_zero(a))].triangles;
+        for (std::uint64_t a = act; a; a &= a - 1) {
+          const unsigned cc = cw.cell_case(std::countr_zero(a));
+          tris += cases[cc].triangles;
+          *listed++ = static_cast<std::uint8_t>(cc);
+        }
       }
     }
+    c.row_cases[r0] = lists.end_row(static_cast<std::uint32_t>(listed - list));
     own.ypts = static_cast<std::int32_t>(y0);
     own.zpts = static_cast<std::int32_t>(z0);
     c.tri_base[r0] = tris;

@@ -411,27 +411,6 @@ struct triangle_ids32 {
 };
 #endif
 
-/// Calls @p f(case) for each cell of the row of cells over rows @p rw that the surface cuts, in
-/// [xl, xr), in order. @p f is taken by value: a mutable lambda's state (running ids, the next
-/// triangle) is then a local of this loop that the compiler keeps in registers. Captured by
-/// reference, it lived in the caller's frame, where every store of triangle ids might alias it,
-/// so each cell stored it and the next cell loaded it back.
-template <class F>
-void for_each_cut_cell(const cell_row_words& rw, std::int64_t xl, std::int64_t xr,
-                       std::int64_t edges, F f) {
-  for (std::int64_t w = xl >> 6, w_end = ((xr - 1) >> 6) + 1; w < w_end; ++w) {
-    const cell_word cw(rw, w);
-    const std::uint64_t act = cw.active() & positions_below(w, edges);
-    if (std::popcount(act) >= kDenseWord) {
-      word_cases wc;
-      all_cases(cw, wc);
-      for (std::uint64_t a = act; a; a &= a - 1) f(wc[std::countr_zero(a)]);
-    } else {
-      for (std::uint64_t a = act; a; a &= a - 1) f(cw.cell_case(std::countr_zero(a)));
-    }
-  }
-}
-
 /// Writes the points on the crossed edges along @p Axis of sample row (j, k), in sample order,
 /// with ids from @p id, for words [w_begin, w_end) of the rows' inside bits: x-edges where
 /// sample row @p a changes from one sample to the next, y- and z-edges where @p a and its
@@ -540,12 +519,12 @@ void pass4_generate_tile(const fe3d_context<T>& c, std::int64_t j0, std::int64_t
           tri += cs.triangles;
           ids.advance(tl);
         };
-        for_each_cut_cell(rw, xl, xr, edges, write_cell);
+        for_each_listed_case(c.row_cases[r0], write_cell);
         continue;
       }
   #endif
       // Running ids of the twelve edges of each cut cell.
-      for_each_cut_cell(rw, xl, xr, edges, [cells32 = c.out.cells32, cells64 = c.out.cells64,
+      for_each_listed_case(c.row_cases[r0], [cells32 = c.out.cells32, cells64 = c.out.cells64,
                                             case_table, tri_room_end, tri = tri_begin,
                                             x0 = bx[0], x1 = bx[1], x2 = bx[2], x3 = bx[3],
                                             y0 = by0, y2 = by2, z0 = bz0,
