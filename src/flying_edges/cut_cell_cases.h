@@ -9,48 +9,79 @@
 #include <cstring>
 #include <memory>
 #include <mutex>
+#include <string>
+#include <utility>
 #include <vector>
+
+#include "core/memory_limit.h"
+#include "fleet/volume.h"
 
 namespace fleet::detail {
 
-/// Chunks of bytes that pass 2's tasks take one at a time; a workspace keeps them from call to
-/// call, so that a scrub (one volume, new values) allocates none after the first call.
+/// Chunks of bytes that pass 2's tasks write their lists into; a workspace keeps them from call
+/// to call, so that a scrub (one volume, new values) allocates none after the first call. A task
+/// gives back the rest of its last chunk when it ends, and the next task that takes one starts
+/// there: at most one chunk a thread is partly used.
 class case_chunks {
 public:
-  /// Forgets what the chunks hold; from now on take() gives chunks of at least @p size bytes
-  /// (held chunks that are smaller are freed).
-  void reset(std::size_t size) {
+  /// Forgets what the chunks hold. From now on take() gives chunks of @p size bytes (held chunks
+  /// of another size are freed), and new chunks may bring the bytes held to at most @p limit
+  /// (0: to what the machine has available, checked at each new chunk).
+  void reset(std::size_t size, std::uint64_t limit) {
     const std::lock_guard<std::mutex> lock(m_);
-    if (size > size_) {
+    if (size != size_) {
       chunks_.clear();
       size_ = size;
     }
     used_ = 0;
+    rests_.clear();
+    limit_ = limit;
   }
 
-  /// A chunk of chunk_size() bytes, not given out since the last reset(). Thread-safe.
-  /// @throw std::bad_alloc when a new chunk cannot be had.
-  std::uint8_t* take() {
+  /// Room of at least @p bytes (at most the chunk size): [first, second). Thread-safe.
+  /// @throw fleet::error when a new chunk would pass the limit; std::bad_alloc.
+  std::pair<std::uint8_t*, std::uint8_t*> take(std::int64_t bytes) {
     const std::lock_guard<std::mutex> lock(m_);
-    if (used_ == chunks_.size()) chunks_.emplace_back(new std::uint8_t[size_]);  // not zeroed
-    return chunks_[used_++].get();
+    while (!rests_.empty()) {
+      const auto rest = rests_.back();
+      rests_.pop_back();
+      if (rest.second - rest.first >= bytes) return rest;
+    }
+    if (used_ == chunks_.size()) {
+      if (limit_ != 0 ? (chunks_.size() + 1) * size_ > limit_ : false)
+        throw error("fleet: the scratch memory (the cut cells' cases) would exceed contour_options::memory_limit (" +
+                    std::to_string(limit_) + " bytes)");
+      if (limit_ == 0) check_memory(size_, 0, "the scratch memory (the cut cells' cases)");
+      chunks_.emplace_back(new std::uint8_t[size_]);  // not zeroed
+    }
+    std::uint8_t* const c = chunks_[used_++].get();
+    return {c, c + size_};
   }
 
-  std::size_t chunk_size() const noexcept { return size_; }
+  /// Takes back the unused rest [first, last) of a chunk from take().
+  void give_back(std::uint8_t* first, std::uint8_t* last) {
+    const std::lock_guard<std::mutex> lock(m_);
+    rests_.emplace_back(first, last);
+  }
 
   /// Bytes held.
   std::size_t bytes() const noexcept { return chunks_.size() * size_; }
 
-  /// The chunk size for rows of @p nx samples: a row's room (4 + at most nx + 64 bytes) fits
-  /// several times over; a task leaves at most one chunk partly used.
-  static std::size_t size_for(std::int64_t nx) noexcept {
-    return std::max<std::size_t>(std::size_t{16} << 10, 4 * (static_cast<std::size_t>(nx) + 68));
+  /// The chunk size for @p cells cells in rows of @p nx samples: a row's list (4 + at most
+  /// nx + 64 bytes) fits in it several times over, and it is a small part of the lists of a
+  /// dense surface (a thirty-second of a case a cell), so that the rests cost little.
+  static std::size_t size_for(std::int64_t nx, std::int64_t cells) noexcept {
+    const std::size_t row = 4 * (static_cast<std::size_t>(nx) + 68);
+    return std::max(row, std::min<std::size_t>(std::size_t{256} << 10,
+                                               static_cast<std::size_t>(cells / 32)));
   }
 
 private:
   std::mutex m_;
   std::vector<std::unique_ptr<std::uint8_t[]>> chunks_;
+  std::vector<std::pair<std::uint8_t*, std::uint8_t*>> rests_;
   std::size_t size_ = 0, used_ = 0;
+  std::uint64_t limit_ = 0;
 };
 
 /// One task's writer into case_chunks. A row's list is its count (4 bytes, unaligned), then one
@@ -58,13 +89,29 @@ private:
 class case_writer {
 public:
   explicit case_writer(case_chunks& chunks) noexcept : chunks_(chunks) {}
+  case_writer(const case_writer&) = delete;
+  case_writer& operator=(const case_writer&) = delete;
+  case_writer(case_writer&& o) noexcept : chunks_(o.chunks_), next_(o.next_), end_(o.end_) {
+    o.next_ = o.end_ = nullptr;
+  }
+  ~case_writer() {
+    if (next_ != end_) {
+      try {
+        chunks_.give_back(next_, end_);
+      } catch (...) {  // the rest is lost to this call, not the lists written
+      }
+    }
+  }
 
   /// Where the cases of a row of at most @p cells cut cells go (cells <= nx + 64, the bound of
   /// case_chunks::size_for).
   std::uint8_t* begin_row(std::int64_t cells) {
     if (end_ - next_ < 4 + cells) {
-      next_ = chunks_.take();
-      end_ = next_ + chunks_.chunk_size();
+      if (next_ != end_) chunks_.give_back(next_, end_);
+      next_ = end_ = nullptr;
+      const auto room = chunks_.take(4 + cells);
+      next_ = room.first;
+      end_ = room.second;
     }
     return next_ + 4;
   }

@@ -98,12 +98,17 @@ grid_geometry make_geometry(const volume_view& v) {
 
 /// Refuses scratch memory (inside bits, row records, two id arrays, row states) beyond @p limit,
 /// counting only what the workspace does not hold already.
+/// Bytes of the per-row scratch (all but the cut cells' case lists, whose size depends on the
+/// surface) for @p rows rows of @p row_words words.
+std::uint64_t row_scratch_bytes(std::int64_t rows, std::int64_t row_words) {
+  const std::uint64_t r = static_cast<std::uint64_t>(rows);
+  return saturating_mul(saturating_mul(r, static_cast<std::uint64_t>(row_words)), 8) +
+         saturating_mul(r, sizeof(row_meta) + 2 * sizeof(std::int64_t) + 1 + sizeof(const std::uint8_t*));
+}
+
 void check_scratch(const contour_workspace::impl& ws, std::int64_t rows, std::int64_t row_words,
                    std::uint64_t limit) {
-  const std::uint64_t r = static_cast<std::uint64_t>(rows);
-  const std::uint64_t need =
-      saturating_mul(saturating_mul(r, static_cast<std::uint64_t>(row_words)), 8) +
-      saturating_mul(r, sizeof(row_meta) + 2 * sizeof(std::int64_t) + 1 + sizeof(const std::uint8_t*));
+  const std::uint64_t need = row_scratch_bytes(rows, row_words);
   const std::uint64_t held = ws.inside_bits.capacity() * 8 + ws.rows.capacity() * sizeof(row_meta) +
                              (ws.point_base.capacity() + ws.tri_base.capacity()) * 8 +
                              ws.row_state.capacity() + ws.row_cases.capacity() * sizeof(const std::uint8_t*);
@@ -244,7 +249,13 @@ struct fe3d_driver {
   /// Pass 2 on every row of cells: cell trims, y- and z-crossings, triangles and the list of cut
   /// cells' cases per row.
   void count_cells() {
-    c.case_pool->reset(case_chunks::size_for(c.nx));
+    // The lists may take what the limit leaves beside the per-row scratch.
+    std::uint64_t lists_limit = 0;
+    if (opt->memory_limit != 0) {
+      const std::uint64_t fixed = row_scratch_bytes(rows, c.row_words);
+      lists_limit = opt->memory_limit > fixed ? opt->memory_limit - fixed : 1;
+    }
+    c.case_pool->reset(case_chunks::size_for(c.nx, cell_rows * (c.nx - 1)), lists_limit);
     sliced_for_with(0, cell_rows, row_grain(c.nx), [this] { return case_writer(*c.case_pool); },
                     [this](case_writer& cases, std::int64_t b, std::int64_t e) {
                       pass2_count(c, b, e, cases);

@@ -635,6 +635,40 @@ TEST(FlyingEdges3D, ReusedWorkspaceAndMeshGiveTheSameResult) {
   EXPECT_GT(ws.bytes(), 0u);
 }
 
+// Pass 2 lists each row's cut-cell cases in chunks the workspace keeps, several threads taking
+// and giving back chunks: a scrub back and forth over a dense surface must give what fresh
+// workspaces give, and hold no more scratch the second time over the same values.
+TEST(FlyingEdges3D, AScrubOverADenseSurfaceReusesTheWorkspaceCaseLists) {
+  const std::array<std::int64_t, 3> d{96, 80, 72};
+  auto s = sample<float>(d, [](auto i, auto j, auto k) {
+    return std::sin(0.45 * i) * std::cos(0.5 * j) + std::sin(0.5 * j) * std::cos(0.4 * k) +
+           std::sin(0.4 * k) * std::cos(0.45 * i);
+  });
+  for (auto b : fleet::smp::available_backends()) {
+    fleet::smp::scoped_backend scope(b, 4);
+    fleet::contour_workspace ws;
+    triangle_mesh reused;
+    std::size_t held = 0;
+    int call = 0;
+    for (double iso : {0.1, -0.4, 0.1, -0.4}) {
+      fleet::flying_edges_3d(view_of(s, d), values({iso}), reused, &ws);
+      triangle_mesh fresh;
+      {
+        fleet::contour_workspace own;
+        fleet::flying_edges_3d(view_of(s, d), values({iso}), fresh, &own);
+      }
+      ASSERT_GT(fresh.cell_count(), 50000) << "a dense surface";
+      ASSERT_EQ(reused.cells.size(), fresh.cells.size());
+      EXPECT_EQ(0, std::memcmp(reused.cells.data(), fresh.cells.data(), fresh.cells.size() * sizeof(fresh.cells[0])));
+      EXPECT_EQ(0, std::memcmp(reused.points.data(), fresh.points.data(), fresh.points.size() * sizeof(float)));
+      if (++call == 2) held = ws.bytes();
+      if (call == 4) {
+        EXPECT_EQ(held, ws.bytes()) << fleet::smp::backend_name(b);
+      }
+    }
+  }
+}
+
 TEST(FlyingEdges3D, ASurfaceThatGrowsAtEachCallRarelyReallocatesItsMesh) {
   // An iso-value slider dragged toward a larger sphere: the triangle count grows at every step.
   const std::int64_t n = 64;
