@@ -130,15 +130,4 @@ private:
   std::uint8_t* end_ = nullptr;
 };
 
-/// Calls @p f(case) for each case of the list @p list (from case_writer::end_row), in order. @p f
-/// is taken by value: a mutable lambda's state (running ids, the next triangle) is then a local
-/// of this loop that the compiler keeps in registers. Captured by reference, it lived in the
-/// caller's frame, where every store of triangle ids might alias it.
-template <class F>
-void for_each_listed_case(const std::uint8_t* list, F f) {
-  std::uint32_t n;
-  std::memcpy(&n, list, 4);
-  for (const std::uint8_t *p = list + 4, *e = list + 4 + n; p != e; ++p) f(*p);
-}
-
 }  // namespace fleet::detail

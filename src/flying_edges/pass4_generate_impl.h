@@ -435,6 +435,18 @@ void write_row_points(const Writer& writer, std::int64_t id, std::int64_t w_begi
   }
 }
 
+/// Calls @p f(case) for each case of the list @p list (case_writer::end_row), in order. @p f is
+/// taken by value: a mutable lambda's state (running ids, the next triangle) is then a local of
+/// this loop that the compiler keeps in registers. Captured by reference, it lived in the
+/// caller's frame, where every store of triangle ids might alias it. (Defined here, in each
+/// instruction set's own copy: the AVX2 writer's lambda holds vector registers.)
+template <class F>
+void for_each_listed_case(const std::uint8_t* list, F f) {
+  std::uint32_t n;
+  std::memcpy(&n, list, 4);
+  for (const std::uint8_t *p = list + 4, *e = list + 4 + n; p != e; ++p) f(*p);
+}
+
 template <class T, bool Grad, bool Diag>
 void pass4_generate_tile(const fe3d_context<T>& c, std::int64_t j0, std::int64_t j1,
                          std::int64_t k0, std::int64_t k1) {
@@ -505,7 +517,7 @@ void pass4_generate_tile(const fe3d_context<T>& c, std::int64_t j0, std::int64_t
       const std::int64_t tri_begin = c.tri_offset + c.tri_base[r0];
       const std::int64_t tri_room_end = c.tri_offset + c.tri_base[r0 + 1] - 4;
       const cube_case* const case_table = cases.data();
-  #if FLEET_FE_AVX2
+#if FLEET_FE_AVX2
       if (c.out.cells32) {
         const triangle_lanes* const lanes = triangle_lane_table().data();
         std::int32_t* const out = c.out.cells32;
@@ -522,7 +534,7 @@ void pass4_generate_tile(const fe3d_context<T>& c, std::int64_t j0, std::int64_t
         for_each_listed_case(c.row_cases[r0], write_cell);
         continue;
       }
-  #endif
+#endif
       // Running ids of the twelve edges of each cut cell.
       for_each_listed_case(c.row_cases[r0], [cells32 = c.out.cells32, cells64 = c.out.cells64,
                                             case_table, tri_room_end, tri = tri_begin,
