@@ -13,7 +13,6 @@
 #include <utility>
 #include <vector>
 
-#include "core/memory_limit.h"
 #include "fleet/volume.h"
 
 namespace fleet::detail {
@@ -25,8 +24,9 @@ namespace fleet::detail {
 class case_chunks {
 public:
   /// Forgets what the chunks hold. From now on take() gives chunks of @p size bytes (held chunks
-  /// of another size are freed), and new chunks may bring the bytes held to at most @p limit
-  /// (0: to what the machine has available, checked at each new chunk).
+  /// of another size are freed), and new chunks may bring the bytes held to at most @p limit (0:
+  /// no limit but the allocator's; reading the machine's available memory at each new chunk
+  /// made a fresh workspace's call 5% slower on a small volume).
   void reset(std::size_t size, std::uint64_t limit) {
     const std::lock_guard<std::mutex> lock(m_);
     if (size != size_) {
@@ -48,10 +48,10 @@ public:
       if (rest.second - rest.first >= bytes) return rest;
     }
     if (used_ == chunks_.size()) {
-      if (limit_ != 0 ? (chunks_.size() + 1) * size_ > limit_ : false)
-        throw error("fleet: the scratch memory (the cut cells' cases) would exceed contour_options::memory_limit (" +
-                    std::to_string(limit_) + " bytes)");
-      if (limit_ == 0) check_memory(size_, 0, "the scratch memory (the cut cells' cases)");
+      if (limit_ != 0 && (chunks_.size() + 1) * size_ > limit_)
+        throw error("fleet: the scratch memory (the cut cells' cases) would exceed " +
+                    std::string("contour_options::memory_limit (") + std::to_string(limit_) +
+                    " bytes beside the per-row scratch)");
       chunks_.emplace_back(new std::uint8_t[size_]);  // not zeroed
     }
     std::uint8_t* const c = chunks_[used_++].get();
