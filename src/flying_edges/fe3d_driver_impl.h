@@ -96,8 +96,6 @@ grid_geometry make_geometry(const volume_view& v) {
   return g;
 }
 
-/// Refuses scratch memory (inside bits, row records, two id arrays, row states) beyond @p limit,
-/// counting only what the workspace does not hold already.
 /// Bytes of the per-row scratch (all but the cut cells' case lists, whose size depends on the
 /// surface) for @p rows rows of @p row_words words.
 std::uint64_t row_scratch_bytes(std::int64_t rows, std::int64_t row_words) {
@@ -106,6 +104,8 @@ std::uint64_t row_scratch_bytes(std::int64_t rows, std::int64_t row_words) {
          saturating_mul(r, sizeof(row_meta) + 2 * sizeof(std::int64_t) + 1 + sizeof(const std::uint8_t*));
 }
 
+/// Refuses per-row scratch memory (inside bits, row records, two id arrays, row states, case-list
+/// pointers) beyond @p limit, counting only what the workspace does not hold already.
 void check_scratch(const contour_workspace::impl& ws, std::int64_t rows, std::int64_t row_words,
                    std::uint64_t limit) {
   const std::uint64_t need = row_scratch_bytes(rows, row_words);
