@@ -38,6 +38,16 @@ public:
     limit_ = limit;
   }
 
+  /// Frees every chunk (the next reset() and take() allocate again).
+  void release() noexcept {
+    const std::lock_guard<std::mutex> lock(m_);
+    chunks_.clear();
+    chunks_.shrink_to_fit();
+    rests_.clear();
+    rests_.shrink_to_fit();
+    size_ = used_ = 0;
+  }
+
   /// Room of at least @p bytes (at most the chunk size): [first, second). Thread-safe.
   /// @throw fleet::error when a new chunk would pass the limit; std::bad_alloc.
   std::pair<std::uint8_t*, std::uint8_t*> take(std::int64_t bytes) {

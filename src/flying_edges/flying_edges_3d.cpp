@@ -25,6 +25,8 @@ void contour_workspace::release() noexcept {
   impl_->point_base.release();
   impl_->tri_base.release();
   impl_->row_state.release();
+  impl_->row_cases.release();
+  impl_->cases.release();
 }
 std::size_t contour_workspace::bytes() const noexcept {
   return impl_->inside_bits.capacity() * sizeof(std::uint64_t) + impl_->rows.capacity() * sizeof(detail::row_meta) +

@@ -206,6 +206,16 @@ struct fe3d_point_writer {
   }
 };
 
+/// Asks for sample row (j, k) over samples [xl, xr], where it exists.
+template <class T>
+void prefetch_row(const fe3d_context<T>& c, std::int64_t j, std::int64_t k, std::int64_t xl,
+                  std::int64_t xr) {
+  if (j < 0 || k < 0 || j >= c.ny || k >= c.nz) return;
+  constexpr std::int64_t step = 64 / sizeof(T);
+  const T* a = &c.at(0, j, k);
+  for (std::int64_t x = xl; x <= xr; x += step) prefetch_line(a + x);
+}
+
 /// Asks for the sample rows that the next row of cells (j+1, k) will read and this one did not:
 /// the surface touches them too sparsely for the hardware prefetcher, and a row's worth of
 /// misses issued at once overlap instead of waiting in turn. One row of cells ahead is enough
@@ -215,29 +225,18 @@ struct fe3d_point_writer {
 template <class T>
 void prefetch_next_rows(const fe3d_context<T>& c, std::int64_t j, std::int64_t k, std::int64_t xl,
                         std::int64_t xr) {
-  if (c.inc[0] != 1 || j + 2 >= c.ny) return;
-  constexpr std::int64_t step = 64 / sizeof(T);
+  if (c.inc[0] != 1) return;
   if (!c.out.normals && !c.out.gradients) {
-    const T* a = &c.at(0, j + 2, k);
-    const T* b = &c.at(0, j + 2, k + 1);
-    for (std::int64_t x = xl; x <= xr; x += step) {
-      prefetch_line(a + x);
-      prefetch_line(b + x);
-    }
+    prefetch_row(c, j + 2, k, xl, xr);
+    prefetch_row(c, j + 2, k + 1, xl, xr);
     return;
   }
   // Gradients also read one more row along y, and the rows before and after along z. Rows
   // (j + 2, k) and (j + 2, k + 1) were asked for one row of cells ago, as this one's (j + 3).
-  const T* ya = j + 3 < c.ny ? &c.at(0, j + 3, k) : nullptr;
-  const T* yb = j + 3 < c.ny ? &c.at(0, j + 3, k + 1) : nullptr;
-  const T* zm = k > 0 ? &c.at(0, j + 2, k - 1) : nullptr;
-  const T* zp = k + 2 < c.nz ? &c.at(0, j + 2, k + 2) : nullptr;
-  for (std::int64_t x = xl; x <= xr; x += step) {
-    if (ya) prefetch_line(ya + x);
-    if (yb) prefetch_line(yb + x);
-    if (zm) prefetch_line(zm + x);
-    if (zp) prefetch_line(zp + x);
-  }
+  prefetch_row(c, j + 3, k, xl, xr);
+  prefetch_row(c, j + 3, k + 1, xl, xr);
+  prefetch_row(c, j + 2, k - 1, xl, xr);
+  prefetch_row(c, j + 2, k + 2, xl, xr);
 }
 
 /// Volumes of at most this many bytes of samples are not prefetched by prefetch_next_rows: pass 1
@@ -271,15 +270,16 @@ void prefetch_row_records(const fe3d_context<T>& c, std::int64_t r0, std::int64_
 /// tiles were slower (shorter runs for the hardware prefetcher): tiles are then whole slices.
 /// Point and triangle ids come from pass 3, so the order changes nothing in the output.
 struct cell_tiles {
-  std::int64_t height = 1, depth = 1;  // rows of cells along y and z
-  std::int64_t across = 1;             // tiles along y
+  std::int64_t rows_y = 0, rows_z = 0;  // rows of cells of the volume along y and z
+  std::int64_t height = 1, depth = 1;   // of a tile
+  std::int64_t across = 1;              // tiles along y
   std::int64_t count = 0;
 
   /// Tiles for rows of @p nx samples of @p sample_bytes each, over (ny - 1) x (nz - 1) rows of
   /// cells (none when ny or nz is below 2); @p gradients: whether pass 4 takes gradients.
   cell_tiles(std::int64_t nx, std::int64_t ny, std::int64_t nz, std::int64_t sample_bytes,
-             bool gradients) {
-    const std::int64_t rows_y = ny - 1, rows_z = nz - 1;
+             bool gradients)
+      : rows_y(ny - 1), rows_z(nz - 1) {
     if (rows_y < 1 || rows_z < 1) return;
     if (gradients) {
       // About 64 KiB of samples per slice of a tile: the four slices of its rows in 256 KiB.
@@ -301,8 +301,8 @@ struct cell_tiles {
   }
 
   /// Rows of cells [j0, j1) x [k0, k1) of tile @p t (in [0, count)).
-  void bounds(std::int64_t t, std::int64_t rows_y, std::int64_t rows_z, std::int64_t& j0,
-              std::int64_t& j1, std::int64_t& k0, std::int64_t& k1) const {
+  void bounds(std::int64_t t, std::int64_t& j0, std::int64_t& j1, std::int64_t& k0,
+              std::int64_t& k1) const {
     j0 = (t % across) * height;
     j1 = std::min(rows_y, j0 + height);
     k0 = (t / across) * depth;
@@ -310,15 +310,6 @@ struct cell_tiles {
   }
 };
 
-/// Asks for sample row (j, k) over samples [xl, xr], where it exists.
-template <class T>
-void prefetch_row(const fe3d_context<T>& c, std::int64_t j, std::int64_t k, std::int64_t xl,
-                  std::int64_t xr) {
-  if (j < 0 || k < 0 || j >= c.ny || k >= c.nz) return;
-  constexpr std::int64_t step = 64 / sizeof(T);
-  const T* a = &c.at(0, j, k);
-  for (std::int64_t x = xl; x <= xr; x += step) prefetch_line(a + x);
-}
 
 /// Within a tile of rows [j0, j1) (cell_tiles, with gradients), asks for the sample rows that
 /// the row of cells (j, k + 1) will read and no row of cells of slice k did: row (j + 1, k + 3),
@@ -578,7 +569,7 @@ void pass4_generate(const fe3d_context<T>& c, const cell_tiles& tiles, std::int6
   const bool grad = c.out.normals || c.out.gradients;
   for (std::int64_t t = tile_begin; t < tile_end; ++t) {
     std::int64_t j0, j1, k0, k1;
-    tiles.bounds(t, c.ny - 1, c.nz - 1, j0, j1, k0, k1);
+    tiles.bounds(t, j0, j1, k0, k1);
     if (c.geo.diagonal) {
       if (grad) pass4_generate_tile<T, true, true>(c, j0, j1, k0, k1);
       else pass4_generate_tile<T, false, true>(c, j0, j1, k0, k1);

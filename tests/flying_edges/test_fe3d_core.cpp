@@ -666,6 +666,8 @@ TEST(FlyingEdges3D, AScrubOverADenseSurfaceReusesTheWorkspaceCaseLists) {
         EXPECT_EQ(held, ws.bytes()) << fleet::smp::backend_name(b);
       }
     }
+    ws.release();  // the case lists too
+    EXPECT_EQ(0u, ws.bytes()) << fleet::smp::backend_name(b);
   }
 }
 
