@@ -68,6 +68,12 @@ struct cell_word {
   /// Case of cell o: corner bits in VTK's voxel order (x fastest, then y, then z).
   unsigned cell_case(int o) const noexcept {
     unsigned c = 0;
+    if (o < 63) [[likely]] {
+      // A row's two corners of cell o are its samples o and o + 1, adjacent bits of one word:
+      // one shift and mask a row (half the operations of taking them from here and right).
+      for (int q = 0; q < 4; ++q) c |= static_cast<unsigned>((here[q] >> o) & 3) << (2 * q);
+      return c;
+    }
     for (int q = 0; q < 4; ++q)
       c |= static_cast<unsigned>(((here[q] >> o) & 1) | (((right[q] >> o) & 1) << 1)) << (2 * q);
     return c;
@@ -140,6 +146,7 @@ void pass2_count(fe3d_context<T>& c, std::int64_t cell_row_begin, std::int64_t c
     // y- and z-edges cross where two rows disagree on a sample; outside [xl, xr] they agree.
     std::int64_t tris = 0, y0 = 0, z0 = 0, y2 = 0, z1 = 0;
     const std::int64_t w_end = (xr >> 6) + 1;  // sample xr is the last one that may differ
+    const bool face = k == c.nz - 2 || j == c.ny - 2;  // y2 and z1 are wanted there alone
     std::uint8_t* const list = lists.begin_row(64 * (w_end - (xl >> 6)));
     std::uint8_t* listed = list;
     for (std::int64_t w = xl >> 6; w < w_end; ++w) {
@@ -147,8 +154,10 @@ void pass2_count(fe3d_context<T>& c, std::int64_t cell_row_begin, std::int64_t c
       const std::uint64_t b0 = rw.b[0][w], b1 = rw.b[1][w], b2 = rw.b[2][w], b3 = rw.b[3][w];
       y0 += std::popcount((b0 ^ b1) & samples);
       z0 += std::popcount((b0 ^ b2) & samples);
-      y2 += std::popcount((b2 ^ b3) & samples);
-      z1 += std::popcount((b1 ^ b3) & samples);
+      if (face) {
+        y2 += std::popcount((b2 ^ b3) & samples);
+        z1 += std::popcount((b1 ^ b3) & samples);
+      }
       const cell_word cw(rw, w);
       const std::uint64_t act = cw.active() & positions_below(w, edges);
       if (std::popcount(act) >= kDenseWord) {
