@@ -13,131 +13,147 @@
 #include <utility>
 #include <vector>
 
+#include "fleet/mesh.h"
 #include "fleet/volume.h"
 
 namespace fleet::detail {
 
-/// Chunks of bytes that pass 2's tasks write their lists into; a workspace keeps them from call
-/// to call, so that a scrub (one volume, new values) allocates none after the first call. A task
-/// gives back the rest of its last chunk when it ends, and the next task that takes one starts
-/// there: at most one chunk a thread is partly used.
-class case_chunks {
+/// One call's lists, in one buffer that the workspace keeps. Pass 2's slices of rows append
+/// their lists whole (case_writer), so the bytes a call takes are exactly its lists' bytes,
+/// whatever the order the slices come in: the buffer grows only when a surface has more cut
+/// cells than any before, and a scrub over values seen before allocates nothing. (Chunks handed
+/// to the backend's tasks made the memory depend on how the backend split the rows: a later
+/// call over the same values could take a chunk more, and fault its pages in.)
+class case_lists {
 public:
-  /// Forgets what the chunks hold. From now on take() gives chunks of @p size bytes (held chunks
-  /// of another size are freed), and new chunks may bring the bytes held to at most @p limit (0:
-  /// no limit but the allocator's; reading the machine's available memory at each new chunk
-  /// made a fresh workspace's call 5% slower on a small volume).
-  void reset(std::size_t size, std::uint64_t limit) {
+  /// Forgets the lists. Growth may bring the bytes held to at most @p limit (0: no limit but the
+  /// allocator's); @p estimate: the bytes a first buffer is sized for.
+  void reset(std::uint64_t limit, std::size_t estimate) {
     const std::lock_guard<std::mutex> lock(m_);
-    if (size != size_) {
-      chunks_.clear();
-      size_ = size;
-    }
     used_ = 0;
-    rests_.clear();
     limit_ = limit;
+    estimate_ = estimate;
   }
 
-  /// Frees every chunk (the next reset() and take() allocate again).
+  /// Frees the buffer (the next call allocates it again).
   void release() noexcept {
     const std::lock_guard<std::mutex> lock(m_);
-    chunks_.clear();
-    chunks_.shrink_to_fit();
-    rests_.clear();
-    rests_.shrink_to_fit();
-    size_ = used_ = 0;
+    buf_.release();
+    used_ = 0;
   }
 
-  /// Room of at least @p bytes (at most the chunk size): [first, second). Thread-safe.
-  /// @throw fleet::error when a new chunk would pass the limit; std::bad_alloc.
-  std::pair<std::uint8_t*, std::uint8_t*> take(std::int64_t bytes) {
+  /// Appends the @p n bytes at @p p; returns their offset in data(). Thread-safe.
+  /// @throw fleet::error when the buffer would grow past the limit; std::bad_alloc.
+  std::uint64_t append(const std::uint8_t* p, std::size_t n) {
     const std::lock_guard<std::mutex> lock(m_);
-    while (!rests_.empty()) {
-      const auto rest = rests_.back();
-      rests_.pop_back();
-      if (rest.second - rest.first >= bytes) return rest;
-    }
-    if (used_ == chunks_.size()) {
-      if (limit_ != 0 && (chunks_.size() + 1) * size_ > limit_)
-        throw error("fleet: the scratch memory (the cut cells' cases) would exceed " +
-                    std::string("contour_options::memory_limit (") + std::to_string(limit_) +
-                    " bytes beside the per-row scratch)");
-      chunks_.emplace_back(new std::uint8_t[size_]);  // not zeroed
-    }
-    std::uint8_t* const c = chunks_[used_++].get();
-    return {c, c + size_};
+    if (used_ + n > buf_.capacity()) grow(used_ + n);
+    std::memcpy(buf_.data() + used_, p, n);
+    const std::uint64_t at = used_;
+    used_ += n;
+    return at;
   }
 
-  /// Takes back the unused rest [first, last) of a chunk from take().
-  void give_back(std::uint8_t* first, std::uint8_t* last) {
-    const std::lock_guard<std::mutex> lock(m_);
-    rests_.emplace_back(first, last);
-  }
+  /// The lists; valid once every append() has returned, until the next reset().
+  const std::uint8_t* data() const noexcept { return buf_.data(); }
 
   /// Bytes held.
-  std::size_t bytes() const noexcept { return chunks_.size() * size_; }
+  std::size_t bytes() const noexcept { return buf_.capacity(); }
 
-  /// The chunk size for @p cells cells in rows of @p nx samples: a row's list (4 + at most
-  /// nx + 64 bytes) fits in it several times over, and it is a small part of the lists of a
-  /// dense surface (a thirty-second of a case a cell), so that the rests cost little.
-  static std::size_t size_for(std::int64_t nx, std::int64_t cells) noexcept {
-    const std::size_t row = 4 * (static_cast<std::size_t>(nx) + 68);
-    return std::max(row, std::min<std::size_t>(std::size_t{256} << 10,
-                                               static_cast<std::size_t>(cells / 32)));
+  /// A first buffer's size for @p cell_rows rows of cells of @p cells cells: a count per row and
+  /// a case per 32 cells (dense surfaces cut about one cell in 25 to 30).
+  static std::size_t estimate(std::int64_t cell_rows, std::int64_t cells) noexcept {
+    return static_cast<std::size_t>(4 * cell_rows + cells / 32) + 4096;
   }
 
 private:
+  /// Doubles the capacity (from the estimate) until @p need fits, keeping what is written.
+  void grow(std::size_t need) {
+    std::size_t cap = std::max<std::size_t>(buf_.capacity(), estimate_);
+    while (cap < need) cap *= 2;
+    if (limit_ != 0 && cap > limit_)
+      throw error("fleet: the scratch memory (the cut cells' cases) would exceed " +
+                  std::string("contour_options::memory_limit (") + std::to_string(limit_) +
+                  " bytes beside the per-row scratch)");
+    buffer<std::uint8_t> bigger;
+    bigger.resize(cap);
+    if (used_) std::memcpy(bigger.data(), buf_.data(), used_);
+    buf_ = std::move(bigger);
+  }
+
   std::mutex m_;
-  std::vector<std::unique_ptr<std::uint8_t[]>> chunks_;
-  std::vector<std::pair<std::uint8_t*, std::uint8_t*>> rests_;
-  std::size_t size_ = 0, used_ = 0;
+  buffer<std::uint8_t> buf_;
+  std::size_t used_ = 0, estimate_ = 0;
   std::uint64_t limit_ = 0;
 };
 
-/// One task's writer into case_chunks. A row's list is its count (4 bytes, unaligned), then one
-/// case byte per cut cell.
+/// A writer of lists for a range of rows of cells, slice after slice: the rows write theirs into
+/// the calling thread's staging bytes, and commit() appends what is staged to the call's
+/// case_lists at once, at the range's end or once the staging holds kFlush bytes. A row's list
+/// is its count (4 bytes, unaligned), then one case byte per cut cell. The staging is the
+/// thread's own and kept from call to call: at most one writer per thread may be in use at a
+/// time. (Appending each slice of 64 rows on its own, a thousand appends a call at 256^3, made
+/// pass 2 10 to 15% slower: its threads waited on the lock, some in the kernel.)
 class case_writer {
 public:
-  explicit case_writer(case_chunks& chunks) noexcept : chunks_(chunks) {}
+  /// Staged bytes from which end_slice() commits.
+  static constexpr std::size_t kFlush = std::size_t{64} << 10;
+
+  /// For slices of at most @p rows rows of cells of rows of @p nx samples.
+  case_writer(case_lists& lists, std::int64_t rows, std::int64_t nx) : lists_(lists), t_(staging()) {
+    const std::size_t room =
+        kFlush + static_cast<std::size_t>(rows * (4 + std::max<std::int64_t>(nx - 1, 0)));
+    if (t_.room < room) {
+      t_.bytes.reset(new std::uint8_t[room]);  // not zeroed
+      t_.room = room;
+    }
+    t_.listed.clear();
+    t_.used = 0;
+  }
   case_writer(const case_writer&) = delete;
   case_writer& operator=(const case_writer&) = delete;
-  case_writer(case_writer&& o) noexcept : chunks_(o.chunks_), next_(o.next_), end_(o.end_) {
-    o.next_ = o.end_ = nullptr;
-  }
-  ~case_writer() {
-    if (next_ != end_) {
-      try {
-        chunks_.give_back(next_, end_);
-      } catch (...) {  // the rest is lost to this call, not the lists written
-      }
-    }
+  case_writer(case_writer&& o) noexcept : lists_(o.lists_), t_(o.t_) {}
+
+  /// Where the cases of the next row of cells go (at most nx - 1 of them: the row's cells).
+  std::uint8_t* begin_row() noexcept { return t_.bytes.get() + t_.used + 4; }
+
+  /// Ends the row begun last, row of cells @p r (its first sample row's index), with @p n cases
+  /// written.
+  void end_row(std::int64_t r, std::uint32_t n) {
+    std::memcpy(t_.bytes.get() + t_.used, &n, 4);
+    t_.listed.emplace_back(r, t_.used);
+    t_.used += 4 + n;
   }
 
-  /// Where the cases of a row of at most @p cells cut cells go (cells <= nx + 64, the bound of
-  /// case_chunks::size_for).
-  std::uint8_t* begin_row(std::int64_t cells) {
-    if (end_ - next_ < 4 + cells) {
-      if (next_ != end_) chunks_.give_back(next_, end_);
-      next_ = end_ = nullptr;
-      const auto room = chunks_.take(4 + cells);
-      next_ = room.first;
-      end_ = room.second;
-    }
-    return next_ + 4;
+  /// After each slice: commits (@p offsets as there) once kFlush bytes are staged, so that the
+  /// next slice fits.
+  void end_slice(std::uint64_t* offsets) {
+    if (t_.used >= kFlush) commit(offsets);
   }
 
-  /// Ends the row begun last, with @p n cases written; returns its list.
-  const std::uint8_t* end_row(std::uint32_t n) noexcept {
-    std::uint8_t* const list = next_;
-    std::memcpy(list, &n, 4);
-    next_ += 4 + n;
-    return list;
+  /// Appends the staged lists to the call's and sets offsets[r] (the list's offset in
+  /// case_lists::data()) for each row r ended since the last commit.
+  /// @throw what case_lists::append throws.
+  void commit(std::uint64_t* offsets) {
+    if (t_.used == 0) return;
+    const std::uint64_t base = lists_.append(t_.bytes.get(), t_.used);
+    for (const auto& [r, at] : t_.listed) offsets[r] = base + at;
+    t_.listed.clear();
+    t_.used = 0;
   }
 
 private:
-  case_chunks& chunks_;
-  std::uint8_t* next_ = nullptr;
-  std::uint8_t* end_ = nullptr;
+  struct thread_staging {
+    std::unique_ptr<std::uint8_t[]> bytes;
+    std::size_t room = 0, used = 0;
+    std::vector<std::pair<std::int64_t, std::size_t>> listed;
+  };
+  static thread_staging& staging() {
+    static thread_local thread_staging t;
+    return t;
+  }
+
+  case_lists& lists_;
+  thread_staging& t_;
 };
 
 }  // namespace fleet::detail

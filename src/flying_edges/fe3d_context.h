@@ -96,10 +96,11 @@ struct fe3d_context {
   /// x-crossing), kRowMixed otherwise. Pass 2 finds the rows of cells that the surface misses
   /// from four of these bytes (two 16-bit loads) instead of four 32-byte records.
   std::uint8_t* row_state = nullptr;
-  /// Per row that starts a row of cells with cut cells, from pass 2: the list of their cases
-  /// (cut_cell_cases.h), which pass 4 writes the row's triangles from. Other rows: unset.
-  const std::uint8_t** row_cases = nullptr;
-  case_chunks* case_pool = nullptr;  // where pass 2 writes the lists
+  /// Per row that starts a row of cells with cut cells, from pass 2: the offset in
+  /// case_pool->data() of the list of their cases (cut_cell_cases.h), which pass 4 writes the
+  /// row's triangles from. Other rows: unset.
+  std::uint64_t* row_cases = nullptr;
+  case_lists* case_pool = nullptr;  // where pass 2 writes the lists
 
   // Output.
   mesh_buffers out;

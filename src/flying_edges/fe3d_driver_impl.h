@@ -101,17 +101,17 @@ grid_geometry make_geometry(const volume_view& v) {
 std::uint64_t row_scratch_bytes(std::int64_t rows, std::int64_t row_words) {
   const std::uint64_t r = static_cast<std::uint64_t>(rows);
   return saturating_mul(saturating_mul(r, static_cast<std::uint64_t>(row_words)), 8) +
-         saturating_mul(r, sizeof(row_meta) + 2 * sizeof(std::int64_t) + 1 + sizeof(const std::uint8_t*));
+         saturating_mul(r, sizeof(row_meta) + 2 * sizeof(std::int64_t) + 1 + sizeof(std::uint64_t));
 }
 
 /// Refuses per-row scratch memory (inside bits, row records, two id arrays, row states, case-list
-/// pointers) beyond @p limit, counting only what the workspace does not hold already.
+/// offsets) beyond @p limit, counting only what the workspace does not hold already.
 void check_scratch(const contour_workspace::impl& ws, std::int64_t rows, std::int64_t row_words,
                    std::uint64_t limit) {
   const std::uint64_t need = row_scratch_bytes(rows, row_words);
   const std::uint64_t held = ws.inside_bits.capacity() * 8 + ws.rows.capacity() * sizeof(row_meta) +
                              (ws.point_base.capacity() + ws.tri_base.capacity()) * 8 +
-                             ws.row_state.capacity() + ws.row_cases.capacity() * sizeof(const std::uint8_t*);
+                             ws.row_state.capacity() + ws.row_cases.capacity() * sizeof(std::uint64_t);
   if (need > held) check_memory(need - held, limit, "the scratch memory");
 }
 
@@ -134,14 +134,15 @@ struct fe3d_driver {
   template <class Body>
   void sliced_for(std::int64_t begin, std::int64_t end, std::int64_t grain, Body&& body) {
     sliced_for_with(begin, end, grain, [] { return 0; },
-                    [&](int, std::int64_t b, std::int64_t e) { body(b, e); });
+                    [&](int, std::int64_t b, std::int64_t e) { body(b, e); }, [](int) {});
   }
 
-  /// sliced_for, where each sub-range the backend hands out makes its own state (make_state())
-  /// and passes it to body(state, b, e) for each of its slices.
-  template <class MakeState, class Body>
+  /// sliced_for, where each sub-range the backend hands out makes its own state (make_state()),
+  /// passes it to body(state, b, e) for each of its slices, and then to finish(state) (not
+  /// after a cancellation).
+  template <class MakeState, class Body, class Finish>
   void sliced_for_with(std::int64_t begin, std::int64_t end, std::int64_t grain,
-                       MakeState&& make_state, Body&& body) {
+                       MakeState&& make_state, Body&& body, Finish&& finish) {
     const std::atomic<bool>* cancel = opt->cancel;
     smp::parallel_for(begin, end, grain, [&](std::int64_t b, std::int64_t e) {
       auto state = make_state();
@@ -149,6 +150,7 @@ struct fe3d_driver {
         if (cancel && cancel->load(std::memory_order_relaxed)) throw cancelled();
         body(state, s, std::min(e, s + grain));
       }
+      finish(state);
     });
   }
 
@@ -255,11 +257,14 @@ struct fe3d_driver {
       const std::uint64_t fixed = row_scratch_bytes(rows, c.row_words);
       lists_limit = opt->memory_limit > fixed ? opt->memory_limit - fixed : 1;
     }
-    c.case_pool->reset(case_chunks::size_for(c.nx, cell_rows * (c.nx - 1)), lists_limit);
-    sliced_for_with(0, cell_rows, row_grain(c.nx), [this] { return case_writer(*c.case_pool); },
+    c.case_pool->reset(lists_limit, case_lists::estimate(cell_rows, cell_rows * (c.nx - 1)));
+    const std::int64_t grain = row_grain(c.nx);
+    sliced_for_with(0, cell_rows, grain, [this, grain] { return case_writer(*c.case_pool, grain, c.nx); },
                     [this](case_writer& cases, std::int64_t b, std::int64_t e) {
                       pass2_count(c, b, e, cases);
-                    });
+                      cases.end_slice(c.row_cases);
+                    },
+                    [this](case_writer& cases) { cases.commit(c.row_cases); });
   }
 
   /// Pass 3, its scans: per-row point and triangle counts into first ids (c.tri_base is

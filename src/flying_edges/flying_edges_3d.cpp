@@ -31,7 +31,7 @@ void contour_workspace::release() noexcept {
 std::size_t contour_workspace::bytes() const noexcept {
   return impl_->inside_bits.capacity() * sizeof(std::uint64_t) + impl_->rows.capacity() * sizeof(detail::row_meta) +
          (impl_->point_base.capacity() + impl_->tri_base.capacity()) * sizeof(std::int64_t) +
-         impl_->row_state.capacity() + impl_->row_cases.capacity() * sizeof(const std::uint8_t*) +
+         impl_->row_state.capacity() + impl_->row_cases.capacity() * sizeof(std::uint64_t) +
          impl_->cases.bytes();
 }
 

@@ -118,7 +118,7 @@ inline constexpr int kDenseWord = FLEET_FE_AVX2 ? 6 : 65;
 
 /// Pass 2 on rows of cells [cell_row_begin, cell_row_end): writes each cut row's cell trim, its
 /// y- and z-crossing counts, its triangle count (c.tri_base) and, through @p lists, the list of
-/// its cut cells' cases (c.row_cases).
+/// its cut cells' cases (into @p lists, whose commit() sets c.row_cases).
 template <class T>
 void pass2_count(fe3d_context<T>& c, std::int64_t cell_row_begin, std::int64_t cell_row_end,
                  case_writer& lists) {
@@ -147,7 +147,7 @@ void pass2_count(fe3d_context<T>& c, std::int64_t cell_row_begin, std::int64_t c
     std::int64_t tris = 0, y0 = 0, z0 = 0, y2 = 0, z1 = 0;
     const std::int64_t w_end = (xr >> 6) + 1;  // sample xr is the last one that may differ
     const bool face = k == c.nz - 2 || j == c.ny - 2;  // y2 and z1 are wanted there alone
-    std::uint8_t* const list = lists.begin_row(64 * (w_end - (xl >> 6)));
+    std::uint8_t* const list = lists.begin_row();
     std::uint8_t* listed = list;
     for (std::int64_t w = xl >> 6; w < w_end; ++w) {
       const std::uint64_t samples = positions_below(w, c.nx);
@@ -176,7 +176,7 @@ void pass2_count(fe3d_context<T>& c, std::int64_t cell_row_begin, std::int64_t c
         }
       }
     }
-    c.row_cases[r0] = lists.end_row(static_cast<std::uint32_t>(listed - list));
+    lists.end_row(r0, static_cast<std::uint32_t>(listed - list));
     own.ypts = static_cast<std::int32_t>(y0);
     own.zpts = static_cast<std::int32_t>(z0);
     c.tri_base[r0] = tris;

@@ -426,7 +426,7 @@ void write_row_points(const Writer& writer, std::int64_t id, std::int64_t w_begi
   }
 }
 
-/// Calls @p f(case) for each case of the list @p list (case_writer::end_row), in order. @p f is
+/// Calls @p f(case) for each case of the list at @p list (case_writer::end_row), in order. @p f is
 /// taken by value: a mutable lambda's state (running ids, the next triangle) is then a local of
 /// this loop that the compiler keeps in registers. Captured by reference, it lived in the
 /// caller's frame, where every store of triangle ids might alias it. (Defined here, in each
@@ -444,6 +444,7 @@ void pass4_generate_tile(const fe3d_context<T>& c, std::int64_t j0, std::int64_t
   const std::int64_t edges = c.nx - 1;
   const auto& cases = cube_cases();
   const fe3d_point_writer<T, Grad, Diag> writer(c);
+  const std::uint8_t* const case_data = c.case_pool->data();
   const bool prefetch_samples =
       c.nx * c.ny * c.nz * static_cast<std::int64_t>(sizeof(T)) > kPrefetchVolumeBytes;
   // Within the tile, y fastest (see cell_tiles).
@@ -522,12 +523,12 @@ void pass4_generate_tile(const fe3d_context<T>& c, std::int64_t j0, std::int64_t
           tri += cs.triangles;
           ids.advance(tl);
         };
-        for_each_listed_case(c.row_cases[r0], write_cell);
+        for_each_listed_case(case_data + c.row_cases[r0], write_cell);
         continue;
       }
 #endif
       // Running ids of the twelve edges of each cut cell.
-      for_each_listed_case(c.row_cases[r0], [cells32 = c.out.cells32, cells64 = c.out.cells64,
+      for_each_listed_case(case_data + c.row_cases[r0], [cells32 = c.out.cells32, cells64 = c.out.cells64,
                                             case_table, tri_room_end, tri = tri_begin,
                                             x0 = bx[0], x1 = bx[1], x2 = bx[2], x3 = bx[3],
                                             y0 = by0, y2 = by2, z0 = bz0,

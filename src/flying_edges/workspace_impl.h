@@ -15,8 +15,8 @@ struct contour_workspace::impl {
   buffer<std::int64_t> point_base;
   buffer<std::int64_t> tri_base;
   buffer<std::uint8_t> row_state;
-  buffer<const std::uint8_t*> row_cases;
-  detail::case_chunks cases;
+  buffer<std::uint64_t> row_cases;
+  detail::case_lists cases;
 };
 
 }  // namespace fleet

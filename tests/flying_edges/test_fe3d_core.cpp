@@ -635,9 +635,11 @@ TEST(FlyingEdges3D, ReusedWorkspaceAndMeshGiveTheSameResult) {
   EXPECT_GT(ws.bytes(), 0u);
 }
 
-// Pass 2 lists each row's cut-cell cases in chunks the workspace keeps, several threads taking
-// and giving back chunks: a scrub back and forth over a dense surface must give what fresh
-// workspaces give, and hold no more scratch the second time over the same values.
+// Pass 2 lists each row's cut-cell cases in a buffer the workspace keeps, several threads
+// appending their slices' lists in whatever order the backend runs them: a scrub back and forth
+// over a dense surface must give what fresh workspaces give, and hold no more scratch the second
+// time over the same values (exactly: the lists' bytes must not depend on the backend's split
+// of the rows; with chunks handed to tasks this failed about once in ten runs).
 TEST(FlyingEdges3D, AScrubOverADenseSurfaceReusesTheWorkspaceCaseLists) {
   const std::array<std::int64_t, 3> d{96, 80, 72};
   auto s = sample<float>(d, [](auto i, auto j, auto k) {
