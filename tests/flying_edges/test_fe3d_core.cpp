@@ -745,6 +745,31 @@ TEST(FlyingEdges3D, OutputBeyondTheMemoryLimitIsRefusedBeforeAllocating) {
   EXPECT_FALSE(refused.asked);
 }
 
+// Long rows, few of them, cut at almost every cell: the per-row scratch is a few KiB and the cut
+// cells' case lists (a byte a cut cell, about 16 KiB here) pass a 12 KiB limit while pass 2 runs,
+// before the output is counted or asked for. The call must refuse them with the limit's error,
+// on every backend, and leave the sink untouched.
+TEST(FlyingEdges3D, CaseListsBeyondTheMemoryLimitAreRefusedBeforeTheOutput) {
+  const std::array<std::int64_t, 3> d{4096, 3, 3};
+  auto s = sample<float>(d, [](auto i, auto j, auto k) { return std::sin(1.3 * i + 0.7 * j + 0.5 * k); });
+  contour_options o = values({0.1});
+  const triangle_mesh all = contour(view_of(s, d), o);
+  ASSERT_GT(all.cell_count(), 16000) << "cut at almost every cell";
+  o.memory_limit = 12 << 10;
+  for (auto b : fleet::smp::available_backends()) {
+    fleet::smp::scoped_backend scope(b, 2);
+    recording_sink refused;
+    try {
+      fleet::flying_edges_3d(view_of(s, d), o, refused);
+      ADD_FAILURE() << "no error on " << fleet::smp::backend_name(b);
+    } catch (const fleet::error& e) {
+      EXPECT_NE(std::string(e.what()).find("cut cells' cases"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("memory_limit"), std::string::npos) << e.what();
+    }
+    EXPECT_FALSE(refused.asked) << fleet::smp::backend_name(b);
+  }
+}
+
 TEST(FlyingEdges3D, ScratchBeyondWhatTheMachineHasIsAClearError) {
   // 2^50 samples: 128 TiB of inside bits. The view is never read: the check comes first.
   float one = 0.0f;
