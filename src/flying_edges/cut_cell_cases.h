@@ -66,11 +66,13 @@ public:
   }
 
 private:
-  /// Doubles the capacity (from the estimate) until @p need fits, keeping what is written.
+  /// Doubles the capacity (from the estimate) until @p need fits, keeping what is written; never
+  /// past the limit, so that lists that fit within it are not refused for the doubling's sake.
   void grow(std::size_t need) {
     std::size_t cap = std::max<std::size_t>(buf_.capacity(), estimate_);
     while (cap < need) cap *= 2;
-    if (limit_ != 0 && cap > limit_)
+    if (limit_ != 0 && cap > limit_) cap = static_cast<std::size_t>(limit_);
+    if (cap < need)
       throw error("fleet: the scratch memory (the cut cells' cases) would exceed " +
                   std::string("contour_options::memory_limit (") + std::to_string(limit_) +
                   " bytes beside the per-row scratch)");

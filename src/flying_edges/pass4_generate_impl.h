@@ -528,11 +528,11 @@ void pass4_generate_tile(const fe3d_context<T>& c, std::int64_t j0, std::int64_t
       }
 #endif
       // Running ids of the twelve edges of each cut cell.
-      for_each_listed_case(case_data + c.row_cases[r0], [cells32 = c.out.cells32, cells64 = c.out.cells64,
-                                            case_table, tri_room_end, tri = tri_begin,
-                                            x0 = bx[0], x1 = bx[1], x2 = bx[2], x3 = bx[3],
-                                            y0 = by0, y2 = by2, z0 = bz0,
-                                            z1 = bz1](unsigned cc) mutable {
+      for_each_listed_case(case_data + c.row_cases[r0],
+                           [cells32 = c.out.cells32, cells64 = c.out.cells64, case_table,
+                            tri_room_end, tri = tri_begin, x0 = bx[0], x1 = bx[1], x2 = bx[2],
+                            x3 = bx[3], y0 = by0, y2 = by2, z0 = bz0,
+                            z1 = bz1](unsigned cc) mutable {
         const cube_case& cs = case_table[cc];
         const unsigned mask = cs.edge_mask;
         const std::int64_t ids[12] = {x0, x1, x2, x3,
