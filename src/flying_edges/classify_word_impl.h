@@ -4,6 +4,7 @@
 #pragma once
 
 #include <emmintrin.h>
+#include <immintrin.h>
 
 #include <algorithm>
 #include <cstdint>
@@ -13,12 +14,73 @@
 
 namespace fleet::detail::FLEET_FE_ISA {
 
+#if FLEET_FE_AVX512
+/// The lanes of the @p lanes mask (one bit per integer of T) loaded from @p p, zero elsewhere,
+/// and those among them that are >= @p t, one bit per lane.
+template <class T>
+std::uint64_t integer_at_least(const T* p, std::uint64_t lanes, T t) noexcept {
+  constexpr bool sign = std::is_signed_v<T>;
+  if constexpr (sizeof(T) == 1) {
+    const __m512i x = _mm512_maskz_loadu_epi8(lanes, p), v = _mm512_set1_epi8(static_cast<char>(t));
+    return sign ? _mm512_mask_cmp_epi8_mask(lanes, x, v, _MM_CMPINT_NLT)
+                : _mm512_mask_cmp_epu8_mask(lanes, x, v, _MM_CMPINT_NLT);
+  } else if constexpr (sizeof(T) == 2) {
+    const auto k = static_cast<__mmask32>(lanes);
+    const __m512i x = _mm512_maskz_loadu_epi16(k, p), v = _mm512_set1_epi16(static_cast<short>(t));
+    return sign ? _mm512_mask_cmp_epi16_mask(k, x, v, _MM_CMPINT_NLT)
+                : _mm512_mask_cmp_epu16_mask(k, x, v, _MM_CMPINT_NLT);
+  } else if constexpr (sizeof(T) == 4) {
+    const auto k = static_cast<__mmask16>(lanes);
+    const __m512i x = _mm512_maskz_loadu_epi32(k, p), v = _mm512_set1_epi32(static_cast<int>(t));
+    return sign ? _mm512_mask_cmp_epi32_mask(k, x, v, _MM_CMPINT_NLT)
+                : _mm512_mask_cmp_epu32_mask(k, x, v, _MM_CMPINT_NLT);
+  } else {
+    const auto k = static_cast<__mmask8>(lanes);
+    const __m512i x = _mm512_maskz_loadu_epi64(k, p), v = _mm512_set1_epi64(static_cast<long long>(t));
+    return sign ? _mm512_mask_cmp_epi64_mask(k, x, v, _MM_CMPINT_NLT)
+                : _mm512_mask_cmp_epu64_mask(k, x, v, _MM_CMPINT_NLT);
+  }
+}
+#endif
+
 /// Inside flags of n <= 64 contiguous samples as a word. The comparison loop is branch-free so
 /// that the compiler vectorizes it (with AVX2 in the AVX2 copy of the driver). The flags are
 /// gathered into bits with SSE2's movemask.
+#if FLEET_FE_AVX512
+/// inside_word in mask registers: one compare per vector of samples (a masked load past the
+/// end of a short segment, which never faults), its lanes' bits put together in the word.
+template <class T>
+std::uint64_t inside_word_avx512(const T* s, std::int64_t n, T threshold) {
+  constexpr int kLanes = 64 / sizeof(T);
+  std::uint64_t w = 0;
+  for (int v = 0; v < 64 / kLanes; ++v) {
+    const std::int64_t left = n - v * kLanes;
+    if (left <= 0) break;
+    const std::uint64_t lanes = left >= kLanes ? ~std::uint64_t{0} : (std::uint64_t{1} << left) - 1;
+    const T* p = s + v * kLanes;
+    std::uint64_t m;
+    if constexpr (std::is_same_v<T, float>) {
+      m = _mm512_mask_cmp_ps_mask(static_cast<__mmask16>(lanes), _mm512_maskz_loadu_ps(static_cast<__mmask16>(lanes), p),
+                                  _mm512_set1_ps(threshold), _CMP_GE_OQ);  // NaN is never inside
+    } else if constexpr (std::is_same_v<T, double>) {
+      m = _mm512_mask_cmp_pd_mask(static_cast<__mmask8>(lanes), _mm512_maskz_loadu_pd(static_cast<__mmask8>(lanes), p),
+                                  _mm512_set1_pd(threshold), _CMP_GE_OQ);
+    } else {
+      static_assert(std::is_integral_v<T>);
+      m = integer_at_least(p, lanes, threshold);
+    }
+    w |= m << (v * kLanes);
+  }
+  return w;
+}
+#endif
+
 template <class T>
 FLEET_FE_CLONES std::uint64_t inside_word(
     const T* __restrict s, std::int64_t n, T threshold) {
+#if FLEET_FE_AVX512
+  return inside_word_avx512(s, n, threshold);
+#else
   alignas(16) std::uint8_t f[64];
   if (n == 64) {
     for (int k = 0; k < 64; ++k) f[k] = s[k] >= threshold ? 0x80 : 0;
@@ -32,6 +94,7 @@ FLEET_FE_CLONES std::uint64_t inside_word(
          << (16 * q);
   }
   return w;
+#endif
 }
 
 /// {min, max} of n <= 64 contiguous samples, exactly as row_minmax defines them: a NaN makes the

@@ -103,7 +103,7 @@ public:
   /// For slices of at most @p rows rows of cells of rows of @p nx samples.
   case_writer(case_lists& lists, std::int64_t rows, std::int64_t nx) : lists_(lists), t_(staging()) {
     const std::size_t room =
-        kFlush + static_cast<std::size_t>(rows * (4 + std::max<std::int64_t>(nx - 1, 0)));
+        kFlush + 64 + static_cast<std::size_t>(rows * (4 + std::max<std::int64_t>(nx - 1, 0)));
     if (t_.room < room) {
       t_.bytes.reset(new std::uint8_t[room]);  // not zeroed
       t_.room = room;
@@ -115,7 +115,8 @@ public:
   case_writer& operator=(const case_writer&) = delete;
   case_writer(case_writer&& o) noexcept : lists_(o.lists_), t_(o.t_) {}
 
-  /// Where the cases of the next row of cells go (at most nx - 1 of them: the row's cells).
+  /// Where the cases of the next row of cells go (at most nx - 1 of them: the row's cells),
+  /// with 64 bytes of room beyond them (pass 2's AVX-512 copy stores a word's cases whole).
   std::uint8_t* begin_row() noexcept { return t_.bytes.get() + t_.used + 4; }
 
   /// Ends the row begun last, row of cells @p r (its first sample row's index), with @p n cases

@@ -5,6 +5,7 @@
 #define FLEET_FE_TARGET _Pragma("GCC target(\"avx2,bmi,bmi2,lzcnt,popcnt\")")
 #define FLEET_FE_CLONES
 #define FLEET_FE_AVX2 1
+#define FLEET_FE_AVX512 0
 #include "flying_edges/fe3d_driver_impl.h"
 #include "flying_edges/fe2d_driver_impl.h"
 #include "flying_edges/fe_pass_bench_impl.h"  // the passes alone, for the per-pass benchmarks

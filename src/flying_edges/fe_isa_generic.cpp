@@ -8,6 +8,7 @@
 #define FLEET_FE_CLONES __attribute__((target_clones("avx2", "default")))
 #endif
 #define FLEET_FE_AVX2 0
+#define FLEET_FE_AVX512 0
 #include "flying_edges/fe3d_driver_impl.h"
 #include "flying_edges/fe2d_driver_impl.h"
 #include "flying_edges/fe_pass_bench_impl.h"  // the passes alone, for the per-pass benchmarks

@@ -89,5 +89,11 @@ std::unique_ptr<fe_passes> make_fe3d_passes(const volume_view& volume,
 std::unique_ptr<fe_passes> make_fe2d_passes(const volume_view& image, int normal_axis,
                                             const contour_2d_options& options, mesh_sink& sink);
 }  // namespace avx2
+namespace avx512 {
+std::unique_ptr<fe_passes> make_fe3d_passes(const volume_view& volume,
+                                            const contour_options& options, mesh_sink& sink);
+std::unique_ptr<fe_passes> make_fe2d_passes(const volume_view& image, int normal_axis,
+                                            const contour_2d_options& options, mesh_sink& sink);
+}  // namespace avx512
 
 }  // namespace fleet::detail

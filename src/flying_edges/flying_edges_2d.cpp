@@ -51,8 +51,11 @@ contour_stats flying_edges_2d(const volume_view& image, const contour_2d_options
   contour_workspace temporary;
   contour_workspace::impl& ws = workspace ? workspace->get() : temporary.get();
 #if FLEET_HAVE_AVX2_PATH
-  if (detail::selected_isa() == detail::isa::avx2)
-    return detail::avx2::run_2d(image, normal, options, sink, ws);
+  switch (detail::selected_isa()) {
+    case detail::isa::avx512: return detail::avx512::run_2d(image, normal, options, sink, ws);
+    case detail::isa::avx2: return detail::avx2::run_2d(image, normal, options, sink, ws);
+    default: break;
+  }
 #endif
   return detail::generic::run_2d(image, normal, options, sink, ws);
 }
@@ -65,7 +68,11 @@ std::unique_ptr<detail::fe_passes> detail::make_fe2d_passes(const volume_view& i
   if (options.values.size() != 1)
     throw error("fleet: the passes run alone take exactly one contour value");
 #if FLEET_HAVE_AVX2_PATH
-  if (selected_isa() == isa::avx2) return avx2::make_fe2d_passes(image, normal, options, sink);
+  switch (selected_isa()) {
+    case isa::avx512: return avx512::make_fe2d_passes(image, normal, options, sink);
+    case isa::avx2: return avx2::make_fe2d_passes(image, normal, options, sink);
+    default: break;
+  }
 #endif
   return generic::make_fe2d_passes(image, normal, options, sink);
 }

@@ -65,6 +65,7 @@ isa& isa_override() {
   static isa value = [] {
     const char* env = std::getenv("FLEET_ISA");
     if (env && std::strcmp(env, "generic") == 0) return isa::generic;
+    if (env && std::strcmp(env, "avx2") == 0) return isa::avx2;
     return isa::best;
   }();
   return value;
@@ -72,9 +73,17 @@ isa& isa_override() {
 
 isa selected_isa() noexcept {
 #if FLEET_HAVE_AVX2_PATH
-  if (isa_override() != isa::generic) {
+  const isa cap = isa_override();
+  if (cap != isa::generic) {
     static const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("bmi") &&
                              __builtin_cpu_supports("bmi2") && __builtin_cpu_supports("popcnt");
+    // libgcc reports AVX-512 features only where the OS saves the vector state too.
+    static const bool avx512 = avx2 && __builtin_cpu_supports("avx512f") &&
+                               __builtin_cpu_supports("avx512bw") &&
+                               __builtin_cpu_supports("avx512vl") &&
+                               __builtin_cpu_supports("avx512vbmi") &&
+                               __builtin_cpu_supports("avx512vbmi2");
+    if (avx512 && cap != isa::avx2) return isa::avx512;
     if (avx2) return isa::avx2;
   }
 #endif
@@ -90,14 +99,22 @@ std::unique_ptr<fe_passes> make_fe3d_passes(const volume_view& volume,
   if (options.values.size() != 1)
     throw error("fleet: the passes run alone take exactly one contour value");
 #if FLEET_HAVE_AVX2_PATH
-  if (selected_isa() == isa::avx2) return avx2::make_fe3d_passes(volume, options, sink);
+  switch (selected_isa()) {
+    case isa::avx512: return avx512::make_fe3d_passes(volume, options, sink);
+    case isa::avx2: return avx2::make_fe3d_passes(volume, options, sink);
+    default: break;
+  }
 #endif
   return generic::make_fe3d_passes(volume, options, sink);
 }
 
 void compute_row_ranges(const volume_view& volume, void* out) {
 #if FLEET_HAVE_AVX2_PATH
-  if (selected_isa() == isa::avx2) return avx2::compute_ranges(volume, out);
+  switch (selected_isa()) {
+    case isa::avx512: return avx512::compute_ranges(volume, out);
+    case isa::avx2: return avx2::compute_ranges(volume, out);
+    default: break;
+  }
 #endif
   generic::compute_ranges(volume, out);
 }
@@ -110,8 +127,11 @@ contour_stats flying_edges_3d(const volume_view& volume, const contour_options& 
   contour_workspace temporary;
   contour_workspace::impl& ws = workspace ? workspace->get() : temporary.get();
 #if FLEET_HAVE_AVX2_PATH
-  if (detail::selected_isa() == detail::isa::avx2)
-    return detail::avx2::run_3d(volume, options, sink, ws);
+  switch (detail::selected_isa()) {
+    case detail::isa::avx512: return detail::avx512::run_3d(volume, options, sink, ws);
+    case detail::isa::avx2: return detail::avx2::run_3d(volume, options, sink, ws);
+    default: break;
+  }
 #endif
   return detail::generic::run_3d(volume, options, sink, ws);
 }

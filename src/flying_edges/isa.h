@@ -8,12 +8,14 @@
 
 namespace fleet::detail {
 
-enum class isa { generic, avx2, best };
+enum class isa { generic, avx2, avx512, best };
 
-/// The copy flying_edges_3d() and flying_edges_2d() run: the best the CPU supports, unless set_isa() or
-/// $FLEET_ISA=generic asked for the baseline one.
+/// The copy flying_edges_3d() and flying_edges_2d() run: the best the CPU supports, at most the
+/// one set_isa() or $FLEET_ISA (generic, avx2) asked for.
 isa selected_isa() noexcept;
-/// isa::generic forces the baseline copy; isa::best (or avx2) lets the CPU decide.
+/// The best copy flying_edges_3d() and flying_edges_2d() may run: isa::generic forces the
+/// baseline copy, isa::avx2 the AVX2 copy where the CPU has it (not the AVX-512 one), isa::best
+/// (or avx512) lets the CPU decide. Not thread-safe against running contours (tests only).
 void set_isa(isa i) noexcept;
 
 /// compute_ranges in the copy selected_isa() picks.
@@ -29,6 +31,15 @@ contour_stats run_2d(const volume_view& image, int normal_axis, const contour_2d
                      mesh_sink& sink, contour_workspace::impl& ws);
 }
 namespace avx2 {
+/// row_minmax's ranges of @p volume (validated) into @p out, laid out as row_minmax::data().
+void compute_ranges(const volume_view& volume, void* out);
+contour_stats run_3d(const volume_view& volume, const contour_options& options, mesh_sink& sink,
+                     contour_workspace::impl& ws);
+/// @p image relabelled so that @p normal_axis is its collapsed one (checked by the caller).
+contour_stats run_2d(const volume_view& image, int normal_axis, const contour_2d_options& options,
+                     mesh_sink& sink, contour_workspace::impl& ws);
+}
+namespace avx512 {
 /// row_minmax's ranges of @p volume (validated) into @p out, laid out as row_minmax::data().
 void compute_ranges(const volume_view& volume, void* out);
 contour_stats run_3d(const volume_view& volume, const contour_options& options, mesh_sink& sink,

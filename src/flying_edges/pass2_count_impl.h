@@ -6,6 +6,7 @@
 #include <immintrin.h>
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cstring>
 
@@ -116,6 +117,65 @@ struct word_cases {
 /// Below this many cut cells in a word, cases are taken one by one; from it, all at once.
 inline constexpr int kDenseWord = FLEET_FE_AVX2 ? 6 : 65;
 
+#if FLEET_FE_AVX512
+/// A word's cut cells in 64 byte lanes, one lane per cell, without a loop over them: each
+/// corner plane adds its bit to the lanes of the cells it is set in, the cut cells' cases are
+/// compressed into the row's list in cell order, and their triangle counts are looked up in a
+/// 256-entry table (two 128-entry halves, four registers) and summed. (The loop per cut cell
+/// ended at an unpredictable count once a word; measured at 256^3 and one thread, pass 2 took
+/// gyroid 6.0 -> 2.9 ms, wavelet 3.2 -> 2.3, tangle 1.5 -> 1.2, sphere 0.38 -> 0.34.)
+class cut_cell_lanes {
+public:
+  cut_cell_lanes() noexcept {
+    const std::uint8_t* t = triangle_counts().data();
+    for (int n = 0; n < 4; ++n) table_[n] = _mm512_load_si512(t + 64 * n);
+  }
+
+  /// Appends the cases of the cells in @p act (cut cells of @p cw) at @p listed, which must have
+  /// 64 bytes of room (whatever @p act holds), and returns the end of what it appended.
+  [[gnu::always_inline]] std::uint8_t* list(const cell_word& cw, std::uint64_t act,
+                                            std::uint8_t* listed) noexcept {
+    __m512i cs = _mm512_setzero_si512();
+    for (int q = 0; q < 4; ++q) {
+      // Corner bits are disjoint, so the masked adds are ors.
+      cs = _mm512_mask_add_epi8(cs, cw.here[q], cs, _mm512_set1_epi8(static_cast<char>(1 << (2 * q))));
+      cs = _mm512_mask_add_epi8(cs, cw.right[q], cs, _mm512_set1_epi8(static_cast<char>(2 << (2 * q))));
+    }
+    _mm512_storeu_si512(listed, _mm512_maskz_compress_epi8(act, cs));
+    const __m512i low = _mm512_permutex2var_epi8(table_[0], cs, table_[1]);
+    const __m512i high = _mm512_permutex2var_epi8(table_[2], cs, table_[3]);
+    const __m512i tris = _mm512_maskz_mov_epi8(act, _mm512_mask_blend_epi8(_mm512_movepi8_mask(cs), low, high));
+    sum_ = _mm512_add_epi64(sum_, _mm512_sad_epu8(tris, _mm512_setzero_si512()));
+    return listed + std::popcount(act);
+  }
+
+  /// The triangles of the cells listed since the last call, and starts counting anew.
+  std::int64_t take_triangles() noexcept {
+    // Through memory: GCC 12's own headers warn (maybe-uninitialized) on the 512-bit extracts
+    // that _mm512_reduce_add_epi64 and the register reductions use.
+    alignas(64) std::int64_t lanes[8];
+    _mm512_store_si512(lanes, sum_);
+    std::int64_t n = 0;
+    for (const std::int64_t v : lanes) n += v;
+    sum_ = _mm512_setzero_si512();
+    return n;
+  }
+
+private:
+  static const std::array<std::uint8_t, 256>& triangle_counts() noexcept {
+    alignas(64) static const std::array<std::uint8_t, 256> t = [] {
+      std::array<std::uint8_t, 256> counts{};
+      for (int n = 0; n < 256; ++n) counts[n] = cube_cases()[n].triangles;
+      return counts;
+    }();
+    return t;
+  }
+
+  __m512i table_[4];
+  __m512i sum_ = _mm512_setzero_si512();
+};
+#endif
+
 /// Pass 2 on rows of cells [cell_row_begin, cell_row_end): writes each cut row's cell trim, its
 /// y- and z-crossing counts, its triangle count (c.tri_base) and, through @p lists, the list of
 /// its cut cells' cases (into @p lists, whose commit() sets c.row_cases).
@@ -123,9 +183,14 @@ template <class T>
 void pass2_count(fe3d_context<T>& c, std::int64_t cell_row_begin, std::int64_t cell_row_end,
                  case_writer& lists) {
   const std::int64_t edges = c.nx - 1;
+#if !FLEET_FE_AVX512
   const auto& cases = cube_cases();
+#endif
   const std::int64_t cell_rows_y = c.ny - 1;
   std::int64_t j = cell_row_begin % cell_rows_y, k = cell_row_begin / cell_rows_y;
+#if FLEET_FE_AVX512
+  cut_cell_lanes lanes;
+#endif
   for (std::int64_t cr = cell_row_begin; cr < cell_row_end; ++cr, next_row(j, k, cell_rows_y)) {
     const std::int64_t r0 = c.row_index(j, k), r1 = c.row_index(j + 1, k),
                        r2 = c.row_index(j, k + 1), r3 = c.row_index(j + 1, k + 1);
@@ -160,6 +225,9 @@ void pass2_count(fe3d_context<T>& c, std::int64_t cell_row_begin, std::int64_t c
       }
       const cell_word cw(rw, w);
       const std::uint64_t act = cw.active() & positions_below(w, edges);
+#if FLEET_FE_AVX512
+      listed = lanes.list(cw, act, listed);
+#else
       if (std::popcount(act) >= kDenseWord) {
         word_cases wc;
         all_cases(cw, wc);
@@ -175,7 +243,11 @@ void pass2_count(fe3d_context<T>& c, std::int64_t cell_row_begin, std::int64_t c
           *listed++ = static_cast<std::uint8_t>(cc);
         }
       }
+#endif
     }
+#if FLEET_FE_AVX512
+    tris += lanes.take_triangles();
+#endif
     lists.end_row(r0, static_cast<std::uint32_t>(listed - list));
     own.ypts = static_cast<std::int32_t>(y0);
     own.zpts = static_cast<std::int32_t>(z0);

@@ -375,17 +375,22 @@ TEST(FlyingEdges2D, OutputIsBitwiseIdenticalOnEveryBackendThreadCountAndIsa) {
   auto same = [](const auto& x, const auto& y) {
     return x.size() == y.size() && std::memcmp(x.data(), y.data(), x.size() * sizeof(x[0])) == 0;
   };
-  for (auto b : fleet::smp::available_backends())
-    for (int threads : {1, 2, 3, 4}) {
-      fleet::smp::scoped_backend scope(b, threads);
-      triangle_mesh m;
-      fleet::flying_edges_2d(v, o, m);
-      const std::string where =
-          std::string(fleet::smp::backend_name(b)) + " x" + std::to_string(threads);
-      EXPECT_TRUE(same(m.points, ref.points)) << where;
-      EXPECT_TRUE(same(m.scalars, ref.scalars)) << where;
-      EXPECT_TRUE(same(m.cells, ref.cells)) << where;
-    }
+  // The AVX2 copy, and the best one the CPU has (AVX-512 where it can).
+  for (auto copy : {fleet::detail::isa::avx2, fleet::detail::isa::best})
+    for (auto b : fleet::smp::available_backends())
+      for (int threads : {1, 2, 3, 4}) {
+        fleet::smp::scoped_backend scope(b, threads);
+        triangle_mesh m;
+        fleet::detail::set_isa(copy);
+        fleet::flying_edges_2d(v, o, m);
+        fleet::detail::set_isa(fleet::detail::isa::best);
+        const std::string where = std::string(fleet::smp::backend_name(b)) + " x" +
+                                  std::to_string(threads) +
+                                  (copy == fleet::detail::isa::avx2 ? ", avx2" : ", best");
+        EXPECT_TRUE(same(m.points, ref.points)) << where;
+        EXPECT_TRUE(same(m.scalars, ref.scalars)) << where;
+        EXPECT_TRUE(same(m.cells, ref.cells)) << where;
+      }
 }
 
 TEST(FlyingEdges2D, ProgressRisesToOneAndCanCancel) {

@@ -3,12 +3,14 @@
 // with VTK's filters live in tests/vtk.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
 #include <map>
 #include <numbers>
 #include <set>
+#include <string>
 #include <vector>
 
 #include "fleet/flying_edges.h"
@@ -524,7 +526,48 @@ TEST(FlyingEdges3D, OutputIsBitwiseIdenticalOnEveryBackendAndThreadCount) {
     }
 }
 
-TEST(FlyingEdges3D, BaselineAndAvx2CopiesGiveBitwiseIdenticalOutput) {
+// The copies that flying_edges_3d() may run on this CPU, beside the baseline: the AVX2 copy
+// (set_isa(avx2)) and the best one (AVX-512 where the CPU has it). Each must give the baseline's
+// output bit for bit.
+std::vector<fleet::detail::isa> vector_copies() {
+  std::vector<fleet::detail::isa> copies;
+  for (auto i : {fleet::detail::isa::avx2, fleet::detail::isa::best}) {
+    fleet::detail::set_isa(i);
+    const auto chosen = fleet::detail::selected_isa();
+    if (chosen != fleet::detail::isa::generic &&
+        std::find(copies.begin(), copies.end(), chosen) == copies.end())
+      copies.push_back(i);
+  }
+  fleet::detail::set_isa(fleet::detail::isa::best);
+  return copies;
+}
+
+std::string copy_name(fleet::detail::isa i) {
+  fleet::detail::set_isa(i);
+  const auto chosen = fleet::detail::selected_isa();
+  fleet::detail::set_isa(fleet::detail::isa::best);
+  return chosen == fleet::detail::isa::avx512 ? "avx512" : chosen == fleet::detail::isa::avx2 ? "avx2" : "generic";
+}
+
+TEST(FlyingEdges3D, TheCpuChoosesAmongTheCopiesAndSetIsaCapsIt) {
+  const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("bmi2");
+  const bool avx512 = avx2 && __builtin_cpu_supports("avx512f") &&
+                      __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vl") &&
+                      __builtin_cpu_supports("avx512vbmi") && __builtin_cpu_supports("avx512vbmi2");
+  fleet::detail::set_isa(fleet::detail::isa::generic);
+  EXPECT_EQ(fleet::detail::selected_isa(), fleet::detail::isa::generic);
+  fleet::detail::set_isa(fleet::detail::isa::best);
+  if (avx2 && fleet::detail::selected_isa() == fleet::detail::isa::generic)
+    GTEST_SKIP() << "this build has the baseline copy alone (not GCC)";
+  fleet::detail::set_isa(fleet::detail::isa::avx2);
+  EXPECT_EQ(fleet::detail::selected_isa(), avx2 ? fleet::detail::isa::avx2 : fleet::detail::isa::generic);
+  fleet::detail::set_isa(fleet::detail::isa::best);
+  EXPECT_EQ(fleet::detail::selected_isa(), avx512 ? fleet::detail::isa::avx512
+                                           : avx2 ? fleet::detail::isa::avx2
+                                                  : fleet::detail::isa::generic);
+}
+
+TEST(FlyingEdges3D, BaselineAndVectorCopiesGiveBitwiseIdenticalOutput) {
   const std::array<std::int64_t, 3> d{70, 33, 41};
   auto s = sample<double>(d, [](auto i, auto j, auto k) {
     return std::sin(0.29 * i) * std::cos(0.31 * j) + std::sin(0.27 * k + 0.1 * i);
@@ -534,9 +577,7 @@ TEST(FlyingEdges3D, BaselineAndAvx2CopiesGiveBitwiseIdenticalOutput) {
   volume_view v = view_of(s, d);
   v.direction = {0.6, -0.8, 0, 0.8, 0.6, 0, 0, 0, 1};
   v.spacing = {0.7, 1.1, 1.3};
-  triangle_mesh best, base;
-  fleet::detail::set_isa(fleet::detail::isa::best);
-  fleet::flying_edges_3d(v, o, best);
+  triangle_mesh base;
   fleet::detail::set_isa(fleet::detail::isa::generic);
   ASSERT_EQ(fleet::detail::selected_isa(), fleet::detail::isa::generic);
   fleet::flying_edges_3d(v, o, base);
@@ -545,16 +586,23 @@ TEST(FlyingEdges3D, BaselineAndAvx2CopiesGiveBitwiseIdenticalOutput) {
   auto same = [](const auto& x, const auto& y) {
     return x.size() == y.size() && std::memcmp(x.data(), y.data(), x.size() * sizeof(x[0])) == 0;
   };
-  EXPECT_TRUE(same(best.points, base.points));
-  EXPECT_TRUE(same(best.normals, base.normals));
-  EXPECT_TRUE(same(best.gradients, base.gradients));
-  EXPECT_TRUE(same(best.cells, base.cells));
+  for (auto copy : vector_copies()) {
+    triangle_mesh m;
+    fleet::detail::set_isa(copy);
+    fleet::flying_edges_3d(v, o, m);
+    fleet::detail::set_isa(fleet::detail::isa::best);
+    const std::string where = copy_name(copy);
+    EXPECT_TRUE(same(m.points, base.points)) << where;
+    EXPECT_TRUE(same(m.normals, base.normals)) << where;
+    EXPECT_TRUE(same(m.gradients, base.gradients)) << where;
+    EXPECT_TRUE(same(m.cells, base.cells)) << where;
+  }
 }
 
-// The AVX2 and baseline copies must also agree bit for bit on axis-aligned volumes (the test above
-// is rotated) of the types whose gradients are taken in float, with normals alone, gradients
-// alone and both, two contour values, an x size that is not a multiple of 8 or 64, spacing, an
-// origin and an extent that does not start at 0.
+// The vector and baseline copies must also agree bit for bit on axis-aligned volumes (the test
+// above is rotated) of every type, with normals alone, gradients alone and both, two contour
+// values, an x size that is not a multiple of 8 or 64, spacing, an origin and an extent that
+// does not start at 0.
 template <class T>
 void expect_axis_aligned_copies_match(double scale, double shift) {
   const std::array<std::int64_t, 3> d{77, 29, 23};
@@ -569,9 +617,7 @@ void expect_axis_aligned_copies_match(double scale, double shift) {
     contour_options o = values({shift + 0.1 * scale, shift + 0.5 * scale});
     o.compute_normals = arrays & 1;
     o.compute_gradients = arrays & 2;
-    triangle_mesh best, base;
-    fleet::detail::set_isa(fleet::detail::isa::best);
-    fleet::flying_edges_3d(v, o, best);
+    triangle_mesh base;
     fleet::detail::set_isa(fleet::detail::isa::generic);
     fleet::flying_edges_3d(v, o, base);
     fleet::detail::set_isa(fleet::detail::isa::best);
@@ -580,19 +626,31 @@ void expect_axis_aligned_copies_match(double scale, double shift) {
       return x.size() == y.size() &&
              (x.size() == 0 || std::memcmp(x.data(), y.data(), x.size() * sizeof(x[0])) == 0);
     };
-    EXPECT_TRUE(same(best.points, base.points)) << arrays;
-    EXPECT_TRUE(same(best.normals, base.normals)) << arrays;
-    EXPECT_TRUE(same(best.gradients, base.gradients)) << arrays;
-    EXPECT_TRUE(same(best.cells, base.cells)) << arrays;
+    for (auto copy : vector_copies()) {
+      triangle_mesh m;
+      fleet::detail::set_isa(copy);
+      fleet::flying_edges_3d(v, o, m);
+      fleet::detail::set_isa(fleet::detail::isa::best);
+      const std::string where = copy_name(copy) + ", arrays " + std::to_string(arrays);
+      EXPECT_TRUE(same(m.points, base.points)) << where;
+      EXPECT_TRUE(same(m.normals, base.normals)) << where;
+      EXPECT_TRUE(same(m.gradients, base.gradients)) << where;
+      EXPECT_TRUE(same(m.cells, base.cells)) << where;
+    }
   }
 }
 
-TEST(FlyingEdges3D, BaselineAndAvx2CopiesAgreeOnAxisAlignedVolumesOfFloatGradientTypes) {
+TEST(FlyingEdges3D, BaselineAndVectorCopiesAgreeOnAxisAlignedVolumesOfEveryType) {
   expect_axis_aligned_copies_match<float>(1.0, 0.0);
   expect_axis_aligned_copies_match<std::int16_t>(9000.0, -100.0);
   expect_axis_aligned_copies_match<std::uint16_t>(30000.0, 32768.0);
   expect_axis_aligned_copies_match<std::int8_t>(60.0, 0.0);
   expect_axis_aligned_copies_match<std::uint8_t>(60.0, 128.0);
+  expect_axis_aligned_copies_match<double>(1.0, 0.0);
+  expect_axis_aligned_copies_match<std::int32_t>(1.0e6, -5.0e5);
+  expect_axis_aligned_copies_match<std::uint32_t>(1.0e6, 3.0e9);
+  expect_axis_aligned_copies_match<std::int64_t>(1.0e9, -7.0e8);
+  expect_axis_aligned_copies_match<std::uint64_t>(1.0e9, 1.0e10);
 }
 
 TEST(FlyingEdges3D, ProgressRisesToOneAndCanCancel) {

@@ -137,11 +137,14 @@ TEST_P(PassesAlone, EmptySurfaceIsFine) {
 }
 
 std::string isa_name(const ::testing::TestParamInfo<fleet::detail::isa>& p) {
-  return p.param == fleet::detail::isa::generic ? "generic" : "best";
+  return p.param == fleet::detail::isa::generic ? "generic"
+         : p.param == fleet::detail::isa::avx2  ? "avx2"
+                                                : "best";
 }
 
 INSTANTIATE_TEST_SUITE_P(Isa, PassesAlone,
-                         ::testing::Values(fleet::detail::isa::generic, fleet::detail::isa::best),
+                         ::testing::Values(fleet::detail::isa::generic, fleet::detail::isa::avx2,
+                                           fleet::detail::isa::best),
                          isa_name);
 
 TEST(PassesAloneInput, IsCheckedAsTheWholeCall) {
