@@ -289,30 +289,6 @@ int main(int argc, char** argv) {
         std::printf("  scrub, 20 values: per step median %.2f ms, worst %.2f ms (row min/max + reused buffers; metadata built once in %.0f ms)\n",
                     median(warm), *std::max_element(warm.begin(), warm.end()), t_meta);
         {
-          // The same scrub, cold calls between the steps as above, with a value index as well:
-          // pass 1 flips only the samples that crossed the value since the previous step.
-          fleet::value_index vindex;
-          const double t_index = time_ms([&] { vindex = fleet::value_index(full); });
-          fleet::contour_options oi = os;
-          oi.by_value = &vindex;
-          fleet::triangle_mesh imesh;
-          fleet::contour_workspace iws;
-          std::vector<double> indexed;
-          long long reclassified = 0;
-          for (int rep = 0; rep < std::max(1, reps / 2); ++rep)
-            for (int s = 0; s < 20; ++s) {
-              oi.values = {c.iso + (c.hi - c.lo) * 0.0025 * s};
-              indexed.push_back(time_ms([&] { reclassified += fleet::flying_edges_3d(full, oi, imesh, &iws).values_reclassified; }));
-              fleet::contour_options oc = os;
-              oc.ranges = nullptr;
-              fleet::triangle_mesh fresh;
-              fleet::flying_edges_3d(full, oc, fresh);
-            }
-          std::printf("                    with a value index too: per step median %.2f ms, worst %.2f ms (%lld of %zu steps reclassified; index built once in %.0f ms, %.0f MiB)\n",
-                      median(indexed), *std::max_element(indexed.begin(), indexed.end()), reclassified,
-                      indexed.size(), t_index, vindex.bytes() / 1048576.0);
-        }
-        {
           // The same 20 steps once more, from a new mesh and workspace and without cold calls in
           // between: a session's first drag, where a surface that grows at each step makes the
           // mesh take new (not yet faulted-in) memory whenever it outgrows its buffers.

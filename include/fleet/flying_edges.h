@@ -40,10 +40,8 @@
 namespace fleet {
 
 class row_minmax;
-class value_index;
 namespace detail {
 struct row_minmax_access;
-struct value_index_access;
 }
 
 /// What to extract and which arrays to produce. Defaults are vtkFlyingEdges3D's.
@@ -92,13 +90,6 @@ struct contour_options {
   /// Its bytes count against memory_limit, as the scratch memory does. The output is the same
   /// with and without it.
   row_minmax* build_ranges = nullptr;
-  /// Optional, for dragging a value slider: the samples of exactly this volume grouped by value
-  /// (value_index). With it, a call whose workspace last classified this volume at another
-  /// value (the previous call with the same workspace and index) reclassifies only the samples
-  /// whose side of the contour changed, instead of reading the volume in pass 1; a value that
-  /// moved past more than 1/32 of the samples is classified in full, as without it. The output
-  /// is identical with and without it.
-  const value_index* by_value = nullptr;
   /// Most bytes the call may allocate, for its output (what the sink is asked for: points,
   /// arrays and connectivity) and, separately, for its scratch memory; 0 (the default) means
   /// what the machine has available when the call starts (MemAvailable plus Fleet's own cache
@@ -124,9 +115,6 @@ struct contour_stats {
   /// x-rows (summed over the contour values) that pass 1 classified from row_minmax alone,
   /// without reading their samples.
   std::int64_t rows_skipped = 0;
-  /// Contour values (counted once per pass 1 run) whose pass 1 changed only the samples that
-  /// crossed the value since the workspace's last classification (contour_options::by_value).
-  std::int64_t values_reclassified = 0;
 };
 
 /// The smallest and largest sample of every x-row (j, k) of a volume (the contoured component),
@@ -163,42 +151,6 @@ private:
   volume_view view_{};
   std::int64_t rows_ = 0;
   buffer<std::byte> ranges_;
-};
-
-/// The samples of one volume (the contoured component) grouped by value, computed once so that
-/// a call at a value near the last one can find the samples that changed side without reading
-/// the volume (contour_options::by_value): in buckets of equal value width over the non-NaN
-/// samples' range, each bucket's samples listed in sample order. Memory: 4 bytes per sample (a
-/// 256^3 volume: 64 MiB) and 8 bytes per bucket (at most 65,536 buckets). NaN samples, never
-/// inside, are not listed.
-class value_index {
-public:
-  value_index() = default;
-  /// Reads every sample of @p volume twice, on the calling thread (about 0.1 to 0.3 s at 256^3).
-  /// The view is kept (not its samples): the samples must not change while this object is used
-  /// with them. @p memory_limit is the most bytes the index may take, 0 (the default) meaning
-  /// what the machine has available, as contour_options::memory_limit.
-  /// @throw fleet::error for an invalid view (volume_view::validate()), a volume whose padded
-  ///        inside flags (dims[1] * dims[2] rows of 64 * (ceil(dims[0] / 64) + 1) bits) number
-  ///        2^32 or more, or, before anything is allocated, an index larger than the limit;
-  ///        std::bad_alloc.
-  explicit value_index(const volume_view& volume, std::uint64_t memory_limit = 0);
-  /// True when @p volume is the view this was computed for (same data, type, component, dims
-  /// and increments).
-  bool matches(const volume_view& volume) const noexcept;
-  /// Bytes held.
-  std::size_t bytes() const noexcept { return order_.size() * 4 + starts_.size() * 8; }
-  /// Samples listed (the non-NaN ones); 0 for a default-constructed object.
-  std::int64_t samples() const noexcept { return static_cast<std::int64_t>(order_.size()); }
-
-private:
-  friend struct detail::value_index_access;  // the core's reclassification
-  volume_view view_{};
-  double lo_ = 0, scale_ = 0;  // bucket of v: floor((v - lo) * scale), clamped to the buckets
-  std::int64_t buckets_ = 0;
-  buffer<std::uint64_t> starts_;  // buckets + 1 offsets into order_
-  buffer<std::uint32_t> order_;   // per bucket, ascending: each sample's inside-flag bit address
-  std::uint64_t id_ = 0;          // unique per build, for workspaces to recognise it
 };
 
 /// Scratch memory of the core (edge cases and per-row counts, about one byte per sample). Keeping

@@ -73,7 +73,6 @@ struct fe2d_driver {
   void bind_scratch(contour_workspace::impl& ws) {
     c.row_words = (c.nx + 63) / 64 + 1;
     check_scratch(ws, c.ny, c.row_words, opt->memory_limit);
-    ws.last.valid = false;  // its inside flags are no longer a 3D classification
     ws.inside_bits.resize(static_cast<std::size_t>(c.row_words * c.ny));
     ws.rows.resize(static_cast<std::size_t>(c.ny));
     ws.point_base.resize(static_cast<std::size_t>(c.ny));

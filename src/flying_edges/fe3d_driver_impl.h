@@ -8,7 +8,6 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <cstring>
 #include <limits>
 #include <string>
 #include <type_traits>
@@ -21,7 +20,6 @@
 #include "flying_edges/fe3d_context.h"
 #include "flying_edges/workspace_impl.h"
 #include "interactive/row_minmax_access.h"
-#include "interactive/value_index_access.h"
 
 #include <immintrin.h>
 
@@ -126,7 +124,6 @@ struct fe3d_driver {
   std::int64_t rows = 0, cell_rows = 0;
   const contour_options* opt = nullptr;
   const volume_view* view = nullptr;
-  contour_workspace::impl* work = nullptr;  // set by bind_scratch
   /// Work units done and in all: two counting passes per value, then, per value generated, a
   /// recount (all but the first) and the generation, which weighs as much as both counts.
   double done = 0, total = 1;
@@ -219,7 +216,6 @@ struct fe3d_driver {
   /// Sizes @p ws for this volume (within opt->memory_limit) and points the context's scratch
   /// at it. After bind_input().
   void bind_scratch(contour_workspace::impl& ws) {
-    work = &ws;
     c.row_words = (c.nx + 63) / 64 + 1;
     check_scratch(ws, rows, c.row_words, opt->memory_limit);
     ws.inside_bits.resize(static_cast<std::size_t>(c.row_words * rows));
@@ -250,100 +246,6 @@ struct fe3d_driver {
         skipped.fetch_add(n, std::memory_order_relaxed);
     });
     return skipped.load();
-  }
-
-  /// Pass 1 from the last one's inside flags (contour_options::by_value): flips the flags of
-  /// the samples that crossed from the workspace's last threshold to this one, found in the
-  /// index's buckets (those strictly between the two thresholds' buckets wholesale, the two end
-  /// buckets sample by sample), and trims again the rows they lie in. Returns false, having
-  /// changed nothing, where it cannot (no index or none for these flags, ranges being built, no
-  /// sample inside) or where more than 1/32 of the samples would flip: classify() then runs.
-  bool reclassify() {
-    const value_index* ix = opt->by_value;
-    auto& last = work->last;
-    if (!ix || c.ranges_out || c.none_inside || !last.valid ||
-        last.index_id != value_index_access::id(*ix))
-      return false;
-    T prev;
-    std::memcpy(&prev, &last.threshold, sizeof(T));
-    const T lo = std::min(prev, c.threshold), hi = std::max(prev, c.threshold);  // flip [lo, hi)
-    const std::uint64_t* starts = value_index_access::starts(*ix);
-    const std::uint32_t* order = value_index_access::order(*ix);
-    const std::int64_t b0 = value_index_access::bucket(*ix, static_cast<double>(lo));
-    const std::int64_t b1 = value_index_access::bucket(*ix, static_cast<double>(hi));
-    const std::uint64_t first = starts[b0], end = starts[b1 + 1];
-    if (end - first > static_cast<std::uint64_t>(rows * c.nx / 32)) return false;
-    last.valid = false;
-    const std::size_t words = static_cast<std::size_t>(rows * c.row_words);
-    if (work->word_dirty.size() != words) {
-      work->word_dirty.resize(words);
-      std::fill(work->word_dirty.begin(), work->word_dirty.end(), std::uint8_t{0});
-    }
-    std::uint8_t* const dirty = work->word_dirty.data();
-    // Samples of the end buckets are compared; those between them lie in [lo, hi) (bucket() is
-    // monotone). Each task owns the rows of its slice, and the part of every bucket's list
-    // (ascending bit addresses) that falls in them: plain stores, no atomics (a locked xor per
-    // flip made this slower than reading the volume).
-    const std::uint64_t row_bits = static_cast<std::uint64_t>(64 * c.row_words);
-    const std::int64_t edges = c.nx - 1, sample_words = (c.nx + 63) / 64;
-    const std::int64_t slice = std::max<std::int64_t>(1, (std::int64_t{1} << 20) / c.nx);
-    // A task's cursors into the buckets' lists (found once per sub-range, then advanced slice
-    // by slice: a binary search per bucket and slice missed the caches at every probe).
-    using cursors = std::vector<const std::uint32_t*>;
-    sliced_for_with(0, rows, slice, [] { return cursors(); },
-                    [&](cursors& at_bucket, std::int64_t rb, std::int64_t re) {
-      const std::uint64_t a0 = static_cast<std::uint64_t>(rb) * row_bits;
-      const std::uint64_t a1 = static_cast<std::uint64_t>(re) * row_bits;
-      // The flips land all over the slice's flags, which the last call's passes have long
-      // evicted: asked for at once, in order, they come in at the memory's full speed.
-      {
-        const char* f = reinterpret_cast<const char*>(c.inside_bits + rb * c.row_words);
-        const char* fe = reinterpret_cast<const char*>(c.inside_bits + re * c.row_words);
-        for (; f < fe; f += 64) prefetch_line(f);
-      }
-      if (at_bucket.empty())
-        for (std::int64_t q = b0; q <= b1; ++q)
-          at_bucket.push_back(std::lower_bound(order + starts[q], order + starts[q + 1], a0));
-      for (std::int64_t q = b0; q <= b1; ++q) {
-        const std::uint32_t*& e = at_bucket[static_cast<std::size_t>(q - b0)];
-        const std::uint32_t* const list_end = order + starts[q + 1];
-        const bool exact = q == b0 || q == b1;
-        for (; e != list_end && *e < a1; ++e) {
-          const std::uint32_t at = *e;
-          if (exact) {
-            const std::int64_t r = static_cast<std::int64_t>(at / row_bits);
-            const T v = c.at(static_cast<std::int64_t>(at % row_bits), r % c.ny, r / c.ny);
-            if (!(v >= lo && v < hi)) continue;
-          }
-          c.inside_bits[at >> 6] ^= std::uint64_t{1} << (at & 63);
-          dirty[at >> 6] = 1;
-        }
-      }
-      for (std::int64_t r = rb; r < re; ++r) {
-        // What pass 1 resets for the passes after it.
-        row_meta& m = c.rows[r];
-        m.ypts = m.zpts = 0;
-        m.cell_xl = m.cell_xr = 0;
-        c.tri_base[r] = 0;
-        std::uint8_t* d = dirty + r * c.row_words;
-        if (std::all_of(d, d + sample_words, [](std::uint8_t x) { return x == 0; })) continue;
-        std::fill(d, d + sample_words, std::uint8_t{0});
-        const std::uint64_t* row = c.inside_bits + r * c.row_words;
-        trim_row(row, sample_words, edges, m);
-        c.row_state[r] = m.xpts ? kRowMixed : static_cast<std::uint8_t>(row[0] & 1);
-      }
-    }, [](cursors&) {});
-    return true;
-  }
-
-  /// Records in the workspace what its inside flags now hold (after pass 1 of this value).
-  void remember_classification() {
-    if (!opt->by_value || c.none_inside) return;
-    auto& last = work->last;
-    last.index_id = value_index_access::id(*opt->by_value);
-    last.threshold = 0;
-    std::memcpy(&last.threshold, &c.threshold, sizeof(T));
-    last.valid = true;
   }
 
   /// Pass 2 on every row of cells: cell trims, y- and z-crossings, triangles and the list of cut
@@ -413,14 +315,8 @@ struct fe3d_driver {
   std::pair<std::int64_t, std::int64_t> count(double value, contour_stats& st) {
     set_threshold<T>(c, value);
     auto t0 = clock::now();
-    // Pass 1: classify x-edges (or flip those that changed side since the last value).
-    if (reclassify()) {
-      ++st.values_reclassified;
-    } else {
-      work->last.valid = false;
-      st.rows_skipped += classify();
-    }
-    remember_classification();
+    // Pass 1: classify x-edges.
+    st.rows_skipped += classify();
     if (c.ranges_out) {
       // The ranges it built (contour_options::build_ranges) are complete: the later values skip
       // rows with them.

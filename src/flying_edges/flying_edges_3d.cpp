@@ -52,8 +52,6 @@ void check_options(const volume_view& v, const contour_options& opt) {
     if (!std::isfinite(x)) throw error("fleet: contour values must be finite");
   if (opt.ranges && !opt.ranges->matches(v))
     throw error("fleet: contour_options::ranges were computed for another volume view");
-  if (opt.by_value && !opt.by_value->matches(v))
-    throw error("fleet: contour_options::by_value was computed for another volume view");
   for (const point_array_view& a : opt.interpolate) {
     if (!a.data) throw error("fleet: attribute array '" + a.name + "' has no data");
     if (a.components < 1)

@@ -2,7 +2,6 @@
 # metadata and progressive sessions. Part of fleet::core (no VTK, TBB or OpenMP).
 target_sources(fleet_core PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/row_minmax.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/value_index.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/lowres.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/progressive.cpp
 )
