@@ -43,6 +43,7 @@
 #include "fleet/flying_edges.h"
 #include "fleet/interactive.h"
 #include "fleet/smp.h"
+#include "fleet/version.h"
 #include "fleet/vtk/vtkFleetFlyingEdges3D.h"
 #include "vtk_smp_shim.h"
 
@@ -206,8 +207,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "VTK's TBB backend is not available\n");
     return 1;
   }
-  std::printf("threads %d, normals %s, reps %d (VTK %d), medians in ms\n", threads,
-              normals ? "on" : "off", reps, vtk_reps);
+  std::printf("threads %d, normals %s, reps %d (VTK %d), core copy %s, medians in ms\n", threads,
+              normals ? "on" : "off", reps, vtk_reps, fleet::instruction_set_name());
   try {
     for (int n : sizes)
       for (const std::string& field : fields) {

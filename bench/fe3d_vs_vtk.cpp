@@ -43,6 +43,7 @@
 
 #include "fleet/data_gen.h"
 #include "fleet/smp.h"
+#include "fleet/version.h"
 #include "fleet/vtk/vtkFleetFlyingEdges3D.h"
 #include "vtk_smp_shim.h"
 
@@ -230,7 +231,7 @@ int main(int argc, char** argv) {
       }
     }
   }
-  std::printf("peak RSS %ld MiB\n", peak_rss_mib());
+  std::printf("core copy %s; peak RSS %ld MiB\n", fleet::instruction_set_name(), peak_rss_mib());
   if (!csv.empty()) {
     std::ofstream f(csv);
     f << "volume,threads,normals,buffers,triangles,fleet_median_ms,fleet_min_ms,vtk_median_ms,vtk_min_ms,speedup\n";

@@ -1,4 +1,5 @@
-// fleet version (also fleet --version): the library version and the SMP backends compiled in.
+// fleet version (also fleet --version): the library version, the SMP backends compiled in and
+// the contouring core's instruction-set copy that this CPU runs.
 #include <cstdio>
 
 #include "commands.h"
@@ -12,6 +13,7 @@ int cmd_version(int /*argc*/, char** /*argv*/) {
   std::fputs("backends:", stdout);
   for (smp::Backend b : smp::available_backends()) std::printf(" %s", smp::backend_name(b));
   std::fputs("\n", stdout);
+  std::printf("core: %s\n", fleet::instruction_set_name());
   return 0;
 }
 

@@ -2,6 +2,10 @@
 add_test(NAME cli.version COMMAND fleet_cli --version)
 set_tests_properties(cli.version PROPERTIES
   PASS_REGULAR_EXPRESSION "^fleet ${PROJECT_VERSION}\nbackends: sequential")
+# The core copy it names is the one $FLEET_ISA caps it to (generic runs on every CPU).
+add_test(NAME cli.version_core_copy COMMAND fleet_cli version)
+set_tests_properties(cli.version_core_copy PROPERTIES ENVIRONMENT "FLEET_ISA=generic"
+  PASS_REGULAR_EXPRESSION "\ncore: generic\n")
 add_test(NAME cli.version_command COMMAND fleet_cli version)
 set_tests_properties(cli.version_command PROPERTIES
   PASS_REGULAR_EXPRESSION "^fleet ${PROJECT_VERSION}\n")
