@@ -22,7 +22,8 @@ else()
   set(FLEET_AVX2_PATH 0)
 endif()
 # The contouring core is compiled for baseline x86-64 and, in fe_isa_avx2.cpp and
-# fe_isa_avx512.cpp, for AVX2 and AVX-512 (by a target pragma inside each), and picks at run time. No -march flag: the library runs anywhere.
+# fe_isa_avx512.cpp, for AVX2 and AVX-512 (by a target pragma inside each), and picks at run
+# time. No -march flag: the library runs anywhere.
 # std::sqrt sets errno on a negative argument: without -fno-math-errno every square root of a
 # normal carries a test and a call that cannot be taken (lengths are never negative); the results
 # are the same IEEE square roots either way.
@@ -30,7 +31,7 @@ set_source_files_properties(flying_edges/fe_isa_generic.cpp flying_edges/fe_isa_
                             flying_edges/fe_isa_avx512.cpp
                             PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 if(NOT CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
-  message(FATAL_ERROR "Fleet's core is written for x86-64 (SSE2 baseline, AVX2 at run time)")
+  message(FATAL_ERROR "Fleet's core is written for x86-64 (SSE2 baseline, AVX2 and AVX-512 at run time)")
 endif()
 if(FLEET_HAVE_OPENMP)
   target_sources(fleet_core PRIVATE smp/openmp.cpp)

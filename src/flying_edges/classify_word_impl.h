@@ -36,16 +36,14 @@ std::uint64_t integer_at_least(const T* p, std::uint64_t lanes, T t) noexcept {
                 : _mm512_mask_cmp_epu32_mask(k, x, v, _MM_CMPINT_NLT);
   } else {
     const auto k = static_cast<__mmask8>(lanes);
-    const __m512i x = _mm512_maskz_loadu_epi64(k, p), v = _mm512_set1_epi64(static_cast<long long>(t));
+    const __m512i x = _mm512_maskz_loadu_epi64(k, p);
+    const __m512i v = _mm512_set1_epi64(static_cast<long long>(t));
     return sign ? _mm512_mask_cmp_epi64_mask(k, x, v, _MM_CMPINT_NLT)
                 : _mm512_mask_cmp_epu64_mask(k, x, v, _MM_CMPINT_NLT);
   }
 }
 #endif
 
-/// Inside flags of n <= 64 contiguous samples as a word. The comparison loop is branch-free so
-/// that the compiler vectorizes it (with AVX2 in the AVX2 copy of the driver). The flags are
-/// gathered into bits with SSE2's movemask.
 #if FLEET_FE_AVX512
 /// inside_word in mask registers: one compare per vector of samples (a masked load past the
 /// end of a short segment, which never faults), its lanes' bits put together in the word.
@@ -60,11 +58,13 @@ std::uint64_t inside_word_avx512(const T* s, std::int64_t n, T threshold) {
     const T* p = s + v * kLanes;
     std::uint64_t m;
     if constexpr (std::is_same_v<T, float>) {
-      m = _mm512_mask_cmp_ps_mask(static_cast<__mmask16>(lanes), _mm512_maskz_loadu_ps(static_cast<__mmask16>(lanes), p),
-                                  _mm512_set1_ps(threshold), _CMP_GE_OQ);  // NaN is never inside
+      const auto k = static_cast<__mmask16>(lanes);
+      m = _mm512_mask_cmp_ps_mask(k, _mm512_maskz_loadu_ps(k, p), _mm512_set1_ps(threshold),
+                                  _CMP_GE_OQ);  // ordered: NaN is never inside
     } else if constexpr (std::is_same_v<T, double>) {
-      m = _mm512_mask_cmp_pd_mask(static_cast<__mmask8>(lanes), _mm512_maskz_loadu_pd(static_cast<__mmask8>(lanes), p),
-                                  _mm512_set1_pd(threshold), _CMP_GE_OQ);
+      const auto k = static_cast<__mmask8>(lanes);
+      m = _mm512_mask_cmp_pd_mask(k, _mm512_maskz_loadu_pd(k, p), _mm512_set1_pd(threshold),
+                                  _CMP_GE_OQ);
     } else {
       static_assert(std::is_integral_v<T>);
       m = integer_at_least(p, lanes, threshold);
@@ -75,6 +75,10 @@ std::uint64_t inside_word_avx512(const T* s, std::int64_t n, T threshold) {
 }
 #endif
 
+/// Inside flags of n <= 64 contiguous samples as a word. The comparison loop is branch-free so
+/// that the compiler vectorizes it (with AVX2 in the AVX2 copy of the driver). The flags are
+/// gathered into bits with SSE2's movemask (the AVX-512 copy compares into mask registers
+/// instead).
 template <class T>
 FLEET_FE_CLONES std::uint64_t inside_word(
     const T* __restrict s, std::int64_t n, T threshold) {

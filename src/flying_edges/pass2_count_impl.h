@@ -138,13 +138,16 @@ public:
     __m512i cs = _mm512_setzero_si512();
     for (int q = 0; q < 4; ++q) {
       // Corner bits are disjoint, so the masked adds are ors.
-      cs = _mm512_mask_add_epi8(cs, cw.here[q], cs, _mm512_set1_epi8(static_cast<char>(1 << (2 * q))));
-      cs = _mm512_mask_add_epi8(cs, cw.right[q], cs, _mm512_set1_epi8(static_cast<char>(2 << (2 * q))));
+      const __m512i left = _mm512_set1_epi8(static_cast<char>(1 << (2 * q)));
+      const __m512i right = _mm512_set1_epi8(static_cast<char>(2 << (2 * q)));
+      cs = _mm512_mask_add_epi8(cs, cw.here[q], cs, left);
+      cs = _mm512_mask_add_epi8(cs, cw.right[q], cs, right);
     }
     _mm512_storeu_si512(listed, _mm512_maskz_compress_epi8(act, cs));
     const __m512i low = _mm512_permutex2var_epi8(table_[0], cs, table_[1]);
     const __m512i high = _mm512_permutex2var_epi8(table_[2], cs, table_[3]);
-    const __m512i tris = _mm512_maskz_mov_epi8(act, _mm512_mask_blend_epi8(_mm512_movepi8_mask(cs), low, high));
+    const __m512i either = _mm512_mask_blend_epi8(_mm512_movepi8_mask(cs), low, high);
+    const __m512i tris = _mm512_maskz_mov_epi8(act, either);  // cut cells' counts alone
     sum_ = _mm512_add_epi64(sum_, _mm512_sad_epu8(tris, _mm512_setzero_si512()));
     return listed + std::popcount(act);
   }
