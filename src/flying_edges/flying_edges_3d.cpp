@@ -11,7 +11,6 @@
 #include "fleet/flying_edges.h"
 #include "flying_edges/fe_pass_bench.h"
 #include "flying_edges/isa.h"
-#include "fleet/version.h"
 #include "flying_edges/workspace_impl.h"
 
 namespace fleet {
@@ -92,18 +91,6 @@ isa selected_isa() noexcept {
 }
 
 void set_isa(isa i) noexcept { isa_override() = i; }
-
-}  // namespace detail
-
-const char* instruction_set_name() noexcept {
-  switch (detail::selected_isa()) {
-    case detail::isa::avx512: return "avx512";
-    case detail::isa::avx2: return "avx2";
-    default: return "generic";
-  }
-}
-
-namespace detail {
 
 // Beside flying_edges_3d() so that the passes alone get the same checks and the same copy.
 std::unique_ptr<fe_passes> make_fe3d_passes(const volume_view& volume,
