@@ -15,6 +15,7 @@
 
 #include "fleet/flying_edges.h"
 #include "fleet/smp.h"
+#include "fleet/version.h"
 #include "flying_edges/isa.h"
 #include "support/fleet_mesh.h"
 #include "support/mesh_compare.h"
@@ -542,11 +543,31 @@ std::vector<fleet::detail::isa> vector_copies() {
   return copies;
 }
 
-std::string copy_name(fleet::detail::isa i) {
-  fleet::detail::set_isa(i);
-  const auto chosen = fleet::detail::selected_isa();
+/// Contours @p v at @p o with the baseline copy and with every vector copy, and expects each
+/// copy's points, normals, gradients and connectivity to be the baseline's, byte for byte.
+void expect_vector_copies_match(const volume_view& v, const contour_options& o,
+                                const std::string& what) {
+  triangle_mesh base;
+  fleet::detail::set_isa(fleet::detail::isa::generic);
+  ASSERT_EQ(fleet::detail::selected_isa(), fleet::detail::isa::generic);
+  fleet::flying_edges_3d(v, o, base);
   fleet::detail::set_isa(fleet::detail::isa::best);
-  return chosen == fleet::detail::isa::avx512 ? "avx512" : chosen == fleet::detail::isa::avx2 ? "avx2" : "generic";
+  ASSERT_GT(base.cell_count(), 1000) << what;
+  auto same = [](const auto& x, const auto& y) {  // an array not asked for is empty (null) in both
+    return x.size() == y.size() &&
+           (x.size() == 0 || std::memcmp(x.data(), y.data(), x.size() * sizeof(x[0])) == 0);
+  };
+  for (auto copy : vector_copies()) {
+    triangle_mesh m;
+    fleet::detail::set_isa(copy);
+    const std::string where = what + ", " + fleet::instruction_set_name();
+    fleet::flying_edges_3d(v, o, m);
+    fleet::detail::set_isa(fleet::detail::isa::best);
+    EXPECT_TRUE(same(m.points, base.points)) << where;
+    EXPECT_TRUE(same(m.normals, base.normals)) << where;
+    EXPECT_TRUE(same(m.gradients, base.gradients)) << where;
+    EXPECT_TRUE(same(m.cells, base.cells)) << where;
+  }
 }
 
 TEST(FlyingEdges3D, TheCpuChoosesAmongTheCopiesAndSetIsaCapsIt) {
@@ -577,26 +598,7 @@ TEST(FlyingEdges3D, BaselineAndVectorCopiesGiveBitwiseIdenticalOutput) {
   volume_view v = view_of(s, d);
   v.direction = {0.6, -0.8, 0, 0.8, 0.6, 0, 0, 0, 1};
   v.spacing = {0.7, 1.1, 1.3};
-  triangle_mesh base;
-  fleet::detail::set_isa(fleet::detail::isa::generic);
-  ASSERT_EQ(fleet::detail::selected_isa(), fleet::detail::isa::generic);
-  fleet::flying_edges_3d(v, o, base);
-  fleet::detail::set_isa(fleet::detail::isa::best);
-  ASSERT_GT(base.cell_count(), 1000);
-  auto same = [](const auto& x, const auto& y) {
-    return x.size() == y.size() && std::memcmp(x.data(), y.data(), x.size() * sizeof(x[0])) == 0;
-  };
-  for (auto copy : vector_copies()) {
-    triangle_mesh m;
-    fleet::detail::set_isa(copy);
-    fleet::flying_edges_3d(v, o, m);
-    fleet::detail::set_isa(fleet::detail::isa::best);
-    const std::string where = copy_name(copy);
-    EXPECT_TRUE(same(m.points, base.points)) << where;
-    EXPECT_TRUE(same(m.normals, base.normals)) << where;
-    EXPECT_TRUE(same(m.gradients, base.gradients)) << where;
-    EXPECT_TRUE(same(m.cells, base.cells)) << where;
-  }
+  expect_vector_copies_match(v, o, "rotated");
 }
 
 // The vector and baseline copies must also agree bit for bit on axis-aligned volumes (the test
@@ -617,26 +619,8 @@ void expect_axis_aligned_copies_match(double scale, double shift) {
     contour_options o = values({shift + 0.1 * scale, shift + 0.5 * scale});
     o.compute_normals = arrays & 1;
     o.compute_gradients = arrays & 2;
-    triangle_mesh base;
-    fleet::detail::set_isa(fleet::detail::isa::generic);
-    fleet::flying_edges_3d(v, o, base);
-    fleet::detail::set_isa(fleet::detail::isa::best);
-    ASSERT_GT(base.cell_count(), 1000);
-    auto same = [](const auto& x, const auto& y) {  // an array not asked for is empty (null) in both
-      return x.size() == y.size() &&
-             (x.size() == 0 || std::memcmp(x.data(), y.data(), x.size() * sizeof(x[0])) == 0);
-    };
-    for (auto copy : vector_copies()) {
-      triangle_mesh m;
-      fleet::detail::set_isa(copy);
-      fleet::flying_edges_3d(v, o, m);
-      fleet::detail::set_isa(fleet::detail::isa::best);
-      const std::string where = copy_name(copy) + ", arrays " + std::to_string(arrays);
-      EXPECT_TRUE(same(m.points, base.points)) << where;
-      EXPECT_TRUE(same(m.normals, base.normals)) << where;
-      EXPECT_TRUE(same(m.gradients, base.gradients)) << where;
-      EXPECT_TRUE(same(m.cells, base.cells)) << where;
-    }
+    expect_vector_copies_match(v, o, std::string(fleet::scalar_type_name(fleet::scalar_type_of<T>())) +
+                                         ", arrays " + std::to_string(arrays));
   }
 }
 
