@@ -1,10 +1,11 @@
 # fleet-host: the VR-style host application (GLFW window and core-profile context, its own scene
 # in plain OpenGL, Fleet's surface drawn into it by fleet::render for two eyes).
-# The volume loading, strided low-resolution view and poly data sink, also used by the tests.
+# The volume loading, the surface session (strided low-resolution view, full resolution in the
+# background) and its results shown through vtkPolyData, also used by the tests.
 add_library(fleet_host_surface STATIC host_surface.cpp)
 target_include_directories(fleet_host_surface PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fleet_host_surface
-  PUBLIC fleet::core fleet::data_gen VTK::CommonCore VTK::CommonDataModel
+  PUBLIC fleet::core fleet::data_gen fleet::vtk VTK::CommonCore VTK::CommonDataModel
   PRIVATE VTK::IOXML fleet_build_flags)
 
 add_executable(fleet_host main.cpp host_scene.cpp)

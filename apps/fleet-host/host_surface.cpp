@@ -1,22 +1,17 @@
 #include "host_surface.h"
 
 #include "fleet/interactive.h"
+#include "fleet/vtk/mesh_polydata.h"
 
-#include <vtkCellArray.h>
 #include <vtkDataArray.h>
-#include <vtkFloatArray.h>
 #include <vtkMatrix3x3.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
-#include <vtkPoints.h>
-#include <vtkTypeInt32Array.h>
-#include <vtkTypeInt64Array.h>
 #include <vtkXMLImageDataReader.h>
 
 #include <algorithm>
 #include <cstdint>
 #include <filesystem>
-#include <limits>
 #include <optional>
 
 namespace fleet::host {
@@ -131,106 +126,35 @@ loaded_volume load_vti(const std::string& path) {
   return v;
 }
 
-fleet::volume_view strided_view(const fleet::volume_view& volume, int stride) {
-  if (stride <= 1) return volume;
-  // Fleet's interactive mode does the striding (fleet/interactive.h); an axis too short for the
-  // stride takes the largest one it allows, so that it keeps two samples.
+fleet::sample_rate host_rate(const fleet::volume_view& volume, int stride) {
   fleet::sample_rate rate{};
   for (int a = 0; a < 3; ++a)
     rate[a] = static_cast<int>(
         std::max<std::int64_t>(1, std::min<std::int64_t>(stride, volume.dims[a] - 1)));
-  return fleet::strided_view(volume, rate);
+  return rate;
 }
 
-namespace {
+fleet::volume_view strided_view(const fleet::volume_view& volume, int stride) {
+  if (stride <= 1) return volume;
+  return fleet::strided_view(volume, host_rate(volume, stride));
+}
 
-// Writes the core's output straight into the arrays of a vtkPolyData, keeping them between calls.
-class polydata_sink final : public fleet::mesh_sink {
-public:
-  explicit polydata_sink(vtkPolyData* out) : out_(out) {}
+std::unique_ptr<fleet::progressive_contour> make_session(const fleet::volume_view& volume,
+                                                         int stride, double budget_seconds) {
+  fleet::interactive_options io;
+  io.mode = fleet::downsample_mode::strided;  // no copy of the volume, no build
+  io.preview_rate = host_rate(volume, std::max(1, stride));
+  io.frame_budget = budget_seconds;
+  io.refine = true;
+  io.compute_normals = true;
+  io.compute_scalars = false;
+  return std::make_unique<fleet::progressive_contour>(volume, io);
+}
 
-  fleet::mesh_buffers allocate(const fleet::mesh_layout& layout) override {
-    layout_ = layout;
-    vtkPoints* pts = out_->GetPoints();
-    if (pts == nullptr || pts->GetDataType() != VTK_FLOAT) {
-      vtkNew<vtkPoints> fresh;
-      fresh->SetDataTypeToFloat();
-      out_->SetPoints(fresh);
-      pts = fresh;
-    }
-    pts->SetNumberOfPoints(layout.points);
-    points_ = vtkFloatArray::SafeDownCast(pts->GetData());
-    normals_ = vtkFloatArray::SafeDownCast(out_->GetPointData()->GetNormals());
-    if (normals_ == nullptr) {
-      normals_ = vtkSmartPointer<vtkFloatArray>::New();
-      normals_->SetName("Normals");
-      normals_->SetNumberOfComponents(3);
-    }
-    normals_->SetNumberOfTuples(layout.normals ? layout.points : 0);
-    fleet::mesh_buffers b;
-    b.points = points_->GetPointer(0);
-    b.normals = layout.normals ? normals_->GetPointer(0) : nullptr;
-    const vtkIdType ids = vtkIdType(layout.cells) * layout.vertices_per_cell;
-    if (layout.points <= std::numeric_limits<std::int32_t>::max()) {
-      auto conn = vtkSmartPointer<vtkTypeInt32Array>::New();
-      conn->SetNumberOfValues(ids);
-      b.cells32 = conn->GetPointer(0);
-      connectivity_ = conn;
-    } else {
-      auto conn = vtkSmartPointer<vtkTypeInt64Array>::New();
-      conn->SetNumberOfValues(ids);
-      b.cells64 =
-          reinterpret_cast<std::int64_t*>(conn->GetPointer(0));  // long long vs long: both 64-bit
-      connectivity_ = conn;
-    }
-    return b;
-  }
-
-  void finish() {
-    const vtkIdType n = layout_.cells;
-    const int k = layout_.vertices_per_cell;
-    vtkNew<vtkCellArray> polys;
-    if (auto* c32 = vtkTypeInt32Array::SafeDownCast(connectivity_)) {
-      vtkNew<vtkTypeInt32Array> offsets;
-      offsets->SetNumberOfValues(n + 1);
-      for (vtkIdType i = 0; i <= n; ++i) offsets->SetValue(i, std::int32_t(i * k));
-      polys->SetData(offsets, c32);
-    } else {
-      vtkNew<vtkTypeInt64Array> offsets;
-      offsets->SetNumberOfValues(n + 1);
-      for (vtkIdType i = 0; i <= n; ++i) offsets->SetValue(i, std::int64_t(i) * k);
-      polys->SetData(offsets, vtkTypeInt64Array::SafeDownCast(connectivity_));
-    }
-    out_->SetPolys(polys);
-    if (layout_.normals) {
-      out_->GetPointData()->SetNormals(normals_);
-    }
-    points_->Modified();
-    normals_->Modified();
-    out_->GetPoints()->Modified();
-    out_->Modified();
-  }
-
-private:
-  vtkPolyData* out_;
-  fleet::mesh_layout layout_;
-  vtkFloatArray* points_ = nullptr;
-  vtkSmartPointer<vtkFloatArray> normals_;
-  vtkSmartPointer<vtkDataArray> connectivity_;
-};
-
-}  // namespace
-
-fleet::contour_stats contour_into(const fleet::volume_view& volume, double iso, vtkPolyData* out,
-                                  fleet::contour_workspace& workspace) {
-  fleet::contour_options opt;
-  opt.values = {iso};
-  opt.compute_normals = true;
-  opt.compute_scalars = false;
-  polydata_sink sink(out);
-  const fleet::contour_stats st = fleet::flying_edges_3d(volume, opt, sink, &workspace);
-  sink.finish();
-  return st;
+void show(vtkPolyData* surface, std::shared_ptr<const fleet::triangle_mesh> mesh) {
+  // The shallow copy takes the new arrays and lets go of the old ones, whose meshes go back to
+  // the session once nothing else holds them. The mapper sees the poly data modified.
+  surface->ShallowCopy(fleet::vtk::to_polydata(std::move(mesh)));
 }
 
 }  // namespace fleet::host

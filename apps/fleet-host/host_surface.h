@@ -1,6 +1,7 @@
-// The surface the host shows: a volume (generated or read from a .vti file) contoured by Fleet's
-// core straight into a vtkPolyData, at full resolution or on a strided view of the volume for the
-// low-resolution mode used while the iso value moves.
+// The surface the host shows: a volume (generated or read from a .vti file) contoured by a
+// fleet::progressive_contour session (a strided low-resolution surface at once, the full one from
+// the session's background thread), each result shown through a vtkPolyData that points into
+// the session's mesh (no copy).
 #pragma once
 
 #include <vtkImageData.h>
@@ -12,6 +13,7 @@
 
 #include "fleet/data_gen.h"
 #include "fleet/flying_edges.h"
+#include "fleet/interactive.h"
 
 namespace fleet::host {
 
@@ -36,18 +38,31 @@ loaded_volume load_generated(const std::string& field, int size);
 ///        or has a scalar type the core does not read.
 loaded_volume load_vti(const std::string& path);
 
-/// The host's low-resolution view, through fleet::strided_view (fleet/interactive.h): every
-/// @p stride-th sample along each axis, by strides in the view (no copy):
-/// dims' = (dims - 1) / stride + 1, increments * stride, spacing * stride, the origin moved to the
-/// first sample. An axis with fewer than stride + 1 samples uses the largest stride it allows.
-/// Samples past the last full stride are dropped (up to stride - 1 layers at the far faces).
+/// The host's low-resolution factor: @p stride along every axis, shortened on an axis with fewer
+/// than stride + 1 samples to the largest stride that keeps two samples there.
+/// @pre stride >= 1 and volume.dims >= 2 on every axis.
+fleet::sample_rate host_rate(const fleet::volume_view& volume, int stride);
+
+/// The host's low-resolution view: fleet::strided_view (fleet/interactive.h) at
+/// host_rate(volume, stride), by strides in the view (no copy): dims' = (dims - 1) / stride + 1,
+/// increments * stride, spacing * stride, the origin moved to the first sample. Samples past the
+/// last full stride are dropped (up to stride - 1 layers at the far faces).
 /// @pre stride >= 1 and volume.dims >= 2 on every axis.
 fleet::volume_view strided_view(const fleet::volume_view& volume, int stride);
 
-/// Contours @p volume at @p iso with normals into @p out (points, normals, triangles), reusing
-/// @p out's arrays when they are large enough. Returns what the core reports.
-/// @throw fleet::error as fleet::flying_edges_3d().
-fleet::contour_stats contour_into(const fleet::volume_view& volume, double iso, vtkPolyData* out,
-                                  fleet::contour_workspace& workspace);
+/// The host's surface session over @p volume (whose samples must outlive it): each request()
+/// returns the surface at once, strided at host_rate(volume, stride) or, when
+/// @p budget_seconds > 0, at the factor the frame budget picks; the full-resolution surface
+/// follows from the session's background thread (poll()). Normals on, row min/max on every
+/// level.
+/// @throw fleet::error as fleet::progressive_contour's constructor.
+std::unique_ptr<fleet::progressive_contour> make_session(const fleet::volume_view& volume,
+                                                         int stride, double budget_seconds);
+
+/// Makes @p surface show @p mesh, without copying it (fleet::vtk::to_polydata): its points,
+/// normals and triangles point into the mesh, which they keep alive until the next show()
+/// replaces them (the session then reuses the mesh's memory).
+/// @throw fleet::error for a null mesh.
+void show(vtkPolyData* surface, std::shared_ptr<const fleet::triangle_mesh> mesh);
 
 }  // namespace fleet::host

@@ -3,10 +3,12 @@
 // controller), and has Fleet's isosurface drawn into its framebuffer by VTK through
 // fleet::render::external_renderer, for two eyes side by side every frame.
 //
-// Keys: Up/Down (or the mouse wheel) move the iso value, Page Up/Down in bigger steps; while it
-// moves the surface is extracted from a strided view of the volume (low resolution), and at full
-// resolution once it has been still for 250 ms. Left/Right turn the head; O toggles opacity 0.5;
-// Esc quits. Prints frame times.
+// Keys: Up/Down (or the mouse wheel) move the iso value, Page Up/Down in bigger steps. Each new
+// value is asked of a fleet::progressive_contour session: its low-resolution surface (a strided
+// view of the volume, or the factor the frame budget picks) is on screen in the same frame, and
+// the full-resolution surface, computed on the session's background thread, replaces it as soon
+// as it is ready; a newer value cancels the older one's background work. Left/Right turn the
+// head; O toggles opacity 0.5; Esc quits. Prints frame times.
 //
 // Exit status: 0 done; 1 a runtime error (unreadable volume, failed screenshot); 2 a usage error;
 // 77 no display or no OpenGL 3.2 core context could be had.
@@ -33,6 +35,7 @@
 #include <cstdlib>
 #include <ctime>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <span>
 #include <stdexcept>
@@ -40,6 +43,7 @@
 #include <string_view>
 #include <vector>
 
+#include "fleet/interactive.h"
 #include "fleet/render/external_renderer.h"
 #include "fleet/smp.h"
 #include "host_scene.h"
@@ -60,7 +64,10 @@ const char* kUsage =
     "  --volume FILE.vti   read the volume from a VTK XML image file instead\n"
     "  --iso V             initial iso value (default: the field's suggested one / mid-range)\n"
     "  --opacity A         surface opacity in (0, 1] (default 1; < 1 uses depth peeling)\n"
-    "  --stride K          low-resolution stride while the iso value moves (default 4; 1 = off)\n"
+    "  --stride K          stride of the surface shown at once for a new iso value (default 4;\n"
+    "                      1 = full resolution at once, no background refinement)\n"
+    "  --budget MS         instead of --stride, the finest factor (1, 2, 4, 8) predicted to fit\n"
+    "                      MS milliseconds (e.g. 11.1), from timings on this machine\n"
     "  --width W --height H   window size (default 1280 x 640; each eye gets half the width)\n"
     "  --frames N          render N frames, then exit (default: until the window closes)\n"
     "  --sweep             with --frames: move the iso value every frame for the first half,\n"
@@ -76,6 +83,7 @@ struct options {
   std::optional<double> iso;
   double opacity = 1.0;
   int stride = 4;
+  double budget_ms = 0;  // 0: the fixed stride
   int width = 1280, height = 640;
   long frames = 0;
   bool sweep = false;
@@ -132,6 +140,10 @@ options parse(int argc, char** argv) {
       if (o.opacity <= 0 || o.opacity > 1) throw usage_error("--opacity must be in (0, 1]");
     } else if (a == "--stride") {
       o.stride = int(parse_int(a, value(), 1, 64));
+    } else if (a == "--budget") {
+      o.budget_ms = parse_double(a, value());
+      if (o.budget_ms <= 0 || o.budget_ms > 10000)
+        throw usage_error("--budget must be in (0, 10000] milliseconds");
     } else if (a == "--width") {
       o.width = int(parse_int(a, value(), 16, 8192));
     } else if (a == "--height") {
@@ -276,7 +288,6 @@ void write_screenshot(const std::string& path, int w, int h) {
 
 struct app_state {
   double iso = 0, step = 0, lo = 0, hi = 1;
-  clock_type::time_point last_change = clock_type::now() - std::chrono::seconds(10);
   bool changed = false;
   double yaw = 0;
   bool translucent = false;
@@ -302,14 +313,12 @@ void on_key(GLFWwindow* w, int key, int, int action, int) {
   }
   s->iso = std::clamp(s->iso + d, s->lo, s->hi);
   s->changed = true;
-  s->last_change = clock_type::now();
 }
 
 void on_scroll(GLFWwindow* w, double, double dy) {
   auto* s = static_cast<app_state*>(glfwGetWindowUserPointer(w));
   s->iso = std::clamp(s->iso + dy * s->step, s->lo, s->hi);
   s->changed = true;
-  s->last_change = clock_type::now();
 }
 
 int run(const options& o) {
@@ -410,15 +419,20 @@ int run(const options& o) {
     sun.position = {towards_light[0], towards_light[1], towards_light[2]};
     renderer.set_lights({sun});
 
-    fleet::contour_workspace workspace;
-    double mesh_iso = std::nan("");
-    int mesh_stride = 0;
+    // The surface session (row min/max of each level computed here, before the first frame).
+    const std::unique_ptr<fleet::progressive_contour> session =
+        fleet::host::make_session(vol.view, o.stride, o.budget_ms / 1000.0);
+    double requested_iso = std::nan("");
+    fleet::sample_rate shown_rate{0, 0, 0};
+    int low_rate = 0;
     long mesh_triangles = 0;
     std::vector<double> steady_frames, lowres_latency, fullres_latency, upgrade_latency,
         lowres_extract, fullres_extract, upgrade_extract, steady_cpu;
     long full_triangles = 0, low_triangles = 0;
     clock_type::time_point change_time = clock_type::now();
-    bool pending_change = true;  // the first surface
+    // The start of the frame that asked for the newest value: a full-resolution surface that
+    // arrives later is timed from there.
+    clock_type::time_point request_time = change_time;
     const long sweep_end = o.frames / 2;
 
     // The host's frame: its background and scene for each eye, then (with_vtk) Fleet's surface.
@@ -448,18 +462,15 @@ int run(const options& o) {
       const auto t0 = clock_type::now();
       const double cpu0 = process_cpu_ms();
       glfwPollEvents();
-      bool moving = (t0 - st.last_change) < std::chrono::milliseconds(250);
       if (o.sweep) {
         // Scripted: the value moves every frame in the first half, then holds.
-        moving = frame >= 1 && frame <= sweep_end;
-        if (moving) {
+        if (frame >= 1 && frame <= sweep_end) {
           st.iso = std::clamp(st.iso + st.step * ((frame / 20) % 2 ? -1 : 1), st.lo, st.hi);
           st.changed = true;
         }
       }
       if (st.changed) {
         change_time = t0;
-        pending_change = true;
         st.changed = false;
       }
       if (st.toggled_opacity) {
@@ -467,22 +478,33 @@ int run(const options& o) {
         actor->GetProperty()->SetOpacity(st.translucent ? (o.opacity < 1 ? o.opacity : 0.5) : 1.0);
         st.toggled_opacity = false;
       }
-      const int want_stride = moving ? o.stride : 1;
+      // A new value: its surface now, at the session's preview factor (or full resolution).
+      // Otherwise the newest value's full-resolution surface, once the session has it.
       double extract_ms = 0;
-      bool new_surface = false;
-      if (st.iso != mesh_iso || want_stride != mesh_stride) {
+      std::optional<fleet::interactive_result> result;
+      bool upgrade = false;
+      if (!(st.iso == requested_iso)) {
         const auto te = clock_type::now();
-        const fleet::volume_view view = fleet::host::strided_view(vol.view, want_stride);
-        const fleet::contour_stats cs = fleet::host::contour_into(view, st.iso, surface, workspace);
+        result = session->request(st.iso);
         extract_ms = ms_since(te);
-        mesh_iso = st.iso;
-        mesh_stride = want_stride;
-        mesh_triangles = long(cs.cells);
-        new_surface = true;
-        if (want_stride == 1)
+        requested_iso = st.iso;
+        request_time = frame == 0 ? t0 : change_time;
+      } else if ((result = session->poll())) {
+        upgrade = true;
+        extract_ms = result->stats.seconds_total * 1e3;  // on the session's thread
+      }
+      const bool new_surface = result.has_value();
+      if (result) {
+        fleet::host::show(surface, result->mesh);
+        shown_rate = result->rate;
+        mesh_triangles = long(result->stats.cells);
+        if (result->full_resolution()) {
           full_triangles = mesh_triangles;
-        else
+        } else {
           low_triangles = mesh_triangles;
+          low_rate = result->rate[0];
+        }
+        result->mesh.reset();  // the poly data holds it now
       }
       hd.yaw = st.yaw;
       int fbw = 0, fbh = 0;
@@ -514,33 +536,35 @@ int run(const options& o) {
       }
       glfwSwapBuffers(window);
 
-      // Latency: from the iso change (the start of the frame that saw it) to the surface on
+      // Latency: from the iso change (the start of the frame that saw it) to its surface on
       // screen; for the full-resolution surface that replaces a low-resolution one, from the
-      // start of the frame that found the value held.
+      // start of the frame that asked for the value it shows (the value held since).
       double latency = -1;
       if (new_surface && frame > 0) {
-        latency = ms_since(pending_change ? change_time : t0);
-        if (want_stride != 1) {
-          lowres_latency.push_back(latency);
-          lowres_extract.push_back(extract_ms);
-        } else if (pending_change) {
-          fullres_latency.push_back(latency);
-          fullres_extract.push_back(extract_ms);
-        } else {
+        if (upgrade) {
+          latency = ms_since(request_time);
           upgrade_latency.push_back(latency);
           upgrade_extract.push_back(extract_ms);
+        } else {
+          latency = ms_since(change_time);
+          if (shown_rate == fleet::sample_rate{1, 1, 1}) {
+            fullres_latency.push_back(latency);
+            fullres_extract.push_back(extract_ms);
+          } else {
+            lowres_latency.push_back(latency);
+            lowres_extract.push_back(extract_ms);
+          }
         }
-        pending_change = false;
       } else if (!new_surface && frame > 0) {
         steady_frames.push_back(frame_ms);
         steady_cpu.push_back(frame_cpu_ms);
       }
       if (!o.quiet) {
         std::printf(
-            "frame %ld: iso %.4g, %s, %ld triangles, extract %.2f ms, draw %.2f ms, frame %.2f ms "
-            "(cpu %.2f ms)",
-            frame, st.iso, mesh_stride == 1 ? "full" : "low-res", mesh_triangles, extract_ms,
-            render_ms, frame_ms, frame_cpu_ms);
+            "frame %ld: iso %.4g, %s k=%d, %ld triangles, extract %.2f ms, draw %.2f ms, "
+            "frame %.2f ms (cpu %.2f ms)",
+            frame, st.iso, shown_rate == fleet::sample_rate{1, 1, 1} ? "full" : "low-res",
+            shown_rate[0], mesh_triangles, extract_ms, render_ms, frame_ms, frame_cpu_ms);
         if (latency >= 0) std::printf(", iso change to screen %.2f ms", latency);
         std::printf("\n");
       }
@@ -564,7 +588,7 @@ int run(const options& o) {
     std::printf("fleet-host: 2 eyes of %dx%d, %s surface (%ld triangles at full resolution",
                 std::max(1, o.width / 2), o.height, st.translucent ? "translucent" : "opaque",
                 full_triangles);
-    if (low_triangles > 0) std::printf(", %ld at stride %d", low_triangles, o.stride);
+    if (low_triangles > 0) std::printf(", %ld at stride %d", low_triangles, low_rate);
     std::printf(")\n");
     std::printf(
         "  frame time, surface unchanged: median %.2f ms (process cpu %.2f ms) over %zu frames\n",
@@ -588,8 +612,8 @@ int run(const options& o) {
     }
     if (!upgrade_latency.empty()) {
       std::printf(
-          "  value held to full-resolution surface on screen: median %.2f ms (extract %.2f ms) "
-          "over %zu\n",
+          "  value held to full-resolution surface on screen: median %.2f ms (extract %.2f ms, "
+          "in the background) over %zu\n",
           median(upgrade_latency), median(upgrade_extract), upgrade_latency.size());
     }
     if (!o.screenshot.empty()) std::printf("  wrote %s\n", o.screenshot.c_str());

@@ -3,6 +3,7 @@
 add_library(fleet_vtk
   filter_common.cxx
   image_view.cxx
+  mesh_polydata.cxx
   polydata_sink.cxx
   vtkFleetFlyingEdges2D.cxx
   vtkFleetFlyingEdges3D.cxx

@@ -1,7 +1,8 @@
-// fleet-host's surface path against VTK's own filters: the low-resolution mode (a strided view
-// through the core) must give the surface that vtkExtractVOI with the same sample rate followed
-// by vtkFlyingEdges3D gives, and the full-resolution poly data must match vtkFlyingEdges3D on
-// the whole volume: the same triangle count, and every point of ours at a point of VTK's.
+// fleet-host's surface path against VTK's own filters: the surface its session shows at once (a
+// strided view through the core) must be the one vtkExtractVOI with the same sample rate
+// followed by vtkFlyingEdges3D gives, and the full-resolution surface that follows must match
+// vtkFlyingEdges3D on the whole volume: the same triangle count, and every point of ours at a
+// point of VTK's.
 #include <gtest/gtest.h>
 
 #include <vtkCellArray.h>
@@ -62,14 +63,16 @@ void expect_same_surface(vtkPolyData* ours, vtkPolyData* ref, double tol) {
   EXPECT_EQ(ours->GetPointData()->GetNormals()->GetNumberOfTuples(), ours->GetNumberOfPoints());
 }
 
-TEST(HostSurface, StridedViewMatchesExtractVoi) {
+TEST(HostSurface, TheImmediateSurfaceIsVtkExtractVoisAtTheStride) {
   for (int stride : {2, 3, 4}) {
     // 61 = 4 * 15 + 1 and 3 * 20 + 1, 2 * 30 + 1: no sample is dropped; 58 drops some for 3, 4.
     for (int n : {61, 58}) {
       fleet::host::loaded_volume vol = fleet::host::load_generated("tangle", n);
+      auto session = fleet::host::make_session(vol.view, stride, 0.0);
+      const fleet::interactive_result low = session->request(3.0);
+      EXPECT_EQ(low.rate, (fleet::sample_rate{stride, stride, stride}));
       vtkNew<vtkPolyData> ours;
-      fleet::contour_workspace ws;
-      fleet::host::contour_into(fleet::host::strided_view(vol.view, stride), 3.0, ours, ws);
+      fleet::host::show(ours, low.mesh);
 
       auto img = as_image(vol.generated);
       vtkNew<vtkExtractVOI> voi;
@@ -94,24 +97,45 @@ TEST(HostSurface, StridedViewMatchesExtractVoi) {
   }
 }
 
-TEST(HostSurface, FullResolutionMatchesFlyingEdges) {
+TEST(HostSurface, TheStrideShortensOnAShortAxis) {
+  fleet::volume_view v;
+  v.data = &v;  // never read
+  v.dims = {40, 3, 9};
+  EXPECT_EQ(fleet::host::host_rate(v, 4), (fleet::sample_rate{4, 2, 4}));
+  EXPECT_EQ(fleet::host::host_rate(v, 1), (fleet::sample_rate{1, 1, 1}));
+  EXPECT_EQ(fleet::host::strided_view(v, 4).dims, (std::array<std::int64_t, 3>{10, 2, 3}));
+}
+
+TEST(HostSurface, TheFullResolutionSurfaceFollowsAndIsVtkFlyingEdges3Ds) {
   fleet::host::loaded_volume vol = fleet::host::load_generated("sphere", 40);
+  auto session = fleet::host::make_session(vol.view, 4, 0.0);
   vtkNew<vtkPolyData> ours;
-  fleet::contour_workspace ws;
-  const auto st =
-      fleet::host::contour_into(fleet::host::strided_view(vol.view, 1), vol.iso, ours, ws);
   auto img = as_image(vol.generated);
   vtkNew<vtkFlyingEdges3D> fe;
   fe->SetInputData(img);
-  fe->SetValue(0, vol.iso);
-  fe->Update();
-  EXPECT_EQ(st.cells, fe->GetOutput()->GetNumberOfPolys());
-  expect_same_surface(ours, fe->GetOutput(), 1e-6);
-  // Reusing the same poly data for another value refills it (no stale triangles).
-  fleet::host::contour_into(vol.view, vol.iso * 0.5, ours, ws);
-  fe->SetValue(0, vol.iso * 0.5);
-  fe->Update();
-  expect_same_surface(ours, fe->GetOutput(), 1e-6);
+  // A second value refills the same poly data (no stale triangles).
+  for (const double iso : {vol.iso, vol.iso * 0.5}) {
+    const fleet::interactive_result low = session->request(iso);
+    EXPECT_FALSE(low.full_resolution());
+    auto full = session->wait(30.0);
+    ASSERT_TRUE(full.has_value());
+    ASSERT_TRUE(full->full_resolution());
+    EXPECT_EQ(full->value, iso);
+    fleet::host::show(ours, full->mesh);
+    fe->SetValue(0, iso);
+    fe->Update();
+    SCOPED_TRACE("iso " + std::to_string(iso));
+    EXPECT_EQ(full->stats.cells, fe->GetOutput()->GetNumberOfPolys());
+    expect_same_surface(ours, fe->GetOutput(), 1e-6);
+  }
+}
+
+TEST(HostSurface, StrideOneIsFullResolutionAtOnce) {
+  fleet::host::loaded_volume vol = fleet::host::load_generated("sphere", 30);
+  auto session = fleet::host::make_session(vol.view, 1, 0.0);
+  const fleet::interactive_result r = session->request(vol.iso);
+  EXPECT_TRUE(r.full_resolution());
+  EXPECT_FALSE(session->wait(0.2).has_value());  // nothing left to refine
 }
 
 TEST(HostSurface, LoadErrors) {

@@ -7,3 +7,7 @@ fleet_add_test(test_vtk_sample_rate SOURCES test_vtk_sample_rate.cpp
 fleet_add_test(test_vtk_filter2d SOURCES test_vtk_filter2d.cpp
   LIBS fleet::vtk fleet::data_gen fleet_test_support VTK::IOImage VTK::FiltersCore
        VTK::FiltersGeneral VTK::ImagingCore)
+# fleet::vtk::to_polydata: a core mesh shown through vtkPolyData without a copy, against
+# vtkFlyingEdges3D, and its arrays' hold on the mesh.
+fleet_add_test(test_mesh_polydata SOURCES test_mesh_polydata.cpp
+  LIBS fleet::vtk fleet::data_gen fleet_test_support VTK::FiltersCore)
