@@ -6,6 +6,7 @@
 //
 //   bench_interactive [--sizes 256,512,768] [--fields sphere,gyroid,wavelet,tangle,mri]
 //                     [--threads 2] [--reps 5] [--vtk-reps 3] [--no-vtk] [--normals on|off]
+//                     [--baseline-ms 9]
 //
 // "mri" is the int16 MRI head of insighttoolkit5-examples resampled up (trilinear) to N^3.
 // Medians of the repetitions (after one warm-up); the scrub's per-step median and worst step,
@@ -15,6 +16,10 @@
 // The frame budget (11.1 ms, strided, no refinement): a first request, then 20 (or 2 x reps)
 // requests at values 0.1% of the range apart; the factor of each, the median and worst request,
 // and the margin the session learned from them (interactive_options::frame_budget).
+// At the end, the machine's own baseline (--baseline-ms, 0 to skip): a fixed amount of arithmetic
+// (no memory traffic) taking that long, run 500 times through the same SMP backend and thread
+// count: its median, 99th percentile and worst run, and how many runs took 2 ms or more over the
+// median, and over 11.1 ms. What it shows is the machine's, not Fleet's: the work never changes.
 #include <malloc.h>
 #include <sys/resource.h>
 
@@ -68,6 +73,13 @@ long peak_rss_mib() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
   return u.ru_maxrss / 1024;
+}
+
+/// A dependent chain of @p n multiply-adds (no memory traffic); its result, so that it is kept.
+double arithmetic(std::int64_t n) {
+  double x = 1.0;
+  for (std::int64_t i = 0; i < n; ++i) x = x * 1.0000001 + 1e-9;
+  return x;
 }
 
 template <class F>
@@ -180,6 +192,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> fields{"sphere", "gyroid", "wavelet", "mri"};
   int threads = 2, reps = 5, vtk_reps = 3;
   bool run_vtk = true, normals = true;
+  double baseline_ms = 9.0;  // about a 256^3 wavelet scrub step here
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string {
@@ -193,9 +206,10 @@ int main(int argc, char** argv) {
     else if (a == "--vtk-reps") vtk_reps = std::stoi(next());
     else if (a == "--no-vtk") run_vtk = false;
     else if (a == "--normals") normals = next() != "off";
+    else if (a == "--baseline-ms") baseline_ms = std::stod(next());
     else {
       std::puts("bench_interactive [--sizes 512,768] [--fields sphere,gyroid,wavelet,tangle,mri] "
-                "[--threads 2] [--reps 5] [--vtk-reps 3] [--no-vtk] [--normals on|off]");
+                "[--threads 2] [--reps 5] [--vtk-reps 3] [--no-vtk] [--normals on|off] [--baseline-ms 9]");
       return a == "--help" ? 0 : 2;
     }
   }
@@ -355,6 +369,38 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_interactive: %s\n", e.what());
     return 1;
+  }
+  if (baseline_ms > 0) {
+    // 64 equal chunks through the backend: each thread takes its share, as a pass does.
+    constexpr int kChunks = 64;
+    std::vector<double> sink(kChunks);
+    auto once = [&](std::int64_t per_chunk) {
+      return time_ms([&] {
+        fleet::smp::parallel_for(0, kChunks, 1, [&](std::int64_t b, std::int64_t e) {
+          for (std::int64_t c = b; c < e; ++c) sink[c] = arithmetic(per_chunk);
+        });
+      });
+    };
+    std::int64_t per_chunk = 1024;
+    while (once(per_chunk) < baseline_ms / 4) per_chunk *= 2;
+    for (int i = 0; i < 2; ++i) {  // settle on the length, from medians of a few runs
+      std::vector<double> t;
+      for (int r = 0; r < 9; ++r) t.push_back(once(per_chunk));
+      per_chunk = std::max<std::int64_t>(1, std::int64_t(double(per_chunk) * baseline_ms / median(t)));
+    }
+    std::vector<double> t;
+    for (int r = 0; r < 500; ++r) t.push_back(once(per_chunk));
+    std::vector<double> sorted = t;
+    std::sort(sorted.begin(), sorted.end());
+    const double med = median(t);
+    const auto over = [&](double limit) {
+      return std::count_if(t.begin(), t.end(), [&](double v) { return v > limit; });
+    };
+    std::printf("\nmachine baseline: fixed arithmetic (no memory traffic) through the same backend, "
+                "%d threads, 500 runs: median %.2f ms, p99 %.2f ms, worst %.2f ms; "
+                "%ld runs over median + 2 ms, %ld over 11.1 ms\n",
+                threads, med, sorted[sorted.size() * 99 / 100], sorted.back(),
+                long(over(med + 2.0)), long(over(11.1)));
   }
   std::printf("\npeak RSS %ld MiB\n", peak_rss_mib());
   return 0;
