@@ -301,8 +301,12 @@ int main(int argc, char** argv) {
               fleet::flying_edges_3d(full, oc, fresh);
             }));
           }
-        std::printf("  scrub, 20 values: per step median %.2f ms, worst %.2f ms (row min/max + reused buffers; metadata built once in %.0f ms)\n",
-                    median(warm), *std::max_element(warm.begin(), warm.end()), t_meta);
+        const auto over_frame = [](auto b, auto e) {
+          return long(std::count_if(b, e, [](double v) { return v > 11.1; }));
+        };
+        std::printf("  scrub, 20 values: per step median %.2f ms, worst %.2f ms, %ld of %zu over 11.1 ms (row min/max + reused buffers; metadata built once in %.0f ms)\n",
+                    median(warm), *std::max_element(warm.begin(), warm.end()),
+                    over_frame(warm.begin(), warm.end()), warm.size(), t_meta);
         {
           // The same 20 steps once more, from a new mesh and workspace and without cold calls in
           // between: a session's first drag, where a surface that grows at each step makes the
@@ -318,9 +322,10 @@ int main(int argc, char** argv) {
             if (s > 0 && (first_mesh.cells.capacity() != cap || first_mesh.points.capacity() != pcap))
               ++regrown;
           }
-          std::printf("                    first drag (new mesh; step 0 is a cold call): steps 1-19 median %.2f ms, worst %.2f ms; %d of them reallocated the mesh\n",
+          std::printf("                    first drag (new mesh; step 0 is a cold call): steps 1-19 median %.2f ms, worst %.2f ms, %ld over 11.1 ms; %d of them reallocated the mesh\n",
                       median(std::vector<double>(first.begin() + 1, first.end())),
-                      *std::max_element(first.begin() + 1, first.end()), regrown);
+                      *std::max_element(first.begin() + 1, first.end()),
+                      over_frame(first.begin() + 1, first.end()), regrown);
         }
         {
           // The same first drag through a new vtkFleetFlyingEdges3D (the filter builds its row
