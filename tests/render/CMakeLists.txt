@@ -58,6 +58,14 @@ if(TARGET fleet_host)
   set_tests_properties(host.sweep PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
     ENVIRONMENT "${fleet_gl_environment}"
     PASS_REGULAR_EXPRESSION "low resolution: median .*value held to full-resolution surface on screen: median")
+  # The frame budget picks the factor of each new value's surface (here, on a small volume, it
+  # can afford full resolution).
+  add_test(NAME host.sweep_budget
+    COMMAND ${fleet_display_wrapper} ${host} --field tangle --size 48 --frames 8 --sweep --quiet
+            --budget 11.1 --width 320 --height 160)
+  set_tests_properties(host.sweep_budget PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
+    ENVIRONMENT "${fleet_gl_environment}"
+    PASS_REGULAR_EXPRESSION "iso change to surface on screen, (low|full) resolution: median")
   if(TARGET fleet_cli AND TARGET fleet_io)
     add_test(NAME host.make_vti
       COMMAND fleet_cli gen sphere --dims 24,20,18 --type int16 -o ${CMAKE_CURRENT_BINARY_DIR}/host_input.vti)
@@ -85,6 +93,7 @@ if(TARGET fleet_host)
   fleet_host_expect(screenshot_missing_folder 2 "does not exist"
     --frames 1 --screenshot ${CMAKE_CURRENT_BINARY_DIR}/no/such/x.png)
   fleet_host_expect(bad_opacity 2 "--opacity must be in (0, 1]" --opacity 0)
+  fleet_host_expect(bad_budget 2 "--budget must be in (0, 10000]" --budget 0)
   fleet_host_expect(bad_size 2 "--size needs an integer" --size 1)
   fleet_host_expect(unknown_field 1 "teapot" --field teapot)
   fleet_host_expect(missing_volume 1 "no such file" --volume ${CMAKE_CURRENT_BINARY_DIR}/missing.vti)
