@@ -16,8 +16,10 @@
 #include <vtkPolyData.h>
 #include <vtkSmartPointer.h>
 
+#include <cstdint>
 #include <cstdlib>
 #include <memory>
+#include <vector>
 
 #include "fleet/data_gen.h"
 #include "fleet/flying_edges.h"
@@ -161,6 +163,66 @@ TEST(MeshPolyData, AReallocatedArrayLetsGoOfTheMesh) {
   EXPECT_TRUE(watch.expired());
   EXPECT_EQ(normals->GetNumberOfTuples(), n + 1);
   EXPECT_EQ(normals->GetComponent(n - 1, 2), last);
+}
+
+TEST(MeshPolyData, AttributesEdgeIdsAndIntegerScalarsKeepTheirTypes) {
+  // An int16 volume with a two-component double attribute and edge ids: every array keeps the
+  // core's type and name, and holds the core's values.
+  fleet::data_gen::field_params p;
+  p.kind = fleet::data_gen::field_kind::sphere;
+  p.dims = {20, 18, 16};
+  p.type = fleet::scalar_type::int16;
+  const auto vol = fleet::data_gen::make_field(p);
+  std::vector<double> attr(static_cast<std::size_t>(2 * vol.sample_count()));
+  for (std::size_t i = 0; i < attr.size(); ++i) attr[i] = 0.5 * double(i);
+  fleet::contour_options o;
+  o.values = {fleet::data_gen::to_stored_value(p, 6.0)};
+  o.compute_edge_ids = true;
+  o.interpolate.push_back({"velocity", attr.data(), fleet::scalar_type::float64, 2, {0, 0, 0}});
+  auto mesh = std::make_shared<fleet::triangle_mesh>();
+  fleet::flying_edges_3d(vol.view(), o, *mesh);
+  ASSERT_GT(mesh->point_count(), 100);
+  auto pd = fleet::vtk::to_polydata(mesh, "density");
+  vtkPointData* pt = pd->GetPointData();
+  ASSERT_NE(pt->GetScalars(), nullptr);
+  EXPECT_STREQ(pt->GetScalars()->GetName(), "density");
+  EXPECT_EQ(pt->GetScalars()->GetDataType(), VTK_SHORT);
+  vtkDataArray* ids = pt->GetArray("EdgeIds");
+  ASSERT_NE(ids, nullptr);
+  EXPECT_EQ(ids->GetDataType(), VTK_LONG_LONG);
+  vtkDataArray* v = pt->GetArray("velocity");
+  ASSERT_NE(v, nullptr);
+  EXPECT_EQ(v->GetDataType(), VTK_DOUBLE);
+  EXPECT_EQ(v->GetNumberOfComponents(), 2);
+  const auto* av = reinterpret_cast<const double*>(mesh->attributes[0].data());
+  const auto* sv = reinterpret_cast<const std::int16_t*>(mesh->scalars.data());
+  for (vtkIdType i = 0; i < pd->GetNumberOfPoints(); i += 7) {
+    ASSERT_EQ(ids->GetComponent(i, 0), double(mesh->edge_ids[i]));
+    ASSERT_EQ(v->GetComponent(i, 1), av[2 * i + 1]);
+    ASSERT_EQ(pt->GetScalars()->GetComponent(i, 0), double(sv[i]));
+  }
+}
+
+TEST(MeshPolyData, SixtyFourBitConnectivity) {
+  // Meshes of more than 2^31 - 1 points store 64-bit ids (too large to build here): the same
+  // triangles, copied into cells64, must come out as 64-bit cell storage.
+  auto mesh = contour(tangle(16), 0.1, false);
+  ASSERT_GT(mesh->cell_count(), 0);
+  const std::size_t n = static_cast<std::size_t>(3 * mesh->cell_count());
+  mesh->cells64.resize(n);
+  for (std::size_t i = 0; i < n; ++i) mesh->cells64[i] = mesh->cells[i];
+  mesh->use_64bit_ids = true;
+  auto pd = fleet::vtk::to_polydata(mesh);
+  ASSERT_TRUE(pd->GetPolys()->IsStorage64Bit());
+  EXPECT_EQ(pd->GetPolys()->GetConnectivityArray()->GetVoidPointer(0),
+            static_cast<void*>(mesh->cells64.data()));
+  vtkIdType npts;
+  const vtkIdType* pts;
+  for (vtkIdType c = 0; c < mesh->cell_count(); ++c) {
+    pd->GetPolys()->GetCellAtId(c, npts, pts);
+    ASSERT_EQ(npts, 3);
+    for (int k = 0; k < 3; ++k) ASSERT_EQ(pts[k], mesh->cells[3 * c + k]);
+  }
 }
 
 TEST(MeshPolyData, LinesFromThe2DCoreAndAnEmptyMesh) {
