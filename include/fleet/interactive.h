@@ -118,7 +118,12 @@ struct interactive_options {
   /// per axis; also preview_rate when it is uniform) whose predicted time, times a margin, fits;
   /// the coarsest when none fits. The prediction is  c + a * samples + b * triangles, fitted from
   /// extractions timed on this machine (two calibration extractions at the coarsest factors on
-  /// the first request, then every extraction the session runs). The margin is how much slower
+  /// the first request, then every extraction the session runs). So that neither the first
+  /// request nor the first to pick a finer level pays for faulting in that level's scratch and
+  /// a mesh large enough for its surface, the constructor extracts every level but the full one
+  /// once into each of two of the session's meshes, at a value in the middle of the data, and
+  /// the full one too when the others were quick enough (the finest within a quarter of the
+  /// budget). The margin is how much slower
   /// than predicted the session's requests ran: the 90th percentile of measured over predicted
   /// time over the last 32 requests (between 1 and 2; 1.2 until 8 requests were timed), so
   /// that a machine whose speed swings gets coarser levels rather than missed frames
@@ -174,10 +179,12 @@ struct interactive_result {
 class progressive_contour {
 public:
   /// Computes the row metadata (and, in averaged mode, the pyramid levels) the session needs: a
-  /// read of the volume per level. The samples must outlive the session and not change.
+  /// read of the volume per level; with a frame budget, also extracts the levels the budget may
+  /// pick (see interactive_options::frame_budget). The samples must outlive the session and not
+  /// change.
   /// @throw fleet::error for an invalid view, a dimension < 2, or a preview factor < 1 or one
   ///        that leaves an axis with fewer than 2 samples; for a level or its row metadata
-  ///        beyond options.memory_limit.
+  ///        beyond options.memory_limit; what flying_edges_3d throws for those extractions.
   explicit progressive_contour(const volume_view& volume, interactive_options options = {});
   ~progressive_contour();
   progressive_contour(const progressive_contour&) = delete;
@@ -216,6 +223,8 @@ private:
   level& level_for(sample_rate rate);
   void worker_main();
   void calibrate(double value);
+  void prepare_budget();
+  void release_kept();
   std::pair<sample_rate, double> pick_rate(double budget_seconds, double value, bool hysteresis);
   double predict(const level& l) const;
   double margin() const;  // budget_margin(), with request_mutex_ held
@@ -233,6 +242,15 @@ private:
   double cost_c_ = 0, cost_a_ = 0, cost_b_ = 0;
   double tri_density_ = 0;  // triangles of the last extraction times its factor squared
   bool calibrated_ = false;
+  bool prepared_ = false;  // prepare_budget() has faulted in the levels the budget may pick
+  // The calibration's last extraction of each of its two levels, at its value (request()).
+  struct kept_extraction {
+    const level* l = nullptr;
+    double value = 0;
+    contour_stats stats;
+    std::unique_ptr<triangle_mesh> mesh;
+  };
+  std::array<kept_extraction, 2> kept_;
   const level* last_level_ = nullptr;  // the budget's last choice
   // Measured over predicted seconds of the last requests under the budget (a ring).
   std::array<double, 32> slowdowns_{};

@@ -3,8 +3,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <string>
+#include <vector>
 
+#include "core/scalar_dispatch.h"
 #include "fleet/interactive.h"
 
 namespace fleet {
@@ -18,6 +22,30 @@ double seconds_between(clock::time_point a, clock::time_point b) {
 
 /// The geometric mean factor: triangles scale with its square (a surface), samples with its cube.
 double mean_factor(sample_rate r) { return std::cbrt(double(r[0]) * r[1] * r[2]); }
+
+bool uniform(sample_rate r) { return r[0] == r[1] && r[1] == r[2]; }
+
+/// The middle of the finite values of @p v's contoured component (0 when none is finite): a
+/// value whose surface stands in for the user's before the first request. Reads every sample,
+/// so @p v should be a coarse level.
+double middle_value(const volume_view& v) {
+  return detail::visit_scalar_type(v.type, [&](auto tag) {
+    using T = typename decltype(tag)::type;
+    const auto inc = v.effective_increments();
+    const T* base = static_cast<const T*>(v.data) + v.component;
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (std::int64_t k = 0; k < v.dims[2]; ++k)
+      for (std::int64_t j = 0; j < v.dims[1]; ++j)
+        for (std::int64_t i = 0; i < v.dims[0]; ++i) {
+          const double x = static_cast<double>(base[i * inc[0] + j * inc[1] + k * inc[2]]);
+          if (std::isfinite(x)) {
+            lo = std::min(lo, x);
+            hi = std::max(hi, x);
+          }
+        }
+    return lo <= hi ? 0.5 * (lo + hi) : 0.0;
+  });
+}
 
 /// What every extraction of a session asks for: one value, the session's arrays and its memory
 /// limit (the row ranges and the cancellation flag are set per call).
@@ -113,7 +141,46 @@ progressive_contour::progressive_contour(const volume_view& volume, interactive_
                                                            : averaged_dims(full_.dims, {k, k, k});
       if (std::min({d[0], d[1], d[2]}) >= 2) level_for({k, k, k});
     }
+  if (opt_.frame_budget > 0) prepare_budget();
   worker_ = std::thread([this] { worker_main(); });
+}
+
+void progressive_contour::release_kept() {
+  for (kept_extraction& k : kept_)
+    if (k.mesh) preview_pool_->give_back(std::move(k.mesh));
+}
+
+void progressive_contour::prepare_budget() {
+  // A level's first extraction faults in its scratch and grows a mesh to its surface: on a 768^3
+  // sphere the first request to pick k = 2 took 39 to 53 ms against 7 to 12 for the next ones,
+  // and the first request of the session (which calibrates on k = 8 and 4) 19 to 21 ms against
+  // 1.1 to 2.2. So each level the budget may pick is extracted here, before the first frame, at
+  // a value in the middle of the data, into two of the preview pool's meshes, coarsest first, so
+  // that the pool's two spares grow level by level (it hands out the one with the most room).
+  // Every level but the full one (each at most 1/8 of the volume); the full one too when the
+  // finest of the others took at most a quarter of the budget here (8 times its samples then
+  // fit within two budgets), so that large volumes do not pay a full extraction for a level
+  // the budget will not pick. The model is not fitted from these: pass 1's cost depends on the
+  // rows the value lets it skip, so the first request calibrates at its own value (once per
+  // level, the levels being warm now).
+  std::vector<level*> order;
+  for (auto& l : levels_)
+    if (uniform(l->rate)) order.push_back(l.get());
+  std::sort(order.begin(), order.end(),
+            [](const level* x, const level* y) { return x->samples < y->samples; });
+  contour_options o = extraction_options(opt_, middle_value(order.front()->view));
+  double finest_seconds = 0;
+  for (level* l : order) {
+    const bool full = l->rate == sample_rate{1, 1, 1};
+    if (full && order.size() > 1 && finest_seconds > 0.25 * opt_.frame_budget) break;
+    o.ranges = opt_.skip_rows ? &l->ranges : nullptr;
+    auto a = preview_pool_->take(), b = preview_pool_->take();
+    finest_seconds = flying_edges_3d(l->view, o, *a, &l->workspace).seconds_total;
+    flying_edges_3d(l->view, o, *b, &l->workspace);
+    preview_pool_->give_back(std::move(a));
+    preview_pool_->give_back(std::move(b));
+  }
+  prepared_ = true;
 }
 
 progressive_contour::~progressive_contour() {
@@ -170,33 +237,40 @@ void progressive_contour::learn(const level& l, const contour_stats& st) {
 
 void progressive_contour::calibrate(double value) {
   // Time the two coarsest levels (cheap: 1/512 and 1/64 of the volume at k = 8 and 4), each
-  // twice, keeping the faster: a fixed cost c and a per-sample cost a from the two, a per-triangle
-  // cost b from the generation pass.
+  // twice, keeping the faster (once where prepare_budget() has faulted them in): a fixed cost c
+  // and a per-sample cost a from the two, a per-triangle cost b from the generation pass.
   std::vector<level*> order;
   for (auto& l : levels_)
     if (l->rate[0] == l->rate[1] && l->rate[1] == l->rate[2]) order.push_back(l.get());
   std::sort(order.begin(), order.end(),
             [](const level* x, const level* y) { return x->samples < y->samples; });
   contour_options o = extraction_options(opt_, value);
-  auto time_level = [&](level& l, contour_stats& best) {
+  release_kept();
+  // Each level's last extraction is kept: when the request that calibrates picks one of these
+  // levels, its surface is already made (request()).
+  auto time_level = [&](level& l, contour_stats& best, kept_extraction& keep) {
     o.ranges = opt_.skip_rows ? &l.ranges : nullptr;
     auto mesh = preview_pool_->take();
-    for (int rep = 0; rep < 2; ++rep) {
-      const contour_stats st = flying_edges_3d(l.view, o, *mesh, &l.workspace);
+    contour_stats st;
+    for (int rep = 0; rep < (prepared_ ? 1 : 2); ++rep) {
+      st = flying_edges_3d(l.view, o, *mesh, &l.workspace);
       if (rep == 0 || st.seconds_total < best.seconds_total) best = st;
     }
-    preview_pool_->give_back(std::move(mesh));
+    keep.l = &l;
+    keep.value = value;
+    keep.stats = st;
+    keep.mesh = std::move(mesh);
   };
   contour_stats s0, s1;
   level& l0 = *order[0];
-  time_level(l0, s0);
+  time_level(l0, s0, kept_[0]);
   if (order.size() < 2) {
     cost_c_ = 0;
     cost_a_ = s0.seconds_total / double(l0.samples);
     cost_b_ = 0;
   } else {
     level& l1 = *order[1];
-    time_level(l1, s1);
+    time_level(l1, s1, kept_[1]);
     cost_b_ = s1.cells > 0 ? (s1.seconds_generate + s1.seconds_allocate) / double(s1.cells) : 0.0;
     const double r0 = std::max(0.0, s0.seconds_total - cost_b_ * double(s0.cells));
     const double r1 = std::max(0.0, s1.seconds_total - cost_b_ * double(s1.cells));
@@ -285,12 +359,21 @@ interactive_result progressive_contour::request(double value) {
   res.rate = l->rate;
   contour_options o = extraction_options(opt_, value);
   o.ranges = opt_.skip_rows ? &l->ranges : nullptr;
-  auto mesh = preview_pool_->take();
-  try {
-    res.stats = flying_edges_3d(l->view, o, *mesh, &l->workspace);
-  } catch (...) {
-    preview_pool_->give_back(std::move(mesh));
-    throw;
+  std::unique_ptr<triangle_mesh> mesh;
+  for (kept_extraction& k : kept_)
+    if (!mesh && k.mesh && k.l == l && k.value == value) {
+      mesh = std::move(k.mesh);  // this request calibrated, on the level it picked
+      res.stats = k.stats;
+    }
+  release_kept();
+  if (!mesh) {
+    mesh = preview_pool_->take();
+    try {
+      res.stats = flying_edges_3d(l->view, o, *mesh, &l->workspace);
+    } catch (...) {
+      preview_pool_->give_back(std::move(mesh));
+      throw;
+    }
   }
   res.mesh = preview_pool_->share(std::move(mesh));
   if (res.predicted_seconds > 0) {

@@ -5,6 +5,7 @@
 // against direct calls. Cancellation, ordering and backends are tested here too; this file runs
 // in the thread-sanitizer build.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <atomic>
@@ -748,6 +749,43 @@ TEST(FrameBudget, PicksTheFinestFactorThatFits) {
     const auto [rn, tn] = s.choose_rate(1.19 * t1, 0.0);  // it fits only without the margin
     EXPECT_NE((sample_rate{1, 1, 1}), rn);
   }
+}
+
+long minor_faults() {
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  return ru.ru_minflt;
+}
+
+TEST(FrameBudget, TheConstructorFaultsInTheLevelsTheBudgetMayPick) {
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  GTEST_SKIP() << "page faults are the sanitizer's shadow memory's here";
+#endif
+  // A session without a budget faults in its level's scratch and a mesh on the first request;
+  // with a budget the constructor has done that for every level it may pick (each extracted at
+  // a value in the middle of the data), and the first request, which also calibrates, faults in
+  // far less. Both sessions stay alive, so that neither gets the other's freed pages.
+  const dg::volume v = field(dg::field_kind::sphere, {160, 160, 160});
+  const double iso = iso_of(dg::field_kind::sphere, v);
+  fleet::interactive_options cold;
+  cold.preview_rate = {1, 1, 1};
+  cold.refine = false;
+  fleet::progressive_contour plain(v.view(), cold);
+  long f0 = minor_faults();
+  const auto r0 = plain.request(iso);
+  const long plain_faults = minor_faults() - f0;
+  if (plain_faults < 16) GTEST_SKIP() << "the first request faulted in only " << plain_faults
+                                      << " pages without a budget: nothing to compare";
+  fleet::interactive_options warm;
+  warm.frame_budget = 1000.0;  // every level fits, the full one included
+  warm.refine = false;
+  fleet::progressive_contour budgeted(v.view(), warm);
+  f0 = minor_faults();
+  const auto r1 = budgeted.request(iso);
+  const long budget_faults = minor_faults() - f0;
+  ASSERT_TRUE(r1.full_resolution());
+  EXPECT_LT(budget_faults * 4, plain_faults) << budget_faults << " against " << plain_faults;
+  expect_same_mesh(*r0.mesh, *r1.mesh, "warm against cold");
 }
 
 TEST(FrameBudget, TheMarginComesFromTheSessionsOwnRequests) {
