@@ -3,6 +3,7 @@
 add_library(fleet_core
   smp/dispatch.cpp
   smp/sequential.cpp
+  core/value_range.cpp
   core/version.cpp
   core/volume.cpp
   core/mesh.cpp

@@ -134,11 +134,6 @@ fleet::sample_rate host_rate(const fleet::volume_view& volume, int stride) {
   return rate;
 }
 
-fleet::volume_view strided_view(const fleet::volume_view& volume, int stride) {
-  if (stride <= 1) return volume;
-  return fleet::strided_view(volume, host_rate(volume, stride));
-}
-
 std::unique_ptr<fleet::progressive_contour> make_session(const fleet::volume_view& volume,
                                                          int stride, double budget_seconds) {
   fleet::interactive_options io;

@@ -43,13 +43,6 @@ loaded_volume load_vti(const std::string& path);
 /// @pre stride >= 1 and volume.dims >= 2 on every axis.
 fleet::sample_rate host_rate(const fleet::volume_view& volume, int stride);
 
-/// The host's low-resolution view: fleet::strided_view (fleet/interactive.h) at
-/// host_rate(volume, stride), by strides in the view (no copy): dims' = (dims - 1) / stride + 1,
-/// increments * stride, spacing * stride, the origin moved to the first sample. Samples past the
-/// last full stride are dropped (up to stride - 1 layers at the far faces).
-/// @pre stride >= 1 and volume.dims >= 2 on every axis.
-fleet::volume_view strided_view(const fleet::volume_view& volume, int stride);
-
 /// The host's surface session over @p volume (whose samples must outlive it): each request()
 /// returns the surface at once, strided at host_rate(volume, stride) or, when
 /// @p budget_seconds > 0, at the factor the frame budget picks; the full-resolution surface

@@ -4,11 +4,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
-#include <limits>
 #include <string>
 #include <vector>
 
-#include "core/scalar_dispatch.h"
+#include "core/value_range.h"
 #include "fleet/interactive.h"
 
 namespace fleet {
@@ -25,26 +24,16 @@ double mean_factor(sample_rate r) { return std::cbrt(double(r[0]) * r[1] * r[2])
 
 bool uniform(sample_rate r) { return r[0] == r[1] && r[1] == r[2]; }
 
-/// The middle of the finite values of @p v's contoured component (0 when none is finite): a
-/// value whose surface stands in for the user's before the first request. Reads every sample,
-/// so @p v should be a coarse level.
-double middle_value(const volume_view& v) {
-  return detail::visit_scalar_type(v.type, [&](auto tag) {
-    using T = typename decltype(tag)::type;
-    const auto inc = v.effective_increments();
-    const T* base = static_cast<const T*>(v.data) + v.component;
-    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-    for (std::int64_t k = 0; k < v.dims[2]; ++k)
-      for (std::int64_t j = 0; j < v.dims[1]; ++j)
-        for (std::int64_t i = 0; i < v.dims[0]; ++i) {
-          const double x = static_cast<double>(base[i * inc[0] + j * inc[1] + k * inc[2]]);
-          if (std::isfinite(x)) {
-            lo = std::min(lo, x);
-            hi = std::max(hi, x);
-          }
-        }
-    return lo <= hi ? 0.5 * (lo + hi) : 0.0;
-  });
+/// The session's uniform levels (k the same on every axis: those the frame budget chooses
+/// among), coarsest first.
+template <class Level>
+std::vector<Level*> uniform_levels(const std::vector<std::unique_ptr<Level>>& levels) {
+  std::vector<Level*> order;
+  for (const auto& l : levels)
+    if (uniform(l->rate)) order.push_back(l.get());
+  std::sort(order.begin(), order.end(),
+            [](const Level* x, const Level* y) { return x->samples < y->samples; });
+  return order;
 }
 
 /// What every extraction of a session asks for: one value, the session's arrays and its memory
@@ -163,12 +152,11 @@ void progressive_contour::prepare_budget() {
   // the budget will not pick. The model is not fitted from these: pass 1's cost depends on the
   // rows the value lets it skip, so the first request calibrates at its own value (once per
   // level, the levels being warm now).
-  std::vector<level*> order;
-  for (auto& l : levels_)
-    if (uniform(l->rate)) order.push_back(l.get());
-  std::sort(order.begin(), order.end(),
-            [](const level* x, const level* y) { return x->samples < y->samples; });
-  contour_options o = extraction_options(opt_, middle_value(order.front()->view));
+  const std::vector<level*> order = uniform_levels(levels_);
+  // The middle of the coarsest level's finite values (0 when none is finite).
+  const auto range = detail::value_range(order.front()->view);
+  contour_options o =
+      extraction_options(opt_, std::isnan(range[0]) ? 0.0 : 0.5 * (range[0] + range[1]));
   double finest_seconds = 0;
   for (level* l : order) {
     const bool full = l->rate == sample_rate{1, 1, 1};
@@ -239,11 +227,7 @@ void progressive_contour::calibrate(double value) {
   // Time the two coarsest levels (cheap: 1/512 and 1/64 of the volume at k = 8 and 4), each
   // twice, keeping the faster (once where prepare_budget() has faulted them in): a fixed cost c
   // and a per-sample cost a from the two, a per-triangle cost b from the generation pass.
-  std::vector<level*> order;
-  for (auto& l : levels_)
-    if (l->rate[0] == l->rate[1] && l->rate[1] == l->rate[2]) order.push_back(l.get());
-  std::sort(order.begin(), order.end(),
-            [](const level* x, const level* y) { return x->samples < y->samples; });
+  const std::vector<level*> order = uniform_levels(levels_);
   contour_options o = extraction_options(opt_, value);
   release_kept();
   // Each level's last extraction is kept: when the request that calibrates picks one of these
@@ -312,7 +296,7 @@ std::pair<sample_rate, double> progressive_contour::pick_rate(double budget, dou
   const level* best = nullptr;
   const level* coarsest = nullptr;
   for (const auto& l : levels_) {
-    if (l->rate[0] != l->rate[1] || l->rate[1] != l->rate[2]) continue;
+    if (!uniform(l->rate)) continue;
     if (!coarsest || l->samples < coarsest->samples) coarsest = l.get();
     if (m * predict(*l) <= budget && (!best || l->samples > best->samples)) best = l.get();
   }

@@ -12,6 +12,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/value_range.h"
 #include "fleet/volume.h"
 
 namespace fleet::io {
@@ -112,7 +113,7 @@ volume read_volume_box(const std::string& path, const read_options& options,
                        const std::array<std::int64_t, 3>& end);
 
 /// Smallest and largest finite value of component v.component over every sample; {NaN, NaN}
-/// when no sample is finite.
-std::array<double, 2> value_range(const volume_view& v);
+/// when no sample is finite (the core's, core/value_range.h).
+using detail::value_range;
 
 }  // namespace fleet::io

@@ -103,7 +103,9 @@ TEST(HostSurface, TheStrideShortensOnAShortAxis) {
   v.dims = {40, 3, 9};
   EXPECT_EQ(fleet::host::host_rate(v, 4), (fleet::sample_rate{4, 2, 4}));
   EXPECT_EQ(fleet::host::host_rate(v, 1), (fleet::sample_rate{1, 1, 1}));
-  EXPECT_EQ(fleet::host::strided_view(v, 4).dims, (std::array<std::int64_t, 3>{10, 2, 3}));
+  // The session's view at that rate: dims (n - 1) / k + 1.
+  EXPECT_EQ(fleet::strided_view(v, fleet::host::host_rate(v, 4)).dims,
+            (std::array<std::int64_t, 3>{10, 2, 3}));
 }
 
 TEST(HostSurface, TheFullResolutionSurfaceFollowsAndIsVtkFlyingEdges3Ds) {
