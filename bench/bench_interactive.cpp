@@ -6,12 +6,16 @@
 //
 //   bench_interactive [--sizes 256,512,768] [--fields sphere,gyroid,wavelet,tangle,mri]
 //                     [--threads 2] [--reps 5] [--vtk-reps 3] [--no-vtk] [--normals on|off]
-//                     [--baseline-ms 9]
+//                     [--baseline-ms 9] [--paced-rounds 5]
 //
 // "mri" is the int16 MRI head of insighttoolkit5-examples resampled up (trilinear) to N^3.
 // Medians of the repetitions (after one warm-up); the scrub's per-step median and worst step,
 // and the same for a first drag from a new mesh (with how many steps reallocated it) and
-// through a new vtkFleetFlyingEdges3D.
+// through a new vtkFleetFlyingEdges3D. Each step over 11.1 ms is listed with how long the
+// process's threads waited meanwhile for a CPU that another process held (the scheduler's
+// run-queue delay, step_timing.h), and how many would still be over with those waits taken off.
+// Then the scrub as a headset asks for it (--paced-rounds R, 0 to skip): one step a frame, 11.1
+// ms apart, back and forth over the same 20 values R times (38 steps a round), warm.
 // The 20 scrub values step by 0.25% of the volume's value range from its suggested iso value.
 // The frame budget (11.1 ms, strided, no refinement): a first request, then 20 (or 2 x reps)
 // requests at values 0.1% of the range apart; the factor of each, the median and worst request,
@@ -19,7 +23,8 @@
 // At the end, the machine's own baseline (--baseline-ms, 0 to skip): a fixed amount of arithmetic
 // (no memory traffic) taking that long, run 500 times through the same SMP backend and thread
 // count: its median, 99th percentile and worst run, and how many runs took 2 ms or more over the
-// median, and over 11.1 ms. What it shows is the machine's, not Fleet's: the work never changes.
+// median, and over 11.1 ms (with their waits for a CPU); then 500 more paced like the scrub, one a
+// frame. What it shows is the machine's, not Fleet's: the work never changes.
 #include <malloc.h>
 #include <sys/resource.h>
 
@@ -50,6 +55,7 @@
 #include "fleet/smp.h"
 #include "fleet/version.h"
 #include "fleet/vtk/vtkFleetFlyingEdges3D.h"
+#include "step_timing.h"
 #include "vtk_smp_shim.h"
 
 namespace {
@@ -193,6 +199,7 @@ int main(int argc, char** argv) {
   int threads = 2, reps = 5, vtk_reps = 3;
   bool run_vtk = true, normals = true;
   double baseline_ms = 9.0;  // about a 256^3 wavelet scrub step here
+  int paced_rounds = 5;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string {
@@ -207,9 +214,11 @@ int main(int argc, char** argv) {
     else if (a == "--no-vtk") run_vtk = false;
     else if (a == "--normals") normals = next() != "off";
     else if (a == "--baseline-ms") baseline_ms = std::stod(next());
+    else if (a == "--paced-rounds") paced_rounds = std::stoi(next());
     else {
       std::puts("bench_interactive [--sizes 512,768] [--fields sphere,gyroid,wavelet,tangle,mri] "
-                "[--threads 2] [--reps 5] [--vtk-reps 3] [--no-vtk] [--normals on|off] [--baseline-ms 9]");
+                "[--threads 2] [--reps 5] [--vtk-reps 3] [--no-vtk] [--normals on|off] [--baseline-ms 9] "
+                "[--paced-rounds 5]");
       return a == "--help" ? 0 : 2;
     }
   }
@@ -287,13 +296,15 @@ int main(int argc, char** argv) {
         // Scrub: 20 values in small steps, with metadata and reused buffers, against cold calls.
         const fleet::row_minmax ranges(full);
         const double t_meta = time_ms([&] { fleet::row_minmax again(full); });
-        std::vector<double> warm, cold;
+        std::vector<fleet_bench::step_time> warm_steps;
+        std::vector<double> cold;
         fleet::contour_options os = o;
         os.ranges = &ranges;
         for (int rep = 0; rep < std::max(1, reps / 2); ++rep)
           for (int s = 0; s < 20; ++s) {
             os.values = {c.iso + (c.hi - c.lo) * 0.0025 * s};
-            warm.push_back(time_ms([&] { fleet::flying_edges_3d(full, os, mesh, &ws); }));
+            warm_steps.push_back(
+                fleet_bench::time_step([&] { fleet::flying_edges_3d(full, os, mesh, &ws); }));
             fleet::contour_options oc = os;
             oc.ranges = nullptr;
             cold.push_back(time_ms([&] {
@@ -301,31 +312,31 @@ int main(int argc, char** argv) {
               fleet::flying_edges_3d(full, oc, fresh);
             }));
           }
-        const auto over_frame = [](auto b, auto e) {
-          return long(std::count_if(b, e, [](double v) { return v > 11.1; }));
-        };
-        std::printf("  scrub, 20 values: per step median %.2f ms, worst %.2f ms, %ld of %zu over 11.1 ms (row min/max + reused buffers; metadata built once in %.0f ms)\n",
-                    median(warm), *std::max_element(warm.begin(), warm.end()),
-                    over_frame(warm.begin(), warm.end()), warm.size(), t_meta);
+        const std::vector<double> warm = fleet_bench::times_of(warm_steps);
+        std::printf("  scrub, 20 values: per step median %.2f ms, worst %.2f ms, of %zu steps %s (row min/max + reused buffers; metadata built once in %.0f ms)\n",
+                    median(warm), *std::max_element(warm.begin(), warm.end()), warm.size(),
+                    fleet_bench::over_budget(warm_steps).c_str(), t_meta);
         {
           // The same 20 steps once more, from a new mesh and workspace and without cold calls in
           // between: a session's first drag, where a surface that grows at each step makes the
           // mesh take new (not yet faulted-in) memory whenever it outgrows its buffers.
           fleet::triangle_mesh first_mesh;
           fleet::contour_workspace first_ws;
-          std::vector<double> first;
+          std::vector<fleet_bench::step_time> first_steps;
           int regrown = 0;
           for (int s = 0; s < 20; ++s) {
             os.values = {c.iso + (c.hi - c.lo) * 0.0025 * s};
             const std::size_t cap = first_mesh.cells.capacity(), pcap = first_mesh.points.capacity();
-            first.push_back(time_ms([&] { fleet::flying_edges_3d(full, os, first_mesh, &first_ws); }));
+            first_steps.push_back(fleet_bench::time_step(
+                [&] { fleet::flying_edges_3d(full, os, first_mesh, &first_ws); }));
             if (s > 0 && (first_mesh.cells.capacity() != cap || first_mesh.points.capacity() != pcap))
               ++regrown;
           }
-          std::printf("                    first drag (new mesh; step 0 is a cold call): steps 1-19 median %.2f ms, worst %.2f ms, %ld over 11.1 ms; %d of them reallocated the mesh\n",
-                      median(std::vector<double>(first.begin() + 1, first.end())),
-                      *std::max_element(first.begin() + 1, first.end()),
-                      over_frame(first.begin() + 1, first.end()), regrown);
+          first_steps.erase(first_steps.begin());  // step 0: a cold call
+          const std::vector<double> first = fleet_bench::times_of(first_steps);
+          std::printf("                    first drag (new mesh; step 0 is a cold call): steps 1-19 median %.2f ms, worst %.2f ms, %s; %d of them reallocated the mesh\n",
+                      median(first), *std::max_element(first.begin(), first.end()),
+                      fleet_bench::over_budget(first_steps).c_str(), regrown);
         }
         {
           // The same first drag through a new vtkFleetFlyingEdges3D (the filter builds its row
@@ -337,18 +348,35 @@ int main(int argc, char** argv) {
           f->SetComputeScalars(false);
           f->SetBackend("tbb");
           f->SetNumberOfThreads(threads);
-          std::vector<double> steps;
+          std::vector<fleet_bench::step_time> steps;
           for (int s = 0; s < 20; ++s) {
             f->SetValue(0, c.iso + (c.hi - c.lo) * 0.0025 * s);
-            steps.push_back(time_ms([&] { f->Update(); }));
+            steps.push_back(fleet_bench::time_step([&] { f->Update(); }));
           }
-          std::printf("                    first drag, vtkFleetFlyingEdges3D: step 0 %.2f ms, step 1 %.2f ms, steps 2-19 median %.2f ms, worst %.2f ms\n",
-                      steps[0], steps[1], median(std::vector<double>(steps.begin() + 2, steps.end())),
-                      *std::max_element(steps.begin() + 2, steps.end()));
+          const std::vector<fleet_bench::step_time> later(steps.begin() + 2, steps.end());
+          const std::vector<double> t_later = fleet_bench::times_of(later);
+          std::printf("                    first drag, vtkFleetFlyingEdges3D: step 0 %.2f ms, step 1 %.2f ms, steps 2-19 median %.2f ms, worst %.2f ms, %s\n",
+                      steps[0].ms, steps[1].ms, median(t_later),
+                      *std::max_element(t_later.begin(), t_later.end()),
+                      fleet_bench::over_budget(later).c_str());
         }
         std::printf("                    cold extractions: median %.2f ms, worst %.2f ms  -> %.2fx\n",
                     median(cold), *std::max_element(cold.begin(), cold.end()),
                     median(cold) / median(warm));
+        if (paced_rounds > 0) {
+          // The scrub as a headset asks for it: one step a frame, 11.1 ms apart, back and forth
+          // over the same 20 values, instead of back to back with cold calls in between.
+          const std::vector<fleet_bench::step_time> steps =
+              fleet_bench::paced(38 * paced_rounds, 11.1, [&](int s) {
+                const int v = s % 38 < 20 ? s % 38 : 38 - s % 38;
+                os.values = {c.iso + (c.hi - c.lo) * 0.0025 * v};
+                fleet::flying_edges_3d(full, os, mesh, &ws);
+              });
+          const std::vector<double> t = fleet_bench::times_of(steps);
+          std::printf("                    paced, one step a frame (11.1 ms): of %zu steps median %.2f ms, worst %.2f ms, %s\n",
+                      t.size(), median(t), *std::max_element(t.begin(), t.end()),
+                      fleet_bench::over_budget(steps).c_str());
+        }
 
         // The frame budget: what a session picks for 11.1 ms.
         fleet::interactive_options io;
@@ -379,13 +407,14 @@ int main(int argc, char** argv) {
     // 64 equal chunks through the backend: each thread takes its share, as a pass does.
     constexpr int kChunks = 64;
     std::vector<double> sink(kChunks);
-    auto once = [&](std::int64_t per_chunk) {
-      return time_ms([&] {
+    auto once_step = [&](std::int64_t per_chunk) {
+      return fleet_bench::time_step([&] {
         fleet::smp::parallel_for(0, kChunks, 1, [&](std::int64_t b, std::int64_t e) {
           for (std::int64_t c = b; c < e; ++c) sink[c] = arithmetic(per_chunk);
         });
       });
     };
+    auto once = [&](std::int64_t per_chunk) { return once_step(per_chunk).ms; };
     std::int64_t per_chunk = 1024;
     while (once(per_chunk) < baseline_ms / 4) per_chunk *= 2;
     for (int i = 0; i < 2; ++i) {  // settle on the length, from medians of a few runs
@@ -393,8 +422,9 @@ int main(int argc, char** argv) {
       for (int r = 0; r < 9; ++r) t.push_back(once(per_chunk));
       per_chunk = std::max<std::int64_t>(1, std::int64_t(double(per_chunk) * baseline_ms / median(t)));
     }
-    std::vector<double> t;
-    for (int r = 0; r < 500; ++r) t.push_back(once(per_chunk));
+    std::vector<fleet_bench::step_time> runs;
+    for (int r = 0; r < 500; ++r) runs.push_back(once_step(per_chunk));
+    const std::vector<double> t = fleet_bench::times_of(runs);
     std::vector<double> sorted = t;
     std::sort(sorted.begin(), sorted.end());
     const double med = median(t);
@@ -403,9 +433,19 @@ int main(int argc, char** argv) {
     };
     std::printf("\nmachine baseline: fixed arithmetic (no memory traffic) through the same backend, "
                 "%d threads, 500 runs: median %.2f ms, p99 %.2f ms, worst %.2f ms; "
-                "%ld runs over median + 2 ms, %ld over 11.1 ms\n",
+                "%ld runs over median + 2 ms; %s\n",
                 threads, med, sorted[sorted.size() * 99 / 100], sorted.back(),
-                long(over(med + 2.0)), long(over(11.1)));
+                long(over(med + 2.0)), fleet_bench::over_budget(runs).c_str());
+    if (paced_rounds > 0) {
+      const std::vector<fleet_bench::step_time> p =
+          fleet_bench::paced(500, 11.1, [&](int) { once(per_chunk); });
+      const std::vector<double> tp = fleet_bench::times_of(p);
+      std::vector<double> sp = tp;
+      std::sort(sp.begin(), sp.end());
+      std::printf("machine baseline, paced (one run a frame, 11.1 ms): 500 runs: median %.2f ms, p99 %.2f ms, worst %.2f ms; %s\n",
+                  median(tp), sp[sp.size() * 99 / 100], sp.back(),
+                  fleet_bench::over_budget(p).c_str());
+    }
   }
   std::printf("\npeak RSS %ld MiB\n", peak_rss_mib());
   return 0;
