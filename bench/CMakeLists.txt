@@ -68,6 +68,12 @@ if(FLEET_HAVE_VTK AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_interactive.cpp)
     VTK::ImagingCore VTK::IOImage VTK::FiltersCore fleet_build_flags)
 endif()
 
+# The machine itself: how long compute-only threads go without running (a host's CPU cap, other
+# processes), to read the interactive benchmark's worst steps against (see README).
+find_package(Threads REQUIRED)
+add_executable(bench_machine_stalls machine_stalls.cpp)
+target_link_libraries(bench_machine_stalls PRIVATE Threads::Threads fleet_build_flags)
+
 # vtkFleetFlyingEdges2D against vtkFlyingEdges2D and vtkMarchingSquares (issue 4's table).
 if(FLEET_HAVE_VTK)
   add_executable(bench_fe2d_vs_vtk fe2d_vs_vtk.cpp)
