@@ -590,9 +590,11 @@ int run(const options& o) {
                 full_triangles);
     if (low_triangles > 0) std::printf(", %ld at stride %d", low_triangles, low_rate);
     std::printf(")\n");
-    std::printf(
-        "  frame time, surface unchanged: median %.2f ms (process cpu %.2f ms) over %zu frames\n",
-        median(steady_frames), median(steady_cpu), steady_frames.size());
+    if (!steady_frames.empty()) {
+      std::printf(
+          "  frame time, surface unchanged: median %.2f ms (process cpu %.2f ms) over %zu frames\n",
+          median(steady_frames), median(steady_cpu), steady_frames.size());
+    }
     if (!hidden_frames.empty()) {
       std::printf(
           "  same frame, surface hidden: median %.2f ms; host scene alone: median %.2f ms\n",
@@ -615,6 +617,10 @@ int run(const options& o) {
           "  value held to full-resolution surface on screen: median %.2f ms (extract %.2f ms, "
           "in the background) over %zu\n",
           median(upgrade_latency), median(upgrade_extract), upgrade_latency.size());
+    } else if (o.sweep && low_triangles > 0) {
+      std::printf("  value held: its full-resolution surface had not arrived when the run ended "
+                  "(%ld frames held; more --frames give the background extraction longer)\n",
+                  o.frames - 1 - sweep_end);
     }
     if (!o.screenshot.empty()) std::printf("  wrote %s\n", o.screenshot.c_str());
     // The renderer, the scene and their GL objects go while the context is still current.
