@@ -19,7 +19,9 @@
 // The 20 scrub values step by 0.25% of the volume's value range from its suggested iso value.
 // The frame budget (11.1 ms, strided, no refinement): a first request, then 20 (or 2 x reps)
 // requests at values 0.1% of the range apart; the factor of each, the median and worst request,
-// and the margin the session learned from them (interactive_options::frame_budget).
+// and the margin the session learned from them (interactive_options::frame_budget); then, with
+// --paced-rounds, the same session in a frame loop (one request a frame, each result held until
+// the next replaces it): how many requests picked each factor, their median and worst.
 // At the end, the machine's own baseline (--baseline-ms, 0 to skip): a fixed amount of arithmetic
 // (no memory traffic) taking that long, run 500 times through the same SMP backend and thread
 // count: its median, 99th percentile and worst run, and how many runs took 2 ms or more over the
@@ -45,6 +47,8 @@
 #include <cstdio>
 #include <cstring>
 #include <functional>
+#include <map>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -397,6 +401,27 @@ int main(int argc, char** argv) {
                     "request median %.2f ms, worst %.2f ms; margin at the end %.2f\n",
                     res.rate[0], res.predicted_seconds * 1e3, chosen.c_str(), median(tb),
                     *std::max_element(tb.begin(), tb.end()), session.budget_margin());
+        if (paced_rounds > 0) {
+          // The same session in a frame loop: one request a frame, back and forth over 20 values
+          // 0.1% of the range apart, each result held (as a renderer holds what it shows) until
+          // the next one replaces it.
+          std::map<int, int> picks;
+          std::shared_ptr<const fleet::triangle_mesh> shown;
+          const std::vector<fleet_bench::step_time> steps =
+              fleet_bench::paced(38 * paced_rounds, 11.1, [&](int s) {
+                const int v = s % 38 < 20 ? s % 38 : 38 - s % 38;
+                auto r = session.request(c.iso + (c.hi - c.lo) * 0.001 * v);
+                ++picks[r.rate[0]];
+                shown = std::move(r.mesh);
+              });
+          std::string counts;
+          for (const auto& [k, count] : picks)
+            counts += (counts.empty() ? "" : ", ") + std::to_string(count) + " at k=" + std::to_string(k);
+          const std::vector<double> t = fleet_bench::times_of(steps);
+          std::printf("                    paced, one request a frame: %s; request median %.2f ms, worst %.2f ms, %s\n",
+                      counts.c_str(), median(t), *std::max_element(t.begin(), t.end()),
+                      fleet_bench::over_budget(steps).c_str());
+        }
         std::printf("  peak RSS so far %ld MiB\n", peak_rss_mib());
       }
   } catch (const std::exception& e) {
