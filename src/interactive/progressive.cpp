@@ -148,9 +148,9 @@ void progressive_contour::prepare_budget() {
   // that the pool's two spares grow level by level (it hands out the one with the most room).
   // Every level but the full one (each at most 1/8 of the volume); the full one too when the
   // finest of the others took at most a quarter of the budget here (8 times its samples then
-  // fit within two budgets; its second extraction, the first having faulted its scratch and
-  // mesh in), so that large volumes do not pay a full extraction for a level the budget will
-  // not pick. The model is not fitted from these: pass 1's cost depends on the
+  // fit within two budgets; the faster of its two extractions, the second finding the level's
+  // scratch faulted in, though each still grows a mesh of its own), so that large volumes do not
+  // pay a full extraction for a level the budget will not pick. The model is not fitted from these: pass 1's cost depends on the
   // rows the value lets it skip, so the first request calibrates at its own value (once per
   // level, the levels being warm now).
   const std::vector<level*> order = uniform_levels(levels_);
