@@ -372,7 +372,7 @@ int main(int argc, char** argv) {
           // over the same 20 values, instead of back to back with cold calls in between.
           const std::vector<fleet_bench::step_time> steps =
               fleet_bench::paced(38 * paced_rounds, 11.1, [&](int s) {
-                const int v = s % 38 < 20 ? s % 38 : 38 - s % 38;
+                const int v = fleet_bench::back_and_forth(s, 20);
                 os.values = {c.iso + (c.hi - c.lo) * 0.0025 * v};
                 fleet::flying_edges_3d(full, os, mesh, &ws);
               });
@@ -409,7 +409,7 @@ int main(int argc, char** argv) {
           std::shared_ptr<const fleet::triangle_mesh> shown;
           const std::vector<fleet_bench::step_time> steps =
               fleet_bench::paced(38 * paced_rounds, 11.1, [&](int s) {
-                const int v = s % 38 < 20 ? s % 38 : 38 - s % 38;
+                const int v = fleet_bench::back_and_forth(s, 20);
                 auto r = session.request(c.iso + (c.hi - c.lo) * 0.001 * v);
                 ++picks[r.rate[0]];
                 shown = std::move(r.mesh);

@@ -96,6 +96,15 @@ inline std::string over_budget(const std::vector<step_time>& steps, double budge
   return out;
 }
 
+/// Step @p s of a sweep back and forth over @p values values (0, 1, ..., values - 1,
+/// values - 2, ..., 1, then again), as a slider dragged to and fro: the value index.
+/// @pre values >= 2, s >= 0.
+constexpr int back_and_forth(int s, int values) {
+  const int period = 2 * (values - 1);
+  const int i = s % period;
+  return i < values ? i : period - i;
+}
+
 /// Runs @p step(s) for s in [0, n) as a frame loop of @p frame_ms: each step starts at a frame
 /// boundary, the first one after the previous step ended (a step that overruns its frame makes
 /// the next wait for the following boundary, as a renderer waiting on vsync would), and is timed
@@ -116,6 +125,9 @@ std::vector<step_time> paced(int n, double frame_ms, F&& step) {
   }
   return out;
 }
+
+static_assert(back_and_forth(19, 20) == 19 && back_and_forth(20, 20) == 18 &&
+              back_and_forth(37, 20) == 1 && back_and_forth(38, 20) == 0);
 
 /// The wall times of @p steps.
 inline std::vector<double> times_of(const std::vector<step_time>& steps) {

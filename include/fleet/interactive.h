@@ -126,9 +126,9 @@ struct interactive_options {
   /// budget). The margin is how much slower than predicted the session's requests ran: the
   /// 90th percentile of measured over predicted time over the last 32 requests (between 1 and
   /// 2; 1.2 until 8 requests were timed), so that a machine whose speed swings gets coarser
-  /// levels rather than missed frames (progressive_contour::budget_margin). A request goes finer than the previous one only when
-  /// the finer level, with the margin, is predicted to take at most 3/4 of the budget (no
-  /// flip-flopping).
+  /// levels rather than missed frames (progressive_contour::budget_margin). A request goes
+  /// finer than the previous one only when the finer level, with the margin, is predicted to
+  /// take at most 3/4 of the budget (no flip-flopping).
   double frame_budget = 0.0;
   /// Compute the full-resolution surface on the background thread after each request (when the
   /// immediate surface was not already full resolution).

@@ -150,9 +150,9 @@ void progressive_contour::prepare_budget() {
   // finest of the others took at most a quarter of the budget here (8 times its samples then
   // fit within two budgets; the faster of its two extractions, the second finding the level's
   // scratch faulted in, though each still grows a mesh of its own), so that large volumes do not
-  // pay a full extraction for a level the budget will not pick. The model is not fitted from these: pass 1's cost depends on the
-  // rows the value lets it skip, so the first request calibrates at its own value (once per
-  // level, the levels being warm now).
+  // pay a full extraction for a level the budget will not pick. The model is not fitted from
+  // these: pass 1's cost depends on the rows the value lets it skip, so the first request
+  // calibrates at its own value (once per level, the levels being warm now).
   const std::vector<level*> order = uniform_levels(levels_);
   // The middle of the coarsest level's finite values (0 when none is finite).
   const auto range = detail::value_range(order.front()->view);
