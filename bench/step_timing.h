@@ -13,23 +13,44 @@
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <string>
 #include <thread>
 #include <vector>
 
 namespace fleet_bench {
 
-/// The run-queue delay of every thread of this process, summed, in ms; -1 where
-/// /proc/self/task is not readable (not Linux, or no scheduler statistics). A thread that exited
-/// since the last call takes its delay with it, so read this around steps, not across thread
-/// creation.
+/// Whether thread @p tid of this process runs at the idle policy (SCHED_IDLE: it waits whenever
+/// another thread wants the CPU, its own process's included, so its waits say nothing of other
+/// processes): field 41 of /proc/self/task/TID/stat.
+inline bool idle_policy(const char* tid) {
+  const std::string path = std::string("/proc/self/task/") + tid + "/stat";
+  FILE* f = std::fopen(path.c_str(), "r");
+  if (!f) return false;
+  char buf[1024];
+  const std::size_t n = std::fread(buf, 1, sizeof buf - 1, f);
+  std::fclose(f);
+  buf[n] = '\0';
+  const char* p = std::strrchr(buf, ')');  // the command name may hold spaces
+  if (!p) return false;
+  int field = 2;
+  for (; *p && field < 41; ++p)
+    if (*p == ' ') ++field;
+  return field == 41 && std::atoi(p) == 5;  // SCHED_IDLE
+}
+
+/// The run-queue delay of every thread of this process but those at the idle policy (Fleet's
+/// mesh grower), summed, in ms; -1 where /proc/self/task is not readable (not Linux, or no
+/// scheduler statistics). A thread that exited since the last call takes its delay with it, so
+/// read this around steps, not across thread creation.
 inline double run_queue_wait_ms() {
   DIR* d = opendir("/proc/self/task");
   if (!d) return -1.0;
   std::int64_t total = 0;
   bool any = false;
   while (const dirent* e = readdir(d)) {
-    if (e->d_name[0] == '.') continue;
+    if (e->d_name[0] == '.' || idle_policy(e->d_name)) continue;
     const std::string path = std::string("/proc/self/task/") + e->d_name + "/schedstat";
     if (FILE* f = std::fopen(path.c_str(), "r")) {
       long long run = 0, wait = 0;

@@ -128,7 +128,13 @@ struct interactive_options {
   /// 2; 1.2 until 8 requests were timed), so that a machine whose speed swings gets coarser
   /// levels rather than missed frames (progressive_contour::budget_margin). A request goes
   /// finer than the previous one only when the finer level, with the margin, is predicted to
-  /// take at most 3/4 of the budget (no flip-flopping).
+  /// take at most 3/4 of the budget (no flip-flopping). A level's predicted time also counts the
+  /// fresh memory the mesh a request writes into would have to fault in for that level's
+  /// surface (at the cost measured by detail::fresh_memory_seconds_per_byte): a surface larger
+  /// than any the session's meshes held can cost more than the extraction (16 MiB, about 17 ms
+  /// on these machines). Where that cost is what keeps a level out of the budget, the request
+  /// takes the coarser level, and the background thread then grows a spare mesh for the finer
+  /// one (triangle_mesh::reserve), so that a later request can pick it within the budget.
   double frame_budget = 0.0;
   /// Compute the full-resolution surface on the background thread after each request (when the
   /// immediate surface was not already full resolution).
@@ -221,13 +227,18 @@ private:
   struct mesh_pool;
   level& level_for(sample_rate rate);
   void worker_main();
+  void grower_main();
   void calibrate(double value);
   void prepare_budget();
   void release_kept();
-  std::pair<sample_rate, double> pick_rate(double budget_seconds, double value, bool hysteresis);
+  struct pick;
+  pick pick_rate(double budget_seconds, double value, bool hysteresis, const triangle_mesh& into);
   double predict(const level& l) const;
+  mesh_layout predicted_layout(const level& l) const;
+  double growth_seconds(const level& l, const triangle_mesh& into) const;
   double margin() const;  // budget_margin(), with request_mutex_ held
-  void learn(const level& l, const contour_stats& st);
+  void learn(level& l, const contour_stats& st, const mesh_layout& out, bool grew);
+  void grow_spare(const mesh_layout& target);
 
   volume_view full_;
   interactive_options opt_;
@@ -240,6 +251,11 @@ private:
   // Cost model: seconds = c + a * samples + b * triangles.
   double cost_c_ = 0, cost_a_ = 0, cost_b_ = 0;
   double tri_density_ = 0;  // triangles of the last extraction times its factor squared
+  // The last extraction's layout (its arrays) and points per triangle, for the layout of a
+  // level's predicted surface; and what fresh memory costs to fault in.
+  mesh_layout last_layout_;
+  double points_per_cell_ = 0.5;
+  double fresh_seconds_per_byte_ = 0;
   bool calibrated_ = false;
   bool prepared_ = false;  // prepare_budget() has faulted in the levels the budget may pick
   // The calibration's last extraction of each of its two levels, at its value (request()).
@@ -256,15 +272,19 @@ private:
   std::size_t slowdown_count_ = 0;
 
   mutable std::mutex mutex_;  // guards everything below
-  std::condition_variable wake_, done_;
+  std::condition_variable wake_, done_, grow_wake_;
   std::uint64_t generation_ = 0;
   std::shared_ptr<job> pending_, running_;
+  // A spare mesh the grower thread is to grow to this layout, and whether it is growing one.
+  std::optional<mesh_layout> grow_;
+  std::atomic<bool> growing_{false};  // written under mutex_, read without it too
   std::optional<interactive_result> ready_;
   std::exception_ptr failure_;
   bool stop_ = false;
   double max_cancel_latency_ = 0;
   std::atomic<std::uint64_t> cancelled_{0};
   std::thread worker_;
+  std::thread grower_;  // with a frame budget: grows spare meshes (grow_spare) at idle priority
 };
 
 }  // namespace fleet

@@ -96,6 +96,12 @@ public:
   /// cannot give (detail::regrow_bytes). Untouched room costs no physical memory.
   /// @throw std::bad_alloc when the memory cannot be had.
   void resize(std::size_t n);
+  /// Makes room for @p n elements (growing as resize() does) and writes to every page of it, so
+  /// that a later resize() to at most @p n and the writing of its elements fault in no page.
+  /// Leaves the size 0: contents are not kept. For a buffer that will be filled where page
+  /// faults cost too much (inside a frame), grown beforehand elsewhere.
+  /// @throw std::bad_alloc when the memory cannot be had.
+  void reserve_touched(std::size_t n);
   /// Frees the memory.
   void release() noexcept;
 
@@ -145,6 +151,11 @@ void free_block(void* p) noexcept;
 void trim_block_cache() noexcept;
 /// Bytes held by the cache of freed blocks.
 std::size_t block_cache_bytes() noexcept;
+/// What fresh memory costs to fault in on this machine, in seconds per byte: measured once per
+/// process, at the first call, by mapping 4 MiB as a large block is mapped, writing to each of
+/// its pages and unmapping it (a few ms where a fresh page costs 10 us). 0 where the mapping
+/// failed.
+double fresh_memory_seconds_per_byte() noexcept;
 }  // namespace detail
 
 template <class T>
@@ -160,6 +171,16 @@ void buffer<T>::resize(std::size_t n) {
     capacity_ = usable / sizeof(T);
   }
   size_ = n;
+}
+
+template <class T>
+void buffer<T>::reserve_touched(std::size_t n) {
+  resize(n);
+  // A write per 4 KiB page faults it in (a whole huge page at the first write into it).
+  auto* bytes = reinterpret_cast<volatile unsigned char*>(data_);
+  const std::size_t len = n * sizeof(T);
+  for (std::size_t i = 0; i < len; i += 4096) bytes[i] = 0;
+  size_ = 0;
 }
 
 template <class T>
@@ -195,6 +216,14 @@ public:
   }
 
   mesh_buffers allocate(const mesh_layout& l) override;
+
+  /// Bytes its buffers would have to grow by to hold an output of layout @p l: 0 when it fits
+  /// in the memory they hold.
+  std::size_t missing_bytes(const mesh_layout& l) const noexcept;
+  /// Makes room for an output of layout @p l and faults its pages in (buffer::reserve_touched),
+  /// so that a later output of at most that size writes no fresh page. Leaves the mesh empty
+  /// (no points, no cells). @throw std::bad_alloc; the mesh is then empty, with the room it had.
+  void reserve(const mesh_layout& l);
 };
 
 }  // namespace fleet

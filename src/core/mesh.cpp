@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdint>
 #include <cstdlib>
 #include <iterator>
@@ -363,54 +364,123 @@ void trim_block_cache() noexcept { cache().trim(); }
 
 std::size_t block_cache_bytes() noexcept { return cache().cached(); }
 
+double fresh_memory_seconds_per_byte() noexcept {
+  static const double cost = [] {
+    // Two huge pages, mapped as a large block is (2 MiB aligned, advised for huge pages), one
+    // write per 4 KiB page: where THP is off that is 1024 faults.
+    constexpr std::size_t len = 2 * kHugePage;
+    const std::uintptr_t a = reserve(len);
+    if (!a) return 0.0;
+    double seconds = 0.0;
+    if (map_fresh(a, len)) {
+      auto* bytes = reinterpret_cast<volatile unsigned char*>(a);
+      const auto t0 = std::chrono::steady_clock::now();
+      for (std::size_t i = 0; i < len; i += 4096) bytes[i] = 1;
+      seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
+    ::munmap(reinterpret_cast<void*>(a), len);
+    return seconds / double(len);
+  }();
+  return cost;
+}
+
 }  // namespace detail
+
+namespace {
+
+/// Elements each of a triangle_mesh's buffers needs for an output of layout @p l.
+struct buffer_needs {
+  std::size_t points = 0, normals = 0, gradients = 0, scalars = 0, edge_ids = 0;
+  std::vector<std::size_t> attributes;  // bytes
+  std::size_t cells = 0;                 // connectivity values
+  bool wide = false;                     // they go to cells64
+
+  buffer_needs(const mesh_layout& l, bool use_64bit_ids) {
+    const auto np = static_cast<std::size_t>(l.points);
+    points = 3 * np;
+    normals = l.normals ? 3 * np : 0;
+    gradients = l.gradients ? 3 * np : 0;
+    scalars = l.scalars ? np * scalar_type_size(l.scalars_type) : 0;
+    edge_ids = l.edge_ids ? np : 0;
+    for (const auto& a : l.attributes)
+      attributes.push_back(np * static_cast<std::size_t>(a.components) * scalar_type_size(a.type));
+    cells = static_cast<std::size_t>(l.cells) * static_cast<std::size_t>(l.vertices_per_cell);
+    wide = use_64bit_ids || l.points > std::numeric_limits<std::int32_t>::max();
+  }
+};
+
+template <class T>
+std::size_t shortfall(const buffer<T>& b, std::size_t n) noexcept {
+  return n > b.capacity() ? (n - b.capacity()) * sizeof(T) : 0;
+}
+
+}  // namespace
 
 mesh_buffers triangle_mesh::allocate(const mesh_layout& l) {
   layout = l;
-  const auto np = static_cast<std::size_t>(l.points);
-  const auto nc = static_cast<std::size_t>(l.cells) * static_cast<std::size_t>(l.vertices_per_cell);
+  const buffer_needs n(l, use_64bit_ids);
   mesh_buffers b;
-  points.resize(3 * np);
+  points.resize(n.points);
   b.points = points.data();
-  if (l.normals) {
-    normals.resize(3 * np);
-    b.normals = normals.data();
-  } else {
-    normals.resize(0);
-  }
-  if (l.gradients) {
-    gradients.resize(3 * np);
-    b.gradients = gradients.data();
-  } else {
-    gradients.resize(0);
-  }
-  if (l.scalars) {
-    scalars.resize(np * scalar_type_size(l.scalars_type));
-    b.scalars = scalars.data();
-  } else {
-    scalars.resize(0);
-  }
-  if (l.edge_ids) {
-    edge_ids.resize(np);
-    b.edge_ids = edge_ids.data();
-  } else {
-    edge_ids.resize(0);
-  }
+  normals.resize(n.normals);
+  if (l.normals) b.normals = normals.data();
+  gradients.resize(n.gradients);
+  if (l.gradients) b.gradients = gradients.data();
+  scalars.resize(n.scalars);
+  if (l.scalars) b.scalars = scalars.data();
+  edge_ids.resize(n.edge_ids);
+  if (l.edge_ids) b.edge_ids = edge_ids.data();
   attributes.resize(l.attributes.size());
   for (std::size_t i = 0; i < l.attributes.size(); ++i) {
-    const auto& a = l.attributes[i];
-    attributes[i].resize(np * static_cast<std::size_t>(a.components) * scalar_type_size(a.type));
+    attributes[i].resize(n.attributes[i]);
     b.attributes.push_back(attributes[i].data());
   }
-  use_64bit_ids = use_64bit_ids || l.points > std::numeric_limits<std::int32_t>::max();
+  use_64bit_ids = n.wide;
   if (use_64bit_ids) {
-    cells64.resize(nc);
+    cells64.resize(n.cells);
     b.cells64 = cells64.data();
   } else {
-    cells.resize(nc);
+    cells.resize(n.cells);
     b.cells32 = cells.data();
   }
   return b;
+}
+
+std::size_t triangle_mesh::missing_bytes(const mesh_layout& l) const noexcept {
+  try {
+    const buffer_needs n(l, use_64bit_ids);
+    std::size_t m = shortfall(points, n.points) + shortfall(normals, n.normals) +
+                    shortfall(gradients, n.gradients) + shortfall(scalars, n.scalars) +
+                    shortfall(edge_ids, n.edge_ids) +
+                    (n.wide ? shortfall(cells64, n.cells) : shortfall(cells, n.cells));
+    for (std::size_t i = 0; i < n.attributes.size(); ++i)
+      m += i < attributes.size() ? shortfall(attributes[i], n.attributes[i]) : n.attributes[i];
+    return m;
+  } catch (const std::bad_alloc&) {  // the attribute list's own memory
+    return std::numeric_limits<std::size_t>::max();
+  }
+}
+
+void triangle_mesh::reserve(const mesh_layout& l) {
+  layout = mesh_layout{};
+  points.resize(0);
+  normals.resize(0);
+  gradients.resize(0);
+  scalars.resize(0);
+  edge_ids.resize(0);
+  for (auto& a : attributes) a.resize(0);
+  cells.resize(0);
+  cells64.resize(0);
+  const buffer_needs n(l, use_64bit_ids);
+  points.reserve_touched(n.points);
+  normals.reserve_touched(n.normals);
+  gradients.reserve_touched(n.gradients);
+  scalars.reserve_touched(n.scalars);
+  edge_ids.reserve_touched(n.edge_ids);
+  attributes.resize(n.attributes.size());
+  for (std::size_t i = 0; i < n.attributes.size(); ++i) attributes[i].reserve_touched(n.attributes[i]);
+  if (n.wide) cells64.reserve_touched(n.cells);
+  else cells.reserve_touched(n.cells);
 }
 
 }  // namespace fleet

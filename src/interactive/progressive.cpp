@@ -1,9 +1,15 @@
 // progressive_contour: the immediate low-resolution surface, the full surface on a background
 // thread, cancellation of stale work, and the frame-budget cost model.
+#include <pthread.h>
+#include <sched.h>
+#include <sys/resource.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -48,6 +54,17 @@ contour_options extraction_options(const interactive_options& opt, double value)
   return o;
 }
 
+/// Bytes of memory a mesh's buffers hold.
+std::size_t capacity_bytes(const triangle_mesh& t) noexcept {
+  std::size_t n = (t.points.capacity() + t.normals.capacity() + t.gradients.capacity()) *
+                      sizeof(float) +
+                  t.scalars.capacity() + t.edge_ids.capacity() * sizeof(std::int64_t) +
+                  t.cells.capacity() * sizeof(std::int32_t) +
+                  t.cells64.capacity() * sizeof(std::int64_t);
+  for (const auto& a : t.attributes) n += a.capacity();
+  return n;
+}
+
 }  // namespace
 
 /// One resolution of the volume, with its metadata and the scratch of the immediate extraction.
@@ -57,6 +74,13 @@ struct progressive_contour::level {
   row_minmax ranges;
   contour_workspace workspace;  // used by request() only (the worker has its own)
   std::int64_t samples = 0;
+  // The last requests at this level that did not grow their mesh: seconds and triangles (a
+  // ring; 0 s: none yet).
+  struct seen_request {
+    double seconds = 0, cells = 0;
+  };
+  std::array<seen_request, 8> seen{};
+  std::size_t seen_count = 0;
 };
 
 /// A background extraction: its request and its cancellation flag.
@@ -67,6 +91,15 @@ struct progressive_contour::job {
   int threads = 0;
   std::atomic<bool> cancel{false};
   clock::time_point cancel_time{};  // guarded by the session's mutex_
+};
+
+/// The budget's choice for one request.
+struct progressive_contour::pick {
+  level* l = nullptr;
+  double predicted = 0;  // seconds: the extraction's, and the growth of the mesh it writes into
+  // A finer level whose extraction fits the budget but whose surface the mesh has no room for
+  // (null when none): the worker should grow a spare for it.
+  level* grow_for = nullptr;
 };
 
 /// Meshes whose memory is reused once the caller drops every copy of a result: the shared
@@ -87,6 +120,23 @@ struct progressive_contour::mesh_pool : std::enable_shared_from_this<mesh_pool> 
     if (spare.empty()) return std::make_unique<triangle_mesh>();
     auto best = std::max_element(spare.begin(), spare.end(),
                                  [](const auto& a, const auto& b) { return room(*a) < room(*b); });
+    auto p = std::move(*best);
+    spare.erase(best);
+    return p;
+  }
+  /// A spare mesh to grow for output @p l: none (null) where two spares have room for it already;
+  /// else the one with the most room of those that lack it, or a new one where that would
+  /// leave no spare for the next request (it then writes a coarser surface into that one).
+  std::unique_ptr<triangle_mesh> take_to_grow(const mesh_layout& l) {
+    std::lock_guard lock(m);
+    auto lacks = [&](const auto& p) { return p->missing_bytes(l) > 0; };
+    if (std::count_if(spare.begin(), spare.end(), lacks) + 2 <= std::ptrdiff_t(spare.size()))
+      return nullptr;
+    if (spare.size() < 2) return std::make_unique<triangle_mesh>();
+    auto best = spare.end();
+    for (auto it = spare.begin(); it != spare.end(); ++it)
+      if (lacks(*it) && (best == spare.end() || room(**it) > room(**best))) best = it;
+    if (best == spare.end()) return std::make_unique<triangle_mesh>();
     auto p = std::move(*best);
     spare.erase(best);
     return p;
@@ -130,8 +180,12 @@ progressive_contour::progressive_contour(const volume_view& volume, interactive_
                                                            : averaged_dims(full_.dims, {k, k, k});
       if (std::min({d[0], d[1], d[2]}) >= 2) level_for({k, k, k});
     }
-  if (opt_.frame_budget > 0) prepare_budget();
+  if (opt_.frame_budget > 0) {
+    fresh_seconds_per_byte_ = detail::fresh_memory_seconds_per_byte();
+    prepare_budget();
+  }
   worker_ = std::thread([this] { worker_main(); });
+  if (opt_.frame_budget > 0) grower_ = std::thread([this] { grower_main(); });
 }
 
 void progressive_contour::release_kept() {
@@ -144,15 +198,16 @@ void progressive_contour::prepare_budget() {
   // sphere the first request to pick k = 2 took 39 to 53 ms against 7 to 12 for the next ones,
   // and the first request of the session (which calibrates on k = 8 and 4) 19 to 21 ms against
   // 1.1 to 2.2. So each level the budget may pick is extracted here, before the first frame, at
-  // a value in the middle of the data, into two of the preview pool's meshes, coarsest first, so
-  // that the pool's two spares grow level by level (it hands out the one with the most room).
-  // Every level but the full one (each at most 1/8 of the volume); the full one too when the
-  // finest of the others took at most a quarter of the budget here (8 times its samples then
-  // fit within two budgets; the faster of its two extractions, the second finding the level's
-  // scratch faulted in, though each still grows a mesh of its own), so that large volumes do not
-  // pay a full extraction for a level the budget will not pick. The model is not fitted from
-  // these: pass 1's cost depends on the rows the value lets it skip, so the first request
-  // calibrates at its own value (once per level, the levels being warm now).
+  // a value in the middle of the data, twice into one of the preview pool's meshes, coarsest
+  // first, and a second mesh is given as much room (triangle_mesh::reserve), so that the pool's
+  // two spares grow level by level (it hands out the one with the most room). Every level but
+  // the full one (each at most 1/8 of the volume); the full one too when the finest of the
+  // others took at most a quarter of the budget here (8 times its samples then fit within two
+  // budgets), so that large volumes do not pay a full extraction for a level the budget will
+  // not pick. The second extraction, with the scratch faulted in and the mesh grown, is the
+  // level's first time for predict(). The model is not fitted from these: pass 1's cost
+  // depends on the rows the value lets it skip, so the first request calibrates at its own
+  // value (once per level, the levels being warm now).
   const std::vector<level*> order = uniform_levels(levels_);
   // The middle of the coarsest level's finite values (0 when none is finite).
   const auto range = detail::value_range(order.front()->view);
@@ -164,8 +219,11 @@ void progressive_contour::prepare_budget() {
     if (full && order.size() > 1 && finest_seconds > 0.25 * opt_.frame_budget) break;
     o.ranges = opt_.skip_rows ? &l->ranges : nullptr;
     auto a = preview_pool_->take(), b = preview_pool_->take();
-    const double first = flying_edges_3d(l->view, o, *a, &l->workspace).seconds_total;
-    finest_seconds = std::min(first, flying_edges_3d(l->view, o, *b, &l->workspace).seconds_total);
+    flying_edges_3d(l->view, o, *a, &l->workspace);
+    const contour_stats st = flying_edges_3d(l->view, o, *a, &l->workspace);
+    finest_seconds = st.seconds_total;
+    l->seen[l->seen_count++ % l->seen.size()] = {st.seconds_total, double(st.cells)};
+    b->reserve(a->layout);
     preview_pool_->give_back(std::move(a));
     preview_pool_->give_back(std::move(b));
   }
@@ -180,7 +238,9 @@ progressive_contour::~progressive_contour() {
     if (running_) running_->cancel.store(true);
   }
   wake_.notify_all();
+  grow_wake_.notify_all();
   worker_.join();
+  if (grower_.joinable()) grower_.join();
 }
 
 progressive_contour::level& progressive_contour::level_for(sample_rate rate) {
@@ -204,18 +264,61 @@ progressive_contour::level& progressive_contour::level_for(sample_rate rate) {
   return *levels_.back();
 }
 
+mesh_layout progressive_contour::predicted_layout(const level& l) const {
+  mesh_layout out = last_layout_;
+  const double k = mean_factor(l.rate);
+  const double cells = std::ceil(tri_density_ / (k * k));
+  out.cells = static_cast<std::int64_t>(cells);
+  out.points = static_cast<std::int64_t>(std::ceil(cells * points_per_cell_));
+  return out;
+}
+
+double progressive_contour::growth_seconds(const level& l, const triangle_mesh& into) const {
+  const mesh_layout need = predicted_layout(l);
+  if (into.missing_bytes(need) == 0) return 0.0;
+  // Not while the grower thread faults pages in too: the two slow each other down, and a
+  // request predicted at 9.5 ms with its growth took 14 to 19.
+  if (growing_.load()) return std::numeric_limits<double>::infinity();
+  // The whole surface's bytes, not what is missing: a buffer that cannot grow in place moves
+  // to a new block of fresh pages (a k = 1 request on the tangle 256^3 missing 0.5 MiB took
+  // 18 ms more). Freed blocks' pages, which a growing buffer takes first, are not counted:
+  // what they give depends on how the blocks were cut.
+  return double(triangle_mesh{}.missing_bytes(need)) * fresh_seconds_per_byte_;
+}
+
 double progressive_contour::predict(const level& l) const {
   // Triangles at this level from the last measured density (triangles times factor^2).
   const double k = mean_factor(l.rate);
-  return cost_c_ + cost_a_ * double(l.samples) + cost_b_ * (tri_density_ / (k * k));
+  const double cells = tri_density_ / (k * k);
+  const double model = cost_c_ + cost_a_ * double(l.samples) + cost_b_ * cells;
+  // The level's own fastest of its last requests, for the triangles it would make now, where
+  // that is less: in a frame loop each request also pays a cost of its own (caches gone cold,
+  // the SMP workers to wake), which the model, fitted from the coarser levels, scales with
+  // their samples. Once the tangle 256^3 had run at k = 2 in a frame loop, the model put k = 1
+  // at 12 to 17 ms, which had taken 4.3 there. The fastest, not the last: one request slowed
+  // by the machine would otherwise keep the level out for good (it is not picked, so not
+  // timed again); the margin covers how much slower than that requests run.
+  double own = model;
+  for (std::size_t i = 0; i < std::min(l.seen_count, l.seen.size()); ++i) {
+    const level::seen_request& r = l.seen[i];
+    own = std::min(own, std::max(0.5 * r.seconds, r.seconds + cost_b_ * (cells - r.cells)));
+  }
+  return own;
 }
 
-void progressive_contour::learn(const level& l, const contour_stats& st) {
+void progressive_contour::learn(level& l, const contour_stats& st, const mesh_layout& out,
+                                bool grew) {
   const double k = mean_factor(l.rate);
   tri_density_ = double(st.cells) * k * k;
+  if (out.cells > 0) {
+    last_layout_ = out;
+    points_per_cell_ = double(out.points) / double(out.cells);
+  }
   const double t = st.seconds_total;
-  // Per-triangle cost from the generation pass, where there are enough triangles to time.
-  if (st.cells >= 20000)
+  if (!grew) l.seen[l.seen_count++ % l.seen.size()] = {t, double(st.cells)};
+  // Per-triangle cost from the generation pass, where there are enough triangles to time and
+  // the mesh did not grow (the pages it faulted in are growth_seconds()'s, not the pass's).
+  if (st.cells >= 20000 && !grew)
     cost_b_ = 0.5 * cost_b_ + 0.5 * (st.seconds_generate + st.seconds_allocate) / double(st.cells);
   // Per-sample cost from the rest, on levels large enough that the fixed cost does not dominate.
   if (l.samples >= (1 << 20)) {
@@ -264,6 +367,11 @@ void progressive_contour::calibrate(double value) {
     cost_c_ = std::max(0.0, r0 - cost_a_ * double(l0.samples));
     tri_density_ = double(s1.cells) * mean_factor(l1.rate) * mean_factor(l1.rate);
   }
+  for (const kept_extraction& k : kept_)
+    if (k.mesh && k.mesh->layout.cells > 0) {
+      last_layout_ = k.mesh->layout;
+      points_per_cell_ = double(k.mesh->layout.points) / double(k.mesh->layout.cells);
+    }
   calibrated_ = true;
 }
 
@@ -286,28 +394,58 @@ double progressive_contour::budget_margin() const {
 std::pair<sample_rate, double> progressive_contour::choose_rate(double budget, double value) {
   if (!std::isfinite(value)) throw error("fleet: contour values must be finite");
   std::lock_guard serial(request_mutex_);
-  return pick_rate(budget, value, false);
+  auto mesh = preview_pool_->take();  // the one a request would write into
+  const pick p = pick_rate(budget, value, false, *mesh);
+  preview_pool_->give_back(std::move(mesh));
+  return {p.l->rate, p.predicted};
 }
 
-std::pair<sample_rate, double> progressive_contour::pick_rate(double budget, double value,
-                                                              bool hysteresis) {
+progressive_contour::pick progressive_contour::pick_rate(double budget, double value,
+                                                         bool hysteresis,
+                                                         const triangle_mesh& into) {
   if (!calibrated_) calibrate(value);
-  // Finest first: the full level, then k = 2, 4, 8.
   const double m = margin();
-  const level* best = nullptr;
-  const level* coarsest = nullptr;
+  // With the margin on the extraction, not on the page faults (their cost is measured apart).
+  auto cost = [&](const level& l) { return m * predict(l) + growth_seconds(l, into); };
+  level* best = nullptr;
+  level* coarsest = nullptr;
+  level* fits_if_grown = nullptr;
   for (const auto& l : levels_) {
     if (!uniform(l->rate)) continue;
     if (!coarsest || l->samples < coarsest->samples) coarsest = l.get();
-    if (m * predict(*l) <= budget && (!best || l->samples > best->samples)) best = l.get();
+    if (cost(*l) <= budget && (!best || l->samples > best->samples)) best = l.get();
+    if (m * predict(*l) <= budget && (!fits_if_grown || l->samples > fits_if_grown->samples))
+      fits_if_grown = l.get();
   }
   if (!best) best = coarsest;
   // Hysteresis for a run of requests: go finer than the last request only with room to spare,
   // so that timing noise does not make the factor flip between two levels from frame to frame.
   if (hysteresis && last_level_ && best->samples > last_level_->samples &&
-      m * predict(*best) > 0.75 * budget && m * predict(*last_level_) <= budget)
-    best = last_level_;
-  return {best->rate, predict(*best)};
+      cost(*best) > 0.75 * budget && cost(*last_level_) <= budget)
+    best = const_cast<level*>(last_level_);
+  pick p;
+  p.l = best;
+  // (The coarsest level, picked though it must grow while the grower is busy: its growth then
+  // counts as nothing, so that the margin does not learn from an infinite prediction.)
+  const double g = growth_seconds(*best, into);
+  p.predicted = predict(*best) + (std::isfinite(g) ? g : 0.0);
+  if (fits_if_grown && fits_if_grown->samples > best->samples &&
+      growth_seconds(*fits_if_grown, into) > 0)
+    p.grow_for = fits_if_grown;
+  return p;
+}
+
+void progressive_contour::grow_spare(const mesh_layout& target) {
+  if (opt_.memory_limit > 0 && triangle_mesh{}.missing_bytes(target) > opt_.memory_limit) return;
+  std::unique_ptr<triangle_mesh> m = preview_pool_->take_to_grow(target);
+  if (!m) return;
+  try {
+    m->reserve(target);
+  } catch (const std::bad_alloc&) {
+    // Not grown: a request that picks the level grows its mesh itself (or fails there, with
+    // the error that extraction reports).
+  }
+  preview_pool_->give_back(std::move(m));
 }
 
 interactive_result progressive_contour::request(double value) {
@@ -333,11 +471,20 @@ interactive_result progressive_contour::request(double value) {
   res.generation = gen;
   res.value = value;
   level* l = nullptr;
+  std::unique_ptr<triangle_mesh> taken;  // the mesh the budget chose for (the most room)
+  std::optional<mesh_layout> grow_target;  // a spare to grow, after this extraction
   if (opt_.frame_budget > 0) {
-    const auto [rate, predicted] = pick_rate(opt_.frame_budget, value, true);
-    l = &level_for(rate);
+    taken = preview_pool_->take();
+    const pick p = pick_rate(opt_.frame_budget, value, true, *taken);
+    l = p.l;
     last_level_ = l;
-    res.predicted_seconds = predicted;
+    res.predicted_seconds = p.predicted;
+    if (p.grow_for) {
+      // Room for a quarter more than predicted: the surface changes with the value.
+      grow_target = predicted_layout(*p.grow_for);
+      grow_target->cells += grow_target->cells / 4;
+      grow_target->points += grow_target->points / 4;
+    }
   } else {
     l = &level_for(opt_.preview_rate);
   }
@@ -351,15 +498,31 @@ interactive_result progressive_contour::request(double value) {
       res.stats = k.stats;
     }
   release_kept();
-  if (!mesh) {
-    mesh = preview_pool_->take();
+  bool grew = false;
+  if (mesh) {
+    if (taken) preview_pool_->give_back(std::move(taken));
+  } else {
+    mesh = taken ? std::move(taken) : preview_pool_->take();
+    const std::size_t room = mesh_pool::room(*mesh);
+    const std::size_t bytes_before = capacity_bytes(*mesh);
     try {
       res.stats = flying_edges_3d(l->view, o, *mesh, &l->workspace);
     } catch (...) {
       preview_pool_->give_back(std::move(mesh));
       throw;
     }
+    grew = mesh_pool::room(*mesh) > room;
+    if (grew && res.predicted_seconds > 0) {
+      // What its growth cost, at most the time beyond the extraction's prediction: where that
+      // is more than the measured cost of fresh memory (a probe of 4 MiB that can find the
+      // host's pages warm), the budget counts it from now on.
+      const double grown = double(capacity_bytes(*mesh) - bytes_before);
+      const double excess = res.stats.seconds_total - predict(*l);
+      if (grown > 0 && excess > 0)
+        fresh_seconds_per_byte_ = std::max(fresh_seconds_per_byte_, excess / grown);
+    }
   }
+  const mesh_layout out = mesh->layout;
   res.mesh = preview_pool_->share(std::move(mesh));
   if (res.predicted_seconds > 0) {
     // How much slower than predicted this request ran (before the model learns from it).
@@ -367,7 +530,19 @@ interactive_result progressive_contour::request(double value) {
         res.stats.seconds_total / res.predicted_seconds;
     ++slowdown_count_;
   }
-  learn(*l, res.stats);
+  learn(*l, res.stats, out, grew);
+  if (grow_target) {
+    // Once this extraction is done: it would fault pages in beside it otherwise.
+    bool posted = false;
+    {
+      std::lock_guard lock(mutex_);
+      if (!growing_ && !grow_) {
+        grow_ = std::move(grow_target);
+        posted = true;
+      }
+    }
+    if (posted) grow_wake_.notify_one();
+  }
 
   if (opt_.refine && !res.full_resolution()) {
     auto j = std::make_shared<job>();
@@ -382,6 +557,27 @@ interactive_result progressive_contour::request(double value) {
     wake_.notify_one();
   }
   return res;
+}
+
+void progressive_contour::grower_main() {
+  // Faulting in a mesh takes tens of ms of a CPU (16 MiB, about 17 ms here): at the idle
+  // policy it takes only what the frame loop leaves, rather than a CPU from the next request.
+  // Best effort: where the system refuses, at the lowest priority of the normal policy.
+  const sched_param none{};
+  if (pthread_setschedparam(pthread_self(), SCHED_IDLE, &none) != 0)
+    setpriority(PRIO_PROCESS, static_cast<id_t>(gettid()), 19);
+  std::unique_lock lock(mutex_);
+  for (;;) {
+    grow_wake_.wait(lock, [this] { return stop_ || grow_; });
+    if (stop_) return;
+    const mesh_layout target = std::move(*grow_);
+    grow_.reset();
+    growing_ = true;
+    lock.unlock();
+    grow_spare(target);
+    lock.lock();
+    growing_ = false;
+  }
 }
 
 void progressive_contour::worker_main() {

@@ -194,3 +194,75 @@ TEST(MeshBuffer, BuffersKeepTheirContentsWhileOthersGrowAndFree) {
   EXPECT_LE(mapping_count(), mappings_before + 16);
 #endif
 }
+
+namespace {
+
+/// A triangle-mesh layout of @p cells triangles and half as many points, with normals.
+fleet::mesh_layout surface(std::int64_t cells) {
+  fleet::mesh_layout l;
+  l.cells = cells;
+  l.points = cells / 2;
+  l.normals = true;
+  return l;
+}
+
+}  // namespace
+
+TEST(TriangleMesh, MissingBytesIsWhatItsBuffersLackForALayout) {
+  fleet::triangle_mesh m;
+  // Empty: everything. Points and normals 3 floats each per point, 3 int32 ids per triangle.
+  const fleet::mesh_layout l = surface(100000);
+  EXPECT_EQ(m.missing_bytes(l), 50000u * 12 * 2 + 100000u * 12);
+  m.allocate(l);
+  EXPECT_EQ(m.missing_bytes(l), 0u);
+  EXPECT_EQ(m.missing_bytes(surface(50000)), 0u);  // a smaller one fits
+  // A larger one lacks what each buffer lacks, beyond its capacity (whole huge pages here).
+  const fleet::mesh_layout big = surface(400000);
+  const std::size_t expected = (600000 - m.points.capacity()) * sizeof(float) +
+                               (600000 - m.normals.capacity()) * sizeof(float) +
+                               (1200000 - m.cells.capacity()) * sizeof(std::int32_t);
+  EXPECT_EQ(m.missing_bytes(big), expected);
+  // Arrays the layout does not ask for need nothing.
+  fleet::mesh_layout no_normals = big;
+  no_normals.normals = false;
+  EXPECT_LT(m.missing_bytes(no_normals), expected);
+}
+
+TEST(TriangleMesh, ReserveLeavesItEmptyWithRoomSoThatTheOutputFaultsNothing) {
+  fleet::triangle_mesh m;
+  m.allocate(surface(1000));
+  const fleet::mesh_layout l = surface(600000);  // about 14 MiB
+  m.reserve(l);
+  EXPECT_EQ(m.point_count(), 0);
+  EXPECT_EQ(m.cell_count(), 0);
+  EXPECT_EQ(m.points.size(), 0u);
+  EXPECT_EQ(m.cells.size(), 0u);
+  EXPECT_EQ(m.missing_bytes(l), 0u);
+  const float* points = m.points.data();
+  const std::int32_t* cells = m.cells.data();
+  // Writing an output of that layout: the same blocks, and (outside the sanitizers, whose
+  // shadow memory faults in as it is written) not one page fault.
+  const long before = thread_minor_faults();
+  const fleet::mesh_buffers b = m.allocate(l);
+  EXPECT_EQ(b.points, points);
+  EXPECT_EQ(b.cells32, cells);
+  std::memset(b.points, 1, m.points.size() * sizeof(float));
+  std::memset(b.normals, 2, m.normals.size() * sizeof(float));
+  std::memset(b.cells32, 3, m.cells.size() * sizeof(std::int32_t));
+  const long faults = thread_minor_faults() - before;
+#if !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
+  EXPECT_EQ(faults, 0);
+#else
+  (void)faults;
+#endif
+  EXPECT_EQ(m.cells[m.cells.size() - 1], 0x03030303);
+}
+
+TEST(TriangleMesh, ReserveOfWhatFitsKeepsTheBlocks) {
+  fleet::triangle_mesh m;
+  m.allocate(surface(600000));
+  const float* points = m.points.data();
+  m.reserve(surface(300000));
+  EXPECT_EQ(m.points.data(), points);
+  EXPECT_EQ(m.missing_bytes(surface(600000)), 0u);
+}

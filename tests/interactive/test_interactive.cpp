@@ -13,8 +13,11 @@
 #include <cmath>
 #include <condition_variable>
 #include <cstring>
+#include <deque>
 #include <limits>
+#include <map>
 #include <mutex>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -731,6 +734,10 @@ TEST(FrameBudget, PicksTheFinestFactorThatFits) {
     // finer one that fits.
     o.frame_budget = 1.0;
     fleet::progressive_contour s(v.view(), o);
+    // A first request grows a mesh for the value's full surface (the constructor's were grown
+    // at the middle of the data's values), so that the predictions below are the extractions'
+    // alone, without the growth of the mesh they would write into.
+    EXPECT_TRUE(s.request(0.0).full_resolution());
     const auto [r8, t8] = s.choose_rate(1e-12, 0.0);
     const auto [r1, t1] = s.choose_rate(1000.0, 0.0);
     EXPECT_EQ((sample_rate{8, 8, 8}), r8);
@@ -845,3 +852,35 @@ TEST(Progressive, RejectsBadOptions) {
 }
 
 }  // namespace
+
+TEST(FrameBudget, SurfacesStayRightWhileResultsAreHeldAndSpareMeshesGrow) {
+  // A frame loop's way: values drift from the middle of the data toward the iso value (the
+  // surface grows, so the session's meshes lack room now and then and its grower thread grows
+  // spares in the background), and the caller holds the last two results while asking for the
+  // next. Every surface must be the extraction of its level's samples (a plain copy of every
+  // k-th sample, contoured), whichever level the budget picked and whichever mesh it went to.
+  const dg::volume v = field(dg::field_kind::tangle, {97, 97, 97});
+  const double iso = iso_of(dg::field_kind::tangle, v);
+  fleet::interactive_options o;
+  o.frame_budget = 0.0111;
+  o.refine = false;
+  std::map<int, copied_volume> copies;
+  std::deque<fleet::interactive_result> held;
+  {
+    fleet::progressive_contour s(v.view(), o);
+    for (int step = 0; step < 40; ++step) {
+      const double value = iso + 0.4 * (1.0 - step / 39.0);
+      fleet::interactive_result r = s.request(value);
+      ASSERT_EQ(r.rate[0], r.rate[1]);
+      ASSERT_EQ(r.rate[0], r.rate[2]);
+      EXPECT_GT(r.predicted_seconds, 0.0);
+      const int k = r.rate[0];
+      if (!copies.count(k)) copies.emplace(k, copy_every_kth(v, r.rate));
+      const std::string what = "step " + std::to_string(step) + " k=" + std::to_string(k);
+      expect_same_mesh(extract(copies.at(k).view, value), *r.mesh, what.c_str());
+      held.push_back(std::move(r));
+      if (held.size() > 2) held.pop_front();
+    }
+  }  // the session ends with results still held, and the grower perhaps busy
+  for (const auto& r : held) EXPECT_GT(r.mesh->cell_count(), 0);
+}
