@@ -116,25 +116,32 @@ struct interactive_options {
   /// Seconds for the immediate surface (e.g. 0.0111). When > 0 the session picks, for each
   /// request, the finest uniform factor among 1, 2, 4 and 8 (those that leave at least 2 samples
   /// per axis; also preview_rate when it is uniform) whose predicted time, times a margin, fits;
-  /// the coarsest when none fits. The prediction is  c + a * samples + b * triangles, fitted from
-  /// extractions timed on this machine (two calibration extractions at the coarsest factors on
-  /// the first request, then every extraction the session runs). So that neither the first
-  /// request nor the first to pick a finer level pays for faulting in that level's scratch and
-  /// a mesh large enough for its surface, the constructor extracts every level but the full one
-  /// once into each of two of the session's meshes, at a value in the middle of the data, and
-  /// the full one too when the others were quick enough (the finest within a quarter of the
-  /// budget). The margin is how much slower than predicted the session's requests ran: the
-  /// 90th percentile of measured over predicted time over the last 32 requests (between 1 and
-  /// 2; 1.2 until 8 requests were timed), so that a machine whose speed swings gets coarser
-  /// levels rather than missed frames (progressive_contour::budget_margin). A request goes
-  /// finer than the previous one only when the finer level, with the margin, is predicted to
-  /// take at most 3/4 of the budget (no flip-flopping). A level's predicted time also counts the
-  /// fresh memory the mesh a request writes into would have to fault in for that level's
-  /// surface (at the cost measured by detail::fresh_memory_seconds_per_byte): a surface larger
-  /// than any the session's meshes held can cost more than the extraction (16 MiB, about 17 ms
-  /// on these machines). Where that cost is what keeps a level out of the budget, the request
-  /// takes the coarser level, and the background thread then grows a spare mesh for the finer
-  /// one (triangle_mesh::reserve), so that a later request can pick it within the budget.
+  /// the coarsest when none fits.
+  /// - Prediction: c + a * samples + b * triangles, fitted from extractions timed on this
+  ///   machine (two calibration extractions at the coarsest factors on the first request, then
+  ///   every extraction the session runs); or, where less, the fastest of the level's own last
+  ///   8 requests, for the triangles it would make now (before any, its warm extraction in the
+  ///   constructor).
+  /// - Warm-up: so that neither the first request nor the first to pick a finer level pays for
+  ///   faulting in that level's scratch and a mesh large enough for its surface, the
+  ///   constructor extracts every level but the full one twice into one of the session's meshes
+  ///   and gives a second mesh as much room, at a value in the middle of the data; the full one
+  ///   too when the others were quick enough (the finest within a quarter of the budget).
+  /// - Margin: how much slower than predicted the requests ran, the 90th percentile of
+  ///   measured over predicted time (between 1 and 2): of the level's own last 16 requests once
+  ///   it has 8, else of the session's last 32 (1.2 until 8 were timed;
+  ///   progressive_contour::budget_margin), so that a machine whose speed swings gets coarser
+  ///   levels rather than missed frames.
+  /// - Hysteresis: a request goes finer than the previous one only when the finer level, with
+  ///   the margin, is predicted to take at most 3/4 of the budget (no flip-flopping).
+  /// - Memory: a level whose surface does not fit in the mesh the request would write into
+  ///   also counts the fresh memory it would fault in: the whole surface's bytes (a buffer that
+  ///   cannot grow in place moves to fresh pages), at detail::fresh_memory_seconds_per_byte or
+  ///   at the larger cost a request that grew has shown since; 16 MiB take about 17 ms on these
+  ///   machines, more than the extraction. Where that alone keeps a level out, the request takes
+  ///   a coarser one, and then the session's grower thread (at idle priority) grows a spare mesh
+  ///   for the finer level (triangle_mesh::reserve), so that a later request can pick it within
+  ///   the budget. While it grows one, no level that needs growth fits.
   double frame_budget = 0.0;
   /// Compute the full-resolution surface on the background thread after each request (when the
   /// immediate surface was not already full resolution).
@@ -179,8 +186,9 @@ struct interactive_result {
 ///
 /// Threading: request(), poll() and wait() may be called from any thread (they are serialized);
 /// the background thread uses the SMP backend and thread count in force on the thread that
-/// called request(), as the immediate extraction does. The destructor cancels the background
-/// work and joins the thread.
+/// called request(), as the immediate extraction does. With a frame budget a second thread, at
+/// idle priority, grows spare meshes (interactive_options::frame_budget). The destructor cancels
+/// the background work and joins the threads.
 class progressive_contour {
 public:
   /// Computes the row metadata (and, in averaged mode, the pyramid levels) the session needs: a
@@ -237,6 +245,7 @@ private:
   mesh_layout predicted_layout(const level& l) const;
   double growth_seconds(const level& l, const triangle_mesh& into) const;
   double margin() const;  // budget_margin(), with request_mutex_ held
+  double margin_for(const level& l) const;
   void learn(level& l, const contour_stats& st, const mesh_layout& out, bool grew);
   void grow_spare(const mesh_layout& target);
 

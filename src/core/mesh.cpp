@@ -478,7 +478,8 @@ void triangle_mesh::reserve(const mesh_layout& l) {
   scalars.reserve_touched(n.scalars);
   edge_ids.reserve_touched(n.edge_ids);
   attributes.resize(n.attributes.size());
-  for (std::size_t i = 0; i < n.attributes.size(); ++i) attributes[i].reserve_touched(n.attributes[i]);
+  for (std::size_t i = 0; i < n.attributes.size(); ++i)
+    attributes[i].reserve_touched(n.attributes[i]);
   if (n.wide) cells64.reserve_touched(n.cells);
   else cells.reserve_touched(n.cells);
 }

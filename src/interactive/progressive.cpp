@@ -81,6 +81,10 @@ struct progressive_contour::level {
   };
   std::array<seen_request, 8> seen{};
   std::size_t seen_count = 0;
+  seen_request prepared;  // prepare_budget()'s warm extraction, until a request is timed
+  // Measured over predicted seconds of the last requests at this level (a ring; margin_for).
+  std::array<double, 16> slowdowns{};
+  std::size_t slowdown_count = 0;
 };
 
 /// A background extraction: its request and its cancellation flag.
@@ -222,7 +226,7 @@ void progressive_contour::prepare_budget() {
     flying_edges_3d(l->view, o, *a, &l->workspace);
     const contour_stats st = flying_edges_3d(l->view, o, *a, &l->workspace);
     finest_seconds = st.seconds_total;
-    l->seen[l->seen_count++ % l->seen.size()] = {st.seconds_total, double(st.cells)};
+    l->prepared = {st.seconds_total, double(st.cells)};
     b->reserve(a->layout);
     preview_pool_->give_back(std::move(a));
     preview_pool_->give_back(std::move(b));
@@ -298,11 +302,17 @@ double progressive_contour::predict(const level& l) const {
   // at 12 to 17 ms, which had taken 4.3 there. The fastest, not the last: one request slowed
   // by the machine would otherwise keep the level out for good (it is not picked, so not
   // timed again); the margin covers how much slower than that requests run.
+  // Until a request was timed at the level, its warm extraction in prepare_budget() stands in
+  // for them (at another value: pass 1 skips other rows, so it gives way to the requests'
+  // times; a k = 2 time kept from there ran 0.8 ms against requests' 1.4, and the margin rose
+  // to 2).
+  auto at_cells = [&](const level::seen_request& r) {
+    return std::max(0.5 * r.seconds, r.seconds + cost_b_ * (cells - r.cells));
+  };
   double own = model;
-  for (std::size_t i = 0; i < std::min(l.seen_count, l.seen.size()); ++i) {
-    const level::seen_request& r = l.seen[i];
-    own = std::min(own, std::max(0.5 * r.seconds, r.seconds + cost_b_ * (cells - r.cells)));
-  }
+  for (std::size_t i = 0; i < std::min(l.seen_count, l.seen.size()); ++i)
+    own = std::min(own, at_cells(l.seen[i]));
+  if (l.seen_count == 0 && l.prepared.seconds > 0) own = std::min(own, at_cells(l.prepared));
   return own;
 }
 
@@ -375,15 +385,32 @@ void progressive_contour::calibrate(double value) {
   calibrated_ = true;
 }
 
+namespace {
+
+/// The 90th percentile of the first @p n of @p ring (the ceil(0.9 n)-th smallest), clamped to
+/// [1, 2]. @pre 0 < n <= N.
+template <std::size_t N>
+double p90_margin(std::array<double, N> ring, std::size_t n) {
+  const std::size_t q = (9 * n + 9) / 10 - 1;
+  std::nth_element(ring.begin(), ring.begin() + static_cast<std::ptrdiff_t>(q),
+                   ring.begin() + static_cast<std::ptrdiff_t>(n));
+  return std::clamp(ring[q], 1.0, 2.0);
+}
+
+}  // namespace
+
 double progressive_contour::margin() const {
   const std::size_t n = std::min(slowdown_count_, slowdowns_.size());
-  if (n < 8) return 1.2;
-  std::array<double, 32> s = slowdowns_;
-  // The 90th percentile: the ceil(0.9 n)-th smallest.
-  const std::size_t q = (9 * n + 9) / 10 - 1;
-  std::nth_element(s.begin(), s.begin() + static_cast<std::ptrdiff_t>(q),
-                   s.begin() + static_cast<std::ptrdiff_t>(n));
-  return std::clamp(s[q], 1.0, 2.0);
+  return n < 8 ? 1.2 : p90_margin(slowdowns_, n);
+}
+
+double progressive_contour::margin_for(const level& l) const {
+  // A level's own once 8 requests were timed at it: in a frame loop a request pays a cost of
+  // its own (caches gone cold, the SMP workers to wake) that is a larger part of a coarse
+  // level's time; with the session's margin, k = 2 requests on the tangle 256^3 running 1.5 to
+  // 2 times their best put k = 1 (4.4 ms, which ran at 5) out of the budget.
+  const std::size_t n = std::min(l.slowdown_count, l.slowdowns.size());
+  return n < 8 ? margin() : p90_margin(l.slowdowns, n);
 }
 
 double progressive_contour::budget_margin() const {
@@ -404,9 +431,10 @@ progressive_contour::pick progressive_contour::pick_rate(double budget, double v
                                                          bool hysteresis,
                                                          const triangle_mesh& into) {
   if (!calibrated_) calibrate(value);
-  const double m = margin();
   // With the margin on the extraction, not on the page faults (their cost is measured apart).
-  auto cost = [&](const level& l) { return m * predict(l) + growth_seconds(l, into); };
+  auto cost = [&](const level& l) {
+    return margin_for(l) * predict(l) + growth_seconds(l, into);
+  };
   level* best = nullptr;
   level* coarsest = nullptr;
   level* fits_if_grown = nullptr;
@@ -414,7 +442,8 @@ progressive_contour::pick progressive_contour::pick_rate(double budget, double v
     if (!uniform(l->rate)) continue;
     if (!coarsest || l->samples < coarsest->samples) coarsest = l.get();
     if (cost(*l) <= budget && (!best || l->samples > best->samples)) best = l.get();
-    if (m * predict(*l) <= budget && (!fits_if_grown || l->samples > fits_if_grown->samples))
+    if (margin_for(*l) * predict(*l) <= budget &&
+        (!fits_if_grown || l->samples > fits_if_grown->samples))
       fits_if_grown = l.get();
   }
   if (!best) best = coarsest;
@@ -526,9 +555,9 @@ interactive_result progressive_contour::request(double value) {
   res.mesh = preview_pool_->share(std::move(mesh));
   if (res.predicted_seconds > 0) {
     // How much slower than predicted this request ran (before the model learns from it).
-    slowdowns_[slowdown_count_ % slowdowns_.size()] =
-        res.stats.seconds_total / res.predicted_seconds;
-    ++slowdown_count_;
+    const double slowdown = res.stats.seconds_total / res.predicted_seconds;
+    slowdowns_[slowdown_count_++ % slowdowns_.size()] = slowdown;
+    l->slowdowns[l->slowdown_count++ % l->slowdowns.size()] = slowdown;
   }
   learn(*l, res.stats, out, grew);
   if (grow_target) {
