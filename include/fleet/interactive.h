@@ -167,7 +167,8 @@ struct interactive_result {
   /// The factor used ({1, 1, 1} for full resolution).
   sample_rate rate{1, 1, 1};
   bool full_resolution() const noexcept { return rate[0] == 1 && rate[1] == 1 && rate[2] == 1; }
-  /// The factor's predicted seconds (0 when no budget was set) and what it took.
+  /// The factor's predicted seconds (0 when no budget was set: the extraction's, and the growth
+  /// of the mesh it wrote into where that mesh had no room for it) and what it took.
   double predicted_seconds = 0.0;
   contour_stats stats;
   /// The surface, in the full volume's world coordinates. The session reuses a mesh's memory
