@@ -156,6 +156,10 @@ std::size_t block_cache_bytes() noexcept;
 /// its pages and unmapping it (a few ms where a fresh page costs 10 us). 0 where the mapping
 /// failed.
 double fresh_memory_seconds_per_byte() noexcept;
+/// For tests: makes fresh_memory_seconds_per_byte() return @p seconds_per_byte from now on in
+/// this process (0 restores the measured cost), so that a test can make any growth of a mesh
+/// too costly for a frame budget.
+void set_fresh_memory_seconds_per_byte(double seconds_per_byte) noexcept;
 }  // namespace detail
 
 template <class T>

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <cstdlib>
@@ -364,7 +365,16 @@ void trim_block_cache() noexcept { cache().trim(); }
 
 std::size_t block_cache_bytes() noexcept { return cache().cached(); }
 
+namespace {
+std::atomic<double> fresh_memory_cost_override{0.0};
+}  // namespace
+
+void set_fresh_memory_seconds_per_byte(double seconds_per_byte) noexcept {
+  fresh_memory_cost_override.store(seconds_per_byte);
+}
+
 double fresh_memory_seconds_per_byte() noexcept {
+  if (const double o = fresh_memory_cost_override.load(); o > 0) return o;
   static const double cost = [] {
     // Two huge pages, mapped as a large block is (2 MiB aligned, advised for huge pages), one
     // write per 4 KiB page: where THP is off that is 1024 faults.

@@ -884,3 +884,40 @@ TEST(FrameBudget, SurfacesStayRightWhileResultsAreHeldAndSpareMeshesGrow) {
   }  // the session ends with results still held, and the grower perhaps busy
   for (const auto& r : held) EXPECT_GT(r.mesh->cell_count(), 0);
 }
+
+TEST(FrameBudget, AMeshWithoutRoomTakesACoarserLevelUntilTheGrowerMadeRoom) {
+  // With fresh memory made to cost a second a byte, no request may grow its mesh within any
+  // budget: a level whose surface the mesh has no room for is out, the request takes a coarser
+  // one, and the grower thread grows a spare, after which the finer level is picked.
+  fleet::detail::set_fresh_memory_seconds_per_byte(1.0);
+  const dg::volume v = field(dg::field_kind::tangle, {97, 97, 97});
+  const double iso = iso_of(dg::field_kind::tangle, v);
+  // The constructor gives its meshes room for the surfaces at the middle of the data's values;
+  // at the iso value the full surface is larger (this test's premise, checked here).
+  const auto* s0 = v.data_as<float>();
+  const auto [lo, hi] = std::minmax_element(s0, s0 + v.view().sample_count());
+  const triangle_mesh at_middle = extract(v.view(), 0.5 * (double(*lo) + double(*hi)));
+  const triangle_mesh at_iso = extract(v.view(), iso);
+  ASSERT_GT(at_iso.cell_count(), at_middle.cell_count() + at_middle.cell_count() / 2);
+
+  fleet::interactive_options o;
+  o.frame_budget = 10.0;  // every extraction fits: only the growth can keep a level out
+  o.refine = false;
+  {
+    fleet::progressive_contour s(v.view(), o);
+    auto r = s.request(iso);
+    EXPECT_FALSE(r.full_resolution());
+    expect_same_mesh(extract(copy_every_kth(v, r.rate).view, iso), *r.mesh, "before growth");
+    r = {};
+    bool full = false;
+    for (int attempt = 0; attempt < 400 && !full; ++attempt) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(25));
+      r = s.request(iso);
+      full = r.full_resolution();
+      expect_same_mesh(extract(copy_every_kth(v, r.rate).view, iso), *r.mesh, "after growth");
+      r = {};
+    }
+    EXPECT_TRUE(full) << "no request picked full resolution within 10 s";
+  }
+  fleet::detail::set_fresh_memory_seconds_per_byte(0.0);
+}
