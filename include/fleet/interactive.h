@@ -129,19 +129,20 @@ struct interactive_options {
   ///   too when the others were quick enough (the finest within a quarter of the budget).
   /// - Margin: how much slower than predicted the requests ran, the 90th percentile of
   ///   measured over predicted time (between 1 and 2): of the level's own last 16 requests once
-  ///   it has 8, else of the session's last 32 (1.2 until 8 were timed;
-  ///   progressive_contour::budget_margin), so that a machine whose speed swings gets coarser
-  ///   levels rather than missed frames.
+  ///   it has 8 and one of them was among the session's last 32, else of the session's last 32
+  ///   (1.2 until 8 were timed; progressive_contour::budget_margin), so that a machine whose
+  ///   speed swings gets coarser levels rather than missed frames.
   /// - Hysteresis: a request goes finer than the previous one only when the finer level, with
   ///   the margin, is predicted to take at most 3/4 of the budget (no flip-flopping).
   /// - Memory: a level whose surface does not fit in the mesh the request would write into
-  ///   also counts the fresh memory it would fault in: the whole surface's bytes (a buffer that
-  ///   cannot grow in place moves to fresh pages), at detail::fresh_memory_seconds_per_byte or
-  ///   at the larger cost a request that grew has shown since; 16 MiB take about 17 ms on these
-  ///   machines, more than the extraction. Where that alone keeps a level out, the request takes
-  ///   a coarser one, and then the session's grower thread (at idle priority) grows a spare mesh
-  ///   for the finer level (triangle_mesh::reserve), so that a later request can pick it within
-  ///   the budget. While it grows one, no level that needs growth fits.
+  ///   also counts the fresh memory it would fault in: twice the whole surface's bytes (a buffer
+  ///   that cannot grow in place moves to fresh pages, and their cost varies), at
+  ///   detail::fresh_memory_seconds_per_byte or at the larger cost a request that grew has
+  ///   shown since; 16 MiB take about 17 ms on these machines, more than the extraction. Where
+  ///   that alone keeps a level out, the request takes a coarser one, and then the session's
+  ///   grower thread (at idle priority) grows a spare mesh for the finer level
+  ///   (triangle_mesh::reserve), so that a later request can pick it within the budget. While a
+  ///   growth is posted or running, no level that needs growth fits.
   double frame_budget = 0.0;
   /// Compute the full-resolution surface on the background thread after each request (when the
   /// immediate surface was not already full resolution).
@@ -285,7 +286,8 @@ private:
   std::condition_variable wake_, done_, grow_wake_;
   std::uint64_t generation_ = 0;
   std::shared_ptr<job> pending_, running_;
-  // A spare mesh the grower thread is to grow to this layout, and whether it is growing one.
+  // A spare mesh the grower thread is to grow to this layout, and whether one is posted or
+  // being grown (set by the request that posts it, cleared by the grower once done).
   std::optional<mesh_layout> grow_;
   std::atomic<bool> growing_{false};  // written under mutex_, read without it too
   std::optional<interactive_result> ready_;

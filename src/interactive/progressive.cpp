@@ -85,6 +85,7 @@ struct progressive_contour::level {
   // Measured over predicted seconds of the last requests at this level (a ring; margin_for).
   std::array<double, 16> slowdowns{};
   std::size_t slowdown_count = 0;
+  std::size_t last_timed = 0;  // the session's slowdown_count_ after its last timed request
 };
 
 /// A background extraction: its request and its cancellation flag.
@@ -280,14 +281,16 @@ mesh_layout progressive_contour::predicted_layout(const level& l) const {
 double progressive_contour::growth_seconds(const level& l, const triangle_mesh& into) const {
   const mesh_layout need = predicted_layout(l);
   if (into.missing_bytes(need) == 0) return 0.0;
-  // Not while the grower thread faults pages in too: the two slow each other down, and a
-  // request predicted at 9.5 ms with its growth took 14 to 19.
+  // Not while the grower thread faults pages in too (or is about to): the two slow each other
+  // down, and a request predicted at 9.5 ms with its growth took 14 to 19.
   if (growing_.load()) return std::numeric_limits<double>::infinity();
   // The whole surface's bytes, not what is missing: a buffer that cannot grow in place moves
   // to a new block of fresh pages (a k = 1 request on the tangle 256^3 missing 0.5 MiB took
   // 18 ms more). Freed blocks' pages, which a growing buffer takes first, are not counted:
-  // what they give depends on how the blocks were cut.
-  return double(triangle_mesh{}.missing_bytes(need)) * fresh_seconds_per_byte_;
+  // what they give depends on how the blocks were cut. Twice that: the cost of fresh pages
+  // here varies by more than 2x from one moment to the next (a k = 2 request on the MRI 256^3
+  // predicted at 7.3 ms with its growth took 13.7).
+  return 2.0 * double(triangle_mesh{}.missing_bytes(need)) * fresh_seconds_per_byte_;
 }
 
 double progressive_contour::predict(const level& l) const {
@@ -409,8 +412,12 @@ double progressive_contour::margin_for(const level& l) const {
   // its own (caches gone cold, the SMP workers to wake) that is a larger part of a coarse
   // level's time; with the session's margin, k = 2 requests on the tangle 256^3 running 1.5 to
   // 2 times their best put k = 1 (4.4 ms, which ran at 5) out of the budget.
+  // Not once the level went unpicked for 32 requests: a level kept out by its own margin is not
+  // timed again, and one slow spell would keep it out for good (the wavelet 256^3 stayed at
+  // k = 8 for 186 of 190 requests after its k = 2 and 4 requests ran slow beside the grower).
   const std::size_t n = std::min(l.slowdown_count, l.slowdowns.size());
-  return n < 8 ? margin() : p90_margin(l.slowdowns, n);
+  const bool recent = slowdown_count_ - l.last_timed <= 32;
+  return n < 8 || !recent ? margin() : p90_margin(l.slowdowns, n);
 }
 
 double progressive_contour::budget_margin() const {
@@ -558,6 +565,7 @@ interactive_result progressive_contour::request(double value) {
     const double slowdown = res.stats.seconds_total / res.predicted_seconds;
     slowdowns_[slowdown_count_++ % slowdowns_.size()] = slowdown;
     l->slowdowns[l->slowdown_count++ % l->slowdowns.size()] = slowdown;
+    l->last_timed = slowdown_count_;
   }
   learn(*l, res.stats, out, grew);
   if (grow_target) {
@@ -565,8 +573,9 @@ interactive_result progressive_contour::request(double value) {
     bool posted = false;
     {
       std::lock_guard lock(mutex_);
-      if (!growing_ && !grow_) {
+      if (!growing_) {
         grow_ = std::move(grow_target);
+        growing_ = true;  // from now: the next request must not grow a mesh beside the grower
         posted = true;
       }
     }
@@ -601,7 +610,6 @@ void progressive_contour::grower_main() {
     if (stop_) return;
     const mesh_layout target = std::move(*grow_);
     grow_.reset();
-    growing_ = true;
     lock.unlock();
     grow_spare(target);
     lock.lock();
