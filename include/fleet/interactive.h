@@ -245,6 +245,7 @@ private:
   pick pick_rate(double budget_seconds, double value, bool hysteresis, const triangle_mesh& into);
   double predict(const level& l) const;
   mesh_layout predicted_layout(const level& l) const;
+  void remember_layout(const mesh_layout& out);  // for predicted_layout()
   double growth_seconds(const level& l, const triangle_mesh& into) const;
   double margin() const;  // budget_margin(), with request_mutex_ held
   double margin_for(const level& l) const;

@@ -221,6 +221,8 @@ public:
 
   mesh_buffers allocate(const mesh_layout& l) override;
 
+  /// Bytes of memory its buffers hold (their capacity, not the output's size).
+  std::size_t capacity_bytes() const noexcept;
   /// Bytes its buffers would have to grow by to hold an output of layout @p l: 0 when it fits
   /// in the memory they hold.
   std::size_t missing_bytes(const mesh_layout& l) const noexcept;

@@ -456,6 +456,14 @@ mesh_buffers triangle_mesh::allocate(const mesh_layout& l) {
   return b;
 }
 
+std::size_t triangle_mesh::capacity_bytes() const noexcept {
+  std::size_t n = (points.capacity() + normals.capacity() + gradients.capacity()) * sizeof(float);
+  n += scalars.capacity() + edge_ids.capacity() * sizeof(std::int64_t);
+  n += cells.capacity() * sizeof(std::int32_t) + cells64.capacity() * sizeof(std::int64_t);
+  for (const auto& a : attributes) n += a.capacity();
+  return n;
+}
+
 std::size_t triangle_mesh::missing_bytes(const mesh_layout& l) const noexcept {
   try {
     const buffer_needs n(l, use_64bit_ids);

@@ -54,17 +54,6 @@ contour_options extraction_options(const interactive_options& opt, double value)
   return o;
 }
 
-/// Bytes of memory a mesh's buffers hold.
-std::size_t capacity_bytes(const triangle_mesh& t) noexcept {
-  std::size_t n = (t.points.capacity() + t.normals.capacity() + t.gradients.capacity()) *
-                      sizeof(float) +
-                  t.scalars.capacity() + t.edge_ids.capacity() * sizeof(std::int64_t) +
-                  t.cells.capacity() * sizeof(std::int32_t) +
-                  t.cells64.capacity() * sizeof(std::int64_t);
-  for (const auto& a : t.attributes) n += a.capacity();
-  return n;
-}
-
 }  // namespace
 
 /// One resolution of the volume, with its metadata and the scratch of the immediate extraction.
@@ -114,11 +103,9 @@ struct progressive_contour::mesh_pool : std::enable_shared_from_this<mesh_pool> 
   std::mutex m;
   std::vector<std::unique_ptr<triangle_mesh>> spare;
 
-  /// Room a mesh has (points and connectivity values): a mesh with more holds a finer level's
+  /// Room a mesh has (the bytes its buffers hold): a mesh with more holds a finer level's
   /// surface without growing, which would fault in new pages inside the frame.
-  static std::size_t room(const triangle_mesh& t) noexcept {
-    return t.points.capacity() + t.cells.capacity() + t.cells64.capacity();
-  }
+  static std::size_t room(const triangle_mesh& t) noexcept { return t.capacity_bytes(); }
   /// The spare mesh with the most room, or a new one.
   std::unique_ptr<triangle_mesh> take() {
     std::lock_guard lock(m);
@@ -269,6 +256,12 @@ progressive_contour::level& progressive_contour::level_for(sample_rate rate) {
   return *levels_.back();
 }
 
+void progressive_contour::remember_layout(const mesh_layout& out) {
+  if (out.cells == 0) return;
+  last_layout_ = out;
+  points_per_cell_ = double(out.points) / double(out.cells);
+}
+
 mesh_layout progressive_contour::predicted_layout(const level& l) const {
   mesh_layout out = last_layout_;
   const double k = mean_factor(l.rate);
@@ -323,10 +316,7 @@ void progressive_contour::learn(level& l, const contour_stats& st, const mesh_la
                                 bool grew) {
   const double k = mean_factor(l.rate);
   tri_density_ = double(st.cells) * k * k;
-  if (out.cells > 0) {
-    last_layout_ = out;
-    points_per_cell_ = double(out.points) / double(out.cells);
-  }
+  remember_layout(out);
   const double t = st.seconds_total;
   if (!grew) l.seen[l.seen_count++ % l.seen.size()] = {t, double(st.cells)};
   // Per-triangle cost from the generation pass, where there are enough triangles to time and
@@ -381,10 +371,7 @@ void progressive_contour::calibrate(double value) {
     tri_density_ = double(s1.cells) * mean_factor(l1.rate) * mean_factor(l1.rate);
   }
   for (const kept_extraction& k : kept_)
-    if (k.mesh && k.mesh->layout.cells > 0) {
-      last_layout_ = k.mesh->layout;
-      points_per_cell_ = double(k.mesh->layout.points) / double(k.mesh->layout.cells);
-    }
+    if (k.mesh) remember_layout(k.mesh->layout);
   calibrated_ = true;
 }
 
@@ -448,9 +435,10 @@ progressive_contour::pick progressive_contour::pick_rate(double budget, double v
   for (const auto& l : levels_) {
     if (!uniform(l->rate)) continue;
     if (!coarsest || l->samples < coarsest->samples) coarsest = l.get();
-    if (cost(*l) <= budget && (!best || l->samples > best->samples)) best = l.get();
-    if (margin_for(*l) * predict(*l) <= budget &&
-        (!fits_if_grown || l->samples > fits_if_grown->samples))
+    const double extraction = margin_for(*l) * predict(*l);
+    if (extraction + growth_seconds(*l, into) <= budget && (!best || l->samples > best->samples))
+      best = l.get();
+    if (extraction <= budget && (!fits_if_grown || l->samples > fits_if_grown->samples))
       fits_if_grown = l.get();
   }
   if (!best) best = coarsest;
@@ -539,20 +527,19 @@ interactive_result progressive_contour::request(double value) {
     if (taken) preview_pool_->give_back(std::move(taken));
   } else {
     mesh = taken ? std::move(taken) : preview_pool_->take();
-    const std::size_t room = mesh_pool::room(*mesh);
-    const std::size_t bytes_before = capacity_bytes(*mesh);
+    const std::size_t bytes_before = mesh->capacity_bytes();
     try {
       res.stats = flying_edges_3d(l->view, o, *mesh, &l->workspace);
     } catch (...) {
       preview_pool_->give_back(std::move(mesh));
       throw;
     }
-    grew = mesh_pool::room(*mesh) > room;
+    grew = mesh->capacity_bytes() > bytes_before;
     if (grew && res.predicted_seconds > 0) {
       // What its growth cost, at most the time beyond the extraction's prediction: where that
       // is more than the measured cost of fresh memory (a probe of 4 MiB that can find the
       // host's pages warm), the budget counts it from now on.
-      const double grown = double(capacity_bytes(*mesh) - bytes_before);
+      const double grown = double(mesh->capacity_bytes() - bytes_before);
       const double excess = res.stats.seconds_total - predict(*l);
       if (grown > 0 && excess > 0)
         fresh_seconds_per_byte_ = std::max(fresh_seconds_per_byte_, excess / grown);

@@ -213,8 +213,11 @@ TEST(TriangleMesh, MissingBytesIsWhatItsBuffersLackForALayout) {
   // Empty: everything. Points and normals 3 floats each per point, 3 int32 ids per triangle.
   const fleet::mesh_layout l = surface(100000);
   EXPECT_EQ(m.missing_bytes(l), 50000u * 12 * 2 + 100000u * 12);
+  EXPECT_EQ(m.capacity_bytes(), 0u);
   m.allocate(l);
   EXPECT_EQ(m.missing_bytes(l), 0u);
+  EXPECT_EQ(m.capacity_bytes(), (m.points.capacity() + m.normals.capacity()) * sizeof(float) +
+                                    m.cells.capacity() * sizeof(std::int32_t));
   EXPECT_EQ(m.missing_bytes(surface(50000)), 0u);  // a smaller one fits
   // A larger one lacks what each buffer lacks, beyond its capacity (whole huge pages here).
   const fleet::mesh_layout big = surface(400000);
