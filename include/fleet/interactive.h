@@ -120,20 +120,20 @@ struct interactive_options {
   /// - Prediction: c + a * samples + b * triangles, fitted from extractions timed on this
   ///   machine (two calibration extractions at the coarsest factors on the first request, then
   ///   every extraction the session runs); or, where less, the fastest of the level's own last
-  ///   8 requests, for the triangles it would make now (before any, its warm extraction in the
-  ///   constructor).
+  ///   8 requests, for the triangles it would make now (until 3 were timed, its warm
+  ///   extraction in the constructor counts too).
   /// - Warm-up: so that neither the first request nor the first to pick a finer level pays for
   ///   faulting in that level's scratch and a mesh large enough for its surface, the
   ///   constructor extracts every level but the full one twice into one of the session's meshes
   ///   and gives a second mesh as much room, at a value in the middle of the data; the full one
-  ///   too when the others were quick enough (the finest within a quarter of the budget).
-  /// - Margin: how much slower than predicted the requests ran, the 90th percentile of
-  ///   measured over predicted time (between 1 and 2): of the level's own last 16 requests once
-  ///   it has 8 and one of them was among the session's last 32, else of the session's last 32
-  ///   (1.2 until 8 were timed; progressive_contour::budget_margin), so that a machine whose
-  ///   speed swings gets coarser levels rather than missed frames.
-  /// - Hysteresis: a request goes finer than the previous one only when the finer level, with
-  ///   the margin, is predicted to take at most 3/4 of the budget (no flip-flopping).
+  ///   too when the others were quick enough (the finest within half the budget).
+  /// - Margin: how much slower than predicted the level's requests ran, the 90th percentile
+  ///   of measured over predicted time of its last 16 (between 1 and 2; 1.2 until 8 were
+  ///   timed), so that a machine whose speed swings gets coarser levels rather than missed
+  ///   frames. Once the level went unpicked for 32 requests, what its margin has above 1.2
+  ///   halves every 32 more, so that one slow spell does not keep it out for good.
+  /// - Hysteresis: a request goes finer than the previous one only to a level predicted, with
+  ///   the margin, to take at most 85% of the budget, the finest such one (no flip-flopping).
   /// - Memory: a level whose surface does not fit in the mesh the request would write into
   ///   also counts the fresh memory it would fault in: twice the whole surface's bytes (a buffer
   ///   that cannot grow in place moves to fresh pages, and their cost varies), at
@@ -141,8 +141,10 @@ struct interactive_options {
   ///   shown since; 16 MiB take about 17 ms on these machines, more than the extraction. Where
   ///   that alone keeps a level out, the request takes a coarser one, and then the session's
   ///   grower thread (at idle priority) grows a spare mesh for the finer level
-  ///   (triangle_mesh::reserve), so that a later request can pick it within the budget. While a
-  ///   growth is posted or running, no level that needs growth fits.
+  ///   (triangle_mesh::reserve), so that a later request can pick it within the budget; it
+  ///   also grows one for the level just picked when no spare has room for that level's
+  ///   surface (the caller holding results). The grower waits while a request runs (at most
+  ///   20 ms at a time). While a growth is posted or running, no level that needs growth fits.
   double frame_budget = 0.0;
   /// Compute the full-resolution surface on the background thread after each request (when the
   /// immediate surface was not already full resolution).
@@ -227,8 +229,10 @@ public:
   /// session holds (calibrating on the first call if needed, at @p value), and its predicted
   /// time. @throw fleet::error for a non-finite value.
   std::pair<sample_rate, double> choose_rate(double budget_seconds, double value);
-  /// The factor that the frame budget multiplies predicted times by before comparing them with
-  /// the budget (interactive_options::frame_budget): in [1, 2].
+  /// How much slower than predicted the session's requests ran, whichever level they were at:
+  /// the 90th percentile of measured over predicted time of its last 32 (1.2 until 8 were
+  /// timed), in [1, 2]. The budget itself multiplies each level's prediction by the level's own
+  /// (interactive_options::frame_budget).
   double budget_margin() const;
 
 private:
@@ -245,6 +249,7 @@ private:
   pick pick_rate(double budget_seconds, double value, bool hysteresis, const triangle_mesh& into);
   double predict(const level& l) const;
   mesh_layout predicted_layout(const level& l) const;
+  mesh_layout roomy_layout(const level& l) const;  // predicted_layout(), a quarter more
   void remember_layout(const mesh_layout& out);  // for predicted_layout()
   double growth_seconds(const level& l, const triangle_mesh& into) const;
   double margin() const;  // budget_margin(), with request_mutex_ held
@@ -291,6 +296,7 @@ private:
   // being grown (set by the request that posts it, cleared by the grower once done).
   std::optional<mesh_layout> grow_;
   std::atomic<bool> growing_{false};  // written under mutex_, read without it too
+  bool requesting_ = false;           // a request() is running: the grower waits
   std::optional<interactive_result> ready_;
   std::exception_ptr failure_;
   bool stop_ = false;

@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -99,9 +100,11 @@ public:
   /// Makes room for @p n elements (growing as resize() does) and writes to every page of it, so
   /// that a later resize() to at most @p n and the writing of its elements fault in no page.
   /// Leaves the size 0: contents are not kept. For a buffer that will be filled where page
-  /// faults cost too much (inside a frame), grown beforehand elsewhere.
-  /// @throw std::bad_alloc when the memory cannot be had.
-  void reserve_touched(std::size_t n);
+  /// faults cost too much (inside a frame), grown beforehand elsewhere. @p pause, if set, is
+  /// called before each 512 KiB of pages is written: a background thread growing a buffer
+  /// waits there while the work it must not slow down runs. @throw std::bad_alloc when the
+  /// memory cannot be had; what @p pause throws.
+  void reserve_touched(std::size_t n, const std::function<void()>& pause = {});
   /// Frees the memory.
   void release() noexcept;
 
@@ -178,13 +181,16 @@ void buffer<T>::resize(std::size_t n) {
 }
 
 template <class T>
-void buffer<T>::reserve_touched(std::size_t n) {
+void buffer<T>::reserve_touched(std::size_t n, const std::function<void()>& pause) {
   resize(n);
+  size_ = 0;
   // A write per 4 KiB page faults it in (a whole huge page at the first write into it).
   auto* bytes = reinterpret_cast<volatile unsigned char*>(data_);
   const std::size_t len = n * sizeof(T);
-  for (std::size_t i = 0; i < len; i += 4096) bytes[i] = 0;
-  size_ = 0;
+  for (std::size_t i = 0; i < len; i += 4096) {
+    if (pause && i % (std::size_t(512) << 10) == 0) pause();
+    bytes[i] = 0;
+  }
 }
 
 template <class T>
@@ -226,10 +232,12 @@ public:
   /// Bytes its buffers would have to grow by to hold an output of layout @p l: 0 when it fits
   /// in the memory they hold.
   std::size_t missing_bytes(const mesh_layout& l) const noexcept;
-  /// Makes room for an output of layout @p l and faults its pages in (buffer::reserve_touched),
-  /// so that a later output of at most that size writes no fresh page. Leaves the mesh empty
-  /// (no points, no cells). @throw std::bad_alloc; the mesh is then empty, with the room it had.
-  void reserve(const mesh_layout& l);
+  /// Makes room for an output of layout @p l and faults its pages in (buffer::reserve_touched,
+  /// which calls @p pause, if set, before each 512 KiB of pages), so that a later output of at
+  /// most that size writes no fresh page. Leaves the mesh empty (no points, no cells).
+  /// @throw std::bad_alloc, or what @p pause throws; the mesh is then empty, with the room it
+  /// has gained so far.
+  void reserve(const mesh_layout& l, const std::function<void()>& pause = {});
 };
 
 }  // namespace fleet

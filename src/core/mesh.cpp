@@ -479,7 +479,7 @@ std::size_t triangle_mesh::missing_bytes(const mesh_layout& l) const noexcept {
   }
 }
 
-void triangle_mesh::reserve(const mesh_layout& l) {
+void triangle_mesh::reserve(const mesh_layout& l, const std::function<void()>& pause) {
   layout = mesh_layout{};
   points.resize(0);
   normals.resize(0);
@@ -490,16 +490,16 @@ void triangle_mesh::reserve(const mesh_layout& l) {
   cells.resize(0);
   cells64.resize(0);
   const buffer_needs n(l, use_64bit_ids);
-  points.reserve_touched(n.points);
-  normals.reserve_touched(n.normals);
-  gradients.reserve_touched(n.gradients);
-  scalars.reserve_touched(n.scalars);
-  edge_ids.reserve_touched(n.edge_ids);
+  points.reserve_touched(n.points, pause);
+  normals.reserve_touched(n.normals, pause);
+  gradients.reserve_touched(n.gradients, pause);
+  scalars.reserve_touched(n.scalars, pause);
+  edge_ids.reserve_touched(n.edge_ids, pause);
   attributes.resize(n.attributes.size());
   for (std::size_t i = 0; i < n.attributes.size(); ++i)
-    attributes[i].reserve_touched(n.attributes[i]);
-  if (n.wide) cells64.reserve_touched(n.cells);
-  else cells.reserve_touched(n.cells);
+    attributes[i].reserve_touched(n.attributes[i], pause);
+  if (n.wide) cells64.reserve_touched(n.cells, pause);
+  else cells.reserve_touched(n.cells, pause);
 }
 
 }  // namespace fleet

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "core/value_range.h"
+#include "interactive/budget_choice.h"
 #include "fleet/interactive.h"
 
 namespace fleet {
@@ -133,6 +134,12 @@ struct progressive_contour::mesh_pool : std::enable_shared_from_this<mesh_pool> 
     spare.erase(best);
     return p;
   }
+  /// Whether a spare mesh has room for output @p l.
+  bool has_room_for(const mesh_layout& l) {
+    std::lock_guard lock(m);
+    return std::any_of(spare.begin(), spare.end(),
+                       [&](const auto& p) { return p->missing_bytes(l) == 0; });
+  }
   /// Keeps at most two spare meshes, those with the most room.
   void give_back(std::unique_ptr<triangle_mesh> p) {
     std::lock_guard lock(m);
@@ -194,12 +201,14 @@ void progressive_contour::prepare_budget() {
   // first, and a second mesh is given as much room (triangle_mesh::reserve), so that the pool's
   // two spares grow level by level (it hands out the one with the most room). Every level but
   // the full one (each at most 1/8 of the volume); the full one too when the finest of the
-  // others took at most a quarter of the budget here (8 times its samples then fit within two
+  // others took at most half the budget here (8 times its samples then take at most four
   // budgets), so that large volumes do not pay a full extraction for a level the budget will
-  // not pick. The second extraction, with the scratch faulted in and the mesh grown, is the
-  // level's first time for predict(). The model is not fitted from these: pass 1's cost
-  // depends on the rows the value lets it skip, so the first request calibrates at its own
-  // value (once per level, the levels being warm now).
+  // not pick. (At a quarter, the wavelet 256^3's k = 2, 2.2 to 3.6 ms, left the full level
+  // unprepared in half the runs; the model, fitted on the coarse levels, then put k = 1, which
+  // takes 7 ms, at 10 to 38, and no request ever picked it.) The second extraction, with the
+  // scratch faulted in and the mesh grown, is the level's first time for predict(). The model
+  // is not fitted from these: pass 1's cost depends on the rows the value lets it skip, so the
+  // first request calibrates at its own value (once per level, the levels being warm now).
   const std::vector<level*> order = uniform_levels(levels_);
   // The middle of the coarsest level's finite values (0 when none is finite).
   const auto range = detail::value_range(order.front()->view);
@@ -208,7 +217,7 @@ void progressive_contour::prepare_budget() {
   double finest_seconds = 0;
   for (level* l : order) {
     const bool full = l->rate == sample_rate{1, 1, 1};
-    if (full && order.size() > 1 && finest_seconds > 0.25 * opt_.frame_budget) break;
+    if (full && order.size() > 1 && finest_seconds > 0.5 * opt_.frame_budget) break;
     o.ranges = opt_.skip_rows ? &l->ranges : nullptr;
     auto a = preview_pool_->take(), b = preview_pool_->take();
     flying_edges_3d(l->view, o, *a, &l->workspace);
@@ -271,6 +280,14 @@ mesh_layout progressive_contour::predicted_layout(const level& l) const {
   return out;
 }
 
+mesh_layout progressive_contour::roomy_layout(const level& l) const {
+  // A quarter more than predicted: the surface changes with the value.
+  mesh_layout out = predicted_layout(l);
+  out.cells += out.cells / 4;
+  out.points += out.points / 4;
+  return out;
+}
+
 double progressive_contour::growth_seconds(const level& l, const triangle_mesh& into) const {
   const mesh_layout need = predicted_layout(l);
   if (into.missing_bytes(need) == 0) return 0.0;
@@ -298,17 +315,18 @@ double progressive_contour::predict(const level& l) const {
   // at 12 to 17 ms, which had taken 4.3 there. The fastest, not the last: one request slowed
   // by the machine would otherwise keep the level out for good (it is not picked, so not
   // timed again); the margin covers how much slower than that requests run.
-  // Until a request was timed at the level, its warm extraction in prepare_budget() stands in
-  // for them (at another value: pass 1 skips other rows, so it gives way to the requests'
-  // times; a k = 2 time kept from there ran 0.8 ms against requests' 1.4, and the margin rose
-  // to 2).
+  // Until 3 requests were timed at the level, its warm extraction in prepare_budget() counts
+  // too: a level's first request can run cold (the wavelet 256^3's first k = 1 request took
+  // 10 ms, its warm extraction 7, and the 10 alone kept k = 1 out for good). Not for longer:
+  // it ran at another value, where pass 1 skips other rows (a k = 2 time kept from there ran
+  // 0.8 ms against requests' 1.4, and the margin rose to 2).
   auto at_cells = [&](const level::seen_request& r) {
     return std::max(0.5 * r.seconds, r.seconds + cost_b_ * (cells - r.cells));
   };
   double own = model;
   for (std::size_t i = 0; i < std::min(l.seen_count, l.seen.size()); ++i)
     own = std::min(own, at_cells(l.seen[i]));
-  if (l.seen_count == 0 && l.prepared.seconds > 0) own = std::min(own, at_cells(l.prepared));
+  if (l.seen_count < 3 && l.prepared.seconds > 0) own = std::min(own, at_cells(l.prepared));
   return own;
 }
 
@@ -399,12 +417,20 @@ double progressive_contour::margin_for(const level& l) const {
   // its own (caches gone cold, the SMP workers to wake) that is a larger part of a coarse
   // level's time; with the session's margin, k = 2 requests on the tangle 256^3 running 1.5 to
   // 2 times their best put k = 1 (4.4 ms, which ran at 5) out of the budget.
-  // Not once the level went unpicked for 32 requests: a level kept out by its own margin is not
-  // timed again, and one slow spell would keep it out for good (the wavelet 256^3 stayed at
-  // k = 8 for 186 of 190 requests after its k = 2 and 4 requests ran slow beside the grower).
+  // Before that, the first requests' 1.2, not the session's margin: that comes from the levels
+  // picked so far, and short requests run up to twice their best in a frame loop (TBB's worker
+  // asleep), which kept the wavelet's k = 1 (7 ms) out behind k = 2's margin of 1.95.
   const std::size_t n = std::min(l.slowdown_count, l.slowdowns.size());
-  const bool recent = slowdown_count_ - l.last_timed <= 32;
-  return n < 8 || !recent ? margin() : p90_margin(l.slowdowns, n);
+  if (n < 8) return 1.2;
+  const double own = p90_margin(l.slowdowns, n);
+  // A level kept out by its own margin is not timed again, so one slow spell would keep it out
+  // for good (the wavelet 256^3 stayed at k = 8 for 186 of 190 requests after its k = 2 and 4
+  // requests ran slow beside the grower). Once the level went unpicked for 32 requests, what
+  // its margin has above the first requests' 1.2 halves every 32 more, and the level is tried
+  // again when that fits (not the session's margin, for the reason above).
+  const std::size_t unpicked = slowdown_count_ - l.last_timed;
+  if (unpicked <= 32 || own <= 1.2) return own;
+  return 1.2 + (own - 1.2) * std::exp2(-double(unpicked - 32) / 32.0);
 }
 
 double progressive_contour::budget_margin() const {
@@ -425,37 +451,22 @@ progressive_contour::pick progressive_contour::pick_rate(double budget, double v
                                                          bool hysteresis,
                                                          const triangle_mesh& into) {
   if (!calibrated_) calibrate(value);
+  const std::vector<level*> order = uniform_levels(levels_);
   // With the margin on the extraction, not on the page faults (their cost is measured apart).
-  auto cost = [&](const level& l) {
-    return margin_for(l) * predict(l) + growth_seconds(l, into);
-  };
-  level* best = nullptr;
-  level* coarsest = nullptr;
-  level* fits_if_grown = nullptr;
-  for (const auto& l : levels_) {
-    if (!uniform(l->rate)) continue;
-    if (!coarsest || l->samples < coarsest->samples) coarsest = l.get();
-    const double extraction = margin_for(*l) * predict(*l);
-    if (extraction + growth_seconds(*l, into) <= budget && (!best || l->samples > best->samples))
-      best = l.get();
-    if (extraction <= budget && (!fits_if_grown || l->samples > fits_if_grown->samples))
-      fits_if_grown = l.get();
+  std::vector<detail::level_cost> costs;
+  std::optional<std::size_t> last;
+  for (level* l : order) {
+    if (hysteresis && l == last_level_) last = costs.size();
+    costs.push_back({margin_for(*l) * predict(*l), growth_seconds(*l, into)});
   }
-  if (!best) best = coarsest;
-  // Hysteresis for a run of requests: go finer than the last request only with room to spare,
-  // so that timing noise does not make the factor flip between two levels from frame to frame.
-  if (hysteresis && last_level_ && best->samples > last_level_->samples &&
-      cost(*best) > 0.75 * budget && cost(*last_level_) <= budget)
-    best = const_cast<level*>(last_level_);
+  const detail::budget_choice c = detail::choose_level(costs, budget, last);
   pick p;
-  p.l = best;
-  // (The coarsest level, picked though it must grow while the grower is busy: its growth then
+  p.l = order[c.level];
+  // (A level picked though it must grow while the grower is busy, the coarsest: its growth then
   // counts as nothing, so that the margin does not learn from an infinite prediction.)
-  const double g = growth_seconds(*best, into);
-  p.predicted = predict(*best) + (std::isfinite(g) ? g : 0.0);
-  if (fits_if_grown && fits_if_grown->samples > best->samples &&
-      growth_seconds(*fits_if_grown, into) > 0)
-    p.grow_for = fits_if_grown;
+  const double g = costs[c.level].growth;
+  p.predicted = predict(*p.l) + (std::isfinite(g) ? g : 0.0);
+  if (c.grow_for) p.grow_for = order[*c.grow_for];
   return p;
 }
 
@@ -463,8 +474,18 @@ void progressive_contour::grow_spare(const mesh_layout& target) {
   if (opt_.memory_limit > 0 && triangle_mesh{}.missing_bytes(target) > opt_.memory_limit) return;
   std::unique_ptr<triangle_mesh> m = preview_pool_->take_to_grow(target);
   if (!m) return;
+  // While a request runs the grower waits, between pages: faulting pages in beside a request's
+  // extraction slowed it by up to 2.3 times even at the idle policy (a wavelet 256^3 request
+  // predicted at 7.3 ms took 16.6), the host backing the fresh pages while its vCPU waits.
+  // At most 20 ms at a time, so that requests back to back, with no pause between them, do
+  // not keep the growth (and so the finer level) off for good.
+  auto pause = [this] {
+    std::unique_lock lock(mutex_);
+    grow_wake_.wait_for(lock, std::chrono::milliseconds(20),
+                        [this] { return stop_ || !requesting_; });
+  };
   try {
-    m->reserve(target);
+    m->reserve(target, pause);
   } catch (const std::bad_alloc&) {
     // Not grown: a request that picks the level grows its mesh itself (or fails there, with
     // the error that extraction reports).
@@ -476,8 +497,20 @@ interactive_result progressive_contour::request(double value) {
   if (!std::isfinite(value)) throw error("fleet: contour values must be finite");
   std::lock_guard serial(request_mutex_);
   std::uint64_t gen;
+  // Until this request returns, the grower thread waits (grow_spare).
+  struct requesting {
+    progressive_contour& s;
+    ~requesting() {
+      {
+        std::lock_guard lock(s.mutex_);
+        s.requesting_ = false;
+      }
+      s.grow_wake_.notify_all();
+    }
+  } requesting_guard{*this};
   {
     std::lock_guard lock(mutex_);
+    requesting_ = true;
     gen = ++generation_;
     ready_.reset();
     failure_ = nullptr;
@@ -503,12 +536,7 @@ interactive_result progressive_contour::request(double value) {
     l = p.l;
     last_level_ = l;
     res.predicted_seconds = p.predicted;
-    if (p.grow_for) {
-      // Room for a quarter more than predicted: the surface changes with the value.
-      grow_target = predicted_layout(*p.grow_for);
-      grow_target->cells += grow_target->cells / 4;
-      grow_target->points += grow_target->points / 4;
-    }
+    if (p.grow_for) grow_target = roomy_layout(*p.grow_for);
   } else {
     l = &level_for(opt_.preview_rate);
   }
@@ -555,6 +583,14 @@ interactive_result progressive_contour::request(double value) {
     l->last_timed = slowdown_count_;
   }
   learn(*l, res.stats, out, grew);
+  if (opt_.frame_budget > 0 && !grow_target) {
+    // The next request at this level needs a spare with room for its surface too, while the
+    // caller holds this result and perhaps others: without one, it would have to take a coarser
+    // level, or grow its mesh inside the frame (a wavelet 256^3 session whose caller began to
+    // hold two results took k = 2 and grew a mesh for it, 12 ms, then k = 8 three times).
+    const mesh_layout next = roomy_layout(*l);
+    if (!preview_pool_->has_room_for(next)) grow_target = next;
+  }
   if (grow_target) {
     // Once this extraction is done: it would fault pages in beside it otherwise.
     bool posted = false;

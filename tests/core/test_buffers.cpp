@@ -10,6 +10,7 @@
 #include <cstring>
 #include <fstream>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -268,4 +269,26 @@ TEST(TriangleMesh, ReserveOfWhatFitsKeepsTheBlocks) {
   m.reserve(surface(300000));
   EXPECT_EQ(m.points.data(), points);
   EXPECT_EQ(m.missing_bytes(surface(600000)), 0u);
+}
+
+TEST(TriangleMesh, ReserveCallsItsPauseBeforeEachHalfMebibyteOfPages) {
+  // The grower thread of a frame-budget session waits in the pause while a request runs, so
+  // the pause must come often: before the first page of each buffer and every 512 KiB after.
+  fleet::triangle_mesh m;
+  const fleet::mesh_layout l = surface(600000);  // points and normals 3.6 MB each, ids 7.2 MB
+  int pauses = 0;
+  m.reserve(l, [&] { ++pauses; });
+  EXPECT_EQ(m.missing_bytes(l), 0u);
+  const auto chunks = [](std::size_t bytes) { return int((bytes + (512 << 10) - 1) / (512 << 10)); };
+  const int expected = chunks(300000 * 12) * 2 + chunks(600000 * 12);
+  EXPECT_EQ(pauses, expected);
+  // What the pause throws leaves the reserve, and the mesh empty.
+  fleet::triangle_mesh n;
+  int left = 3;
+  EXPECT_THROW(n.reserve(l, [&] {
+                 if (--left == 0) throw std::runtime_error("stop");
+               }),
+               std::runtime_error);
+  EXPECT_EQ(n.points.size(), 0u);
+  EXPECT_EQ(n.point_count(), 0);
 }

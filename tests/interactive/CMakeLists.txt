@@ -1,3 +1,6 @@
 # Interactive mode (fleet/interactive.h): strided and averaged levels against explicitly built
 # volumes, row min/max skipping, cancellation, ordering, backends and the frame budget.
 fleet_add_test(test_interactive SOURCES test_interactive.cpp LIBS fleet::data_gen)
+# The frame budget's choice among levels from their costs (src/interactive/budget_choice.h).
+fleet_add_test(test_budget_choice SOURCES test_budget_choice.cpp)
+target_include_directories(test_budget_choice PRIVATE ${PROJECT_SOURCE_DIR}/src)
