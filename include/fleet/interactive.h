@@ -261,6 +261,7 @@ private:
   interactive_options opt_;
   std::unique_ptr<volume_pyramid> pyramid_;
   std::vector<std::unique_ptr<level>> levels_;  // all built by the constructor
+  std::vector<level*> uniform_order_;           // its uniform levels, coarsest first
   const level* full_level_ = nullptr;
   std::shared_ptr<mesh_pool> preview_pool_, full_pool_;
 

@@ -31,6 +31,9 @@ double mean_factor(sample_rate r) { return std::cbrt(double(r[0]) * r[1] * r[2])
 
 bool uniform(sample_rate r) { return r[0] == r[1] && r[1] == r[2]; }
 
+/// The budget's margin until 8 requests were timed (at a level, or in the session).
+constexpr double first_margin = 1.2;
+
 /// The session's uniform levels (k the same on every axis: those the frame budget chooses
 /// among), coarsest first.
 template <class Level>
@@ -179,6 +182,7 @@ progressive_contour::progressive_contour(const volume_view& volume, interactive_
                                                            : averaged_dims(full_.dims, {k, k, k});
       if (std::min({d[0], d[1], d[2]}) >= 2) level_for({k, k, k});
     }
+  uniform_order_ = uniform_levels(levels_);  // no level is added after this
   if (opt_.frame_budget > 0) {
     fresh_seconds_per_byte_ = detail::fresh_memory_seconds_per_byte();
     prepare_budget();
@@ -209,7 +213,7 @@ void progressive_contour::prepare_budget() {
   // scratch faulted in and the mesh grown, is the level's first time for predict(). The model
   // is not fitted from these: pass 1's cost depends on the rows the value lets it skip, so the
   // first request calibrates at its own value (once per level, the levels being warm now).
-  const std::vector<level*> order = uniform_levels(levels_);
+  const std::vector<level*>& order = uniform_order_;
   // The middle of the coarsest level's finite values (0 when none is finite).
   const auto range = detail::value_range(order.front()->view);
   contour_options o =
@@ -352,7 +356,7 @@ void progressive_contour::calibrate(double value) {
   // Time the two coarsest levels (cheap: 1/512 and 1/64 of the volume at k = 8 and 4), each
   // twice, keeping the faster (once where prepare_budget() has faulted them in): a fixed cost c
   // and a per-sample cost a from the two, a per-triangle cost b from the generation pass.
-  const std::vector<level*> order = uniform_levels(levels_);
+  const std::vector<level*>& order = uniform_order_;
   contour_options o = extraction_options(opt_, value);
   release_kept();
   // Each level's last extraction is kept: when the request that calibrates picks one of these
@@ -409,7 +413,7 @@ double p90_margin(std::array<double, N> ring, std::size_t n) {
 
 double progressive_contour::margin() const {
   const std::size_t n = std::min(slowdown_count_, slowdowns_.size());
-  return n < 8 ? 1.2 : p90_margin(slowdowns_, n);
+  return n < 8 ? first_margin : p90_margin(slowdowns_, n);
 }
 
 double progressive_contour::margin_for(const level& l) const {
@@ -417,20 +421,20 @@ double progressive_contour::margin_for(const level& l) const {
   // its own (caches gone cold, the SMP workers to wake) that is a larger part of a coarse
   // level's time; with the session's margin, k = 2 requests on the tangle 256^3 running 1.5 to
   // 2 times their best put k = 1 (4.4 ms, which ran at 5) out of the budget.
-  // Before that, the first requests' 1.2, not the session's margin: that comes from the levels
+  // Before that, first_margin, not the session's margin: that comes from the levels
   // picked so far, and short requests run up to twice their best in a frame loop (TBB's worker
   // asleep), which kept the wavelet's k = 1 (7 ms) out behind k = 2's margin of 1.95.
   const std::size_t n = std::min(l.slowdown_count, l.slowdowns.size());
-  if (n < 8) return 1.2;
+  if (n < 8) return first_margin;
   const double own = p90_margin(l.slowdowns, n);
   // A level kept out by its own margin is not timed again, so one slow spell would keep it out
   // for good (the wavelet 256^3 stayed at k = 8 for 186 of 190 requests after its k = 2 and 4
   // requests ran slow beside the grower). Once the level went unpicked for 32 requests, what
-  // its margin has above the first requests' 1.2 halves every 32 more, and the level is tried
+  // its margin has above first_margin halves every 32 more, and the level is tried
   // again when that fits (not the session's margin, for the reason above).
   const std::size_t unpicked = slowdown_count_ - l.last_timed;
-  if (unpicked <= 32 || own <= 1.2) return own;
-  return 1.2 + (own - 1.2) * std::exp2(-double(unpicked - 32) / 32.0);
+  if (unpicked <= 32 || own <= first_margin) return own;
+  return first_margin + (own - first_margin) * std::exp2(-double(unpicked - 32) / 32.0);
 }
 
 double progressive_contour::budget_margin() const {
@@ -451,7 +455,7 @@ progressive_contour::pick progressive_contour::pick_rate(double budget, double v
                                                          bool hysteresis,
                                                          const triangle_mesh& into) {
   if (!calibrated_) calibrate(value);
-  const std::vector<level*> order = uniform_levels(levels_);
+  const std::vector<level*>& order = uniform_order_;
   // With the margin on the extraction, not on the page faults (their cost is measured apart).
   std::vector<detail::level_cost> costs;
   std::optional<std::size_t> last;
