@@ -84,4 +84,4 @@ endif()
 # Pieces of a volume too big for one machine (fleet/distributed.h), generated and contoured one
 # at a time: what one rank of a distributed run does (see README, "Beyond one machine").
 add_executable(bench_pieces bench_pieces.cpp)
-target_link_libraries(bench_pieces PRIVATE fleet::core fleet::data_gen fleet_build_flags)
+target_link_libraries(bench_pieces PRIVATE fleet::distributed fleet::data_gen fleet_build_flags)

@@ -76,3 +76,14 @@ if(FLEET_BUILD_BENCHMARKS)
   find_package(benchmark QUIET)
   fleet_require(benchmark_FOUND "Google Benchmark" libbenchmark-dev FLEET_BUILD_BENCHMARKS)
 endif()
+
+# Header-only libraries for what libraries do: JSON (the raw sidecar, glTF) and command lines
+# (every Fleet program parses its arguments with CLI11). Both are required.
+find_package(nlohmann_json 3 CONFIG QUIET)
+if(NOT nlohmann_json_FOUND)
+  message(FATAL_ERROR "Fleet: nlohmann-json was not found. Install it with\n    sudo apt-get install nlohmann-json3-dev")
+endif()
+find_package(CLI11 2 CONFIG QUIET)
+if(NOT CLI11_FOUND)
+  message(FATAL_ERROR "Fleet: CLI11 was not found. Install it with\n    sudo apt-get install libcli11-dev")
+endif()

@@ -1,10 +1,10 @@
-# Installs fleet::core (and fleet::vtk, fleet::data_gen when built) with an exported CMake config
-# package: find_package(fleet) in another project provides the targets and finds their
-# dependencies through find_dependency().
+# Installs the layers (fleet::smp, fleet::core, fleet::interactive, fleet::distributed) and
+# fleet::vtk when built, with an exported CMake config package: find_package(fleet) in another
+# project provides the targets and finds their dependencies through find_dependency().
 include(CMakePackageConfigHelpers)
 
 set(FLEET_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/fleet)
-set(_fleet_export_targets fleet_core)
+set(_fleet_export_targets fleet_smp fleet_core fleet_interactive fleet_distributed)
 if(TARGET fleet_vtk)
   list(APPEND _fleet_export_targets fleet_vtk)
 endif()

@@ -133,7 +133,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (bad_value) values.back() = std::numeric_limits<double>::quiet_NaN();
 
   const auto backends = fleet::smp::available_backends();
-  const fleet::smp::Backend backend = backends[in.next(std::uint32_t(backends.size()))];
+  const fleet::smp::backend backend = backends[in.next(std::uint32_t(backends.size()))];
   const int threads = 1 + int(in.next(4));
 
   fleet::triangle_mesh out, seq;
@@ -150,7 +150,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       return 0;
     }
     {
-      fleet::smp::scoped_backend scope(fleet::smp::Backend::sequential, 1);
+      fleet::smp::scoped_backend scope(fleet::smp::backend::sequential, 1);
       fleet::flying_edges_2d(v, o, seq);
     }
     FUZZ_CHECK(same_bytes(out, seq), "2D output differs from the sequential backend's", threads);
@@ -206,7 +206,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     o.build_ranges = nullptr;
   }
   {
-    fleet::smp::scoped_backend scope(fleet::smp::Backend::sequential, 1);
+    fleet::smp::scoped_backend scope(fleet::smp::backend::sequential, 1);
     o.ranges = nullptr;
     fleet::flying_edges_3d(v, o, seq);
   }

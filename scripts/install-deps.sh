@@ -18,6 +18,8 @@ FLEET_APT_PACKAGES=(
   googletest
   libgtest-dev
   libbenchmark-dev
+  nlohmann-json3-dev
+  libcli11-dev
   xvfb
   xauth
   libgl1-mesa-dri

@@ -19,7 +19,8 @@ set(FLEET_TEST_ENVIRONMENT "${FLEET_TEST_ENVIRONMENT}" PARENT_SCOPE)  # for fuzz
 
 # fleet_add_test(<name> SOURCES <file>... [LIBS <target>...])
 #
-# Builds executable <name> from SOURCES, linked with GTest::gtest_main, fleet::core, the warning
+# Builds executable <name> from SOURCES, linked with GTest::gtest_main, every layer of the core
+# (fleet::smp, fleet::core, fleet::interactive, fleet::distributed), the warning
 # and sanitizer flags (fleet_build_flags) and LIBS, and registers each of its GoogleTest cases as
 # a CTest test named "<Suite>.<Case>".
 function(fleet_add_test name)
@@ -31,7 +32,8 @@ function(fleet_add_test name)
     message(FATAL_ERROR "fleet_add_test(${name}): unknown arguments: ${arg_UNPARSED_ARGUMENTS}")
   endif()
   add_executable(${name} ${arg_SOURCES})
-  target_link_libraries(${name} PRIVATE GTest::gtest_main fleet::core fleet_build_flags ${arg_LIBS})
+  target_link_libraries(${name} PRIVATE GTest::gtest_main fleet::interactive fleet::distributed
+                        fleet_build_flags ${arg_LIBS})
   gtest_discover_tests(${name}
     DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "${FLEET_TEST_ENVIRONMENT}")
@@ -43,7 +45,7 @@ add_library(fleet_test_support STATIC support/mesh_compare.cpp support/line_comp
 target_include_directories(fleet_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fleet_test_support PUBLIC fleet::core PRIVATE fleet_build_flags)
 
-set(fleet_test_dirs core cli smp flying_edges distributed data_gen io package interactive)
+set(fleet_test_dirs layers core cli smp flying_edges distributed data_gen io package interactive)
 if(FLEET_HAVE_VTK)
   list(APPEND fleet_test_dirs vtk)
 endif()

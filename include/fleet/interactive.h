@@ -17,14 +17,10 @@
 #pragma once
 
 #include <array>
-#include <atomic>
-#include <condition_variable>
 #include <cstdint>
 #include <memory>
-#include <mutex>
 #include <optional>
-#include <thread>
-#include <vector>
+#include <utility>
 
 #include "fleet/flying_edges.h"
 #include "fleet/mesh.h"
@@ -101,11 +97,9 @@ public:
   std::size_t bytes() const;
 
 private:
-  struct stored_level;
+  struct impl;  // the built levels and their lock
   volume_view full_;
-  std::uint64_t memory_limit_ = 0;
-  mutable std::mutex mutex_;
-  std::vector<std::unique_ptr<stored_level>> levels_;
+  std::unique_ptr<impl> impl_;
 };
 
 /// Options of a progressive_contour session.
@@ -221,7 +215,7 @@ public:
 
   /// Background extractions that a newer request dropped (not started yet) or cancelled
   /// (running, or finished but not yet handed over).
-  std::uint64_t cancelled_count() const noexcept { return cancelled_.load(); }
+  std::uint64_t cancelled_count() const noexcept;
   /// Seconds from a request that cancelled a running background extraction to that
   /// extraction's stop, the largest seen (0 when none was ever cancelled while running).
   double max_cancel_latency() const noexcept;
@@ -236,75 +230,8 @@ public:
   double budget_margin() const;
 
 private:
-  struct level;
-  struct job;
-  struct mesh_pool;
-  level& level_for(sample_rate rate);
-  void worker_main();
-  void grower_main();
-  void calibrate(double value);
-  void prepare_budget();
-  void release_kept();
-  struct pick;
-  pick pick_rate(double budget_seconds, double value, bool hysteresis, const triangle_mesh& into);
-  double predict(const level& l) const;
-  mesh_layout predicted_layout(const level& l) const;
-  mesh_layout roomy_layout(const level& l) const;  // predicted_layout(), a quarter more
-  void remember_layout(const mesh_layout& out);  // for predicted_layout()
-  double growth_seconds(const level& l, const triangle_mesh& into) const;
-  double margin() const;  // budget_margin(), with request_mutex_ held
-  double margin_for(const level& l) const;
-  void learn(level& l, const contour_stats& st, const mesh_layout& out, bool grew);
-  void grow_spare(const mesh_layout& target);
-
-  volume_view full_;
-  interactive_options opt_;
-  std::unique_ptr<volume_pyramid> pyramid_;
-  std::vector<std::unique_ptr<level>> levels_;  // all built by the constructor
-  std::vector<level*> uniform_order_;           // its uniform levels, coarsest first
-  const level* full_level_ = nullptr;
-  std::shared_ptr<mesh_pool> preview_pool_, full_pool_;
-
-  mutable std::mutex request_mutex_;  // serializes request() (the preview levels' workspaces)
-  // Cost model: seconds = c + a * samples + b * triangles.
-  double cost_c_ = 0, cost_a_ = 0, cost_b_ = 0;
-  double tri_density_ = 0;  // triangles of the last extraction times its factor squared
-  // The last extraction's layout (its arrays) and points per triangle, for the layout of a
-  // level's predicted surface; and what fresh memory costs to fault in.
-  mesh_layout last_layout_;
-  double points_per_cell_ = 0.5;
-  double fresh_seconds_per_byte_ = 0;
-  bool calibrated_ = false;
-  bool prepared_ = false;  // prepare_budget() has faulted in the levels the budget may pick
-  // The calibration's last extraction of each of its two levels, at its value (request()).
-  struct kept_extraction {
-    const level* l = nullptr;
-    double value = 0;
-    contour_stats stats;
-    std::unique_ptr<triangle_mesh> mesh;
-  };
-  std::array<kept_extraction, 2> kept_;
-  const level* last_level_ = nullptr;  // the budget's last choice
-  // Measured over predicted seconds of the last requests under the budget (a ring).
-  std::array<double, 32> slowdowns_{};
-  std::size_t slowdown_count_ = 0;
-
-  mutable std::mutex mutex_;  // guards everything below
-  std::condition_variable wake_, done_, grow_wake_;
-  std::uint64_t generation_ = 0;
-  std::shared_ptr<job> pending_, running_;
-  // A spare mesh the grower thread is to grow to this layout, and whether one is posted or
-  // being grown (set by the request that posts it, cleared by the grower once done).
-  std::optional<mesh_layout> grow_;
-  std::atomic<bool> growing_{false};  // written under mutex_, read without it too
-  bool requesting_ = false;           // a request() is running: the grower waits
-  std::optional<interactive_result> ready_;
-  std::exception_ptr failure_;
-  bool stop_ = false;
-  double max_cancel_latency_ = 0;
-  std::atomic<std::uint64_t> cancelled_{0};
-  std::thread worker_;
-  std::thread grower_;  // with a frame budget: grows spare meshes (grow_spare) at idle priority
+  struct impl;  // the levels, the cost model, the mesh pools and the session's threads
+  std::unique_ptr<impl> impl_;
 };
 
 }  // namespace fleet

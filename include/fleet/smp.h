@@ -32,32 +32,35 @@ namespace fleet::smp {
 
 /// The SMP backends Fleet knows. Which of them are compiled in is a build-time choice
 /// (FLEET_ENABLE_OPENMP, FLEET_ENABLE_TBB); sequential is always present.
-enum class Backend { sequential, openmp, tbb };
+enum class backend { sequential, openmp, tbb };
+
+/// The old name of fleet::smp::backend, kept for one release.
+using Backend [[deprecated("use fleet::smp::backend")]] = backend;
 
 /// The backend's lower-case name: "sequential", "openmp" or "tbb".
-const char* backend_name(Backend b) noexcept;
+const char* backend_name(backend b) noexcept;
 
 /// True when backend @p b was compiled into this build.
-bool backend_available(Backend b) noexcept;
+bool backend_available(backend b) noexcept;
 
 /// The backends compiled into this build, sequential first.
-std::vector<Backend> available_backends();
+std::vector<backend> available_backends();
 
 /// Parses "sequential", "openmp" or "tbb" (case-insensitive; "seq", "omp" and "stdthread" are not
 /// accepted).
 /// @throw std::invalid_argument if @p name is unknown or not compiled in; the message lists the
 ///        available backends.
-Backend parse_backend(std::string_view name);
+backend parse_backend(std::string_view name);
 
 /// The backend used by the calling thread's next parallel call: the innermost scoped_backend on
 /// this thread if any, else the process-wide setting, which starts as $FLEET_BACKEND when set and
 /// valid, else the best compiled-in backend (tbb, then openmp, then sequential).
 /// @throw std::invalid_argument on the first call if $FLEET_BACKEND names an unknown backend.
-Backend current_backend();
+backend current_backend();
 
 /// Sets the process-wide backend. Not to be called while parallel work is running.
 /// @throw std::invalid_argument if @p b is not compiled in.
-void set_backend(Backend b);
+void set_backend(backend b);
 /// Same, by name. @throw std::invalid_argument as parse_backend().
 void set_backend(std::string_view name);
 
@@ -83,7 +86,7 @@ class scoped_backend {
 public:
   /// @param threads 0 keeps the thread count in force.
   /// @throw std::invalid_argument if @p b is not compiled in or @p threads is negative.
-  explicit scoped_backend(Backend b, int threads = 0);
+  explicit scoped_backend(backend b, int threads = 0);
   /// @throw std::invalid_argument as parse_backend().
   explicit scoped_backend(std::string_view name, int threads = 0);
   ~scoped_backend();

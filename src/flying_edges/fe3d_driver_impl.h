@@ -19,7 +19,7 @@
 #include "fleet/smp.h"
 #include "flying_edges/fe3d_context.h"
 #include "flying_edges/workspace_impl.h"
-#include "interactive/row_minmax_access.h"
+#include "flying_edges/row_minmax_access.h"
 
 #include <immintrin.h>
 

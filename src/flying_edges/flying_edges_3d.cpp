@@ -1,10 +1,8 @@
 // Flying Edges 3D: the public entry point. Checks the input, then runs the driver
-// (fe3d_driver_impl.h) compiled for the best instruction set this CPU has: AVX2 with BMI and
-// POPCNT where available, baseline x86-64 otherwise. Both copies use the same arithmetic (no FMA
-// contraction), so the output does not depend on which one runs.
+// (fe3d_driver_impl.h) in the instruction-set copy that isa.cpp picks for this CPU (baseline
+// x86-64, AVX2 or AVX-512). Every copy uses the same arithmetic (no FMA contraction), so the
+// output does not depend on which one runs.
 #include <cmath>
-#include <cstdlib>
-#include <cstring>
 #include <limits>
 #include <string>
 
@@ -60,37 +58,6 @@ void check_options(const volume_view& v, const contour_options& opt) {
 }
 
 }  // namespace
-
-isa& isa_override() {
-  static isa value = [] {
-    const char* env = std::getenv("FLEET_ISA");
-    if (env && std::strcmp(env, "generic") == 0) return isa::generic;
-    if (env && std::strcmp(env, "avx2") == 0) return isa::avx2;
-    return isa::best;
-  }();
-  return value;
-}
-
-isa selected_isa() noexcept {
-#if FLEET_HAVE_AVX2_PATH
-  const isa cap = isa_override();
-  if (cap != isa::generic) {
-    static const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("bmi") &&
-                             __builtin_cpu_supports("bmi2") && __builtin_cpu_supports("popcnt");
-    // libgcc reports AVX-512 features only where the OS saves the vector state too.
-    static const bool avx512 = avx2 && __builtin_cpu_supports("avx512f") &&
-                               __builtin_cpu_supports("avx512bw") &&
-                               __builtin_cpu_supports("avx512vl") &&
-                               __builtin_cpu_supports("avx512vbmi") &&
-                               __builtin_cpu_supports("avx512vbmi2");
-    if (avx512 && cap != isa::avx2) return isa::avx512;
-    if (avx2) return isa::avx2;
-  }
-#endif
-  return isa::generic;
-}
-
-void set_isa(isa i) noexcept { isa_override() = i; }
 
 // Beside flying_edges_3d() so that the passes alone get the same checks and the same copy.
 std::unique_ptr<fe_passes> make_fe3d_passes(const volume_view& volume,

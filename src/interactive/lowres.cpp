@@ -1,8 +1,11 @@
 // Low-resolution views of a volume: the strided view (in place) and the box-averaged pyramid.
 #include <algorithm>
 #include <cmath>
+#include <memory>
+#include <mutex>
 #include <string>
 #include <type_traits>
+#include <vector>
 
 #include "core/memory_limit.h"
 #include "core/scalar_dispatch.h"
@@ -70,10 +73,15 @@ volume_view strided_view(const volume_view& volume, sample_rate rate) {
   return v;
 }
 
-struct volume_pyramid::stored_level {
-  sample_rate rate{};
-  volume_view view{};
-  buffer<std::byte> samples;
+struct volume_pyramid::impl {
+  struct stored_level {
+    sample_rate rate{};
+    volume_view view{};
+    buffer<std::byte> samples;
+  };
+  std::uint64_t memory_limit = 0;
+  mutable std::mutex mutex;
+  std::vector<std::unique_ptr<stored_level>> levels;
 };
 
 namespace {
@@ -113,8 +121,9 @@ void average_blocks(const volume_view& v, sample_rate rate, const std::array<std
 }  // namespace
 
 volume_pyramid::volume_pyramid(const volume_view& volume, std::uint64_t memory_limit)
-    : full_(volume), memory_limit_(memory_limit) {
+    : full_(volume), impl_(std::make_unique<impl>()) {
   volume.validate();
+  impl_->memory_limit = memory_limit;
 }
 volume_pyramid::~volume_pyramid() = default;
 
@@ -126,16 +135,16 @@ volume_view volume_pyramid::level(sample_rate rate) {
     if (d[a] < 2)
       throw error("fleet: averaging by " + std::to_string(rate[a]) + " leaves axis " +
                   std::to_string(a) + " with fewer than 2 samples");
-  std::lock_guard lock(mutex_);
-  for (const auto& l : levels_)
+  std::lock_guard lock(impl_->mutex);
+  for (const auto& l : impl_->levels)
     if (l->rate == rate) return l->view;
-  auto l = std::make_unique<stored_level>();
+  auto l = std::make_unique<impl::stored_level>();
   l->rate = rate;
   const bool dbl = full_.type == scalar_type::float64;
   const std::uint64_t n = detail::saturating_mul(detail::saturating_mul(std::uint64_t(d[0]), std::uint64_t(d[1])),
                                                  std::uint64_t(d[2]));
   const std::uint64_t bytes = detail::saturating_mul(n, dbl ? sizeof(double) : sizeof(float));
-  detail::check_memory(bytes, memory_limit_, "averaged pyramid level " + std::to_string(rate[0]) + "x" +
+  detail::check_memory(bytes, impl_->memory_limit, "averaged pyramid level " + std::to_string(rate[0]) + "x" +
                                                  std::to_string(rate[1]) + "x" + std::to_string(rate[2]),
                        "the pyramid's memory limit (interactive_options::memory_limit)");
   l->samples.resize(static_cast<std::size_t>(bytes));
@@ -158,14 +167,14 @@ volume_view volume_pyramid::level(sample_rate rate) {
   for (int a = 0; a < 3; ++a) v.spacing[a] = full_.spacing[a] * rate[a];
   // A block's mean stands for the block's centre: (k - 1) / 2 fine samples in from its corner.
   v.origin = world_of(full_, {0.5 * (rate[0] - 1), 0.5 * (rate[1] - 1), 0.5 * (rate[2] - 1)});
-  levels_.push_back(std::move(l));
-  return levels_.back()->view;
+  impl_->levels.push_back(std::move(l));
+  return impl_->levels.back()->view;
 }
 
 std::size_t volume_pyramid::bytes() const {
-  std::lock_guard lock(mutex_);
+  std::lock_guard lock(impl_->mutex);
   std::size_t b = 0;
-  for (const auto& l : levels_) b += l->samples.size();
+  for (const auto& l : impl_->levels) b += l->samples.size();
   return b;
 }
 

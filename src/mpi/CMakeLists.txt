@@ -2,7 +2,7 @@
 # the MPI tests drive the same code as the executable.
 add_library(fleet_mpi STATIC mpi_run.cpp)
 target_include_directories(fleet_mpi PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(fleet_mpi PUBLIC fleet::core fleet::data_gen fleet_io MPI::MPI_CXX
+target_link_libraries(fleet_mpi PUBLIC fleet::distributed fleet::data_gen fleet_io MPI::MPI_CXX
   PRIVATE fleet_build_flags)
 
 add_executable(fleet_mpi_cli main.cpp ${PROJECT_SOURCE_DIR}/src/cli/input_options.cpp)

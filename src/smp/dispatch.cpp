@@ -24,20 +24,20 @@ thread_local bool t_in_parallel = false;
 
 std::string available_list() {
   std::string s;
-  for (Backend b : available_backends()) {
+  for (backend b : available_backends()) {
     if (!s.empty()) s += ", ";
     s += backend_name(b);
   }
   return s;
 }
 
-Backend best_backend() {
+backend best_backend() {
 #if FLEET_HAVE_TBB
-  return Backend::tbb;
+  return backend::tbb;
 #elif FLEET_HAVE_OPENMP
-  return Backend::openmp;
+  return backend::openmp;
 #else
-  return Backend::sequential;
+  return backend::sequential;
 #endif
 }
 
@@ -54,21 +54,21 @@ int default_threads() {
   return value;
 }
 
-void require_available(Backend b) {
+void require_available(backend b) {
   if (!backend_available(b))
     throw std::invalid_argument(std::string("fleet: SMP backend '") + backend_name(b) +
                                 "' is not compiled into this build; available: " +
                                 available_list());
 }
 
-Backend global_backend() {
+backend global_backend() {
   int v = g_backend.load(std::memory_order_acquire);
-  if (v != kUnset) return static_cast<Backend>(v);
+  if (v != kUnset) return static_cast<backend>(v);
   static std::mutex mutex;
   std::lock_guard<std::mutex> lock(mutex);
   v = g_backend.load(std::memory_order_acquire);
-  if (v != kUnset) return static_cast<Backend>(v);
-  Backend b = best_backend();
+  if (v != kUnset) return static_cast<backend>(v);
+  backend b = best_backend();
   if (const char* env = std::getenv("FLEET_BACKEND"); env && *env) b = parse_backend(env);
   g_backend.store(static_cast<int>(b), std::memory_order_release);
   return b;
@@ -76,36 +76,36 @@ Backend global_backend() {
 
 }  // namespace
 
-const char* backend_name(Backend b) noexcept {
+const char* backend_name(backend b) noexcept {
   switch (b) {
-    case Backend::sequential: return "sequential";
-    case Backend::openmp: return "openmp";
-    case Backend::tbb: return "tbb";
+    case backend::sequential: return "sequential";
+    case backend::openmp: return "openmp";
+    case backend::tbb: return "tbb";
   }
   return "unknown";
 }
 
-bool backend_available(Backend b) noexcept {
+bool backend_available(backend b) noexcept {
   switch (b) {
-    case Backend::sequential: return true;
-    case Backend::openmp: return FLEET_HAVE_OPENMP != 0;
-    case Backend::tbb: return FLEET_HAVE_TBB != 0;
+    case backend::sequential: return true;
+    case backend::openmp: return FLEET_HAVE_OPENMP != 0;
+    case backend::tbb: return FLEET_HAVE_TBB != 0;
   }
   return false;
 }
 
-std::vector<Backend> available_backends() {
-  std::vector<Backend> out;
-  for (Backend b : {Backend::sequential, Backend::openmp, Backend::tbb})
+std::vector<backend> available_backends() {
+  std::vector<backend> out;
+  for (backend b : {backend::sequential, backend::openmp, backend::tbb})
     if (backend_available(b)) out.push_back(b);
   return out;
 }
 
-Backend parse_backend(std::string_view name) {
+backend parse_backend(std::string_view name) {
   std::string lower(name);
   std::transform(lower.begin(), lower.end(), lower.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  for (Backend b : {Backend::sequential, Backend::openmp, Backend::tbb}) {
+  for (backend b : {backend::sequential, backend::openmp, backend::tbb}) {
     if (lower == backend_name(b)) {
       require_available(b);
       return b;
@@ -115,12 +115,12 @@ Backend parse_backend(std::string_view name) {
                               "'; available: " + available_list());
 }
 
-Backend current_backend() {
-  if (t_backend != kUnset) return static_cast<Backend>(t_backend);
+backend current_backend() {
+  if (t_backend != kUnset) return static_cast<backend>(t_backend);
   return global_backend();
 }
 
-void set_backend(Backend b) {
+void set_backend(backend b) {
   require_available(b);
   g_backend.store(static_cast<int>(b), std::memory_order_release);
 }
@@ -139,13 +139,13 @@ int configured_threads() {
 }
 
 int max_threads() {
-  if (t_in_parallel || current_backend() == Backend::sequential) return 1;
+  if (t_in_parallel || current_backend() == backend::sequential) return 1;
   return configured_threads();
 }
 
 bool in_parallel() noexcept { return t_in_parallel; }
 
-scoped_backend::scoped_backend(Backend b, int threads) : prev_backend_(t_backend), prev_threads_(t_threads) {
+scoped_backend::scoped_backend(backend b, int threads) : prev_backend_(t_backend), prev_threads_(t_threads) {
   require_available(b);
   if (threads < 0) throw std::invalid_argument("fleet: thread count must be >= 0 (0 = keep)");
   t_backend = static_cast<int>(b);
@@ -221,21 +221,21 @@ void dispatch_for(std::int64_t begin, std::int64_t end, std::int64_t grain, rang
     fn(ctx, begin, end);
     return;
   }
-  const Backend b = current_backend();
+  const backend b = current_backend();
   const int threads = configured_threads();
   failure_slot failure;
   const job j{begin, end, grain, fn, ctx, threads, &failure};
   FLEET_TSAN_RELEASE(tsan_fork_token);
-  if (b == Backend::sequential || threads == 1) {
+  if (b == backend::sequential || threads == 1) {
     run_sequential(j);
   }
 #if FLEET_HAVE_OPENMP
-  else if (b == Backend::openmp) {
+  else if (b == backend::openmp) {
     run_openmp(j);
   }
 #endif
 #if FLEET_HAVE_TBB
-  else if (b == Backend::tbb) {
+  else if (b == backend::tbb) {
     run_tbb(j);
   }
 #endif

@@ -348,10 +348,10 @@ TEST(DataGenDeterminism, EveryBackendAndThreadCount) {
       const auto p = params(k, {37, 23, 19}, t);
       dg::volume reference;
       {
-        fleet::smp::scoped_backend seq(fleet::smp::Backend::sequential);
+        fleet::smp::scoped_backend seq(fleet::smp::backend::sequential);
         reference = dg::make_field(p);
       }
-      for (fleet::smp::Backend b : fleet::smp::available_backends()) {
+      for (fleet::smp::backend b : fleet::smp::available_backends()) {
         for (int threads : {1, 2, 3, 4, 7, 16}) {
           fleet::smp::scoped_backend scope(b, threads);
           const dg::volume v = dg::make_field(p);
@@ -369,10 +369,10 @@ TEST(DataGenDeterminism, SingleSlice) {
   const auto p = params(dg::field_kind::noise, {300, 257, 1}, scalar_type::float32);
   dg::volume reference;
   {
-    fleet::smp::scoped_backend seq(fleet::smp::Backend::sequential);
+    fleet::smp::scoped_backend seq(fleet::smp::backend::sequential);
     reference = dg::make_field(p);
   }
-  for (fleet::smp::Backend b : fleet::smp::available_backends()) {
+  for (fleet::smp::backend b : fleet::smp::available_backends()) {
     fleet::smp::scoped_backend scope(b, 4);
     EXPECT_TRUE(same_bytes(reference, dg::make_field(p))) << fleet::smp::backend_name(b);
   }

@@ -650,7 +650,7 @@ TEST(Progressive, SameOutputOnEveryBackend) {
   const double iso = 150.0;
   triangle_mesh ref_low, ref_full;
   {
-    fleet::smp::scoped_backend seq(fleet::smp::Backend::sequential, 1);
+    fleet::smp::scoped_backend seq(fleet::smp::backend::sequential, 1);
     ref_low = extract(fleet::strided_view(v.view(), {2, 2, 2}), iso);
     ref_full = extract(v.view(), iso);
   }

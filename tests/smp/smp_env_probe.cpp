@@ -11,7 +11,7 @@
 
 int main() {
   try {
-    const fleet::smp::Backend b = fleet::smp::current_backend();
+    const fleet::smp::backend b = fleet::smp::current_backend();
     const int threads = fleet::smp::configured_threads();
     std::atomic<std::int64_t> sum{0};
     fleet::smp::parallel_for(0, 1000, 1, [&](std::int64_t lo, std::int64_t hi) {

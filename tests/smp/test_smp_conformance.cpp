@@ -41,7 +41,7 @@
 namespace fleet::smp {
 
 // Lets GoogleTest print a parameter as "(tbb, 2)" rather than as raw bytes.
-void PrintTo(Backend b, std::ostream* os) { *os << backend_name(b); }
+void PrintTo(backend b, std::ostream* os) { *os << backend_name(b); }
 
 namespace {
 
@@ -110,17 +110,17 @@ struct custom_failure {
 // ---------------------------------------------------------------------------------------------
 // The parameterized suite: (backend, threads)
 
-using smp_param = std::tuple<Backend, int>;
+using smp_param = std::tuple<fleet::smp::backend, int>;
 
 class SmpConformance : public ::testing::TestWithParam<smp_param> {
 protected:
-  void SetUp() override { scope_.emplace(backend(), threads()); }
+  void SetUp() override { scope_.emplace(backend_param(), threads()); }
   void TearDown() override { scope_.reset(); }
 
-  Backend backend() const { return std::get<0>(GetParam()); }
+  fleet::smp::backend backend_param() const { return std::get<0>(GetParam()); }
   int threads() const { return std::get<1>(GetParam()); }
   // True when a call with enough work really goes to a multi-threaded runtime.
-  bool runs_parallel() const { return backend() != Backend::sequential && threads() >= 2; }
+  bool runs_parallel() const { return backend_param() != fleet::smp::backend::sequential && threads() >= 2; }
 
   // Calls parallel_for over [begin, end) and checks that the sub-ranges are well-formed and cover
   // every index exactly once.
@@ -170,9 +170,9 @@ private:
 };
 
 TEST_P(SmpConformance, ScopeSelectsBackendAndThreads) {
-  EXPECT_EQ(current_backend(), backend());
+  EXPECT_EQ(current_backend(), backend_param());
   EXPECT_EQ(configured_threads(), threads());
-  EXPECT_EQ(max_threads(), backend() == Backend::sequential ? 1 : threads());
+  EXPECT_EQ(max_threads(), backend_param() == fleet::smp::backend::sequential ? 1 : threads());
   EXPECT_FALSE(in_parallel());
 }
 
@@ -273,7 +273,7 @@ TEST_P(SmpConformance, ReduceDoublesBitwiseIdenticalToSequential) {
       const double got = sum(begin, end, grain);
       double expect = 0.0;
       {
-        scoped_backend serial(Backend::sequential, 1);
+        scoped_backend serial(fleet::smp::backend::sequential, 1);
         expect = sum(begin, end, grain);
       }
       EXPECT_TRUE(same_bits(got, expect))
@@ -329,7 +329,7 @@ TEST_P(SmpConformance, ExclusiveScanDoublesBitwiseIdenticalToSequential) {
     const double got_total = exclusive_scan(got.data(), static_cast<int64_t>(got.size()), grain);
     double expect_total = 0.0;
     {
-      scoped_backend serial(Backend::sequential, 1);
+      scoped_backend serial(fleet::smp::backend::sequential, 1);
       expect_total = exclusive_scan(expect.data(), static_cast<int64_t>(expect.size()), grain);
     }
     EXPECT_TRUE(same_bits(got_total, expect_total)) << "grain " << grain;
@@ -475,7 +475,7 @@ TEST_P(SmpConformance, HonoursThreadCount) {
     EXPECT_EQ(ids, std::set<std::thread::id>{std::this_thread::get_id()})
         << "a sequential run must stay on the calling thread";
   } else {
-    EXPECT_GE(ids.size(), 2u) << backend_name(backend()) << " at " << threads()
+    EXPECT_GE(ids.size(), 2u) << backend_name(backend_param()) << " at " << threads()
                               << " threads ran every body on one thread";
   }
 }
@@ -483,19 +483,19 @@ TEST_P(SmpConformance, HonoursThreadCount) {
 TEST_P(SmpConformance, RunsOnItsOwnRuntime) {
   // Proves that the openmp and tbb backends really hand the work to libgomp and oneTBB (and with
   // the requested team size), rather than quietly running it on the caller.
-  const Backend b = backend();
+  const backend b = backend_param();
   const int n = threads();
   std::atomic<int> wrong{0};
   parallel_for(0, 10'000, 1, [&](int64_t, int64_t) {
     bool ok = true;
 #if FLEET_HAVE_OPENMP
-    if (b == Backend::openmp && n >= 2)
+    if (b == fleet::smp::backend::openmp && n >= 2)
       ok = ok && omp_in_parallel() && omp_get_num_threads() == n;
     else
       ok = ok && !omp_in_parallel();
 #endif
 #if FLEET_HAVE_TBB
-    if (b == Backend::tbb && n >= 2) ok = ok && tbb::this_task_arena::max_concurrency() == n;
+    if (b == fleet::smp::backend::tbb && n >= 2) ok = ok && tbb::this_task_arena::max_concurrency() == n;
 #endif
     if (!ok) wrong.fetch_add(1, std::memory_order_relaxed);
   });
@@ -516,21 +516,21 @@ INSTANTIATE_TEST_SUITE_P(AllBackends, SmpConformance,
 // Build configuration
 
 TEST(SmpBuild, CompiledBackendsMatchCMake) {
-  EXPECT_TRUE(backend_available(Backend::sequential));
-  EXPECT_EQ(backend_available(Backend::openmp), FLEET_HAVE_OPENMP == 1)
+  EXPECT_TRUE(backend_available(fleet::smp::backend::sequential));
+  EXPECT_EQ(backend_available(fleet::smp::backend::openmp), FLEET_HAVE_OPENMP == 1)
       << "CMake set FLEET_HAVE_OPENMP=" << FLEET_HAVE_OPENMP
       << " but the library disagrees: the openmp backend was not compiled in as configured";
-  EXPECT_EQ(backend_available(Backend::tbb), FLEET_HAVE_TBB == 1)
+  EXPECT_EQ(backend_available(fleet::smp::backend::tbb), FLEET_HAVE_TBB == 1)
       << "CMake set FLEET_HAVE_TBB=" << FLEET_HAVE_TBB
       << " but the library disagrees: the tbb backend was not compiled in as configured";
-  std::vector<Backend> expect{Backend::sequential};
-  if (FLEET_HAVE_OPENMP) expect.push_back(Backend::openmp);
-  if (FLEET_HAVE_TBB) expect.push_back(Backend::tbb);
+  std::vector<backend> expect{fleet::smp::backend::sequential};
+  if (FLEET_HAVE_OPENMP) expect.push_back(fleet::smp::backend::openmp);
+  if (FLEET_HAVE_TBB) expect.push_back(fleet::smp::backend::tbb);
   EXPECT_EQ(available_backends(), expect);
 }
 
 // ---------------------------------------------------------------------------------------------
-// Backend selection API (process-wide state is restored by each test)
+// fleet::smp::backend selection API (process-wide state is restored by each test)
 
 class SmpSelection : public ::testing::Test {
 protected:
@@ -539,26 +539,26 @@ protected:
     set_backend(saved_);
     set_num_threads(0);
   }
-  Backend saved_ = Backend::sequential;
+  fleet::smp::backend saved_ = fleet::smp::backend::sequential;
 };
 
 TEST_F(SmpSelection, BackendNames) {
-  EXPECT_STREQ(backend_name(Backend::sequential), "sequential");
-  EXPECT_STREQ(backend_name(Backend::openmp), "openmp");
-  EXPECT_STREQ(backend_name(Backend::tbb), "tbb");
+  EXPECT_STREQ(backend_name(fleet::smp::backend::sequential), "sequential");
+  EXPECT_STREQ(backend_name(fleet::smp::backend::openmp), "openmp");
+  EXPECT_STREQ(backend_name(fleet::smp::backend::tbb), "tbb");
 }
 
 TEST_F(SmpSelection, DefaultIsBestCompiledBackend) {
   const char* env = std::getenv("FLEET_BACKEND");
   if (env && *env) GTEST_SKIP() << "FLEET_BACKEND is set in this environment";
-  const Backend best = FLEET_HAVE_TBB      ? Backend::tbb
-                       : FLEET_HAVE_OPENMP ? Backend::openmp
-                                           : Backend::sequential;
+  const backend best = FLEET_HAVE_TBB      ? fleet::smp::backend::tbb
+                       : FLEET_HAVE_OPENMP ? fleet::smp::backend::openmp
+                                           : fleet::smp::backend::sequential;
   EXPECT_EQ(current_backend(), best);
 }
 
 TEST_F(SmpSelection, ParseAcceptsCompiledNamesCaseInsensitively) {
-  for (Backend b : available_backends()) {
+  for (backend b : available_backends()) {
     std::string name = backend_name(b);
     EXPECT_EQ(parse_backend(name), b);
     std::string upper = name;
@@ -579,7 +579,7 @@ TEST_F(SmpSelection, ParseRejectsUnknownNamesListingAvailable) {
     } catch (const std::invalid_argument& e) {
       const std::string msg = e.what();
       EXPECT_NE(msg.find(std::string("'") + bad + "'"), std::string::npos) << msg;
-      for (Backend b : available_backends())
+      for (backend b : available_backends())
         EXPECT_NE(msg.find(backend_name(b)), std::string::npos)
             << "message does not list " << backend_name(b) << ": " << msg;
     }
@@ -588,7 +588,7 @@ TEST_F(SmpSelection, ParseRejectsUnknownNamesListingAvailable) {
 
 TEST_F(SmpSelection, BackendsNotCompiledInAreRejected) {
   bool any = false;
-  for (Backend b : {Backend::openmp, Backend::tbb}) {
+  for (backend b : {fleet::smp::backend::openmp, fleet::smp::backend::tbb}) {
     if (backend_available(b)) continue;
     any = true;
     EXPECT_THROW(parse_backend(backend_name(b)), std::invalid_argument);
@@ -599,57 +599,57 @@ TEST_F(SmpSelection, BackendsNotCompiledInAreRejected) {
 }
 
 TEST_F(SmpSelection, SetBackendIsProcessWide) {
-  for (Backend b : available_backends()) {
+  for (backend b : available_backends()) {
     set_backend(b);
     EXPECT_EQ(current_backend(), b);
-    Backend seen_elsewhere = Backend::sequential;
+    fleet::smp::backend seen_elsewhere = fleet::smp::backend::sequential;
     std::thread([&] { seen_elsewhere = current_backend(); }).join();
     EXPECT_EQ(seen_elsewhere, b);
     set_backend(std::string_view(backend_name(b)));
     EXPECT_EQ(current_backend(), b);
   }
-  const Backend before = current_backend();
+  const backend before = current_backend();
   EXPECT_THROW(set_backend("no-such-backend"), std::invalid_argument);
   EXPECT_EQ(current_backend(), before) << "a failed set_backend must not change the backend";
 }
 
 TEST_F(SmpSelection, ScopedBackendNestsAndRestores) {
-  set_backend(Backend::sequential);
+  set_backend(fleet::smp::backend::sequential);
   set_num_threads(3);
-  const Backend last = available_backends().back();
+  const backend last = available_backends().back();
   {
     scoped_backend outer(last, 2);
     EXPECT_EQ(current_backend(), last);
     EXPECT_EQ(configured_threads(), 2);
     {
       scoped_backend inner("SEQUENTIAL");  // 0 threads: keeps 2
-      EXPECT_EQ(current_backend(), Backend::sequential);
+      EXPECT_EQ(current_backend(), fleet::smp::backend::sequential);
       EXPECT_EQ(configured_threads(), 2);
       EXPECT_EQ(max_threads(), 1);
     }
     EXPECT_EQ(current_backend(), last);
     EXPECT_EQ(configured_threads(), 2);
     // The override belongs to this thread only.
-    Backend other = last;
+    fleet::smp::backend other = last;
     int other_threads = 0;
     std::thread([&] {
       other = current_backend();
       other_threads = configured_threads();
     }).join();
-    EXPECT_EQ(other, Backend::sequential);
+    EXPECT_EQ(other, fleet::smp::backend::sequential);
     EXPECT_EQ(other_threads, 3);
   }
-  EXPECT_EQ(current_backend(), Backend::sequential);
+  EXPECT_EQ(current_backend(), fleet::smp::backend::sequential);
   EXPECT_EQ(configured_threads(), 3);
 }
 
 TEST_F(SmpSelection, ScopedBackendRejectsBadArgumentsWithoutEffect) {
-  set_backend(Backend::sequential);
-  EXPECT_THROW(scoped_backend s(Backend::sequential, -1), std::invalid_argument);
+  set_backend(fleet::smp::backend::sequential);
+  EXPECT_THROW(scoped_backend s(fleet::smp::backend::sequential, -1), std::invalid_argument);
   EXPECT_THROW(scoped_backend s("bogus"), std::invalid_argument);
-  EXPECT_EQ(current_backend(), Backend::sequential);
+  EXPECT_EQ(current_backend(), fleet::smp::backend::sequential);
   {
-    scoped_backend big(Backend::sequential, 100'000);
+    scoped_backend big(fleet::smp::backend::sequential, 100'000);
     EXPECT_EQ(configured_threads(), 1024) << "thread counts clamp to 1024";
   }
 }
@@ -665,8 +665,8 @@ TEST_F(SmpSelection, SetNumThreads) {
   set_num_threads(3);
   EXPECT_EQ(configured_threads(), 3);
   set_backend(available_backends().back());
-  EXPECT_EQ(max_threads(), current_backend() == Backend::sequential ? 1 : 3);
-  set_backend(Backend::sequential);
+  EXPECT_EQ(max_threads(), current_backend() == fleet::smp::backend::sequential ? 1 : 3);
+  set_backend(fleet::smp::backend::sequential);
   EXPECT_EQ(max_threads(), 1);
   set_num_threads(5000);
   EXPECT_EQ(configured_threads(), 1024);
@@ -717,7 +717,7 @@ TEST(SmpEnvironment, EmptyVariablesMeanDefaults) {
 }
 
 TEST(SmpEnvironment, BackendVariableSelectsEachBackend) {
-  for (Backend b : available_backends()) {
+  for (backend b : available_backends()) {
     const probe_result r = run_probe(std::string("FLEET_BACKEND='") + backend_name(b) + "'");
     EXPECT_EQ(r.status, 0) << r.output;
     EXPECT_EQ(r.output, expect_line(backend_name(b), kHardwareThreads));
@@ -743,7 +743,7 @@ TEST(SmpEnvironment, InvalidBackendFailsWithMessage) {
   const probe_result r = run_probe("FLEET_BACKEND=bogus");
   EXPECT_NE(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("unknown SMP backend 'bogus'"), std::string::npos) << r.output;
-  for (Backend b : available_backends())
+  for (backend b : available_backends())
     EXPECT_NE(r.output.find(backend_name(b)), std::string::npos) << r.output;
   EXPECT_EQ(r.output.find("backend="), std::string::npos) << "the probe must not have run";
 }

@@ -3,7 +3,7 @@
 #include "core/memory_limit.h"
 #include "fleet/flying_edges.h"
 #include "flying_edges/isa.h"
-#include "interactive/row_minmax_access.h"
+#include "flying_edges/row_minmax_access.h"
 
 namespace fleet {
 
