@@ -72,7 +72,8 @@ std::vector<piece> decompose(const std::array<std::int64_t, 3>& dims, int pieces
 /// A piece's part of the surface, ready to be written or welded.
 struct piece_mesh {
   /// Points (with the arrays asked for) and triangles, as flying_edges_3d writes them; its
-  /// edge_ids hold whole-volume edge ids (3 * (I + NX (J + NY K)) + axis).
+  /// edge_ids hold whole-volume edge ids (3 * (I + NX (J + NY K)) + axis), plus
+  /// n * 3 NX NY NZ for the points of the n-th contour value (counted from 0).
   triangle_mesh mesh;
   /// Per point: 1 where another piece owns the point (VTK's vtkGhostType DUPLICATEPOINT), else 0.
   buffer<std::uint8_t> ghost;
@@ -83,8 +84,8 @@ struct piece_mesh {
 /// p.read_box(dims) (as read from a file or generated), placed in the world as the whole volume
 /// is: its extent_begin is the whole volume's plus read_box.begin. @p options as for
 /// flying_edges_3d; compute_edge_ids and the halos are set here.
-/// @throw fleet::error when @p read does not have the read box's dims; what flying_edges_3d
-///        throws.
+/// @throw fleet::error when @p read does not have the read box's dims or options.interpolate
+///        is not empty; what flying_edges_3d throws.
 void contour_piece(const volume_view& read, const std::array<std::int64_t, 3>& dims,
                    const piece& p, const contour_options& options, piece_mesh& out);
 

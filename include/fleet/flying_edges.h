@@ -75,8 +75,10 @@ struct contour_options {
   std::function<bool(double fraction)> progress;
   /// Optional cancellation flag, for a caller on another thread (fleet/interactive.h's
   /// progressive_contour uses it). Every task of every pass reads it (relaxed) before each slice
-  /// of about 16 K samples of work, so once it is set the call throws fleet::cancelled after at
-  /// most one such slice per thread, not at the end of a pass. Must outlive the call.
+  /// of work (about 16 K samples in passes 1 and 2; in pass 4 a tile of at most about half a
+  /// million cells, or a whole slice of cells when neither normals nor gradients are computed),
+  /// so once it is set the call throws fleet::cancelled after at most one such slice per thread,
+  /// not at the end of a pass. Must outlive the call.
   const std::atomic<bool>* cancel = nullptr;
   /// Optional per-row value ranges of exactly this volume (row_minmax): pass 1 then skips, without
   /// reading their samples, the rows (and 64-sample segments) whose range shows that every sample
@@ -153,8 +155,9 @@ private:
   buffer<std::byte> ranges_;
 };
 
-/// Scratch memory of the core (edge cases and per-row counts, about one byte per sample). Keeping
-/// one across calls on volumes of the same size avoids allocating and page-faulting it again.
+/// Scratch memory of the core: one inside bit per sample, about 50 bytes per x-row and a byte
+/// per cut cell (under a byte per sample for rows of 100 samples or more). Keeping one across
+/// calls on volumes of the same size avoids allocating and page-faulting it again.
 /// Not thread-safe: one call at a time per workspace.
 class contour_workspace {
 public:

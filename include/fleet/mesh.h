@@ -156,8 +156,8 @@ void trim_block_cache() noexcept;
 std::size_t block_cache_bytes() noexcept;
 /// What fresh memory costs to fault in on this machine, in seconds per byte: measured once per
 /// process, at the first call, by mapping 4 MiB as a large block is mapped, writing to each of
-/// its pages and unmapping it (a few ms where a fresh page costs 10 us). 0 where the mapping
-/// failed.
+/// its pages and unmapping it (1024 page faults where transparent huge pages are off). 0 where
+/// the mapping failed.
 double fresh_memory_seconds_per_byte() noexcept;
 /// For tests: makes fresh_memory_seconds_per_byte() return @p seconds_per_byte from now on in
 /// this process (0 restores the measured cost), so that a test can make any growth of a mesh

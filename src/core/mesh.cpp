@@ -23,9 +23,9 @@ namespace detail {
 namespace {
 constexpr std::size_t kHugePage = std::size_t{2} << 20;
 // From 1 MiB on, blocks are whole huge pages (at most one more than they need; untouched ones
-// cost nothing): a 3 MiB block of small pages takes 770 faults, about 8 ms on these machines,
-// against well under 1 ms in two huge pages, and output buffers of that size are what a mesh
-// of a few hundred thousand points grows by while an iso value is dragged.
+// cost nothing): a 3 MiB block of small pages takes 768 faults where two huge pages take two,
+// and output buffers of that size are what a mesh of a few hundred thousand points grows by
+// while an iso value is dragged.
 constexpr std::size_t kHugeThreshold = std::size_t{1} << 20;
 
 std::size_t cache_limit() {
@@ -88,10 +88,10 @@ bool map_fresh(std::uintptr_t a, std::size_t len) noexcept {
 }
 
 /// Large blocks: those handed out and those freed and kept. A freed block keeps its physical
-/// pages, so handing it out again costs no page faults; that is the point, since on these
-/// machines a fresh 4 KiB page costs about 10 us (and a fresh 2 MiB huge page 1 to 7 ms). A new
-/// or growing block that no single cached block fits is made of the pages of cached blocks
-/// (moved, not copied: contents are not kept) as far as they go, and fresh pages for the rest.
+/// pages, so handing it out again costs no page faults, which are what writing a fresh output
+/// would otherwise wait on (fresh_memory_seconds_per_byte()). A new or growing block that no
+/// single cached block fits is made of the pages of cached blocks (moved, not copied: contents
+/// are not kept) as far as they go, and fresh pages for the rest.
 class block_cache {
 public:
   /// A block of at least @p rounded bytes (a multiple of kHugePage), its size into @p size:

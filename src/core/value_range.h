@@ -1,5 +1,5 @@
 // The range of a view's values. Internal (src/ only): the interactive mode's frame budget and the
-// readers' `fleet info` both need it.
+// command line (`fleet info`, `fleet contour`) both need it.
 #pragma once
 
 #include <array>

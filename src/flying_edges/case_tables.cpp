@@ -4,10 +4,9 @@
 //  1. on each of the six faces, join the crossed edges into segments: two crossings make one
 //     segment; four (an ambiguous face, inside corners on a diagonal) make two segments, each
 //     cutting off one inside corner;
-//  2. orient each segment so that, seen along the face's outward normal F, the outside corners
-//     lie on the side given by d = o x F (o points from the face's inside corners to its outside
-//     corners); this makes every loop counter-clockwise about the outward (decreasing-value)
-//     normal;
+//  2. orient each segment to run along d = o x F, where F is the face's outward normal and o
+//     points from the face's inside corners to its outside corners; this makes every loop
+//     counter-clockwise about the outward (decreasing-value) normal;
 //  3. chain the segments into closed loops (each crossed edge ends one segment and starts
 //     another) and fan-triangulate each loop from its first edge.
 // The face rule depends only on the face's own corners, so neighbouring voxels agree on every

@@ -106,7 +106,7 @@ FLEET_FE_CLONES std::uint64_t inside_word(
 /// NaN). A full segment runs on 32-byte vectors (GCC's vector extensions: AVX2 registers in the
 /// AVX2 copy, pairs of SSE2 ones in the baseline), whose lanes are combined once at the end. (A
 /// single running minimum is a chain the compiler may not vectorize for floats, since
-/// reordering it could change which of -0 and +0 it returns; it took 0.7 ns a sample.)
+/// reordering it could change which of -0 and +0 it returns.)
 template <class T>
 FLEET_FE_CLONES void segment_range(const T* __restrict s, std::int64_t n, T& lo_out, T& hi_out) {
   constexpr bool fp = std::is_floating_point_v<T>;

@@ -22,8 +22,8 @@ namespace fleet::detail {
 /// their lists whole (case_writer), so the bytes a call takes are exactly its lists' bytes,
 /// whatever the order the slices come in: the buffer grows only when a surface has more cut
 /// cells than any before, and a scrub over values seen before allocates nothing. (Chunks handed
-/// to the backend's tasks made the memory depend on how the backend split the rows: a later
-/// call over the same values could take a chunk more, and fault its pages in.)
+/// to the backend's tasks would make the memory depend on how the backend splits the rows: a
+/// later call over the same values could take a chunk more, and fault its pages in.)
 class case_lists {
 public:
   /// Forgets the lists. Growth may bring the bytes held to at most @p limit (0: no limit but the
@@ -93,8 +93,8 @@ private:
 /// case_lists at once, at the range's end or once the staging holds kFlush bytes. A row's list
 /// is its count (4 bytes, unaligned), then one case byte per cut cell. The staging is the
 /// thread's own and kept from call to call: at most one writer per thread may be in use at a
-/// time. (Appending each slice of 64 rows on its own, a thousand appends a call at 256^3, made
-/// pass 2 10 to 15% slower: its threads waited on the lock, some in the kernel.)
+/// time. (Appending each slice on its own, a thousand appends a call at 256^3, would keep
+/// pass 2's threads waiting on the lock, some in the kernel.)
 class case_writer {
 public:
   /// Staged bytes from which end_slice() commits.

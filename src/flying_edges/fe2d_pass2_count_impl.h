@@ -1,7 +1,7 @@
 // Pass 2 of Flying Edges 2D: for each row of pixels, combine the two classified rows around it,
 // trim the row to the pixels the contour can cross, and count the crossings of its b-edges and
 // its segments (LDAV 2015, section 4.2, in the plane). Pass 1 is the 3D core's pass 1 on the
-// image seen as a volume one row of rows deep (pass1_classify_impl.h). Internal.
+// image seen as a volume one slice deep (pass1_classify_impl.h). Internal.
 #pragma once
 
 #include <bit>

@@ -47,8 +47,7 @@ inline void put_segment(Id* out, std::int64_t seg, std::int64_t p, std::int64_t 
 /// Asks for the cache lines of row @p r that this pass will read: where its a-edges are crossed
 /// and where the b-edges to the rows above and below are. Contours touch a row so sparsely (a
 /// line here and there) that the hardware prefetcher does not see them coming; issued a row
-/// ahead, a row's misses overlap instead of waiting in turn (measured on the 32-period gyroid
-/// at 4096^2, 1 thread, interleaved A/B: pass 4 18 / 18 / 24 ms with, 28 / 30 / 33 without).
+/// ahead, a row's misses overlap instead of waiting in turn.
 template <class T>
 void prefetch_row(const fe3d_context<T>& c, std::int64_t r) {
   if (r >= c.ny) return;

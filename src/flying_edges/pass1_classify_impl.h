@@ -15,7 +15,7 @@
 #include "flying_edges/classify_word_impl.h"
 #include "flying_edges/fe3d_context.h"
 #include "flying_edges/prefetch.h"
-#include "interactive/row_minmax_access.h"
+#include "flying_edges/row_minmax_access.h"
 
 namespace fleet::detail::FLEET_FE_ISA {
 
@@ -40,8 +40,7 @@ inline void trim_row(const std::uint64_t* row, std::int64_t words, std::int64_t 
 
 /// Asks for the samples of row @p r that pass 1 will read: those of the 64-sample segments its
 /// ranges do not decide. Skipped segments break the stream that the hardware prefetcher
-/// follows, and each segment read after a gap then waited for memory: on a scrub of wavelet
-/// 256^3 pass 1 took 3.4 ms with the ranges and 2.1 ms without them.
+/// follows, so without these requests each segment read after a gap waits for memory.
 /// @pre c.ranges is set, samples are contiguous along x, and r = c.row_index(j, k) is a row of
 /// the volume.
 template <class T>

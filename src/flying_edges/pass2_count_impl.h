@@ -121,9 +121,8 @@ inline constexpr int kDenseWord = FLEET_FE_AVX2 ? 6 : 65;
 /// A word's cut cells in 64 byte lanes, one lane per cell, without a loop over them: each
 /// corner plane adds its bit to the lanes of the cells it is set in, the cut cells' cases are
 /// compressed into the row's list in cell order, and their triangle counts are looked up in a
-/// 256-entry table (two 128-entry halves, four registers) and summed. (The loop per cut cell
-/// ended at an unpredictable count once a word; measured at 256^3 and one thread, pass 2 took
-/// gyroid 6.0 -> 2.9 ms, wavelet 3.2 -> 2.3, tangle 1.5 -> 1.2, sphere 0.38 -> 0.34.)
+/// 256-entry table (two 128-entry halves, four registers) and summed. (A loop over the cut
+/// cells would end at an unpredictable count once a word: a mispredicted branch per word.)
 class cut_cell_lanes {
 public:
   cut_cell_lanes() noexcept {
@@ -180,8 +179,8 @@ private:
 #endif
 
 /// Pass 2 on rows of cells [cell_row_begin, cell_row_end): writes each cut row's cell trim, its
-/// y- and z-crossing counts, its triangle count (c.tri_base) and, through @p lists, the list of
-/// its cut cells' cases (into @p lists, whose commit() sets c.row_cases).
+/// y- and z-crossing counts, its triangle count (c.tri_base) and the list of its cut cells'
+/// cases (into @p lists, whose commit() sets c.row_cases).
 template <class T>
 void pass2_count(fe3d_context<T>& c, std::int64_t cell_row_begin, std::int64_t cell_row_end,
                  case_writer& lists) {

@@ -32,7 +32,7 @@ struct fe3d_point_writer {
   const fe3d_context<T>& c;
   // Copies of what every point reads, made once: the loops in write_row_points work on a local
   // copy of the writer, whose members the compiler can then keep in registers (members read
-  // through the context might alias the float stores of the output, and were reloaded and
+  // through the context might alias the float stores of the output, and would be reloaded and
   // converted, double to float, for every point).
   std::int64_t inc[3];
   G ih2[3];                  // 1 / (2 spacing), in G
@@ -49,8 +49,7 @@ struct fe3d_point_writer {
         gradients(context.out.gradients),
         extras(context.out.scalars || context.out.edge_ids || !context.attributes.empty()) {}
 
-  /// The gradient at sample (i, j, k) into @p g. (Remembering the last few samples' gradients,
-  /// which neighbouring edges share, was measured to cost more than it saves.)
+  /// The gradient at sample (i, j, k) into @p g.
   void vertex_gradient(std::int64_t i, std::int64_t j, std::int64_t k, G g[3]) const {
     if (i > c.grad_lo[0] && j > c.grad_lo[1] && k > c.grad_lo[2] && i < c.grad_hi[0] &&
         j < c.grad_hi[1] && k < c.grad_hi[2]) {
@@ -142,9 +141,6 @@ struct fe3d_point_writer {
                                   g.A[3 * r + 2] * q[2]);
     }
     if constexpr (Grad) {
-      // Samples of 16 bits or less, and floats, take their differences in float: exact for the
-      // integers, and within an ulp or two of double for floats, far below the 1e-5 that normals
-      // are compared at. Wider types need double.
       G g0[3], g1[3];
       if (row_in && interior_at<Axis>(i)) {
         central_gradient(p, g0);
@@ -218,10 +214,8 @@ void prefetch_row(const fe3d_context<T>& c, std::int64_t j, std::int64_t k, std:
 
 /// Asks for the sample rows that the next row of cells (j+1, k) will read and this one did not:
 /// the surface touches them too sparsely for the hardware prefetcher, and a row's worth of
-/// misses issued at once overlap instead of waiting in turn. One row of cells ahead is enough
-/// (measured: 2 to 8 ahead is no better); on wavelet 256^3 this halves pass 4. (Asking only for
-/// the lines around the row's cut cells, not its whole trim, was no faster for pass 4 alone and
-/// made the MRI volume's scrub 4% slower.)
+/// misses issued at once overlap instead of waiting in turn. One row of cells ahead is enough,
+/// and the whole trim is asked for: picking out the lines around the cut cells does not pay.
 template <class T>
 void prefetch_next_rows(const fe3d_context<T>& c, std::int64_t j, std::int64_t k, std::int64_t xl,
                         std::int64_t xr) {
@@ -240,15 +234,12 @@ void prefetch_next_rows(const fe3d_context<T>& c, std::int64_t j, std::int64_t k
 }
 
 /// Volumes of at most this many bytes of samples are not prefetched by prefetch_next_rows: pass 1
-/// has just read them, they are still in the caches, and the requests only cost (measured at two
-/// threads, pass 4 with normals: wavelet 64^3 and 96^3 5 to 9% faster without them, 128^3 the
-/// same, 160^3 30% slower; the MRI volume, 2 MiB of int16, 5 to 7% faster without them).
+/// has just read them, they are still in the caches, and the requests would only cost time.
 inline constexpr std::int64_t kPrefetchVolumeBytes = std::int64_t{8} << 20;
 
 /// Asks for the records of the rows of cells a few ahead (their inside bits, trims and first
 /// ids), which pass 4 reads row after row: with the sample rows, the outputs and these, too many
-/// streams run at once for the hardware prefetcher to follow them all (measured: pass 4 of
-/// gyroid and wavelet 256^3 with normals at two threads 7% faster).
+/// streams run at once for the hardware prefetcher to follow them all.
 template <class T>
 void prefetch_row_records(const fe3d_context<T>& c, std::int64_t r0, std::int64_t r2) {
   const std::int64_t last = c.ny * c.nz - 1;
@@ -263,11 +254,11 @@ void prefetch_row_records(const fe3d_context<T>& c, std::int64_t r0, std::int64_
 
 /// The tiles pass 4 walks the rows of cells in: `height` rows of cells along y by `depth` along
 /// z, y fastest within each slice. With gradients, a row of cells reads sample rows from four
-/// slices (k - 1 .. k + 2); walked a whole slice at a time, each sample row came back for the
-/// next slice after a slice's worth of other rows (1 MiB at 256^2 floats: the size of L2), and
-/// was read from L3 each time. Within a tile it comes back after `height` rows. Without
-/// gradients a row of cells reads two slices, which a whole slice's walk keeps in L2, and there
-/// tiles were slower (shorter runs for the hardware prefetcher): tiles are then whole slices.
+/// slices (k - 1 .. k + 2); walked a whole slice at a time, each sample row would come back for
+/// the next slice after a slice's worth of other rows (1 MiB at 256^2 floats: the size of L2),
+/// and be read from L3 each time. Within a tile it comes back after `height` rows. Without
+/// gradients a row of cells reads two slices, which a whole slice's walk keeps in L2, and tiles
+/// would only shorten the hardware prefetcher's runs: tiles are then whole slices.
 /// Point and triangle ids come from pass 3, so the order changes nothing in the output.
 struct cell_tiles {
   std::int64_t rows_y = 0, rows_z = 0;  // rows of cells of the volume along y and z
@@ -287,8 +278,7 @@ struct cell_tiles {
       height = std::clamp<std::int64_t>((std::int64_t{64} << 10) / row_bytes, 1, rows_y);
       // About half a million cells a tile (a millisecond or two at one thread, the slice of
       // work a cancellation waits for), but 16 tiles or more where the volume allows, for
-      // balance. (Measured at 256^3 with normals against whole slices, one thread: wavelet 8%
-      // faster, gyroid 3 to 5%; two threads 1 to 3%.)
+      // balance.
       const std::int64_t cells = std::max<std::int64_t>(1, (std::int64_t{1} << 19) / nx);
       const std::int64_t balanced = std::max<std::int64_t>(1, rows_y * rows_z / 16);
       depth = std::clamp<std::int64_t>(std::min(cells, balanced) / height, 1, rows_z);
@@ -407,9 +397,9 @@ struct triangle_ids32 {
 /// sample row @p a changes from one sample to the next, y- and z-edges where @p a and its
 /// partner row @p b differ; only at positions below @p limit. One tight loop per axis and row,
 /// rather than a cell's few points at a time: a cell's number of owned crossings (0 to 3) and
-/// their axes were a branch mispredicted about once a cell on dense surfaces. (The rows come as
-/// plain arguments: a functor of three words went through the stack, and each row's first load
-/// of it waited on a failed store-to-load forwarding.)
+/// their axes would be a branch mispredicted about once a cell on dense surfaces. (The rows come
+/// as plain arguments: a functor of three words would go through the stack, and each row's first
+/// load of it wait on a failed store-to-load forwarding.)
 template <int Axis, class Writer>
 void write_row_points(const Writer& writer, std::int64_t id, std::int64_t w_begin,
                       std::int64_t w_end, std::int64_t j, std::int64_t k, const std::uint64_t* a,
@@ -428,7 +418,7 @@ void write_row_points(const Writer& writer, std::int64_t id, std::int64_t w_begi
 
 /// Calls @p f(case) for each case of the list at @p list (case_writer::end_row), in order. @p f is
 /// taken by value: a mutable lambda's state (running ids, the next triangle) is then a local of
-/// this loop that the compiler keeps in registers. Captured by reference, it lived in the
+/// this loop that the compiler keeps in registers. Captured by reference, it would live in the
 /// caller's frame, where every store of triangle ids might alias it. (Defined here, in each
 /// instruction set's own copy: the AVX2 writer's lambda holds vector registers.)
 template <class F>
@@ -505,7 +495,7 @@ void pass4_generate_tile(const fe3d_context<T>& c, std::int64_t j0, std::int64_t
       // scanned every row, and rows without cells count none); while four more fit before that
       // end, a cell writes four triangles' worth of ids whatever its count, the ones past its own
       // overwritten by the cells after it: a fixed-length copy instead of a loop whose length
-      // (1 to 4) was mispredicted about once a cell.
+      // (1 to 4) would be mispredicted about once a cell.
       const std::int64_t tri_begin = c.tri_offset + c.tri_base[r0];
       const std::int64_t tri_room_end = c.tri_offset + c.tri_base[r0 + 1] - 4;
       const cube_case* const case_table = cases.data();

@@ -366,7 +366,7 @@ TEST(FlyingEdges2D, OutputIsBitwiseIdenticalOnEveryBackendThreadCountAndIsa) {
   const contour_2d_options o = values({0.1, -0.3});
   triangle_mesh ref;
   {
-    fleet::smp::scoped_backend seq(fleet::smp::Backend::sequential, 1);
+    fleet::smp::scoped_backend seq(fleet::smp::backend::sequential, 1);
     fleet::detail::set_isa(fleet::detail::isa::generic);
     fleet::flying_edges_2d(v, o, ref);
     fleet::detail::set_isa(fleet::detail::isa::best);

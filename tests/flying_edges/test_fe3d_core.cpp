@@ -505,7 +505,7 @@ TEST(FlyingEdges3D, OutputIsBitwiseIdenticalOnEveryBackendAndThreadCount) {
   o.interpolate.push_back(pa);
   triangle_mesh ref;
   {
-    fleet::smp::scoped_backend seq(fleet::smp::Backend::sequential, 1);
+    fleet::smp::scoped_backend seq(fleet::smp::backend::sequential, 1);
     fleet::flying_edges_3d(view_of(s, d), o, ref);
   }
   ASSERT_GT(ref.cell_count(), 1000);
@@ -681,7 +681,7 @@ TEST(FlyingEdges3D, ReusedWorkspaceAndMeshGiveTheSameResult) {
 // appending their slices' lists in whatever order the backend runs them: a scrub back and forth
 // over a dense surface must give what fresh workspaces give, and hold no more scratch the second
 // time over the same values (exactly: the lists' bytes must not depend on the backend's split
-// of the rows; with chunks handed to tasks this failed about once in ten runs).
+// of the rows, which varies from run to run).
 TEST(FlyingEdges3D, AScrubOverADenseSurfaceReusesTheWorkspaceCaseLists) {
   const std::array<std::int64_t, 3> d{96, 80, 72};
   auto s = sample<float>(d, [](auto i, auto j, auto k) {

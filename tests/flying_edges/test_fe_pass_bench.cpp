@@ -1,7 +1,8 @@
 // The passes of Flying Edges run alone (src/flying_edges/fe_pass_bench.h, the entry point of
 // bench_flying_edges): prepared, and after each pass repeated with the restores the header asks
 // for, they must give exactly the surface of a whole flying_edges_3d() / flying_edges_2d() call,
-// in both instruction-set copies. Otherwise the per-pass benchmarks would time other work.
+// in every instruction-set copy (the baseline, AVX2 and the best the CPU has). Otherwise the
+// per-pass benchmarks would time other work.
 #include <gtest/gtest.h>
 
 #include <cmath>

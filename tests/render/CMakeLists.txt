@@ -52,8 +52,8 @@ if(TARGET fleet_host)
   set_tests_properties(host.screenshot PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
     ENVIRONMENT "${fleet_gl_environment}"
     PASS_REGULAR_EXPRESSION "wrote .*fleet-host\\.png")
-  # 24 frames, 12 of them with the value held: the background extraction (17 ms under TSan
-  # alone) had not finished within 3 held frames once, with the whole suite running beside it.
+  # 24 frames, 12 of them with the value held: room for the background extraction to finish
+  # under TSan with the whole suite running beside it.
   add_test(NAME host.sweep
     COMMAND ${fleet_display_wrapper} ${host} --field tangle --size 48 --frames 24 --sweep --quiet
             --width 320 --height 160)

@@ -8,8 +8,8 @@
 // are depth-tested against each other, and VTK's depth peeling sees the host's opaque depth), and
 // copies colour and depth back into the host's framebuffer. VTK's cached OpenGL state is
 // re-read from the context before each eye and restored after it, so the host's state survives.
-// This follows the design in "VTK in immersive environments" and "VTK inside Unity" (seed
-// papers in ../shared/seeds): the host owns the context and the frame loop, VTK is a guest.
+// This follows the design in "VTK in immersive environments" and "VTK inside Unity": the host
+// owns the context and the frame loop, VTK is a guest.
 //
 // This header includes no VTK header; VTK types appear only as forward declarations.
 #pragma once

@@ -1,5 +1,5 @@
-// Contours a sphere through the installed fleet::core and checks the triangle count against a
-// closed form: the output must be a non-empty closed surface, every point at the radius.
+// Contours a sphere through the installed fleet::core and checks the output: more than a
+// thousand triangles, every point within 0.1 of the radius.
 #include <cmath>
 #include <cstdio>
 #include <vector>
