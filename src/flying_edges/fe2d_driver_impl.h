@@ -1,23 +1,18 @@
 // The Flying Edges 2D driver: runs the four passes on the SMP layer for one scalar type. Like
-// the 3D driver (which this file follows in each instruction set's translation unit, fe_isa_*.cpp,
-// and whose helpers it uses) it is compiled once per instruction set. Internal.
+// the 3D driver it is compiled once per instruction set (fe_isa_*.cpp), and shares its helpers
+// and pass 1 through fe_driver_common_impl.h. Internal.
 //
 // The image is handled as a volume one sample deep: a view whose axes are relabelled (a, b, n),
 // with n the collapsed axis, so the 3D core's context, geometry and pass 1 serve unchanged.
-#ifndef FLEET_FE_ISA
-#error "define FLEET_FE_ISA (the instruction set's namespace) before including this file"
-#endif
+#pragma once
 
 #include "fleet/flying_edges_2d.h"
+#include "flying_edges/fe_driver_common_impl.h"
 
-#ifdef FLEET_FE_TARGET
-#pragma GCC push_options
-FLEET_FE_TARGET
-#endif
+FLEET_FE_TARGET_BEGIN
 
 #include "flying_edges/fe2d_pass2_count_impl.h"
 #include "flying_edges/fe2d_pass4_generate_impl.h"
-#include "flying_edges/pass1_classify_impl.h"
 
 namespace fleet::detail::FLEET_FE_ISA {
 namespace {
@@ -85,17 +80,19 @@ struct fe2d_driver {
     c.row_state = ws.row_state.data();
   }
 
-  // The passes, each alone (count() and generate() run them in order; fe_pass_bench.h runs
-  // them one at a time for bench/bench_flying_edges.cpp).
+  // The passes, each alone (count_value() and generate_value() run them in order;
+  // fe_pass_bench.h runs them one at a time for bench/bench_flying_edges.cpp).
 
-  /// Pass 1 (the 3D core's) on every row, against the threshold set_threshold() left.
-  void classify() {
+  /// Pass 1 (the 3D core's) on every row, against the threshold set_threshold() left. Returns
+  /// the rows classified from row ranges alone: none (an image has no row_minmax).
+  std::int64_t classify() {
     smp::parallel_for(0, c.ny, row_grain(c.nx),
                       [this](std::int64_t b, std::int64_t e) { pass1_classify(c, b, e); });
+    return 0;
   }
 
   /// Pass 2 on every row of pixels: trims, b-crossings and segments per row.
-  void count_pixels() {
+  void count_rows() {
     // The last row starts no pixel row: pass 1 left its b-crossings and segments at zero.
     smp::parallel_for(0, c.ny - 1, row_grain(c.nx),
                       [this](std::int64_t b, std::int64_t e) { fe2d_pass2_count(c, b, e); });
@@ -112,54 +109,10 @@ struct fe2d_driver {
     return {points, segs};
   }
 
-  /// Pass 3, the allocation: checks the memory limit, asks @p sink for @p layout once, and
-  /// checks and trims what it gave into c.out.
-  void allocate_output(mesh_sink& sink, const mesh_layout& layout) {
-    check_memory(output_bytes(layout), opt->memory_limit,
-                 "the output (" + std::to_string(layout.points) + " points, " +
-                     std::to_string(layout.cells) + " cells)");
-    c.out = sink.allocate(layout);
-    if (layout.points > 0 && (!c.out.points || (layout.scalars && !c.out.scalars) ||
-                              (!c.out.cells32 && !c.out.cells64)))
-      throw error("fleet: mesh sink returned incomplete buffers");
-    if (!c.out.cells64 && layout.points > std::numeric_limits<std::int32_t>::max())
-      throw error("fleet: " + std::to_string(layout.points) +
-                  " points need 64-bit connectivity, but the sink gave 32-bit ids");
-    c.out.normals = c.out.gradients = nullptr;
-    if (!layout.scalars) c.out.scalars = nullptr;
-    if (c.out.cells64) c.out.cells32 = nullptr;
-  }
-
   /// Pass 4 on every row: points and segments into c.out. Writes nothing but the output.
   void generate_rows() {
     smp::parallel_for(0, c.ny, row_grain(c.nx),
                       [this](std::int64_t b, std::int64_t e) { fe2d_pass4_generate(c, b, e); });
-  }
-
-  /// Passes 1 to 3 for one contour value: its point and segment totals; leaves each row's first
-  /// ids in c.point_base and c.tri_base.
-  std::pair<std::int64_t, std::int64_t> count(double value, contour_stats& st) {
-    set_threshold<T>(c, value);
-    auto t0 = clock::now();
-    // Pass 1: classify a-edges.
-    classify();
-    st.seconds_classify += seconds_since(t0);
-    report(1);
-    t0 = clock::now();
-    // Pass 2: count b-crossings and segments; pass 3: prefix sums.
-    count_pixels();
-    const auto totals = prefix_sums();
-    st.seconds_count += seconds_since(t0);
-    report(1);
-    return totals;
-  }
-
-  void generate(contour_stats& st) {
-    const auto t0 = clock::now();
-    // Pass 4: generate points and segments.
-    generate_rows();
-    st.seconds_generate += seconds_since(t0);
-    report(2);
   }
 };
 
@@ -176,36 +129,7 @@ contour_stats run_typed_2d(const volume_view& image, int normal_axis,
   d.bind_scratch(ws);
   st.seconds_allocate += seconds_since(t0);
 
-  // As in 3D: count every value so that the sink allocates once, generate the last value
-  // counted first (its counts are still in the scratch), then recount and generate the others.
-  const std::size_t nv = opt.values.size();
-  d.total = 2.0 * double(nv) + 2.0 * double(nv - 1) + 2.0 * double(nv);
-  std::vector<std::int64_t> first_point(nv + 1, 0), first_seg(nv + 1, 0);
-  for (std::size_t n = 0; n < nv; ++n) {
-    const auto [p, s] = d.count(opt.values[n], st);
-    first_point[n + 1] = first_point[n] + p;
-    first_seg[n + 1] = first_seg[n] + s;
-  }
-  st.points = layout.points = first_point[nv];
-  st.cells = layout.cells = first_seg[nv];
-
-  t0 = clock::now();
-  d.allocate_output(sink, layout);
-  if (st.points == 0) {
-    if (opt.progress) opt.progress(1.0);
-    st.seconds_total = seconds_since(t_start);
-    return st;
-  }
-  st.seconds_allocate += seconds_since(t0);
-
-  fe3d_context<T>& c = d.c;
-  for (std::size_t step = 0; step < nv; ++step) {
-    const std::size_t n = step == 0 ? nv - 1 : step - 1;
-    if (step != 0) d.count(opt.values[n], st);
-    c.point_offset = first_point[n];
-    c.tri_offset = first_seg[n];
-    d.generate(st);
-  }
+  count_allocate_generate(d, opt.values, opt.progress, sink, layout, st);
   st.seconds_total = seconds_since(t_start);
   return st;
 }
@@ -221,6 +145,4 @@ contour_stats run_2d(const volume_view& image, int normal_axis, const contour_2d
 
 }  // namespace fleet::detail::FLEET_FE_ISA
 
-#ifdef FLEET_FE_TARGET
-#pragma GCC pop_options
-#endif
+FLEET_FE_TARGET_END

@@ -77,23 +77,17 @@ std::unique_ptr<fe_passes> make_fe2d_passes(const volume_view& image,
 
 // Each instruction set's copy (fe_pass_bench_impl.h), on input already checked; @p normal_axis
 // is the image's collapsed axis.
-namespace generic {
-std::unique_ptr<fe_passes> make_fe3d_passes(const volume_view& volume,
-                                            const contour_options& options, mesh_sink& sink);
-std::unique_ptr<fe_passes> make_fe2d_passes(const volume_view& image, int normal_axis,
-                                            const contour_2d_options& options, mesh_sink& sink);
-}  // namespace generic
-namespace avx2 {
-std::unique_ptr<fe_passes> make_fe3d_passes(const volume_view& volume,
-                                            const contour_options& options, mesh_sink& sink);
-std::unique_ptr<fe_passes> make_fe2d_passes(const volume_view& image, int normal_axis,
-                                            const contour_2d_options& options, mesh_sink& sink);
-}  // namespace avx2
-namespace avx512 {
-std::unique_ptr<fe_passes> make_fe3d_passes(const volume_view& volume,
-                                            const contour_options& options, mesh_sink& sink);
-std::unique_ptr<fe_passes> make_fe2d_passes(const volume_view& image, int normal_axis,
-                                            const contour_2d_options& options, mesh_sink& sink);
-}  // namespace avx512
+#define FLEET_DECLARE_ISA_PASSES(ns)                                                             \
+  namespace ns {                                                                                 \
+  std::unique_ptr<fe_passes> make_fe3d_passes(const volume_view& volume,                         \
+                                              const contour_options& options, mesh_sink& sink);  \
+  std::unique_ptr<fe_passes> make_fe2d_passes(const volume_view& image, int normal_axis,         \
+                                              const contour_2d_options& options,                 \
+                                              mesh_sink& sink);                                  \
+  }
+FLEET_DECLARE_ISA_PASSES(generic)
+FLEET_DECLARE_ISA_PASSES(avx2)
+FLEET_DECLARE_ISA_PASSES(avx512)
+#undef FLEET_DECLARE_ISA_PASSES
 
 }  // namespace fleet::detail

@@ -1,26 +1,22 @@
 // The passes of Flying Edges 2D and 3D alone (fe_pass_bench.h), for one instruction set:
-// compiled in fe_isa_*.cpp after both drivers, inside the same namespace and target pragma, so
+// compiled in fe_isa_*.cpp with both drivers, inside the same namespace and target pragma, so
 // that each pass here is the drivers' own code. Internal.
-#ifndef FLEET_FE_ISA
-#error "define FLEET_FE_ISA (the instruction set's namespace) before including this file"
-#endif
+#pragma once
 
 #include <algorithm>
 #include <memory>
 #include <vector>
 
+#include "flying_edges/fe2d_driver_impl.h"
+#include "flying_edges/fe3d_driver_impl.h"
 #include "flying_edges/fe_pass_bench.h"
 
-#ifdef FLEET_FE_TARGET
-#pragma GCC push_options
-FLEET_FE_TARGET
-#endif
+FLEET_FE_TARGET_BEGIN
 
 namespace fleet::detail::FLEET_FE_ISA {
 namespace {
 
-/// fe_passes over a driver (fe3d_driver or fe2d_driver; the two differ in their pass 2 and 4
-/// names only, bridged by count_pass and generate_pass).
+/// fe_passes over a driver (fe3d_driver or fe2d_driver, which name their passes alike).
 template <class Driver, class Options>
 class driver_passes final : public fe_passes {
 public:
@@ -38,44 +34,27 @@ public:
   }
 
   void classify() override { driver_.classify(); }
-  void count() override { count_pass(driver_); }
+  void count() override { driver_.count_rows(); }
   void prefix_sums_and_allocate() override {
     const auto [points, cells] = driver_.prefix_sums();
     layout_.points = points;
     layout_.cells = cells;
-    driver_.allocate_output(sink_, layout_);
+    allocate_output(driver_, sink_, layout_);
     points_ = points;
     cells_ = cells;
   }
   void restore_counts() override { std::copy(counts_.begin(), counts_.end(), driver_.c.tri_base); }
   void generate() override {
-    if (points_ > 0) generate_pass(driver_);  // as a whole call: no buffers to write otherwise
+    if (points_ > 0) driver_.generate_rows();  // as a whole call: no buffers to write otherwise
   }
   void recount() override {
     driver_.classify();
-    count_pass(driver_);
+    driver_.count_rows();
     std::copy(driver_.c.tri_base, driver_.c.tri_base + counts_.size(), counts_.begin());
     prefix_sums_and_allocate();
   }
 
 private:
-  template <class T>
-  static void count_pass(fe3d_driver<T>& d) {
-    d.count_cells();
-  }
-  template <class T>
-  static void count_pass(fe2d_driver<T>& d) {
-    d.count_pixels();
-  }
-  template <class T>
-  static void generate_pass(fe3d_driver<T>& d) {
-    d.generate_cells();
-  }
-  template <class T>
-  static void generate_pass(fe2d_driver<T>& d) {
-    d.generate_rows();
-  }
-
   Options options_;
   mesh_sink& sink_;
   Driver driver_;
@@ -105,6 +84,4 @@ std::unique_ptr<fe_passes> make_fe2d_passes(const volume_view& image, int normal
 
 }  // namespace fleet::detail::FLEET_FE_ISA
 
-#ifdef FLEET_FE_TARGET
-#pragma GCC pop_options
-#endif
+FLEET_FE_TARGET_END

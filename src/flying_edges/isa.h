@@ -21,32 +21,22 @@ void set_isa(isa i) noexcept;
 /// compute_ranges in the copy selected_isa() picks.
 void compute_row_ranges(const volume_view& volume, void* out);
 
-namespace generic {
-/// row_minmax's ranges of @p volume (validated) into @p out, laid out as row_minmax::data().
-void compute_ranges(const volume_view& volume, void* out);
-contour_stats run_3d(const volume_view& volume, const contour_options& options, mesh_sink& sink,
-                     contour_workspace::impl& ws);
-/// @p image relabelled so that @p normal_axis is its collapsed one (checked by the caller).
-contour_stats run_2d(const volume_view& image, int normal_axis, const contour_2d_options& options,
-                     mesh_sink& sink, contour_workspace::impl& ws);
-}
-namespace avx2 {
-/// row_minmax's ranges of @p volume (validated) into @p out, laid out as row_minmax::data().
-void compute_ranges(const volume_view& volume, void* out);
-contour_stats run_3d(const volume_view& volume, const contour_options& options, mesh_sink& sink,
-                     contour_workspace::impl& ws);
-/// @p image relabelled so that @p normal_axis is its collapsed one (checked by the caller).
-contour_stats run_2d(const volume_view& image, int normal_axis, const contour_2d_options& options,
-                     mesh_sink& sink, contour_workspace::impl& ws);
-}
-namespace avx512 {
-/// row_minmax's ranges of @p volume (validated) into @p out, laid out as row_minmax::data().
-void compute_ranges(const volume_view& volume, void* out);
-contour_stats run_3d(const volume_view& volume, const contour_options& options, mesh_sink& sink,
-                     contour_workspace::impl& ws);
-/// @p image relabelled so that @p normal_axis is its collapsed one (checked by the caller).
-contour_stats run_2d(const volume_view& image, int normal_axis, const contour_2d_options& options,
-                     mesh_sink& sink, contour_workspace::impl& ws);
-}
+// Each instruction set's copy of the core (fe_isa_*.cpp) has the same entry points, in its own
+// namespace: compute_ranges (row_minmax's ranges of a validated volume, laid out as
+// row_minmax::data()), run_3d, and run_2d (on an image relabelled so that its normal axis, checked
+// by the caller, is the collapsed one).
+#define FLEET_DECLARE_ISA_COPY(ns)                                                               \
+  namespace ns {                                                                                 \
+  void compute_ranges(const volume_view& volume, void* out);                                     \
+  contour_stats run_3d(const volume_view& volume, const contour_options& options,                \
+                       mesh_sink& sink, contour_workspace::impl& ws);                            \
+  contour_stats run_2d(const volume_view& image, int normal_axis,                                \
+                       const contour_2d_options& options, mesh_sink& sink,                       \
+                       contour_workspace::impl& ws);                                             \
+  }
+FLEET_DECLARE_ISA_COPY(generic)
+FLEET_DECLARE_ISA_COPY(avx2)
+FLEET_DECLARE_ISA_COPY(avx512)
+#undef FLEET_DECLARE_ISA_COPY
 
 }  // namespace fleet::detail
