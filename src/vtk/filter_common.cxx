@@ -1,9 +1,16 @@
 #include "vtk/filter_common.h"
 
+#include <vtkSetGet.h>
+
 #include <exception>
+
+#include "vtk/image_view.h"
 
 namespace fleet::vtk_adapter {
 
+namespace {
+
+/// Empty when @p name is "" or a backend compiled in; otherwise the error message.
 std::string backend_name_error(const std::string& name) {
   if (name.empty()) return {};
   try {
@@ -14,6 +21,29 @@ std::string backend_name_error(const std::string& name) {
   return {};
 }
 
+/// A core progress callback that sends @p filter's progress events and stops (returns false)
+/// once the filter's abort flag is set.
+std::function<bool(double)> progress_bridge(vtkAlgorithm* filter) {
+  return [filter](double fraction) {
+    filter->UpdateProgress(fraction);
+    return !filter->GetAbortExecute();
+  };
+}
+
+}  // namespace
+
+void set_backend(vtkObject* filter, std::string& backend, const char* name) {
+  const std::string value = name ? name : "";
+  if (const std::string problem = backend_name_error(value); !problem.empty()) {
+    vtkErrorWithObjectMacro(filter, << problem);
+    return;
+  }
+  if (value != backend) {
+    backend = value;
+    filter->Modified();
+  }
+}
+
 std::optional<smp::scoped_backend> filter_smp_scope(const std::string& backend, int threads) {
   if (backend.empty() && threads <= 0) return std::nullopt;
   return std::optional<smp::scoped_backend>(
@@ -21,11 +51,62 @@ std::optional<smp::scoped_backend> filter_smp_scope(const std::string& backend, 
       threads);
 }
 
-std::function<bool(double)> progress_bridge(vtkAlgorithm* filter) {
-  return [filter](double fraction) {
-    filter->UpdateProgress(fraction);
-    return !filter->GetAbortExecute();
-  };
+void print_settings(std::ostream& os, vtkIndent indent, const std::string& backend, int threads,
+                    bool reuse_buffers) {
+  os << indent << "Backend: " << (backend.empty() ? "(default)" : backend) << "\n";
+  os << indent << "NumberOfThreads: " << threads << "\n";
+  os << indent << "ReuseBuffers: " << (reuse_buffers ? "On" : "Off") << "\n";
+}
+
+polydata_sink contour_request::sink(polydata_arrays& cache) const {
+  return polydata_sink(output, cache, scalars->GetName() ? scalars->GetName() : "values",
+                       scalars->GetDataType());
+}
+
+int run_request(vtkAlgorithm* filter, vtkInformationVector** inputs, vtkInformationVector* outputs,
+                vtkContourValues* values, int component,
+                const std::function<vtkDataArray*()>& find_scalars,
+                const std::function<void(const contour_request&)>& contour) {
+  contour_request r;
+  r.input = vtkImageData::GetData(inputs[0]);
+  r.output = vtkPolyData::GetData(outputs);
+  if (!r.output) {
+    vtkErrorWithObjectMacro(filter, << "no output poly data");
+    return 0;
+  }
+  if (!r.input) {
+    vtkErrorWithObjectMacro(filter, << "input is not a vtkImageData");
+    return 0;
+  }
+  if (r.input->GetNumberOfPoints() == 0) {
+    vtkWarningWithObjectMacro(filter, << "input image is empty");
+    return 1;
+  }
+  r.scalars = find_scalars();
+  if (!r.scalars) {
+    vtkErrorWithObjectMacro(filter, << "no scalar array to contour (see SetInputArrayToProcess)");
+    return 0;
+  }
+  const vtkIdType n = values->GetNumberOfContours();
+  if (n < 1) {
+    vtkDebugWithObjectMacro(filter, << "no contour values");
+    return 1;
+  }
+  r.values.assign(values->GetValues(), values->GetValues() + n);
+  try {
+    r.view = make_volume_view(r.input, r.scalars, component, r.copy);
+    r.progress = progress_bridge(filter);
+    contour(r);
+    return 1;
+  } catch (const fleet::cancelled&) {
+    r.output->Initialize();  // aborted (SetAbortExecute): an empty output, not an error
+    vtkDebugWithObjectMacro(filter, << "aborted");
+    return 1;
+  } catch (const std::exception& e) {
+    r.output->Initialize();
+    vtkErrorWithObjectMacro(filter, << e.what());
+    return 0;
+  }
 }
 
 }  // namespace fleet::vtk_adapter

@@ -1,5 +1,6 @@
-// vtkFleetFlyingEdges2D: translates VTK's request into a call of Fleet's 2D core. Checks input,
-// picks the array and component, and fills the output through a zero-copy sink.
+// vtkFleetFlyingEdges2D: translates VTK's request into a call of Fleet's 2D core, after the
+// checks every Fleet filter shares (filter_common.h), and fills the output through a zero-copy
+// sink.
 #include "fleet/vtk/vtkFleetFlyingEdges2D.h"
 
 #include <vtkContourValues.h>
@@ -9,97 +10,47 @@
 #include <vtkObjectFactory.h>
 #include <vtkPolyData.h>
 
-#include <exception>
-
 #include "fleet/flying_edges_2d.h"
 #include "vtk/filter_common.h"
 #include "vtk/image_view.h"
 #include "vtk/polydata_sink.h"
 
+namespace va = fleet::vtk_adapter;
+
 vtkStandardNewMacro(vtkFleetFlyingEdges2D);
 
 struct vtkFleetFlyingEdges2D::Internals {
-  fleet::contour_workspace workspace;
-  fleet::vtk_adapter::polydata_arrays arrays;
+  va::filter_buffers buffers;
 };
 
 vtkFleetFlyingEdges2D::vtkFleetFlyingEdges2D() : Impl(std::make_unique<Internals>()) {}
 vtkFleetFlyingEdges2D::~vtkFleetFlyingEdges2D() = default;
 
 void vtkFleetFlyingEdges2D::SetBackend(const char* name) {
-  const std::string value = name ? name : "";
-  if (const std::string problem = fleet::vtk_adapter::backend_name_error(value); !problem.empty()) {
-    vtkErrorMacro(<< problem);
-    return;
-  }
-  if (value != this->Backend) {
-    this->Backend = value;
-    this->Modified();
-  }
+  va::set_backend(this, this->Backend, name);
 }
 
 int vtkFleetFlyingEdges2D::RequestData(vtkInformation*, vtkInformationVector** inputVector,
                                        vtkInformationVector* outputVector) {
-  vtkImageData* input = vtkImageData::GetData(inputVector[0]);
-  vtkPolyData* output = vtkPolyData::GetData(outputVector);
-  if (!output) {
-    vtkErrorMacro(<< "no output poly data");
-    return 0;
-  }
-  if (!input) {
-    vtkErrorMacro(<< "input is not a vtkImageData");
-    return 0;
-  }
-  if (input->GetNumberOfPoints() == 0) {
-    vtkWarningMacro(<< "input image is empty");
-    return 1;
-  }
-  vtkDataArray* scalars = this->GetInputArrayToProcess(0, inputVector);
-  if (!scalars) {
-    vtkErrorMacro(<< "no scalar array to contour (see SetInputArrayToProcess)");
-    return 0;
-  }
-  const vtkIdType nvalues = this->ContourValues->GetNumberOfContours();
-  if (nvalues < 1) {
-    vtkDebugMacro(<< "no contour values");
-    return 1;
-  }
-  try {
-    vtkSmartPointer<vtkDataArray> holder;
-    const fleet::volume_view view =
-        fleet::vtk_adapter::make_volume_view(input, scalars, this->ArrayComponent, holder);
+  const auto find_scalars = [&] { return this->GetInputArrayToProcess(0, inputVector); };
+  const auto contour = [this](const va::contour_request& req) {
     fleet::contour_2d_options opt;
-    opt.values.assign(this->ContourValues->GetValues(),
-                      this->ContourValues->GetValues() + nvalues);
+    opt.values = req.values;
     opt.compute_scalars = this->ComputeScalars != 0;
-    opt.progress = fleet::vtk_adapter::progress_bridge(this);
-    const auto scope = fleet::vtk_adapter::filter_smp_scope(this->Backend, this->NumberOfThreads);
-    fleet::vtk_adapter::polydata_sink sink(output, this->Impl->arrays,
-                                           scalars->GetName() ? scalars->GetName() : "values",
-                                           scalars->GetDataType());
-    const fleet::contour_stats st =
-        fleet::flying_edges_2d(view, opt, sink, &this->Impl->workspace);
+    opt.progress = req.progress;
+    const auto scope = va::filter_smp_scope(this->Backend, this->NumberOfThreads);
+    va::filter_buffers& buffers = this->Impl->buffers;
+    va::polydata_sink sink = req.sink(buffers.arrays);
+    const fleet::contour_stats st = fleet::flying_edges_2d(req.view, opt, sink, &buffers.workspace);
     sink.finish();
+    if (!this->ReuseBuffers) buffers.release();
     this->LastExecutionTime = st.seconds_total;
-  } catch (const fleet::cancelled&) {
-    output->Initialize();
-    vtkDebugMacro(<< "aborted");
-    return 1;
-  } catch (const std::exception& e) {
-    output->Initialize();
-    vtkErrorMacro(<< e.what());
-    return 0;
-  }
-  if (!this->ReuseBuffers) {
-    this->Impl->workspace.release();
-    this->Impl->arrays.clear();
-  }
-  return 1;
+  };
+  return va::run_request(this, inputVector, outputVector, this->ContourValues, this->ArrayComponent,
+                         find_scalars, contour);
 }
 
 void vtkFleetFlyingEdges2D::PrintSelf(ostream& os, vtkIndent indent) {
   this->Superclass::PrintSelf(os, indent);
-  os << indent << "Backend: " << (this->Backend.empty() ? "(default)" : this->Backend) << "\n";
-  os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
-  os << indent << "ReuseBuffers: " << (this->ReuseBuffers ? "On" : "Off") << "\n";
+  va::print_settings(os, indent, this->Backend, this->NumberOfThreads, this->ReuseBuffers);
 }

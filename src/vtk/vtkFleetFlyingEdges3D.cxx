@@ -1,5 +1,6 @@
-// vtkFleetFlyingEdges3D: translates VTK's request into a call of Fleet's core. Checks input,
-// picks the array and component, and fills the output through a zero-copy sink.
+// vtkFleetFlyingEdges3D: translates VTK's request into a call of Fleet's core. The checks, the
+// array and component and the error handling are the ones every Fleet filter shares
+// (filter_common.h); here are the sampling, the interpolated arrays and the row metadata.
 #include "fleet/vtk/vtkFleetFlyingEdges3D.h"
 
 #include <vtkContourValues.h>
@@ -12,22 +13,20 @@
 
 #include <algorithm>
 #include <array>
-#include <exception>
-#include <optional>
 
 #include "fleet/flying_edges.h"
 #include "fleet/flying_edges_2d.h"
 #include "fleet/interactive.h"
-#include "fleet/smp.h"
 #include "vtk/filter_common.h"
 #include "vtk/image_view.h"
 #include "vtk/polydata_sink.h"
 
+namespace va = fleet::vtk_adapter;
+
 vtkStandardNewMacro(vtkFleetFlyingEdges3D);
 
 struct vtkFleetFlyingEdges3D::Internals {
-  fleet::contour_workspace workspace;
-  fleet::vtk_adapter::polydata_arrays arrays;
+  va::filter_buffers buffers;
 
   // What the last execution read: the same array, unmodified, at the same rate and mode means
   // only the contour value changed, so the per-row min/max and the averaged level pay off.
@@ -61,6 +60,14 @@ struct vtkFleetFlyingEdges3D::Internals {
     rate = r;
     mode = m;
   }
+
+  /// Frees the buffers and the metadata (ReuseBuffers off).
+  void release() {
+    buffers.release();
+    ranges.reset();
+    pyramid.reset();
+    data = nullptr;
+  }
 };
 
 void vtkFleetFlyingEdges3D::SetSampleRate(int i, int j, int k) {
@@ -75,48 +82,24 @@ vtkFleetFlyingEdges3D::vtkFleetFlyingEdges3D() : Impl(std::make_unique<Internals
 vtkFleetFlyingEdges3D::~vtkFleetFlyingEdges3D() = default;
 
 void vtkFleetFlyingEdges3D::SetBackend(const char* name) {
-  const std::string value = name ? name : "";
-  if (const std::string problem = fleet::vtk_adapter::backend_name_error(value); !problem.empty()) {
-    vtkErrorMacro(<< problem);
-    return;
-  }
-  if (value != this->Backend) {
-    this->Backend = value;
-    this->Modified();
-  }
+  va::set_backend(this, this->Backend, name);
+}
+
+void vtkFleetFlyingEdges3D::PrintSelf(ostream& os, vtkIndent indent) {
+  this->Superclass::PrintSelf(os, indent);
+  va::print_settings(os, indent, this->Backend, this->NumberOfThreads, this->ReuseBuffers);
+  os << indent << "SampleRate: " << this->SampleRate[0] << ", " << this->SampleRate[1] << ", "
+     << this->SampleRate[2] << "\n";
+  os << indent << "SampleMode: " << (this->SampleMode ? "Averaged" : "Strided") << "\n";
 }
 
 int vtkFleetFlyingEdges3D::RequestData(vtkInformation*, vtkInformationVector** inputVector,
                                        vtkInformationVector* outputVector) {
-  vtkImageData* input = vtkImageData::GetData(inputVector[0]);
-  vtkPolyData* output = vtkPolyData::GetData(outputVector);
-  if (!output) {
-    vtkErrorMacro(<< "no output poly data");
-    return 0;
-  }
-  if (!input) {
-    vtkErrorMacro(<< "input is not a vtkImageData");
-    return 0;
-  }
-  if (input->GetNumberOfPoints() == 0) {
-    vtkWarningMacro(<< "input image is empty");
-    return 1;
-  }
-  vtkDataArray* scalars = this->GetInputArrayToProcess(0, inputVector);
-  if (!scalars) {
-    vtkErrorMacro(<< "no scalar array to contour (see SetInputArrayToProcess)");
-    return 0;
-  }
-  const vtkIdType nvalues = this->ContourValues->GetNumberOfContours();
-  if (nvalues < 1) {
-    vtkDebugMacro(<< "no contour values");
-    return 1;
-  }
-
-  try {
-    vtkSmartPointer<vtkDataArray> holder;
-    const fleet::volume_view full =
-        fleet::vtk_adapter::make_volume_view(input, scalars, this->ArrayComponent, holder);
+  const auto find_scalars = [&] { return this->GetInputArrayToProcess(0, inputVector); };
+  const auto contour = [this](const va::contour_request& req) {
+    vtkImageData* input = req.input;
+    vtkDataArray* scalars = req.scalars;
+    const fleet::volume_view& full = req.view;
     // A single slice gives its contour lines (as vtkContourFilter does); fewer than two axes of
     // two samples or more hold no cell at all.
     const bool slice = fleet::image_normal_axis(full) >= 0;
@@ -125,7 +108,7 @@ int vtkFleetFlyingEdges3D::RequestData(vtkInformation*, vtkInformationVector** i
     if (thick_axes < 2) {
       vtkWarningMacro(<< "input image " << full.dims[0] << " x " << full.dims[1] << " x "
                       << full.dims[2] << " has no cells to contour");
-      return 1;
+      return;
     }
 
     // Downsampling: a strided view of the same samples, or the averaged level.
@@ -138,8 +121,8 @@ int vtkFleetFlyingEdges3D::RequestData(vtkInformation*, vtkInformationVector** i
     }
     Internals& in = *this->Impl;
     // A copied (non-AOS) array is new memory on every execution: never "unchanged".
-    in.track(full, holder ? 0 : scalars->GetMTime(), rate, averaged ? 1 : 0);
-    if (holder) in.data = nullptr;
+    in.track(full, req.copy ? 0 : scalars->GetMTime(), rate, averaged ? 1 : 0);
+    if (req.copy) in.data = nullptr;
     fleet::volume_view view = full;
     if (averaged) {
       if (!in.pyramid) in.pyramid = std::make_unique<fleet::volume_pyramid>(full);
@@ -153,8 +136,7 @@ int vtkFleetFlyingEdges3D::RequestData(vtkInformation*, vtkInformationVector** i
     }
 
     fleet::contour_options opt;
-    opt.values.assign(this->ContourValues->GetValues(),
-                      this->ContourValues->GetValues() + nvalues);
+    opt.values = req.values;
     opt.compute_normals = this->ComputeNormals != 0;
     opt.compute_gradients = this->ComputeGradients != 0;
     opt.compute_scalars = this->ComputeScalars != 0;
@@ -163,14 +145,14 @@ int vtkFleetFlyingEdges3D::RequestData(vtkInformation*, vtkInformationVector** i
       vtkPointData* pd = input->GetPointData();
       for (int n = 0; n < pd->GetNumberOfArrays(); ++n) {
         vtkDataArray* arr = pd->GetArray(n);
-        if (!arr || arr == scalars || !fleet::vtk_adapter::to_fleet_type(arr->GetDataType()))
+        if (!arr || arr == scalars || !va::to_fleet_type(arr->GetDataType()))
           continue;  // VTK's filter skips the contoured array and non-numeric arrays too
         if (averaged) {
           vtkWarningMacro(<< "point arrays are not interpolated in averaged sample mode");
           break;
         }
         vtkSmartPointer<vtkDataArray> h;
-        fleet::volume_view av = fleet::vtk_adapter::make_volume_view(input, arr, 0, h);
+        fleet::volume_view av = va::make_volume_view(input, arr, 0, h);
         if (lowres) av = fleet::strided_view(av, rate);  // the same samples as the scalars
         holders.push_back(h);
         fleet::point_array_view pa;
@@ -183,20 +165,18 @@ int vtkFleetFlyingEdges3D::RequestData(vtkInformation*, vtkInformationVector** i
       }
     }
 
-    const auto scope = fleet::vtk_adapter::filter_smp_scope(this->Backend, this->NumberOfThreads);
+    const auto scope = va::filter_smp_scope(this->Backend, this->NumberOfThreads);
     // VTK's progress events and abort flag, checked between the core's passes.
-    opt.progress = fleet::vtk_adapter::progress_bridge(this);
+    opt.progress = req.progress;
 
-    fleet::vtk_adapter::polydata_sink sink(output, this->Impl->arrays,
-                                           scalars->GetName() ? scalars->GetName() : "values",
-                                           scalars->GetDataType());
+    va::polydata_sink sink = req.sink(in.buffers.arrays);
     fleet::contour_stats st;
     if (slice) {
       fleet::contour_2d_options lines;
       lines.values = opt.values;
       lines.compute_scalars = opt.compute_scalars;
       lines.progress = opt.progress;
-      st = fleet::flying_edges_2d(view, lines, sink, &this->Impl->workspace);
+      st = fleet::flying_edges_2d(view, lines, sink, &in.buffers.workspace);
     } else {
       // From the second execution on an unchanged input: per-row min/max, computed by that
       // execution's first pass from the samples it reads anyway, used by every later one.
@@ -208,36 +188,13 @@ int vtkFleetFlyingEdges3D::RequestData(vtkInformation*, vtkInformationVector** i
           opt.build_ranges = in.ranges.get();
         }
       }
-      st = fleet::flying_edges_3d(view, opt, sink, &this->Impl->workspace);
+      st = fleet::flying_edges_3d(view, opt, sink, &in.buffers.workspace);
     }
     sink.finish();
+    if (!this->ReuseBuffers) in.release();
     this->LastExecutionTime = st.seconds_total;
     this->LastRowsSkipped = st.rows_skipped;
-  } catch (const fleet::cancelled&) {
-    output->Initialize();  // aborted (SetAbortExecute): an empty output, not an error
-    vtkDebugMacro(<< "aborted");
-    return 1;
-  } catch (const std::exception& e) {
-    output->Initialize();
-    vtkErrorMacro(<< e.what());
-    return 0;
-  }
-  if (!this->ReuseBuffers) {
-    this->Impl->workspace.release();
-    this->Impl->arrays.clear();
-    this->Impl->ranges.reset();
-    this->Impl->pyramid.reset();
-    this->Impl->data = nullptr;
-  }
-  return 1;
-}
-
-void vtkFleetFlyingEdges3D::PrintSelf(ostream& os, vtkIndent indent) {
-  this->Superclass::PrintSelf(os, indent);
-  os << indent << "Backend: " << (this->Backend.empty() ? "(default)" : this->Backend) << "\n";
-  os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
-  os << indent << "ReuseBuffers: " << (this->ReuseBuffers ? "On" : "Off") << "\n";
-  os << indent << "SampleRate: " << this->SampleRate[0] << ", " << this->SampleRate[1] << ", "
-     << this->SampleRate[2] << "\n";
-  os << indent << "SampleMode: " << (this->SampleMode ? "Averaged" : "Strided") << "\n";
+  };
+  return va::run_request(this, inputVector, outputVector, this->ContourValues, this->ArrayComponent,
+                         find_scalars, contour);
 }

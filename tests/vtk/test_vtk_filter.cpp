@@ -16,8 +16,6 @@
 #include <vtkFloatArray.h>
 #include <vtkImageData.h>
 #include <vtkMarchingCubes.h>
-#include <vtkMatrix3x3.h>
-#include <vtkNIFTIImageReader.h>
 #include <vtkNew.h>
 #include <vtkWeakPointer.h>
 #include <vtkPointData.h>
@@ -36,32 +34,18 @@
 #include "fleet/data_gen.h"
 #include "fleet/vtk/vtkFleetFlyingEdges3D.h"
 #include "support/mesh_compare.h"
+#include "support/vtk_filter_checks.h"
 #include "support/vtk_image.h"
 #include "support/vtk_mesh.h"
 
 namespace {
 
 using fleet::test::compare_surfaces;
-using fleet::test::grid_transform;
+using fleet::test::error_catcher;
 using fleet::test::to_image;
 using fleet::test::to_plain;
+using fleet::test::transform_of;
 using fleet::test::vtk_type;
-
-grid_transform transform_of(vtkImageData* img) {
-  grid_transform g;
-  const double* d = img->GetDirectionMatrix()->GetData();
-  const double* sp = img->GetSpacing();
-  const double* o = img->GetOrigin();
-  int ext[6];
-  img->GetExtent(ext);
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) g.A[3 * r + c] = d[3 * r + c] * sp[c];
-  for (int r = 0; r < 3; ++r) {
-    g.offset[r] = o[r];
-    for (int c = 0; c < 3; ++c) g.offset[r] += g.A[3 * r + c] * ext[2 * c];
-  }
-  return g;
-}
 
 template <class Filter>
 vtkSmartPointer<vtkPolyData> run(vtkImageData* img, std::initializer_list<double> values,
@@ -93,22 +77,6 @@ void expect_same_surface(vtkImageData* img, vtkPolyData* ours, vtkPolyData* ref,
     EXPECT_LE(d.max_normal_diff, normal_tol) << what;
   }
 }
-
-/// Counts error events of a VTK object (vtkErrorMacro) instead of printing them.
-struct error_catcher {
-  int errors = 0;
-  std::string last;
-  vtkNew<vtkCallbackCommand> cb;
-  explicit error_catcher(vtkObject* o) {
-    cb->SetClientData(this);
-    cb->SetCallback([](vtkObject*, unsigned long, void* self, void* msg) {
-      auto* me = static_cast<error_catcher*>(self);
-      ++me->errors;
-      me->last = msg ? static_cast<const char*>(msg) : "";
-    });
-    o->AddObserver(vtkCommand::ErrorEvent, cb);
-  }
-};
 
 // --- vtkMarchingCubes -------------------------------------------------------------------------
 
@@ -159,12 +127,8 @@ INSTANTIATE_TEST_SUITE_P(Fields, SyntheticVsMarchingCubes,
                          [](const auto& p) { return std::string(fleet::data_gen::field_kind_name(p.param)); });
 
 TEST(VtkFleetFlyingEdges3D, RealMriVolumeGivesVtkMarchingCubesPolygons) {
-  const std::string path = fleet::data_gen::find_mri_volume();
-  if (path.empty() || path.find(".nii") == std::string::npos)
-    GTEST_SKIP() << "no MRI volume (install insighttoolkit5-examples)";
-  vtkNew<vtkNIFTIImageReader> reader;
-  reader->SetFileName(path.c_str());
-  reader->Update();
+  const auto reader = fleet::test::read_mri_volume();
+  if (!reader) GTEST_SKIP() << "no MRI volume (install insighttoolkit5-examples)";
   vtkImageData* img = reader->GetOutput();
   ASSERT_GT(img->GetNumberOfPoints(), 100000);
   for (double iso : {30.0, 80.0, 100.0, 151.5}) {

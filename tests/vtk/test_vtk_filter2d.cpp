@@ -25,7 +25,6 @@
 #include <vtkImageCast.h>
 #include <vtkImageData.h>
 #include <vtkMarchingSquares.h>
-#include <vtkNIFTIImageReader.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
@@ -38,11 +37,13 @@
 #include "fleet/vtk/vtkFleetFlyingEdges2D.h"
 #include "fleet/vtk/vtkFleetFlyingEdges3D.h"
 #include "support/line_compare.h"
+#include "support/vtk_filter_checks.h"
 #include "support/vtk_image.h"
 
 namespace {
 
 using fleet::test::compare_segments;
+using fleet::test::error_catcher;
 using fleet::test::plain_lines;
 using fleet::test::to_image;
 
@@ -156,22 +157,6 @@ vtkSmartPointer<vtkImageData> field_image(fleet::data_gen::field_kind kind,
   return to_image(fleet::data_gen::make_field(p));
 }
 
-struct error_catcher {
-  int errors = 0, warnings = 0;
-  std::string last;
-  vtkNew<vtkCallbackCommand> cb;
-  explicit error_catcher(vtkObject* o) {
-    cb->SetClientData(this);
-    cb->SetCallback([](vtkObject*, unsigned long event, void* self, void* msg) {
-      auto* me = static_cast<error_catcher*>(self);
-      (event == vtkCommand::ErrorEvent ? me->errors : me->warnings)++;
-      me->last = msg ? static_cast<const char*>(msg) : "";
-    });
-    o->AddObserver(vtkCommand::ErrorEvent, cb);
-    o->AddObserver(vtkCommand::WarningEvent, cb);
-  }
-};
-
 // --- The 16 cases --------------------------------------------------------------------------------
 
 TEST(VtkFleetFlyingEdges2D, All16SquareCasesGiveVtkMarchingSquaresSegmentsOnEveryPlane) {
@@ -253,12 +238,8 @@ TEST(VtkFleetFlyingEdges2D, EveryScalarTypeGivesTheSegmentsOfVtkOnAFloatCopy) {
 // --- A real MRI volume, sliced along each axis ---------------------------------------------------
 
 TEST(VtkFleetFlyingEdges2D, RealMriSlicesAlongEachAxisGiveVtkSegments) {
-  const std::string path = fleet::data_gen::find_mri_volume();
-  if (path.empty() || path.find(".nii") == std::string::npos)
-    GTEST_SKIP() << "no MRI volume (install insighttoolkit5-examples)";
-  vtkNew<vtkNIFTIImageReader> reader;
-  reader->SetFileName(path.c_str());
-  reader->Update();
+  const auto reader = fleet::test::read_mri_volume();
+  if (!reader) GTEST_SKIP() << "no MRI volume (install insighttoolkit5-examples)";
   int ext[6];
   reader->GetOutput()->GetExtent(ext);
   for (int normal = 0; normal < 3; ++normal)
@@ -341,7 +322,7 @@ TEST(VtkFleetFlyingEdges3D, ImagesWithoutCellsGiveAnEmptyOutputAndAWarning) {
     EXPECT_EQ(f->GetExecutive()->Update(), 1);
     EXPECT_EQ(c.errors, 0);
     EXPECT_EQ(c.warnings, 1);
-    EXPECT_NE(c.last.find("no cells"), std::string::npos) << c.last;
+    EXPECT_NE(c.last_warning.find("no cells"), std::string::npos) << c.last_warning;
     EXPECT_EQ(f->GetOutput()->GetNumberOfPoints(), 0);
   }
 }

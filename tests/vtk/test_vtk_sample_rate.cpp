@@ -8,8 +8,6 @@
 #include <vtkFlyingEdges3D.h>
 #include <vtkFloatArray.h>
 #include <vtkImageData.h>
-#include <vtkMatrix3x3.h>
-#include <vtkNIFTIImageReader.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
@@ -23,13 +21,14 @@
 #include "fleet/vtk/vtkFleetFlyingEdges3D.h"
 #include "fleet/vtk/vtkFleetLowResInteraction.h"
 #include "support/mesh_compare.h"
+#include "support/vtk_filter_checks.h"
 #include "support/vtk_mesh.h"
 
 namespace {
 
 using fleet::test::compare_surfaces;
-using fleet::test::grid_transform;
 using fleet::test::to_plain;
+using fleet::test::transform_of;
 namespace dg = fleet::data_gen;
 
 vtkSmartPointer<vtkImageData> image_of(dg::field_kind kind, std::array<std::int64_t, 3> dims,
@@ -55,22 +54,6 @@ vtkSmartPointer<vtkImageData> image_of(dg::field_kind kind, std::array<std::int6
   std::memcpy(a->GetVoidPointer(0), v.data, v.sample_count() * sizeof(float));
   img->GetPointData()->SetScalars(a);
   return img;
-}
-
-grid_transform transform_of(vtkImageData* img) {
-  grid_transform g;
-  const double* d = img->GetDirectionMatrix()->GetData();
-  const double* sp = img->GetSpacing();
-  const double* o = img->GetOrigin();
-  int ext[6];
-  img->GetExtent(ext);
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) g.A[3 * r + c] = d[3 * r + c] * sp[c];
-  for (int r = 0; r < 3; ++r) {
-    g.offset[r] = o[r];
-    for (int c = 0; c < 3; ++c) g.offset[r] += g.A[3 * r + c] * ext[2 * c];
-  }
-  return g;
 }
 
 vtkSmartPointer<vtkPolyData> copy_of(vtkPolyData* p) {
@@ -165,11 +148,8 @@ TEST(VtkSampleRate, EqualsExtractVOIThenFlyingEdges) {
 }
 
 TEST(VtkSampleRate, RealMriVolume) {
-  const std::string path = dg::find_mri_volume();
-  if (path.empty()) GTEST_SKIP() << "no MRI volume (insighttoolkit5-examples)";
-  vtkNew<vtkNIFTIImageReader> reader;
-  reader->SetFileName(path.c_str());
-  reader->Update();
+  const auto reader = fleet::test::read_mri_volume();
+  if (!reader) GTEST_SKIP() << "no MRI volume (insighttoolkit5-examples)";
   vtkImageData* img = reader->GetOutput();
   for (int k : {2, 4}) {
     vtkSmartPointer<vtkImageData> coarse;
@@ -358,13 +338,7 @@ TEST(VtkSampleRate, SingleSliceGivesTheSubsampledSlicesLines) {
   vtkPolyData* b = ref->GetOutput();
   ASSERT_GT(a->GetNumberOfLines(), 0);
   ASSERT_EQ(b->GetNumberOfLines(), a->GetNumberOfLines());
-  ASSERT_EQ(b->GetNumberOfPoints(), a->GetNumberOfPoints());
-  for (vtkIdType i = 0; i < a->GetNumberOfPoints(); ++i) {
-    double p[3], q[3];
-    a->GetPoint(i, p);
-    b->GetPoint(i, q);
-    ASSERT_TRUE(p[0] == q[0] && p[1] == q[1] && p[2] == q[2]) << "point " << i;
-  }
+  ASSERT_NO_FATAL_FAILURE(expect_identical(a, b, "slice"));  // lines: the points, exactly
   // Averaged mode on a slice falls back to strided (with a warning): the same lines.
   ours->SetSampleModeToAveraged();
   ours->GlobalWarningDisplayOff();
