@@ -35,8 +35,8 @@ function(fleet_add_fuzz_target name)
 endfunction()
 
 fleet_add_fuzz_target(fuzz_contour)
-# One target per volume reader (src/io), each with its own corpus and regressions; they share
-# read_harness.cpp. The readers exist with VTK and OpenVDB.
+# One target per volume reader (src/io/read_<format>.cpp), each with its own corpus and
+# regressions; they share read_harness.cpp. The readers exist with VTK and OpenVDB.
 if(TARGET fleet_io AND FLEET_HAVE_VTK AND FLEET_HAVE_OPENVDB)
   foreach(format vti vtk mha nrrd nifti raw dicom vdb)
     fleet_add_fuzz_target(fuzz_read_${format} SOURCES read_harness.cpp LIBS fleet_io)

@@ -1,8 +1,8 @@
-// Fuzz target for reading a DICOM series (vtkDICOMImageReader on a directory): the input is two
-// files, split as split_input() does (two bytes of length of the first, the first, the second),
-// written as the only files of a fresh directory (a two-slice series; one file when the second
-// part is empty) and read by fleet::io::read_volume() on that directory under the checks of
-// read_harness.h.
+// Fuzz target for reading a DICOM series (src/io/read_dicom.cpp: Fleet's checks of every slice,
+// then vtkDICOMImageReader on the directory): the input is two files, split as split_input() does
+// (two bytes of length of the first, the first, the second), written as the only files of a fresh
+// directory (a two-slice series; one file when the second part is empty) and read by
+// fleet::io::read_volume() on that directory under the checks of read_harness.h.
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>

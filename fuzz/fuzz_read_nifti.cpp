@@ -1,7 +1,7 @@
-// Fuzz target for reading NIfTI (Fleet's header check, then vtkNIFTIImageReader): the input is
-// the file, written as input.nii.gz when it starts with the gzip magic (1f 8b), else as input.nii,
-// so that one corpus covers both paths; read by fleet::io::read_volume() under the checks of
-// read_harness.h.
+// Fuzz target for reading NIfTI (src/io/read_nifti.cpp: Fleet's header check, then
+// vtkNIFTIImageReader): the input is the file, written as input.nii.gz when it starts with the gzip
+// magic (1f 8b), else as input.nii, so that one corpus covers both paths; read by
+// fleet::io::read_volume() under the checks of read_harness.h.
 #include <cstddef>
 #include <cstdint>
 

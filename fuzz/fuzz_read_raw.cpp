@@ -1,7 +1,7 @@
-// Fuzz target for reading raw samples with their JSON sidecar (Fleet's own parser and size
-// checks): the input is two bytes of sidecar length (little-endian), the sidecar, then the
-// samples (split_input()), written as input.raw.json and input.raw and read by
-// fleet::io::read_volume() under the checks of read_harness.h.
+// Fuzz target for reading raw samples with their JSON sidecar (src/io/read_raw.cpp: the sidecar on
+// nlohmann-json, Fleet's layout and size checks): the input is two bytes of sidecar length
+// (little-endian), the sidecar, then the samples (split_input()), written as input.raw.json and
+// input.raw and read by fleet::io::read_volume() under the checks of read_harness.h.
 #include <cstddef>
 #include <cstdint>
 

@@ -1,6 +1,7 @@
-// Fuzz target for reading VTK XML image data (vtkXMLImageDataReader, then Fleet's check that the
-// file is complete): the input is the file, written as input.vti and read by
-// fleet::io::read_volume() under the checks of read_harness.h.
+// Fuzz target for reading VTK XML image data (src/io/read_vti.cpp: Fleet's compression-header
+// check, vtkXMLImageDataReader, then Fleet's check that the file is complete): the input is the
+// file, written as input.vti and read by fleet::io::read_volume() under the checks of
+// read_harness.h.
 #include <cstddef>
 #include <cstdint>
 

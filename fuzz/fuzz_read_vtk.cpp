@@ -1,6 +1,6 @@
-// Fuzz target for reading a legacy VTK file (vtkDataSetReader; STRUCTURED_POINTS, then Fleet's
-// truncation check): the input is the file, written as input.vtk and read by
-// fleet::io::read_volume() under the checks of read_harness.h.
+// Fuzz target for reading a legacy VTK file (src/io/read_vtk.cpp: Fleet's FIELD block check,
+// vtkDataSetReader on STRUCTURED_POINTS, then Fleet's truncation check): the input is the file,
+// written as input.vtk and read by fleet::io::read_volume() under the checks of read_harness.h.
 #include <cstddef>
 #include <cstdint>
 

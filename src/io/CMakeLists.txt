@@ -1,19 +1,35 @@
 # fleet_io: mesh and volume files for the fleet command. Mesh writing needs the core only, but
-# for .vtp and .vtk (VTK's writers); volume reading and writing use VTK's and OpenVDB's own I/O.
+# for .vtp, .vtk and .gltf (VTK's writers, VTK's base64); volume reading and writing use VTK's and
+# OpenVDB's own I/O. JSON (the raw sidecar, glTF) is nlohmann-json's.
 add_library(fleet_io STATIC mesh_writer.cpp)
-target_include_directories(fleet_io PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(fleet_io PUBLIC fleet::core PRIVATE fleet_build_flags)
+# Consumers include the I/O headers as "io/volume_reader.h" and so on, and reach nothing else of
+# src/: their include root holds one entry, io -> this folder.
+set(fleet_io_include ${CMAKE_CURRENT_BINARY_DIR}/include)
+file(MAKE_DIRECTORY ${fleet_io_include})
+file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR} ${fleet_io_include}/io SYMBOLIC)
+# Privately, src/: the core's internals the readers use (core/memory_limit.h, core/value_range.h,
+# core/scalar_dispatch.h) and the VTK adapter's (vtk/image_view.h, vtk/vtk_types.h).
+target_include_directories(fleet_io PUBLIC $<BUILD_INTERFACE:${fleet_io_include}>
+  PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(fleet_io PUBLIC fleet::core PRIVATE nlohmann_json::nlohmann_json fleet_build_flags)
 if(FLEET_HAVE_VTK AND FLEET_HAVE_OPENVDB)
-  # Volume readers (fleet info, fleet contour) and writers (fleet gen); the VTK mesh formats.
-  target_sources(fleet_io PRIVATE volume_writer.cpp volume_reader.cpp vdb_check.cpp)
-  # zlib: the NIfTI header check reads .nii.gz headers itself.
+  # Volume readers (fleet info, fleet contour): the table of formats, one file per format (beside
+  # its fuzz target, fuzz/fuzz_read_<format>.cpp), and what they share.
+  target_sources(fleet_io PRIVATE
+    volume_reader.cpp reader_table.cpp reader_common.cpp vtk_capture.cpp vtk_image_volume.cpp
+    raw_samples.cpp raw_sidecar.cpp vdb_check.cpp vdb_dense.cpp
+    read_vti.cpp read_vtk.cpp read_mha.cpp read_nrrd.cpp read_nifti.cpp read_dicom.cpp
+    read_raw.cpp read_vdb.cpp
+    # Volume writers (fleet gen).
+    volume_writer.cpp)
+  # zlib: the NIfTI header check reads .nii.gz headers itself; the MetaImage check inflates.
   find_package(ZLIB REQUIRED)
-  target_link_libraries(fleet_io PRIVATE fleet::vtk VTK::IOXML VTK::IOImage VTK::IOLegacy
-    VTK::CommonDataModel VTK::DICOMParser OpenVDB::openvdb ZLIB::ZLIB)
+  target_link_libraries(fleet_io PRIVATE fleet::vtk VTK::IOCore VTK::IOXML VTK::IOImage
+    VTK::IOLegacy VTK::CommonDataModel VTK::DICOMParser OpenVDB::openvdb ZLIB::ZLIB)
   target_compile_definitions(fleet_io PUBLIC FLEET_HAVE_VOLUME_WRITERS=1 FLEET_HAVE_VOLUME_READERS=1)
 endif()
 if(FLEET_HAVE_VTK)
   target_sources(fleet_io PRIVATE mesh_writer_vtk.cpp)
-  target_link_libraries(fleet_io PRIVATE VTK::IOXML VTK::IOLegacy VTK::CommonDataModel)
+  target_link_libraries(fleet_io PRIVATE VTK::IOCore VTK::IOXML VTK::IOLegacy VTK::CommonDataModel)
   target_compile_definitions(fleet_io PRIVATE FLEET_HAVE_VTK_MESH_WRITERS=1)
 endif()

@@ -11,7 +11,16 @@
 #include <cstring>
 #include <filesystem>
 #include <limits>
+#include <string_view>
 #include <vector>
+
+#include <nlohmann/json.hpp>
+#if FLEET_HAVE_VTK_MESH_WRITERS
+#include <vtkBase64Utilities.h>
+#endif
+
+#include "io/format_table.h"
+#include "io/path_suffix.h"
 
 namespace fleet::io {
 namespace {
@@ -84,15 +93,6 @@ private:
   bool committed_ = false;
 };
 
-bool ends_with_ci(const std::string& s, std::string_view suffix) {
-  return s.size() >= suffix.size() &&
-         std::equal(suffix.begin(), suffix.end(), s.end() - std::ptrdiff_t(suffix.size()),
-                    [](char suffix_char, char c) { return std::tolower(static_cast<unsigned char>(c)) == suffix_char; });
-}
-
-constexpr mesh_format kFormats[] = {mesh_format::vtp, mesh_format::ply, mesh_format::stl,
-                                    mesh_format::obj, mesh_format::vtk, mesh_format::gltf};
-
 /// Triangles (3) or line segments (2, from flying_edges_2d): the writers take both.
 void check_cells(const triangle_mesh& m) {
   const int k = m.layout.vertices_per_cell;
@@ -101,7 +101,7 @@ void check_cells(const triangle_mesh& m) {
                 std::to_string(k) + " vertices");
 }
 
-void write_ply_file(const std::string& path, const triangle_mesh& m) {
+void write_ply_file(const std::string& path, const triangle_mesh& m, const mesh_write_options&) {
   if (m.point_count() > std::numeric_limits<std::int32_t>::max())
     throw error("fleet: PLY stores 32-bit vertex indices; this mesh has too many points");
   atomic_file f(path);
@@ -143,7 +143,7 @@ void write_ply_file(const std::string& path, const triangle_mesh& m) {
   f.commit();
 }
 
-void write_stl(const std::string& path, const triangle_mesh& m) {
+void write_stl(const std::string& path, const triangle_mesh& m, const mesh_write_options&) {
   if (m.layout.vertices_per_cell != 3)
     throw error("fleet: STL holds triangles only; write contour lines as .vtp, .vtk, .ply, .obj "
                 "or .gltf");
@@ -187,28 +187,26 @@ void append_int(std::string& s, std::int64_t v) {
   s.append(buf, r.ptr);
 }
 
-void write_obj(const std::string& path, const triangle_mesh& m) {
-  atomic_file f(path);
-  f.write("# written by Fleet\n");
-  const bool normals = m.layout.normals;
+/// One line "<prefix>x y z" for each of the @p n vectors at @p xyz.
+void write_vec3_lines(atomic_file& f, const char* prefix, const float* xyz, std::int64_t n) {
   std::string line;
-  for (std::int64_t i = 0; i < m.point_count(); ++i) {
-    line = "v ";
+  for (std::int64_t i = 0; i < n; ++i) {
+    line = prefix;
     for (int c = 0; c < 3; ++c) {
-      append_float(line, m.points[3 * i + c]);
+      append_float(line, xyz[3 * i + c]);
       line += c < 2 ? ' ' : '\n';
     }
     f.write(line);
   }
-  if (normals)
-    for (std::int64_t i = 0; i < m.point_count(); ++i) {
-      line = "vn ";
-      for (int c = 0; c < 3; ++c) {
-        append_float(line, m.normals[3 * i + c]);
-        line += c < 2 ? ' ' : '\n';
-      }
-      f.write(line);
-    }
+}
+
+void write_obj(const std::string& path, const triangle_mesh& m, const mesh_write_options&) {
+  atomic_file f(path);
+  f.write("# written by Fleet\n");
+  const bool normals = m.layout.normals;
+  write_vec3_lines(f, "v ", m.points.data(), m.point_count());
+  if (normals) write_vec3_lines(f, "vn ", m.normals.data(), m.point_count());
+  std::string line;
   if (m.layout.vertices_per_cell == 2) {  // contour lines: OBJ's line element
     for (std::int64_t t = 0; t < m.cell_count(); ++t) {
       line = "l ";
@@ -237,57 +235,57 @@ void write_obj(const std::string& path, const triangle_mesh& m) {
   f.commit();
 }
 
-/// Standard base64 (RFC 4648) of @p n bytes, appended to @p out.
-void append_base64(std::string& out, const unsigned char* p, std::size_t n) {
-  static constexpr char k[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  out.reserve(out.size() + (n + 2) / 3 * 4);
-  std::size_t i = 0;
-  for (; i + 3 <= n; i += 3) {
-    const std::uint32_t v = (std::uint32_t(p[i]) << 16) | (std::uint32_t(p[i + 1]) << 8) | p[i + 2];
-    out += k[v >> 18];
-    out += k[(v >> 12) & 63];
-    out += k[(v >> 6) & 63];
-    out += k[v & 63];
-  }
-  if (n - i == 1) {
-    const std::uint32_t v = std::uint32_t(p[i]) << 16;
-    out += k[v >> 18];
-    out += k[(v >> 12) & 63];
-    out += "==";
-  } else if (n - i == 2) {
-    const std::uint32_t v = (std::uint32_t(p[i]) << 16) | (std::uint32_t(p[i + 1]) << 8);
-    out += k[v >> 18];
-    out += k[(v >> 12) & 63];
-    out += k[(v >> 6) & 63];
-    out += '=';
-  }
-}
+// --- glTF 2.0 ---------------------------------------------------------------------------------
+// One buffer: positions, then normals (when the mesh has them), then 32-bit indices, all 4-byte
+// aligned. .gltf embeds it in the JSON as a base64 data URI; .glb carries it as its binary chunk.
 
-std::string json_float(double v) {
+using json = nlohmann::ordered_json;  // keys in the order glTF's examples give them
+
+/// The mesh's buffer and the glTF document that describes it (no buffer for an empty mesh).
+struct gltf_parts {
+  json doc;
+  std::vector<unsigned char> buffer;
+};
+
+/// The number that reads back as exactly @p v when narrowed to float, as short as float allows.
+double shortest(float v) {
   char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, static_cast<float>(v));
-  return std::string(buf, r.ptr);
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  double d = 0;
+  std::from_chars(buf, r.ptr, d);
+  return d;
 }
 
-void write_gltf(const std::string& path, const triangle_mesh& m) {
+json buffer_view(std::size_t offset, std::size_t bytes, int target, bool vec3) {
+  json v = {{"buffer", 0}, {"byteOffset", offset}, {"byteLength", bytes}};
+  if (vec3) v["byteStride"] = 12;
+  v["target"] = target;
+  return v;
+}
+
+gltf_parts gltf_of(const triangle_mesh& m) {
   const std::int64_t np = m.point_count(), nt = m.cell_count();
   const int k = m.layout.vertices_per_cell;  // 3: TRIANGLES (mode 4); 2: LINES (mode 1)
   if (np > std::int64_t(std::numeric_limits<std::uint32_t>::max()) ||
       k * nt > std::int64_t(std::numeric_limits<std::uint32_t>::max()))
-    throw error("fleet: this glTF writer stores 32-bit indices; this mesh is too large");
-  atomic_file f(path);
+    throw error("fleet: glTF stores 32-bit indices here; this mesh is too large");
+  gltf_parts g;
+  json& j = g.doc;
+  j["asset"] = {{"version", "2.0"}, {"generator", "Fleet"}};
+  j["scene"] = 0;
+  j["scenes"] = json::array({{{"nodes", json::array({0})}}});
   if (nt == 0) {
     // glTF accessors need count >= 1: an empty surface is a scene with one node and no mesh.
-    f.write("{\"asset\":{\"version\":\"2.0\",\"generator\":\"Fleet\"},\"scene\":0,"
-            "\"scenes\":[{\"nodes\":[0]}],\"nodes\":[{}]}\n");
-    f.commit();
-    return;
+    j["nodes"] = json::array({json::object()});
+    return g;
   }
+  j["nodes"] = json::array({{{"mesh", 0}}});
   const bool normals = m.layout.normals;
-  // One buffer: positions, then normals, then indices (all 4-byte aligned).
-  const std::size_t pos_bytes = std::size_t(np) * 12, idx_bytes = std::size_t(nt) * 4 * std::size_t(k);
+  const std::size_t pos_bytes = std::size_t(np) * 12,
+                    idx_bytes = std::size_t(nt) * 4 * std::size_t(k);
   const std::size_t nrm_bytes = normals ? pos_bytes : 0;
-  std::vector<unsigned char> buf(pos_bytes + nrm_bytes + idx_bytes);
+  std::vector<unsigned char>& buf = g.buffer;
+  buf.resize(pos_bytes + nrm_bytes + idx_bytes);
   std::memcpy(buf.data(), m.points.data(), pos_bytes);
   if (normals) std::memcpy(buf.data() + pos_bytes, m.normals.data(), nrm_bytes);
   unsigned char* idx = buf.data() + pos_bytes + nrm_bytes;
@@ -304,68 +302,150 @@ void write_gltf(const std::string& path, const triangle_mesh& m) {
       lo[c] = std::min(lo[c], m.points[3 * i + c]);
       hi[c] = std::max(hi[c], m.points[3 * i + c]);
     }
-  std::string j = "{\"asset\":{\"version\":\"2.0\",\"generator\":\"Fleet\"},\"scene\":0,"
-                  "\"scenes\":[{\"nodes\":[0]}],\"nodes\":[{\"mesh\":0}],";
-  j += "\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":0";
-  if (normals) j += ",\"NORMAL\":1";
-  j += "},\"indices\":" + std::to_string(normals ? 2 : 1) + ",\"mode\":" + std::string(k == 3 ? "4" : "1") + "}]}],";
-  j += "\"bufferViews\":[{\"buffer\":0,\"byteOffset\":0,\"byteLength\":" + std::to_string(pos_bytes) +
-       ",\"byteStride\":12,\"target\":34962}";
+  json attributes = {{"POSITION", 0}};
+  if (normals) attributes["NORMAL"] = 1;
+  const int indices = normals ? 2 : 1;
+  j["meshes"] = json::array({{{"primitives", json::array({{{"attributes", attributes},
+                                                           {"indices", indices},
+                                                           {"mode", k == 3 ? 4 : 1}}})}}});
+  constexpr int kArrayBuffer = 34962, kElementArrayBuffer = 34963;
+  constexpr int kFloat = 5126, kUnsignedInt = 5125;
+  j["bufferViews"] = json::array({buffer_view(0, pos_bytes, kArrayBuffer, true)});
+  if (normals) j["bufferViews"].push_back(buffer_view(pos_bytes, nrm_bytes, kArrayBuffer, true));
+  j["bufferViews"].push_back(
+      buffer_view(pos_bytes + nrm_bytes, idx_bytes, kElementArrayBuffer, false));
+  j["accessors"] = json::array({{{"bufferView", 0},
+                                 {"componentType", kFloat},
+                                 {"count", np},
+                                 {"type", "VEC3"},
+                                 {"min", {shortest(lo[0]), shortest(lo[1]), shortest(lo[2])}},
+                                 {"max", {shortest(hi[0]), shortest(hi[1]), shortest(hi[2])}}}});
   if (normals)
-    j += ",{\"buffer\":0,\"byteOffset\":" + std::to_string(pos_bytes) +
-         ",\"byteLength\":" + std::to_string(nrm_bytes) + ",\"byteStride\":12,\"target\":34962}";
-  j += ",{\"buffer\":0,\"byteOffset\":" + std::to_string(pos_bytes + nrm_bytes) +
-       ",\"byteLength\":" + std::to_string(idx_bytes) + ",\"target\":34963}],";
-  j += "\"accessors\":[{\"bufferView\":0,\"componentType\":5126,\"count\":" + std::to_string(np) +
-       ",\"type\":\"VEC3\",\"min\":[" + json_float(lo[0]) + "," + json_float(lo[1]) + "," +
-       json_float(lo[2]) + "],\"max\":[" + json_float(hi[0]) + "," + json_float(hi[1]) + "," +
-       json_float(hi[2]) + "]}";
-  if (normals)
-    j += ",{\"bufferView\":1,\"componentType\":5126,\"count\":" + std::to_string(np) +
-         ",\"type\":\"VEC3\"}";
-  j += ",{\"bufferView\":" + std::to_string(normals ? 2 : 1) +
-       ",\"componentType\":5125,\"count\":" + std::to_string(k * nt) + ",\"type\":\"SCALAR\"}],";
-  j += "\"buffers\":[{\"byteLength\":" + std::to_string(buf.size()) +
-       ",\"uri\":\"data:application/octet-stream;base64,";
-  f.write(j);
-  // Base64 in blocks (a multiple of 3 bytes), so the text never has to be held whole.
-  constexpr std::size_t block = 3 << 18;
-  std::string b64;
-  for (std::size_t o = 0; o < buf.size(); o += block) {
-    b64.clear();
-    append_base64(b64, buf.data() + o, std::min(block, buf.size() - o));
-    f.write(b64);
+    j["accessors"].push_back(
+        {{"bufferView", 1}, {"componentType", kFloat}, {"count", np}, {"type", "VEC3"}});
+  j["accessors"].push_back({{"bufferView", indices},
+                            {"componentType", kUnsignedInt},
+                            {"count", k * nt},
+                            {"type", "SCALAR"}});
+  j["buffers"] = json::array({{{"byteLength", buf.size()}}});
+  return g;
+}
+
+void write_gltf(const std::string& path, const triangle_mesh& m, const mesh_write_options&) {
+#if FLEET_HAVE_VTK_MESH_WRITERS
+  gltf_parts g = gltf_of(m);
+  atomic_file f(path);
+  if (g.buffer.empty()) {
+    f.write(g.doc.dump() + "\n");
+    f.commit();
+    return;
   }
-  f.write("\"}]}\n");
+  static constexpr std::string_view kUri = "data:application/octet-stream;base64,";
+  g.doc["buffers"][0]["uri"] = kUri;
+  const std::string text = g.doc.dump();
+  // The buffer's base64 goes at the end of the URI, in blocks (a multiple of 3 bytes), so that
+  // the text is never held whole.
+  const std::size_t at = text.find(kUri) + kUri.size();
+  f.write(std::string_view(text).substr(0, at));
+  constexpr std::size_t block = 3 << 18;
+  std::vector<unsigned char> b64(block / 3 * 4);
+  for (std::size_t o = 0; o < g.buffer.size(); o += block) {
+    const auto n = vtkBase64Utilities::Encode(
+        g.buffer.data() + o, static_cast<unsigned long>(std::min(block, g.buffer.size() - o)),
+        b64.data());
+    f.write(b64.data(), n);
+  }
+  f.write(std::string_view(text).substr(at));
+  f.write("\n");
+  f.commit();
+#else
+  (void)m;
+  throw error("fleet: this build has no VTK (its base64): cannot write '" + path +
+              "' (write .glb)");
+#endif
+}
+
+void write_glb(const std::string& path, const triangle_mesh& m, const mesh_write_options&) {
+  const gltf_parts g = gltf_of(m);
+  // Chunks are 4-byte aligned: the JSON is padded with spaces, the binary chunk with zeros.
+  std::string text = g.doc.dump();
+  text.append((4 - text.size() % 4) % 4, ' ');
+  const std::size_t bin = g.buffer.size(), pad = (4 - bin % 4) % 4;
+  const std::uint64_t total = 12 + 8 + text.size() + (bin ? 8 + bin + pad : 0);
+  if (total > std::numeric_limits<std::uint32_t>::max())
+    throw error("fleet: a .glb file holds at most 4 GiB; this mesh is larger (write .gltf)");
+  constexpr std::uint32_t kMagic = 0x46546C67, kJson = 0x4E4F534A,
+                          kBin = 0x004E4942;  // "glTF" "JSON" "BIN"
+  atomic_file f(path);
+  const std::uint32_t header[3] = {kMagic, 2, static_cast<std::uint32_t>(total)};
+  f.write(header, sizeof header);
+  const std::uint32_t json_chunk[2] = {static_cast<std::uint32_t>(text.size()), kJson};
+  f.write(json_chunk, sizeof json_chunk);
+  f.write(text);
+  if (bin) {
+    const std::uint32_t bin_chunk[2] = {static_cast<std::uint32_t>(bin + pad), kBin};
+    f.write(bin_chunk, sizeof bin_chunk);
+    f.write(g.buffer.data(), bin);
+    f.write(std::string_view("\0\0\0", pad));
+  }
   f.commit();
 }
 
-}  // namespace
+// --- the VTK formats ---------------------------------------------------------------------------
 
-const char* mesh_format_name(mesh_format f) noexcept {
-  switch (f) {
-    case mesh_format::vtp: return "vtp";
-    case mesh_format::ply: return "ply";
-    case mesh_format::stl: return "stl";
-    case mesh_format::obj: return "obj";
-    case mesh_format::vtk: return "vtk";
-    case mesh_format::gltf: return "gltf";
+/// .vtp or .vtk through VTK's writers (mesh_writer_vtk.cpp), under a temporary name.
+void write_vtk_format(const std::string& path, const triangle_mesh& mesh, mesh_format format,
+                      const mesh_write_options& options) {
+  check_folder(path);
+  const std::string tmp = temporary_name(path);
+  try {
+    detail::write_vtk_mesh(tmp, path, mesh, format, options);
+  } catch (...) {
+    std::remove(tmp.c_str());
+    throw;
   }
-  return "unknown";
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int e = errno;
+    std::remove(tmp.c_str());
+    throw error("fleet: cannot rename onto '" + path + "': " + std::strerror(e));
+  }
 }
 
+void write_vtp(const std::string& path, const triangle_mesh& m, const mesh_write_options& o) {
+  write_vtk_format(path, m, mesh_format::vtp, o);
+}
+
+void write_vtk_legacy(const std::string& path, const triangle_mesh& m,
+                      const mesh_write_options& o) {
+  write_vtk_format(path, m, mesh_format::vtk, o);
+}
+
+/// Each format: its name (also its file name suffix, after a '.') and its writer.
+struct format_writer {
+  mesh_format format;
+  const char* name;
+  void (*write)(const std::string& path, const triangle_mesh& m, const mesh_write_options& o);
+};
+constexpr format_writer kWriters[] = {
+    {mesh_format::vtp, "vtp", write_vtp},        {mesh_format::ply, "ply", write_ply_file},
+    {mesh_format::stl, "stl", write_stl},        {mesh_format::obj, "obj", write_obj},
+    {mesh_format::vtk, "vtk", write_vtk_legacy}, {mesh_format::gltf, "gltf", write_gltf},
+    {mesh_format::glb, "glb", write_glb},
+};
+
+}  // namespace
+
+const char* mesh_format_name(mesh_format f) noexcept { return detail::name_in(kWriters, f); }
+
 mesh_format mesh_format_for_path(const std::string& path) {
-  for (mesh_format f : kFormats)
-    if (ends_with_ci(path, std::string(".") + mesh_format_name(f))) return f;
+  for (const auto& w : kWriters)
+    if (detail::ends_with_ci(path, std::string(".") + w.name)) return w.format;
   throw error("fleet: cannot tell the mesh format of '" + path +
-              "'; use .vtp, .ply, .stl, .obj, .vtk or .gltf (or --format)");
+              "'; use .vtp, .ply, .stl, .obj, .vtk, .gltf or .glb (or --format)");
 }
 
 mesh_format parse_mesh_format(std::string_view name) {
-  for (mesh_format f : kFormats)
-    if (name == mesh_format_name(f)) return f;
-  throw error("fleet: unknown mesh format '" + std::string(name) +
-              "'; known: vtp, ply, stl, obj, vtk, gltf");
+  return detail::parse_format<mesh_format>(kWriters, name, "mesh");
 }
 
 bool can_write_mesh_format(mesh_format f) noexcept {
@@ -373,7 +453,7 @@ bool can_write_mesh_format(mesh_format f) noexcept {
   (void)f;
   return true;
 #else
-  return f != mesh_format::vtp && f != mesh_format::vtk;
+  return f != mesh_format::vtp && f != mesh_format::vtk && f != mesh_format::gltf;
 #endif
 }
 
@@ -381,30 +461,11 @@ void write_mesh(const std::string& path, const triangle_mesh& mesh,
                 std::optional<mesh_format> format, const mesh_write_options& options) {
   check_cells(mesh);
   const mesh_format f = format ? *format : mesh_format_for_path(path);
-  switch (f) {
-    case mesh_format::ply: return write_ply_file(path, mesh);
-    case mesh_format::stl: return write_stl(path, mesh);
-    case mesh_format::obj: return write_obj(path, mesh);
-    case mesh_format::gltf: return write_gltf(path, mesh);
-    case mesh_format::vtp:
-    case mesh_format::vtk: {
-      if (!can_write_mesh_format(f))
-        throw error(std::string("fleet: this build has no VTK: cannot write .") + mesh_format_name(f));
-      check_folder(path);
-      const std::string tmp = temporary_name(path);
-      try {
-        detail::write_vtk_mesh(tmp, path, mesh, f, options);
-      } catch (...) {
-        std::remove(tmp.c_str());
-        throw;
-      }
-      if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-        const int e = errno;
-        std::remove(tmp.c_str());
-        throw error("fleet: cannot rename onto '" + path + "': " + std::strerror(e));
-      }
-      return;
-    }
+  for (const auto& w : kWriters) {
+    if (w.format != f) continue;
+    if (!can_write_mesh_format(f))
+      throw error(std::string("fleet: this build has no VTK: cannot write .") + w.name);
+    return w.write(path, mesh, options);
   }
   throw error("fleet: unknown mesh format");
 }

@@ -1,8 +1,8 @@
 // Writing meshes to the files viewers open: VTK XML PolyData (.vtp, ParaView), binary PLY
 // (MeshLab, Blender), binary STL (printers, CAD), Wavefront OBJ, legacy VTK (.vtk) and glTF 2.0
-// with embedded buffers (.gltf: game engines, the web). Every writer writes under a temporary
-// name in the target's folder and renames when complete, so a failed write never leaves a
-// partial file.
+// (game engines, the web), as JSON with its buffer embedded (.gltf) or binary (.glb). Every
+// writer writes under a temporary name in the target's folder and renames when complete, so a
+// failed write never leaves a partial file.
 #pragma once
 
 #include <cstdint>
@@ -14,9 +14,9 @@
 
 namespace fleet::io {
 
-enum class mesh_format { vtp, ply, stl, obj, vtk, gltf };
+enum class mesh_format { vtp, ply, stl, obj, vtk, gltf, glb };
 
-/// "vtp", "ply", "stl", "obj", "vtk", "gltf".
+/// "vtp", "ply", "stl", "obj", "vtk", "gltf", "glb".
 const char* mesh_format_name(mesh_format f) noexcept;
 
 /// The format a file name asks for, by extension (case-insensitive).
@@ -27,7 +27,7 @@ mesh_format mesh_format_for_path(const std::string& path);
 /// @throw fleet::error for an unknown name, listing the known ones.
 mesh_format parse_mesh_format(std::string_view name);
 
-/// Whether this build can write @p f (.vtp and .vtk need VTK).
+/// Whether this build can write @p f (.vtp, .vtk and .gltf need VTK: its writers, its base64).
 bool can_write_mesh_format(mesh_format f) noexcept;
 
 /// What to name the arrays that go along with the points (formats that can hold them).
@@ -46,13 +46,14 @@ struct mesh_write_options {
 /// arrays the mesh has (binary); .ply points, normals when present, triangles (binary little
 /// endian, 32-bit indices); .stl triangles with their facet normals (binary; STL has no shared
 /// points); .obj points, normals when present (`vn`), triangles (1-based, `f a//a ...`); .gltf
-/// one mesh primitive with POSITION (with its min and max), NORMAL when present and 32-bit
-/// indices, in one buffer embedded as a base64 data URI. An empty mesh is written as a valid
-/// empty file of the format.
+/// and .glb one mesh primitive with POSITION (with its min and max), NORMAL when present and
+/// 32-bit indices, in one buffer: embedded as a base64 data URI (.gltf) or the binary chunk of a
+/// GLB container (.glb). An empty mesh is written as a valid empty file of the format.
 /// @pre mesh.layout.vertices_per_cell == 3.
 /// @throw fleet::error for an unknown extension, a folder that does not exist or is not
 ///        writable, a full disk, a mesh too large for the format (PLY, glTF and STL indices or
-///        counts are 32-bit); nothing is left at @p path then.
+///        counts are 32-bit; a .glb file is at most 4 GiB); a format this build cannot write;
+///        nothing is left at @p path then.
 void write_mesh(const std::string& path, const triangle_mesh& mesh,
                 std::optional<mesh_format> format = std::nullopt,
                 const mesh_write_options& options = {});

@@ -17,6 +17,7 @@
 #include <vtkXMLPolyDataWriter.h>
 
 #include "io/mesh_writer.h"
+#include "io/vtk_write.h"
 #include "vtk/vtk_types.h"
 
 namespace fleet::io::detail {
@@ -81,26 +82,22 @@ void write_vtk_mesh(const std::string& tmp, const std::string& path, const trian
     static_assert(sizeof(vtkIdType) == sizeof(std::int64_t), "VTK built with 64-bit ids");
     vtkNew<vtkIdTypeArray> ids;
     ids->SetName("GlobalPointIds");
-    ids->SetArray(reinterpret_cast<vtkIdType*>(const_cast<std::int64_t*>(options.global_ids)), np, 1);
+    ids->SetArray(reinterpret_cast<vtkIdType*>(const_cast<std::int64_t*>(options.global_ids)), np,
+                  1);
     pd->GetPointData()->SetGlobalIds(ids);
   }
   int ok = 0;
   if (format == mesh_format::vtp) {
-    vtkNew<vtkXMLPolyDataWriter> w;
-    w->SetFileName(tmp.c_str());
-    w->SetInputData(pd);
-    w->SetDataModeToAppended();
-    w->EncodeAppendedDataOff();  // raw binary: smaller and faster than base64
-    // No compression: zlib made writing a 5-million-triangle mesh take tens of seconds, 50 times
-    // the time of the other formats, for a file half the size.
-    w->SetCompressorTypeToNone();
-    ok = w->Write();
+    ok = write_with<vtkXMLPolyDataWriter>(tmp, pd, [](vtkXMLPolyDataWriter* w) {
+      w->SetDataModeToAppended();
+      w->EncodeAppendedDataOff();  // raw binary: smaller and faster than base64
+      // No compression: zlib takes many times as long as writing the other formats, for a file
+      // half the size.
+      w->SetCompressorTypeToNone();
+    });
   } else {
-    vtkNew<vtkPolyDataWriter> w;
-    w->SetFileName(tmp.c_str());
-    w->SetInputData(pd);
-    w->SetFileTypeToBinary();
-    ok = w->Write();
+    ok = write_with<vtkPolyDataWriter>(tmp, pd,
+                                       [](vtkPolyDataWriter* w) { w->SetFileTypeToBinary(); });
   }
   if (!ok) throw error("fleet: VTK could not write '" + path + "' (disk full or not writable?)");
 }

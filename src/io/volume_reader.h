@@ -12,7 +12,6 @@
 #include <string_view>
 #include <vector>
 
-#include "core/value_range.h"
 #include "fleet/volume.h"
 
 namespace fleet::io {
@@ -113,7 +112,8 @@ volume read_volume_box(const std::string& path, const read_options& options,
                        const std::array<std::int64_t, 3>& end);
 
 /// Smallest and largest finite value of component v.component over every sample; {NaN, NaN}
-/// when no sample is finite (the core's, core/value_range.h).
-using detail::value_range;
+/// when no sample is finite.
+/// @pre v is valid (volume_view::validate()).
+std::array<double, 2> value_range(const volume_view& v);
 
 }  // namespace fleet::io

@@ -14,40 +14,43 @@
 #include <openvdb/openvdb.h>
 #include <openvdb/tools/Dense.h>
 
-#include <cstdio>
+#include <array>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <utility>
 #include <vector>
 
 #include "core/scalar_dispatch.h"
+#include "io/format_table.h"
+#include "io/raw_sidecar.h"
+#include "io/vtk_write.h"
 #include "vtk/vtk_types.h"
 
 namespace fleet::io {
 namespace {
 
-struct known_suffix {
-  const char* suffix;
+/// Each format: its name and the file name suffixes that ask for it (case matters).
+struct format_entry {
   volume_format format;
+  const char* name;
+  std::array<const char*, 2> suffixes;
 };
-constexpr known_suffix kSuffixes[] = {
-    {".nii.gz", volume_format::nifti}, {".vti", volume_format::vti},
-    {".nii", volume_format::nifti},    {".mha", volume_format::metaimage},
-    {".raw", volume_format::raw},      {".vdb", volume_format::vdb},
+constexpr format_entry kFormats[] = {
+    {volume_format::vti, "vti", {".vti", nullptr}},
+    {volume_format::nifti, "nifti", {".nii.gz", ".nii"}},
+    {volume_format::metaimage, "metaimage", {".mha", nullptr}},
+    {volume_format::raw, "raw", {".raw", nullptr}},
+    {volume_format::vdb, "vdb", {".vdb", nullptr}},
 };
 
-bool ends_with(const std::string& s, const char* suffix) {
-  const std::size_t n = std::strlen(suffix);
-  return s.size() >= n && s.compare(s.size() - n, n, suffix) == 0;
+/// The entry whose suffix @p path ends with, and that suffix; null when none does.
+std::pair<const format_entry*, std::string> entry_for_path(const std::string& path) {
+  for (const auto& f : kFormats)
+    for (const char* suffix : f.suffixes)
+      if (suffix && path.ends_with(suffix)) return {&f, suffix};
+  return {nullptr, ""};
 }
-
-/// The suffix to keep on the temporary name (VTK's NIfTI writer compresses by extension).
-std::string suffix_of(const std::string& path) {
-  for (const auto& k : kSuffixes)
-    if (ends_with(path, k.suffix)) return k.suffix;
-  return "";
-}
-
 
 /// Component v.component of every sample, contiguous, x fastest.
 std::vector<std::byte> contiguous_copy(const volume_view& v) {
@@ -59,8 +62,8 @@ std::vector<std::byte> contiguous_copy(const volume_view& v) {
   for (std::int64_t k = 0; k < v.dims[2]; ++k)
     for (std::int64_t j = 0; j < v.dims[1]; ++j)
       for (std::int64_t i = 0; i < v.dims[0]; ++i, o += size)
-        std::memcpy(out.data() + o, base + (i * inc[0] + j * inc[1] + k * inc[2]) * std::int64_t(size),
-                    size);
+        std::memcpy(out.data() + o,
+                    base + (i * inc[0] + j * inc[1] + k * inc[2]) * std::int64_t(size), size);
   return out;
 }
 
@@ -70,20 +73,37 @@ void write_raw(const std::string& path, const std::vector<std::byte>& data) {
   if (!f) throw error("fleet: writing '" + path + "' failed");
 }
 
-std::string sidecar_json(const volume_view& v) {
-  auto arr = [](const auto& a) {
-    std::string s = "[";
-    for (std::size_t n = 0; n < a.size(); ++n) {
-      char buf[64];
-      std::snprintf(buf, sizeof buf, "%.17g", double(a[n]));
-      s += (n ? ", " : "") + std::string(buf);
-    }
-    return s + "]";
-  };
-  return std::string("{\n  \"dims\": ") + arr(v.dims) + ",\n  \"type\": \"" +
-         scalar_type_name(v.type) + "\",\n  \"byte_order\": \"little\",\n  \"spacing\": " +
-         arr(v.spacing) + ",\n  \"origin\": " + arr(v.origin) + ",\n  \"extent_begin\": " +
-         arr(v.extent_begin) + "\n}\n";
+/// A vtkImageData placed as @p v (extent, origin, spacing) whose point array "scalars" is @p data,
+/// not copied.
+vtkSmartPointer<vtkImageData> image_of(const volume_view& v, const std::vector<std::byte>& data) {
+  int extent[6];
+  for (int a = 0; a < 3; ++a) {
+    extent[2 * a] = int(v.extent_begin[a]);
+    extent[2 * a + 1] = int(v.extent_begin[a] + v.dims[a] - 1);
+  }
+  auto img = vtkSmartPointer<vtkImageData>::New();
+  img->SetExtent(extent);
+  img->SetSpacing(v.spacing.data());
+  img->SetOrigin(v.origin.data());
+  vtkSmartPointer<vtkDataArray> a;
+  a.TakeReference(vtkDataArray::CreateDataArray(vtk_adapter::to_vtk_type(v.type)));
+  a->SetName("scalars");
+  a->SetVoidArray(const_cast<std::byte*>(data.data()), v.sample_count(), 1);
+  img->GetPointData()->SetScalars(a);
+  return img;
+}
+
+/// Writes @p img to @p tmp with VTK's writer for @p f (vti, metaimage or nifti); whether it did.
+bool write_vtk_image(const std::string& tmp, vtkImageData* img, volume_format f) {
+  if (f == volume_format::vti)
+    return detail::write_with<vtkXMLImageDataWriter>(
+               tmp, img, [](vtkXMLImageDataWriter* w) { w->SetDataModeToAppended(); }) != 0;
+  // The MetaImage and NIfTI writers do not report failure: the file is there or not.
+  if (f == volume_format::metaimage)
+    detail::write_with<vtkMetaImageWriter>(tmp, img, [](vtkMetaImageWriter*) {});
+  else
+    detail::write_with<vtkNIFTIImageWriter>(tmp, img, [](vtkNIFTIImageWriter*) {});
+  return std::filesystem::exists(tmp);
 }
 
 void write_vdb(const std::string& path, const volume_view& v, const std::vector<std::byte>& data) {
@@ -99,7 +119,7 @@ void write_vdb(const std::string& path, const volume_view& v, const std::vector<
   grid->setTransform(openvdb::math::Transform::createLinearTransform(m));
   // Samples as float, x fastest, then OpenVDB's own parallel dense-to-sparse copy.
   std::vector<float> f(static_cast<std::size_t>(v.sample_count()));
-  detail::visit_scalar_type(v.type, [&](auto tag) {
+  fleet::detail::visit_scalar_type(v.type, [&](auto tag) {
     using T = typename decltype(tag)::type;
     const T* s = reinterpret_cast<const T*>(data.data());
     for (std::size_t n = 0; n < f.size(); ++n) f[n] = static_cast<float>(s[n]);
@@ -116,30 +136,16 @@ void write_vdb(const std::string& path, const volume_view& v, const std::vector<
 
 }  // namespace
 
-const char* volume_format_name(volume_format f) noexcept {
-  switch (f) {
-    case volume_format::vti: return "vti";
-    case volume_format::nifti: return "nifti";
-    case volume_format::metaimage: return "metaimage";
-    case volume_format::raw: return "raw";
-    case volume_format::vdb: return "vdb";
-  }
-  return "unknown";
-}
+const char* volume_format_name(volume_format f) noexcept { return detail::name_in(kFormats, f); }
 
 volume_format volume_format_for_path(const std::string& path) {
-  for (const auto& k : kSuffixes)
-    if (ends_with(path, k.suffix)) return k.format;
+  if (const auto [e, suffix] = entry_for_path(path); e) return e->format;
   throw error("fleet: cannot tell the volume format of '" + path +
               "'; use .vti, .nii, .nii.gz, .mha, .raw or .vdb (or --format)");
 }
 
 volume_format parse_volume_format(std::string_view name) {
-  for (volume_format f : {volume_format::vti, volume_format::nifti, volume_format::metaimage,
-                          volume_format::raw, volume_format::vdb})
-    if (name == volume_format_name(f)) return f;
-  throw error("fleet: unknown volume format '" + std::string(name) +
-              "'; known: vti, nifti, metaimage, raw, vdb");
+  return detail::parse_format<volume_format>(kFormats, name, "volume");
 }
 
 void write_volume(const std::string& path, const volume_view& v,
@@ -153,7 +159,8 @@ void write_volume(const std::string& path, const volume_view& v,
   std::error_code ec;
   if (!std::filesystem::is_directory(dir, ec))
     throw error("fleet: output folder '" + dir.string() + "' does not exist");
-  const std::string suffix = suffix_of(path);
+  // The suffix stays on the temporary name: VTK's NIfTI writer compresses by it.
+  const std::string suffix = entry_for_path(path).second;
   const std::string stem = path.substr(0, path.size() - suffix.size());
   const std::string tmp = stem + ".tmp-" + std::to_string(::getpid()) + suffix;
   const std::vector<std::byte> data = contiguous_copy(v);
@@ -161,42 +168,12 @@ void write_volume(const std::string& path, const volume_view& v,
     if (f == volume_format::raw) {
       write_raw(tmp, data);
       std::ofstream j(tmp + ".json");
-      j << sidecar_json(v);
+      j << detail::raw_sidecar_text(v);
       if (!j) throw error("fleet: writing '" + path + ".json' failed");
     } else if (f == volume_format::vdb) {
       write_vdb(tmp, v, data);
     } else {
-      vtkNew<vtkImageData> img;
-      img->SetExtent(int(v.extent_begin[0]), int(v.extent_begin[0] + v.dims[0] - 1),
-                     int(v.extent_begin[1]), int(v.extent_begin[1] + v.dims[1] - 1),
-                     int(v.extent_begin[2]), int(v.extent_begin[2] + v.dims[2] - 1));
-      img->SetSpacing(v.spacing.data());
-      img->SetOrigin(v.origin.data());
-      vtkSmartPointer<vtkDataArray> a;
-      a.TakeReference(vtkDataArray::CreateDataArray(vtk_adapter::to_vtk_type(v.type)));
-      a->SetName("scalars");
-      a->SetVoidArray(const_cast<std::byte*>(data.data()), v.sample_count(), 1);  // no copy
-      img->GetPointData()->SetScalars(a);
-      int ok = 0;
-      if (f == volume_format::vti) {
-        vtkNew<vtkXMLImageDataWriter> w;
-        w->SetFileName(tmp.c_str());
-        w->SetInputData(img);
-        w->SetDataModeToAppended();
-        ok = w->Write();
-      } else if (f == volume_format::metaimage) {
-        vtkNew<vtkMetaImageWriter> w;
-        w->SetFileName(tmp.c_str());
-        w->SetInputData(img);
-        w->Write();
-        ok = std::filesystem::exists(tmp) ? 1 : 0;
-      } else {
-        vtkNew<vtkNIFTIImageWriter> w;
-        w->SetFileName(tmp.c_str());
-        w->SetInputData(img);
-        w->Write();
-        ok = std::filesystem::exists(tmp) ? 1 : 0;
-      }
+      const bool ok = write_vtk_image(tmp, image_of(v, data), f);
       if (!ok) throw error("fleet: VTK could not write '" + path + "'");
     }
     std::filesystem::rename(tmp, path);

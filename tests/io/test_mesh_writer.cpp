@@ -1,8 +1,10 @@
 // fleet::io::write_mesh, read back with VTK's own readers (vtkXMLPolyDataReader, vtkPolyDataReader,
-// vtkPLYReader, vtkSTLReader, vtkOBJReader) and, for glTF, by parsing its JSON and base64 buffer
-// here: the same points, triangles and normals as the mesh in memory. Failures leave no file.
+// vtkPLYReader, vtkSTLReader, vtkOBJReader) and, for glTF, its JSON read with nlohmann-json and
+// its buffer decoded with VTK's base64 (.gltf) or taken from the GLB container (.glb): the same
+// points, triangles and normals as the mesh in memory. Failures leave no file.
 #include <gtest/gtest.h>
 
+#include <vtkBase64Utilities.h>
 #include <vtkCellArray.h>
 #include <vtkDataArray.h>
 #include <vtkIdList.h>
@@ -15,32 +17,30 @@
 #include <vtkSTLReader.h>
 #include <vtkXMLPolyDataReader.h>
 
+#include <nlohmann/json.hpp>
+
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <map>
-#include <sstream>
+#include <iterator>
 #include <string>
-#include <variant>
+#include <utility>
+#include <vector>
 
 #include "fleet/data_gen.h"
 #include "fleet/flying_edges.h"
+#include "io_test_files.h"
 #include "io/mesh_writer.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("fleet_meshw_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path fresh_dir(const std::string& name) { return fleet::test::fresh_dir("meshw", name); }
 
 /// A sphere of radius 6 in a 20^3 float volume with an origin off zero, contoured with every
 /// optional array.
@@ -165,111 +165,68 @@ TEST(MeshWriter, StlHoldsEveryTriangleAndItsFacetNormal) {
   fs::remove_all(d);
 }
 
-// A small JSON reader for the test (objects, arrays, strings, numbers, true/false/null).
-struct json {
-  std::variant<std::nullptr_t, double, std::string, std::vector<json>, std::map<std::string, json>, bool> v;
-  const json& operator[](const std::string& k) const { return std::get<4>(v).at(k); }
-  const json& operator[](std::size_t i) const { return std::get<3>(v).at(i); }
-  double num() const { return std::get<1>(v); }
-  const std::string& str() const { return std::get<2>(v); }
-  bool has(const std::string& k) const { return std::get<4>(v).count(k) != 0; }
-  std::size_t size() const { return std::get<3>(v).size(); }
-};
+using json = nlohmann::json;
 
-json parse_json(const std::string& s, std::size_t& i) {
-  auto ws = [&] { while (i < s.size() && std::isspace(static_cast<unsigned char>(s[i]))) ++i; };
-  ws();
-  json out;
-  if (s[i] == '{') {
-    std::map<std::string, json> m;
-    ++i;
-    ws();
-    if (s[i] == '}') { ++i; out.v = m; return out; }
-    for (;;) {
-      json k = parse_json(s, i);
-      ws();
-      EXPECT_EQ(s[i], ':');
-      ++i;
-      m[k.str()] = parse_json(s, i);
-      ws();
-      if (s[i++] == '}') break;
-    }
-    out.v = m;
-  } else if (s[i] == '[') {
-    std::vector<json> a;
-    ++i;
-    ws();
-    if (s[i] == ']') { ++i; out.v = a; return out; }
-    for (;;) {
-      a.push_back(parse_json(s, i));
-      ws();
-      if (s[i++] == ']') break;
-    }
-    out.v = a;
-  } else if (s[i] == '"') {
-    const std::size_t e = s.find('"', i + 1);
-    out.v = s.substr(i + 1, e - i - 1);
-    i = e + 1;
-  } else if (s.compare(i, 4, "true") == 0) { out.v = true; i += 4; }
-  else if (s.compare(i, 5, "false") == 0) { out.v = false; i += 5; }
-  else if (s.compare(i, 4, "null") == 0) { out.v = nullptr; i += 4; }
-  else {
-    char* e = nullptr;
-    out.v = std::strtod(s.c_str() + i, &e);
-    i = std::size_t(e - s.c_str());
+/// A .glb container split into its JSON chunk (parsed) and its binary chunk; fails the test
+/// unless the header and the chunk headers agree with the file.
+std::pair<json, std::vector<unsigned char>> read_glb(const fs::path& f) {
+  const std::string bytes = fleet::test::file_bytes(f);
+  auto u32 = [&](std::size_t at) {
+    std::uint32_t v = 0;
+    if (at + 4 <= bytes.size()) std::memcpy(&v, bytes.data() + at, 4);
+    return v;
+  };
+  EXPECT_EQ(bytes.compare(0, 4, "glTF"), 0);
+  EXPECT_EQ(u32(4), 2u);            // version
+  EXPECT_EQ(u32(8), bytes.size());  // total length
+  const std::uint32_t json_len = u32(12);
+  EXPECT_EQ(u32(16), 0x4E4F534Au);  // "JSON"
+  EXPECT_EQ(json_len % 4, 0u);
+  EXPECT_LE(20 + std::size_t(json_len), bytes.size());
+  const json g = json::parse(bytes.substr(20, json_len));
+  std::vector<unsigned char> bin;
+  const std::size_t at = 20 + json_len;
+  if (at < bytes.size()) {
+    const std::uint32_t bin_len = u32(at);
+    EXPECT_EQ(u32(at + 4), 0x004E4942u);  // "BIN"
+    EXPECT_EQ(at + 8 + bin_len, bytes.size());
+    bin.assign(bytes.begin() + std::ptrdiff_t(at + 8), bytes.end());
   }
-  return out;
+  return {g, bin};
 }
 
-std::vector<unsigned char> base64_decode(const std::string& s) {
-  std::vector<unsigned char> out;
-  std::uint32_t acc = 0;
-  int bits = 0;
-  for (char ch : s) {
-    int v;
-    if (ch >= 'A' && ch <= 'Z') v = ch - 'A';
-    else if (ch >= 'a' && ch <= 'z') v = ch - 'a' + 26;
-    else if (ch >= '0' && ch <= '9') v = ch - '0' + 52;
-    else if (ch == '+') v = 62;
-    else if (ch == '/') v = 63;
-    else break;  // '='
-    acc = (acc << 6) | std::uint32_t(v);
-    bits += 6;
-    if (bits >= 8) {
-      bits -= 8;
-      out.push_back(static_cast<unsigned char>((acc >> bits) & 0xff));
-    }
-  }
-  return out;
-}
-
-TEST(MeshWriter, GltfJsonAndEmbeddedBufferHoldTheMesh) {
-  const fs::path d = fresh_dir("gltf");
-  const auto m = make_mesh(true);  // 64-bit ids in memory, 32-bit in the file
-  fleet::io::write_mesh((d / "m.gltf").string(), m);
-  std::ifstream f(d / "m.gltf");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  std::size_t i = 0;
-  const json g = parse_json(ss.str(), i);
-  EXPECT_EQ(g["asset"]["version"].str(), "2.0");
-  const json& prim = g["meshes"][0]["primitives"][0];
-  EXPECT_EQ(prim["mode"].num(), 4);  // triangles
-  const std::string uri = g["buffers"][0]["uri"].str();
+/// The buffer of a .gltf: its data URI decoded with VTK's base64.
+std::vector<unsigned char> gltf_buffer(const json& g) {
+  const std::string uri = g["buffers"][0]["uri"];
   const std::string prefix = "data:application/octet-stream;base64,";
-  ASSERT_EQ(uri.compare(0, prefix.size(), prefix), 0);
-  const auto buf = base64_decode(uri.substr(prefix.size()));
-  ASSERT_EQ(double(buf.size()), g["buffers"][0]["byteLength"].num());
+  EXPECT_EQ(uri.compare(0, prefix.size(), prefix), 0);
+  const std::string b64 = uri.substr(prefix.size());
+  std::vector<unsigned char> buf(b64.size());
+  buf.resize(vtkBase64Utilities::DecodeSafely(reinterpret_cast<const unsigned char*>(b64.data()),
+                                              b64.size(), buf.data(), buf.size()));
+  return buf;
+}
+
+/// The glTF document @p g with its buffer @p buf holds the points, normals and triangles of @p m.
+void expect_gltf_holds(const json& g, const std::vector<unsigned char>& buf,
+                       const fleet::triangle_mesh& m) {
+  EXPECT_EQ(g["asset"]["version"], "2.0");
+  const json& prim = g["meshes"][0]["primitives"][0];
+  EXPECT_EQ(prim["mode"], 4);  // triangles
+  ASSERT_GE(buf.size(), g["buffers"][0]["byteLength"].get<std::size_t>());
+  ASSERT_LE(buf.size(),
+            g["buffers"][0]["byteLength"].get<std::size_t>() + 3);  // GLB pads to 4 bytes
   auto accessor_bytes = [&](const json& acc, std::size_t elem) {
-    const json& bv = g["bufferViews"][std::size_t(acc["bufferView"].num())];
-    const std::size_t off = std::size_t(bv["byteOffset"].num()) + (acc.has("byteOffset") ? std::size_t(acc["byteOffset"].num()) : 0);
-    EXPECT_LE(off + std::size_t(acc["count"].num()) * elem, buf.size());
+    const json& bv = g["bufferViews"][acc["bufferView"].get<std::size_t>()];
+    const std::size_t off =
+        bv["byteOffset"].get<std::size_t>() + acc.value("byteOffset", std::size_t(0));
+    EXPECT_LE(off + acc["count"].get<std::size_t>() * elem, buf.size());
     return buf.data() + off;
   };
-  const json& pos = g["accessors"][std::size_t(prim["attributes"]["POSITION"].num())];
-  ASSERT_EQ(pos["count"].num(), double(m.point_count()));
-  EXPECT_EQ(pos["componentType"].num(), 5126);
-  EXPECT_EQ(pos["type"].str(), "VEC3");
+  const json& pos = g["accessors"][prim["attributes"]["POSITION"].get<std::size_t>()];
+  ASSERT_EQ(pos["count"], m.point_count());
+  EXPECT_EQ(pos["componentType"], 5126);
+  EXPECT_EQ(pos["type"], "VEC3");
   const unsigned char* p = accessor_bytes(pos, 12);
   EXPECT_EQ(0, std::memcmp(p, m.points.data(), std::size_t(m.point_count()) * 12));
   for (int c = 0; c < 3; ++c) {
@@ -278,14 +235,15 @@ TEST(MeshWriter, GltfJsonAndEmbeddedBufferHoldTheMesh) {
       lo = std::min(lo, m.points[3 * k + c]);
       hi = std::max(hi, m.points[3 * k + c]);
     }
-    EXPECT_EQ(float(pos["min"][std::size_t(c)].num()), lo);
-    EXPECT_EQ(float(pos["max"][std::size_t(c)].num()), hi);
+    EXPECT_EQ(pos["min"][std::size_t(c)].get<float>(), lo);
+    EXPECT_EQ(pos["max"][std::size_t(c)].get<float>(), hi);
   }
-  const json& nrm = g["accessors"][std::size_t(prim["attributes"]["NORMAL"].num())];
-  EXPECT_EQ(0, std::memcmp(accessor_bytes(nrm, 12), m.normals.data(), std::size_t(m.point_count()) * 12));
-  const json& idx = g["accessors"][std::size_t(prim["indices"].num())];
-  ASSERT_EQ(idx["count"].num(), double(3 * m.cell_count()));
-  EXPECT_EQ(idx["componentType"].num(), 5125);  // UNSIGNED_INT
+  const json& nrm = g["accessors"][prim["attributes"]["NORMAL"].get<std::size_t>()];
+  EXPECT_EQ(
+      0, std::memcmp(accessor_bytes(nrm, 12), m.normals.data(), std::size_t(m.point_count()) * 12));
+  const json& idx = g["accessors"][prim["indices"].get<std::size_t>()];
+  ASSERT_EQ(idx["count"], 3 * m.cell_count());
+  EXPECT_EQ(idx["componentType"], 5125);  // UNSIGNED_INT
   const unsigned char* ib = accessor_bytes(idx, 4);
   for (std::int64_t t = 0; t < m.cell_count(); ++t)
     for (int c = 0; c < 3; ++c) {
@@ -293,6 +251,33 @@ TEST(MeshWriter, GltfJsonAndEmbeddedBufferHoldTheMesh) {
       std::memcpy(&id, ib + 4 * (3 * t + c), 4);
       ASSERT_EQ(id, std::uint32_t(m.cell_vertex(t, c)));
     }
+}
+
+TEST(MeshWriter, GltfJsonAndEmbeddedBufferHoldTheMesh) {
+  const fs::path d = fresh_dir("gltf");
+  const auto m = make_mesh(true);  // 64-bit ids in memory, 32-bit in the file
+  fleet::io::write_mesh((d / "m.gltf").string(), m);
+  const json g = json::parse(fleet::test::file_bytes(d / "m.gltf"));
+  const auto buf = gltf_buffer(g);
+  ASSERT_EQ(buf.size(), g["buffers"][0]["byteLength"].get<std::size_t>());
+  expect_gltf_holds(g, buf, m);
+  fs::remove_all(d);
+}
+
+TEST(MeshWriter, GlbContainerHoldsTheSameDocumentAndBuffer) {
+  const fs::path d = fresh_dir("glb");
+  const auto m = make_mesh(false);
+  fleet::io::write_mesh((d / "m.glb").string(), m);
+  const auto [g, bin] = read_glb(d / "m.glb");
+  EXPECT_FALSE(g["buffers"][0].contains("uri"));  // the binary chunk is the buffer
+  expect_gltf_holds(g, bin, m);
+  // The same document and bytes as the .gltf, but for the URI.
+  fleet::io::write_mesh((d / "m.gltf").string(), m);
+  json embedded = json::parse(fleet::test::file_bytes(d / "m.gltf"));
+  const auto buf = gltf_buffer(embedded);
+  embedded["buffers"][0].erase("uri");
+  EXPECT_EQ(g, embedded);
+  EXPECT_TRUE(std::equal(buf.begin(), buf.end(), bin.begin()));
   fs::remove_all(d);
 }
 
@@ -300,19 +285,18 @@ TEST(MeshWriter, EmptyMeshGivesValidFiles) {
   const fs::path d = fresh_dir("empty");
   const auto m = make_mesh(false, 1000.0);  // above every sample: no surface
   ASSERT_EQ(m.cell_count(), 0);
-  for (const char* ext : {"vtp", "ply", "stl", "obj", "vtk", "gltf"}) {
+  for (const char* ext : {"vtp", "ply", "stl", "obj", "vtk", "gltf", "glb"}) {
     const fs::path f = d / (std::string("e.") + ext);
     fleet::io::write_mesh(f.string(), m);
     EXPECT_TRUE(fs::exists(f)) << f;
   }
   EXPECT_EQ(read_with<vtkXMLPolyDataReader>(d / "e.vtp")->GetNumberOfPolys(), 0);
   EXPECT_EQ(read_with<vtkPolyDataReader>(d / "e.vtk")->GetNumberOfPolys(), 0);
-  std::ifstream f(d / "e.gltf");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  std::size_t i = 0;
-  const json g = parse_json(ss.str(), i);
-  EXPECT_EQ(g["asset"]["version"].str(), "2.0");
+  EXPECT_EQ(json::parse(fleet::test::file_bytes(d / "e.gltf"))["asset"]["version"], "2.0");
+  const auto [g, bin] = read_glb(d / "e.glb");
+  EXPECT_EQ(g["asset"]["version"], "2.0");
+  EXPECT_FALSE(g.contains("meshes"));
+  EXPECT_TRUE(bin.empty());
   fs::remove_all(d);
 }
 
@@ -320,12 +304,14 @@ TEST(MeshWriter, FailuresAreClearAndLeaveNoFile) {
   const fs::path d = fresh_dir("bad");
   const auto m = make_mesh(false);
   EXPECT_THROW(fleet::io::write_mesh((d / "m.xyz").string(), m), fleet::error);
-  for (const char* ext : {"vtp", "ply", "stl", "obj", "vtk", "gltf"})
+  for (const char* ext : {"vtp", "ply", "stl", "obj", "vtk", "gltf", "glb"})
     EXPECT_THROW(fleet::io::write_mesh((d / "no" / "such" / (std::string("m.") + ext)).string(), m),
                  fleet::error)
         << ext;
   EXPECT_THROW(fleet::io::parse_mesh_format("fbx"), fleet::error);
   EXPECT_EQ(fleet::io::mesh_format_for_path("A.GLTF"), fleet::io::mesh_format::gltf);
+  EXPECT_EQ(fleet::io::mesh_format_for_path("a.glb"), fleet::io::mesh_format::glb);
+  EXPECT_EQ(fleet::io::parse_mesh_format("glb"), fleet::io::mesh_format::glb);
   // --format overrides the extension.
   fleet::io::write_mesh((d / "as_ply.dat").string(), m, fleet::io::mesh_format::ply);
   EXPECT_EQ(read_with<vtkPLYReader>(d / "as_ply.dat")->GetNumberOfPolys(), m.cell_count());

@@ -29,6 +29,7 @@
 #include <string>
 
 #include "fleet/data_gen.h"
+#include "io_test_files.h"
 #include "io/volume_reader.h"
 #include "io/volume_writer.h"
 #include "support/dicom_slice.h"
@@ -38,13 +39,7 @@ namespace {
 namespace fs = std::filesystem;
 using fleet::io::read_volume;
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("fleet_reader_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path fresh_dir(const std::string& name) { return fleet::test::fresh_dir("reader", name); }
 
 /// The reference: an int16 gyroid, not cubic, anisotropic spacing, origin off zero.
 fleet::data_gen::volume make(fleet::scalar_type t = fleet::scalar_type::int16) {
@@ -124,6 +119,17 @@ void expect_axis_aligned_placement(const fleet::io::volume& r, const fleet::data
   const auto p = world(r.view, 3, 4, 5), q = world(w, 3, 4, 5);
   for (int a = 0; a < 3; ++a) EXPECT_NEAR(p[a], q[a], 1e-5) << what;
   EXPECT_TRUE(r.view.axis_aligned()) << what;
+}
+
+/// read_volume must throw fleet::error for @p f, with @p words in the message.
+void expect_read_error(const fs::path& f, const std::string& words,
+                       const fleet::io::read_options& o = {}) {
+  try {
+    read_volume(f.string(), o);
+    ADD_FAILURE() << f << ": no error";
+  } catch (const fleet::error& e) {
+    EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << f << ": " << e.what();
+  }
 }
 
 TEST(VolumeReader, VtkWrittenFilesReadBackWithTheSameSamplesAndPlacement) {
@@ -269,12 +275,26 @@ TEST(VolumeReader, RawWithSidecarOrOptions) {
   EXPECT_THROW(read_volume(b.string()), fleet::error);  // no layout at all
   o.raw_dims = std::array<std::int64_t, 3>{13, 11, 10};
   EXPECT_THROW(read_volume(b.string(), o), fleet::error);  // size does not match
-  // A broken sidecar.
+  // A broken sidecar: the error names the sidecar, the key and what it needs.
   std::ofstream(d / "c.raw") << "x";
-  std::ofstream(d / "c.raw.json") << "{\"dims\": [1, 2], \"type\": \"int16\"}";
-  EXPECT_THROW(read_volume((d / "c.raw").string()), fleet::error);
-  std::ofstream(d / "c.raw.json", std::ios::trunc) << "{\"dims\": [1, 1, 1], \"type\": \"complex\"}";
-  EXPECT_THROW(read_volume((d / "c.raw").string()), fleet::error);
+  const auto sidecar_error = [&](const std::string& json, const std::string& words) {
+    std::ofstream(d / "c.raw.json", std::ios::trunc) << json;
+    expect_read_error(d / "c.raw", "the sidecar '" + (d / "c.raw.json").string() + "': " + words);
+  };
+  sidecar_error("{\"dims\": [1, 2], \"type\": \"int16\"}", "'dims' needs 3 numbers");
+  sidecar_error("{\"dims\": [1, 1, 1], \"type\": \"complex\"}", "unsupported type 'complex'");
+  sidecar_error("{\"dims\": [1, 1.5, 1], \"type\": \"uint8\"}", "'dims' needs integers");
+  sidecar_error("{\"dims\": [1, 1, 1], \"type\": 8}", "'type' needs a string");
+  sidecar_error("{\"dims\": [1, 1, 1], \"type\": \"uint8\", \"offset\": -1}",
+                "'offset' must be a non-negative integer");
+  sidecar_error("{\"dims\": [1, 1, 1], \"type\": \"uint8\", \"byte_order\": \"middle\"}", "byte_order");
+  sidecar_error("{\"type\": \"uint8\"}", "it needs \"dims\" and \"type\"");
+  sidecar_error("{\"dims\": [1, 1, 1], \"type\": \"uint8\"", "not valid JSON");
+  sidecar_error("[1, 1, 1]", "not a JSON object");
+  // Unknown keys are skipped; a one-byte sample reads.
+  std::ofstream(d / "c.raw.json", std::ios::trunc)
+      << "{\"dims\": [1, 1, 1], \"type\": \"uint8\", \"comment\": {\"by\": \"hand\"}}";
+  EXPECT_EQ(read_volume((d / "c.raw").string()).view.dims[0], 1);
   fs::remove_all(d);
 }
 
@@ -367,11 +387,6 @@ TEST(VolumeReader, OpenVdbFloatAndDoubleGridsActiveBoxAndTransform) {
 }
 
 /// The bytes of @p f.
-std::string file_bytes(const fs::path& f) {
-  std::ifstream in(f, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-
 /// Expects read_volume() on @p bytes (written as a .vdb) to throw a fleet::error that mentions
 /// @p words, and to do so at once: OpenVDB 10 itself spends minutes on some of these files.
 void expect_vdb_refused(const fs::path& dir, const std::string& name, const std::string& bytes,
@@ -397,7 +412,7 @@ TEST(VolumeReader, CorruptVdbIsRefusedBeforeOpenVdbReadsIt) {
   FLEET_SKIP_OPENVDB_UNDER_TSAN();
   const fs::path d = fresh_dir("vdb_corrupt");
   fleet::io::write_volume((d / "g.vdb").string(), make(fleet::scalar_type::float32).view());
-  const std::string good = file_bytes(d / "g.vdb");
+  const std::string good = fleet::test::file_bytes(d / "g.vdb");
   ASSERT_NO_THROW(read_volume((d / "g.vdb").string()));
   // The layout, from OpenVDB's file format: magic (8), file version (4), library version (8),
   // grid-offsets flag (1), UUID (36), file metadata count (4, Fleet writes none), grid count (4),
@@ -499,12 +514,7 @@ TEST(VolumeReader, DicomSlicesOfAnotherSizeOrShortPixelDataAreRefused) {
   EXPECT_THROW(read_volume(d.string()), fleet::error);
   // The same with the larger slice first: the smaller one would be read past its end.
   fs::rename(d / "small.dcm", d / "zz-small.dcm");
-  try {
-    read_volume(d.string());
-    ADD_FAILURE() << "no error";
-  } catch (const fleet::error& e) {
-    EXPECT_NE(std::string(e.what()).find("image size"), std::string::npos) << e.what();
-  }
+  expect_read_error(d, "image size");
   fs::remove_all(d);
 }
 
@@ -517,12 +527,7 @@ TEST(VolumeReader, DicomSliceCutInsideItsPixelDataIsRefused) {
   const fs::path victim = d / "slice101.dcm";
   ASSERT_TRUE(fs::exists(victim));
   fs::resize_file(victim, fs::file_size(victim) - 7);
-  try {
-    read_volume(d.string());
-    ADD_FAILURE() << "no error";
-  } catch (const fleet::error& e) {
-    EXPECT_NE(std::string(e.what()).find("pixel data"), std::string::npos) << e.what();
-  }
+  expect_read_error(d, "pixel data");
   fs::remove_all(d);
 }
 
@@ -547,17 +552,6 @@ TEST(VolumeReader, DicomSeriesDirectory) {
         ASSERT_EQ(s[i * inc[0] + j * inc[1] + k * inc[2]], ref.value(i, w.dims[1] - 1 - j, w.dims[2] - 1 - k))
             << i << "," << j << "," << k;
   fs::remove_all(d);
-}
-
-/// read_volume must throw fleet::error for @p f, with @p words in the message.
-void expect_read_error(const fs::path& f, const std::string& words,
-                       const fleet::io::read_options& o = {}) {
-  try {
-    read_volume(f.string(), o);
-    ADD_FAILURE() << f << ": no error";
-  } catch (const fleet::error& e) {
-    EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << f << ": " << e.what();
-  }
 }
 
 TEST(VolumeReader, BadInputsGiveClearErrors) {
@@ -633,22 +627,41 @@ TEST(VolumeReader, BadInputsGiveClearErrors) {
   fs::remove_all(d);
 }
 
+/// @p ref written by VTK as a zlib-compressed .vti at @p f, base64-encoded: appended (after
+/// <AppendedData>, 32-bit headers) or inline (inside each DataArray tag, 64-bit headers); the
+/// file's text.
+std::string compressed_vti(const fs::path& f, const fleet::data_gen::volume& ref, bool inline_arrays) {
+  vtkNew<vtkXMLImageDataWriter> w;
+  w->SetFileName(f.c_str());
+  w->SetInputData(to_image(ref));
+  if (inline_arrays) {
+    w->SetDataModeToBinary();
+    w->SetHeaderTypeToUInt64();
+  } else {
+    w->SetDataModeToAppended();
+    w->SetHeaderTypeToUInt32();
+  }
+  w->SetCompressorTypeToZLib();
+  EXPECT_EQ(w->Write(), 1) << f;
+  return fleet::test::file_bytes(f);
+}
+
+/// @p text with its 4 characters at @p at replaced by @p with, written as @p f: read_volume must
+/// refuse it with @p words.
+void expect_edit_refused(std::string text, std::size_t at, const char* with, const fs::path& f,
+                         const std::string& words) {
+  text.replace(at, 4, with);
+  std::ofstream(f, std::ios::binary) << text;
+  expect_read_error(f, words);
+}
+
 TEST(VolumeReader, AnArrayWithAnOffsetIsCheckedAsAppendedWhateverItsFormatSays) {
   // VTK 9.1 reads an array as appended when it has an offset attribute, whatever its format
   // attribute says; its compression header must be checked then too (fuzz_read_vti: a mangled
   // format and a huge block count made VTK allocate and fill gigabytes, a timeout).
   const fs::path d = fresh_dir("offset_format");
   const auto ref = make();
-  {
-    vtkNew<vtkXMLImageDataWriter> w;
-    w->SetFileName((d / "z.vti").c_str());
-    w->SetInputData(to_image(ref));
-    w->SetDataModeToAppended();  // base64-encoded appended data, zlib-compressed
-    w->SetHeaderTypeToUInt32();
-    w->SetCompressorTypeToZLib();
-    w->Write();
-  }
-  std::string text = file_bytes(d / "z.vti");
+  std::string text = compressed_vti(d / "z.vti", ref, false);
   const std::size_t fmt = text.find("format=\"appended\"");
   ASSERT_NE(fmt, std::string::npos);
   text.replace(fmt, 17, "format=\"apUended\"");
@@ -658,9 +671,24 @@ TEST(VolumeReader, AnArrayWithAnOffsetIsCheckedAsAppendedWhateverItsFormatSays) 
   // The first 3 bytes of the block count set (base64 "////"): 16777215 blocks claimed.
   const std::size_t data = text.find('_', text.find("<AppendedData"));
   ASSERT_NE(data, std::string::npos);
-  text.replace(data + 1, 4, "////");
-  std::ofstream(d / "huge.vti", std::ios::binary) << text;
-  expect_read_error(d / "huge.vti", "16777215 compressed blocks");
+  expect_edit_refused(text, data + 1, "////", d / "huge.vti", "16777215 compressed blocks");
+  fs::remove_all(d);
+}
+
+TEST(VolumeReader, InlineBase64CompressionHeadersAreCheckedToo) {
+  // An inline ("binary") array is base64 after white space inside its DataArray tag; its
+  // compression header is decoded (VTK's base64) and checked like an appended one's.
+  const fs::path d = fresh_dir("inline_base64");
+  const auto ref = make();
+  std::string text = compressed_vti(d / "i.vti", ref, true);
+  expect_same_samples(read_volume((d / "i.vti").string()), ref, "inline base64");
+  const std::size_t tag = text.find("<DataArray");
+  ASSERT_NE(tag, std::string::npos);
+  const std::size_t first = text.find_first_not_of(" \t\r\n", text.find('>', tag) + 1);
+  ASSERT_NE(first, std::string::npos);
+  // The low 3 bytes of the block count set; then a header that ends before its three words.
+  expect_edit_refused(text, first, "////", d / "huge.vti", "16777215 compressed blocks");
+  expect_edit_refused(text, first, "A===", d / "short.vti", "no complete compression header");
   fs::remove_all(d);
 }
 
@@ -681,7 +709,7 @@ TEST(VolumeReader, LegacyFieldBlocksWithoutAnArrayCountAreRefusedBeforeVtkReadsT
     w->SetFileTypeToASCII();
     w->Write();
   }
-  std::string text = file_bytes(d / "field.vtk");
+  std::string text = fleet::test::file_bytes(d / "field.vtk");
   const std::size_t field = text.find("FIELD FieldData 1");
   ASSERT_NE(field, std::string::npos) << text.substr(0, 400);
   expect_same_samples(read_volume((d / "field.vtk").string()), ref, "dataset-level FIELD block");

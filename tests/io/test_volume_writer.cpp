@@ -10,6 +10,7 @@
 #include <vtkPointData.h>
 #include <vtkXMLImageDataReader.h>
 
+#include <nlohmann/json.hpp>
 #include <openvdb/openvdb.h>
 
 #include <unistd.h>
@@ -18,20 +19,17 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "fleet/data_gen.h"
+#include "io_test_files.h"
 #include "io/volume_writer.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("fleet_io_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path fresh_dir(const std::string& name) { return fleet::test::fresh_dir("io", name); }
 
 fleet::data_gen::volume make(fleet::scalar_type t) {
   fleet::data_gen::field_params p;
@@ -106,13 +104,17 @@ TEST(VolumeWriter, RawWithJsonSidecar) {
   std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   ASSERT_EQ(bytes.size(), vol.size_bytes());
   EXPECT_EQ(0, std::memcmp(bytes.data(), vol.view().data, bytes.size()));
+  // The sidecar, read with nlohmann-json: the layout the view has.
   std::ifstream js(d / "v.raw.json");
-  std::stringstream ss;
-  ss << js.rdbuf();
-  const std::string json = ss.str();
-  EXPECT_NE(json.find("\"dims\": [13, 11, 9]"), std::string::npos) << json;
-  EXPECT_NE(json.find("\"type\": \"float32\""), std::string::npos) << json;
-  EXPECT_NE(json.find("\"spacing\": [0.5, 1.5, 2]"), std::string::npos) << json;
+  const nlohmann::json j = nlohmann::json::parse(js);
+  const fleet::volume_view v = vol.view();
+  EXPECT_EQ(j.at("dims").get<std::vector<std::int64_t>>(), std::vector<std::int64_t>({13, 11, 9})) << j;
+  EXPECT_EQ(j.at("type"), "float32") << j;
+  EXPECT_EQ(j.at("byte_order"), "little") << j;
+  EXPECT_EQ(j.at("spacing").get<std::vector<double>>(), std::vector<double>({0.5, 1.5, 2.0})) << j;
+  EXPECT_EQ(j.at("origin").get<std::vector<double>>(), std::vector<double>(v.origin.begin(), v.origin.end())) << j;
+  EXPECT_EQ(j.at("extent_begin").get<std::vector<std::int64_t>>(),
+            std::vector<std::int64_t>(v.extent_begin.begin(), v.extent_begin.end())) << j;
   fs::remove_all(d);
 }
 

@@ -1,0 +1,66 @@
+#include "io/raw_samples.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <memory>
+
+#include "fleet/mesh.h"
+#include "io/reader_common.h"
+
+namespace fleet::io::detail {
+
+volume read_samples_box(const std::string& path, const raw_source& src,
+                        const std::array<std::int64_t, 3>& b,
+                        const std::array<std::int64_t, 3>& e) {
+  volume_view v = src.view;
+  const std::size_t tsize = scalar_type_size(v.type);
+  const std::array<std::int64_t, 3> d{e[0] - b[0], e[1] - b[1], e[2] - b[2]};
+  const std::size_t bytes = std::size_t(d[0] * d[1] * d[2]) * tsize;
+  // fleet::buffer: no zero fill of memory the reads overwrite at once.
+  auto data = std::make_shared<fleet::buffer<std::byte>>();
+  data->resize(bytes);
+  // Unbuffered reads: a buffered stream would read a whole buffer around every short run.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) fail(path, std::strerror(errno));
+  const bool full_x = d[0] == v.dims[0], full_xy = full_x && d[1] == v.dims[1];
+  const std::int64_t run = full_xy ? d[0] * d[1] * d[2] : full_x ? d[0] * d[1] : d[0];
+  std::size_t at = 0;
+  bool ok = true;
+  for (std::int64_t k = b[2]; ok && k < e[2]; k += full_xy ? d[2] : 1)
+    for (std::int64_t j = b[1]; ok && j < e[1]; j += full_x ? d[1] : 1) {
+      std::uint64_t off =
+          src.offset + std::uint64_t(b[0] + v.dims[0] * (j + v.dims[1] * k)) * tsize;
+      for (std::size_t left = std::size_t(run) * tsize; ok && left > 0;) {
+        const ssize_t got = ::pread(fd, data->data() + at, left, static_cast<off_t>(off));
+        if (got < 0 && errno == EINTR) continue;
+        ok = got > 0;
+        if (ok) {
+          at += std::size_t(got);
+          off += std::uint64_t(got);
+          left -= std::size_t(got);
+        }
+      }
+    }
+  ::close(fd);
+  if (!ok) fail(path, "reading failed");
+  if (src.big_endian && tsize > 1)
+    for (std::size_t n = 0; n < data->size(); n += tsize)
+      std::reverse(&(*data)[n], &(*data)[n] + tsize);
+  v.data = data->data();
+  v.dims = d;
+  v.increments = {0, 0, 0};
+  for (int a = 0; a < 3; ++a) v.extent_begin[a] += b[a];
+  v.validate();
+  volume out;
+  out.view = v;
+  out.format = input_format::raw;
+  out.owner = data;
+  out.size_bytes = data->size();
+  return out;
+}
+
+}  // namespace fleet::io::detail

@@ -1,0 +1,28 @@
+// Samples stored raw in a file, x fastest, from a byte offset: the raw format's own files and the
+// uncompressed NIfTI files Fleet reads a box of itself. Internal to fleet_io.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include "io/volume_reader.h"
+
+namespace fleet::io::detail {
+
+/// Where and how a file holds its samples: the view of the whole volume without data.
+struct raw_source {
+  volume_view view;
+  std::uint64_t offset = 0;
+  bool big_endian = false;
+};
+
+/// Reads the samples of box [b, e) (counted from the first sample): one read per run of samples
+/// that is contiguous in the file (the whole box when it spans x and y), swapped to this
+/// machine's byte order. The view's extent_begin is the whole one's plus @p b.
+/// @pre the box is inside src.view.dims, and the file holds every sample.
+/// @throw fleet::error when the file cannot be opened or read.
+volume read_samples_box(const std::string& path, const raw_source& src,
+                        const std::array<std::int64_t, 3>& b, const std::array<std::int64_t, 3>& e);
+
+}  // namespace fleet::io::detail
