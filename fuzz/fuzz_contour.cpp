@@ -25,6 +25,7 @@
 #include "fleet/smp.h"
 #include "support/brute_force.h"
 #include "support/line_compare.h"
+#include "support/scalar_types.h"
 
 namespace {
 
@@ -110,21 +111,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 
   const std::size_t count = static_cast<std::size_t>(v.sample_count() * v.components);
   std::vector<std::uint8_t> samples;
-  switch (type) {
-#define FLEET_CASE(E, T) \
-  case fleet::scalar_type::E: fill<T>(samples, count, in); break;
-    FLEET_CASE(int8, std::int8_t)
-    FLEET_CASE(uint8, std::uint8_t)
-    FLEET_CASE(int16, std::int16_t)
-    FLEET_CASE(uint16, std::uint16_t)
-    FLEET_CASE(int32, std::int32_t)
-    FLEET_CASE(uint32, std::uint32_t)
-    FLEET_CASE(int64, std::int64_t)
-    FLEET_CASE(uint64, std::uint64_t)
-    FLEET_CASE(float32, float)
-    FLEET_CASE(float64, double)
-#undef FLEET_CASE
-  }
+  fleet::test::with_scalar_type(type, [&](auto tag) {
+    fill<typename decltype(tag)::type>(samples, count, in);
+  });
   v.data = samples.data();
 
   std::vector<double> values(1 + in.next(3));

@@ -16,6 +16,7 @@
 #include "flying_edges/isa.h"
 #include "support/fleet_mesh.h"
 #include "support/brute_force.h"
+#include "support/scalar_types.h"
 #include "support/line_compare.h"
 
 namespace {
@@ -58,22 +59,9 @@ volume_view plane_view(const std::vector<T>& s, std::int64_t na, std::int64_t nb
 
 /// The contour value @p c as the image's scalar type holds it (the output scalar's value).
 double value_at_cast(const volume_view& v, double c) {
-  switch (v.type) {
-#define FLEET_CASE(E, T) \
-  case scalar_type::E: return static_cast<double>(static_cast<T>(c));
-    FLEET_CASE(int8, std::int8_t)
-    FLEET_CASE(uint8, std::uint8_t)
-    FLEET_CASE(int16, std::int16_t)
-    FLEET_CASE(uint16, std::uint16_t)
-    FLEET_CASE(int32, std::int32_t)
-    FLEET_CASE(uint32, std::uint32_t)
-    FLEET_CASE(int64, std::int64_t)
-    FLEET_CASE(uint64, std::uint64_t)
-    FLEET_CASE(float32, float)
-    FLEET_CASE(float64, double)
-#undef FLEET_CASE
-  }
-  return 0;
+  return fleet::test::with_scalar_type(v.type, [c](auto tag) {
+    return static_cast<double>(static_cast<typename decltype(tag)::type>(c));
+  });
 }
 
 void expect_matches_brute_force(const volume_view& v, const contour_2d_options& o,

@@ -1,4 +1,5 @@
 #include "support/brute_force.h"
+#include "support/scalar_types.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,22 +7,9 @@
 namespace fleet::test {
 
 double value_at(const fleet::volume_view& v, std::int64_t idx) {
-  switch (v.type) {
-#define FLEET_CASE(E, T) \
-  case fleet::scalar_type::E: return static_cast<double>(static_cast<const T*>(v.data)[idx]);
-    FLEET_CASE(int8, std::int8_t)
-    FLEET_CASE(uint8, std::uint8_t)
-    FLEET_CASE(int16, std::int16_t)
-    FLEET_CASE(uint16, std::uint16_t)
-    FLEET_CASE(int32, std::int32_t)
-    FLEET_CASE(uint32, std::uint32_t)
-    FLEET_CASE(int64, std::int64_t)
-    FLEET_CASE(uint64, std::uint64_t)
-    FLEET_CASE(float32, float)
-    FLEET_CASE(float64, double)
-#undef FLEET_CASE
-  }
-  return 0;
+  return with_scalar_type(v.type, [&](auto tag) {
+    return static_cast<double>(static_cast<const typename decltype(tag)::type*>(v.data)[idx]);
+  });
 }
 
 namespace {

@@ -5,49 +5,41 @@
 
 #include "fleet/mesh.h"
 #include "support/mesh_compare.h"
+#include "support/scalar_types.h"
 
 namespace fleet::test {
 
 inline double scalar_at(const fleet::triangle_mesh& m, std::int64_t i) {
   const std::byte* p = m.scalars.data() + i * fleet::scalar_type_size(m.layout.scalars_type);
-  switch (m.layout.scalars_type) {
-#define FLEET_CASE(E, T) \
-  case fleet::scalar_type::E: { T v; std::memcpy(&v, p, sizeof v); return static_cast<double>(v); }
-    FLEET_CASE(int8, std::int8_t)
-    FLEET_CASE(uint8, std::uint8_t)
-    FLEET_CASE(int16, std::int16_t)
-    FLEET_CASE(uint16, std::uint16_t)
-    FLEET_CASE(int32, std::int32_t)
-    FLEET_CASE(uint32, std::uint32_t)
-    FLEET_CASE(int64, std::int64_t)
-    FLEET_CASE(uint64, std::uint64_t)
-    FLEET_CASE(float32, float)
-    FLEET_CASE(float64, double)
-#undef FLEET_CASE
-  }
-  return 0;
+  return with_scalar_type(m.layout.scalars_type, [p](auto tag) {
+    typename decltype(tag)::type v;
+    std::memcpy(&v, p, sizeof v);
+    return static_cast<double>(v);
+  });
+}
+
+/// The first @p n triples of @p xyz into @p out (resized to @p n).
+template <class Out, class In>
+void copy_triples(const In& xyz, std::int64_t n, Out& out) {
+  out.resize(n);
+  for (std::int64_t i = 0; i < n; ++i) out[i] = {xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]};
+}
+
+/// @p m's point scalars as doubles into @p out, when it has them.
+template <class Out>
+void copy_scalars(const fleet::triangle_mesh& m, Out& out) {
+  if (!m.layout.scalars) return;
+  out.resize(m.point_count());
+  for (std::int64_t i = 0; i < m.point_count(); ++i) out[i] = scalar_at(m, i);
 }
 
 inline plain_mesh to_plain(const fleet::triangle_mesh& m) {
   plain_mesh out;
   const std::int64_t np = m.point_count();
-  out.points.resize(np);
-  for (std::int64_t i = 0; i < np; ++i)
-    out.points[i] = {m.points[3 * i], m.points[3 * i + 1], m.points[3 * i + 2]};
-  if (m.layout.normals) {
-    out.normals.resize(np);
-    for (std::int64_t i = 0; i < np; ++i)
-      out.normals[i] = {m.normals[3 * i], m.normals[3 * i + 1], m.normals[3 * i + 2]};
-  }
-  if (m.layout.gradients) {
-    out.gradients.resize(np);
-    for (std::int64_t i = 0; i < np; ++i)
-      out.gradients[i] = {m.gradients[3 * i], m.gradients[3 * i + 1], m.gradients[3 * i + 2]};
-  }
-  if (m.layout.scalars) {
-    out.scalars.resize(np);
-    for (std::int64_t i = 0; i < np; ++i) out.scalars[i] = scalar_at(m, i);
-  }
+  copy_triples(m.points, np, out.points);
+  if (m.layout.normals) copy_triples(m.normals, np, out.normals);
+  if (m.layout.gradients) copy_triples(m.gradients, np, out.gradients);
+  copy_scalars(m, out.scalars);
   out.triangles.resize(m.cell_count());
   for (std::int64_t t = 0; t < m.cell_count(); ++t)
     out.triangles[t] = {m.cell_vertex(t, 0), m.cell_vertex(t, 1), m.cell_vertex(t, 2)};
@@ -63,14 +55,8 @@ namespace fleet::test {
 /// The line segments of a mesh from flying_edges_2d (vertices_per_cell == 2).
 inline plain_lines to_plain_lines(const fleet::triangle_mesh& m) {
   plain_lines out;
-  const std::int64_t np = m.point_count();
-  out.points.resize(np);
-  for (std::int64_t i = 0; i < np; ++i)
-    out.points[i] = {m.points[3 * i], m.points[3 * i + 1], m.points[3 * i + 2]};
-  if (m.layout.scalars) {
-    out.scalars.resize(np);
-    for (std::int64_t i = 0; i < np; ++i) out.scalars[i] = scalar_at(m, i);
-  }
+  copy_triples(m.points, m.point_count(), out.points);
+  copy_scalars(m, out.scalars);
   out.segments.resize(m.cell_count());
   for (std::int64_t s = 0; s < m.cell_count(); ++s)
     out.segments[s] = {m.cell_vertex(s, 0), m.cell_vertex(s, 1)};
