@@ -14,23 +14,9 @@ if(NOT CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
   message(FATAL_ERROR "Fleet's core is written for x86-64 (SSE2 baseline, AVX2 and AVX-512 at run time)")
 endif()
 
-# fleet_layer_library(<name> EXPORT <export name> OUTPUT <file name> SOURCES <file>...)
-# A layer's library: public headers in include/, the layer check before it compiles, C++20.
-function(fleet_layer_library name)
-  cmake_parse_arguments(PARSE_ARGV 1 arg "" "EXPORT;OUTPUT" "SOURCES")
-  add_library(${name} ${arg_SOURCES})
-  add_library(fleet::${arg_EXPORT} ALIAS ${name})
-  set_target_properties(${name} PROPERTIES EXPORT_NAME ${arg_EXPORT} OUTPUT_NAME ${arg_OUTPUT})
-  target_compile_features(${name} PUBLIC cxx_std_20)
-  target_include_directories(${name}
-    PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE $<BUILD_INTERFACE:fleet_build_flags>)
-  add_dependencies(${name} fleet_layer_check)
-endfunction()
 
 # --- fleet::smp: parallel_for, reduce and scan over the backends compiled in ------------------
-fleet_layer_library(fleet_smp EXPORT smp OUTPUT fleet_smp SOURCES smp/dispatch.cpp smp/sequential.cpp)
+fleet_library(fleet_smp EXPORT smp OUTPUT fleet_smp SOURCES smp/dispatch.cpp smp/sequential.cpp)
 if(FLEET_HAVE_OPENMP)
   target_sources(fleet_smp PRIVATE smp/openmp.cpp)
   target_link_libraries(fleet_smp PRIVATE OpenMP::OpenMP_CXX)
@@ -49,7 +35,7 @@ if(FLEET_SANITIZER STREQUAL "thread")
 endif()
 
 # --- fleet::core: volume views, meshes, Flying Edges 2D/3D, row_minmax -------------------------
-fleet_layer_library(fleet_core EXPORT core OUTPUT fleet SOURCES
+fleet_library(fleet_core EXPORT core OUTPUT fleet SOURCES
   core/value_range.cpp
   core/version.cpp
   core/volume.cpp
@@ -81,7 +67,7 @@ target_compile_definitions(fleet_core PRIVATE
 
 # --- fleet::interactive: low-resolution views, the pyramid, progressive sessions, the budget ----
 find_package(Threads REQUIRED)
-fleet_layer_library(fleet_interactive EXPORT interactive OUTPUT fleet_interactive SOURCES
+fleet_library(fleet_interactive EXPORT interactive OUTPUT fleet_interactive SOURCES
   interactive/lowres.cpp
   interactive/mesh_pool.cpp
   interactive/budget_choice.cpp
@@ -91,7 +77,7 @@ fleet_layer_library(fleet_interactive EXPORT interactive OUTPUT fleet_interactiv
 target_link_libraries(fleet_interactive PUBLIC fleet_core PRIVATE Threads::Threads)
 
 # --- fleet::distributed: decomposition, per-piece contouring with ownership, welding (no MPI) ---
-fleet_layer_library(fleet_distributed EXPORT distributed OUTPUT fleet_distributed SOURCES
+fleet_library(fleet_distributed EXPORT distributed OUTPUT fleet_distributed SOURCES
   distributed/pieces.cpp)
 target_link_libraries(fleet_distributed PUBLIC fleet_core)
 
