@@ -17,7 +17,7 @@ include(CMakeDependentOption)
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 
 string(COMPARE EQUAL "${CMAKE_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}" FLEET_TOP_LEVEL)
-option(BUILD_SHARED_LIBS "Build fleet::core and fleet::vtk as shared libraries" ON)
+option(BUILD_SHARED_LIBS "Build Fleet's libraries (fleet::smp, fleet::core, ...) as shared libraries" ON)
 option(FLEET_ENABLE_OPENMP "Build the OpenMP SMP backend (GCC's libgomp)" ON)
 option(FLEET_ENABLE_TBB "Build the oneTBB SMP backend (libtbb-dev)" ON)
 option(FLEET_ENABLE_VTK "Build the VTK filters (libvtk9-dev)" ON)
@@ -35,11 +35,9 @@ include(FleetDependencies)
 include(FleetWarnings)
 
 add_subdirectory(src)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/data_gen/CMakeLists.txt)
-  add_subdirectory(data_gen)
-endif()
+add_subdirectory(data_gen)
 
-if(FLEET_HAVE_RENDER AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/apps/fleet-host/CMakeLists.txt)
+if(FLEET_HAVE_RENDER)
   add_subdirectory(apps/fleet-host)
 endif()
 # The Python wrapping loads into an uninstrumented interpreter: not in the sanitizer builds.

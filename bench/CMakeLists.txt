@@ -1,6 +1,7 @@
 # Fleet's benchmarks (Google Benchmark). Each takes the thread count as a named argument and
 # reports items and bytes processed; comparisons with VTK run in the same process on the same
-# data at the same thread count.
+# data at the same thread count. What the programs share is in bench_util.h (their command
+# lines on CLI11 through fleet_cli_options, statistics, timing, tables) and bench_vtk.h.
 
 # fleet_add_benchmark(<name> SOURCES <file>... [LIBS <target>...])
 # Builds executable <name> linked with benchmark::benchmark, fleet::core, fleet_build_flags and
@@ -35,7 +36,8 @@ fleet_add_benchmark(bench_smp SOURCES bench_smp.cpp)
 #   bench_flying_edges.cpp  per-pass and whole-filter microbenchmarks of the core
 #   bench_compare.cpp       Fleet vs vtkFlyingEdges3D / OpenVDB on the same volumes
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_flying_edges.cpp)
-  fleet_add_benchmark(bench_flying_edges SOURCES bench_flying_edges.cpp LIBS fleet::data_gen)
+  fleet_add_benchmark(bench_flying_edges SOURCES bench_flying_edges.cpp
+    LIBS fleet::data_gen fleet_cli_options)
   # Each pass alone goes through the core's internal entry point for it
   # (src/flying_edges/fe_pass_bench.h), which fleet::core builds but does not install.
   target_include_directories(bench_flying_edges PRIVATE ${PROJECT_SOURCE_DIR}/src)
@@ -48,7 +50,7 @@ endif()
 # Benchmark: the two filters' runs are interleaved and reported as medians and ratios).
 if(FLEET_HAVE_VTK)
   add_executable(bench_fe3d_vs_vtk fe3d_vs_vtk.cpp)
-  target_link_libraries(bench_fe3d_vs_vtk PRIVATE fleet::vtk fleet::data_gen fleet_bench_vtk_smp
+  target_link_libraries(bench_fe3d_vs_vtk PRIVATE fleet_cli_options fleet::vtk fleet::data_gen fleet_bench_vtk_smp
     VTK::IOImage VTK::FiltersCore fleet_build_flags)
 endif()
 
@@ -56,15 +58,18 @@ endif()
 # OpenVDB, with the memory floors.
 if(FLEET_HAVE_VTK AND FLEET_HAVE_OPENVDB)
   add_executable(bench_compare_methods compare_methods.cpp)
-  target_link_libraries(bench_compare_methods PRIVATE fleet::vtk fleet::data_gen fleet_io fleet_bench_vtk_smp
+  target_link_libraries(bench_compare_methods PRIVATE fleet_cli_options fleet::vtk fleet::data_gen fleet_io fleet_bench_vtk_smp
     VTK::FiltersCore OpenVDB::openvdb fleet_build_flags)
+  # The conversion of a file's samples to float32 uses the core's type dispatch
+  # (src/core/scalar_dispatch.h), an internal header.
+  target_include_directories(bench_compare_methods PRIVATE ${PROJECT_SOURCE_DIR}/src)
 endif()
 
 # Interactive mode (issue 6): low-resolution latency, scrubbing and the frame budget, beside
 # vtkExtractVOI + vtkFlyingEdges3D (a driver with medians, like bench_fe3d_vs_vtk).
 if(FLEET_HAVE_VTK AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_interactive.cpp)
   add_executable(bench_interactive bench_interactive.cpp)
-  target_link_libraries(bench_interactive PRIVATE fleet::vtk fleet::data_gen fleet_bench_vtk_smp
+  target_link_libraries(bench_interactive PRIVATE fleet_cli_options fleet::vtk fleet::data_gen fleet_bench_vtk_smp
     VTK::ImagingCore VTK::IOImage VTK::FiltersCore fleet_build_flags)
 endif()
 
@@ -72,16 +77,18 @@ endif()
 # processes), to read the interactive benchmark's worst steps against (see README).
 find_package(Threads REQUIRED)
 add_executable(bench_machine_stalls machine_stalls.cpp)
-target_link_libraries(bench_machine_stalls PRIVATE Threads::Threads fleet_build_flags)
+target_link_libraries(bench_machine_stalls PRIVATE fleet_cli_options Threads::Threads
+  fleet_build_flags)
 
 # vtkFleetFlyingEdges2D against vtkFlyingEdges2D and vtkMarchingSquares (issue 4's table).
 if(FLEET_HAVE_VTK)
   add_executable(bench_fe2d_vs_vtk fe2d_vs_vtk.cpp)
-  target_link_libraries(bench_fe2d_vs_vtk PRIVATE fleet::vtk fleet::data_gen fleet_bench_vtk_smp
+  target_link_libraries(bench_fe2d_vs_vtk PRIVATE fleet_cli_options fleet::vtk fleet::data_gen fleet_bench_vtk_smp
     VTK::FiltersCore fleet_build_flags)
 endif()
 
 # Pieces of a volume too big for one machine (fleet/distributed.h), generated and contoured one
 # at a time: what one rank of a distributed run does (see README, "Beyond one machine").
 add_executable(bench_pieces bench_pieces.cpp)
-target_link_libraries(bench_pieces PRIVATE fleet::distributed fleet::data_gen fleet_build_flags)
+target_link_libraries(bench_pieces PRIVATE fleet_cli_options fleet::distributed fleet::data_gen
+  fleet_build_flags)

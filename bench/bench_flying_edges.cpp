@@ -14,13 +14,12 @@
 //       --benchmark_report_aggregates_only=true      (one command line)
 //   bench_flying_edges --sizes=256,384 --image-sizes=4096 --threads=1,2
 // (--sizes, --image-sizes and --threads: lists of 3D sizes, 2D sizes and thread counts; by
-// default 256, 4096 and 1,2.)
+// default 256, 4096 and 1,2. Google Benchmark's --benchmark_* flags pass through.)
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
 #include <cstring>
 #include <map>
 #include <memory>
@@ -31,6 +30,7 @@
 
 #include <unistd.h>  // isatty: colour only on a terminal
 
+#include "bench_util.h"
 #include "fleet/data_gen.h"
 #include "fleet/flying_edges.h"
 #include "fleet/flying_edges_2d.h"
@@ -129,7 +129,7 @@ struct case_args {
 };
 
 void bm_pass(benchmark::State& state, case_args a) {
-  fleet::smp::scoped_backend scope(fleet::smp::Backend::tbb, a.threads);
+  fleet::smp::scoped_backend scope(fleet::smp::backend::tbb, a.threads);
   fleet::detail::fe_passes& p = passes_for(a.image, a.field, a.n, a.normals);
   double iso = 0;
   const fleet::data_gen::volume& vol = volume_for(a.field, a.n, &iso, a.image);
@@ -167,20 +167,14 @@ void bm_pass(benchmark::State& state, case_args a) {
   state.counters[a.image ? "segments" : "triangles"] = double(p.cells());
 }
 
-void bm_whole_3d(benchmark::State& state, case_args a) {
-  double iso = 0;
-  const fleet::data_gen::volume& vol = volume_for(a.field, a.n, &iso);
-  fleet::smp::scoped_backend scope(fleet::smp::Backend::tbb, a.threads);
-  fleet::contour_options opt;
-  opt.values = {iso};
-  opt.compute_normals = a.normals;
-  opt.compute_scalars = false;
-  fleet::triangle_mesh mesh;
-  fleet::contour_workspace ws;
-  fleet::flying_edges_3d(vol.view(), opt, mesh, &ws);  // warm: buffers faulted in
+/// Runs @p call (a whole contouring call, returning its contour_stats) once to warm its buffers,
+/// then in the benchmark loop, and reports the mean time of its passes as counters.
+template <class Call>
+void whole_call_loop(benchmark::State& state, Call&& call) {
+  call();  // warm: buffers faulted in
   double classify = 0, count = 0, generate = 0;
   for (auto _ : state) {
-    const fleet::contour_stats st = fleet::flying_edges_3d(vol.view(), opt, mesh, &ws);
+    const fleet::contour_stats st = call();
     classify += st.seconds_classify;
     count += st.seconds_count;
     generate += st.seconds_generate;
@@ -189,6 +183,19 @@ void bm_whole_3d(benchmark::State& state, case_args a) {
   state.counters["classify_ms"] = classify / iters * 1e3;
   state.counters["count_ms"] = count / iters * 1e3;
   state.counters["generate_ms"] = generate / iters * 1e3;
+}
+
+void bm_whole_3d(benchmark::State& state, case_args a) {
+  double iso = 0;
+  const fleet::data_gen::volume& vol = volume_for(a.field, a.n, &iso);
+  fleet::smp::scoped_backend scope(fleet::smp::backend::tbb, a.threads);
+  fleet::contour_options opt;
+  opt.values = {iso};
+  opt.compute_normals = a.normals;
+  opt.compute_scalars = false;
+  fleet::triangle_mesh mesh;
+  fleet::contour_workspace ws;
+  whole_call_loop(state, [&] { return fleet::flying_edges_3d(vol.view(), opt, mesh, &ws); });
   state.counters["triangles"] = static_cast<double>(mesh.cell_count());
   state.SetItemsProcessed(state.iterations() * std::int64_t(a.n) * a.n * a.n);
   state.SetBytesProcessed(state.iterations() * std::int64_t(vol.size_bytes()));
@@ -197,23 +204,12 @@ void bm_whole_3d(benchmark::State& state, case_args a) {
 void bm_whole_2d(benchmark::State& state, case_args a) {
   double iso = 0;
   const fleet::data_gen::volume& img = volume_for(a.field, a.n, &iso, true);
-  fleet::smp::scoped_backend scope(fleet::smp::Backend::tbb, a.threads);
+  fleet::smp::scoped_backend scope(fleet::smp::backend::tbb, a.threads);
   fleet::contour_2d_options opt;
   opt.values = {iso};
   fleet::triangle_mesh lines;
   fleet::contour_workspace ws;
-  fleet::flying_edges_2d(img.view(), opt, lines, &ws);
-  double classify = 0, count = 0, generate = 0;
-  for (auto _ : state) {
-    const fleet::contour_stats st = fleet::flying_edges_2d(img.view(), opt, lines, &ws);
-    classify += st.seconds_classify;
-    count += st.seconds_count;
-    generate += st.seconds_generate;
-  }
-  const double iters = static_cast<double>(state.iterations());
-  state.counters["classify_ms"] = classify / iters * 1e3;
-  state.counters["count_ms"] = count / iters * 1e3;
-  state.counters["generate_ms"] = generate / iters * 1e3;
+  whole_call_loop(state, [&] { return fleet::flying_edges_2d(img.view(), opt, lines, &ws); });
   state.counters["segments"] = static_cast<double>(lines.cell_count());
   state.SetItemsProcessed(state.iterations() * std::int64_t(a.n) * a.n);
   state.SetBytesProcessed(state.iterations() * std::int64_t(img.size_bytes()));
@@ -392,52 +388,31 @@ private:
   std::vector<std::string> order_;
 };
 
-/// "256,384" -> {256, 384}.
-std::vector<int> parse_list(const char* s) {
-  std::vector<int> v;
-  for (const char* p = s; *p;) {
-    char* end = nullptr;
-    const long x = std::strtol(p, &end, 10);
-    if (end == p || x <= 0) {
-      std::fprintf(stderr, "bench_flying_edges: bad list '%s'\n", s);
-      std::exit(2);
-    }
-    v.push_back(static_cast<int>(x));
-    p = *end == ',' ? end + 1 : end;
-    if (*end && *end != ',') {
-      std::fprintf(stderr, "bench_flying_edges: bad list '%s'\n", s);
-      std::exit(2);
-    }
-  }
-  return v;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
-  // Our own flags first (Google Benchmark rejects flags it does not know).
+  // Our own flags first; Google Benchmark's pass through to it.
   std::vector<int> sizes = {256}, image_sizes = {4096}, threads = {1, 2};
+  fleet::cli::app app("Flying Edges 2D and 3D cores: each pass alone, and the whole call.",
+                      "bench_flying_edges");
+  fleet_bench::add_list_option(app, "--sizes", sizes, "3D sizes, samples per axis (default 256)");
+  fleet_bench::add_list_option(app, "--image-sizes", image_sizes,
+                               "2D sizes, samples per side (default 4096)");
+  fleet_bench::add_list_option(app, "--threads", threads, "thread counts (default 1,2)");
+  std::vector<std::string> rest;
+  if (const auto status = fleet_bench::parse_with_benchmark_flags(app, argc, argv, rest))
+    return *status;
   bool console = true;
-  std::vector<char*> rest;
-  for (int i = 0; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg.rfind("--sizes=", 0) == 0) {
-      sizes = parse_list(argv[i] + 8);
-    } else if (arg.rfind("--image-sizes=", 0) == 0) {
-      image_sizes = parse_list(argv[i] + 14);
-    } else if (arg.rfind("--threads=", 0) == 0) {
-      threads = parse_list(argv[i] + 10);
-    } else {
-      if (arg.rfind("--benchmark_format=", 0) == 0 && arg != "--benchmark_format=console")
-        console = false;
-      rest.push_back(argv[i]);
-    }
-  }
-  int rest_argc = static_cast<int>(rest.size());
-  rest.push_back(nullptr);
+  for (const std::string& a : rest)
+    if (a.rfind("--benchmark_format=", 0) == 0 && a != "--benchmark_format=console")
+      console = false;
+  std::vector<char*> rest_argv;
+  for (std::string& a : rest) rest_argv.push_back(a.data());
+  int rest_argc = static_cast<int>(rest_argv.size());
+  rest_argv.push_back(nullptr);
   register_all(sizes, image_sizes, threads);
-  benchmark::Initialize(&rest_argc, rest.data());
-  if (benchmark::ReportUnrecognizedArguments(rest_argc, rest.data())) return 1;
+  benchmark::Initialize(&rest_argc, rest_argv.data());
+  if (benchmark::ReportUnrecognizedArguments(rest_argc, rest_argv.data())) return 1;
   if (console) {
     // The summary needs the console format (other formats go to scripts, which can sum).
     summary_reporter reporter;

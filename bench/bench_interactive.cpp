@@ -27,9 +27,6 @@
 // count: its median, 99th percentile and worst run, and how many runs took 2 ms or more over the
 // median, and over 11.1 ms (with their waits for a CPU); then 500 more paced like the scrub, one a
 // frame. What it shows is the machine's, not Fleet's: the work never changes.
-#include <malloc.h>
-#include <sys/resource.h>
-
 #include <vtkExtractVOI.h>
 #include <vtkFlyingEdges3D.h>
 #include <vtkImageData.h>
@@ -37,22 +34,18 @@
 #include <vtkNew.h>
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
-#include <vtkShortArray.h>
-#include <vtkFloatArray.h>
 #include <vtkSmartPointer.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
-#include <functional>
 #include <map>
 #include <memory>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "bench_util.h"
+#include "bench_vtk.h"
 #include "fleet/data_gen.h"
 #include "fleet/flying_edges.h"
 #include "fleet/interactive.h"
@@ -64,39 +57,15 @@
 
 namespace {
 
-using clock_type = std::chrono::steady_clock;
-
-std::vector<std::string> split(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  for (std::string item; std::getline(ss, item, ',');)
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
-
-long peak_rss_mib() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return u.ru_maxrss / 1024;
-}
+using fleet_bench::median;
+using fleet_bench::peak_rss_mib;
+using fleet_bench::time_ms;
 
 /// A dependent chain of @p n multiply-adds (no memory traffic); its result, so that it is kept.
 double arithmetic(std::int64_t n) {
   double x = 1.0;
   for (std::int64_t i = 0; i < n; ++i) x = x * 1.0000001 + 1e-9;
   return x;
-}
-
-template <class F>
-double time_ms(F&& f) {
-  const auto t0 = clock_type::now();
-  f();
-  return std::chrono::duration<double, std::milli>(clock_type::now() - t0).count();
 }
 
 /// Median of @p reps timed runs after one warm-up.
@@ -162,37 +131,15 @@ volume_case make_mri(int n) {
 
 volume_case make_case(const std::string& field, int n) {
   if (field == "mri") return make_mri(n);
-  fleet::data_gen::field_params p;
-  p.kind = fleet::data_gen::parse_field_kind(field);
-  p.dims = {n, n, n};
-  p.periods = 8;
+  fleet_bench::generated_field g = fleet_bench::generate(field, {n, n, n}, 8);
   volume_case c;
-  c.storage = fleet::data_gen::make_field(p);
-  c.iso = fleet::data_gen::suggested_iso_value(p);
-  const auto r = fleet::data_gen::field_range(p);
+  c.storage = std::move(g.volume);
+  c.iso = g.iso;
+  const auto r = fleet::data_gen::field_range(g.params);
   c.lo = r[0];
   c.hi = r[1];
   c.name = field + " " + std::to_string(n) + "^3";
   return c;
-}
-
-/// A vtkImageData over the same samples (no copy).
-vtkSmartPointer<vtkImageData> to_image(const fleet::volume_view& v) {
-  auto img = vtkSmartPointer<vtkImageData>::New();
-  img->SetDimensions(int(v.dims[0]), int(v.dims[1]), int(v.dims[2]));
-  vtkSmartPointer<vtkDataArray> a;
-  if (v.type == fleet::scalar_type::int16) {
-    auto s = vtkSmartPointer<vtkShortArray>::New();
-    s->SetArray(static_cast<short*>(const_cast<void*>(v.data)), v.sample_count(), 1);
-    a = s;
-  } else {
-    auto f = vtkSmartPointer<vtkFloatArray>::New();
-    f->SetArray(static_cast<float*>(const_cast<void*>(v.data)), v.sample_count(), 1);
-    a = f;
-  }
-  a->SetName("scalars");
-  img->GetPointData()->SetScalars(a);
-  return img;
 }
 
 }  // namespace
@@ -204,32 +151,32 @@ int main(int argc, char** argv) {
   bool run_vtk = true, normals = true;
   double baseline_ms = 9.0;  // about a 256^3 wavelet scrub step here
   int paced_rounds = 5;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto next = [&]() -> std::string {
-      if (i + 1 >= argc) throw std::runtime_error("missing value after " + a);
-      return argv[++i];
-    };
-    if (a == "--sizes") { sizes.clear(); for (auto& s : split(next())) sizes.push_back(std::stoi(s)); }
-    else if (a == "--fields") fields = split(next());
-    else if (a == "--threads") threads = std::stoi(next());
-    else if (a == "--reps") reps = std::stoi(next());
-    else if (a == "--vtk-reps") vtk_reps = std::stoi(next());
-    else if (a == "--no-vtk") run_vtk = false;
-    else if (a == "--normals") normals = next() != "off";
-    else if (a == "--baseline-ms") baseline_ms = std::stod(next());
-    else if (a == "--paced-rounds") paced_rounds = std::stoi(next());
-    else {
-      std::puts("bench_interactive [--sizes 512,768] [--fields sphere,gyroid,wavelet,tangle,mri] "
-                "[--threads 2] [--reps 5] [--vtk-reps 3] [--no-vtk] [--normals on|off] [--baseline-ms 9] "
-                "[--paced-rounds 5]");
-      return a == "--help" ? 0 : 2;
-    }
-  }
-  // As bench_fe3d_vs_vtk: glibc keeps freed memory, so VTK's fresh arrays come from warm pages.
-  mallopt(M_MMAP_MAX, 0);
-  mallopt(M_TRIM_THRESHOLD, -1);
-  fleet::smp::scoped_backend scope(fleet::smp::Backend::tbb, threads);
+  fleet::cli::app app(
+      "Interactive mode: low-resolution and full-resolution latency, iso-value scrubs, "
+      "the frame budget, beside vtkExtractVOI + vtkFlyingEdges3D; medians in ms.",
+      "bench_interactive");
+  fleet_bench::add_volume_options(app, sizes, fields, "per axis",
+                                  "data_gen fields, or mri (the MRI head, resampled)");
+  app.add_option("--threads", threads, "threads (default 2)")
+      ->check(fleet::cli::integer_in(1, 1024));
+  app.add_option("--reps", reps, "repetitions (default 5)")->check(fleet::cli::integer_in(1, 1000));
+  app.add_option("--vtk-reps", vtk_reps, "repetitions of VTK's way (default 3)")
+      ->check(fleet::cli::integer_in(0, 1000));
+  app.add_flag_callback(
+      "--no-vtk", [&] { run_vtk = false; }, "skip VTK's way");
+  app.add_option_function<std::string>(
+         "--normals", [&](const std::string& v) { normals = v != "off"; },
+         "normals on or off (default on)")
+      ->check(CLI::IsMember({"on", "off"}).description(""))
+      ->type_name("on|off");
+  app.add_option("--baseline-ms", baseline_ms,
+                 "length of the machine baseline's fixed work, 0 to skip (default 9)")
+      ->check(fleet::cli::finite_number());
+  app.add_option("--paced-rounds", paced_rounds, "rounds of the paced scrub, 0 to skip (default 5)")
+      ->check(fleet::cli::integer_in(0, 1000));
+  if (const auto status = fleet_bench::parse(app, argc, argv)) return *status;
+  fleet_bench::keep_freed_memory();
+  fleet::smp::scoped_backend scope(fleet::smp::backend::tbb, threads);
   if (run_vtk && !fleet_bench::vtk_smp_use("TBB", threads)) {
     std::fprintf(stderr, "VTK's TBB backend is not available\n");
     return 1;
@@ -275,7 +222,7 @@ int main(int argc, char** argv) {
           std::printf("  k=%d strided %8.3f ms (%lld tris)   averaged %8.3f ms (%lld tris; level built once in %.0f ms)\n",
                       k, t_s, tris_s, t_a, (long long)st.cells, t_build);
           if (run_vtk) {
-            auto img = to_image(full);
+            auto img = fleet_bench::image_of(full);
             std::vector<double> tv;
             long long vtk_tris = 0;
             for (int rep = 0; rep <= vtk_reps; ++rep) {
@@ -345,7 +292,7 @@ int main(int argc, char** argv) {
         {
           // The same first drag through a new vtkFleetFlyingEdges3D (the filter builds its row
           // min/max on its second execution, and grows its output arrays when they are full).
-          auto img = to_image(full);
+          auto img = fleet_bench::image_of(full);
           vtkNew<vtkFleetFlyingEdges3D> f;
           f->SetInputData(img);
           f->SetComputeNormals(normals);

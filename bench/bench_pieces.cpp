@@ -12,9 +12,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
 #include <string>
 #include <vector>
+
+#include "bench_util.h"
 
 #include "fleet/data_gen.h"
 #include "fleet/distributed.h"
@@ -26,15 +27,6 @@ double now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-[[noreturn]] void usage(const char* why) {
-  std::fprintf(stderr,
-               "bench_pieces: %s\nusage: bench_pieces [--field KIND] [--periods P] "
-               "[--dims NX,NY,NZ] [--pieces N] [--decompose slab|block] [--sample K] "
-               "[--threads T] [--reps R] [--value V]\n",
-               why);
-  std::exit(2);
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -44,34 +36,38 @@ int main(int argc, char** argv) {
   p.dims = {4096, 4096, 4096};
   int pieces = 512, sample = 8, threads = 0, reps = 3;
   auto how = fleet::distributed::decomposition::block;
-  bool have_value = false;
   double value = 0;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto next = [&]() -> const char* {
-      if (i + 1 >= argc) usage((a + " needs a value").c_str());
-      return argv[++i];
-    };
-    try {
-      if (a == "--field") p.kind = fleet::data_gen::parse_field_kind(next());
-      else if (a == "--periods") p.periods = std::stod(next());
-      else if (a == "--dims") {
-        long long x, y, z;
-        if (std::sscanf(next(), "%lld,%lld,%lld", &x, &y, &z) != 3) usage("--dims NX,NY,NZ");
-        p.dims = {x, y, z};
-      } else if (a == "--pieces") pieces = std::stoi(next());
-      else if (a == "--decompose") how = fleet::distributed::parse_decomposition(next());
-      else if (a == "--sample") sample = std::stoi(next());
-      else if (a == "--threads") threads = std::stoi(next());
-      else if (a == "--reps") reps = std::stoi(next());
-      else if (a == "--value") {
-        value = std::stod(next());
-        have_value = true;
-      } else usage(("unknown option " + a).c_str());
-    } catch (const std::exception& e) {
-      usage(e.what());
-    }
-  }
+  fleet::cli::app app(
+      "Pieces of a volume too large for one machine, generated and contoured one at a "
+      "time: what one rank of a distributed run does.",
+      "bench_pieces");
+  fleet::cli::add_field_kind_option(app, "--field", p.kind,
+                                    std::string(fleet::cli::kFieldKinds) + " (default gyroid)");
+  app.add_option("--periods", p.periods, "gyroid periods across the volume (default 64)")
+      ->check(fleet::cli::finite_number())
+      ->type_name("P");
+  fleet::cli::add_three_option(app, "--dims", p.dims, "the whole volume (default 4096,4096,4096)",
+                               true)
+      ->type_name("NX,NY,NZ");
+  app.add_option("--pieces", pieces, "pieces of the volume (default 512)")
+      ->check(fleet::cli::integer_in(1, 1 << 24));
+  fleet::cli::add_parsed_option(
+      app, "--decompose", how,
+      [](const std::string& s) { return fleet::distributed::parse_decomposition(s); },
+      "slab | block (default block)")
+      ->type_name("HOW");
+  app.add_option("--sample", sample, "pieces measured, spread evenly (default 8)")
+      ->check(fleet::cli::integer_in(1, 1 << 24));
+  app.add_option("--threads", threads, "threads (default: all)")
+      ->check(fleet::cli::integer_in(0, 1024));
+  app.add_option("--reps", reps, "repetitions per piece (default 3)")
+      ->check(fleet::cli::integer_in(1, 1000));
+  const CLI::Option* value_opt =
+      app.add_option("--value", value, "iso value (default: the field's suggested one)")
+          ->check(fleet::cli::finite_number())
+          ->type_name("V");
+  if (const auto status = fleet_bench::parse(app, argc, argv)) return *status;
+  const bool have_value = value_opt->count() > 0;
   try {
     if (threads > 0) fleet::smp::set_num_threads(threads);
     if (!have_value) value = fleet::data_gen::suggested_iso_value(p);

@@ -77,7 +77,7 @@ private:
 // ---------------------------------------------------------------------------------------------
 // Fleet
 
-void fleet_for_overhead(benchmark::State& state, smp::Backend backend) {
+void fleet_for_overhead(benchmark::State& state, smp::backend backend) {
   smp::scoped_backend scope(backend, static_cast<int>(state.range(0)));
   for (auto _ : state) {
     smp::parallel_for(0, kOverheadItems, 1, [](int64_t b, int64_t e) {
@@ -88,7 +88,7 @@ void fleet_for_overhead(benchmark::State& state, smp::Backend backend) {
   state.SetItemsProcessed(state.iterations());
 }
 
-void fleet_for_touch(benchmark::State& state, smp::Backend backend) {
+void fleet_for_touch(benchmark::State& state, smp::backend backend) {
   smp::scoped_backend scope(backend, static_cast<int>(state.range(0)));
   float* a = touch_data().data();
   thread_set seen;
@@ -107,7 +107,7 @@ void fleet_for_touch(benchmark::State& state, smp::Backend backend) {
   state.SetBytesProcessed(state.iterations() * kTouchFloats * 8);
 }
 
-void fleet_scan(benchmark::State& state, smp::Backend backend) {
+void fleet_scan(benchmark::State& state, smp::backend backend) {
   smp::scoped_backend scope(backend, static_cast<int>(state.range(0)));
   std::vector<int64_t>& v = scan_data();
   for (auto _ : state) {
@@ -223,12 +223,12 @@ void register_all() {
   // tbb::global_control), so its thread setting does not cap Fleet's rows, nor the reverse.
   struct fleet_case {
     const char* what;
-    void (*fn)(benchmark::State&, smp::Backend);
+    void (*fn)(benchmark::State&, smp::backend);
   };
   const fleet_case fleet_cases[] = {
       {"for_overhead", fleet_for_overhead}, {"for_touch", fleet_for_touch}, {"scan", fleet_scan}};
   for (const fleet_case& c : fleet_cases) {
-    for (smp::Backend b : smp::available_backends()) {
+    for (smp::backend b : smp::available_backends()) {
       const std::string name = std::string(c.what) + "/lib:fleet/backend:" + smp::backend_name(b);
       with_threads(benchmark::RegisterBenchmark(name.c_str(), c.fn, b));
     }

@@ -17,17 +17,12 @@
 // median and minimum ms, million triangles per second, voxels per second, triangles, and the
 // ratio of vtkFlyingEdges3D (TBB)'s median to the method's. glibc keeps freed memory (as in
 // bench_fe3d_vs_vtk) so VTK's filters run on warm pages.
-#include <malloc.h>
 #include <sys/mman.h>
-#include <sys/resource.h>
 
 #include <vtkContourFilter.h>
 #include <vtkFlyingEdges3D.h>
-#include <vtkFloatArray.h>
 #include <vtkImageData.h>
 #include <vtkMarchingCubes.h>
-#include <vtkNew.h>
-#include <vtkPointData.h>
 #include <vtkPolyData.h>
 #include <vtkSmartPointer.h>
 #include <vtkSynchronizedTemplates3D.h>
@@ -36,27 +31,27 @@
 #include <openvdb/tools/Dense.h>
 #include <openvdb/tools/VolumeToMesh.h>
 
-#include <algorithm>
-#include <chrono>
 #include <cstdio>
-#include <cstring>
 #include <fstream>
 #include <functional>
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
+#include "bench_util.h"
+#include "bench_vtk.h"
+#include "core/scalar_dispatch.h"
 #include "fleet/data_gen.h"
 #include "fleet/flying_edges.h"
 #include "fleet/smp.h"
 #include "fleet/vtk/vtkFleetFlyingEdges3D.h"
-#include "core/scalar_dispatch.h"
 #include "io/volume_reader.h"
 #include "vtk_smp_shim.h"
 
 namespace {
 
-using clock_type = std::chrono::steady_clock;
-
+using fleet_bench::median;
 
 struct method {
   method(std::string n, std::function<long long()> f) : name(std::move(n)), run(std::move(f)) {}
@@ -65,11 +60,6 @@ struct method {
   std::vector<double> ms;
   long long triangles = 0;
 };
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
 
 template <class Filter>
 long long run_vtk(vtkSmartPointer<Filter>& f, vtkImageData* img, double iso) {
@@ -93,34 +83,35 @@ int main(int argc, char** argv) {
   long n = 256;
   int threads = 2, reps = 5;
   double iso = 0;
-  bool iso_set = false;
   std::string csv, json, input, array;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto next = [&]() -> std::string {
-      if (i + 1 >= argc) throw std::runtime_error("missing value after " + a);
-      return argv[++i];
-    };
-    if (a == "--field") p.kind = fleet::data_gen::parse_field_kind(next());
-    else if (a == "--size") n = std::stol(next());
-    else if (a == "--threads") threads = std::stoi(next());
-    else if (a == "--reps") reps = std::stoi(next());
-    else if (a == "--value") { iso = std::stod(next()); iso_set = true; }
-    else if (a == "--input") input = next();
-    else if (a == "--array") array = next();
-    else if (a == "--csv") csv = next();
-    else if (a == "--json") json = next();
-    else if (a == "--help" || a == "-h") {
-      std::puts("bench_compare_methods [--field KIND] [--size N] [--threads T] [--reps R] "
-                "[--value V] [--input FILE [--array NAME]] [--csv FILE] [--json FILE]");
-      return 0;
-    } else {
-      std::fprintf(stderr, "unknown argument %s (try --help)\n", a.c_str());
-      return 2;
-    }
-  }
-  mallopt(M_MMAP_MAX, 0);
-  mallopt(M_TRIM_THRESHOLD, -1);
+  fleet::cli::app app(
+      "Every isosurface method on one volume at one thread count, in one process: "
+      "Fleet, VTK's contouring filters, OpenVDB, and two memory floors.",
+      "bench_compare_methods");
+  fleet::cli::add_field_kind_option(app, "--field", p.kind,
+                                    std::string(fleet::cli::kFieldKinds) + " (default gyroid)");
+  app.add_option("--size", n, "samples per axis (default 256)")
+      ->check(fleet::cli::integer_in(2, 1 << 20))
+      ->type_name("N");
+  app.add_option("--threads", threads, "threads (default 2)")
+      ->check(fleet::cli::integer_in(1, 1024))
+      ->type_name("T");
+  app.add_option("--reps", reps, "repetitions (default 5)")
+      ->check(fleet::cli::integer_in(1, 1000))
+      ->type_name("R");
+  const CLI::Option* value = app.add_option("--value", iso,
+                                            "iso value (default: the field's "
+                                            "suggested one, or the middle of the file's range)")
+                                 ->check(fleet::cli::finite_number())
+                                 ->type_name("V");
+  app.add_option("--input", input, "read the volume from a file (any format fleet contour reads)")
+      ->type_name("FILE");
+  app.add_option("--array", array, "with --input: the array (or grid) to read")->type_name("NAME");
+  app.add_option("--csv", csv, "write the table as CSV")->type_name("FILE");
+  app.add_option("--json", json, "write the results as JSON")->type_name("FILE");
+  if (const auto status = fleet_bench::parse(app, argc, argv)) return *status;
+  const bool iso_set = value->count() > 0;
+  fleet_bench::keep_freed_memory();
   p.dims = {n, n, n};
   p.periods = 8;
   fleet::data_gen::volume vol;
@@ -154,22 +145,14 @@ int main(int argc, char** argv) {
   }
   const fleet::volume_view view = vol.view();
   const long nx = long(view.dims[0]), ny = long(view.dims[1]), nz = long(view.dims[2]);
-  auto img = vtkSmartPointer<vtkImageData>::New();
-  img->SetExtent(int(view.extent_begin[0]), int(view.extent_begin[0] + nx - 1), int(view.extent_begin[1]),
-                 int(view.extent_begin[1] + ny - 1), int(view.extent_begin[2]), int(view.extent_begin[2] + nz - 1));
-  img->SetSpacing(view.spacing.data());
-  img->SetOrigin(view.origin.data());
-  vtkNew<vtkFloatArray> arr;
-  arr->SetName("scalars");
-  arr->SetArray(static_cast<float*>(const_cast<void*>(view.data)), view.sample_count(), 1);
-  img->GetPointData()->SetScalars(arr);
+  const vtkSmartPointer<vtkImageData> img = fleet_bench::image_of(view);
 
-  fleet::smp::set_backend(fleet::smp::Backend::tbb);
+  fleet::smp::set_backend(fleet::smp::backend::tbb);
   fleet::smp::set_num_threads(threads);
 
   // OpenVDB: the conversion from the dense volume, then the meshing, timed apart.
   openvdb::initialize();
-  const auto t_conv = clock_type::now();
+  const auto t_conv = fleet_bench::clock_type::now();
   auto grid = openvdb::FloatGrid::create(float(background));
   {
     const openvdb::CoordBBox box(openvdb::Coord(0, 0, 0), openvdb::Coord(int(nx - 1), int(ny - 1), int(nz - 1)));
@@ -177,7 +160,7 @@ int main(int argc, char** argv) {
         box, static_cast<float*>(const_cast<void*>(view.data)));
     openvdb::tools::copyFromDense(dense, *grid, 0.0f);
   }
-  const double conversion_ms = std::chrono::duration<double, std::milli>(clock_type::now() - t_conv).count();
+  const double conversion_ms = fleet_bench::ms_since(t_conv);
 
   fleet::triangle_mesh core_mesh;
   fleet::contour_workspace ws;
@@ -262,49 +245,45 @@ int main(int argc, char** argv) {
   for (int r = 0; r < reps; ++r)
     for (std::size_t q = 0; q < methods.size(); ++q) {
       method& m = methods[(q + std::size_t(r)) % methods.size()];  // rotate the order
-      const auto t0 = clock_type::now();
-      m.triangles = m.run();
-      m.ms.push_back(std::chrono::duration<double, std::milli>(clock_type::now() - t0).count());
+      m.ms.push_back(fleet_bench::time_ms([&] { m.triangles = m.run(); }));
     }
   double ref = 0;
   for (auto& m : methods)
     if (m.name == "vtkFlyingEdges3D (TBB)") ref = median(m.ms);
   const double voxels = double(nx - 1) * double(ny - 1) * double(nz - 1);
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
+  const long peak_rss = fleet_bench::peak_rss_mib();
   std::printf("%s %ldx%ldx%ld float32, iso %g, %d thread(s), %d reps; OpenVDB dense-to-grid %.1f ms\n",
               volume_name.c_str(), nx, ny, nz, iso, threads, reps, conversion_ms);
   std::printf("%-42s %10s %10s %10s %10s %12s %9s\n", "method", "median ms", "min ms", "Mtri/s",
               "Gvox/s", "triangles", "vs FE3D");
   for (auto& m : methods) {
-    const double med = median(m.ms), mn = *std::min_element(m.ms.begin(), m.ms.end());
+    const double med = median(m.ms), mn = fleet_bench::minimum(m.ms);
     std::printf("%-42s %10.2f %10.2f %10.1f %10.2f %12lld %8.2fx\n", m.name.c_str(), med, mn,
                 double(m.triangles) / med * 1e-3, voxels / med * 1e-6, m.triangles, ref / med);
   }
-  std::printf("peak RSS %ld MiB\n", u.ru_maxrss / 1024);
-  if (!csv.empty()) {
-    std::ofstream f(csv);
-    f << "method,median_ms,min_ms,mtri_per_s,gvox_per_s,triangles,ratio_to_vtkFlyingEdges3D\n";
-    for (auto& m : methods) {
-      const double med = median(m.ms);
-      f << '"' << m.name << "\"," << med << ',' << *std::min_element(m.ms.begin(), m.ms.end()) << ','
-        << double(m.triangles) / med * 1e-3 << ',' << voxels / med * 1e-6 << ',' << m.triangles << ','
-        << ref / med << '\n';
-    }
-  }
+  std::printf("peak RSS %ld MiB\n", peak_rss);
+  fleet_bench::write_csv(
+      csv, "method,median_ms,min_ms,mtri_per_s,gvox_per_s,triangles,ratio_to_vtkFlyingEdges3D",
+      methods, [&](std::ostream& f, const method& m) {
+        const double med = median(m.ms);
+        f << '"' << m.name << "\"," << med << ',' << fleet_bench::minimum(m.ms) << ','
+          << double(m.triangles) / med * 1e-3 << ',' << voxels / med * 1e-6 << ',' << m.triangles
+          << ',' << ref / med;
+      });
   if (!json.empty()) {
-    std::ofstream f(json);
-    f << "{\n  \"field\": \"" << volume_name << "\", \"dims\": [" << nx << ", " << ny << ", " << nz
-      << "], \"size\": " << n
-      << ", \"threads\": " << threads << ", \"reps\": " << reps << ", \"iso\": " << iso
-      << ", \"openvdb_conversion_ms\": " << conversion_ms << ", \"peak_rss_mib\": " << u.ru_maxrss / 1024
-      << ",\n  \"methods\": [\n";
-    for (std::size_t q = 0; q < methods.size(); ++q) {
-      const auto& m = methods[q];
-      f << "    {\"name\": \"" << m.name << "\", \"median_ms\": " << median(m.ms)
-        << ", \"triangles\": " << m.triangles << "}" << (q + 1 < methods.size() ? "," : "") << "\n";
-    }
-    f << "  ]\n}\n";
+    nlohmann::ordered_json doc = {{"field", volume_name},
+                                  {"dims", {nx, ny, nz}},
+                                  {"size", n},
+                                  {"threads", threads},
+                                  {"reps", reps},
+                                  {"iso", iso},
+                                  {"openvdb_conversion_ms", conversion_ms},
+                                  {"peak_rss_mib", peak_rss},
+                                  {"methods", nlohmann::ordered_json::array()}};
+    for (const method& m : methods)
+      doc["methods"].push_back(
+          {{"name", m.name}, {"median_ms", median(m.ms)}, {"triangles", m.triangles}});
+    std::ofstream(json) << doc.dump(2) << '\n';
   }
   return 0;
 }

@@ -12,27 +12,20 @@
 // new filter each run. vtkMarchingSquares (a point locator merges its points) is far slower and
 // gets --ms-reps repetitions. Segment counts of Fleet and vtkFlyingEdges2D must agree, or the run
 // fails. As in bench_fe3d_vs_vtk, glibc keeps freed memory so VTK's outputs reuse warm pages.
-#include <malloc.h>
-#include <sys/resource.h>
-
 #include <vtkFlyingEdges2D.h>
-#include <vtkFloatArray.h>
 #include <vtkImageData.h>
 #include <vtkMarchingSquares.h>
 #include <vtkNew.h>
-#include <vtkPointData.h>
 #include <vtkPolyData.h>
 #include <vtkSmartPointer.h>
 
-#include <algorithm>
-#include <chrono>
 #include <cstdio>
-#include <fstream>
 #include <functional>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "bench_util.h"
+#include "bench_vtk.h"
 #include "fleet/data_gen.h"
 #include "fleet/flying_edges_2d.h"
 #include "fleet/smp.h"
@@ -41,24 +34,7 @@
 
 namespace {
 
-using clock_type = std::chrono::steady_clock;
-
-std::vector<std::string> split(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  for (std::string item; std::getline(ss, item, ',');)
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
-
-double ms_since(clock_type::time_point t0) {
-  return std::chrono::duration<double, std::milli>(clock_type::now() - t0).count();
-}
+using fleet_bench::median;
 
 struct method {
   std::string name;
@@ -83,49 +59,28 @@ int main(int argc, char** argv) {
   std::vector<int> threads{1, 2};
   int reps = 7, ms_reps = 3;
   std::string csv, markdown;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto next = [&]() -> std::string {
-      if (i + 1 >= argc) throw std::runtime_error("missing value after " + a);
-      return argv[++i];
-    };
-    if (a == "--sizes") { sizes.clear(); for (auto& s : split(next())) sizes.push_back(std::stoi(s)); }
-    else if (a == "--fields") fields = split(next());
-    else if (a == "--threads") { threads.clear(); for (auto& s : split(next())) threads.push_back(std::stoi(s)); }
-    else if (a == "--reps") reps = std::stoi(next());
-    else if (a == "--ms-reps") ms_reps = std::stoi(next());
-    else if (a == "--csv") csv = next();
-    else if (a == "--markdown") markdown = next();
-    else if (a == "--help" || a == "-h") {
-      std::puts("bench_fe2d_vs_vtk [--sizes 4096,8192] [--fields sphere,gyroid,wavelet,noise] "
-                "[--threads 1,2] [--reps 7] [--ms-reps 3] [--csv FILE] [--markdown FILE]");
-      return 0;
-    } else {
-      std::fprintf(stderr, "unknown argument %s (try --help)\n", a.c_str());
-      return 2;
-    }
-  }
-  mallopt(M_MMAP_MAX, 0);
-  mallopt(M_TRIM_THRESHOLD, -1);
+  fleet::cli::app app(
+      "vtkFleetFlyingEdges2D against vtkFlyingEdges2D and vtkMarchingSquares on the "
+      "same images, in one process, interleaved; medians and ratios.",
+      "bench_fe2d_vs_vtk");
+  fleet_bench::add_volume_options(app, sizes, fields, "per side", "data_gen fields");
+  fleet_bench::add_list_option(app, "--threads", threads, "thread counts (default 1,2)");
+  app.add_option("--reps", reps, "repetitions per method (default 7)")
+      ->check(fleet::cli::integer_in(1, 1000));
+  app.add_option("--ms-reps", ms_reps, "repetitions of vtkMarchingSquares, 0 to skip (default 3)")
+      ->check(fleet::cli::integer_in(0, 1000));
+  fleet_bench::add_table_options(app, csv, markdown);
+  if (const auto status = fleet_bench::parse(app, argc, argv)) return *status;
+  fleet_bench::keep_freed_memory();
 
   std::vector<row> rows;
   for (const std::string& field : fields)
     for (int n : sizes) {
-      fleet::data_gen::field_params p;
-      p.kind = fleet::data_gen::parse_field_kind(field);
-      p.dims = {n, n, 1};
-      p.periods = 32;  // dense contours for the gyroid
-      const fleet::data_gen::volume vol = fleet::data_gen::make_field(p);
-      const double iso = fleet::data_gen::suggested_iso_value(p);
-      const fleet::volume_view view = vol.view();
-      auto image = vtkSmartPointer<vtkImageData>::New();
-      image->SetExtent(int(view.extent_begin[0]), int(view.extent_begin[0] + n - 1),
-                       int(view.extent_begin[1]), int(view.extent_begin[1] + n - 1),
-                       int(view.extent_begin[2]), int(view.extent_begin[2]));
-      vtkNew<vtkFloatArray> a;
-      a->SetName("scalars");
-      a->SetArray(static_cast<float*>(const_cast<void*>(view.data)), view.sample_count(), 1);
-      image->GetPointData()->SetScalars(a);
+      // Dense contours for the gyroid: 32 periods.
+      const fleet_bench::generated_field g = fleet_bench::generate(field, {n, n, 1}, 32);
+      const double iso = g.iso;
+      const fleet::volume_view view = g.volume.view();
+      const vtkSmartPointer<vtkImageData> image = fleet_bench::image_of(view);
       const std::string name = field + " " + std::to_string(n) + "^2";
 
       for (int t : threads) {
@@ -162,21 +117,20 @@ int main(int argc, char** argv) {
         reused = make_fleet();
         auto timed_update = [](vtkAlgorithm* f) {
           f->Modified();
-          const auto t0 = clock_type::now();
-          f->Update();
-          return ms_since(t0);
+          return fleet_bench::time_ms([&] { f->Update(); });
         };
         std::vector<method> methods;
         methods.push_back({"Fleet core",
                            [&]() {
-                             fleet::smp::scoped_backend scope(fleet::smp::Backend::tbb, t);
+                             fleet::smp::scoped_backend scope(fleet::smp::backend::tbb, t);
                              fleet::contour_2d_options o;
                              o.values = {iso};
-                             const auto t0 = clock_type::now();
-                             fleet::flying_edges_2d(view, o, core_out, &ws);
-                             return ms_since(t0);
+                             return fleet_bench::time_ms(
+                                 [&] { fleet::flying_edges_2d(view, o, core_out, &ws); });
                            },
-                           [&]() { return (long long)core_out.cell_count(); }, reps, {}});
+                           [&]() { return (long long)core_out.cell_count(); },
+                           reps,
+                           {}});
         methods.push_back({"Fleet filter", [&]() { return timed_update(reused); },
                            [&]() { return (long long)reused->GetOutput()->GetNumberOfLines(); },
                            reps, {}});
@@ -210,35 +164,26 @@ int main(int argc, char** argv) {
             return 1;
           }
           const double med = median(m.times);
-          rows.push_back({name, m.name, t, segs, med,
-                          *std::min_element(m.times.begin(), m.times.end()), ref / med});
+          rows.push_back({name, m.name, t, segs, med, fleet_bench::minimum(m.times), ref / med});
           std::printf("%-14s threads %d  %-20s segments %9lld  median %9.2f ms  min %9.2f ms  x%.2f\n",
                       name.c_str(), t, m.name.c_str(), segs, med, rows.back().min, ref / med);
         }
         std::fflush(stdout);
       }
     }
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  std::printf("peak RSS %ld MiB\n", u.ru_maxrss / 1024);
-  if (!csv.empty()) {
-    std::ofstream f(csv);
-    f << "image,threads,method,segments,median_ms,min_ms,speedup_vs_vtkFlyingEdges2D\n";
-    for (const row& r : rows)
-      f << r.image << ',' << r.threads << ',' << r.method << ',' << r.segments << ',' << r.med
-        << ',' << r.min << ',' << r.ratio << '\n';
-  }
-  if (!markdown.empty()) {
-    std::ofstream f(markdown);
-    f << "| image | threads | method | segments | median ms | min ms | vs vtkFlyingEdges2D |\n"
-      << "|---|---|---|---|---|---|---|\n";
-    char buf[512];
-    for (const row& r : rows) {
-      std::snprintf(buf, sizeof buf, "| %s | %d | %s | %lld | %.2f | %.2f | %.2fx |\n",
-                    r.image.c_str(), r.threads, r.method.c_str(), r.segments, r.med, r.min,
-                    r.ratio);
-      f << buf;
-    }
-  }
+  std::printf("peak RSS %ld MiB\n", fleet_bench::peak_rss_mib());
+  fleet_bench::write_csv(
+      csv, "image,threads,method,segments,median_ms,min_ms,speedup_vs_vtkFlyingEdges2D", rows,
+      [](std::ostream& f, const row& r) {
+        f << r.image << ',' << r.threads << ',' << r.method << ',' << r.segments << ',' << r.med
+          << ',' << r.min << ',' << r.ratio;
+      });
+  fleet_bench::write_markdown(
+      markdown,
+      "| image | threads | method | segments | median ms | min ms | vs vtkFlyingEdges2D |", rows,
+      [](const row& r) {
+        return fleet_bench::format("| %s | %d | %s | %lld | %.2f | %.2f | %.2fx |", r.image.c_str(),
+                                   r.threads, r.method.c_str(), r.segments, r.med, r.min, r.ratio);
+      });
   return 0;
 }

@@ -12,18 +12,16 @@
 // Prints, per thread, the gaps over --min-gap-ms (when each began, in seconds from the start,
 // and how long it lasted), then how many lasted 50 ms or more and how much time all of them
 // took. Nothing in it is Fleet's: it measures the machine the benchmarks run on.
-#include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
-#include <stdexcept>
-#include <string>
 #include <thread>
 #include <vector>
 
+#include "bench_util.h"
+
 namespace {
 
-using clock_type = std::chrono::steady_clock;
+using fleet_bench::clock_type;
 
 struct gap {
   double at_s;  // when it began, from the start
@@ -60,29 +58,19 @@ std::vector<gap> watch(clock_type::time_point start, double seconds, double duty
 int main(int argc, char** argv) {
   int threads = 2;
   double seconds = 10, duty = 1.0, min_gap_ms = 2.0;
-  try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      auto next = [&]() -> double {
-        if (i + 1 >= argc) throw std::runtime_error("missing value after " + a);
-        return std::stod(argv[++i]);
-      };
-      if (a == "--threads") threads = static_cast<int>(next());
-      else if (a == "--seconds") seconds = next();
-      else if (a == "--duty") duty = next();
-      else if (a == "--min-gap-ms") min_gap_ms = next();
-      else {
-        std::puts("bench_machine_stalls [--threads 2] [--seconds 10] [--duty 1.0] [--min-gap-ms 2]");
-        return a == "--help" ? 0 : 2;
-      }
-    }
-    if (threads < 1 || threads > 1024 || !(seconds > 0) || !(duty > 0 && duty <= 1) ||
-        !(min_gap_ms > 0))
-      throw std::runtime_error("need 1 <= threads <= 1024, seconds > 0, 0 < duty <= 1, min gap > 0");
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "bench_machine_stalls: %s\n", e.what());
-    return 2;
-  }
+  fleet::cli::app app(
+      "How long compute-only threads go without running on this machine (a host's CPU "
+      "cap, other processes).",
+      "bench_machine_stalls");
+  app.add_option("--threads", threads, "threads (default 2)")
+      ->check(fleet::cli::integer_in(1, 1024));
+  app.add_option("--seconds", seconds, "how long to watch (default 10)")
+      ->check(fleet::cli::number_above(0, 1e6));
+  app.add_option("--duty", duty, "share of each 10 ms spent computing, in (0, 1] (default 1)")
+      ->check(fleet::cli::number_above(0, 1));
+  app.add_option("--min-gap-ms", min_gap_ms, "the shortest gap reported (default 2)")
+      ->check(fleet::cli::number_above(0, 1e6));
+  if (const auto status = fleet_bench::parse(app, argc, argv)) return *status;
   std::printf("%d threads, %.1f s, computing %.0f%% of each 10 ms; gaps over %.1f ms\n", threads,
               seconds, duty * 100, min_gap_ms);
   std::vector<std::vector<gap>> found(static_cast<std::size_t>(threads));

@@ -1,6 +1,5 @@
 # Fleet's test suite. The folders mirror the source tree; each adds its executables with
-# fleet_add_test(). A folder without a CMakeLists.txt yet is skipped, so the tree builds while
-# parts are still being written.
+# fleet_add_test().
 include(GoogleTest)
 
 # Sanitizer run-time options for every test (and for the processes a test starts, which inherit
@@ -59,7 +58,5 @@ if(FLEET_HAVE_PYTHON)
   list(APPEND fleet_test_dirs python)
 endif()
 foreach(dir IN LISTS fleet_test_dirs)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
-    add_subdirectory(${dir})
-  endif()
+  add_subdirectory(${dir})
 endforeach()

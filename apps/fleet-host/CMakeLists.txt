@@ -10,8 +10,9 @@ target_link_libraries(fleet_host_surface
 
 add_executable(fleet_host main.cpp host_scene.cpp)
 set_target_properties(fleet_host PROPERTIES OUTPUT_NAME fleet-host)
+# Its command line is parsed as every Fleet program's (src/cli/options.h, CLI11).
 target_link_libraries(fleet_host PRIVATE
-  fleet_host_surface fleet::render fleet::data_gen fleet::core glfw GLEW::GLEW OpenGL::GL
+  fleet_cli_options fleet_host_surface fleet::render fleet::data_gen fleet::core glfw GLEW::GLEW OpenGL::GL
   VTK::IOXML VTK::IOImage VTK::RenderingCore VTK::RenderingOpenGL2
   fleet_build_flags)
 vtk_module_autoinit(TARGETS fleet_host

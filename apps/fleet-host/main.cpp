@@ -28,7 +28,6 @@
 
 #include <algorithm>
 #include <cctype>
-#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -48,33 +47,14 @@
 #include "fleet/smp.h"
 #include "host_scene.h"
 #include "host_surface.h"
+#include "options.h"
 
 namespace {
 
 using clock_type = std::chrono::steady_clock;
 using fleet::render::mat4;
 
-constexpr int kExitError = 1, kExitUsage = 2, kExitNoDisplay = 77;
-
-const char* kUsage =
-    "usage: fleet-host [options]\n"
-    "  --field NAME        built-in volume: sphere, gyroid, tangle, wavelet, marschner_lobb,\n"
-    "                      noise, shepp_logan (default tangle)\n"
-    "  --size N            samples per axis of the built-in volume (default 128)\n"
-    "  --volume FILE.vti   read the volume from a VTK XML image file instead\n"
-    "  --iso V             initial iso value (default: the field's suggested one / mid-range)\n"
-    "  --opacity A         surface opacity in (0, 1] (default 1; < 1 uses depth peeling)\n"
-    "  --stride K          stride of the surface shown at once for a new iso value (default 4;\n"
-    "                      1 = full resolution at once, no background refinement)\n"
-    "  --budget MS         instead of --stride, the finest factor (1, 2, 4, 8) predicted to fit\n"
-    "                      MS milliseconds (e.g. 11.1), from timings on this machine\n"
-    "  --width W --height H   window size (default 1280 x 640; each eye gets half the width)\n"
-    "  --frames N          render N frames, then exit (default: until the window closes)\n"
-    "  --sweep             with --frames: move the iso value every frame for the first half,\n"
-    "                      then hold it, and report the iso-change-to-screen latency\n"
-    "  --screenshot FILE.png   write the last frame (needs --frames)\n"
-    "  --threads N         Fleet's SMP threads (default: all)\n"
-    "  --quiet             print only the summary, not every frame\n";
+constexpr int kExitError = fleet::cli::exit_failure, kExitNoDisplay = 77;
 
 struct options {
   std::string field = "tangle";
@@ -92,76 +72,66 @@ struct options {
   bool quiet = false;
 };
 
-struct usage_error : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+using fleet::cli::finite_number;
+using fleet::cli::integer_in;
+using fleet::cli::number_above;
+using fleet::cli::usage_error;
 
-long parse_int(std::string_view flag, const char* s, long lo, long hi) {
-  char* end = nullptr;
-  errno = 0;
-  const long v = std::strtol(s, &end, 10);
-  if (end == s || *end != '\0' || errno != 0 || v < lo || v > hi) {
-    throw usage_error(std::string(flag) + " needs an integer in [" + std::to_string(lo) + ", " +
-                      std::to_string(hi) + "], not '" + s + "'");
-  }
-  return v;
+void add_options(CLI::App& app, options& o) {
+  app.description(
+      "A VR-style host: its own OpenGL scene and frame loop, Fleet's isosurface drawn into it\n"
+      "for two eyes. Keys: Up/Down (or the mouse wheel) move the iso value, Page Up/Down in\n"
+      "bigger steps; Left/Right turn the head; O toggles opacity 0.5; Esc quits.");
+  // The field's name is checked when the volume is made (a failure, status 1, as a bad file).
+  app.add_option("--field", o.field,
+                 "built-in volume: " + std::string(fleet::cli::kFieldKinds) + " (default tangle)")
+      ->type_name("NAME");
+  app.add_option("--size", o.size, "samples per axis of the built-in volume (default 128)")
+      ->check(integer_in(2, 2048))
+      ->type_name("N");
+  app.add_option("--volume", o.volume_path, "read the volume from a VTK XML image file instead")
+      ->type_name("FILE.vti");
+  app.add_option("--iso", o.iso,
+                 "initial iso value (default: the field's suggested one / mid-range)")
+      ->check(finite_number())
+      ->type_name("V");
+  app.add_option("--opacity", o.opacity,
+                 "surface opacity in (0, 1] (default 1; < 1 uses depth peeling)")
+      ->check(number_above(0, 1))
+      ->type_name("A");
+  app.add_option("--stride", o.stride,
+                 "stride of the surface shown at once for a new iso value (default 4; 1 = full "
+                 "resolution at once, no background refinement)")
+      ->check(integer_in(1, 64))
+      ->type_name("K");
+  app.add_option("--budget", o.budget_ms,
+                 "instead of --stride, the finest factor (1, 2, 4, 8) predicted to fit MS "
+                 "milliseconds (e.g. 11.1), from timings on this machine")
+      ->check(number_above(0, 10000))
+      ->type_name("MS");
+  app.add_option("--width", o.width, "window width (default 1280; each eye gets half)")
+      ->check(integer_in(16, 8192))
+      ->type_name("W");
+  app.add_option("--height", o.height, "window height (default 640)")
+      ->check(integer_in(16, 8192))
+      ->type_name("H");
+  app.add_option("--frames", o.frames,
+                 "render N frames, then exit (default: until the window closes)")
+      ->check(integer_in(1, 100000000))
+      ->type_name("N");
+  app.add_flag("--sweep", o.sweep,
+               "with --frames: move the iso value every frame for the first half, then hold it, "
+               "and report the iso-change-to-screen latency");
+  app.add_option("--screenshot", o.screenshot, "write the last frame (needs --frames)")
+      ->type_name("FILE.png");
+  app.add_option("--threads", o.threads, "Fleet's SMP threads (default: all)")
+      ->check(integer_in(0, 1024))
+      ->type_name("N");
+  app.add_flag("--quiet", o.quiet, "print only the summary, not every frame");
 }
 
-double parse_double(std::string_view flag, const char* s) {
-  char* end = nullptr;
-  const double v = std::strtod(s, &end);
-  if (end == s || *end != '\0' || !std::isfinite(v)) {
-    throw usage_error(std::string(flag) + " needs a finite number, not '" + s + "'");
-  }
-  return v;
-}
-
-options parse(int argc, char** argv) {
-  options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string_view a = argv[i];
-    auto value = [&]() -> const char* {
-      if (i + 1 >= argc) throw usage_error(std::string(a) + " needs a value");
-      return argv[++i];
-    };
-    if (a == "--help" || a == "-h") {
-      std::fputs(kUsage, stdout);
-      std::exit(0);
-    } else if (a == "--field") {
-      o.field = value();
-    } else if (a == "--size") {
-      o.size = int(parse_int(a, value(), 2, 2048));
-    } else if (a == "--volume") {
-      o.volume_path = value();
-    } else if (a == "--iso") {
-      o.iso = parse_double(a, value());
-    } else if (a == "--opacity") {
-      o.opacity = parse_double(a, value());
-      if (o.opacity <= 0 || o.opacity > 1) throw usage_error("--opacity must be in (0, 1]");
-    } else if (a == "--stride") {
-      o.stride = int(parse_int(a, value(), 1, 64));
-    } else if (a == "--budget") {
-      o.budget_ms = parse_double(a, value());
-      if (o.budget_ms <= 0 || o.budget_ms > 10000)
-        throw usage_error("--budget must be in (0, 10000] milliseconds");
-    } else if (a == "--width") {
-      o.width = int(parse_int(a, value(), 16, 8192));
-    } else if (a == "--height") {
-      o.height = int(parse_int(a, value(), 16, 8192));
-    } else if (a == "--frames") {
-      o.frames = parse_int(a, value(), 1, 100000000);
-    } else if (a == "--sweep") {
-      o.sweep = true;
-    } else if (a == "--screenshot") {
-      o.screenshot = value();
-    } else if (a == "--threads") {
-      o.threads = int(parse_int(a, value(), 0, 1024));
-    } else if (a == "--quiet") {
-      o.quiet = true;
-    } else {
-      throw usage_error("unknown option '" + std::string(a) + "'");
-    }
-  }
+/// The checks across options, after parsing. @throw usage_error.
+void check(const options& o) {
   if (!o.screenshot.empty()) {
     if (o.frames == 0) throw usage_error("--screenshot needs --frames N");
     const std::filesystem::path p(o.screenshot);
@@ -175,7 +145,6 @@ options parse(int argc, char** argv) {
     }
   }
   if (o.sweep && o.frames < 4) throw usage_error("--sweep needs --frames N with N >= 4");
-  return o;
 }
 
 double median(std::vector<double> v) {
@@ -634,11 +603,13 @@ int run(const options& o) {
 
 int main(int argc, char** argv) {
   options o;
+  fleet::cli::app app("", "fleet-host");
+  add_options(app, o);
+  if (const auto status = fleet::cli::parse_command_line(app, argc, argv)) return *status;
   try {
-    o = parse(argc, argv);
+    check(o);
   } catch (const usage_error& e) {
-    std::fprintf(stderr, "fleet-host: %s\n%s", e.what(), kUsage);
-    return kExitUsage;
+    return fleet::cli::report_usage_error("fleet-host", e.what());
   }
   try {
     return run(o);

@@ -1,4 +1,12 @@
-# The fleet command-line tool. One file per subcommand; main.cpp holds the dispatch table.
+# The fleet command-line tool. One file per subcommand; main.cpp holds the table of them.
+
+# The command-line pieces every Fleet program shares (options.h: CLI11 validators, the field and
+# SMP options, the parse with Fleet's exit statuses), header-only, for fleet, fleet-mpi and
+# fleet-host.
+add_library(fleet_cli_options INTERFACE)
+target_include_directories(fleet_cli_options INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(fleet_cli_options INTERFACE CLI11::CLI11 fleet::interactive fleet::data_gen)
+
 add_executable(fleet_cli
   main.cpp
   cmd_help.cpp
@@ -12,4 +20,5 @@ if(FLEET_HAVE_VTK AND FLEET_HAVE_OPENVDB)
 endif()
 set_target_properties(fleet_cli PROPERTIES OUTPUT_NAME fleet)
 # fleet demo generates its volume (fleet::data_gen) and writes PLY (fleet_io).
-target_link_libraries(fleet_cli PRIVATE fleet::core fleet::data_gen fleet_io fleet_build_flags)
+target_link_libraries(fleet_cli PRIVATE fleet_cli_options fleet::interactive fleet::data_gen fleet_io
+  fleet_build_flags)

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -24,27 +25,6 @@
 
 namespace fleet::cli {
 namespace {
-
-void contour_usage(std::FILE* out) {
-  std::fputs(
-      "usage: fleet contour INPUT -v VALUE [-v VALUE ...] -o OUTPUT [options]\n"
-      "\n"
-      "Extracts the iso-surfaces of a volume at the given values and writes them.\n"
-      "  -v, --value V     an iso value (repeat for several surfaces)\n"
-      "  -o, --output F    the mesh: .vtp .ply .stl .obj .vtk .gltf (by extension)\n"
-      "  --format F        vtp | ply | stl | obj | vtk | gltf (overrides the extension)\n"
-      "  --normals         per-point normals (in .vtp .vtk .ply .obj .gltf)\n"
-      "  --gradients       per-point gradients (in .vtp .vtk)\n"
-      "  --scalars         per-point iso value, of the input's type (in .vtp .vtk)\n"
-      "  --component C     the component of a multi-component array (default 0)\n"
-      "  --sample-rate K   contour every K-th sample per axis (a quick low-resolution look)\n"
-      "  --backend B       sequential | openmp | tbb (default: $FLEET_BACKEND or the best)\n"
-      "  --threads N       threads (default: $FLEET_NUM_THREADS or all)\n"
-      "  --quiet           no progress bar and no summary\n"
-      "  --verbose         the time of each phase, on stderr\n",
-      out);
-  print_input_options_help(out);
-}
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -81,73 +61,31 @@ private:
   const char* phase_ = nullptr;
 };
 
-}  // namespace
-
-int cmd_contour(int argc, char** argv) {
-  io::read_options ropt;
+/// What fleet contour's command line sets.
+struct contour_args {
+  io::read_options read;
   std::string input, output, backend;
   std::vector<double> values;
   std::optional<io::mesh_format> format;
   bool normals = false, gradients = false, scalars = false, quiet = false, verbose = false;
   int component = 0, threads = 0, sample_rate = 1;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto next = [&]() -> const char* {
-      if (i + 1 >= argc) throw usage_error(a + " needs a value");
-      return argv[++i];
-    };
-    if (a == "--help" || a == "-h") {
-      contour_usage(stdout);
-      return 0;
-    } else if (a == "-v" || a == "--value") {
-      values.push_back(parse_number(a, next()));
-    } else if (a == "-o" || a == "--output") {
-      output = next();
-    } else if (a == "--format") {
-      try {
-        format = io::parse_mesh_format(next());
-      } catch (const error& e) {
-        throw usage_error(e.what());
-      }
-    } else if (a == "--normals") {
-      normals = true;
-    } else if (a == "--gradients") {
-      gradients = true;
-    } else if (a == "--scalars") {
-      scalars = true;
-    } else if (a == "--component") {
-      component = static_cast<int>(parse_integer(a, next(), 0, 1 << 20));
-    } else if (a == "--sample-rate") {
-      sample_rate = static_cast<int>(parse_integer(a, next(), 1, 1 << 20));
-    } else if (a == "--backend") {
-      backend = next();
-    } else if (a == "--threads") {
-      threads = static_cast<int>(parse_integer(a, next(), 1, 1024));
-    } else if (a == "--quiet" || a == "-q") {
-      quiet = true;
-    } else if (a == "--verbose") {
-      verbose = true;
-    } else if (parse_input_option(argc, argv, i, ropt)) {
-      continue;
-    } else if (!a.empty() && a[0] == '-') {
-      throw usage_error("unknown option '" + a + "'");
-    } else if (input.empty()) {
-      input = a;
-    } else {
-      throw usage_error("unexpected argument '" + a + "'");
-    }
-  }
+};
+
+int run_contour(const contour_args& args) {
+  const io::read_options& ropt = args.read;
+  const std::string& input = args.input;
+  const std::string& output = args.output;
+  const std::string& backend = args.backend;
+  const std::vector<double>& values = args.values;
+  std::optional<io::mesh_format> format = args.format;
+  const bool normals = args.normals, gradients = args.gradients, scalars = args.scalars,
+             quiet = args.quiet, verbose = args.verbose;
+  const int component = args.component, threads = args.threads, sample_rate = args.sample_rate;
   if (input.empty()) throw usage_error("which volume? (fleet contour INPUT -v VALUE -o OUTPUT)");
   if (values.empty()) throw usage_error("no iso value (-v VALUE)");
   if (output.empty()) throw usage_error("no output file (-o OUTPUT)");
   // Everything about the output is checked before the (possibly long) read.
-  if (!format) {
-    try {
-      format = io::mesh_format_for_path(output);
-    } catch (const error& e) {
-      throw usage_error(e.what());
-    }
-  }
+  if (!format) format = usage_checked([&] { return io::mesh_format_for_path(output); });
   if (!io::can_write_mesh_format(*format))
     throw error(std::string("this build cannot write .") + io::mesh_format_name(*format) + " (no VTK)");
   {
@@ -158,12 +96,8 @@ int cmd_contour(int argc, char** argv) {
       throw error("output folder '" + dir.string() + "' does not exist");
   }
   std::optional<smp::scoped_backend> scope;
-  try {
-    if (!backend.empty() || threads > 0)
-      scope.emplace(backend.empty() ? smp::current_backend() : smp::parse_backend(backend), threads);
-  } catch (const std::invalid_argument& e) {
-    throw usage_error(e.what());
-  }
+  if (!backend.empty() || threads > 0)
+    scope.emplace(backend.empty() ? smp::current_backend() : smp::parse_backend(backend), threads);
 
   const bool bar_on = !quiet && ::isatty(STDERR_FILENO);
   progress_bar bar(bar_on);
@@ -255,6 +189,40 @@ int cmd_contour(int argc, char** argv) {
                 static_cast<long long>(st.points), output.c_str(),
                 io::mesh_format_name(*format));
   return 0;
+}
+
+}  // namespace
+
+command_run setup_contour(CLI::App& sub) {
+  auto a = std::make_shared<contour_args>();
+  sub.add_option("INPUT", a->input, "the volume file (or DICOM directory)");
+  sub.add_option("-v,--value", a->values, "an iso value (repeat for several surfaces)")
+      ->check(finite_number())
+      ->allow_extra_args(false)
+      ->type_name("V");
+  sub.add_option("-o,--output", a->output,
+                 "the mesh: .vtp .ply .stl .obj .vtk .gltf .glb (by extension)")
+      ->type_name("F");
+  add_parsed_option(
+      sub, "--format", a->format, [](const std::string& s) { return io::parse_mesh_format(s); },
+      "vtp | ply | stl | obj | vtk | gltf | glb (overrides the extension)")
+      ->type_name("F");
+  sub.add_flag("--normals", a->normals, "per-point normals (in .vtp .vtk .ply .obj .gltf .glb)");
+  sub.add_flag("--gradients", a->gradients, "per-point gradients (in .vtp .vtk)");
+  sub.add_flag("--scalars", a->scalars, "per-point iso value, of the input's type (in .vtp .vtk)");
+  sub.add_option("--component", a->component,
+                 "the component of a multi-component array (default 0)")
+      ->check(integer_in(0, 1 << 20))
+      ->type_name("C");
+  sub.add_option("--sample-rate", a->sample_rate,
+                 "contour every K-th sample per axis (a quick low-resolution look)")
+      ->check(integer_in(1, 1 << 20))
+      ->type_name("K");
+  add_smp_options(sub, a->backend, a->threads);
+  sub.add_flag("-q,--quiet", a->quiet, "no progress bar and no summary");
+  sub.add_flag("--verbose", a->verbose, "the time of each phase, on stderr");
+  add_input_options(sub, a->read);
+  return [a] { return run_contour(*a); };
 }
 
 }  // namespace fleet::cli

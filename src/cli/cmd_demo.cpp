@@ -3,11 +3,10 @@
 // pass, throughput) and writes the mesh as binary PLY.
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
-#include <string_view>
 
 #include "commands.h"
 #include "fleet/data_gen.h"
@@ -18,73 +17,25 @@
 namespace fleet::cli {
 namespace {
 
-void demo_usage(std::FILE* out) {
-  std::fputs(
-      "usage: fleet demo [--field KIND] [--size N] [--value V] [--backend B] [--threads N]\n"
-      "                  [--no-normals] [-o FILE.ply]\n"
-      "\n"
-      "Generates a volume, extracts an isosurface and writes it as binary PLY.\n"
-      "  --field KIND   sphere | gyroid | tangle | wavelet | marschner_lobb | noise |\n"
-      "                 shepp_logan (default: tangle)\n"
-      "  --size N       samples per axis (default 256)\n"
-      "  --value V      iso value (default: the field's suggested value)\n"
-      "  --backend B    sequential | openmp | tbb (default: $FLEET_BACKEND or the best)\n"
-      "  --threads N    threads (default: $FLEET_NUM_THREADS or all)\n"
-      "  --no-normals   skip the normals\n"
-      "  -o FILE        output mesh (default fleet-demo.ply)\n",
-      out);
-}
-
-long parse_long(std::string_view flag, const char* text, long lo, long hi) {
-  char* end = nullptr;
-  const long v = std::strtol(text, &end, 10);
-  if (!end || *end != '\0' || v < lo || v > hi)
-    throw usage_error(std::string(flag) + " needs an integer in [" + std::to_string(lo) + ", " +
-                      std::to_string(hi) + "], got '" + text + "'");
-  return v;
-}
-
-}  // namespace
-
-int cmd_demo(int argc, char** argv) {
+/// What fleet demo's command line sets.
+struct demo_args {
   data_gen::field_params p;
-  p.kind = data_gen::field_kind::tangle;
   long size = 256;
   std::optional<double> value;
   std::string output = "fleet-demo.ply";
   std::string backend;
   int threads = 0;
-  bool normals = true;
-  for (int i = 1; i < argc; ++i) {
-    const std::string_view a = argv[i];
-    auto next = [&]() -> const char* {
-      if (i + 1 >= argc) throw usage_error(std::string(a) + " needs a value");
-      return argv[++i];
-    };
-    if (a == "--help" || a == "-h") {
-      demo_usage(stdout);
-      return 0;
-    } else if (a == "--field") {
-      p.kind = data_gen::parse_field_kind(next());
-    } else if (a == "--size") {
-      size = parse_long(a, next(), 2, 2048);
-    } else if (a == "--value") {
-      const char* t = next();
-      char* end = nullptr;
-      value = std::strtod(t, &end);
-      if (!end || *end != '\0') throw usage_error(std::string("--value needs a number, got '") + t + "'");
-    } else if (a == "--backend") {
-      backend = next();
-    } else if (a == "--threads") {
-      threads = static_cast<int>(parse_long(a, next(), 1, 1024));
-    } else if (a == "--no-normals") {
-      normals = false;
-    } else if (a == "-o" || a == "--output") {
-      output = next();
-    } else {
-      throw usage_error("unknown option '" + std::string(a) + "' (see fleet demo --help)");
-    }
-  }
+  bool no_normals = false;
+};
+
+int run_demo(demo_args& a) {
+  data_gen::field_params& p = a.p;
+  const long size = a.size;
+  const std::optional<double>& value = a.value;
+  const std::string& output = a.output;
+  const std::string& backend = a.backend;
+  const int threads = a.threads;
+  const bool normals = !a.no_normals;
   std::optional<smp::scoped_backend> scope;
   if (!backend.empty() || threads > 0)
     scope.emplace(backend.empty() ? smp::current_backend() : smp::parse_backend(backend), threads);
@@ -132,6 +83,25 @@ int cmd_demo(int argc, char** argv) {
   std::printf("  wrote %s (binary PLY, %.1f MiB) in %.2f s\n", output.c_str(),
               ec ? 0.0 : double(bytes) / (1 << 20), write_s);
   return 0;
+}
+
+}  // namespace
+
+command_run setup_demo(CLI::App& sub) {
+  auto a = std::make_shared<demo_args>();
+  a->p.kind = data_gen::field_kind::tangle;
+  add_field_kind_option(sub, "--field", a->p.kind, std::string(kFieldKinds) + " (default: tangle)");
+  sub.add_option("--size", a->size, "samples per axis (default 256)")
+      ->check(integer_in(2, 2048))
+      ->type_name("N");
+  sub.add_option("--value", a->value, "iso value (default: the field's suggested value)")
+      ->check(finite_number())
+      ->type_name("V");
+  add_smp_options(sub, a->backend, a->threads);
+  sub.add_flag("--no-normals", a->no_normals, "skip the normals");
+  sub.add_option("-o,--output", a->output, "output mesh (default fleet-demo.ply)")
+      ->type_name("FILE");
+  return [a] { return run_demo(*a); };
 }
 
 }  // namespace fleet::cli

@@ -2,11 +2,9 @@
 // JSON sidecar, or .vdb.
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
+#include <memory>
 #include <optional>
-#include <sstream>
 #include <string>
-#include <string_view>
 
 #include "commands.h"
 #include "fleet/data_gen.h"
@@ -15,114 +13,22 @@
 namespace fleet::cli {
 namespace {
 
-void gen_usage(std::FILE* out) {
-  std::fputs(
-      "usage: fleet gen KIND [--size N | --dims NX,NY,NZ] [--type T] [--spacing SX,SY,SZ]\n"
-      "                 [--origin OX,OY,OZ] [--periods P] [--seed S] [--format F] -o FILE\n"
-      "\n"
-      "Generates a volume and writes it.\n"
-      "  KIND        sphere | gyroid | tangle | wavelet | marschner_lobb | noise | shepp_logan\n"
-      "  --size N    N samples per axis (default 64); --dims for a non-cubic volume\n"
-      "  --type T    int8 | uint8 | int16 | uint16 | int32 | uint32 | int64 | uint64 |\n"
-      "              float32 | float64 (default float32)\n"
-      "  --periods P gyroid periods across the volume (default 8); --seed S for noise\n"
-      "  --format F  vti | nifti | metaimage | raw | vdb (default: by the extension of FILE:\n"
-      "              .vti, .nii, .nii.gz, .mha, .raw (+ FILE.json), .vdb)\n",
-      out);
-}
-
-template <class T, std::size_t N>
-std::array<T, N> parse_list(std::string_view flag, const char* text) {
-  std::array<T, N> out{};
-  std::stringstream ss(text);
-  std::string item;
-  std::size_t n = 0;
-  while (std::getline(ss, item, ',')) {
-    if (n == N) break;
-    char* end = nullptr;
-    const double v = std::strtod(item.c_str(), &end);
-    if (item.empty() || !end || *end != '\0')
-      throw usage_error(std::string(flag) + " needs " + std::to_string(N) +
-                        " comma-separated numbers, got '" + text + "'");
-    out[n++] = static_cast<T>(v);
-  }
-  if (n != N || std::getline(ss, item, ','))
-    throw usage_error(std::string(flag) + " needs " + std::to_string(N) +
-                      " comma-separated numbers, got '" + text + "'");
-  return out;
-}
-
-scalar_type parse_type(const char* text) {
-  for (scalar_type t : {scalar_type::int8, scalar_type::uint8, scalar_type::int16,
-                        scalar_type::uint16, scalar_type::int32, scalar_type::uint32,
-                        scalar_type::int64, scalar_type::uint64, scalar_type::float32,
-                        scalar_type::float64})
-    if (std::string_view(text) == scalar_type_name(t)) return t;
-  throw usage_error(std::string("unknown --type '") + text + "' (see fleet gen --help)");
-}
-
-}  // namespace
-
-int cmd_gen(int argc, char** argv) {
+/// What fleet gen's command line sets.
+struct gen_args {
   data_gen::field_params p;
-  p.dims = {64, 64, 64};
   std::string output;
   std::optional<io::volume_format> format;
-  bool have_kind = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string_view a = argv[i];
-    auto next = [&]() -> const char* {
-      if (i + 1 >= argc) throw usage_error(std::string(a) + " needs a value");
-      return argv[++i];
-    };
-    if (a == "--help" || a == "-h") {
-      gen_usage(stdout);
-      return 0;
-    } else if (a == "--size") {
-      const auto d = parse_list<std::int64_t, 1>(a, next())[0];
-      p.dims = {d, d, d};
-    } else if (a == "--dims") {
-      p.dims = parse_list<std::int64_t, 3>(a, next());
-    } else if (a == "--type") {
-      p.type = parse_type(next());
-    } else if (a == "--spacing") {
-      p.spacing = parse_list<double, 3>(a, next());
-    } else if (a == "--origin") {
-      p.origin = parse_list<double, 3>(a, next());
-    } else if (a == "--periods") {
-      p.periods = parse_list<double, 1>(a, next())[0];
-    } else if (a == "--seed") {
-      p.seed = static_cast<std::uint64_t>(parse_list<double, 1>(a, next())[0]);
-    } else if (a == "--format") {
-      try {
-        format = io::parse_volume_format(next());
-      } catch (const error& e) {
-        throw usage_error(e.what());
-      }
-    } else if (a == "-o" || a == "--output") {
-      output = next();
-    } else if (!a.empty() && a[0] == '-') {
-      throw usage_error("unknown option '" + std::string(a) + "' (see fleet gen --help)");
-    } else if (!have_kind) {
-      try {
-        p.kind = data_gen::parse_field_kind(a);
-      } catch (const error& e) {
-        throw usage_error(e.what());
-      }
-      have_kind = true;
-    } else {
-      throw usage_error("unexpected argument '" + std::string(a) + "'");
-    }
-  }
-  if (!have_kind) throw usage_error("which field? (sphere, gyroid, tangle, ...; see --help)");
+  const CLI::Option* kind = nullptr;  // the KIND positional, to tell whether it was given
+};
+
+int run_gen(gen_args& a) {
+  data_gen::field_params& p = a.p;
+  const std::string& output = a.output;
+  std::optional<io::volume_format>& format = a.format;
+  if (a.kind->count() == 0)
+    throw usage_error("which field? (sphere, gyroid, tangle, ...; see --help)");
   if (output.empty()) throw usage_error("no output file (-o FILE)");
-  if (!format) {
-    try {
-      format = io::volume_format_for_path(output);
-    } catch (const error& e) {
-      throw usage_error(e.what());
-    }
-  }
+  if (!format) format = usage_checked([&] { return io::volume_format_for_path(output); });
   p.validate();
   using clock = std::chrono::steady_clock;
   auto t0 = clock::now();
@@ -137,6 +43,38 @@ int cmd_gen(int argc, char** argv) {
               scalar_type_name(p.type), gen_s, output.c_str(), io::volume_format_name(*format),
               write_s);
   return 0;
+}
+
+}  // namespace
+
+command_run setup_gen(CLI::App& sub) {
+  auto a = std::make_shared<gen_args>();
+  a->p.dims = {64, 64, 64};
+  a->kind = add_field_kind_option(sub, "KIND", a->p.kind, kFieldKinds);
+  sub.add_option_function<long long>(
+         "--size",
+         [a](long long n) {
+           a->p.dims = {n, n, n};
+         },
+         "N samples per axis (default 64); --dims for a non-cubic volume")
+      ->check(integer_in(1, 1LL << 40))
+      ->type_name("N");
+  add_three_option(sub, "--dims", a->p.dims, "samples per axis", true)->type_name("NX,NY,NZ");
+  add_parsed_option(sub, "--type", a->p.type, parse_scalar_type,
+                    "int8 | uint8 | int16 | uint16 | int32 | uint32 | int64 | uint64 | float32 | "
+                    "float64 (default float32)")
+      ->type_name("T");
+  add_three_option(sub, "--spacing", a->p.spacing, "spacing (default 1,1,1)")
+      ->type_name("SX,SY,SZ");
+  add_three_option(sub, "--origin", a->p.origin, "origin (default 0,0,0)")->type_name("OX,OY,OZ");
+  add_field_detail_options(sub, a->p);
+  add_parsed_option(
+      sub, "--format", a->format, [](const std::string& s) { return io::parse_volume_format(s); },
+      "vti | nifti | metaimage | raw | vdb (default: by the extension of FILE: "
+      ".vti, .nii, .nii.gz, .mha, .raw (+ FILE.json), .vdb)")
+      ->type_name("F");
+  sub.add_option("-o,--output", a->output, "the volume file")->type_name("FILE");
+  return [a] { return run_gen(*a); };
 }
 
 }  // namespace fleet::cli

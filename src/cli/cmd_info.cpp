@@ -3,6 +3,7 @@
 // iso values worth trying.
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <string_view>
 
@@ -13,36 +14,7 @@
 namespace fleet::cli {
 namespace {
 
-void info_usage(std::FILE* out) {
-  std::fputs(
-      "usage: fleet info INPUT [--array NAME] [input options]\n"
-      "\n"
-      "Prints the volume's dims, extent, spacing, origin, direction, type, components, value\n"
-      "range, size in memory and a suggested range of iso values.\n",
-      out);
-  print_input_options_help(out);
-}
-
-}  // namespace
-
-int cmd_info(int argc, char** argv) {
-  io::read_options opt;
-  std::string input;
-  for (int i = 1; i < argc; ++i) {
-    const std::string_view a = argv[i];
-    if (a == "--help" || a == "-h") {
-      info_usage(stdout);
-      return 0;
-    } else if (parse_input_option(argc, argv, i, opt)) {
-      continue;
-    } else if (!a.empty() && a[0] == '-') {
-      throw usage_error("unknown option '" + std::string(a) + "'");
-    } else if (input.empty()) {
-      input = a;
-    } else {
-      throw usage_error("unexpected argument '" + std::string(a) + "'");
-    }
-  }
+int run_info(const std::string& input, const io::read_options& opt) {
   if (input.empty()) throw usage_error("which file? (fleet info INPUT)");
 
   const io::volume vol = io::read_volume(input, opt);
@@ -98,6 +70,19 @@ int cmd_info(int argc, char** argv) {
     std::printf("note:        one sample thick: a 2D image (fleet contour needs >= 2 per axis)\n");
   for (const auto& n : vol.notes) std::printf("note:        %s\n", n.c_str());
   return 0;
+}
+
+}  // namespace
+
+command_run setup_info(CLI::App& sub) {
+  struct info_args {
+    std::string input;
+    io::read_options read;
+  };
+  auto a = std::make_shared<info_args>();
+  sub.add_option("INPUT", a->input, "the volume file (or DICOM directory)");
+  add_input_options(sub, a->read);
+  return [a] { return run_info(a->input, a->read); };
 }
 
 }  // namespace fleet::cli

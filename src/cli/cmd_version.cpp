@@ -8,13 +8,15 @@
 
 namespace fleet::cli {
 
-int cmd_version(int /*argc*/, char** /*argv*/) {
+int print_version() {
   std::printf("fleet %s\n", fleet::version_string());
   std::fputs("backends:", stdout);
-  for (smp::Backend b : smp::available_backends()) std::printf(" %s", smp::backend_name(b));
+  for (smp::backend b : smp::available_backends()) std::printf(" %s", smp::backend_name(b));
   std::fputs("\n", stdout);
   std::printf("core: %s\n", fleet::instruction_set_name());
   return 0;
 }
+
+command_run setup_version(CLI::App& /*sub*/) { return print_version; }
 
 }  // namespace fleet::cli

@@ -1,42 +1,44 @@
-// The fleet command's subcommands. Each lives in its own cmd_<name>.cpp and is listed once in the
-// table in main.cpp, which dispatches on the first argument and prints the help from the table.
+// The fleet command's subcommands, on CLI11. Each lives in its own cmd_<name>.cpp: it adds its
+// options to its CLI::App and returns what runs it. main.cpp lists them once, in the order the
+// help shows them, and turns errors into exit statuses.
 #pragma once
 
-#include <cstdio>
+#include <CLI/CLI.hpp>
+
+#include <functional>
 #include <span>
-#include <stdexcept>
 #include <string_view>
+
+#include "options.h"
 
 namespace fleet::cli {
 
-/// Thrown by a subcommand for bad arguments: main() prints "fleet <command>: <what>" and a hint
-/// to run "fleet <command> --help", and exits with status 2. Any other exception exits with 1.
-class usage_error : public std::runtime_error {
-public:
-  using std::runtime_error::runtime_error;
-};
+/// What a subcommand does once its command line is parsed; returns the exit status (0 ok, 1
+/// failure). Throws usage_error for bad arguments that CLI11 cannot see (one of two options
+/// missing, say) and any other exception for a failure.
+using command_run = std::function<int()>;
 
-/// A subcommand's entry point. @p argc and @p argv exclude the program name: argv[0] is the
-/// subcommand's own name. Returns the process exit status (0 ok, 1 failure, 2 usage error).
-using command_fn = int (*)(int argc, char** argv);
+/// Adds a subcommand's options (and positionals) to @p sub, the CLI::App of "fleet <name>",
+/// bound to state that the returned function owns.
+using command_setup = command_run (*)(CLI::App& sub);
 
 struct command {
-  std::string_view name;     ///< what the user types: "fleet <name> ..."
-  std::string_view summary;  ///< one line for "fleet --help"
-  command_fn run;
+  const char* name;     ///< what the user types: "fleet <name> ..."
+  const char* summary;  ///< one line for "fleet --help"
+  command_setup setup;
 };
 
 /// All subcommands, in the order the help lists them.
 std::span<const command> command_table() noexcept;
 
-/// Prints the top-level usage and the command list to @p out (stdout or stderr).
-void print_usage(std::FILE* out);
+command_run setup_contour(CLI::App& sub);
+command_run setup_info(CLI::App& sub);
+command_run setup_demo(CLI::App& sub);
+command_run setup_gen(CLI::App& sub);
+command_run setup_version(CLI::App& sub);
+command_run setup_help(CLI::App& sub);
 
-int cmd_version(int argc, char** argv);
-int cmd_help(int argc, char** argv);
-int cmd_demo(int argc, char** argv);
-int cmd_gen(int argc, char** argv);
-int cmd_info(int argc, char** argv);
-int cmd_contour(int argc, char** argv);
+/// Prints what `fleet version` prints: the version, the SMP backends, the core copy.
+int print_version();
 
 }  // namespace fleet::cli

@@ -1,27 +1,18 @@
-// Options shared by the subcommands that read a volume (fleet info, fleet contour): the array,
-// the input format and the raw layout; and the strided view behind --sample-rate.
+// Options shared by the programs that read a volume (fleet info, fleet contour, fleet-mpi): the
+// array, the input format and the raw layout; and the strided view behind --sample-rate.
 #pragma once
 
-#include <cstdio>
-#include <string>
+#include <CLI/CLI.hpp>
 
 #include "fleet/volume.h"
 #include "io/volume_reader.h"
 
 namespace fleet::cli {
 
-/// If argv[i] is one of the input options (--array, --input-format, --dims, --type, --spacing,
-/// --origin, --offset), stores it in @p opt, advances @p i past its value and returns true.
-/// @throw usage_error for a missing or malformed value.
-bool parse_input_option(int argc, char** argv, int& i, io::read_options& opt);
-
-/// The help text of the options above.
-void print_input_options_help(std::FILE* out);
-
-/// A number from @p text for @p flag. @throw usage_error unless it is a finite number.
-double parse_number(const std::string& flag, const char* text);
-/// An integer in [lo, hi] from @p text for @p flag. @throw usage_error otherwise.
-long parse_integer(const std::string& flag, const char* text, long lo, long hi);
+/// Adds the input options (--array, --input-format, --dims, --type, --spacing, --origin,
+/// --offset) to @p app, in the help group "input", storing into @p opt (which must outlive the
+/// parse). A malformed value is a usage error naming its option.
+void add_input_options(CLI::App& app, io::read_options& opt);
 
 /// Every k-th sample of @p v along each axis, as a view of the same memory: dims (n - 1) / k + 1,
 /// increments and spacing times k, the first sample where it was (the extent start folded into

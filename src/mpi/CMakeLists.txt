@@ -7,4 +7,4 @@ target_link_libraries(fleet_mpi PUBLIC fleet::distributed fleet::data_gen fleet_
 
 add_executable(fleet_mpi_cli main.cpp ${PROJECT_SOURCE_DIR}/src/cli/input_options.cpp)
 set_target_properties(fleet_mpi_cli PROPERTIES OUTPUT_NAME fleet-mpi)
-target_link_libraries(fleet_mpi_cli PRIVATE fleet_mpi fleet_build_flags)
+target_link_libraries(fleet_mpi_cli PRIVATE fleet_mpi fleet_cli_options nlohmann_json::nlohmann_json fleet_build_flags)

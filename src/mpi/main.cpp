@@ -5,13 +5,14 @@
 #include <mpi.h>
 
 #include <cstdio>
-#include <cstdlib>
 #include <fstream>
+#include <optional>
 #include <string>
-#include <string_view>
 
-#include "cli/commands.h"
+#include <nlohmann/json.hpp>
+
 #include "cli/input_options.h"
+#include "cli/options.h"
 #include "fleet/smp.h"
 #include "mpi/mpi_run.h"
 
@@ -19,114 +20,89 @@ namespace {
 
 using fleet::cli::usage_error;
 
-void usage(std::FILE* out) {
-  std::fprintf(out,
-               "usage: mpirun -np N fleet-mpi (INPUT | --gen KIND --dims NX,NY,NZ) --value V [options]\n"
-               "\n"
-               "Contours a volume on N MPI ranks: each reads only its piece (plus a one-sample\n"
-               "halo) and extracts the cells it owns; the union is exactly the surface one\n"
-               "process makes (same points, normals and triangles, no duplicates, no cracks).\n"
-               "\n"
-               "input:\n"
-               "  INPUT                 .vti, .pvti, raw (+ .json sidecar) and .nii are read in\n"
-               "                        pieces; other formats fleet contour reads are read whole\n"
-               "                        on every rank and cropped\n"
-               "  --gen KIND            generate the field instead (each rank its own samples):\n"
-               "                        sphere, gyroid, tangle, wavelet, marschner_lobb, noise,\n"
-               "                        shepp_logan; with --dims NX,NY,NZ, --type T, --periods P,\n"
-               "                        --seed S, --spacing SX,SY,SZ, --origin OX,OY,OZ\n");
-  fleet::cli::print_input_options_help(out);
-  std::fprintf(out,
-               "\n"
-               "contouring:\n"
-               "  --value V             contour value (repeatable; at least one)\n"
-               "  --no-normals          no Normals array\n"
-               "  --gradients           a Gradients array\n"
-               "  --no-scalars          no scalars array\n"
-               "  --decompose slab|block  slabs along z (default) or a grid of blocks\n"
-               "  --backend B           SMP backend per rank: sequential, openmp, tbb\n"
-               "  --threads T           SMP threads per rank\n"
-               "\n"
-               "output:\n"
-               "  -o FILE.pvtp          one .vtp piece per rank (FILE_RANK.vtp beside it) with\n"
-               "                        vtkGhostType (1 = a point another rank owns) and\n"
-               "                        GlobalPointIds (the grid edge of each point)\n"
-               "  --gather -o FILE      rank 0 welds the pieces into one file (.vtp .ply .stl .obj\n"
-               "                        .vtk .gltf)\n"
-               "  --stats FILE.json     per-rank piece, bytes read and times, as JSON\n"
-               "  -q                    no per-rank table on stdout\n");
+/// What the command line sets beside the run's options.
+struct command_line {
+  fleet::mpi::run_options run;
+  fleet::data_gen::field_params field;
+  const CLI::Option* gen = nullptr;  // --gen, to tell whether it was given
+  std::string stats;
+  bool quiet = false;
+};
+
+/// Adds fleet-mpi's options to @p app, bound to @p c.
+void add_options(CLI::App& app, command_line& c) {
+  fleet::mpi::run_options& o = c.run;
+  app.description(
+      "Contours a volume on N MPI ranks: each reads only its piece (plus a one-sample\n"
+      "halo) and extracts the cells it owns; the union is exactly the surface one\n"
+      "process makes (same points, normals and triangles, no duplicates, no cracks).\n"
+      "Run it as: mpirun -np N fleet-mpi (INPUT | --gen KIND --dims NX,NY,NZ) --value V");
+  app.add_option("INPUT", o.input.path,
+                 ".vti, .pvti, raw (+ .json sidecar) and .nii are read in pieces; other formats "
+                 "fleet contour reads are read whole on every rank and cropped");
+  c.gen = fleet::cli::add_field_kind_option(
+      app, "--gen", c.field.kind,
+      "generate the field instead (each rank its own samples): " +
+          std::string(fleet::cli::kFieldKinds) +
+          "; with --dims NX,NY,NZ, --type T, --periods P, --seed S, --spacing SX,SY,SZ, "
+          "--origin OX,OY,OZ");
+  // --dims, --type, --spacing and --origin describe a raw file, or with --gen the field.
+  fleet::cli::add_input_options(app, o.input.read);
+  fleet::cli::add_field_detail_options(app, c.field);
+
+  const std::string contouring = "contouring";
+  app.add_option("--value", o.contour.values, "contour value (repeatable; at least one)")
+      ->check(fleet::cli::finite_number())
+      ->allow_extra_args(false)
+      ->type_name("V")
+      ->group(contouring);
+  app.add_flag_callback(
+         "--no-normals", [&o] { o.contour.compute_normals = false; }, "no Normals array")
+      ->group(contouring);
+  app.add_flag("--gradients", o.contour.compute_gradients, "a Gradients array")->group(contouring);
+  app.add_flag_callback(
+         "--no-scalars", [&o] { o.contour.compute_scalars = false; }, "no scalars array")
+      ->group(contouring);
+  fleet::cli::add_parsed_option(
+      app, "--decompose", o.how,
+      [](const std::string& s) { return fleet::distributed::parse_decomposition(s); },
+      "slab (along z, the default) | block (a grid of blocks)")
+      ->type_name("HOW")
+      ->group(contouring);
+  fleet::cli::add_smp_options(app, o.backend, o.threads);
+  app.get_option("--backend")
+      ->description("SMP backend per rank: sequential, openmp, tbb")
+      ->group(contouring);
+  app.get_option("--threads")->description("SMP threads per rank")->group(contouring);
+
+  const std::string output = "output";
+  app.add_option("-o,--output", o.output,
+                 "FILE.pvtp: one .vtp piece per rank (FILE_RANK.vtp beside it) with vtkGhostType "
+                 "(1 = a point another rank owns) and GlobalPointIds (the grid edge of each "
+                 "point); with --gather, any mesh file (.vtp .ply .stl .obj .vtk .gltf .glb)")
+      ->type_name("FILE")
+      ->group(output);
+  app.add_flag("--gather", o.gather, "rank 0 welds the pieces into one file (-o FILE)")
+      ->group(output);
+  app.add_option("--stats", c.stats, "per-rank piece, bytes read and times, as JSON")
+      ->type_name("FILE.json")
+      ->group(output);
+  app.add_flag("-q", c.quiet, "no per-rank table on stdout")->group(output);
 }
 
-void parse(int argc, char** argv, fleet::mpi::run_options& o, std::string& stats, bool& quiet) {
-  bool have_input = false;
-  fleet::data_gen::field_params field;
-  bool gen = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string_view a = argv[i];
-    auto next = [&]() -> const char* {
-      if (i + 1 >= argc) throw usage_error(std::string(a) + " needs a value");
-      return argv[++i];
-    };
-    if (a == "--help" || a == "-h") {
-      usage(stdout);
-      std::exit(0);
-    } else if (fleet::cli::parse_input_option(argc, argv, i, o.input.read)) {
-      // --dims, --type, --spacing and --origin describe a raw file, or with --gen the field.
-    } else if (a == "--gen") {
-      try {
-        field.kind = fleet::data_gen::parse_field_kind(next());
-      } catch (const fleet::error& e) {
-        throw usage_error(e.what());
-      }
-      gen = true;
-    } else if (a == "--periods") {
-      field.periods = fleet::cli::parse_number(std::string(a), next());
-    } else if (a == "--seed") {
-      field.seed = std::uint64_t(fleet::cli::parse_integer(std::string(a), next(), 0, LONG_MAX));
-    } else if (a == "--value") {
-      o.contour.values.push_back(fleet::cli::parse_number(std::string(a), next()));
-    } else if (a == "--no-normals") {
-      o.contour.compute_normals = false;
-    } else if (a == "--gradients") {
-      o.contour.compute_gradients = true;
-    } else if (a == "--no-scalars") {
-      o.contour.compute_scalars = false;
-    } else if (a == "--decompose") {
-      try {
-        o.how = fleet::distributed::parse_decomposition(next());
-      } catch (const fleet::error& e) {
-        throw usage_error(e.what());
-      }
-    } else if (a == "--backend") {
-      o.backend = next();
-    } else if (a == "--threads") {
-      o.threads = int(fleet::cli::parse_integer(std::string(a), next(), 1, 1024));
-    } else if (a == "-o" || a == "--output") {
-      o.output = next();
-    } else if (a == "--gather") {
-      o.gather = true;
-    } else if (a == "--stats") {
-      stats = next();
-    } else if (a == "-q") {
-      quiet = true;
-    } else if (!a.empty() && a[0] == '-') {
-      throw usage_error("unknown option '" + std::string(a) + "' (see fleet-mpi --help)");
-    } else if (!have_input) {
-      o.input.path = std::string(a);
-      have_input = true;
-    } else {
-      throw usage_error("unexpected argument '" + std::string(a) + "'");
-    }
-  }
-  if (gen) {
+/// The checks across options, after parsing. @throw usage_error.
+void finish(command_line& c) {
+  fleet::mpi::run_options& o = c.run;
+  const bool have_input = !o.input.path.empty();
+  if (c.gen->count() > 0) {
     if (have_input) throw usage_error("give an input file or --gen, not both");
     if (!o.input.read.raw_dims) throw usage_error("--gen needs --dims NX,NY,NZ");
-    field.dims = *o.input.read.raw_dims;
+    c.field.dims = *o.input.read.raw_dims;
     o.input.read.raw_dims.reset();
-    field.type = o.input.read.raw_type;
-    field.spacing = o.input.read.raw_spacing;
-    field.origin = o.input.read.raw_origin;
-    o.input.field = field;
+    c.field.type = o.input.read.raw_type;
+    c.field.spacing = o.input.read.raw_spacing;
+    c.field.origin = o.input.read.raw_origin;
+    o.input.field = c.field;
   } else if (!have_input) {
     throw usage_error("no input (a file, or --gen KIND --dims NX,NY,NZ)");
   }
@@ -136,25 +112,33 @@ void parse(int argc, char** argv, fleet::mpi::run_options& o, std::string& stats
 
 void write_stats(const std::string& path, const fleet::mpi::run_options& o,
                  const fleet::mpi::run_result& r, int threads) {
+  using json = nlohmann::ordered_json;
+  auto triple = [](const auto& v) { return json::array({v[0], v[1], v[2]}); };
+  json per_rank = json::array();
+  for (const auto& s : r.ranks)
+    per_rank.push_back({{"rank", s.rank},
+                        {"cells_begin", triple(s.cells.begin)},
+                        {"cells_end", triple(s.cells.end)},
+                        {"cells", s.cells.count()},
+                        {"samples_read", s.samples_read},
+                        {"bytes_read", s.bytes_read},
+                        {"seconds_read", s.seconds_read},
+                        {"seconds_contour", s.seconds_contour},
+                        {"seconds_write", s.seconds_write},
+                        {"points", s.points},
+                        {"owned_points", s.owned_points},
+                        {"triangles", s.triangles}});
+  const json doc = {{"ranks", r.ranks.size()},
+                    {"threads_per_rank", threads},
+                    {"decomposition", fleet::distributed::decomposition_name(o.how)},
+                    {"dims", triple(r.dims)},
+                    {"partial_reads", r.partial_reads},
+                    {"seconds_total", r.seconds_total},
+                    {"points", r.points},
+                    {"triangles", r.triangles},
+                    {"per_rank", per_rank}};
   std::ofstream f(path + ".tmp");
-  f << "{\n  \"ranks\": " << r.ranks.size() << ",\n  \"threads_per_rank\": " << threads
-    << ",\n  \"decomposition\": \"" << fleet::distributed::decomposition_name(o.how)
-    << "\",\n  \"dims\": [" << r.dims[0] << ", " << r.dims[1] << ", " << r.dims[2]
-    << "],\n  \"partial_reads\": " << (r.partial_reads ? "true" : "false")
-    << ",\n  \"seconds_total\": " << r.seconds_total << ",\n  \"points\": " << r.points
-    << ",\n  \"triangles\": " << r.triangles << ",\n  \"per_rank\": [\n";
-  for (std::size_t n = 0; n < r.ranks.size(); ++n) {
-    const auto& s = r.ranks[n];
-    f << "    {\"rank\": " << s.rank << ", \"cells_begin\": [" << s.cells.begin[0] << ", "
-      << s.cells.begin[1] << ", " << s.cells.begin[2] << "], \"cells_end\": [" << s.cells.end[0]
-      << ", " << s.cells.end[1] << ", " << s.cells.end[2] << "], \"cells\": " << s.cells.count()
-      << ", \"samples_read\": " << s.samples_read << ", \"bytes_read\": " << s.bytes_read
-      << ", \"seconds_read\": " << s.seconds_read << ", \"seconds_contour\": " << s.seconds_contour
-      << ", \"seconds_write\": " << s.seconds_write << ", \"points\": " << s.points
-      << ", \"owned_points\": " << s.owned_points << ", \"triangles\": " << s.triangles << "}"
-      << (n + 1 < r.ranks.size() ? ",\n" : "\n");
-  }
-  f << "  ]\n}\n";
+  f << doc.dump(2) << '\n';
   f.close();
   if (!f || std::rename((path + ".tmp").c_str(), path.c_str()) != 0) {
     std::remove((path + ".tmp").c_str());
@@ -169,18 +153,26 @@ int main(int argc, char** argv) {
   int rank = 0, ranks = 1;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   MPI_Comm_size(MPI_COMM_WORLD, &ranks);
-  fleet::mpi::run_options o;
-  std::string stats;
-  bool quiet = false;
-  int status = 0;
-  try {
-    parse(argc, argv, o, stats, quiet);
-  } catch (const usage_error& e) {
-    // Every rank parses the same arguments, so every rank stops here together.
-    if (rank == 0) std::fprintf(stderr, "fleet-mpi: %s (see fleet-mpi --help)\n", e.what());
-    MPI_Finalize();
-    return 2;
+  command_line c;
+  fleet::cli::app app("", "fleet-mpi");
+  add_options(app, c);
+  // Every rank parses the same arguments, so every rank stops here together; rank 0 reports.
+  std::optional<int> stop = fleet::cli::parse_command_line(app, argc, argv, rank == 0);
+  if (!stop) {
+    try {
+      finish(c);
+    } catch (const usage_error& e) {
+      stop = fleet::cli::report_usage_error("fleet-mpi", e.what(), rank == 0);
+    }
   }
+  if (stop) {
+    MPI_Finalize();
+    return *stop;
+  }
+  const fleet::mpi::run_options& o = c.run;
+  const std::string& stats = c.stats;
+  const bool quiet = c.quiet;
+  int status = 0;
   try {
     const fleet::mpi::run_result r = fleet::mpi::run(MPI_COMM_WORLD, o);
     if (rank == 0) {

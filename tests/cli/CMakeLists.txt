@@ -10,10 +10,41 @@ add_test(NAME cli.version_command COMMAND fleet_cli version)
 set_tests_properties(cli.version_command PROPERTIES
   PASS_REGULAR_EXPRESSION "^fleet ${PROJECT_VERSION}\n")
 add_test(NAME cli.help COMMAND fleet_cli --help)
-set_tests_properties(cli.help PROPERTIES PASS_REGULAR_EXPRESSION "usage: fleet <command>")
+set_tests_properties(cli.help PROPERTIES PASS_REGULAR_EXPRESSION "usage: fleet .*demo.*version")
 # A small volume keeps the sanitizer builds quick; the output goes to the build tree.
 add_test(NAME cli.demo COMMAND fleet_cli demo --size 48 -o ${CMAKE_CURRENT_BINARY_DIR}/demo.ply)
 set_tests_properties(cli.demo PROPERTIES PASS_REGULAR_EXPRESSION "triangles.*wrote")
+
+# fleet_cli_expect(<name> <exit status> "<text>;<text>..." <argument>...): runs fleet with the
+# arguments and checks its exit status and that its output holds each text.
+function(fleet_cli_expect name status expect)
+  add_test(NAME cli.${name}
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:fleet_cli> "-DARGS=${ARGN}"
+            -DEXPECT_STATUS=${status} "-DEXPECT_OUTPUT=${expect}"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+endfunction()
+
+# Every subcommand's --help exits 0 and lists its options; a bad option exits 2 and names it.
+fleet_cli_expect(help_command 0 "usage: fleet;contour;demo;version" help)
+fleet_cli_expect(demo_help 0 "usage: fleet demo;--field;--size;--value;--backend;--threads;--no-normals;-o,--output"
+  demo --help)
+fleet_cli_expect(demo_unknown_option 2 "--no-such-flag;fleet demo --help" demo --no-such-flag)
+fleet_cli_expect(demo_bad_size 2 "--size: needs an integer in [2, 2048], got '1'" demo --size 1)
+fleet_cli_expect(demo_bad_field 2 "--field;teapot" demo --field teapot)
+fleet_cli_expect(demo_bad_backend 2 "--backend;nosuch" demo --backend nosuch)
+if(TARGET fleet_io AND FLEET_HAVE_VTK AND FLEET_HAVE_OPENVDB)
+  fleet_cli_expect(contour_help 0
+    "usage: fleet contour;INPUT;-v,--value;-o,--output;--format;--normals;--gradients;--scalars;--component;--sample-rate;--backend;--threads;-q,--quiet;--verbose;--array;--input-format;--dims;--type;--spacing;--origin;--offset"
+    contour --help)
+  fleet_cli_expect(contour_unknown_option 2 "--no-such-flag;fleet contour --help"
+    contour in.vti -v 0 --no-such-flag -o out.ply)
+  fleet_cli_expect(contour_bad_dims 2 "--dims: needs 3 positive integers, got '4,4'"
+    contour in.raw --dims 4,4 -v 0 -o out.ply)
+  fleet_cli_expect(info_help 0 "usage: fleet info;INPUT;--array;--input-format;--dims" info --help)
+  fleet_cli_expect(gen_help 0 "usage: fleet gen;KIND;--size;--dims;--type;--periods;--seed;--format;-o,--output"
+    gen --help)
+  fleet_cli_expect(gen_bad_type 2 "--type: unknown type 'int7'" gen sphere --type int7 -o x.vti)
+endif()
 
 # Usage errors must exit with status 2 and say what was wrong.
 foreach(case IN ITEMS unknown none)

@@ -311,7 +311,7 @@ TEST_F(CliContour, BadInputsFailClearlyAndLeaveNoOutput) {
       {in + " -v abc -o " + out, 2, "needs a finite number"},
       {in + " -v 0", 2, "no output file"},
       {in + " -v 0 --backend nosuch -o " + out, 2, "nosuch"},
-      {in + " -v 0 --bogus -o " + out, 2, "unknown option"},
+      {in + " -v 0 --bogus -o " + out, 2, "--bogus"},
   };
   for (const auto& c : cases) {
     const result r = run("contour " + c.args);

@@ -1,5 +1,6 @@
-# cmake --install gives a config package that a downstream project can use (fleet::core and
-# fleet::vtk with their dependencies): install, build a consumer against it, run it.
+# cmake --install gives a config package that a downstream project can use (fleet::core,
+# fleet::interactive and fleet::vtk with their dependencies): install, build a consumer against
+# it, run it.
 # A sanitized libfleet needs a sanitized consumer; the consumer project builds with plain flags,
 # as a user's would, so the check runs in the normal build only.
 if(FLEET_SANITIZER)

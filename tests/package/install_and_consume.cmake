@@ -14,6 +14,7 @@ run(${CMAKE_COMMAND} -S "${SOURCE_DIR}" -B "${WORK_DIR}/build" -G "${GENERATOR}"
     "-DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix" -DCMAKE_BUILD_TYPE=Release)
 run(${CMAKE_COMMAND} --build "${WORK_DIR}/build" -j 2)
 run("${WORK_DIR}/build/consumer_core")
+run("${WORK_DIR}/build/consumer_interactive")
 if(EXISTS "${WORK_DIR}/build/consumer_vtk")
   run("${WORK_DIR}/build/consumer_vtk")
 endif()

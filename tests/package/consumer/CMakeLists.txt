@@ -4,6 +4,8 @@ project(fleet_consumer LANGUAGES CXX)
 find_package(fleet REQUIRED)
 add_executable(consumer_core consumer_core.cpp)
 target_link_libraries(consumer_core PRIVATE fleet::core)
+add_executable(consumer_interactive consumer_interactive.cpp)
+target_link_libraries(consumer_interactive PRIVATE fleet::interactive)
 if(TARGET fleet::vtk)
   # The consumer's own VTK needs (a source) come from VTK itself; fleet::vtk brings the rest.
   find_package(VTK REQUIRED COMPONENTS ImagingCore)
