@@ -74,7 +74,7 @@ if(FLEET_HAVE_VTK AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_interactive.cpp)
 endif()
 
 # The machine itself: how long compute-only threads go without running (a host's CPU cap, other
-# processes), to read the interactive benchmark's worst steps against (see README).
+# processes), to read the interactive benchmark's worst steps against (docs/perf/machine.md).
 find_package(Threads REQUIRED)
 add_executable(bench_machine_stalls machine_stalls.cpp)
 target_link_libraries(bench_machine_stalls PRIVATE fleet_cli_options Threads::Threads
@@ -88,7 +88,7 @@ if(FLEET_HAVE_VTK)
 endif()
 
 # Pieces of a volume too big for one machine (fleet/distributed.h), generated and contoured one
-# at a time: what one rank of a distributed run does (see README, "Beyond one machine").
+# at a time: what one rank of a distributed run does (docs/distributed.md).
 add_executable(bench_pieces bench_pieces.cpp)
 target_link_libraries(bench_pieces PRIVATE fleet_cli_options fleet::distributed fleet::data_gen
   fleet_build_flags)

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Turns bench_fe3d_vs_vtk's CSV into the compact Markdown table the README shows.
+"""Turns bench_fe3d_vs_vtk's CSV into the compact Markdown table of docs/performance.md.
 
     python3 bench/summarize_fe3d.py results.csv > table.md
 

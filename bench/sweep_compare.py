@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Runs bench_compare_methods over volume sizes and thread counts and draws the plots of the
-README's performance section with gnuplot (Debian's gnuplot-nox, PNG terminal).
+performance page (docs/performance.md) with gnuplot (Debian's gnuplot-nox, PNG terminal).
 
     python3 bench/sweep_compare.py [--bin build/release/bench/bench_compare_methods]
         [--field tangle] [--sizes 64,128,192,256,320] [--threads 1,2] [--reps 3] [--out DIR]

@@ -202,7 +202,7 @@ TEST_F(CliContour, ComponentArrayAndEveryOutputFormat) {
   reader->Update();
   reader->GetOutput()->GetPointData()->SetActiveScalars("b");
   // The reference contours the component on its own: VTK 9.1's vtkFlyingEdges3D does not honour
-  // ArrayComponent (see the README), so the component is extracted first.
+  // ArrayComponent (see docs/vtk.md), so the component is extracted first.
   vtkNew<vtkImageExtractComponents> comp;
   comp->SetInputData(reader->GetOutput());
   comp->SetComponents(1);
