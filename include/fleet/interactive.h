@@ -132,7 +132,7 @@ struct interactive_options {
   ///   also counts the fresh memory it would fault in: twice the whole surface's bytes (a buffer
   ///   that cannot grow in place moves to fresh pages, and their cost varies), at
   ///   detail::fresh_memory_seconds_per_byte or at the larger cost a request that grew has
-  ///   shown since; 16 MiB take about 17 ms on these machines, more than the extraction. Where
+  ///   shown since (faulting in a large surface can take longer than extracting it). Where
   ///   that alone keeps a level out, the request takes a coarser one, and then the session's
   ///   grower thread (at idle priority) grows a spare mesh for the finer level
   ///   (triangle_mesh::reserve), so that a later request can pick it within the budget; it

@@ -13,9 +13,8 @@ budget_choice choose_level(std::span<const level_cost> costs, double budget,
     if (costs[i].extraction <= budget) fits_if_grown = i;
   }
   if (last && c.level > *last && total(c.level) > finer_share * budget) {
-    // The finest level between the two that has room to spare, rather than the last one: a
-    // wavelet 256^3 session whose k = 1 (7 ms) came out just above the share after one slow
-    // request stayed at k = 8 (0.2 ms) for 150 frames although k = 2 (2.2 ms) fitted easily.
+    // The finest level between the two that has room to spare, rather than the last one, so
+    // that a session does not stay coarse for long while a finer level fits easily.
     std::size_t step = *last;
     for (std::size_t i = *last + 1; i < c.level; ++i)
       if (total(i) <= finer_share * budget) step = i;

@@ -1,7 +1,6 @@
 // The frame budget's choice among a session's levels, as a function of their predicted costs
-// alone: what progressive_contour::pick_rate() decides once it has predicted each level (how it
-// predicts is progressive.cpp's). Internal: not installed, not part of Fleet's API (that is
-// include/fleet/); reached through src/ as an include directory, by the tests too.
+// alone: what the session decides once cost_model.h has predicted each level. Internal to the
+// interactive layer (not installed); the tests reach it through src/.
 #pragma once
 
 #include <cstddef>
