@@ -4,3 +4,8 @@ fleet_add_test(test_interactive SOURCES test_interactive.cpp LIBS fleet::data_ge
 # The frame budget's choice among levels from their costs (src/interactive/budget_choice.h).
 fleet_add_test(test_budget_choice SOURCES test_budget_choice.cpp)
 target_include_directories(test_budget_choice PRIVATE ${PROJECT_SOURCE_DIR}/src)
+# The session's parts alone: its mesh pool and its cost model (src/interactive/).
+fleet_add_test(test_mesh_pool SOURCES test_mesh_pool.cpp)
+target_include_directories(test_mesh_pool PRIVATE ${PROJECT_SOURCE_DIR}/src)
+fleet_add_test(test_cost_model SOURCES test_cost_model.cpp)
+target_include_directories(test_cost_model PRIVATE ${PROJECT_SOURCE_DIR}/src)
