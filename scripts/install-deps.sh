@@ -28,6 +28,14 @@ FLEET_APT_PACKAGES=(
   python3
   python3-dev
   python3-vtk9
+  pybind11-dev
+  python3-numpy
+  python3-pytest
+  python3-skimage
+  python3-nibabel
+  python3-pip
+  python3-setuptools
+  python3-venv
   gnuplot-nox
   insighttoolkit5-examples
   clang

@@ -17,6 +17,13 @@ public:
   using std::runtime_error::runtime_error;
 };
 
+/// The fleet::error for an output or scratch memory larger than the memory limit (or than what
+/// the machine has available): bindings tell it from bad input (Python raises MemoryError).
+class memory_limit_error : public error {
+public:
+  using error::error;
+};
+
 /// The scalar types the core reads, from int8 to uint64, float and double.
 enum class scalar_type : std::uint8_t {
   int8, uint8, int16, uint16, int32, uint32, int64, uint64, float32, float64

@@ -73,7 +73,7 @@ void check_memory(std::uint64_t bytes, std::uint64_t limit, const std::string& w
                   const char* setting) {
   const std::uint64_t allowed = effective_memory_limit(limit);
   if (bytes <= allowed) return;
-  throw error("fleet: " + what + " would need " + gib(bytes) + ", more than the " +
+  throw memory_limit_error("fleet: " + what + " would need " + gib(bytes) + ", more than the " +
               (limit != 0 ? "memory limit of " + gib(allowed)
                           : gib(allowed) + " this machine has available") +
               (setting ? std::string(" (") + setting + " sets the limit)" : std::string()));

@@ -22,8 +22,9 @@ std::uint64_t output_bytes(const mesh_layout& layout) noexcept;
 /// @p limit when non-zero, else available_memory_bytes().
 std::uint64_t effective_memory_limit(std::uint64_t limit) noexcept;
 
-/// @throw fleet::error naming @p what, both sizes and the option that raises the limit
-///        (@p setting; none when null), when @p bytes is more than effective_memory_limit(@p limit).
+/// @throw fleet::memory_limit_error (a fleet::error) naming @p what, both sizes and the option
+///        that raises the limit (@p setting; none when null), when @p bytes is more than
+///        effective_memory_limit(@p limit).
 void check_memory(std::uint64_t bytes, std::uint64_t limit, const std::string& what,
                   const char* setting = "contour_options::memory_limit");
 

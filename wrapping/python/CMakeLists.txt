@@ -43,6 +43,11 @@ vtk_module_wrap_python(
   LIBRARY_DESTINATION "${CMAKE_INSTALL_LIBDIR}"
   BUILD_STATIC OFF
   INSTALL_HEADERS OFF)
-configure_file(__init__.py.in "${CMAKE_BINARY_DIR}/python/fleet/__init__.py" @ONLY)
+# The package's __init__ is the numpy module's (python/fleet): it imports without VTK and loads
+# these classes when asked for them.
+configure_file(${PROJECT_SOURCE_DIR}/python/fleet/__init__.py "${CMAKE_BINARY_DIR}/python/fleet/__init__.py"
+  COPYONLY)
+configure_file(${PROJECT_SOURCE_DIR}/python/fleet/_version.py.in "${CMAKE_BINARY_DIR}/python/fleet/_version.py"
+  @ONLY)
 set(FLEET_PYTHON_PATH "${CMAKE_BINARY_DIR}/python" PARENT_SCOPE)
 set(FLEET_HAVE_PYTHON 1 PARENT_SCOPE)

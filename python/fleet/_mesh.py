@@ -1,0 +1,107 @@
+"""fleet.Mesh: what fleet.contour returns, numpy arrays over Fleet's own buffers."""
+import numpy as np
+
+
+class Mesh:
+    """A contouring result: numpy arrays that own Fleet's buffers (no copy was made).
+
+    Attributes
+    ----------
+    points : (n, 3) float32, world coordinates.
+    triangles : (m, 3) int32 (int64 past 2^31 - 1 points), or None for an image's lines.
+    lines : (m, 2) int32 line segments for a one-sample-thick image, else None.
+    normals, gradients : (n, 3) float32 or None.
+    scalars : (n,) of the input's dtype or None: the contour value of each point.
+    values : the contour values, in the order their surfaces follow each other.
+    stats : the core's timings (seconds per pass, seconds_total) and counts.
+    """
+
+    __slots__ = ("points", "triangles", "lines", "normals", "gradients", "scalars", "values",
+                 "stats")
+
+    @classmethod
+    def _from_core(cls, out, values):
+        m = cls.__new__(cls)
+        m.points = out["points"]
+        cells = out["cells"]
+        m.triangles = cells if out["vertices_per_cell"] == 3 else None
+        m.lines = cells if out["vertices_per_cell"] == 2 else None
+        m.normals = out["normals"]
+        m.gradients = out["gradients"]
+        m.scalars = out["scalars"]
+        m.values = tuple(values)
+        m.stats = out["stats"]
+        return m
+
+    @property
+    def cells(self):
+        """triangles, or lines for an image."""
+        return self.triangles if self.triangles is not None else self.lines
+
+    def __len__(self):
+        return len(self.cells)
+
+    def __repr__(self):
+        kind = "triangles" if self.triangles is not None else "lines"
+        return f"<fleet.Mesh: {len(self.points)} points, {len(self.cells)} {kind}>"
+
+    def to_vtk(self):
+        """A vtkPolyData whose points, cells and arrays share this mesh's buffers.
+
+        Needs VTK (vtkmodules); the returned object keeps the arrays alive.
+        """
+        from vtkmodules.util import numpy_support
+        from vtkmodules.vtkCommonCore import vtkPoints, vtkTypeInt32Array, vtkTypeInt64Array
+        from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
+
+        def shared(array, name=None):
+            a = numpy_support.numpy_to_vtk(array, deep=False)
+            if name:
+                a.SetName(name)
+            return a
+
+        pd = vtkPolyData()
+        pts = vtkPoints()
+        pts.SetData(shared(self.points))
+        pd.SetPoints(pts)
+        cells = self.cells
+        n, k = cells.shape
+        conn = cells.reshape(-1)
+        id_array = vtkTypeInt64Array if conn.dtype == np.int64 else vtkTypeInt32Array
+        offsets = np.arange(0, n * k + 1, k, dtype=conn.dtype)
+        vtk_conn, vtk_offsets = id_array(), id_array()
+        for vtk_a, a in ((vtk_conn, conn), (vtk_offsets, offsets)):
+            vtk_a.SetNumberOfComponents(1)
+            vtk_a.SetVoidArray(a, a.size, 1)
+            vtk_a._numpy_reference = a  # the VTK array does not own the memory
+        ca = vtkCellArray()
+        ca.SetData(vtk_offsets, vtk_conn)
+        if k == 3:
+            pd.SetPolys(ca)
+        else:
+            pd.SetLines(ca)
+        pointdata = pd.GetPointData()
+        if self.normals is not None:
+            pointdata.SetNormals(shared(self.normals, "Normals"))
+        if self.gradients is not None:
+            pointdata.AddArray(shared(self.gradients, "Gradients"))
+        if self.scalars is not None:
+            pointdata.SetScalars(shared(self.scalars, "Scalars"))
+        pd._fleet_mesh = self  # keeps every buffer alive as long as the polydata
+        return pd
+
+    def to_trimesh(self, **kwargs):
+        """A trimesh.Trimesh on these arrays (process=False: trimesh merges nothing)."""
+        import trimesh
+
+        if self.triangles is None:
+            raise ValueError("fleet: an image's lines are not a triangle mesh")
+        kwargs.setdefault("process", False)
+        return trimesh.Trimesh(vertices=self.points, faces=self.triangles,
+                               vertex_normals=self.normals, **kwargs)
+
+    def to_pyvista(self):
+        """A pyvista.PolyData over to_vtk()'s buffers."""
+        import pyvista
+
+        return pyvista.wrap(self.to_vtk())

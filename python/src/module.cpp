@@ -1,0 +1,89 @@
+// fleet._fleet: the core's Flying Edges on numpy arrays. The Python API (fleet.marching_cubes,
+// fleet.contour) is in python/fleet/_api.py; this module does the array handling and the call.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <new>
+#include <stdexcept>
+
+#include "extract.h"
+#include "fleet/flying_edges.h"
+#include "fleet/smp.h"
+#include "fleet/version.h"
+
+namespace py = pybind11;
+
+namespace fleet::python {
+void set_main_thread(unsigned long ident);
+}
+
+PYBIND11_MODULE(_fleet, m) {
+  using namespace fleet::python;
+  m.doc() = "Fleet's Flying Edges core on numpy arrays (use fleet.contour, fleet.marching_cubes)";
+  m.attr("__version__") = fleet::version_string();
+
+  static py::exception<fleet::cancelled> cancelled_type(m, "Cancelled", PyExc_RuntimeError);
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const fleet::memory_limit_error& e) {
+      PyErr_SetString(PyExc_MemoryError, e.what());
+    } catch (const fleet::cancelled& e) {
+      PyErr_SetString(cancelled_type.ptr(), e.what());
+    } catch (const fleet::error& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    }
+  });
+  set_main_thread(
+      py::module_::import("threading").attr("main_thread")().attr("ident").cast<unsigned long>());
+
+  m.def(
+      "extract",
+      [](const py::handle& volume, std::vector<double> values, std::array<double, 9> matrix,
+         std::array<double, 3> offset, int winding, std::array<int, 3> sample_rate,
+         bool normals, bool gradients, bool scalars, int threads, std::string backend,
+         py::object progress, std::uint64_t memory_limit) {
+        const array_volume v = read_array(volume);
+        request r;
+        r.values = std::move(values);
+        r.matrix = matrix;
+        r.offset = offset;
+        r.winding = winding >= 0 ? 1 : -1;
+        r.sample_rate = sample_rate;
+        r.normals = normals;
+        r.gradients = gradients;
+        r.scalars = scalars;
+        r.threads = threads;
+        r.backend = std::move(backend);
+        r.progress = std::move(progress);
+        r.memory_limit = memory_limit;
+        return extract(v, r);
+      },
+      py::arg("volume"), py::arg("values"), py::arg("matrix"), py::arg("offset"),
+      py::arg("winding"), py::arg("sample_rate"), py::arg("normals"),
+      py::arg("gradients"), py::arg("scalars"), py::arg("threads"), py::arg("backend"),
+      py::arg("progress"), py::arg("memory_limit"),
+      "One contouring call on an array read in place; see fleet.contour. World = matrix (3x3, "
+      "row-major) @ (array index, axis 0 first) + offset. winding: +1 right-hand normals towards "
+      "decreasing values in the world, -1 towards increasing ones.");
+  m.def(
+      "finite_range",
+      [](const py::handle& volume) {
+        const array_volume v = read_array(volume);
+        return finite_range(v);
+      },
+      py::arg("volume"), "(min, max) of the finite samples, in parallel; (nan, nan) if none.");
+  m.def("release_memory", &release_memory,
+        "Frees the scratch memory kept between calls and Fleet's cache of freed mesh buffers.");
+  m.def(
+      "backends",
+      [] {
+        std::vector<std::string> names;
+        for (auto b : fleet::smp::available_backends()) names.emplace_back(fleet::smp::backend_name(b));
+        return names;
+      },
+      "The SMP backends compiled in, sequential first.");
+  m.def("instruction_set", &fleet::instruction_set_name,
+        "The instruction set the core's passes run with on this machine.");
+}
