@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <type_traits>
 #include <functional>
 #include <mutex>
 #include <optional>
@@ -747,6 +748,18 @@ TEST(SmpEnvironment, InvalidBackendFailsWithMessage) {
     EXPECT_NE(r.output.find(backend_name(b)), std::string::npos) << r.output;
   EXPECT_EQ(r.output.find("backend="), std::string::npos) << "the probe must not have run";
 }
+
+// The old name of the backend enum still names the same type for one release: code written
+// against it keeps compiling (with a deprecation warning, silenced here) and interoperates.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wdeprecated-declarations"
+TEST(SmpNames, DeprecatedBackendAliasIsTheSameType) {
+  static_assert(std::is_same_v<fleet::smp::Backend, fleet::smp::backend>);
+  const fleet::smp::Backend old_name = fleet::smp::Backend::sequential;
+  scoped_backend scope(old_name, 1);
+  EXPECT_EQ(current_backend(), fleet::smp::backend::sequential);
+}
+#pragma GCC diagnostic pop
 
 }  // namespace
 }  // namespace fleet::smp
