@@ -1,4 +1,4 @@
-"""Builds fleet._fleet through CMake (python/CMakeLists.txt) for pip: pybind11's cmake_example.
+"""Builds fleet._fleet through CMake (python/CMakeLists.txt) for pip, by a build_ext that runs CMake.
 
 Only the module and the libraries it links are built, as static libraries, so the wheel needs
 nothing of Fleet's beside it. FLEET_CMAKE_ARGS adds configure options; CMAKE_BUILD_PARALLEL_LEVEL
