@@ -1,6 +1,6 @@
-// Fuzz target for reading a MetaImage file (src/io/read_mha.cpp: Fleet's header check,
-// vtkMetaImageReader, then Fleet's sample-size check): the input is the file, written as input.mha
-// and read by fleet::io::read_volume() under the checks of read_harness.h.
+// Fuzz target for reading a MetaImage file (src/io/read_mha.cpp: Fleet's own header parser,
+// metaimage_header.cpp, and sample reading, sample_data.cpp): the input is the file, written as
+// input.mha and read by fleet::io::read_volume() under the checks of read_harness.h.
 #include <cstddef>
 #include <cstdint>
 

@@ -1,6 +1,6 @@
-// Fuzz target for reading a NRRD file (src/io/read_nrrd.cpp: Fleet's header check, then
-// vtkNrrdReader): the input is the file, written as input.nrrd and read by fleet::io::read_volume()
-// under the checks of read_harness.h.
+// Fuzz target for reading a NRRD file (src/io/read_nrrd.cpp: Fleet's own header parser,
+// nrrd_header.cpp, and sample reading, sample_data.cpp): the input is the file, written as
+// input.nrrd and read by fleet::io::read_volume() under the checks of read_harness.h.
 #include <cstddef>
 #include <cstdint>
 

@@ -12,7 +12,13 @@
 # With FLEET_FUZZ_SEED=N the runs are reproducible: a fixed seed and a fixed number of inputs per
 # target (the runs table below, sized so that each target takes at most about 40 s on a loaded
 # 2-core machine and all of them about 5 minutes; SECONDS stays a time limit), so that CI tries
-# exactly the inputs a developer tried before pushing. Without it, each run explores anew.
+# exactly the inputs a developer tried before pushing. Without it, each run explores anew (a fresh
+# random seed, which libFuzzer prints).
+#
+# With FLEET_FUZZ_GROW=1 (the unseeded campaign, docs/testing.md): after each run, the inputs it
+# found that add coverage are merged into fuzz/corpus/<target> with -merge=1 (only those that
+# bring new features are kept), to be committed when the corpus grew. The script prints the
+# figures to record: the seed, inputs run, coverage (cov: edges, ft: features) and corpus size.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
@@ -22,7 +28,9 @@ fleet_install_deps
 
 build=build/fuzz
 mkdir -p build
-CC=clang CXX=clang++ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+launcher=()
+command -v ccache > /dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
+CC=clang CXX=clang++ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo "${launcher[@]}" \
   -DFLEET_SANITIZER=fuzzer -DFLEET_BUILD_TESTS=OFF -DFLEET_BUILD_BENCHMARKS=OFF \
   -DFLEET_ENABLE_VTK=ON -DFLEET_ENABLE_OPENVDB=ON -DFLEET_ENABLE_RENDER=OFF -DFLEET_ENABLE_PYTHON=OFF \
   -DFLEET_ENABLE_OPENMP=OFF > "$build.log" 2>&1 ||
@@ -72,6 +80,17 @@ for t in "${targets[@]}"; do
   else
     grep -E "stat::number_of_executed_units|stat::peak_rss_mb" "$work/log" || true
     echo "fleet fuzz: $t took $((SECONDS - start)) s"
+  fi
+  grep -m1 -E "^INFO: Seed: " "$work/log" || true
+  # The last status line: inputs run, coverage (edges), features, corpus size.
+  grep -E "^#[0-9]+" "$work/log" | tail -1 || true
+  if [ "${FLEET_FUZZ_GROW:-0}" = 1 ]; then
+    before=$(find "fuzz/corpus/$t" -type f | wc -l)
+    ASAN_OPTIONS="detect_leaks=0" "$build/fuzz/$t" -merge=1 -max_len="$max_len" -timeout=10 \
+      -rss_limit_mb=4096 "fuzz/corpus/$t" "$work/corpus" > "$work/merge.log" 2>&1 ||
+      { tail -20 "$work/merge.log"; status=1; }
+    grep -E "MERGE-OUTER: [0-9]+ new files" "$work/merge.log" || true
+    echo "fleet fuzz: $t corpus $before -> $(find "fuzz/corpus/$t" -type f | wc -l) files (fuzz/corpus/$t)"
   fi
   rm -rf "$work"
 done

@@ -20,9 +20,12 @@ if(FLEET_HAVE_VTK AND FLEET_HAVE_OPENVDB)
     raw_samples.cpp raw_sidecar.cpp vdb_check.cpp vdb_dense.cpp
     read_vti.cpp read_vtk.cpp read_mha.cpp read_nrrd.cpp read_nifti.cpp read_dicom.cpp
     read_raw.cpp read_vdb.cpp
+    # MetaImage and NRRD: their headers parsed and their samples read by Fleet itself.
+    metaimage_header.cpp nrrd_header.cpp sample_data.cpp
     # Volume writers (fleet gen).
     volume_writer.cpp)
-  # zlib: the NIfTI header check reads .nii.gz headers itself; the MetaImage check inflates.
+  # zlib: the NIfTI header check reads .nii.gz headers itself; MetaImage and NRRD samples are
+  # inflated by Fleet.
   find_package(ZLIB REQUIRED)
   target_link_libraries(fleet_io PRIVATE fleet::vtk VTK::IOCore VTK::IOXML VTK::IOImage
     VTK::IOLegacy VTK::CommonDataModel VTK::DICOMParser OpenVDB::openvdb ZLIB::ZLIB)

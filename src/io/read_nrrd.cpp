@@ -1,170 +1,100 @@
-// NRRD, .nrrd and .nhdr (vtkNrrdReader). Fuzzed by fuzz/fuzz_read_nrrd.
-#include <vtkNew.h>
-#include <vtkNrrdReader.h>
-
-#include <charconv>
-#include <cmath>
-#include <cstdlib>
-#include <sstream>
+// NRRD, .nrrd and .nhdr, read by Fleet itself: the header by nrrd_header.h's grammar, the
+// samples (raw, ascii or gzip, attached or in one data file) by sample_data.h. Fuzzed by
+// fuzz/fuzz_read_nrrd. vtkNrrdReader 9.1 looped, crashed and read past its buffers on corrupt
+// headers under fuzzing, so no header reaches it; the volume is the one it gave for valid files
+// (its layout of components and axes, spacing, origin, type, samples and array name).
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
 #include <vector>
 
-#include "io/path_suffix.h"
+#include "io/nrrd_header.h"
+#include "io/reader_common.h"
 #include "io/reader_table.h"
-#include "io/vtk_image_volume.h"
+#include "io/sample_data.h"
 
 namespace fleet::io::detail {
 namespace {
 
-/// vtkNrrdReader 9.1 loops forever or crashes on corrupt headers (found by fuzz/fuzz_read_nrrd:
-/// a header line holding NUL bytes; a "sizes:" line that is not numbers), so the header is checked
-/// first: text lines (printable ASCII and tabs) after the "NRRD000n" magic, up to the empty line
-/// that ends it (or the end of a detached .nhdr), within 64 KiB; every other line a comment (#)
-/// or "key: value" / "key:=value"; "dimension" an integer in [1, 16] given before "sizes" and
-/// "spacings", which must hold that many positive integers and numbers; "type" and "encoding"
-/// present, with values NRRD defines.
-void check_nrrd_header(const std::string& path) {
-  const std::string head = file_head(path, 1 << 16);
-  if (head.rfind("NRRD000", 0) != 0) fail(path, "not a NRRD file (no NRRD000n magic)");
-  const std::size_t end = head.find("\n\n");
-  const bool detached = ends_with_ci(path, ".nhdr");
-  if (end == std::string::npos && !(detached && head.size() < (1u << 16)))
-    fail(path, "corrupt NRRD header: no empty line ends it within 64 KiB");
-  const std::size_t n = end == std::string::npos ? head.size() : end;
-  for (std::size_t i = 0; i < n; ++i) {
-    const unsigned char c = static_cast<unsigned char>(head[i]);
-    if (c != '\n' && c != '\t' && c != '\r' && (c < 0x20 || c > 0x7e))
-      fail(path, "corrupt NRRD header: byte " + std::to_string(i) + " is not text");
+namespace fs = std::filesystem;
+
+/// The byte after the first @p lines lines of @p s.data_path from byte @p from.
+std::uint64_t skip_lines(const sample_source& s, std::uint64_t from, std::int64_t lines) {
+  std::ifstream f(s.data_path, std::ios::binary);
+  f.seekg(static_cast<std::streamoff>(from));
+  std::vector<char> chunk(1 << 16);
+  std::uint64_t at = from;
+  while (lines > 0 && f) {
+    f.read(chunk.data(), static_cast<std::streamsize>(chunk.size()));
+    const auto got = std::size_t(f.gcount());
+    for (std::size_t i = 0; i < got && lines > 0; ++i)
+      if (chunk[i] == '\n' && --lines == 0) return at + i + 1;
+    at += got;
   }
-  auto bad = [&](const std::string& what) { fail(path, "corrupt NRRD header: " + what); };
-  auto words = [](const std::string& v) {
-    std::vector<std::string> out;
-    std::istringstream in(v);
-    for (std::string w; in >> w;) out.push_back(w);
-    return out;
-  };
-  auto integer = [](const std::string& w, long long& x) {
-    const char* b = w.data();
-    const auto r = std::from_chars(b, b + w.size(), x);
-    return r.ec == std::errc() && r.ptr == b + w.size();
-  };
-  long long dimension = -1;
-  bool has_sizes = false, has_type = false, has_encoding = false;
-  std::istringstream lines(head.substr(0, n));
-  std::string line;
-  std::getline(lines, line);  // the magic
-  while (std::getline(lines, line)) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty() || line[0] == '#') continue;
-    const std::size_t colon = line.find(':');
-    if (colon == std::string::npos || colon == 0) bad("line '" + line + "' is not 'key: value'");
-    if (line.compare(colon, 2, ":=") == 0) continue;  // key/value pairs: free text
-    if (colon + 1 >= line.size() || line[colon + 1] != ' ')
-      bad("line '" + line + "' is not 'key: value'");
-    const std::string key = line.substr(0, colon), value = line.substr(colon + 2);
-    const auto w = words(value);
-    if (key == "dimension") {
-      if (w.size() != 1 || !integer(w[0], dimension) || dimension < 1 || dimension > 16)
-        bad("dimension '" + value + "'");
-    } else if (key == "sizes") {
-      has_sizes = true;
-      if (dimension < 0 || static_cast<long long>(w.size()) != dimension)
-        bad("sizes '" + value + "'");
-      for (const auto& x : w) {
-        long long v = 0;
-        if (!integer(x, v) || v < 1) bad("sizes '" + value + "'");
-      }
-    } else if (key == "spacings") {
-      if (dimension < 0 || static_cast<long long>(w.size()) != dimension)
-        bad("spacings '" + value + "'");
-      for (const auto& x : w) {
-        if (x == "nan" || x == "NaN") continue;
-        char* e = nullptr;
-        const double d = std::strtod(x.c_str(), &e);
-        if (!e || *e || !std::isfinite(d)) bad("spacings '" + value + "'");
-      }
-    } else if (key == "type") {
-      has_type = true;
-      static const char* kTypes[] = {"signed char",
-                                     "int8",
-                                     "int8_t",
-                                     "uchar",
-                                     "unsigned char",
-                                     "uint8",
-                                     "uint8_t",
-                                     "short",
-                                     "short int",
-                                     "signed short",
-                                     "signed short int",
-                                     "int16",
-                                     "int16_t",
-                                     "ushort",
-                                     "unsigned short",
-                                     "unsigned short int",
-                                     "uint16",
-                                     "uint16_t",
-                                     "int",
-                                     "signed int",
-                                     "int32",
-                                     "int32_t",
-                                     "uint",
-                                     "unsigned int",
-                                     "uint32",
-                                     "uint32_t",
-                                     "longlong",
-                                     "long long",
-                                     "long long int",
-                                     "signed long long",
-                                     "signed long long int",
-                                     "int64",
-                                     "int64_t",
-                                     "ulonglong",
-                                     "unsigned long long",
-                                     "unsigned long long int",
-                                     "uint64",
-                                     "uint64_t",
-                                     "float",
-                                     "double"};
-      bool known = false;
-      for (const char* t : kTypes) known |= value == t;
-      if (!known) bad("type '" + value + "'");
-    } else if (key == "encoding") {
-      has_encoding = true;
-      static const char* kEnc[] = {"raw", "txt",  "text", "ascii", "hex",
-                                   "gz",  "gzip", "bz2",  "bzip2"};
-      bool known = false;
-      for (const char* t : kEnc) known |= value == t;
-      if (!known) bad("encoding '" + value + "'");
-    }
-  }
-  if (dimension < 0) bad("no dimension");
-  if (!has_sizes || !has_type || !has_encoding)
-    bad(std::string("no ") +
-        (!has_sizes  ? "sizes"
-         : !has_type ? "type"
-                     : "encoding") +
-        " field (NRRD requires dimension, sizes, type and encoding)");
+  fail(s.path, "truncated: its data file ends within its line skip");
 }
 
-/// vtkNrrdReader reads an attached raw NRRD cut short without a word: the header ends at the
-/// first empty line, and the samples follow it.
-void check_nrrd_complete(const std::string& path, std::uint64_t bytes) {
-  const std::string head = file_head(path, 1 << 16);
-  const auto end = head.find("\n\n");
-  if (end == std::string::npos) return;
-  const std::string header = head.substr(0, end);
-  if (header.find("\ndata file:") != std::string::npos ||
-      header.find("\ndatafile:") != std::string::npos ||
-      header.find("encoding: raw") == std::string::npos)
-    return;
-  check_samples_fit(path, end + 2, bytes);
+/// Rows in y reversed within each slice (vtkNrrdReader's reading of left-anterior-superior
+/// files, which Fleet keeps).
+void flip_rows(fleet::buffer<std::byte>& data, const sample_source& s) {
+  const std::size_t row = std::size_t(s.dims[0]) * std::size_t(s.components) *
+                          scalar_type_size(s.type);
+  const auto ny = std::size_t(s.dims[1]);
+  std::vector<std::byte> tmp(row);
+  for (std::size_t k = 0; k < std::size_t(s.dims[2]); ++k)
+    for (std::size_t j = 0; j < ny / 2; ++j) {
+      std::byte* a = data.data() + (k * ny + j) * row;
+      std::byte* b = data.data() + (k * ny + ny - 1 - j) * row;
+      std::copy(a, a + row, tmp.data());
+      std::copy(b, b + row, a);
+      std::copy(tmp.data(), tmp.data() + row, b);
+    }
 }
 
 volume read_nrrd(const std::string& path, const read_options& opt) {
-  check_nrrd_header(path);
-  vtkNew<vtkNrrdReader> r;
-  check_can_read(r.Get(), path, "NRRD");
-  volume out = read_image(r.Get(), path, opt, input_format::nrrd);
-  check_nrrd_complete(path, array_bytes(out));
+  const nrrd_header h = parse_nrrd_header(file_head(path, kNrrdHeaderLimit), path);
+  sample_source s;
+  s.path = path;
+  s.type = h.type;
+  s.components = h.components;
+  s.dims = h.dims;
+  s.big_endian = h.big_endian;
+  s.encoding = h.encoding;
+  const std::uint64_t bytes = sample_bytes(s);
+  check_claimed_bytes(path, "corrupt NRRD header: ", bytes, "the image its header describes");
+  std::uint64_t start = h.header_bytes;
+  if (h.data_file.empty()) {
+    s.data_path = path;
+  } else {
+    // A name relative to the header's folder, as NRRD takes it.
+    s.data_path = (fs::path(path).parent_path() / h.data_file).string();
+    std::error_code ec;
+    if (!fs::is_regular_file(s.data_path, ec))
+      fail(path, "its data file '" + s.data_path + "' cannot be read");
+    start = 0;
+  }
+  if (h.line_skip > 0) start = skip_lines(s, start, h.line_skip);
+  if (h.byte_skip < 0) {  // raw samples that end the file
+    std::error_code ec;
+    const std::uint64_t size = fs::file_size(s.data_path, ec);
+    if (ec || size < start + bytes) fail(path, "truncated: the file is shorter than its samples");
+    s.offset = size - bytes;
+  } else if (h.encoding == sample_encoding::zlib) {
+    s.offset = start;
+    s.inflated_skip = std::uint64_t(h.byte_skip);  // NRRD skips bytes of the inflated data
+  } else {
+    s.offset = start + std::uint64_t(h.byte_skip);
+  }
+  auto data = read_sample_data(s);
+  if (h.flip_y) flip_rows(*data, s);
+  volume out = sample_volume(s, std::move(data), h.spacing, h.origin, input_format::nrrd,
+                             h.array_name);
+  if (!opt.array.empty() && opt.array != h.array_name)
+    fail(path, "no point array named '" + opt.array + "' (the file has: " + h.array_name + ")");
+  if (h.rotated)
+    out.notes.push_back(
+        "the NRRD space directions are applied as spacings only (as vtkNrrdReader 9.1 does): "
+        "the volume is placed axis-aligned");
   return out;
 }
 

@@ -10,6 +10,15 @@ if(TARGET fleet_io AND FLEET_HAVE_OPENVDB AND FLEET_HAVE_VTK)
     ${PROJECT_SOURCE_DIR}/tests/support/dicom_slice.cpp
     LIBS fleet_io fleet::data_gen VTK::IOXML VTK::IOImage VTK::IOLegacy OpenVDB::openvdb)
   target_include_directories(test_volume_reader PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  find_package(ZLIB REQUIRED)  # the test writes gzip streams
+  # MetaImage and NRRD, read by Fleet, against vtkMetaImageReader and vtkNrrdReader on valid
+  # files; headers outside the grammar refused.
+  fleet_add_test(test_header_readers SOURCES test_header_readers.cpp
+    LIBS fleet_io VTK::IOImage VTK::CommonDataModel ZLIB::ZLIB)
+  # Every fuzz input of the single-file readers through read_volume and the VTK filter.
+  fleet_add_test(test_hostile_doors SOURCES test_hostile_doors.cpp
+    LIBS fleet_io fleet::vtk VTK::CommonDataModel)
+  target_compile_definitions(test_hostile_doors PRIVATE FLEET_FUZZ_DIR="${PROJECT_SOURCE_DIR}/fuzz")
 endif()
 # Mesh writers, read back with VTK's readers (glTF with nlohmann-json and VTK's base64).
 if(TARGET fleet_io AND FLEET_HAVE_VTK)
