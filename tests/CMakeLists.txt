@@ -40,6 +40,7 @@ endfunction()
 
 # Shared checks (welding, topology, surface comparison); independent of Fleet's internals.
 add_library(fleet_test_support STATIC support/mesh_compare.cpp support/line_compare.cpp
+  support/triangle_compare.cpp
   support/brute_force.cpp)
 target_include_directories(fleet_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fleet_test_support PUBLIC fleet::core PRIVATE fleet_build_flags)

@@ -286,7 +286,7 @@ py::dict extract(const array_volume& av, const request& r) {
   // The core winds triangles towards decreasing values in its index space, which the axis
   // permutation and the placement may mirror in the world: then each triangle's last two
   // vertices are swapped, after the call. (Reading the volume mirrored instead would cost
-  // nothing, but the case table would then split some cells along other diagonals than VTK's.)
+  // nothing, but the mirrored cases would then be triangulated unlike VTK's.)
   const double det = determinant(r.matrix) * permutation_sign(av.perm);
   const bool flip = !image && (det > 0 ? 1 : -1) != r.winding;
   auto mesh = std::make_unique<triangle_mesh>();

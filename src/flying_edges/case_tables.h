@@ -1,5 +1,6 @@
-// Marching-cubes case tables for Flying Edges 3D, derived at start-up from first principles (see
-// case_tables.cpp), not copied from any other code.
+// Marching-cubes case tables for Flying Edges 3D (VTK's own triangulation, renumbered into
+// Fleet's corners and edges by scripts/gen_case_tables; see case_tables.cpp) and marching-squares
+// tables for Flying Edges 2D (derived from a pixel's geometry).
 //
 // Voxel corners are numbered as VTK numbers a voxel's points: corner c sits at
 // (c & 1, (c >> 1) & 1, (c >> 2) & 1). A case index has bit c set when corner c is inside
@@ -24,15 +25,16 @@ inline constexpr std::array<std::array<std::uint8_t, 2>, 12> kEdgeCorners{{
 }};
 
 struct cube_case {
-  std::uint8_t triangles = 0;              ///< 0..5 (up to 4 in practice with this table)
+  std::uint8_t triangles = 0;              ///< 0..5
   std::uint16_t edge_mask = 0;             ///< bit e set when edge e is crossed
   std::array<std::uint8_t, 15> edges{};    ///< 3 edge ids per triangle
 };
 
-/// The 256 cases. Triangles are oriented with their right-hand normal pointing from inside
-/// (>= value) to outside. Ambiguous faces are resolved by separating inside corners (each
-/// inside corner of an ambiguous face is cut off on its own), which is the same choice on both
-/// sides of every face, so the surface is watertight.
+/// The 256 cases: vtkMarchingCubesTriangleCases in this numbering, the triangles and their
+/// vertex order as vtkMarchingCubes and vtkFlyingEdges3D emit them. Triangles are oriented with
+/// their right-hand normal pointing from inside (>= value) to outside. Ambiguous faces are
+/// resolved by separating inside corners (each inside corner of an ambiguous face is cut off on
+/// its own), the same choice on both sides of every face, so the surface is watertight.
 const std::array<cube_case, 256>& cube_cases() noexcept;
 
 /// Marching squares, for Flying Edges 2D. Pixel corners are numbered like voxel corners in the

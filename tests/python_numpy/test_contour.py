@@ -7,7 +7,7 @@ import tracemalloc
 
 import numpy as np
 import pytest
-from conftest import area_and_volume, gyroid, same_mesh, same_surface, sphere
+from conftest import area_and_volume, gyroid, same_mesh, sphere
 
 import fleet
 
@@ -52,13 +52,9 @@ def test_same_as_vtk(cls_name, field):
     spacing = (0.5, 1.0, 2.0)
     mesh = fleet.contour(v, [0.1, 0.3], spacing=spacing)
     pts, conn, normals = vtk_contour(v, [0.1, 0.3], spacing, cls_name)
-    # Points identical as sets, with VTK's winding, and the same normals. Fleet's filter makes
-    # the same triangles; VTK's splits some cells' polygons along other diagonals (as Fleet's
-    # C++ tests find, tests/vtk/test_vtk_filter.cpp), so there the surfaces are compared.
-    if cls_name.startswith("vtkFleet"):
-        same_mesh(mesh.points, mesh.triangles, pts, conn, 1e-5 * max(spacing))
-    else:
-        same_surface(mesh.points, mesh.triangles, pts, conn, 1e-5 * max(spacing))
+    # Points identical as sets, the same triangles with VTK's winding, and the same normals:
+    # the core's triangles are VTK's own (its case table comes from vtkMarchingCubesTriangleCases).
+    same_mesh(mesh.points, mesh.triangles, pts, conn, 1e-5 * max(spacing))
     order = np.lexsort(mesh.points.T)
     ref_order = np.lexsort(pts.T)
     np.testing.assert_allclose(mesh.normals[order], normals[ref_order], atol=1e-5)

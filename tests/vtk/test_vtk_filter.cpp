@@ -91,8 +91,9 @@ TEST(VtkFleetFlyingEdges3D, All256CubeCasesGiveVtkMarchingCubesPolygons) {
     EXPECT_TRUE(d.same_surface()) << "case " << c << ": " << d.first_problem;
     same_triangles += ours->GetNumberOfCells() == mc->GetNumberOfCells();
   }
-  // The polygons are the same in every case; the triangle count is too (a polygon of n
-  // vertices always makes n - 2 triangles), only the diagonals may differ.
+  // The polygons are the same in every case, and so is the triangle count (a polygon of n
+  // vertices makes n - 2 triangles); tests/flying_edges/test_fe3d_vtk_triangles.cpp checks the
+  // triangles themselves against VTK's.
   EXPECT_EQ(same_triangles, 256);
 }
 

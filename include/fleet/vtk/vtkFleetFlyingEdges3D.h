@@ -10,15 +10,17 @@
  *
  *  - the output vtkPolyData is filled in place by the core, with no copy: points, normals,
  *    gradients and scalars are written straight into the output arrays, and triangles into a
- *    vtkCellArray with 32-bit connectivity when the point count fits (64-bit otherwise);
+ *    vtkCellArray with 32-bit connectivity when the point count fits (64-bit otherwise); every
+ *    array an execution writes is marked modified, so that GetRange(), writers and mappers see
+ *    its new values; the scalars array is unnamed when the input's is, as in VTK;
  *  - re-executing on an input of the same size (a new contour value, say) reuses the output
  *    arrays and the core's scratch memory instead of reallocating them, as long as nothing else
  *    holds a reference to those arrays; fresh large buffers are huge-page advised;
  *  - the SMP backend and thread count are chosen per filter (SetBackend, SetNumberOfThreads);
  *  - ArrayComponent is honoured (vtkFlyingEdges3D 9.1 ignores it), and unsigned and 64-bit
  *    differences are taken in double (vtkFlyingEdges3D 9.1 wraps around on uint32 data);
- *  - triangles are the same polygons as vtkMarchingCubes cuts every cell into, but a polygon
- *    of four or more vertices may be split along other diagonals.
+ *  - the triangles are vtkMarchingCubes' and vtkFlyingEdges3D's own, case for case (the core's
+ *    table is generated from vtkMarchingCubesTriangleCases).
  *
  * Low resolution: SetSampleRate(k) (or one factor per axis) contours every k-th sample in
  * place, giving directly, triangle for triangle, the surface that vtkExtractVOI with that sample
