@@ -19,8 +19,7 @@ function(fleet_add_benchmark name)
 endfunction()
 
 # vtkSMPTools behind a type-erased function, compiled as C++17 because VTK 9.1's vtkSMPTools.h
-# does not compile as C++20 (see vtk_smp_shim.h). It must not link fleet::core, whose
-# cxx_std_20 requirement would propagate.
+# does not compile as C++20 (see vtk_smp_shim.h). It needs nothing of Fleet's.
 if(FLEET_HAVE_VTK)
   add_library(fleet_bench_vtk_smp STATIC vtk_smp_shim.cpp)
   set_target_properties(fleet_bench_vtk_smp PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)

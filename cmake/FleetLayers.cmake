@@ -16,14 +16,15 @@ add_custom_target(fleet_layer_check DEPENDS ${_fleet_layer_stamp})
 
 # fleet_library(<name> EXPORT <export name> OUTPUT <file name> SOURCES <file>...)
 # One of Fleet's libraries (a layer or an adapter), target fleet::<export name>: public headers
-# in include/, private ones found from src/, C++20, the house's warnings, and the layer check
-# before it compiles.
+# in include/, private ones found from src/, the house's warnings, and the layer check before it
+# compiles. Fleet's own sources are C++20; its public headers are C++17, and that is all a
+# consumer is asked for (a VTK 9.1 filter that includes vtkSMPTools.h cannot build as C++20).
 function(fleet_library name)
   cmake_parse_arguments(PARSE_ARGV 1 arg "" "EXPORT;OUTPUT" "SOURCES")
   add_library(${name} ${arg_SOURCES})
   add_library(fleet::${arg_EXPORT} ALIAS ${name})
   set_target_properties(${name} PROPERTIES EXPORT_NAME ${arg_EXPORT} OUTPUT_NAME ${arg_OUTPUT})
-  target_compile_features(${name} PUBLIC cxx_std_20)
+  target_compile_features(${name} PRIVATE cxx_std_20 INTERFACE cxx_std_17)
   target_include_directories(${name}
     PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
     PRIVATE ${PROJECT_SOURCE_DIR}/src)

@@ -21,9 +21,9 @@ fleet_require(fleet_numpy_found "numpy for ${Python3_EXECUTABLE}" python3-numpy 
 
 set(FLEET_PYTHON_MODULE_DIR "${CMAKE_BINARY_DIR}/python/fleet" CACHE PATH
   "Where the build puts the package fleet (the module and its Python files)")
-set(FLEET_PYTHON_INSTALL_DIR
-  "${CMAKE_INSTALL_LIBDIR}/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages"
-  CACHE PATH "Where cmake --install puts the package fleet (relative to the prefix)")
+# As the VTK wrapping's (wrapping/python): Debian's Python looks in <prefix>/lib/python3/dist-packages.
+set(FLEET_PYTHON_INSTALL_DIR "lib/python3/dist-packages" CACHE PATH
+  "Where cmake --install puts the package fleet (relative to the prefix)")
 
 pybind11_add_module(fleet_numpy MODULE src/module.cpp src/extract.cpp)
 set_target_properties(fleet_numpy PROPERTIES

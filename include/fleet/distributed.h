@@ -30,7 +30,11 @@ struct box {
   std::array<std::int64_t, 3> end{0, 0, 0};
   std::int64_t size(int axis) const noexcept { return end[axis] - begin[axis]; }
   std::int64_t count() const noexcept { return size(0) * size(1) * size(2); }
-  bool operator==(const box&) const = default;
+  // Written out: the public headers are C++17 (no defaulted comparisons).
+  friend bool operator==(const box& a, const box& b) noexcept {
+    return a.begin == b.begin && a.end == b.end;
+  }
+  friend bool operator!=(const box& a, const box& b) noexcept { return !(a == b); }
 };
 
 /// How the cells are split.

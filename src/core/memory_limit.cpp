@@ -22,9 +22,19 @@ std::uint64_t saturating_add(std::uint64_t a, std::uint64_t b) noexcept {
                                                             : a + b;
 }
 
-std::string gib(std::uint64_t bytes) {
+/// @p bytes in the largest binary unit that leaves at least 1 of it (bytes up to GiB), so that a
+/// limit of a few MiB does not read "0.00 GiB".
+std::string human_size(std::uint64_t bytes) {
+  static const char* const kUnits[] = {"KiB", "MiB", "GiB"};
+  if (bytes < 1024) return std::to_string(bytes) + " bytes";
+  double v = double(bytes) / 1024.0;
+  int u = 0;
+  while (u < 2 && v >= 1024.0) {
+    v /= 1024.0;
+    ++u;
+  }
   char buf[64];
-  std::snprintf(buf, sizeof buf, "%.2f GiB", double(bytes) / double(1ull << 30));
+  std::snprintf(buf, sizeof buf, "%.2f %s", v, kUnits[u]);
   return buf;
 }
 }  // namespace
@@ -73,10 +83,11 @@ void check_memory(std::uint64_t bytes, std::uint64_t limit, const std::string& w
                   const char* setting) {
   const std::uint64_t allowed = effective_memory_limit(limit);
   if (bytes <= allowed) return;
-  throw memory_limit_error("fleet: " + what + " would need " + gib(bytes) + ", more than the " +
-              (limit != 0 ? "memory limit of " + gib(allowed)
-                          : gib(allowed) + " this machine has available") +
-              (setting ? std::string(" (") + setting + " sets the limit)" : std::string()));
+  throw memory_limit_error(
+      "fleet: " + what + " would need " + human_size(bytes) + ", more than the " +
+      (limit != 0 ? "memory limit of " + human_size(allowed)
+                  : human_size(allowed) + " this machine has available") +
+      (setting ? std::string(" (") + setting + " sets the limit)" : std::string()));
 }
 
 }  // namespace fleet::detail

@@ -159,6 +159,17 @@ void place_nifti(volume& out, vtkNIFTIImageReader* r) {
   } else {
     out.notes.push_back("no NIfTI qform or sform: origin 0, axis-aligned");
   }
+  // vtkNIFTIImageReader takes a zero pixdim as 1, and passes a negative or non-finite one on,
+  // without a word: say so, with the spacing the placement gave that axis in the end.
+  // Only the axes the file has (a 2D image's pixdim[3] means nothing).
+  for (int a = 0; h && a < 3 && a < h->GetDim(0); ++a) {
+    const double p = h->GetPixDim(a + 1);
+    if (std::isfinite(p) && p > 0.0) continue;
+    std::ostringstream s;
+    s << "the NIfTI pixdim[" << a + 1 << "] is " << p << ", not a voxel size: spacing "
+      << out.view.spacing[a] << " used along axis " << a;
+    out.notes.push_back(s.str());
+  }
   if (r->GetRescaleSlope() != 1.0 || r->GetRescaleIntercept() != 0.0) {
     std::ostringstream s;
     s << "the NIfTI intensity scaling (slope " << r->GetRescaleSlope() << ", intercept "

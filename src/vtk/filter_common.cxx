@@ -59,8 +59,7 @@ void print_settings(std::ostream& os, vtkIndent indent, const std::string& backe
 }
 
 polydata_sink contour_request::sink(polydata_arrays& cache) const {
-  return polydata_sink(output, cache, scalars->GetName() ? scalars->GetName() : "values",
-                       scalars->GetDataType());
+  return polydata_sink(output, cache, scalars->GetName(), scalars->GetDataType());
 }
 
 int run_request(vtkAlgorithm* filter, vtkInformationVector** inputs, vtkInformationVector* outputs,

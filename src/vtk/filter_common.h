@@ -76,7 +76,8 @@ struct contour_request {
   /// The core's progress callback: the filter's progress events and abort flag.
   std::function<bool(double)> progress;
 
-  /// A sink that fills output from @p cache, the per-point values named and typed as scalars.
+  /// A sink that fills output from @p cache, the per-point values named (or unnamed) and typed
+  /// as scalars.
   polydata_sink sink(polydata_arrays& cache) const;
 };
 

@@ -95,10 +95,11 @@ vtkTypeInt64Array* polydata_arrays::ids64(const std::string& key, vtkIdType valu
 }
 
 polydata_sink::polydata_sink(vtkPolyData* output, polydata_arrays& cache,
-                             std::string scalars_name, int scalars_vtk_type)
+                             const char* scalars_name, int scalars_vtk_type)
     : output_(output),
       cache_(cache),
-      scalars_name_(std::move(scalars_name)),
+      scalars_name_(scalars_name ? scalars_name : ""),
+      scalars_named_(scalars_name != nullptr),
       scalars_type_(scalars_vtk_type) {}
 
 mesh_buffers polydata_sink::allocate(const mesh_layout& l) {
@@ -119,12 +120,15 @@ mesh_buffers polydata_sink::allocate(const mesh_layout& l) {
   }
   if (l.scalars) {
     scalars_ = cache_.typed("scalars", scalars_type_, np, 1);
-    scalars_->SetName(scalars_name_.c_str());
+    scalars_->SetName(scalars_named_ ? scalars_name_.c_str() : nullptr);
     b.scalars = scalars_->GetVoidPointer(0);
   }
-  for (const auto& a : l.attributes) {
-    vtkDataArray* arr = cache_.typed("attr:" + a.name, to_vtk_type(a.type), np, a.components);
-    arr->SetName(a.name.c_str());
+  for (std::size_t n = 0; n < l.attributes.size(); ++n) {
+    const auto& a = l.attributes[n];
+    // Keyed by position too: several unnamed input arrays each keep their own array.
+    vtkDataArray* arr = cache_.typed("attr:" + std::to_string(n) + ":" + a.name,
+                                     to_vtk_type(a.type), np, a.components);
+    arr->SetName(a.name.empty() ? nullptr : a.name.c_str());  // unnamed stays unnamed, as in VTK
     attributes_.emplace_back(arr);
     b.attributes.push_back(arr->GetVoidPointer(0));
   }
@@ -168,6 +172,20 @@ void polydata_sink::finish() {
     auto* off = cache_.ids32(key + "_32", nc + 1);
     fill(off, (key + "_32").c_str());
   }
+
+  // The core wrote into these arrays behind VTK's back, and a reused array is the same object
+  // as last time: without a new modification time, GetRange(), the XML writers and the mappers'
+  // buffers would keep what they cached from the previous execution.
+  const auto touch = [](vtkDataArray* a) {
+    if (a) a->Modified();
+  };
+  touch(points_);
+  touch(normals_);
+  touch(gradients_);
+  touch(scalars_);
+  touch(connectivity_);
+  touch(offsets_);
+  for (auto& a : attributes_) touch(a);
 
   vtkNew<vtkPoints> pts;
   pts->SetData(points_);

@@ -49,22 +49,23 @@ private:
 /// Fills @p output: points, triangles (or lines), and the point arrays the layout asks for.
 class polydata_sink final : public mesh_sink {
 public:
-  /// @param scalars_name name of the per-point contour-value array (the input scalars' name)
+  /// @param scalars_name name of the per-point contour-value array: the input scalars' name,
+  ///        or null for an unnamed array, as VTK's filters leave it
   /// @param scalars_vtk_type VTK type of that array (the input scalars' type)
-  /// @param attribute_names output names of the interpolated arrays, in layout order
-  polydata_sink(vtkPolyData* output, polydata_arrays& cache, std::string scalars_name,
+  polydata_sink(vtkPolyData* output, polydata_arrays& cache, const char* scalars_name,
                 int scalars_vtk_type);
 
   mesh_buffers allocate(const mesh_layout& layout) override;
 
-  /// Call after the core returned: builds the cells' offsets and attaches everything to the
-  /// output.
+  /// Call after the core returned: builds the cells' offsets, marks every array the core wrote
+  /// modified and attaches everything to the output.
   void finish();
 
 private:
   vtkPolyData* output_;
   polydata_arrays& cache_;
   std::string scalars_name_;
+  bool scalars_named_;
   int scalars_type_;
   mesh_layout layout_;
   vtkSmartPointer<vtkFloatArray> points_, normals_, gradients_;

@@ -2,6 +2,33 @@
 # vtkFlyingEdges3D, checked against vtkFlyingEdges3D (wrapping/python).
 add_test(NAME python.vtk_pipeline
   COMMAND ${FLEET_PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_vtk_pipeline.py)
-set_tests_properties(python.vtk_pipeline PROPERTIES
+# Every public VTK class from Python with its Fleet methods: vtkFleetFlyingEdges2D,
+# vtkFleetFlyingEdges3D's sample rate and modes, vtkFleetLowResInteraction on VTK's events.
+add_test(NAME python.vtk_classes
+  COMMAND ${FLEET_PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_vtk_classes.py)
+set_tests_properties(python.vtk_pipeline python.vtk_classes PROPERTIES
   ENVIRONMENT "PYTHONPATH=${FLEET_PYTHON_PATH}"
   PASS_REGULAR_EXPRESSION "- ok")
+
+# A rendered picture follows a re-executed filter (the arrays say they changed): under xvfb-run
+# when it is installed, else on $DISPLAY; without a display it exits 77 (skipped).
+find_program(FLEET_XVFB_RUN xvfb-run)
+set(fleet_python_display "")
+if(FLEET_XVFB_RUN)
+  set(fleet_python_display ${FLEET_XVFB_RUN} -a -s "-screen 0 1024x768x24")
+endif()
+add_test(NAME python.vtk_render_follows_reexecution
+  COMMAND ${fleet_python_display} ${FLEET_PYTHON_EXECUTABLE}
+          ${CMAKE_CURRENT_SOURCE_DIR}/test_vtk_render.py)
+set_tests_properties(python.vtk_render_follows_reexecution PROPERTIES
+  ENVIRONMENT "PYTHONPATH=${FLEET_PYTHON_PATH}"
+  SKIP_RETURN_CODE 77
+  TIMEOUT 300)
+
+# The core's memory-limit message in units that show the sizes (through the numpy module; skipped
+# where it is not built).
+add_test(NAME python.memory_limit_units
+  COMMAND ${FLEET_PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_memory_limit_units.py)
+set_tests_properties(python.memory_limit_units PROPERTIES
+  ENVIRONMENT "PYTHONPATH=${FLEET_PYTHON_PATH}"
+  SKIP_RETURN_CODE 77)

@@ -11,3 +11,14 @@ fleet_add_test(test_vtk_filter2d SOURCES test_vtk_filter2d.cpp
 # vtkFlyingEdges3D, and its arrays' hold on the mesh.
 fleet_add_test(test_mesh_polydata SOURCES test_mesh_polydata.cpp
   LIBS fleet::vtk fleet::data_gen fleet_test_support VTK::FiltersCore)
+# What a pipeline relies on besides the geometry: re-executed arrays marked modified (ranges,
+# written .vtp files) and unnamed scalars left unnamed, as VTK's filters do.
+fleet_add_test(test_vtk_drop_in SOURCES test_vtk_drop_in.cpp
+  LIBS fleet::vtk fleet::data_gen fleet_test_support VTK::FiltersCore VTK::IOXML)
+# VTK's own Flying Edges regression tests (their pipelines), Fleet's classes against VTK's.
+find_package(VTK 9.1 QUIET COMPONENTS ImagingHybrid)
+if(TARGET VTK::ImagingHybrid)
+  fleet_add_test(test_vtk_regressions SOURCES test_vtk_regressions.cpp
+    LIBS fleet::vtk fleet::data_gen fleet_test_support VTK::FiltersCore VTK::FiltersGeneral
+         VTK::ImagingCore VTK::ImagingHybrid VTK::IOImage)
+endif()

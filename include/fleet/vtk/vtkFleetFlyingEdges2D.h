@@ -10,7 +10,7 @@
  *
  *  - the output vtkPolyData is filled in place by the core, with no copy, and its arrays and the
  *    core's scratch memory are reused on the next execution (ReuseBuffers), as in
- *    vtkFleetFlyingEdges3D;
+ *    vtkFleetFlyingEdges3D, and marked modified by every execution that writes them;
  *  - the SMP backend and thread count are chosen per filter (SetBackend, SetNumberOfThreads);
  *  - images in the XZ and YZ planes get their points in that plane (vtkFlyingEdges2D 9.1 writes
  *    them into the XY plane), the image's direction matrix is applied, and unsigned and 64-bit

@@ -3,7 +3,10 @@
 # vtkWrapPython see the headers with VTK's module metadata.
 vtk_module_add_module(Fleet::vtkFleetFilters
   SOURCES fleet_vtk_module.cxx
-  HEADERS ${PROJECT_SOURCE_DIR}/include/fleet/vtk/vtkFleetFlyingEdges3D.h)
+  HEADERS
+    ${PROJECT_SOURCE_DIR}/include/fleet/vtk/vtkFleetFlyingEdges3D.h
+    ${PROJECT_SOURCE_DIR}/include/fleet/vtk/vtkFleetFlyingEdges2D.h
+    ${PROJECT_SOURCE_DIR}/include/fleet/vtk/vtkFleetLowResInteraction.h)
 vtk_module_link(Fleet::vtkFleetFilters PUBLIC fleet::vtk)
 # The generated wrappers include the header by its bare name.
 vtk_module_include(Fleet::vtkFleetFilters PUBLIC

@@ -1,0 +1,127 @@
+"""Every public VTK class of Fleet from Python, with its Fleet methods.
+
+Run by ctest with PYTHONPATH pointing at the build's python/ folder (and by the package test on
+an installed tree). vtkFleetFlyingEdges2D against vtkFlyingEdges2D on the same image,
+vtkFleetFlyingEdges3D's low-resolution settings against vtkExtractVOI + vtkFlyingEdges3D, and
+vtkFleetLowResInteraction driven by VTK interaction events sent from Python.
+"""
+import sys
+
+from vtkmodules.vtkCommonCore import vtkCommand, vtkObject
+from vtkmodules.vtkCommonDataModel import vtkStaticPointLocator
+from vtkmodules.vtkFiltersCore import vtkFlyingEdges2D, vtkFlyingEdges3D
+from vtkmodules.vtkImagingCore import vtkExtractVOI, vtkRTAnalyticSource
+
+import fleet
+from fleet import vtkFleetFlyingEdges2D, vtkFleetFlyingEdges3D, vtkFleetLowResInteraction
+
+failures = []
+
+
+def check(cond, what):
+    if not cond:
+        failures.append(what)
+        print("FAIL:", what)
+
+
+def same_points(a, b, tol=1e-4):
+    """Equal point counts, and every point of each within tol of a point of the other (the
+    order of the points is not VTK's contract)."""
+    if a.GetNumberOfPoints() != b.GetNumberOfPoints() or a.GetNumberOfPoints() == 0:
+        return False
+    for x, y in ((a, b), (b, a)):
+        locator = vtkStaticPointLocator()
+        locator.SetDataSet(y)
+        locator.BuildLocator()
+        for i in range(x.GetNumberOfPoints()):
+            p = x.GetPoint(i)
+            q = y.GetPoint(locator.FindClosestPoint(p))
+            if max(abs(u - v) for u, v in zip(p, q)) > tol:
+                return False
+    return True
+
+
+def run(f, port, value, **config):
+    f.SetInputConnection(port)
+    f.SetValue(0, value)
+    for name, v in config.items():
+        getattr(f, "Set" + name)(*(v if isinstance(v, tuple) else (v,)))
+    f.Update()
+    return f.GetOutput()
+
+
+# --- vtkFleetFlyingEdges2D ------------------------------------------------------------------
+image = vtkRTAnalyticSource()
+image.SetWholeExtent(-30, 30, -24, 24, 0, 0)
+ours2 = vtkFleetFlyingEdges2D()
+check(isinstance(ours2, vtkFlyingEdges2D), "vtkFleetFlyingEdges2D is a vtkFlyingEdges2D")
+check(ours2.GetClassName() == "vtkFleetFlyingEdges2D", "2D class name")
+a = run(ours2, image.GetOutputPort(), 160.0, Backend="sequential", NumberOfThreads=2,
+        ReuseBuffers=False, ComputeScalars=True)
+b = run(vtkFlyingEdges2D(), image.GetOutputPort(), 160.0, ComputeScalars=True)
+check(a.GetNumberOfLines() == b.GetNumberOfLines() > 0,
+      f"2D lines {a.GetNumberOfLines()} vs {b.GetNumberOfLines()}")
+check(same_points(a, b), "2D points equal vtkFlyingEdges2D's")
+check(a.GetPointData().GetScalars().GetName() == "RTData", "2D scalars keep the input's name")
+check((ours2.GetBackend(), ours2.GetNumberOfThreads(), ours2.GetReuseBuffers()) ==
+      ("sequential", 2, False), "2D Fleet settings read back")
+ours2.ReuseBuffersOn()
+check(ours2.GetReuseBuffers(), "ReuseBuffersOn")
+check(ours2.GetLastExecutionTime() >= 0.0, "2D GetLastExecutionTime")
+
+# --- vtkFleetFlyingEdges3D's Fleet methods ---------------------------------------------------
+volume = vtkRTAnalyticSource()
+volume.SetWholeExtent(-24, 24, -20, 20, -16, 16)
+f3 = vtkFleetFlyingEdges3D()
+low = run(f3, volume.GetOutputPort(), 150.0, SampleRate=(2, 2, 2), ComputeNormals=False)
+voi = vtkExtractVOI()
+voi.SetInputConnection(volume.GetOutputPort())
+voi.SetVOI(-24, 24, -20, 20, -16, 16)
+voi.SetSampleRate(2, 2, 2)
+ref = run(vtkFlyingEdges3D(), voi.GetOutputPort(), 150.0, ComputeNormals=False)
+check(low.GetNumberOfPolys() == ref.GetNumberOfPolys() > 0,
+      f"sample rate 2: {low.GetNumberOfPolys()} vs {ref.GetNumberOfPolys()} triangles")
+check(same_points(low, ref), "sample rate 2: the points of vtkExtractVOI + vtkFlyingEdges3D")
+check(f3.GetSampleRate() == (2, 2, 2), f"GetSampleRate {f3.GetSampleRate()}")
+f3.SetSampleRate(3)
+check(f3.GetSampleRate() == (3, 3, 3), "SetSampleRate(k)")
+f3.SetSampleModeToAveraged()
+check(f3.GetSampleMode() == 1, "SetSampleModeToAveraged")
+f3.Update()
+check(f3.GetOutput().GetNumberOfPolys() > 0, "averaged level gives a surface")
+f3.SetSampleModeToStrided()
+f3.SetSampleRate(1)
+for _ in range(3):  # the row metadata is built on the second execution, used from the third
+    f3.Update()
+    f3.Modified()
+check(f3.GetLastRowsSkipped() >= 0, "GetLastRowsSkipped")
+vtkObject.GlobalWarningDisplayOff()  # the error below is expected
+f3.SetBackend("no-such-backend")  # reported with vtkErrorMacro, setting unchanged
+vtkObject.GlobalWarningDisplayOn()
+check(f3.GetBackend() == "", f"an unknown backend leaves the setting: {f3.GetBackend()!r}")
+
+# --- vtkFleetLowResInteraction ---------------------------------------------------------------
+helper = vtkFleetLowResInteraction()
+helper.SetFilter(f3)
+check(helper.GetFilter() is f3, "GetFilter")
+helper.SetInteractiveSampleRate(4)
+helper.SetStillSampleRate(1)
+widget = vtkObject()  # any object that sends the interaction events
+helper.Observe(widget)
+widget.InvokeEvent(vtkCommand.StartInteractionEvent)
+check(helper.GetInteracting() and f3.GetSampleRate() == (4, 4, 4),
+      f"StartInteractionEvent: rate {f3.GetSampleRate()}")
+widget.InvokeEvent(vtkCommand.EndInteractionEvent)
+check(not helper.GetInteracting() and f3.GetSampleRate() == (1, 1, 1),
+      f"EndInteractionEvent: rate {f3.GetSampleRate()}")
+helper.SetFrameBudget(1e-9)  # nothing fits: the factor doubles after each interactive execution
+helper.SetMaximumSampleRate(8)
+helper.StartInteraction()
+f3.Update()
+check(helper.GetInteractiveSampleRate() == 8, f"frame budget: {helper.GetInteractiveSampleRate()}")
+helper.StopObserving()
+helper.EndInteraction()
+
+print("fleet", fleet.__version__, "from", fleet.__file__, "-",
+      "ok" if not failures else f"{len(failures)} failure(s)")
+sys.exit(1 if failures else 0)
