@@ -38,7 +38,7 @@ CC=clang CXX=clang++ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo "$
 targets=(fuzz_contour fuzz_read_vti fuzz_read_vtk fuzz_read_mha fuzz_read_nrrd fuzz_read_nifti
          fuzz_read_raw fuzz_read_dicom fuzz_read_vdb)
 [ "$#" -gt 1 ] && targets=("${@:2}")
-# Inputs per target under FLEET_FUZZ_SEED (measured: see README, "Fuzzing").
+# Inputs per target under FLEET_FUZZ_SEED (measured: docs/testing.md, "Fuzzing").
 declare -A runs=([fuzz_contour]=10000 [fuzz_read_vti]=8000 [fuzz_read_vtk]=8000
                  [fuzz_read_mha]=8000 [fuzz_read_nrrd]=8000 [fuzz_read_nifti]=8000
                  [fuzz_read_raw]=40000 [fuzz_read_dicom]=2000 [fuzz_read_vdb]=60000)
