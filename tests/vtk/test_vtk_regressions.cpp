@@ -41,6 +41,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <functional>
 #include <string>
 #include <vector>
@@ -56,6 +57,11 @@
 #include "support/vtk_mesh.h"
 
 namespace {
+
+// VTK's reference filters run serially: TSan cannot follow VTK's TBB threads (Debian's VTK and
+// libtbb are not instrumented), and would report their reads of Fleet's output as races.
+[[maybe_unused]] const bool kVtkSequential =
+    [] { return setenv("VTK_SMP_BACKEND_IN_USE", "Sequential", 1) == 0; }();
 
 using fleet::test::compare_segments;
 using fleet::test::compare_surfaces;
@@ -433,7 +439,9 @@ TEST(VtkRegressions, TestFlyingEdges2DLargeSparseImage) {
       vtkSynchronizedTemplates2D::SafeDownCast(f)->SetValue(0, v);
     });
     EXPECT_EQ(a->GetNumberOfLines(), c->GetNumberOfLines()) << v;
-    if (v > 100) EXPECT_EQ(a->GetNumberOfLines(), 0);
+    if (v > 100) {
+      EXPECT_EQ(a->GetNumberOfLines(), 0);
+    }
   }
 }
 
