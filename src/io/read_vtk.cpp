@@ -3,8 +3,13 @@
 #include <vtkImageData.h>
 #include <vtkNew.h>
 
+#include <algorithm>
 #include <cctype>
+#include <cstdint>
+#include <cstdlib>
 #include <fstream>
+#include <iterator>
+#include <string>
 #include <vector>
 
 #include "io/reader_table.h"
@@ -13,11 +18,15 @@
 namespace fleet::io::detail {
 namespace {
 
-/// vtkStructuredPointsReader (VTK 9.1) crashes on a FIELD block at the dataset level whose name
-/// or array count cannot be read: its field-data reader returns null, and the caller uses it.
-/// So the dataset-level keywords of a STRUCTURED_POINTS file are walked as that reader walks
-/// them (tokens compared by their lowercase prefix), up to POINT_DATA or CELL_DATA, and such a
-/// block is refused here. Keywords this walk does not know are left to VTK, which reports them.
+/// vtkStructuredPointsReader (VTK 9.1) crashes on a FIELD block at the dataset level that it
+/// cannot read whole (a name, an array count, then each array's header and values): its
+/// field-data reader returns null, and the caller uses it. So the dataset-level keywords of a
+/// STRUCTURED_POINTS file are walked as that reader walks them (tokens compared by their
+/// lowercase prefix), up to POINT_DATA or CELL_DATA, and a FIELD block is checked array by
+/// array: each header `name components tuples type` of a numeric type, followed by that many
+/// numbers. Such arrays are checked in ASCII files only, and within the first 4096 tokens; a
+/// binary file's or a larger block is refused rather than handed to the reader unchecked.
+/// Keywords this walk does not know are left to VTK, which reports them.
 void check_legacy_field_blocks(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
   std::string line;
@@ -35,6 +44,19 @@ void check_legacy_field_blocks(const std::string& path) {
     return v;
   };
   auto starts = [](const std::string& v, const char* prefix) { return v.rfind(prefix, 0) == 0; };
+  auto count = [](const std::string& v, std::uint64_t& n) {
+    if (v.empty() || v.size() > 12 || v.find_first_not_of("0123456789") != std::string::npos)
+      return false;
+    n = std::stoull(v);
+    return true;
+  };
+  auto number = [](const std::string& v) {
+    char* end = nullptr;
+    std::strtod(v.c_str(), &end);
+    return !v.empty() && end == v.c_str() + v.size();
+  };
+  auto corrupt = [&](const std::string& what) { fail(path, "corrupt legacy VTK file: " + what); };
+  const bool binary = !tokens.empty() && lower(tokens[0]) == "binary";
   std::size_t i = 0;
   while (i < tokens.size() && lower(tokens[i]) != "dataset") ++i;
   if (i + 1 >= tokens.size() || !starts(lower(tokens[i + 1]), "structured_points")) return;
@@ -43,16 +65,44 @@ void check_legacy_field_blocks(const std::string& path) {
     if (starts(k, "dimensions") || starts(k, "spacing") || starts(k, "aspect_ratio") ||
         starts(k, "origin")) {
       i += 4;
-    } else if (starts(k, "field")) {
-      const bool named = i + 1 < tokens.size();
-      const bool counted = i + 2 < tokens.size() && !tokens[i + 2].empty() &&
-                           tokens[i + 2].find_first_not_of("0123456789") == std::string::npos;
-      if (!named || !counted)
-        fail(path, "corrupt legacy VTK file: a FIELD block without a name and an array count");
-      if (tokens[i + 2].find_first_not_of('0') != std::string::npos) return;  // arrays follow
-      i += 3;
-    } else {
-      return;  // POINT_DATA, CELL_DATA, or a keyword VTK itself reports
+      continue;
+    }
+    if (!starts(k, "field")) return;  // POINT_DATA, CELL_DATA, or a keyword VTK itself reports
+    std::uint64_t arrays = 0;
+    if (i + 2 >= tokens.size() || !count(tokens[i + 2], arrays))
+      corrupt("a FIELD block without a name and an array count");
+    i += 3;
+    if (arrays > 0 && binary)
+      fail(path, "a legacy VTK file with arrays in a dataset-level FIELD block is read only in "
+                 "ASCII (this one is BINARY)");
+    for (std::uint64_t a = 0; a < arrays; ++a) {
+      if (i < tokens.size() && lower(tokens[i]) == "null_array") {
+        ++i;
+        continue;
+      }
+      std::uint64_t components = 0, tuples = 0;
+      static const char* const kTypes[] = {"unsigned_char", "char", "signed_char",
+                                           "unsigned_short", "short", "unsigned_int", "int",
+                                           "unsigned_long", "long", "vtktypeint64",
+                                           "vtktypeuint64", "float", "double", "vtkidtype"};
+      const bool typed =
+          i + 3 < tokens.size() &&
+          std::find(std::begin(kTypes), std::end(kTypes), lower(tokens[i + 3])) != std::end(kTypes);
+      if (!(i + 3 < tokens.size() && count(tokens[i + 1], components) && components > 0 &&
+            count(tokens[i + 2], tuples) && typed))
+        corrupt("a FIELD array without a name, a component count, a tuple count and a numeric "
+                "type");
+      i += 4;
+      const std::uint64_t values = components * tuples;
+      if (components > (1u << 20) || tuples > (std::uint64_t(1) << 40) ||
+          values > tokens.size() - i)
+        fail(path, "a dataset-level FIELD array of " + std::to_string(components) + " x " +
+                       std::to_string(tuples) + " values that the file does not hold, or too " +
+                       "large for Fleet to check before VTK reads it");
+      for (std::uint64_t v = 0; v < values; ++v)
+        if (!number(tokens[i + v])) corrupt("a FIELD array value that is not a number");
+      i += values;
+      if (i < tokens.size() && lower(tokens[i]) == "metadata") return;  // left to VTK
     }
   }
 }
