@@ -60,15 +60,34 @@ void check_legacy_field_blocks(const std::string& path) {
   std::size_t i = 0;
   while (i < tokens.size() && lower(tokens[i]) != "dataset") ++i;
   if (i + 1 >= tokens.size() || !starts(lower(tokens[i + 1]), "structured_points")) return;
+  // VTK reads a number with operator>>, which stops where the number does: "0field" is 0, then
+  // the keyword "field". So a value is taken from the front of its token, and what is left of
+  // the token is read next. Returns false where no number starts the token (VTK reports that).
+  auto take_number = [&](std::size_t& at) {
+    if (at >= tokens.size()) return false;
+    const char* b = tokens[at].c_str();
+    char* end = nullptr;
+    std::strtod(b, &end);
+    if (end == b) return false;
+    if (*end == '\0')
+      ++at;
+    else
+      tokens[at] = end;
+    return true;
+  };
   for (i += 2; i < tokens.size();) {
     const std::string k = lower(tokens[i]);
     if (starts(k, "dimensions") || starts(k, "spacing") || starts(k, "aspect_ratio") ||
         starts(k, "origin")) {
-      i += 4;
+      ++i;
+      for (int n = 0; n < 3; ++n)
+        if (!take_number(i)) return;  // VTK reports a keyword without its three numbers
       continue;
     }
     if (!starts(k, "field")) return;  // POINT_DATA, CELL_DATA, or a keyword VTK itself reports
     std::uint64_t arrays = 0;
+    // The count must be a whole token: a count VTK reads from the front of "2abc" is refused
+    // rather than followed.
     if (i + 2 >= tokens.size() || !count(tokens[i + 2], arrays))
       corrupt("a FIELD block without a name and an array count");
     i += 3;
