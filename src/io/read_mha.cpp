@@ -50,10 +50,9 @@ volume read_metaimage(const std::string& path, const read_options& opt) {
     }
   }
   s.stored_bytes = h.compressed ? h.compressed_size : 0;
+  check_single_array(path, opt, kArrayName);
   volume out = sample_volume(s, read_sample_data(s), h.spacing, h.origin,
                              input_format::metaimage, kArrayName);
-  if (!opt.array.empty() && opt.array != kArrayName)
-    fail(path, "no point array named '" + opt.array + "' (the file has: " + kArrayName + ")");
   if (h.rotated)
     out.notes.push_back(
         "the MetaImage TransformMatrix is not applied (as vtkMetaImageReader 9.1 does not): "

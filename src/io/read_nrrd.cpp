@@ -85,12 +85,11 @@ volume read_nrrd(const std::string& path, const read_options& opt) {
   } else {
     s.offset = start + std::uint64_t(h.byte_skip);
   }
+  check_single_array(path, opt, h.array_name);
   auto data = read_sample_data(s);
   if (h.flip_y) flip_rows(*data, s);
   volume out = sample_volume(s, std::move(data), h.spacing, h.origin, input_format::nrrd,
                              h.array_name);
-  if (!opt.array.empty() && opt.array != h.array_name)
-    fail(path, "no point array named '" + opt.array + "' (the file has: " + h.array_name + ")");
   if (h.rotated)
     out.notes.push_back(
         "the NRRD space directions are applied as spacings only (as vtkNrrdReader 9.1 does): "

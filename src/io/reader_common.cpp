@@ -29,6 +29,12 @@ void check_samples_fit(const std::string& path, std::uint64_t data_start, std::u
                    std::to_string(size > data_start ? size - data_start : 0));
 }
 
+void check_single_array(const std::string& path, const read_options& opt,
+                        const std::string& name) {
+  if (!opt.array.empty() && opt.array != name)
+    fail(path, "no point array named '" + opt.array + "' (the file has: " + name + ")");
+}
+
 std::uint64_t array_bytes(const volume& v) noexcept {
   return std::uint64_t(v.view.sample_count()) * std::uint64_t(v.view.components) *
          scalar_type_size(v.view.type);

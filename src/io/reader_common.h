@@ -21,6 +21,10 @@ std::string file_head(const std::string& path, std::size_t n);
 /// (Several of VTK's readers read a short file without a word.)
 void check_samples_fit(const std::string& path, std::uint64_t data_start, std::uint64_t bytes);
 
+/// Refuses @p opt.array when it is set and is not @p name, the one array a file holds; called
+/// before the samples are read.
+void check_single_array(const std::string& path, const read_options& opt, const std::string& name);
+
 /// Bytes of the samples of the array that was read (all components).
 std::uint64_t array_bytes(const volume& v) noexcept;
 

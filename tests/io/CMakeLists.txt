@@ -17,7 +17,7 @@ if(TARGET fleet_io AND FLEET_HAVE_OPENVDB AND FLEET_HAVE_VTK)
     LIBS fleet_io VTK::IOImage VTK::CommonDataModel ZLIB::ZLIB)
   # Every fuzz input of the single-file readers through read_volume and the VTK filter.
   fleet_add_test(test_hostile_doors SOURCES test_hostile_doors.cpp
-    LIBS fleet_io fleet::vtk VTK::CommonDataModel)
+    LIBS fleet_io fleet::vtk fleet::data_gen fleet_test_support VTK::CommonDataModel)
   target_compile_definitions(test_hostile_doors PRIVATE FLEET_FUZZ_DIR="${PROJECT_SOURCE_DIR}/fuzz")
 endif()
 # Mesh writers, read back with VTK's readers (glTF with nlohmann-json and VTK's base64).

@@ -21,26 +21,11 @@
 #include "fleet/vtk/vtkFleetFlyingEdges3D.h"
 #include "io/volume_reader.h"
 #include "io_test_files.h"
+#include "support/vtk_image.h"
 
 namespace {
 
 namespace fs = std::filesystem;
-
-int vtk_type(fleet::scalar_type t) {
-  switch (t) {
-    case fleet::scalar_type::int8: return VTK_SIGNED_CHAR;
-    case fleet::scalar_type::uint8: return VTK_UNSIGNED_CHAR;
-    case fleet::scalar_type::int16: return VTK_SHORT;
-    case fleet::scalar_type::uint16: return VTK_UNSIGNED_SHORT;
-    case fleet::scalar_type::int32: return VTK_INT;
-    case fleet::scalar_type::uint32: return VTK_UNSIGNED_INT;
-    case fleet::scalar_type::int64: return VTK_LONG_LONG;
-    case fleet::scalar_type::uint64: return VTK_UNSIGNED_LONG_LONG;
-    case fleet::scalar_type::float32: return VTK_FLOAT;
-    case fleet::scalar_type::float64: return VTK_DOUBLE;
-  }
-  return VTK_VOID;
-}
 
 /// A copy of @p v's samples (all components) as a vtkImageData placed as @p v is.
 vtkSmartPointer<vtkImageData> to_image(const fleet::volume_view& v) {
@@ -52,7 +37,7 @@ vtkSmartPointer<vtkImageData> to_image(const fleet::volume_view& v) {
   img->SetOrigin(v.origin.data());
   img->SetDirectionMatrix(v.direction.data());
   vtkSmartPointer<vtkDataArray> a;
-  a.TakeReference(vtkDataArray::CreateDataArray(vtk_type(v.type)));
+  a.TakeReference(vtkDataArray::CreateDataArray(fleet::test::vtk_type(v.type)));
   a->SetName("hostile");
   a->SetNumberOfComponents(v.components);
   a->SetNumberOfTuples(v.sample_count());

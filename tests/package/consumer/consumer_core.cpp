@@ -4,17 +4,13 @@
 #include <cstdio>
 #include <vector>
 
+#include "sphere_field.h"
 #include <fleet/flying_edges.h>
 #include <fleet/smp.h>
 
 int main() {
   const long n = 32;
-  std::vector<float> s(n * n * n);
-  for (long k = 0; k < n; ++k)
-    for (long j = 0; j < n; ++j)
-      for (long i = 0; i < n; ++i)
-        s[(k * n + j) * n + i] = float(std::sqrt((i - 15.5) * (i - 15.5) + (j - 15.5) * (j - 15.5) +
-                                                 (k - 15.5) * (k - 15.5)));
+  std::vector<float> s = sphere_distance(n);
   fleet::volume_view v;
   v.data = s.data();
   v.dims = {n, n, n};

@@ -14,6 +14,7 @@
 #include <vtkRTAnalyticSource.h>
 #include <vtkSMPTools.h>
 
+#include "sphere_field.h"
 #include <fleet/flying_edges.h>
 #include <fleet/flying_edges_2d.h>
 #include <fleet/interactive.h>
@@ -78,12 +79,7 @@ int main() {
 
   // The core on a raw array: a sphere of radius 10, and its low-resolution view.
   const long n = 24;
-  std::vector<float> s(std::size_t(n * n * n));
-  for (long k = 0; k < n; ++k)
-    for (long j = 0; j < n; ++j)
-      for (long i = 0; i < n; ++i)
-        s[std::size_t((k * n + j) * n + i)] = float(std::sqrt(
-            (i - 11.5) * (i - 11.5) + (j - 11.5) * (j - 11.5) + (k - 11.5) * (k - 11.5)));
+  std::vector<float> s = sphere_distance(n);
   fleet::volume_view v;
   v.data = s.data();
   v.dims = {n, n, n};

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "sphere_field.h"
 #include <fleet/interactive.h>
 
 namespace {
@@ -24,12 +25,7 @@ double worst_radius_error(const fleet::triangle_mesh& m, double centre, double r
 int main() {
   const long n = 65;
   const double c = 32.0, r = 20.0;
-  std::vector<float> s(n * n * n);
-  for (long k = 0; k < n; ++k)
-    for (long j = 0; j < n; ++j)
-      for (long i = 0; i < n; ++i)
-        s[(k * n + j) * n + i] =
-            float(std::sqrt((i - c) * (i - c) + (j - c) * (j - c) + (k - c) * (k - c)));
+  std::vector<float> s = sphere_distance(n);
   fleet::volume_view v;
   v.data = s.data();
   v.dims = {n, n, n};
