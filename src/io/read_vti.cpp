@@ -78,7 +78,12 @@ void check_vti_compression_headers(const std::string& path) {
   if (xml_end < text.size()) {
     const std::size_t tag_end = text.find('>', xml_end);
     appended_base64 = text.substr(xml_end, tag_end - xml_end).find("base64") != std::string::npos;
-    data = text.find('_', tag_end);
+    // VTK takes the first character after the tag and its white space as the '_' that opens
+    // the data, whatever it is, and reads the arrays from the next one on.
+    data = tag_end == std::string::npos ? tag_end : tag_end + 1;
+    while (data < text.size() && std::isspace(static_cast<unsigned char>(text[data]))) ++data;
+    if (data >= text.size() || text[data] != '_')
+      fail(path, "corrupt .vti: the <AppendedData> section does not open with '_'");
   }
   auto has_attribute = [](const std::string& tag, const std::string& name) {
     return tag.find(" " + name + "=\"") != std::string::npos;
@@ -108,7 +113,7 @@ void check_vti_compression_headers(const std::string& path) {
       // follows as the header.
       if (data == std::string::npos)
         fail(path, "corrupt .vti: array '" + name +
-                       "' is appended, but the file has no <AppendedData> section opened by '_'");
+                       "' is appended, but the file has no <AppendedData> section");
       const std::uint64_t off = std::strtoull(attribute(tag, "offset").c_str(), nullptr, 10);
       if (off >= size - data - 1)
         fail(path, "corrupt .vti: array '" + name + "' starts past the end of the file");

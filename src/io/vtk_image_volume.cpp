@@ -9,6 +9,7 @@
 #include <vtkStreamingDemandDrivenPipeline.h>
 
 #include <memory>
+#include <string>
 
 #include "vtk/image_view.h"
 
@@ -61,8 +62,13 @@ volume volume_from_image(const std::string& path, vtkImageData* image, const rea
   owner->image = image;
   try {
     out.view = vtk_adapter::make_volume_view(image, array, 0, owner->holder);
+    // VTK reads any spacing and direction matrix; the core takes only a placement it can
+    // invert, so a file with another is refused here, naming what is wrong.
+    out.view.validate();
   } catch (const error& e) {
-    fail(path, e.what());
+    std::string why = e.what();
+    if (why.rfind("fleet: ", 0) == 0) why.erase(0, 7);  // fail() names Fleet and the file
+    fail(path, why);
   }
   out.array_name = array->GetName() ? array->GetName() : "";
   out.size_bytes = std::size_t(array->GetNumberOfValues()) * std::size_t(array->GetDataTypeSize());
