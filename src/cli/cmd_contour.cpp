@@ -125,18 +125,6 @@ int run_contour(const contour_args& args) {
       throw error("--sample-rate " + std::to_string(sample_rate) + " leaves fewer than 2 samples along an axis of '" +
                   input + "'");
 
-  t0 = std::chrono::steady_clock::now();
-  const auto range = io::value_range(v);
-  const double range_s = seconds_since(t0);
-  for (double iso : values)
-    if (std::isnan(range[0]) || iso < range[0] || iso > range[1]) {
-      bar.finish();
-      std::fprintf(stderr,
-                   "fleet contour: warning: iso value %g is outside the data range [%g, %g]: its "
-                   "surface is empty\n",
-                   iso, range[0], range[1]);
-    }
-
   contour_options opt;
   opt.values = values;
   opt.compute_normals = normals;
@@ -160,6 +148,23 @@ int run_contour(const contour_args& args) {
     st = flying_edges_2d(v, lines, mesh);
   } else {
     st = flying_edges_3d(v, opt, mesh);
+  }
+
+  // The range only serves the warning for a value with no surface: a single value whose surface
+  // has triangles lies inside it, so the scan of every sample is skipped then.
+  double range_s = 0;
+  if (values.size() > 1 || st.cells == 0) {
+    t0 = std::chrono::steady_clock::now();
+    const auto range = io::value_range(v);
+    range_s = seconds_since(t0);
+    for (double iso : values)
+      if (std::isnan(range[0]) || iso < range[0] || iso > range[1]) {
+        bar.finish();
+        std::fprintf(stderr,
+                     "fleet contour: warning: iso value %g is outside the data range [%g, %g]: "
+                     "its surface is empty\n",
+                     iso, range[0], range[1]);
+      }
   }
 
   t0 = std::chrono::steady_clock::now();
