@@ -53,6 +53,13 @@ if(FLEET_HAVE_VTK)
     VTK::IOImage VTK::FiltersCore fleet_build_flags)
 endif()
 
+# label_surfaces against VTK's discrete filters on Voronoi label maps (a driver, medians).
+if(FLEET_HAVE_VTK)
+  add_executable(bench_labels_vs_vtk labels_vs_vtk.cpp)
+  target_link_libraries(bench_labels_vs_vtk PRIVATE fleet_cli_options fleet::data_gen fleet_bench_vtk_smp
+    VTK::FiltersGeneral VTK::CommonDataModel fleet_build_flags)
+endif()
+
 # Every method on one volume (issue 5's comparison driver): Fleet, VTK's contouring filters and
 # OpenVDB, with the memory floors.
 if(FLEET_HAVE_VTK AND FLEET_HAVE_OPENVDB)

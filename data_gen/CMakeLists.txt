@@ -13,6 +13,7 @@ add_library(fleet_data_gen STATIC
   src/marschner_lobb.cpp
   src/noise.cpp
   src/shepp_logan.cpp
+  src/voronoi.cpp
 )
 add_library(fleet::data_gen ALIAS fleet_data_gen)
 set_target_properties(fleet_data_gen PROPERTIES EXPORT_NAME data_gen)

@@ -273,4 +273,12 @@ volume make_cube_case(int case_index, scalar_type type = scalar_type::float32);
 /// Fleet itself reads neither format; this only finds the file.
 std::string find_mri_volume();
 
+/// A label map: the Voronoi partition of the volume's samples among @p cells seeds placed
+/// uniformly at random (from @p seed) in index space; each sample holds 1 + the index of its
+/// nearest seed (ties to the lower index), so the labels are 1..cells. Bitwise the same on every
+/// backend and thread count. Spacing 1, origin 0.
+/// @throw fleet::error if a dim is < 1, cells < 1, or the type cannot hold the label @p cells.
+volume make_voronoi_labels(const std::array<std::int64_t, 3>& dims, std::int64_t cells,
+                           std::uint64_t seed, scalar_type type = scalar_type::uint16);
+
 }  // namespace fleet::data_gen

@@ -1,0 +1,174 @@
+// Pass 4 of label_surfaces: for each row of a range, the points of its x-, y- and z-edges (each
+// label's at the ids pass 3 gave the row) and the triangles of the row of cells it starts. A
+// triangle's vertex on an edge gets the id of that edge's point: the edge row's first id for the
+// label and axis plus the number of the label's crossings before it on that edge row, counted as
+// the cells are walked in x. Internal.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <memory>
+
+#include "flying_edges/case_tables.h"
+#include "labels/label_context.h"
+
+namespace fleet::detail {
+
+/// The gradient of the label values at sample (i, j, k) of row pointer @p p, in world units.
+template <class T>
+void label_gradient(const label_context<T>& c, const T* p, std::int64_t i, std::int64_t j,
+                    std::int64_t k, double g[3]) {
+  const std::int64_t idx[3] = {i, j, k}, dims[3] = {c.nx, c.ny, c.nz};
+  const T* s = p + i * c.inc[0];
+  double gl[3];
+  for (int a = 0; a < 3; ++a) {
+    const std::int64_t st = c.inc[a];
+    if (idx[a] == 0)
+      gl[a] = (double(s[st]) - double(s[0])) * c.geo.inv_h[a];
+    else if (idx[a] == dims[a] - 1)
+      gl[a] = (double(s[0]) - double(s[-st])) * c.geo.inv_h[a];
+    else
+      gl[a] = (double(s[st]) - double(s[-st])) * c.geo.inv_h2[a];
+  }
+  for (int r = 0; r < 3; ++r)
+    g[r] = c.geo.G[3 * r] * gl[0] + c.geo.G[3 * r + 1] * gl[1] + c.geo.G[3 * r + 2] * gl[2];
+}
+
+/// Writes point @p id of label value @p v at the midpoint of the edge from sample (i, j, k)
+/// (on row pointer @p p) one step along @p axis.
+template <class T>
+void label_emit_point(const label_context<T>& c, std::int64_t id, T v, const T* p, std::int64_t i,
+                      std::int64_t j, std::int64_t k, int axis) {
+  double x[3] = {c.geo.base[0] + double(i), c.geo.base[1] + double(j), c.geo.base[2] + double(k)};
+  x[axis] += 0.5;
+  float* o = c.out.points + 3 * id;
+  for (int r = 0; r < 3; ++r)
+    o[r] = static_cast<float>(c.geo.offset[r] + c.geo.A[3 * r] * x[0] + c.geo.A[3 * r + 1] * x[1] +
+                              c.geo.A[3 * r + 2] * x[2]);
+  if (c.scalars) static_cast<T*>(c.out.scalars)[id] = v;
+  if (c.normals || c.gradients) {
+    double g0[3], g1[3], g[3];
+    label_gradient(c, p, i, j, k, g0);
+    std::int64_t n[3] = {i, j, k};
+    ++n[axis];
+    label_gradient(c, axis == 0 ? p : p + c.inc[axis], n[0], n[1], n[2], g1);
+    for (int r = 0; r < 3; ++r) g[r] = 0.5 * (g0[r] + g1[r]);
+    if (c.gradients)
+      for (int r = 0; r < 3; ++r) c.out.gradients[3 * id + r] = static_cast<float>(g[r]);
+    if (c.normals) {
+      const double len = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+      float* nn = c.out.normals + 3 * id;
+      if (len > 0 && std::isfinite(len)) {
+        for (int r = 0; r < 3; ++r) nn[r] = static_cast<float>(-g[r] / len);
+      } else {
+        nn[0] = nn[1] = nn[2] = 0.0f;
+      }
+    }
+  }
+}
+
+/// A task's per-label counters (kSlots a label), uninitialized: a slot is set from a row's
+/// entry before it is read.
+struct label_slots {
+  explicit label_slots(std::size_t labels)
+      : next(new std::int64_t[(labels ? labels : 1) * kSlots]) {}
+  std::int64_t* at(std::int32_t l) noexcept { return next.get() + std::size_t(l) * kSlots; }
+  std::unique_ptr<std::int64_t[]> next;
+};
+
+template <class T>
+void label_generate_pair_points(const label_context<T>& c, std::int64_t ra, std::int64_t rb,
+                                int axis, std::int64_t j, std::int64_t k, label_slots& sl) {
+  const T* a = c.row(ra);
+  const T* b = c.row(rb);
+  std::int64_t lo, hi;
+  c.pair_range(a, b, c.trims[ra], c.trims[rb], lo, hi);
+  for (std::int64_t i = lo; i < hi; ++i) {
+    const T va = c.at(a, i), vb = c.at(b, i);
+    if (va == vb) continue;
+    const std::int32_t la = c.lookup(va), lb = c.lookup(vb);
+    if (la >= 0) label_emit_point(c, sl.at(la)[kGenX + axis]++, va, a, i, j, k, axis);
+    if (lb >= 0) label_emit_point(c, sl.at(lb)[kGenX + axis]++, vb, a, i, j, k, axis);
+  }
+}
+
+template <class T>
+void label_generate_rows(const label_context<T>& c, std::int64_t r0, std::int64_t r1,
+                         label_slots& sl) {
+  const auto& cases = cube_cases();
+  const bool ids64 = c.out.cells64 != nullptr;
+  for (std::int64_t r = r0; r < r1; ++r) {
+    if (c.cancelled()) return;
+    const std::int64_t j = r % c.ny, k = r / c.ny;
+    // The row's points.
+    for (std::int64_t e = c.row_first[r]; e < c.row_first[r + 1]; ++e) {
+      const label_row_entry& en = c.entries[e];
+      std::int64_t* n = sl.at(en.label);
+      n[kGenX] = en.point_base;
+      n[kGenY] = en.point_base + en.n[0];
+      n[kGenZ] = en.point_base + en.n[0] + en.n[1];
+    }
+    const T* p = c.row(r);
+    const label_row_trim t = c.trims[r];
+    for (std::int64_t i = t.xl; i < t.xr; ++i) {
+      const T va = c.at(p, i), vb = c.at(p, i + 1);
+      if (va == vb) continue;
+      const std::int32_t la = c.lookup(va), lb = c.lookup(vb);
+      if (la >= 0) label_emit_point(c, sl.at(la)[kGenX]++, va, p, i, j, k, 0);
+      if (lb >= 0) label_emit_point(c, sl.at(lb)[kGenX]++, vb, p, i, j, k, 0);
+    }
+    if (j + 1 < c.ny) label_generate_pair_points(c, r, r + 1, 1, j, k, sl);
+    if (k + 1 < c.nz) label_generate_pair_points(c, r, r + c.ny, 2, j, k, sl);
+
+    // The triangles of the row of cells (j, k).
+    if (j + 1 >= c.ny || k + 1 >= c.nz) continue;
+    const std::int64_t rr[4] = {r, r + 1, r + c.ny, r + c.ny + 1};
+    const T* q[4];
+    label_row_trim tq[4];
+    for (int m = 0; m < 4; ++m) {
+      q[m] = c.row(rr[m]);
+      tq[m] = c.trims[rr[m]];
+      for (std::int64_t e = c.row_first[rr[m]]; e < c.row_first[rr[m] + 1]; ++e) {
+        const label_row_entry& en = c.entries[e];
+        std::int64_t* n = sl.at(en.label);
+        const std::int64_t x = en.point_base, y = x + en.n[0], z = y + en.n[1];
+        switch (m) {
+          case 0: n[kQ0x] = x; n[kQ0y] = y; n[kQ0z] = z; n[kTri] = en.tri_base; break;
+          case 1: n[kQ1x] = x; n[kQ1z] = z; break;
+          case 2: n[kQ2x] = x; n[kQ2y] = y; break;
+          default: n[kQ3x] = x; break;
+        }
+      }
+    }
+    std::int64_t cl, cr;
+    c.cell_range(q, tq, cl, cr);
+    T v[8];
+    for (std::int64_t i = cl; i < cr; ++i) {
+      load_corners(c, q, i, v);
+      if (all_equal(v)) continue;
+      for_each_cell_label(c, v, [&](std::int32_t l, unsigned mask) {
+        const cube_case& cs = cases[mask];
+        std::int64_t* n = sl.at(l);
+        const unsigned u = cs.edge_mask;
+        auto cut = [u](int e) -> std::int64_t { return (u >> e) & 1u; };
+        const std::int64_t id[12] = {n[kQ0x], n[kQ1x], n[kQ2x], n[kQ3x],
+                                     n[kQ0y], n[kQ0y] + cut(4), n[kQ2y], n[kQ2y] + cut(6),
+                                     n[kQ0z], n[kQ0z] + cut(8), n[kQ1z], n[kQ1z] + cut(10)};
+        for (int tri = 0; tri < cs.triangles; ++tri) {
+          const std::int64_t tid = n[kTri]++;
+          for (int m = 0; m < 3; ++m) {
+            const std::int64_t vid = id[cs.edges[3 * tri + m]];
+            if (ids64)
+              c.out.cells64[3 * tid + m] = vid;
+            else
+              c.out.cells32[3 * tid + m] = static_cast<std::int32_t>(vid);
+          }
+        }
+        n[kQ0x] += cut(0); n[kQ1x] += cut(1); n[kQ2x] += cut(2); n[kQ3x] += cut(3);
+        n[kQ0y] += cut(4); n[kQ2y] += cut(6); n[kQ0z] += cut(8); n[kQ1z] += cut(10);
+      });
+    }
+  }
+}
+
+}  // namespace fleet::detail

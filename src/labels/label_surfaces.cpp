@@ -1,0 +1,333 @@
+// label_surfaces: the public entry point and the driver. Checks the input, picks the labels,
+// then runs the four passes (label_pass*.h) on the volume's scalar type.
+#include "fleet/label_surfaces.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "core/memory_limit.h"
+#include "core/scalar_dispatch.h"
+#include "fleet/smp.h"
+#include "labels/label_context.h"
+#include "labels/label_pass1_classify.h"
+#include "labels/label_pass2_count.h"
+#include "labels/label_pass4_generate.h"
+
+namespace fleet {
+
+struct label_workspace::impl {
+  buffer<detail::label_row_trim> trims;
+  buffer<std::int64_t> row_first;
+  buffer<detail::label_row_entry> entries;
+};
+
+label_workspace::label_workspace() : impl_(std::make_unique<impl>()) {}
+label_workspace::~label_workspace() = default;
+label_workspace::label_workspace(label_workspace&&) noexcept = default;
+label_workspace& label_workspace::operator=(label_workspace&&) noexcept = default;
+void label_workspace::release() noexcept {
+  impl_->trims.release();
+  impl_->row_first.release();
+  impl_->entries.release();
+}
+std::size_t label_workspace::bytes() const noexcept {
+  return impl_->trims.capacity() * sizeof(detail::label_row_trim) +
+         impl_->row_first.capacity() * sizeof(std::int64_t) +
+         impl_->entries.capacity() * sizeof(detail::label_row_entry);
+}
+
+namespace detail {
+namespace {
+
+using clock = std::chrono::steady_clock;
+double seconds_since(clock::time_point t0) {
+  return std::chrono::duration<double>(clock::now() - t0).count();
+}
+
+void check_options(const volume_view& v, const label_options& opt) {
+  v.validate();
+  for (int a = 0; a < 3; ++a)
+    if (v.dims[a] < 2)
+      throw error("fleet: label_surfaces needs at least 2 samples along every axis (axis " +
+                  std::to_string(a) + " has " + std::to_string(v.dims[a]) + ")");
+  if ((v.dims[0] - 1) > std::numeric_limits<std::int32_t>::max() / 8)
+    throw error("fleet: x dimension too large for 32-bit per-row counts");
+  if (!std::isfinite(opt.background)) throw error("fleet: the background label must be finite");
+  if (opt.select == label_selection::list) {
+    if (opt.labels.empty()) throw error("fleet: label_selection::list with no labels");
+    for (double l : opt.labels)
+      if (!std::isfinite(l)) throw error("fleet: labels must be finite");
+  } else if (opt.select == label_selection::range) {
+    if (!std::isfinite(opt.range_first) || !std::isfinite(opt.range_last))
+      throw error("fleet: the label range must be finite");
+    if (opt.range_first > opt.range_last)
+      throw error("fleet: the label range is reversed (range_first > range_last)");
+  } else if (opt.select != label_selection::all) {
+    throw error("fleet: unknown label_selection");
+  }
+}
+
+/// @p d as a T when a T holds it exactly.
+template <class T>
+bool exact_label(double d, T& out) {
+  if constexpr (std::is_floating_point_v<T>) {
+    out = static_cast<T>(d);
+    return static_cast<double>(out) == d;
+  } else {
+    if (d != std::floor(d)) return false;
+    if (d < static_cast<double>(std::numeric_limits<T>::min())) return false;
+    if (d >= std::ldexp(1.0, std::numeric_limits<T>::digits)) return false;
+    out = static_cast<T>(d);
+    return true;
+  }
+}
+
+
+label_geometry make_label_geometry(const volume_view& v) {
+  label_geometry g{};
+  const auto& D = v.direction;
+  for (int r = 0; r < 3; ++r) {
+    for (int col = 0; col < 3; ++col) g.A[3 * r + col] = D[3 * r + col] * v.spacing[col];
+    g.offset[r] = v.origin[r];
+    g.base[r] = static_cast<double>(v.extent_begin[r]);
+    g.inv_h[r] = 1.0 / v.spacing[r];
+    g.inv_h2[r] = 0.5 / v.spacing[r];
+  }
+  // Index-space gradients go to world space by the inverse transpose of the direction matrix
+  // (the spacing is already in the differences), as Fleet's flying_edges_3d does.
+  const double det = D[0] * (D[4] * D[8] - D[5] * D[7]) - D[1] * (D[3] * D[8] - D[5] * D[6]) +
+                     D[2] * (D[3] * D[7] - D[4] * D[6]);
+  const double cof[9] = {D[4] * D[8] - D[5] * D[7], -(D[3] * D[8] - D[5] * D[6]),
+                         D[3] * D[7] - D[4] * D[6], -(D[1] * D[8] - D[2] * D[7]),
+                         D[0] * D[8] - D[2] * D[6], -(D[0] * D[7] - D[1] * D[6]),
+                         D[1] * D[5] - D[2] * D[4], -(D[0] * D[5] - D[2] * D[3]),
+                         D[0] * D[4] - D[1] * D[3]};
+  for (int n = 0; n < 9; ++n) g.G[n] = cof[n] / det;  // (D^-1)^T = cofactor matrix / det
+  return g;
+}
+
+template <class T>
+label_surfaces_result run(const volume_view& v, const label_options& opt, mesh_sink& sink,
+                          label_workspace::impl& ws) {
+  const auto t_start = clock::now();
+  label_surfaces_result res;
+  contour_stats& st = res.stats;
+  auto report = [&](double f) {
+    if (opt.progress && !opt.progress(f)) throw cancelled();
+  };
+
+  label_context<T> c;
+  const auto inc = v.effective_increments();
+  c.s = static_cast<const T*>(v.data) + v.component;
+  c.nx = v.dims[0];
+  c.ny = v.dims[1];
+  c.nz = v.dims[2];
+  for (int a = 0; a < 3; ++a) c.inc[a] = inc[a];
+  c.geo = make_label_geometry(v);
+  c.normals = opt.compute_normals;
+  c.gradients = opt.compute_gradients;
+  c.scalars = opt.compute_scalars;
+  c.cancel = opt.cancel;
+  auto check_cancel = [&] {
+    if (c.cancelled()) throw cancelled();
+  };
+
+  const std::int64_t rows = c.rows();
+  check_memory(saturating_mul(std::uint64_t(rows) + 1, sizeof(label_row_trim) + 8),
+               opt.memory_limit, "the scratch memory", "label_options::memory_limit");
+  ws.trims.resize(std::size_t(rows));
+  ws.row_first.resize(std::size_t(rows) + 1);
+  c.trims = ws.trims.data();
+  c.row_first = ws.row_first.data();
+  const std::int64_t grain = std::max<std::int64_t>(1, 16384 / c.nx);
+  const std::int64_t chunks = smp::detail::chunk_count(rows, grain);
+  auto chunk_rows = [&](std::int64_t ch, std::int64_t& b, std::int64_t& e) {
+    b = smp::detail::chunk_begin(rows, chunks, ch);
+    e = smp::detail::chunk_begin(rows, chunks, ch + 1);
+  };
+
+  // Pass 1: classify the x-edges of every row (and gather the labels present, when needed).
+  auto t0 = clock::now();
+  const bool need_present = opt.select != label_selection::list;
+  std::vector<std::vector<T>> present(need_present ? std::size_t(chunks) : 0);
+  smp::parallel_for(0, chunks, 1, [&](std::int64_t cb, std::int64_t ce) {
+    for (std::int64_t ch = cb; ch < ce; ++ch) {
+      if (c.cancelled()) return;
+      std::int64_t b, e;
+      chunk_rows(ch, b, e);
+      label_classify_rows(c, b, e, need_present ? &present[std::size_t(ch)] : nullptr);
+    }
+  });
+  check_cancel();
+
+  // The labels, in output order.
+  std::vector<T> known;   // the labels that a T can hold, with their output position
+  std::vector<std::int32_t> known_pos;
+  if (need_present) {
+    std::vector<T> all;
+    for (auto& p : present) all.insert(all.end(), p.begin(), p.end());
+    present.clear();
+    std::sort(all.begin(), all.end());
+    all.erase(std::unique(all.begin(), all.end()), all.end());
+    T bg{};
+    const bool has_bg = exact_label(opt.background, bg);
+    for (T l : all) {
+      if (opt.select == label_selection::all) {
+        if (has_bg && l == bg) continue;
+      } else if (!(double(l) >= opt.range_first && double(l) <= opt.range_last)) {
+        continue;
+      }
+      known_pos.push_back(std::int32_t(res.labels.size()));
+      known.push_back(l);
+      res.labels.push_back(double(l));
+    }
+  } else {
+    std::vector<double> seen;
+    for (double d : opt.labels) {
+      T l{};
+      const bool exact = exact_label(d, l);
+      bool repeat = false;
+      for (double s : seen) repeat = repeat || s == d;
+      for (std::size_t n = 0; exact && !repeat && n < known.size(); ++n) repeat = known[n] == l;
+      if (repeat) continue;
+      seen.push_back(d);
+      if (exact) {
+        known.push_back(l);
+        known_pos.push_back(std::int32_t(res.labels.size()));
+      }
+      res.labels.push_back(d);
+    }
+  }
+  if (res.labels.size() > std::size_t(std::numeric_limits<std::int32_t>::max()))
+    throw error("fleet: more than 2^31 - 1 labels");
+  const std::size_t nlabels = res.labels.size();
+  // Labels a T cannot hold keep their output position but never match a sample.
+  c.lookup.build(known, known_pos);
+  st.seconds_classify = seconds_since(t0);
+  report(0.25);
+
+  // Per-task scratch of passes 2 and 4: about 100 bytes a label.
+  const std::uint64_t tasks = std::uint64_t(std::max(1, smp::max_threads())) * 2;
+  check_memory(saturating_mul(tasks, saturating_mul(nlabels, 4 + 8 * kSlots)), opt.memory_limit,
+               "the per-task label counters", "label_options::memory_limit");
+
+  // Pass 2: count each row's crossings and triangles, label by label, into sparse lists.
+  t0 = clock::now();
+  std::vector<std::vector<label_row_entry>> lists(static_cast<std::size_t>(chunks));
+  std::int64_t* count = c.row_first + 1;
+  smp::parallel_for(0, chunks, 1, [&](std::int64_t cb, std::int64_t ce) {
+    label_counter acc(nlabels);
+    for (std::int64_t ch = cb; ch < ce; ++ch) {
+      if (c.cancelled()) return;
+      std::int64_t b, e;
+      chunk_rows(ch, b, e);
+      label_count_rows(c, b, e, acc, lists[std::size_t(ch)], count);
+    }
+  });
+  check_cancel();
+
+  // Pass 3: prefix sums. Rows first (where each row's entries go), then label by label.
+  c.row_first[0] = 0;
+  for (std::int64_t r = 0; r < rows; ++r) c.row_first[r + 1] += c.row_first[r];
+  const std::int64_t nentries = c.row_first[rows];
+  check_memory(saturating_mul(std::uint64_t(nentries), sizeof(label_row_entry)), opt.memory_limit,
+               "the scratch memory", "label_options::memory_limit");
+  ws.entries.resize(std::size_t(nentries));
+  c.entries = ws.entries.data();
+  {
+    std::int64_t at = 0;
+    for (auto& l : lists) {
+      std::copy(l.begin(), l.end(), c.entries + at);
+      at += std::int64_t(l.size());
+      std::vector<label_row_entry>().swap(l);
+    }
+  }
+  std::vector<std::int64_t> pts(nlabels + 1, 0), tris(nlabels + 1, 0);
+  for (std::int64_t e = 0; e < nentries; ++e) {
+    const label_row_entry& en = c.entries[e];
+    pts[std::size_t(en.label) + 1] += std::int64_t(en.n[0]) + en.n[1] + en.n[2];
+    tris[std::size_t(en.label) + 1] += en.tris;
+  }
+  for (std::size_t l = 0; l < nlabels; ++l) {
+    pts[l + 1] += pts[l];
+    tris[l + 1] += tris[l];
+  }
+  res.point_offsets = pts;
+  res.cell_offsets = tris;
+  {
+    std::vector<std::int64_t> np(pts.begin(), pts.end() - 1), nt(tris.begin(), tris.end() - 1);
+    for (std::int64_t e = 0; e < nentries; ++e) {
+      label_row_entry& en = c.entries[e];
+      en.point_base = np[std::size_t(en.label)];
+      en.tri_base = nt[std::size_t(en.label)];
+      np[std::size_t(en.label)] += std::int64_t(en.n[0]) + en.n[1] + en.n[2];
+      nt[std::size_t(en.label)] += en.tris;
+    }
+  }
+  st.seconds_count = seconds_since(t0);
+  report(0.5);
+
+  // The allocation, once.
+  t0 = clock::now();
+  mesh_layout layout;
+  layout.points = pts[nlabels];
+  layout.cells = tris[nlabels];
+  layout.vertices_per_cell = 3;
+  layout.normals = opt.compute_normals;
+  layout.gradients = opt.compute_gradients;
+  layout.scalars = opt.compute_scalars;
+  layout.scalars_type = v.type;
+  st.points = layout.points;
+  st.cells = layout.cells;
+  check_memory(output_bytes(layout), opt.memory_limit,
+               "the output (" + std::to_string(layout.points) + " points, " +
+                   std::to_string(layout.cells) + " cells)",
+               "label_options::memory_limit");
+  mesh_buffers out = sink.allocate(layout);
+  if (layout.points > 0 &&
+      (!out.points || (layout.normals && !out.normals) || (layout.gradients && !out.gradients) ||
+       (layout.scalars && !out.scalars) || (!out.cells32 && !out.cells64)))
+    throw error("fleet: mesh sink returned incomplete buffers");
+  if (!out.cells64 && layout.points > std::numeric_limits<std::int32_t>::max())
+    throw error("fleet: " + std::to_string(layout.points) +
+                " points need 64-bit connectivity, but the sink gave 32-bit ids");
+  if (out.cells64) out.cells32 = nullptr;
+  c.out = out;
+  st.seconds_allocate = seconds_since(t0);
+  report(0.6);
+
+  // Pass 4: generate the points and triangles of every row.
+  t0 = clock::now();
+  if (layout.points > 0) {
+    smp::parallel_for(0, rows, grain, [&](std::int64_t b, std::int64_t e) {
+      label_slots sl(nlabels);
+      label_generate_rows(c, b, e, sl);
+    });
+    check_cancel();
+  }
+  st.seconds_generate = seconds_since(t0);
+  st.seconds_total = seconds_since(t_start);
+  report(1.0);
+  return res;
+}
+
+}  // namespace
+}  // namespace detail
+
+label_surfaces_result label_surfaces(const volume_view& labels, const label_options& options,
+                                     mesh_sink& sink, label_workspace* workspace) {
+  detail::check_options(labels, options);
+  label_workspace temporary;
+  label_workspace::impl& ws = workspace ? workspace->get() : temporary.get();
+  return detail::visit_scalar_type(labels.type, [&](auto tag) {
+    using T = typename decltype(tag)::type;
+    return detail::run<T>(labels, options, sink, ws);
+  });
+}
+
+}  // namespace fleet
