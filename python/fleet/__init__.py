@@ -11,8 +11,9 @@ import importlib.util as _util
 from ._version import __version__
 
 if _util.find_spec(__name__ + "._fleet") is not None:
-    from ._api import Cancelled, backends, contour, marching_cubes, release_memory  # noqa: F401
-    from ._mesh import Mesh  # noqa: F401
+    from ._api import (Cancelled, backends, contour, label_surfaces, marching_cubes,  # noqa: F401
+                       release_memory)
+    from ._mesh import LabelMesh, Mesh  # noqa: F401
 
 
 def __getattr__(name):

@@ -4,7 +4,7 @@ import numbers
 import numpy as np
 
 from . import _fleet
-from ._mesh import Mesh
+from ._mesh import LabelMesh, Mesh
 
 Cancelled = _fleet.Cancelled
 backends = _fleet.backends
@@ -159,6 +159,28 @@ def _remove_degenerate(verts, faces, normals):
     return _compact(verts, faces, normals, keep)
 
 
+def _placement(spacing, origin, affine):
+    """The 3x3 matrix and offset of world = matrix @ index + offset, from spacing and origin or
+    an affine."""
+    if affine is not None:
+        if spacing is not None or origin is not None:
+            raise ValueError("fleet: give either affine or spacing and origin, not both")
+        a = np.asarray(affine, dtype=np.float64)
+        if a.shape not in ((4, 4), (3, 4)):
+            raise ValueError(f"fleet: affine must be 4x4 or 3x4, not {a.shape}")
+        if a.shape == (4, 4) and not np.array_equal(a[3], [0., 0., 0., 1.]):
+            raise ValueError("fleet: affine's last row must be (0, 0, 0, 1)")
+        m, offset = a[:3, :3], a[:3, 3]
+    else:
+        s = _three(1.0 if spacing is None else spacing, "spacing")
+        m = np.diag(s)
+        offset = np.asarray(_three(0.0 if origin is None else origin, "origin"))
+    det = np.linalg.det(m)
+    if not np.isfinite(det) or det == 0:
+        raise ValueError("fleet: the placement (spacing or affine) is singular")
+    return tuple(float(x) for x in m.ravel()), tuple(float(x) for x in offset)
+
+
 def contour(volume, values, *, spacing=None, origin=None, affine=None, normals=True,
             gradients=False, scalars=False, sample_rate=1, threads=None, backend=None,
             progress=None, memory_limit=None):
@@ -206,28 +228,72 @@ def contour(volume, values, *, spacing=None, origin=None, affine=None, normals=T
         values = [float(values)]
     else:
         values = [float(v) for v in values]
-    if affine is not None:
-        if spacing is not None or origin is not None:
-            raise ValueError("fleet: give either affine or spacing and origin, not both")
-        a = np.asarray(affine, dtype=np.float64)
-        if a.shape not in ((4, 4), (3, 4)):
-            raise ValueError(f"fleet: affine must be 4x4 or 3x4, not {a.shape}")
-        if a.shape == (4, 4) and not np.array_equal(a[3], [0., 0., 0., 1.]):
-            raise ValueError("fleet: affine's last row must be (0, 0, 0, 1)")
-        m, offset = a[:3, :3], a[:3, 3]
-    else:
-        s = _three(1.0 if spacing is None else spacing, "spacing")
-        m = np.diag(s)
-        offset = np.asarray(_three(0.0 if origin is None else origin, "origin"))
-    det = np.linalg.det(m)
-    if not np.isfinite(det) or det == 0:
-        raise ValueError("fleet: the placement (spacing or affine) is singular")
+    m, offset = _placement(spacing, origin, affine)
     rate = _three(sample_rate, "sample_rate", int)
     if min(rate) < 1:
         raise ValueError(f"fleet: sample_rate must be at least 1, not {sample_rate}")
-    out = _fleet.extract(volume, values, tuple(float(x) for x in m.ravel()),
-                         tuple(float(x) for x in offset), 1, rate,
+    out = _fleet.extract(volume, values, m, offset, 1, rate,
                          bool(normals), bool(gradients), bool(scalars), _threads(threads),
                          backend or "", progress,
                          0 if memory_limit is None else int(memory_limit))
     return Mesh._from_core(out, values)
+
+
+def label_surfaces(labels, which="all", *, background=0, spacing=None, origin=None, affine=None,
+                   normals=True, gradients=False, scalars=True, threads=None, backend=None,
+                   progress=None, memory_limit=None):
+    """Every label's surface of a label map (a segmentation), in one pass, as a LabelMesh.
+
+    What ``vtkDiscreteFlyingEdges3D`` gives with one contour value per label: label L's region
+    is the samples equal to L; its surface passes through the midpoints of the edges between L
+    and any other value, with the marching-cubes triangles of VTK's table, facing out of the
+    region. Each label's surface has its own points (a boundary between two labels is in both).
+    The array is read in place (int8 ... uint64, float32, float64, bool), with the GIL released.
+
+    Parameters
+    ----------
+    labels : (M, N, P) array
+    which : 'all', a range, or a sequence of label values
+        'all': every value present except ``background``, ascending. A ``range(a, b)`` (step
+        1): every value present in [a, b - 1], ascending. A sequence: those labels in the order
+        given (a label that is absent gets an empty surface).
+    background : number
+        The label 'all' leaves out (default 0).
+    spacing, origin, affine : placement, as for fleet.contour.
+    normals, gradients : bool
+        As VTK's discrete filter: from the gradient of the label values (so a normal points from
+        the larger label to the smaller one).
+    scalars : bool
+        Per-point label value, in the input's dtype (VTK's default: on).
+    threads, backend, progress, memory_limit : as for fleet.contour.
+
+    Returns
+    -------
+    LabelMesh: a Mesh with ``labels`` (the labels in output order), ``point_offsets`` and
+    ``cell_offsets`` (label n's points and triangles are [offsets[n], offsets[n + 1])), and
+    ``label(value)`` for one label's surface.
+
+    Raises
+    ------
+    ValueError (bad input, a NaN label), TypeError (dtype), MemoryError, KeyboardInterrupt,
+    fleet.Cancelled.
+    """
+    select, listed, bounds = "all", [], (0.0, 0.0)
+    if isinstance(which, str):
+        if which != "all":
+            raise ValueError(f"fleet: which must be 'all', a range or a sequence of labels, not {which!r}")
+    elif isinstance(which, range):
+        if which.step != 1 or len(which) == 0:
+            raise ValueError(f"fleet: a range of labels needs step 1 and at least one label, not {which}")
+        select, bounds = "range", (float(which.start), float(which.stop - 1))
+    else:
+        vals = [which] if isinstance(which, (numbers.Number, np.number)) else list(which)
+        if not vals:
+            raise ValueError("fleet: no labels given")
+        select, listed = "list", [float(v) for v in vals]
+    m, offset = _placement(spacing, origin, affine)
+    out = _fleet.label_surfaces(labels, select, listed, bounds, float(background), m, offset,
+                                bool(normals), bool(gradients), bool(scalars), _threads(threads),
+                                backend or "", progress,
+                                0 if memory_limit is None else int(memory_limit))
+    return LabelMesh._from_labels(out)

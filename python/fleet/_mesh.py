@@ -105,3 +105,51 @@ class Mesh:
         import pyvista
 
         return pyvista.wrap(self.to_vtk())
+
+
+class LabelMesh(Mesh):
+    """What fleet.label_surfaces returns: a Mesh of every label's surface, label after label.
+
+    Attributes (besides Mesh's; ``values`` holds the labels too)
+    ----------
+    labels : tuple of the labels given a surface, in output order.
+    point_offsets, cell_offsets : (len(labels) + 1,) int64: label n's points are
+        points[point_offsets[n]:point_offsets[n + 1]], its triangles likewise.
+    """
+
+    __slots__ = ("labels", "point_offsets", "cell_offsets")
+
+    @classmethod
+    def _from_labels(cls, out):
+        m = super()._from_core(out, out["labels"])
+        m.labels = tuple(out["labels"])
+        m.point_offsets = np.asarray(out["point_offsets"], dtype=np.int64)
+        m.cell_offsets = np.asarray(out["cell_offsets"], dtype=np.int64)
+        return m
+
+    def label(self, value):
+        """The surface of one label as a Mesh: views of the points and arrays, and the label's
+        triangles renumbered from 0 (a copy of its triangles only).
+
+        Raises KeyError when ``value`` was not given a surface.
+        """
+        try:
+            n = self.labels.index(value)
+        except ValueError:
+            raise KeyError(f"fleet: label {value} has no surface in this mesh") from None
+        p0, p1 = int(self.point_offsets[n]), int(self.point_offsets[n + 1])
+        c0, c1 = int(self.cell_offsets[n]), int(self.cell_offsets[n + 1])
+        sub = Mesh.__new__(Mesh)
+        sub.points = self.points[p0:p1]
+        sub.triangles = self.triangles[c0:c1] - self.triangles.dtype.type(p0)
+        sub.lines = None
+        for name in ("normals", "gradients", "scalars"):
+            a = getattr(self, name)
+            setattr(sub, name, None if a is None else a[p0:p1])
+        sub.values = (value,)
+        sub.stats = self.stats
+        return sub
+
+    def __repr__(self):
+        return (f"<fleet.LabelMesh: {len(self.labels)} labels, {len(self.points)} points, "
+                f"{len(self.cells)} triangles>")

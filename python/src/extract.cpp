@@ -263,47 +263,46 @@ std::array<double, 2> finite_range(const array_volume& av) {
   return r;
 }
 
-py::dict extract(const array_volume& av, const request& r) {
+volume_view placed_view(const array_volume& av, const std::array<double, 9>& matrix,
+                        const std::array<double, 3>& offset) {
   // Placement: world = M * (array index) + offset, and array axis perm[f] is Fleet's axis f, so
   // Fleet's direction * spacing is M's columns in Fleet's axis order.
   volume_view v = av.view;
   for (int f = 0; f < 3; ++f) {
     const int a = av.perm[f];
     double len = 0;
-    for (int row = 0; row < 3; ++row) len += r.matrix[3 * row + a] * r.matrix[3 * row + a];
+    for (int row = 0; row < 3; ++row) len += matrix[3 * row + a] * matrix[3 * row + a];
     len = std::sqrt(len);
     if (!(len > 0) || !std::isfinite(len))
       throw py::value_error("fleet: the spacing along array axis " + std::to_string(a) +
                             " is zero or not finite");
     v.spacing[f] = len;
-    for (int row = 0; row < 3; ++row) v.direction[3 * row + f] = r.matrix[3 * row + a] / len;
+    for (int row = 0; row < 3; ++row) v.direction[3 * row + f] = matrix[3 * row + a] / len;
   }
-  v.origin = r.offset;
-  sample_rate rate{};
-  for (int f = 0; f < 3; ++f) rate[f] = r.sample_rate[av.perm[f]];
-  if (rate != sample_rate{1, 1, 1}) v = strided_view(v, rate);
-  const bool image = image_normal_axis(v) >= 0;
-  // The core winds triangles towards decreasing values in its index space, which the axis
-  // permutation and the placement may mirror in the world: then each triangle's last two
-  // vertices are swapped, after the call. (Reading the volume mirrored instead would cost
-  // nothing, but the mirrored cases would then be triangulated unlike VTK's.)
-  const double det = determinant(r.matrix) * permutation_sign(av.perm);
-  const bool flip = !image && (det > 0 ? 1 : -1) != r.winding;
-  auto mesh = std::make_unique<triangle_mesh>();
-  contour_stats stats;
+  v.origin = offset;
+  return v;
+}
+
+bool mirrored(const array_volume& av, const std::array<double, 9>& matrix) {
+  return determinant(matrix) * permutation_sign(av.perm) < 0;
+}
+
+void reverse_winding(triangle_mesh& m) {
+  if (m.layout.vertices_per_cell != 3) return;
+  if (m.use_64bit_ids) swap_last_two(m.cells64.data(), m.cell_count());
+  else swap_last_two(m.cells.data(), m.cell_count());
+}
+
+void run_core_call(const call_settings& s, const core_body& body) {
   std::atomic<bool> cancel{false};
   std::optional<py::error_already_set> progress_error;
-  bool progress_cancelled = false;
   std::function<bool(double)> progress;
-  if (!r.progress.is_none()) {
+  if (!s.progress.is_none()) {
     progress = [&](double fraction) {
       py::gil_scoped_acquire gil;
       try {
-        py::object answer = r.progress(fraction);
-        if (answer.ptr() == Py_False) {
-          progress_cancelled = true;
-          return false;
-        }
+        py::object answer = s.progress(fraction);
+        if (answer.ptr() == Py_False) return false;
       } catch (py::error_already_set& e) {
         progress_error.emplace(std::move(e));
         return false;
@@ -311,50 +310,34 @@ py::dict extract(const array_volume& av, const request& r) {
       return true;
     };
   }
-  if (!av.constant) {
-    sigint_hook hook(cancel);
-    try {
-      py::gil_scoped_release nogil;
-      std::optional<smp::scoped_backend> scope;
-      if (!r.backend.empty()) scope.emplace(std::string_view(r.backend), r.threads);
-      else if (r.threads > 0) scope.emplace(smp::current_backend(), r.threads);
-      pooled_workspace ws;
-      if (image) {
-        contour_2d_options o;
-        o.values = r.values;
-        o.compute_scalars = r.scalars;
-        o.progress = progress;
-        o.memory_limit = r.memory_limit;
-        stats = flying_edges_2d(v, o, *mesh, ws.get());
-      } else {
-        contour_options o;
-        o.values = r.values;
-        o.compute_normals = r.normals;
-        o.compute_gradients = r.gradients;
-        o.compute_scalars = r.scalars;
-        o.progress = progress;
-        o.cancel = &cancel;
-        o.memory_limit = r.memory_limit;
-        stats = flying_edges_3d(v, o, *mesh, ws.get());
-        if (flip) {
-          if (mesh->use_64bit_ids) swap_last_two(mesh->cells64.data(), mesh->cell_count());
-          else swap_last_two(mesh->cells.data(), mesh->cell_count());
-        }
-      }
-    } catch (const cancelled&) {
-      if (progress_error) throw std::move(*progress_error);
-      if (PyErr_CheckSignals() != 0) throw py::error_already_set();
-      throw;  // progress returned False, or a Python SIGINT handler that did not raise
-    }
-  } else {
-    // One value everywhere: every sample on the same side of any level, no surface. The checks
-    // the core would make still apply.
-    for (double value : r.values)
-      if (!std::isfinite(value)) throw py::value_error("fleet: contour values must be finite");
-    if (r.values.empty()) throw py::value_error("fleet: no contour values");
-    mesh->layout.vertices_per_cell = image ? 2 : 3;
+  sigint_hook hook(cancel);
+  try {
+    py::gil_scoped_release nogil;
+    std::optional<smp::scoped_backend> scope;
+    if (!s.backend.empty()) scope.emplace(std::string_view(s.backend), s.threads);
+    else if (s.threads > 0) scope.emplace(smp::current_backend(), s.threads);
+    body(progress, &cancel);
+  } catch (const cancelled&) {
+    if (progress_error) throw std::move(*progress_error);
+    if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+    throw;  // progress returned False, or a Python SIGINT handler that did not raise
   }
+}
 
+py::dict stats_dict(const contour_stats& stats) {
+  py::dict s;
+  s["points"] = stats.points;
+  s["cells"] = stats.cells;
+  s["seconds_classify"] = stats.seconds_classify;
+  s["seconds_count"] = stats.seconds_count;
+  s["seconds_allocate"] = stats.seconds_allocate;
+  s["seconds_generate"] = stats.seconds_generate;
+  s["seconds_total"] = stats.seconds_total;
+  return s;
+}
+
+py::dict mesh_dict(std::unique_ptr<triangle_mesh> mesh, const py::dtype& scalars_dtype,
+                   const contour_stats& stats) {
   const mesh_layout& l = mesh->layout;
   const std::int64_t np = l.points, nc = l.cells;
   const int vpc = l.vertices_per_cell;
@@ -368,17 +351,57 @@ py::dict extract(const array_volume& av, const request& r) {
   out["normals"] = l.normals ? py::object(view_of(m->normals.data(), np, 3, owner)) : py::none();
   out["gradients"] =
       l.gradients ? py::object(view_of(m->gradients.data(), np, 3, owner)) : py::none();
-  out["scalars"] = l.scalars ? py::object(scalars_of(*m, av.array.dtype(), owner)) : py::none();
-  py::dict s;
-  s["points"] = stats.points;
-  s["cells"] = stats.cells;
-  s["seconds_classify"] = stats.seconds_classify;
-  s["seconds_count"] = stats.seconds_count;
-  s["seconds_allocate"] = stats.seconds_allocate;
-  s["seconds_generate"] = stats.seconds_generate;
-  s["seconds_total"] = stats.seconds_total;
-  out["stats"] = s;
+  out["scalars"] = l.scalars ? py::object(scalars_of(*m, scalars_dtype, owner)) : py::none();
+  out["stats"] = stats_dict(stats);
   return out;
+}
+
+py::dict extract(const array_volume& av, const request& r) {
+  volume_view v = placed_view(av, r.matrix, r.offset);
+  sample_rate rate{};
+  for (int f = 0; f < 3; ++f) rate[f] = r.sample_rate[av.perm[f]];
+  if (rate != sample_rate{1, 1, 1}) v = strided_view(v, rate);
+  const bool image = image_normal_axis(v) >= 0;
+  // The core winds triangles towards decreasing values in its index space, which the axis
+  // permutation and the placement may mirror in the world: then each triangle's last two
+  // vertices are swapped, after the call. (Reading the volume mirrored instead would cost
+  // nothing, but the mirrored cases would then be triangulated unlike VTK's.)
+  const bool flip = !image && (mirrored(av, r.matrix) ? -1 : 1) != r.winding;
+  auto mesh = std::make_unique<triangle_mesh>();
+  contour_stats stats;
+  if (!av.constant) {
+    run_core_call({r.threads, r.backend, r.progress},
+                  [&](const std::function<bool(double)>& progress, const std::atomic<bool>* cancel) {
+                    pooled_workspace ws;
+                    if (image) {
+                      contour_2d_options o;
+                      o.values = r.values;
+                      o.compute_scalars = r.scalars;
+                      o.progress = progress;
+                      o.memory_limit = r.memory_limit;
+                      stats = flying_edges_2d(v, o, *mesh, ws.get());
+                    } else {
+                      contour_options o;
+                      o.values = r.values;
+                      o.compute_normals = r.normals;
+                      o.compute_gradients = r.gradients;
+                      o.compute_scalars = r.scalars;
+                      o.progress = progress;
+                      o.cancel = cancel;
+                      o.memory_limit = r.memory_limit;
+                      stats = flying_edges_3d(v, o, *mesh, ws.get());
+                      if (flip) reverse_winding(*mesh);
+                    }
+                  });
+  } else {
+    // One value everywhere: every sample on the same side of any level, no surface. The checks
+    // the core would make still apply.
+    for (double value : r.values)
+      if (!std::isfinite(value)) throw py::value_error("fleet: contour values must be finite");
+    if (r.values.empty()) throw py::value_error("fleet: no contour values");
+    mesh->layout.vertices_per_cell = image ? 2 : 3;
+  }
+  return mesh_dict(std::move(mesh), av.array.dtype(), stats);
 }
 
 void release_memory() {

@@ -7,6 +7,8 @@
 #include <pybind11/pybind11.h>
 
 #include <array>
+#include <atomic>
+#include <functional>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -56,6 +58,38 @@ struct request {
   py::object progress;      ///< None or progress(fraction) -> False to cancel
   std::uint64_t memory_limit = 0;
 };
+
+/// The view of @p v placed at world = @p matrix (3x3, row-major, array axes) * index + @p offset.
+/// @throw py::value_error for a zero or non-finite column of @p matrix.
+fleet::volume_view placed_view(const array_volume& v, const std::array<double, 9>& matrix,
+                               const std::array<double, 3>& offset);
+/// Whether the array's axis order and @p matrix together mirror the core's index space in the
+/// world (the core's triangles then face the other way there).
+bool mirrored(const array_volume& v, const std::array<double, 9>& matrix);
+/// Reverses every triangle of @p m (the last two vertices swapped), in parallel.
+void reverse_winding(fleet::triangle_mesh& m);
+
+/// How one call runs: threads (0: the SMP layer's setting), backend (empty: the same), and None
+/// or progress(fraction) -> False to cancel.
+struct call_settings {
+  int threads = 0;
+  std::string backend;
+  py::object progress;
+};
+/// The core's call, given the progress function and the cancel flag to put in its options.
+using core_body =
+    std::function<void(const std::function<bool(double)>& progress, const std::atomic<bool>* cancel)>;
+/// Runs @p body with the GIL released, under @p s's backend and threads, with Ctrl-C and
+/// progress wired to the cancel flag. @throw KeyboardInterrupt (Ctrl-C), what progress raises,
+/// fleet.Cancelled when it returned False, what @p body throws.
+void run_core_call(const call_settings& s, const core_body& body);
+
+/// The core's timings and counts as a dict.
+py::dict stats_dict(const fleet::contour_stats& stats);
+/// The arrays of @p mesh as extract() returns them, owning its buffers (no copy); scalars of
+/// @p scalars_dtype.
+py::dict mesh_dict(std::unique_ptr<fleet::triangle_mesh> mesh, const py::dtype& scalars_dtype,
+                   const fleet::contour_stats& stats);
 
 /// Contours @p v (placed and sampled as @p r says) and returns a dict of arrays that own the
 /// mesh's buffers: points (n, 3) float32, cells (m, 2 or 3) int32 (int64 past 2^31 - 1 points),

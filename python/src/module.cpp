@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "extract.h"
+#include "labels.h"
 #include "fleet/flying_edges.h"
 #include "fleet/smp.h"
 #include "fleet/version.h"
@@ -67,6 +68,32 @@ PYBIND11_MODULE(_fleet, m) {
       "One contouring call on an array read in place; see fleet.contour. World = matrix (3x3, "
       "row-major) @ (array index, axis 0 first) + offset. winding: +1 right-hand normals towards "
       "decreasing values in the world, -1 towards increasing ones.");
+  m.def(
+      "label_surfaces",
+      [](const py::handle& volume, std::string select, std::vector<double> labels,
+         std::array<double, 2> range, double background, std::array<double, 9> matrix,
+         std::array<double, 3> offset, bool normals, bool gradients, bool scalars, int threads,
+         std::string backend, py::object progress, std::uint64_t memory_limit) {
+        const array_volume v = read_array(volume);
+        label_request r;
+        r.select = std::move(select);
+        r.labels = std::move(labels);
+        r.range = range;
+        r.background = background;
+        r.matrix = matrix;
+        r.offset = offset;
+        r.normals = normals;
+        r.gradients = gradients;
+        r.scalars = scalars;
+        r.call = {threads, std::move(backend), std::move(progress)};
+        r.memory_limit = memory_limit;
+        return label_surfaces(v, r);
+      },
+      py::arg("volume"), py::arg("select"), py::arg("labels"), py::arg("range"),
+      py::arg("background"), py::arg("matrix"), py::arg("offset"), py::arg("normals"),
+      py::arg("gradients"), py::arg("scalars"), py::arg("threads"), py::arg("backend"),
+      py::arg("progress"), py::arg("memory_limit"),
+      "Every requested label's surface of a label map read in place; see fleet.label_surfaces.");
   m.def(
       "finite_range",
       [](const py::handle& volume) {

@@ -1,0 +1,51 @@
+// fleet._fleet.label_surfaces: the core's label_surfaces on an array read in place, as
+// extract() does for contour values (placement, winding, GIL, Ctrl-C, progress).
+#include "labels.h"
+
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <memory>
+
+#include "fleet/label_surfaces.h"
+
+namespace fleet::python {
+
+py::dict label_surfaces(const array_volume& av, const label_request& r) {
+  const volume_view v = placed_view(av, r.matrix, r.offset);
+  label_options o;
+  if (r.select == "all") {
+    o.select = label_selection::all;
+  } else if (r.select == "list") {
+    o.select = label_selection::list;
+    o.labels = r.labels;
+  } else if (r.select == "range") {
+    o.select = label_selection::range;
+    o.range_first = r.range[0];
+    o.range_last = r.range[1];
+  } else {
+    throw py::value_error("fleet: select must be 'all', 'list' or 'range', not '" + r.select + "'");
+  }
+  o.background = r.background;
+  o.compute_normals = r.normals;
+  o.compute_gradients = r.gradients;
+  o.compute_scalars = r.scalars;
+  o.memory_limit = r.memory_limit;
+  auto mesh = std::make_unique<triangle_mesh>();
+  label_surfaces_result result;
+  run_core_call(r.call, [&](const std::function<bool(double)>& progress,
+                            const std::atomic<bool>* cancel) {
+    o.progress = progress;
+    o.cancel = cancel;
+    result = fleet::label_surfaces(v, o, *mesh);
+    // Each label's triangles face out of its region in the core's index space.
+    if (mirrored(av, r.matrix)) reverse_winding(*mesh);
+  });
+  py::dict out = mesh_dict(std::move(mesh), av.array.dtype(), result.stats);
+  out["labels"] = result.labels;
+  out["point_offsets"] = result.point_offsets;
+  out["cell_offsets"] = result.cell_offsets;
+  return out;
+}
+
+}  // namespace fleet::python
