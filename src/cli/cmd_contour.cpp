@@ -1,6 +1,7 @@
 // fleet contour: reads a volume, extracts the iso-surfaces at the given values with Flying Edges
-// (fleet::flying_edges_3d on a view of the samples) and writes the mesh in the format its name
-// asks for. A progress bar goes to stderr when stderr is a terminal; --verbose prints the time of
+// (fleet::flying_edges_3d on a view of the samples), or a label map's surfaces (--labels:
+// fleet::label_surfaces), and writes the mesh in the format its name asks for (with --labels and
+// a name holding {label}, one file per label). A progress bar goes to stderr when stderr is a terminal; --verbose prints the time of
 // each phase; nothing is left at the output path when anything fails.
 #include <unistd.h>
 
@@ -20,7 +21,9 @@
 #include "fleet/flying_edges_2d.h"
 #include "fleet/smp.h"
 #include "input_options.h"
+#include "fleet/label_surfaces.h"
 #include "io/mesh_writer.h"
+#include "label_maps.h"
 #include "io/volume_reader.h"
 
 namespace fleet::cli {
@@ -64,8 +67,9 @@ private:
 /// What fleet contour's command line sets.
 struct contour_args {
   io::read_options read;
-  std::string input, output, backend;
+  std::string input, output, backend, labels;
   std::vector<double> values;
+  double background = 0;
   std::optional<io::mesh_format> format;
   bool normals = false, gradients = false, scalars = false, quiet = false, verbose = false;
   int component = 0, threads = 0, sample_rate = 1;
@@ -82,14 +86,29 @@ int run_contour(const contour_args& args) {
              quiet = args.quiet, verbose = args.verbose;
   const int component = args.component, threads = args.threads, sample_rate = args.sample_rate;
   if (input.empty()) throw usage_error("which volume? (fleet contour INPUT -v VALUE -o OUTPUT)");
-  if (values.empty()) throw usage_error("no iso value (-v VALUE)");
+  const bool label_mode = !args.labels.empty();
+  if (values.empty() && !label_mode)
+    throw usage_error("no iso value (-v VALUE), or --labels for a label map");
+  if (!values.empty() && label_mode)
+    throw usage_error("give iso values (-v) or --labels, not both");
+  label_options lopt;
+  if (label_mode) lopt = usage_checked([&] {
+    label_options o;
+    parse_label_selection(args.labels, o);
+    return o;
+  });
+  const bool per_label_files = output.find("{label}") != std::string::npos;
+  if (per_label_files && !label_mode)
+    throw usage_error("an output name with {label} needs --labels");
   if (output.empty()) throw usage_error("no output file (-o OUTPUT)");
   // Everything about the output is checked before the (possibly long) read.
-  if (!format) format = usage_checked([&] { return io::mesh_format_for_path(output); });
+  if (!format) format = usage_checked([&] {
+    return io::mesh_format_for_path(per_label_files ? label_file_name(output, 0) : output);
+  });
   if (!io::can_write_mesh_format(*format))
     throw error(std::string("this build cannot write .") + io::mesh_format_name(*format) + " (no VTK)");
   {
-    const std::filesystem::path p(output);
+    const std::filesystem::path p(per_label_files ? label_file_name(output, 0) : output);
     const auto dir = p.has_parent_path() ? p.parent_path() : std::filesystem::path(".");
     std::error_code ec;
     if (!std::filesystem::is_directory(dir, ec))
@@ -124,6 +143,69 @@ int run_contour(const contour_args& args) {
     if (v.dims[a] < 2 && !(image && a == image_normal_axis(vol.view)))
       throw error("--sample-rate " + std::to_string(sample_rate) + " leaves fewer than 2 samples along an axis of '" +
                   input + "'");
+
+  if (label_mode) {
+    if (image) throw error("'" + input + "' is one sample thick: --labels needs a 3D label map");
+    lopt.background = args.background;
+    lopt.compute_normals = normals;
+    lopt.compute_gradients = gradients;
+    lopt.compute_scalars = true;  // the label of each point: what tells the surfaces apart
+    if (bar_on)
+      lopt.progress = [&bar](double f) {
+        bar.update("contouring", f);
+        return true;
+      };
+    triangle_mesh mesh;
+    const label_surfaces_result res = label_surfaces(v, lopt, mesh);
+    t0 = std::chrono::steady_clock::now();
+    bar.update("writing", 1.0);
+    io::mesh_write_options wopt;
+    if (!vol.array_name.empty()) wopt.scalars_name = vol.array_name;
+    std::size_t files = 0;
+    if (!per_label_files) {
+      wopt.cell_groups = res.cell_offsets;
+      wopt.group_labels = res.labels;
+      io::write_mesh(output, mesh, format, wopt);
+      files = 1;
+    } else {
+      // One file per label; a failure removes the files this run wrote, so that nothing is
+      // left half-done.
+      std::vector<std::string> written;
+      try {
+        triangle_mesh one;
+        for (std::size_t n = 0; n < res.labels.size(); ++n) {
+          copy_label_surface(mesh, res, n, one);
+          const std::string name = label_file_name(output, res.labels[n]);
+          io::write_mesh(name, one, format, wopt);
+          written.push_back(name);
+        }
+      } catch (...) {
+        for (const auto& w : written) std::filesystem::remove(w);
+        throw;
+      }
+      files = written.size();
+    }
+    const double write_s = seconds_since(t0);
+    bar.finish();
+    if (verbose)
+      std::fprintf(stderr,
+                   "fleet contour: read %.2f ms, label surfaces %.2f ms (classify %.2f, count "
+                   "%.2f, allocate %.2f, generate %.2f), write %.2f ms; backend %s, %d thread(s)\n",
+                   read_s * 1e3, res.stats.seconds_total * 1e3, res.stats.seconds_classify * 1e3,
+                   res.stats.seconds_count * 1e3, res.stats.seconds_allocate * 1e3,
+                   res.stats.seconds_generate * 1e3, write_s * 1e3,
+                   smp::backend_name(smp::current_backend()), smp::max_threads());
+    if (!quiet)
+      std::printf("fleet contour: %s %lldx%lldx%lld %s -> %zu labels, %lld triangles, %lld points, "
+                  "wrote %s%s (%s)\n",
+                  input.c_str(), static_cast<long long>(v.dims[0]),
+                  static_cast<long long>(v.dims[1]), static_cast<long long>(v.dims[2]),
+                  scalar_type_name(v.type), res.labels.size(),
+                  static_cast<long long>(res.stats.cells), static_cast<long long>(res.stats.points),
+                  per_label_files ? (std::to_string(files) + " files ").c_str() : "",
+                  output.c_str(), io::mesh_format_name(*format));
+    return 0;
+  }
 
   contour_options opt;
   opt.values = values;
@@ -205,8 +287,17 @@ command_run setup_contour(CLI::App& sub) {
       ->check(finite_number())
       ->allow_extra_args(false)
       ->type_name("V");
+  sub.add_option("--labels", a->labels,
+                 "a label map's surfaces instead of iso values: all (but the background), a "
+                 "list 3,5,9, or a range 1:20")
+      ->type_name("L");
+  sub.add_option("--background", a->background,
+                 "the label --labels all leaves out (default 0)")
+      ->check(finite_number())
+      ->type_name("B");
   sub.add_option("-o,--output", a->output,
-                 "the mesh: .vtp .ply .stl .obj .vtk .gltf .glb (by extension)")
+                 "the mesh: .vtp .ply .stl .obj .vtk .gltf .glb (by extension); with --labels, "
+                 "a name with {label} writes one file per label")
       ->type_name("F");
   add_parsed_option(
       sub, "--format", a->format, [](const std::string& s) { return io::parse_mesh_format(s); },

@@ -1,6 +1,6 @@
 // fleet info: what a volume file holds and where it lies: dims, extent, spacing, origin,
 // direction, type, components, the value range of each component, the memory it takes, and
-// iso values worth trying.
+// iso values worth trying; with --labels, a label map's labels and the voxels each holds.
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -10,11 +10,12 @@
 #include "commands.h"
 #include "input_options.h"
 #include "io/volume_reader.h"
+#include "label_maps.h"
 
 namespace fleet::cli {
 namespace {
 
-int run_info(const std::string& input, const io::read_options& opt) {
+int run_info(const std::string& input, const io::read_options& opt, bool labels) {
   if (input.empty()) throw usage_error("which file? (fleet info INPUT)");
 
   const io::volume vol = io::read_volume(input, opt);
@@ -69,6 +70,15 @@ int run_info(const std::string& input, const io::read_options& opt) {
   if (v.dims[0] == 1 || v.dims[1] == 1 || v.dims[2] == 1)
     std::printf("note:        one sample thick: a 2D image (fleet contour needs >= 2 per axis)\n");
   for (const auto& n : vol.notes) std::printf("note:        %s\n", n.c_str());
+  if (labels) {
+    std::int64_t nans = 0;
+    const auto counts = label_counts(v, &nans);
+    std::printf("labels:      %zu distinct values%s\n", counts.size(),
+                nans ? (" and " + std::to_string(nans) + " NaN samples (no label)").c_str() : "");
+    for (const auto& [label, n] : counts)
+      std::printf("  %-10s %lld voxels (%.3g%%)\n", label_text(label).c_str(),
+                  static_cast<long long>(n), 100.0 * double(n) / double(v.sample_count()));
+  }
   return 0;
 }
 
@@ -78,11 +88,14 @@ command_run setup_info(CLI::App& sub) {
   struct info_args {
     std::string input;
     io::read_options read;
+    bool labels = false;
   };
   auto a = std::make_shared<info_args>();
   sub.add_option("INPUT", a->input, "the volume file (or DICOM directory)");
+  sub.add_flag("--labels", a->labels,
+               "a label map: list every value and how many voxels hold it");
   add_input_options(sub, a->read);
-  return [a] { return run_info(a->input, a->read); };
+  return [a] { return run_info(a->input, a->read, a->labels); };
 }
 
 }  // namespace fleet::cli

@@ -263,7 +263,7 @@ json buffer_view(std::size_t offset, std::size_t bytes, int target, bool vec3) {
   return v;
 }
 
-gltf_parts gltf_of(const triangle_mesh& m) {
+gltf_parts gltf_of(const triangle_mesh& m, const mesh_write_options& opt) {
   const std::int64_t np = m.point_count(), nt = m.cell_count();
   const int k = m.layout.vertices_per_cell;  // 3: TRIANGLES (mode 4); 2: LINES (mode 1)
   if (np > std::int64_t(std::numeric_limits<std::uint32_t>::max()) ||
@@ -305,9 +305,22 @@ gltf_parts gltf_of(const triangle_mesh& m) {
   json attributes = {{"POSITION", 0}};
   if (normals) attributes["NORMAL"] = 1;
   const int indices = normals ? 2 : 1;
-  j["meshes"] = json::array({{{"primitives", json::array({{{"attributes", attributes},
-                                                           {"indices", indices},
-                                                           {"mode", k == 3 ? 4 : 1}}})}}});
+  // One primitive, or one per group whose indices accessor covers that group's cells.
+  std::vector<std::int64_t> groups = opt.cell_groups;
+  if (groups.empty()) groups = {0, nt};
+  if (groups.front() != 0 || groups.back() != nt || !std::is_sorted(groups.begin(), groups.end()) ||
+      (!opt.cell_groups.empty() && opt.group_labels.size() + 1 != groups.size()))
+    throw error("fleet: the mesh's cell groups do not cover its cells (a bug)");
+  json primitives = json::array();
+  for (std::size_t n = 0; n + 1 < groups.size(); ++n) {
+    if (groups[n] == groups[n + 1]) continue;  // an accessor needs count >= 1
+    json p = {{"attributes", attributes},
+              {"indices", indices + int(primitives.size())},
+              {"mode", k == 3 ? 4 : 1}};
+    if (!opt.cell_groups.empty()) p["extras"] = {{"label", opt.group_labels[n]}};
+    primitives.push_back(std::move(p));
+  }
+  j["meshes"] = json::array({{{"primitives", primitives}}});
   constexpr int kArrayBuffer = 34962, kElementArrayBuffer = 34963;
   constexpr int kFloat = 5126, kUnsignedInt = 5125;
   j["bufferViews"] = json::array({buffer_view(0, pos_bytes, kArrayBuffer, true)});
@@ -323,17 +336,21 @@ gltf_parts gltf_of(const triangle_mesh& m) {
   if (normals)
     j["accessors"].push_back(
         {{"bufferView", 1}, {"componentType", kFloat}, {"count", np}, {"type", "VEC3"}});
-  j["accessors"].push_back({{"bufferView", indices},
-                            {"componentType", kUnsignedInt},
-                            {"count", k * nt},
-                            {"type", "SCALAR"}});
+  for (std::size_t n = 0; n + 1 < groups.size(); ++n) {
+    if (groups[n] == groups[n + 1]) continue;
+    j["accessors"].push_back({{"bufferView", indices},
+                              {"byteOffset", std::size_t(groups[n]) * 4 * std::size_t(k)},
+                              {"componentType", kUnsignedInt},
+                              {"count", k * (groups[n + 1] - groups[n])},
+                              {"type", "SCALAR"}});
+  }
   j["buffers"] = json::array({{{"byteLength", buf.size()}}});
   return g;
 }
 
-void write_gltf(const std::string& path, const triangle_mesh& m, const mesh_write_options&) {
+void write_gltf(const std::string& path, const triangle_mesh& m, const mesh_write_options& opt) {
 #if FLEET_HAVE_VTK_MESH_WRITERS
-  gltf_parts g = gltf_of(m);
+  gltf_parts g = gltf_of(m, opt);
   atomic_file f(path);
   if (g.buffer.empty()) {
     f.write(g.doc.dump() + "\n");
@@ -360,13 +377,14 @@ void write_gltf(const std::string& path, const triangle_mesh& m, const mesh_writ
   f.commit();
 #else
   (void)m;
+  (void)opt;
   throw error("fleet: this build has no VTK (its base64): cannot write '" + path +
               "' (write .glb)");
 #endif
 }
 
-void write_glb(const std::string& path, const triangle_mesh& m, const mesh_write_options&) {
-  const gltf_parts g = gltf_of(m);
+void write_glb(const std::string& path, const triangle_mesh& m, const mesh_write_options& opt) {
+  const gltf_parts g = gltf_of(m, opt);
   // Chunks are 4-byte aligned: the JSON is padded with spaces, the binary chunk with zeros.
   std::string text = g.doc.dump();
   text.append((4 - text.size() % 4) % 4, ' ');

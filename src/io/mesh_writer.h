@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "fleet/mesh.h"
 
@@ -39,6 +40,12 @@ struct mesh_write_options {
   /// id per point (GlobalPointIds, set as the global ids). Null: not written.
   const std::uint8_t* ghost = nullptr;
   const std::int64_t* global_ids = nullptr;
+  /// .gltf and .glb only: the triangles in groups, one glTF primitive each (a label map's
+  /// labels): group n is triangles [cell_groups[n], cell_groups[n + 1]), its primitive's extras
+  /// {"label": group_labels[n]}. All primitives share the points. Empty: one primitive.
+  /// @pre cell_groups rises from 0 to the mesh's triangle count; one label per group.
+  std::vector<std::int64_t> cell_groups;
+  std::vector<double> group_labels;
 };
 
 /// Writes the triangles of @p mesh to @p path in @p format (default: by extension).
@@ -46,7 +53,7 @@ struct mesh_write_options {
 /// arrays the mesh has (binary); .ply points, normals when present, triangles (binary little
 /// endian, 32-bit indices); .stl triangles with their facet normals (binary; STL has no shared
 /// points); .obj points, normals when present (`vn`), triangles (1-based, `f a//a ...`); .gltf
-/// and .glb one mesh primitive with POSITION (with its min and max), NORMAL when present and
+/// and .glb one mesh primitive (or one per group: mesh_write_options::cell_groups) with POSITION (with its min and max), NORMAL when present and
 /// 32-bit indices, in one buffer: embedded as a base64 data URI (.gltf) or the binary chunk of a
 /// GLB container (.glb). An empty mesh is written as a valid empty file of the format.
 /// @pre mesh.layout.vertices_per_cell == 3.

@@ -93,3 +93,12 @@ if(TARGET fleet_io AND FLEET_HAVE_VTK AND FLEET_HAVE_OPENVDB)
   target_compile_definitions(test_cli_contour PRIVATE FLEET_CLI_PATH="$<TARGET_FILE:fleet_cli>")
   add_dependencies(test_cli_contour fleet_cli)
 endif()
+
+# Label maps through the command line: fleet gen voronoi, fleet info --labels, fleet contour
+# --labels, against VTK's reader and vtkDiscreteFlyingEdges3D.
+if(FLEET_HAVE_VTK AND FLEET_HAVE_OPENVDB)
+  fleet_add_test(test_cli_labels SOURCES test_cli_labels.cpp
+    LIBS nlohmann_json::nlohmann_json VTK::IOXML VTK::IOImage VTK::IOGeometry VTK::FiltersGeneral)
+  target_compile_definitions(test_cli_labels PRIVATE FLEET_CLI_PATH="$<TARGET_FILE:fleet_cli>")
+  add_dependencies(test_cli_labels fleet_cli)
+endif()

@@ -1,0 +1,190 @@
+// `fleet gen voronoi`, `fleet info --labels` and `fleet contour --labels`, run as a user runs
+// them: the label counts against a count of the file's samples, each label's surface against
+// vtkDiscreteFlyingEdges3D on the same file (read by VTK's own reader), one file per label, one
+// glTF primitive per label, and the errors (a message, a non-zero exit, nothing left behind).
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+#include <vtkDataArray.h>
+#include <vtkDiscreteFlyingEdges3D.h>
+#include <vtkImageData.h>
+#include <vtkNIFTIImageReader.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPolyData.h>
+#include <vtkSTLReader.h>
+#include <vtkXMLPolyDataReader.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct result {
+  int status = -1;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+class CliLabels : public ::testing::Test {
+protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("fleet_cli_labels_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
+            std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  result run(const std::string& args) {
+    const fs::path o = dir_ / "stdout.txt", e = dir_ / "stderr.txt";
+    const std::string cmd =
+        std::string(FLEET_CLI_PATH) + " " + args + " >" + o.string() + " 2>" + e.string();
+    const int rc = std::system(cmd.c_str());
+    result r;
+    r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+    r.out = slurp(o);
+    r.err = slurp(e);
+    fs::remove(o);
+    fs::remove(e);
+    return r;
+  }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  /// A 40x36x30 Voronoi label map with 25 labels, written by fleet gen as NIfTI.
+  std::string label_map() {
+    const std::string f = path("seg.nii");
+    const result g = run("gen voronoi --dims 40,36,30 --cells 25 --seed 7 --spacing 0.5,1,1.5 -o " + f);
+    EXPECT_EQ(g.status, 0) << g.err;
+    return f;
+  }
+  /// The file read by VTK's own reader.
+  vtkSmartPointer<vtkImageData> vtk_image(const std::string& f) {
+    vtkNew<vtkNIFTIImageReader> r;
+    r->SetFileName(f.c_str());
+    r->Update();
+    return r->GetOutput();
+  }
+  fs::path dir_;
+};
+
+/// Voxel count of every value of the image's scalars.
+std::map<double, long long> count_values(vtkImageData* img) {
+  std::map<double, long long> c;
+  vtkDataArray* a = img->GetPointData()->GetScalars();
+  for (vtkIdType i = 0; i < a->GetNumberOfTuples(); ++i) ++c[a->GetTuple1(i)];
+  return c;
+}
+
+/// vtkDiscreteFlyingEdges3D's triangle count for one label.
+vtkIdType vtk_label_triangles(vtkImageData* img, double label) {
+  vtkNew<vtkDiscreteFlyingEdges3D> f;
+  f->SetInputData(img);
+  f->SetValue(0, label);
+  f->Update();
+  return f->GetOutput()->GetNumberOfPolys();
+}
+
+TEST_F(CliLabels, InfoListsEveryLabelWithItsVoxelCount) {
+  const std::string f = label_map();
+  const result r = run("info --labels " + f);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto counts = count_values(vtk_image(f));
+  EXPECT_NE(r.out.find("labels:      " + std::to_string(counts.size()) + " distinct values"),
+            std::string::npos)
+      << r.out;
+  for (const auto& [label, n] : counts) {
+    std::ostringstream line;
+    line << "  " << static_cast<long long>(label);
+    const std::string key = line.str();
+    const auto at = r.out.find("\n" + key + " ");
+    ASSERT_NE(at, std::string::npos) << key << "\n" << r.out;
+    const std::string rest = r.out.substr(at + 1 + key.size());
+    EXPECT_EQ(std::stoll(rest), n) << key;
+  }
+}
+
+TEST_F(CliLabels, OneFileWithEveryLabelMatchesVtkPerLabel) {
+  const std::string f = label_map();
+  const std::string out = path("seg.vtp");
+  const result r = run("contour " + f + " --labels all -o " + out);
+  ASSERT_EQ(r.status, 0) << r.err;
+  vtkNew<vtkXMLPolyDataReader> reader;
+  reader->SetFileName(out.c_str());
+  reader->Update();
+  vtkPolyData* pd = reader->GetOutput();
+  vtkDataArray* scalars = pd->GetPointData()->GetScalars();
+  ASSERT_NE(scalars, nullptr);
+  // Each triangle's label is its points' scalar; the count per label is VTK's.
+  std::map<double, vtkIdType> per_label;
+  const vtkIdType n = pd->GetNumberOfCells();
+  for (vtkIdType c = 0; c < n; ++c) ++per_label[scalars->GetTuple1(pd->GetCell(c)->GetPointId(0))];
+  auto img = vtk_image(f);
+  const auto counts = count_values(img);
+  EXPECT_EQ(per_label.size(), counts.size() - counts.count(0.0));  // not the background
+  for (const auto& [label, voxels] : counts) {
+    if (label == 0) continue;
+    EXPECT_EQ(per_label[label], vtk_label_triangles(img, label)) << "label " << label;
+  }
+}
+
+TEST_F(CliLabels, OneFilePerLabelAndOneGltfPrimitivePerLabel) {
+  const std::string f = label_map();
+  const result r = run("contour " + f + " --labels 3,9,12 -o " + path("organ_{label}.stl"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto img = vtk_image(f);
+  for (int label : {3, 9, 12}) {
+    const std::string one = path("organ_" + std::to_string(label) + ".stl");
+    ASSERT_TRUE(fs::exists(one)) << one;
+    vtkNew<vtkSTLReader> stl;
+    stl->SetFileName(one.c_str());
+    stl->Update();
+    EXPECT_EQ(stl->GetOutput()->GetNumberOfPolys(), vtk_label_triangles(img, label));
+  }
+  EXPECT_FALSE(fs::exists(path("organ_4.stl")));
+
+  const std::string glb = path("seg.gltf");
+  ASSERT_EQ(run("contour " + f + " --labels 2:5 -o " + glb).status, 0);
+  const auto doc = nlohmann::json::parse(slurp(glb));
+  const auto& prims = doc["meshes"][0]["primitives"];
+  ASSERT_EQ(prims.size(), 4u);
+  for (std::size_t p = 0; p < 4; ++p) {
+    const double label = prims[p]["extras"]["label"].get<double>();
+    EXPECT_EQ(label, double(2 + p));
+    const auto& acc = doc["accessors"][prims[p]["indices"].get<std::size_t>()];
+    EXPECT_EQ(acc["count"].get<long long>(), 3 * vtk_label_triangles(img, label));
+  }
+}
+
+TEST_F(CliLabels, BadSelectionsAreRefusedAndLeaveNothing) {
+  const std::string f = label_map();
+  for (const std::string bad : {"--labels 3,,4", "--labels x", "--labels 9:2", "--labels 1,nan"}) {
+    const result r = run("contour " + f + " " + bad + " -o " + path("bad.vtp"));
+    EXPECT_EQ(r.status, 2) << bad << ": " << r.err;
+    EXPECT_NE(r.err.find("--labels"), std::string::npos) << r.err;
+  }
+  EXPECT_NE(run("contour " + f + " -v 3 --labels all -o " + path("bad.vtp")).status, 0);
+  EXPECT_NE(run("contour " + f + " -v 3 -o " + path("bad_{label}.vtp")).status, 0);
+  // A folder that does not exist: refused before anything is read or written.
+  EXPECT_NE(run("contour " + f + " --labels all -o " + path("nowhere/x_{label}.stl")).status, 0);
+  for (const auto& e : fs::directory_iterator(dir_))
+    EXPECT_EQ(e.path().extension(), ".nii") << e.path();
+}
+
+}  // namespace
