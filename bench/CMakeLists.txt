@@ -98,3 +98,12 @@ endif()
 add_executable(bench_pieces bench_pieces.cpp)
 target_link_libraries(bench_pieces PRIVATE fleet_cli_options fleet::distributed fleet::data_gen
   fleet_build_flags)
+
+# fleet::pick_surface against vtkCellPicker with a static cell locator (a driver, medians);
+# vtkCellPicker needs a renderer (never rendered): VTK's OpenGL classes.
+if(FLEET_HAVE_VTK AND FLEET_HAVE_RENDER)
+  add_executable(bench_pick_vs_vtk pick_vs_vtk.cpp)
+  target_link_libraries(bench_pick_vs_vtk PRIVATE fleet_cli_options fleet::vtk fleet::data_gen
+    fleet_bench_vtk_smp VTK::RenderingCore VTK::RenderingOpenGL2 fleet_build_flags)
+  vtk_module_autoinit(TARGETS bench_pick_vs_vtk MODULES VTK::RenderingOpenGL2)
+endif()

@@ -26,7 +26,7 @@ endif()
 
 set(FLEET_VTK_COMPONENTS
   CommonCore CommonDataModel CommonExecutionModel FiltersCore FiltersGeneral ImagingCore
-  IOImage IOXML IOLegacy IOGeometry FiltersModeling)
+  IOImage IOXML IOLegacy IOGeometry FiltersModeling RenderingCore)
 set(FLEET_HAVE_VTK 0)
 if(FLEET_ENABLE_VTK)
   find_package(VTK 9.1 QUIET COMPONENTS ${FLEET_VTK_COMPONENTS})

@@ -48,6 +48,8 @@ fleet_library(fleet_core EXPORT core OUTPUT fleet SOURCES
   flying_edges/row_minmax.cpp
   labels/label_surfaces.cpp
   flying_edges/fe_isa_generic.cpp
+  pick/pick_surface.cpp
+  pick/pick_plane.cpp
 )
 target_link_libraries(fleet_core PUBLIC fleet_smp)
 # The AVX2 and AVX-512 copies rely on GCC's target pragma; other compilers (clang, for the fuzz

@@ -8,6 +8,9 @@ fleet_library(fleet_vtk EXPORT vtk OUTPUT fleet_vtk SOURCES
   vtkFleetFlyingEdges2D.cxx
   vtkFleetFlyingEdges3D.cxx
   vtkFleetLowResInteraction.cxx
+  vtkFleetSurfacePicker.cxx
 )
 target_link_libraries(fleet_vtk
-  PUBLIC fleet::interactive VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::FiltersCore)
+  PUBLIC fleet::interactive VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::FiltersCore
+  # vtkFleetSurfacePicker derives from vtkPicker (no OpenGL: RenderingCore only).
+  VTK::RenderingCore)

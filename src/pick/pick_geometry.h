@@ -1,0 +1,105 @@
+// The index-to-world map of a volume view as the contouring core forms it (the grid_geometry of
+// fe_driver_common_impl.h's make_geometry, term by term), and its inverse, for the pickers.
+// Internal.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <string>
+
+#include "fleet/volume.h"
+#include "flying_edges/fe3d_context.h"
+
+namespace fleet::detail {
+
+struct pick_geometry {
+  grid_geometry geo{};  // exactly what pass 4 places points with
+  double Ainv[9]{};     // world - origin -> structured index
+};
+
+/// The geometry of @p v. @throw fleet::error when the map cannot be inverted in double (a
+/// spacing so small or so large that its inverse overflows).
+inline pick_geometry make_pick_geometry(const volume_view& v) {
+  pick_geometry p;
+  grid_geometry& g = p.geo;
+  const auto& D = v.direction;
+  // The same expressions, in the same order, as make_geometry (bitwise the same geometry).
+  for (int r = 0; r < 3; ++r)
+    for (int col = 0; col < 3; ++col) g.A[3 * r + col] = D[3 * r + col] * v.spacing[col];
+  for (int r = 0; r < 3; ++r) {
+    g.offset[r] = v.origin[r];
+    g.base[r] = static_cast<double>(v.extent_begin[r]);
+  }
+  const double det = D[0] * (D[4] * D[8] - D[5] * D[7]) - D[1] * (D[3] * D[8] - D[5] * D[6]) +
+                     D[2] * (D[3] * D[7] - D[4] * D[6]);
+  const double cof[9] = {D[4] * D[8] - D[5] * D[7], -(D[3] * D[8] - D[5] * D[6]),
+                         D[3] * D[7] - D[4] * D[6], -(D[1] * D[8] - D[2] * D[7]),
+                         D[0] * D[8] - D[2] * D[6], -(D[0] * D[7] - D[1] * D[6]),
+                         D[1] * D[5] - D[2] * D[4], -(D[0] * D[5] - D[2] * D[3]),
+                         D[0] * D[4] - D[1] * D[3]};
+  for (int n = 0; n < 9; ++n) g.G[n] = cof[n] / det;
+  for (int a = 0; a < 3; ++a) {
+    g.inv_h[a] = 1.0 / v.spacing[a];
+    g.inv_h2[a] = 0.5 / v.spacing[a];
+  }
+  g.diagonal = v.axis_aligned();
+  // A^-1 = diag(1 / spacing) D^-1, and D^-1 = cof(D)^T / det = G^T.
+  bool finite = true;
+  for (int r = 0; r < 3; ++r)
+    for (int col = 0; col < 3; ++col) {
+      p.Ainv[3 * r + col] = g.G[3 * col + r] * g.inv_h[r];
+      finite = finite && std::isfinite(p.Ainv[3 * r + col]);
+    }
+  if (!finite)
+    throw error("fleet: the volume's index-to-world map cannot be inverted in double precision");
+  return p;
+}
+
+/// World point @p w in structured-index coordinates counted from the view's first sample.
+inline std::array<double, 3> world_to_local_index(const pick_geometry& p,
+                                                  const std::array<double, 3>& w) {
+  const double d[3] = {w[0] - p.geo.offset[0], w[1] - p.geo.offset[1], w[2] - p.geo.offset[2]};
+  std::array<double, 3> u{};
+  for (int r = 0; r < 3; ++r)
+    u[r] = p.Ainv[3 * r] * d[0] + p.Ainv[3 * r + 1] * d[1] + p.Ainv[3 * r + 2] * d[2] -
+           p.geo.base[r];
+  return u;
+}
+
+/// World direction @p d in index units (no translation).
+inline std::array<double, 3> world_to_index_direction(const pick_geometry& p,
+                                                      const std::array<double, 3>& d) {
+  std::array<double, 3> u{};
+  for (int r = 0; r < 3; ++r)
+    u[r] = p.Ainv[3 * r] * d[0] + p.Ainv[3 * r + 1] * d[1] + p.Ainv[3 * r + 2] * d[2];
+  return u;
+}
+
+/// A checked, unit-direction copy of a ray: @throw fleet::error naming the problem.
+struct checked_ray {
+  std::array<double, 3> origin, dir;  // dir of unit length
+  double max_distance;
+};
+
+template <class Ray>
+checked_ray check_ray(const Ray& ray) {
+  for (int a = 0; a < 3; ++a) {
+    if (!std::isfinite(ray.origin[a])) throw error("fleet: pick ray origin is not finite");
+    if (!std::isfinite(ray.direction[a])) throw error("fleet: pick ray direction is not finite");
+  }
+  if (!(ray.max_distance >= 0.0))
+    throw error("fleet: pick ray max_distance must be >= 0 (got " +
+                std::to_string(ray.max_distance) + ")");
+  // Scaled first so that neither tiny nor huge directions over- or underflow the length.
+  double m = std::max({std::fabs(ray.direction[0]), std::fabs(ray.direction[1]),
+                       std::fabs(ray.direction[2])});
+  if (m == 0.0) throw error("fleet: pick ray direction is zero");
+  const double s[3] = {ray.direction[0] / m, ray.direction[1] / m, ray.direction[2] / m};
+  const double len = std::sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
+  checked_ray c{ray.origin, {s[0] / len, s[1] / len, s[2] / len}, ray.max_distance};
+  return c;
+}
+
+}  // namespace fleet::detail
