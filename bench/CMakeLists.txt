@@ -99,6 +99,13 @@ add_executable(bench_pieces bench_pieces.cpp)
 target_link_libraries(bench_pieces PRIVATE fleet_cli_options fleet::distributed fleet::data_gen
   fleet_build_flags)
 
+# fleet::cut_plane against vtkFlyingEdgesPlaneCutter and vtkCutter (issue 32's table; a driver).
+if(FLEET_HAVE_VTK)
+  add_executable(bench_plane_cut_vs_vtk plane_cut_vs_vtk.cpp)
+  target_link_libraries(bench_plane_cut_vs_vtk PRIVATE fleet_cli_options fleet::data_gen fleet_bench_vtk_smp
+    VTK::FiltersCore VTK::CommonDataModel fleet_build_flags)
+endif()
+
 # fleet::pick_surface against vtkCellPicker with a static cell locator (a driver, medians);
 # vtkCellPicker needs a renderer (never rendered): VTK's OpenGL classes.
 if(FLEET_HAVE_VTK AND FLEET_HAVE_RENDER)

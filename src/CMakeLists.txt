@@ -48,6 +48,11 @@ fleet_library(fleet_core EXPORT core OUTPUT fleet SOURCES
   flying_edges/row_minmax.cpp
   labels/label_surfaces.cpp
   flying_edges/fe_isa_generic.cpp
+  slice/plane_cut.cpp
+  slice/cut_pass0_bands.cpp
+  slice/cut_pass1_classify.cpp
+  slice/cut_pass2_count.cpp
+  slice/cut_pass4_triangles.cpp
   pick/pick_surface.cpp
   pick/pick_plane.cpp
 )

@@ -45,7 +45,7 @@ add_library(fleet_test_support STATIC support/mesh_compare.cpp support/line_comp
 target_include_directories(fleet_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fleet_test_support PUBLIC fleet::core PRIVATE fleet_build_flags)
 
-set(fleet_test_dirs layers docs core cli smp flying_edges distributed data_gen io hostile package interactive labels pick)
+set(fleet_test_dirs layers docs core cli smp flying_edges distributed data_gen io hostile package interactive labels pick slice)
 if(FLEET_HAVE_VTK)
   list(APPEND fleet_test_dirs vtk)
 endif()

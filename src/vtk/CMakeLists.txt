@@ -7,6 +7,7 @@ fleet_library(fleet_vtk EXPORT vtk OUTPUT fleet_vtk SOURCES
   polydata_sink.cxx
   vtkFleetFlyingEdges2D.cxx
   vtkFleetFlyingEdges3D.cxx
+  vtkFleetFlyingEdgesPlaneCutter.cxx
   vtkFleetLowResInteraction.cxx
   vtkFleetSurfacePicker.cxx
 )

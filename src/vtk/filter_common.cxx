@@ -4,6 +4,9 @@
 
 #include <exception>
 
+#include <vtkPointData.h>
+
+#include "fleet/interactive.h"
 #include "vtk/image_view.h"
 
 namespace fleet::vtk_adapter {
@@ -86,12 +89,14 @@ int run_request(vtkAlgorithm* filter, vtkInformationVector** inputs, vtkInformat
     vtkErrorWithObjectMacro(filter, << "no scalar array to contour (see SetInputArrayToProcess)");
     return 0;
   }
-  const vtkIdType n = values->GetNumberOfContours();
-  if (n < 1) {
-    vtkDebugWithObjectMacro(filter, << "no contour values");
-    return 1;
+  if (values) {  // null for a filter that contours no value (the plane cutter)
+    const vtkIdType n = values->GetNumberOfContours();
+    if (n < 1) {
+      vtkDebugWithObjectMacro(filter, << "no contour values");
+      return 1;
+    }
+    r.values.assign(values->GetValues(), values->GetValues() + n);
   }
-  r.values.assign(values->GetValues(), values->GetValues() + n);
   try {
     r.view = make_volume_view(r.input, r.scalars, component, r.copy);
     r.progress = progress_bridge(filter);
@@ -106,6 +111,30 @@ int run_request(vtkAlgorithm* filter, vtkInformationVector** inputs, vtkInformat
     vtkErrorWithObjectMacro(filter, << e.what());
     return 0;
   }
+}
+
+std::vector<point_array_view> interpolated_arrays(vtkImageData* input, vtkDataArray* scalars,
+                                                 const sample_rate* rate,
+                                                 std::vector<vtkSmartPointer<vtkDataArray>>& holders) {
+  std::vector<point_array_view> out;
+  vtkPointData* pd = input->GetPointData();
+  for (int n = 0; n < pd->GetNumberOfArrays(); ++n) {
+    vtkDataArray* arr = pd->GetArray(n);
+    if (!arr || arr == scalars || !to_fleet_type(arr->GetDataType()))
+      continue;  // VTK's filters skip the contoured array and non-numeric arrays too
+    vtkSmartPointer<vtkDataArray> h;
+    volume_view av = make_volume_view(input, arr, 0, h);
+    if (rate) av = strided_view(av, *rate);  // the same samples as the scalars
+    holders.push_back(h);
+    point_array_view pa;
+    pa.name = arr->GetName() ? arr->GetName() : "";
+    pa.data = av.data;
+    pa.type = av.type;
+    pa.components = av.components;
+    pa.increments = av.increments;
+    out.push_back(pa);
+  }
+  return out;
 }
 
 }  // namespace fleet::vtk_adapter

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "fleet/flying_edges.h"
+#include "fleet/interactive.h"  // fleet::sample_rate
 #include "fleet/smp.h"
 #include "fleet/volume.h"
 #include "vtk/polydata_sink.h"
@@ -85,7 +86,7 @@ struct contour_request {
 /// vtkImageData input (else an error and 0), a non-empty image (else a warning and 1), the
 /// scalar array that @p find_scalars returns (the filter's GetInputArrayToProcess(0, ...),
 /// protected in vtkAlgorithm; else an error and 0), one contour value in @p values at least
-/// (else 1). Then @p contour runs on the request, its view made of component @p component, and
+/// (else 1; @p values null: none needed, the request's values are empty). Then @p contour runs on the request, its view made of component @p component, and
 /// the request succeeds (1), except for the core's exceptions: fleet::cancelled (the abort flag)
 /// leaves an empty output and succeeds; any other exception (a bad component or array type, a
 /// core error) is reported with vtkErrorMacro, leaves an empty output and fails (0).
@@ -94,5 +95,14 @@ int run_request(vtkAlgorithm* filter, vtkInformationVector** inputs, vtkInformat
                 vtkContourValues* values, int component,
                 const std::function<vtkDataArray*()>& find_scalars,
                 const std::function<void(const contour_request&)>& contour);
+
+/// The point arrays of @p input that VTK's filters interpolate with InterpolateAttributes (every
+/// numeric array but @p scalars), as views for the core, every (*rate)-th sample when @p rate is
+/// not null (a strided view, as the scalars'); @p holders keeps the contiguous copies of arrays
+/// not stored as one block (VTK's AOS layout) alive.
+/// @throw fleet::error as make_volume_view.
+std::vector<point_array_view> interpolated_arrays(vtkImageData* input, vtkDataArray* scalars,
+                                                 const sample_rate* rate,
+                                                 std::vector<vtkSmartPointer<vtkDataArray>>& holders);
 
 }  // namespace fleet::vtk_adapter

@@ -142,26 +142,10 @@ int vtkFleetFlyingEdges3D::RequestData(vtkInformation*, vtkInformationVector** i
     opt.compute_scalars = this->ComputeScalars != 0;
     std::vector<vtkSmartPointer<vtkDataArray>> holders;
     if (this->InterpolateAttributes) {
-      vtkPointData* pd = input->GetPointData();
-      for (int n = 0; n < pd->GetNumberOfArrays(); ++n) {
-        vtkDataArray* arr = pd->GetArray(n);
-        if (!arr || arr == scalars || !va::to_fleet_type(arr->GetDataType()))
-          continue;  // VTK's filter skips the contoured array and non-numeric arrays too
-        if (averaged) {
-          vtkWarningMacro(<< "point arrays are not interpolated in averaged sample mode");
-          break;
-        }
-        vtkSmartPointer<vtkDataArray> h;
-        fleet::volume_view av = va::make_volume_view(input, arr, 0, h);
-        if (lowres) av = fleet::strided_view(av, rate);  // the same samples as the scalars
-        holders.push_back(h);
-        fleet::point_array_view pa;
-        pa.name = arr->GetName() ? arr->GetName() : "";
-        pa.data = av.data;
-        pa.type = av.type;
-        pa.components = av.components;
-        pa.increments = av.increments;
-        opt.interpolate.push_back(pa);
+      opt.interpolate = va::interpolated_arrays(input, scalars, lowres ? &rate : nullptr, holders);
+      if (averaged && !opt.interpolate.empty()) {
+        vtkWarningMacro(<< "point arrays are not interpolated in averaged sample mode");
+        opt.interpolate.clear();
       }
     }
 

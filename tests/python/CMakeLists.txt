@@ -6,10 +6,13 @@ add_test(NAME python.vtk_pipeline
 # vtkFleetFlyingEdges3D's sample rate and modes, vtkFleetLowResInteraction on VTK's events.
 add_test(NAME python.vtk_classes
   COMMAND ${FLEET_PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_vtk_classes.py)
+# vtkFleetFlyingEdgesPlaneCutter in place of vtkFlyingEdgesPlaneCutter, with its Fleet methods.
+add_test(NAME python.vtk_plane_cutter
+  COMMAND ${FLEET_PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_vtk_plane_cutter.py)
 # vtkFleetSurfacePicker against a brute-force intersection over the filter's output.
 add_test(NAME python.vtk_picker
   COMMAND ${FLEET_PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_vtk_picker.py)
-set_tests_properties(python.vtk_pipeline python.vtk_classes python.vtk_picker PROPERTIES
+set_tests_properties(python.vtk_pipeline python.vtk_classes python.vtk_plane_cutter python.vtk_picker PROPERTIES
   ENVIRONMENT "PYTHONPATH=${FLEET_PYTHON_PATH}"
   PASS_REGULAR_EXPRESSION "- ok")
 
