@@ -1,10 +1,16 @@
 // label_surfaces against vtkDiscreteFlyingEdges3D and vtkDiscreteMarchingCubes, in one process,
-// on the same seeded Voronoi label maps, at the same thread counts; medians of interleaved runs
-// and the peak resident set.
+// on the same seeded Voronoi label maps, at the same thread counts; medians of interleaved runs,
+// Fleet's time per pass, the peak resident set and the load average when the row was measured.
 //
 //   bench_labels_vs_vtk [--size N] [--labels 10,100,1000,10000] [--threads 1,2] [--repeats R]
-//                       [--vtk-labels K]
+//                       [--vtk-labels K] [--mode plain|fixed|both] [--fixed-cells C] [--no-mc]
 //
+// Two tables:
+//   plain: a Voronoi partition with N cells, labels 1..N (more labels: more, smaller cells, so
+//          more surface);
+//   fixed: one Voronoi partition with C cells (default 10000) whose cell c gets label
+//          (c mod N) + 1, so the geometry stays (nearly: neighbours with the same label merge)
+//          and only the number of labels changes; the test of "time does not grow with labels".
 // VTK makes one pass over the volume per label, so its time grows with the label count: with
 // more than K labels (default 100) VTK is run on the first K labels only and its time scaled to
 // all of them (marked "scaled"), which is what one pass per label costs.
@@ -16,6 +22,7 @@
 #include <vtkPolyData.h>
 #include <vtkSmartPointer.h>
 
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -59,48 +66,118 @@ double vtk_ms(vtkImageData* img, int labels) {
   return time_ms([&] { f->Update(); });
 }
 
+double load_average() {
+  double l = 0;
+  if (FILE* f = std::fopen("/proc/loadavg", "r")) {
+    if (std::fscanf(f, "%lf", &l) != 1) l = 0;
+    std::fclose(f);
+  }
+  return l;
+}
+
+struct settings {
+  std::vector<int> threads;
+  int repeats = 3, vtk_labels = 100;
+  bool mc = true;
+};
+
+void header(const char* title) {
+  std::printf("\n%s\n\n| labels | threads | Fleet ms | classify | count+scan | alloc | generate | "
+              "peak RSS MiB | vtkDiscreteFlyingEdges3D ms | ratio | vtkDiscreteMarchingCubes ms | "
+              "ratio | triangles | load |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+              title);
+}
+
+void measure(const fleet::data_gen::volume& vol, int nl, const settings& s) {
+  const auto img = image_of(vol);
+  for (int t : s.threads) {
+    fleet::smp::scoped_backend scope(fleet::smp::current_backend(), t);
+    fleet_bench::vtk_smp_use("TBB", t);
+    fleet::label_options opt;  // VTK's defaults: normals and scalars
+    fleet::triangle_mesh mesh;
+    fleet::label_workspace ws;
+    std::vector<double> ours, fe, mc, p1, p2, pa, p4;
+    const int vl = std::min(nl, s.vtk_labels);
+    const double load = load_average();
+    for (int r = 0; r < s.repeats; ++r) {
+      fleet::label_surfaces_result res;
+      ours.push_back(time_ms([&] { res = fleet::label_surfaces(vol.view(), opt, mesh, &ws); }));
+      p1.push_back(1e3 * res.stats.seconds_classify);
+      p2.push_back(1e3 * res.stats.seconds_count);
+      pa.push_back(1e3 * res.stats.seconds_allocate);
+      p4.push_back(1e3 * res.stats.seconds_generate);
+      fe.push_back(vtk_ms<vtkDiscreteFlyingEdges3D>(img, vl) * double(nl) / double(vl));
+      if (s.mc) mc.push_back(vtk_ms<vtkDiscreteMarchingCubes>(img, vl) * double(nl) / double(vl));
+    }
+    const double o = median(ours), f = median(fe), m = median(mc);
+    const char* scaled = vl < nl ? " (scaled)" : "";
+    std::string mcs = "-", mcr = "-";
+    if (s.mc) {
+      mcs = format("%.0f%s", m, scaled);
+      mcr = format("%.1fx", m / o);
+    }
+    std::printf("| %d | %d | %.1f | %.1f | %.1f | %.1f | %.1f | %ld | %.0f%s | %.1fx | %s | %s | "
+                "%.2f M | %.1f-%.1f |\n",
+                nl, t, o, median(p1), median(p2), median(pa), median(p4), peak_rss_mib(), f,
+                scaled, f / o, mcs.c_str(), mcr.c_str(), double(mesh.cell_count()) * 1e-6, load,
+                load_average());
+    std::fflush(stdout);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  int size = 256, repeats = 3, vtk_labels = 100;
-  std::vector<int> label_counts{10, 100, 1000, 10000}, threads{1, 2};
-  for (int a = 1; a + 1 < argc; a += 2) {
+  int size = 256, fixed_cells = 10000;
+  std::string mode = "both";
+  settings s;
+  s.threads = {1, 2};
+  std::vector<int> label_counts{10, 100, 1000, 10000};
+  for (int a = 1; a < argc; ++a) {
     const std::string k = argv[a];
-    if (k == "--size") size = std::atoi(argv[a + 1]);
-    else if (k == "--labels") label_counts = parse_list(argv[a + 1]);
-    else if (k == "--threads") threads = parse_list(argv[a + 1]);
-    else if (k == "--repeats") repeats = std::atoi(argv[a + 1]);
-    else if (k == "--vtk-labels") vtk_labels = std::atoi(argv[a + 1]);
+    if (k == "--no-mc") {
+      s.mc = false;
+      continue;
+    }
+    if (a + 1 >= argc) {
+      std::fprintf(stderr, "option %s needs a value\n", argv[a]);
+      return 2;
+    }
+    const char* v = argv[++a];
+    if (k == "--size") size = std::atoi(v);
+    else if (k == "--labels") label_counts = parse_list(v);
+    else if (k == "--threads") s.threads = parse_list(v);
+    else if (k == "--repeats") s.repeats = std::atoi(v);
+    else if (k == "--vtk-labels") s.vtk_labels = std::atoi(v);
+    else if (k == "--mode") mode = v;
+    else if (k == "--fixed-cells") fixed_cells = std::atoi(v);
     else {
-      std::fprintf(stderr, "unknown option %s\n", argv[a]);
+      std::fprintf(stderr, "unknown option %s\n", k.c_str());
       return 2;
     }
   }
+  if (mode != "plain" && mode != "fixed" && mode != "both") {
+    std::fprintf(stderr, "--mode is plain, fixed or both\n");
+    return 2;
+  }
   keep_freed_memory();
-  std::printf("| labels | threads | Fleet ms | Fleet peak RSS MiB | vtkDiscreteFlyingEdges3D ms | "
-              "ratio | vtkDiscreteMarchingCubes ms | ratio | triangles |\n|---|---|---|---|---|---|---|---|---|\n");
-  for (int nl : label_counts) {
-    const auto vol = fleet::data_gen::make_voronoi_labels({size, size, size}, nl, 42);
-    const auto img = image_of(vol);
-    for (int t : threads) {
-      fleet::smp::scoped_backend scope(fleet::smp::current_backend(), t);
-      fleet_bench::vtk_smp_use("TBB", t);
-      fleet::label_options opt;  // VTK's defaults: normals and scalars
-      fleet::triangle_mesh mesh;
-      fleet::label_workspace ws;
-      std::vector<double> ours, fe, mc;
-      const int vl = std::min(nl, vtk_labels);
-      for (int r = 0; r < repeats; ++r) {
-        ours.push_back(time_ms([&] { fleet::label_surfaces(vol.view(), opt, mesh, &ws); }));
-        fe.push_back(vtk_ms<vtkDiscreteFlyingEdges3D>(img, vl) * double(nl) / double(vl));
-        mc.push_back(vtk_ms<vtkDiscreteMarchingCubes>(img, vl) * double(nl) / double(vl));
-      }
-      const double o = median(ours), f = median(fe), m = median(mc);
-      const char* scaled = vl < nl ? " (scaled)" : "";
-      std::printf("| %d | %d | %.1f | %ld | %.0f%s | %.1fx | %.0f%s | %.1fx | %lld |\n", nl, t, o,
-                  peak_rss_mib(), f, scaled, f / o, m, scaled, m / o,
-                  static_cast<long long>(mesh.cell_count()));
-      std::fflush(stdout);
+  std::printf("%d^3 uint16 Voronoi label maps, normals and scalars on; Fleet passes in ms "
+              "(medians); load = load average before-after the row\n", size);
+  if (mode != "fixed") {
+    header("plain: N Voronoi cells, labels 1..N");
+    for (int nl : label_counts)
+      measure(fleet::data_gen::make_voronoi_labels({size, size, size}, nl, 42), nl, s);
+  }
+  if (mode != "plain") {
+    header(format("fixed: %d Voronoi cells, cell c labelled (c mod N) + 1", fixed_cells).c_str());
+    const auto base = fleet::data_gen::make_voronoi_labels({size, size, size}, fixed_cells, 42);
+    for (int nl : label_counts) {
+      fleet::data_gen::volume vol(base.dims(), base.type());
+      const auto* src = base.data_as<std::uint16_t>();
+      auto* dst = vol.data_as<std::uint16_t>();
+      for (std::int64_t n = 0; n < base.sample_count(); ++n)
+        dst[n] = static_cast<std::uint16_t>((src[n] - 1) % nl + 1);
+      measure(vol, nl, s);
     }
   }
   return 0;

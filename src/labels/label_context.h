@@ -13,10 +13,13 @@
 
 namespace fleet::detail {
 
-/// Per x-row, from pass 1: the x-edges [xl, xr) hold every label change of the row (xl = nx - 1,
-/// xr = 0 for a row of one label).
-struct label_row_trim {
-  std::int32_t xl, xr;
+/// Per x-row, from pass 1: the x-edges where its label changes (edge i joins samples i and i + 1;
+/// a NaN sample changes on both its edges), increasing. Between two changes of a row its samples
+/// hold one label, which is what lets passes 2 and 4 skip the runs of cells with one label on all
+/// eight corners without reading them.
+struct label_row_changes {
+  const std::int32_t* at;
+  std::int32_t n;
 };
 
 /// One (row, label) pair with a surface, from pass 2: the label's crossings on the row's x-, y-
@@ -55,7 +58,7 @@ struct label_context {
   bool normals = false, gradients = false, scalars = false;
   const std::atomic<bool>* cancel = nullptr;
 
-  label_row_trim* trims = nullptr;   // ny * nz
+  label_row_changes* changes = nullptr;  // ny * nz
   std::int64_t* row_first = nullptr;  // ny * nz + 1: entries of row r are [row_first[r], row_first[r+1])
   label_row_entry* entries = nullptr;
   mesh_buffers out;
@@ -65,33 +68,65 @@ struct label_context {
   T at(const T* row, std::int64_t i) const noexcept { return row[i * inc[0]]; }
   bool cancelled() const noexcept { return cancel && cancel->load(std::memory_order_relaxed); }
 
-  /// The x positions [lo, hi) outside which rows @p a and @p b (with trims ta, tb) hold the
-  /// same values, so that the edges from one to the other between them can change label only
-  /// there.
-  void pair_range(const T* a, const T* b, label_row_trim ta, label_row_trim tb, std::int64_t& lo,
-                  std::int64_t& hi) const noexcept {
-    lo = at(a, 0) == at(b, 0) ? std::min(ta.xl, tb.xl) : 0;
-    hi = at(a, nx - 1) == at(b, nx - 1) ? std::int64_t(std::max(ta.xr, tb.xr)) + 1 : nx;
-    if (hi > nx) hi = nx;
+  /// Calls f(x) for every x-edge of row @p r whose two samples differ, in increasing x.
+  template <class F>
+  void for_each_x_change(std::int64_t r, F&& f) const {
+    const label_row_changes ch = changes[r];
+    for (std::int32_t n = 0; n < ch.n; ++n) f(std::int64_t(ch.at[n]));
   }
 
-  /// The cells [cl, cr) of the row of cells between rows @p q (q0..q3) outside which every
-  /// cell has one label on all eight corners.
-  void cell_range(const T* const q[4], const label_row_trim t[4], std::int64_t& cl,
-                  std::int64_t& cr) const noexcept {
-    const T l0 = at(q[0], 0), r0 = at(q[0], nx - 1);
-    bool left = true, right = true;
-    std::int64_t xl = t[0].xl, xr = t[0].xr;
-    for (int n = 1; n < 4; ++n) {
-      left = left && at(q[n], 0) == l0;
-      right = right && at(q[n], nx - 1) == r0;
-      xl = std::min<std::int64_t>(xl, t[n].xl);
-      xr = std::max<std::int64_t>(xr, t[n].xr);
+  /// Calls f(x) for every x at which rows @p ra and @p rb may differ, in increasing x: the
+  /// samples of the runs (stretches with no change in either row) whose first samples differ.
+  /// Skips only samples that are equal in both rows.
+  template <class F>
+  void for_each_pair_difference(std::int64_t ra, std::int64_t rb, F&& f) const {
+    const T* a = row(ra);
+    const T* b = row(rb);
+    const std::int32_t *pa = changes[ra].at, *ea = pa + changes[ra].n;
+    const std::int32_t *pb = changes[rb].at, *eb = pb + changes[rb].n;
+    for (std::int64_t i = 0;;) {
+      // The run [i, last]: both rows keep one value over it.
+      std::int64_t last = nx - 1;
+      if (pa != ea && *pa < last) last = *pa;
+      if (pb != eb && *pb < last) last = *pb;
+      if (!(at(a, i) == at(b, i)))
+        for (std::int64_t x = i; x <= last; ++x) f(x);
+      if (last == nx - 1) return;
+      if (pa != ea && *pa == last) ++pa;
+      if (pb != eb && *pb == last) ++pb;
+      i = last + 1;
     }
-    left = left && l0 == l0;  // a NaN row start is never "the same label"
-    right = right && r0 == r0;
-    cl = left ? xl : 0;
-    cr = right ? xr : nx - 1;
+  }
+
+  /// Calls f(i) for every cell i of the row of cells between rows @p rr (q0..q3, as
+  /// load_corners) that may have more than one label on its corners, in increasing i: the cells
+  /// on an x-edge change of any of the four rows, and the runs between those whose four rows
+  /// hold different labels. Skips only cells with one label on all eight corners.
+  template <class F>
+  void for_each_mixed_cell(const std::int64_t rr[4], const T* const q[4], F&& f) const {
+    const std::int32_t* p[4];
+    const std::int32_t* e[4];
+    for (int n = 0; n < 4; ++n) {
+      p[n] = changes[rr[n]].at;
+      e[n] = p[n] + changes[rr[n]].n;
+    }
+    const std::int64_t cells = nx - 1;
+    for (std::int64_t i = 0;;) {
+      std::int64_t next = cells;  // the next cell on a change
+      for (int n = 0; n < 4; ++n)
+        if (p[n] != e[n] && *p[n] < next) next = *p[n];
+      if (i < next) {
+        // Cells [i, next): each row holds one value over samples [i, next].
+        const T v0 = at(q[0], i);
+        if (!(v0 == at(q[1], i) && v0 == at(q[2], i) && v0 == at(q[3], i)))
+          for (std::int64_t x = i; x < next; ++x) f(x);
+      }
+      if (next == cells) return;
+      f(next);
+      for (int n = 0; n < 4; ++n)
+        if (p[n] != e[n] && *p[n] == next) ++p[n];
+      i = next + 1;
+    }
   }
 };
 

@@ -43,21 +43,19 @@ struct label_counter {
   std::vector<label_row_entry> list;
 };
 
-/// Counts the crossings on the edges from row @p a to row @p b (axis 1 or 2) into @p acc.
+/// Counts the crossings on the edges from row @p ra to row @p rb (axis 1 or 2) into @p acc.
 template <class T>
 void label_count_pair(const label_context<T>& c, std::int64_t ra, std::int64_t rb, int axis,
                       label_counter& acc) {
   const T* a = c.row(ra);
   const T* b = c.row(rb);
-  std::int64_t lo, hi;
-  c.pair_range(a, b, c.trims[ra], c.trims[rb], lo, hi);
-  for (std::int64_t i = lo; i < hi; ++i) {
+  c.for_each_pair_difference(ra, rb, [&](std::int64_t i) {
     const T va = c.at(a, i), vb = c.at(b, i);
-    if (va == vb) continue;
+    if (va == vb) return;
     const std::int32_t la = c.lookup(va), lb = c.lookup(vb);
     if (la >= 0) ++acc.at(la).n[axis];
     if (lb >= 0) ++acc.at(lb).n[axis];
-  }
+  });
 }
 
 /// Rows [r0, r1): their entries appended to @p out in row order, their counts into @p count.
@@ -69,34 +67,26 @@ void label_count_rows(const label_context<T>& c, std::int64_t r0, std::int64_t r
     if (c.cancelled()) return;
     const std::int64_t j = r % c.ny, k = r / c.ny;
     const T* p = c.row(r);
-    const label_row_trim t = c.trims[r];
-    for (std::int64_t i = t.xl; i < t.xr; ++i) {
+    c.for_each_x_change(r, [&](std::int64_t i) {
       const T va = c.at(p, i), vb = c.at(p, i + 1);
-      if (va == vb) continue;
       const std::int32_t la = c.lookup(va), lb = c.lookup(vb);
       if (la >= 0) ++acc.at(la).n[0];
       if (lb >= 0) ++acc.at(lb).n[0];
-    }
+    });
     if (j + 1 < c.ny) label_count_pair(c, r, r + 1, 1, acc);
     if (k + 1 < c.nz) label_count_pair(c, r, r + c.ny, 2, acc);
     if (j + 1 < c.ny && k + 1 < c.nz) {
       const std::int64_t rr[4] = {r, r + 1, r + c.ny, r + c.ny + 1};
       const T* q[4];
-      label_row_trim tq[4];
-      for (int n = 0; n < 4; ++n) {
-        q[n] = c.row(rr[n]);
-        tq[n] = c.trims[rr[n]];
-      }
-      std::int64_t cl, cr;
-      c.cell_range(q, tq, cl, cr);
+      for (int n = 0; n < 4; ++n) q[n] = c.row(rr[n]);
       T v[8];
-      for (std::int64_t i = cl; i < cr; ++i) {
+      c.for_each_mixed_cell(rr, q, [&](std::int64_t i) {
         load_corners(c, q, i, v);
-        if (all_equal(v)) continue;
+        if (all_equal(v)) return;
         for_each_cell_label(c, v, [&](std::int32_t l, unsigned mask) {
           acc.at(l).tris += cases[mask].triangles;
         });
-      }
+      });
     }
     count[r] = std::int64_t(acc.list.size());
     acc.flush(out);

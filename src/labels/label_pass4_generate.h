@@ -16,7 +16,7 @@ namespace fleet::detail {
 
 /// The gradient of the label values at sample (i, j, k) of row pointer @p p, in world units.
 template <class T>
-void label_gradient(const label_context<T>& c, const T* p, std::int64_t i, std::int64_t j,
+inline void label_gradient(const label_context<T>& c, const T* p, std::int64_t i, std::int64_t j,
                     std::int64_t k, double g[3]) {
   const std::int64_t idx[3] = {i, j, k}, dims[3] = {c.nx, c.ny, c.nz};
   const T* s = p + i * c.inc[0];
@@ -34,18 +34,27 @@ void label_gradient(const label_context<T>& c, const T* p, std::int64_t i, std::
     g[r] = c.geo.G[3 * r] * gl[0] + c.geo.G[3 * r + 1] * gl[1] + c.geo.G[3 * r + 2] * gl[2];
 }
 
-/// Writes point @p id of label value @p v at the midpoint of the edge from sample (i, j, k)
-/// (on row pointer @p p) one step along @p axis.
+/// Writes the point of the edge from sample (i, j, k) (on row pointer @p p) one step along
+/// @p axis, at its midpoint: as point @p ia of label value @p va (the edge's first end) and as
+/// point @p ib of label value @p vb (its second end); an id < 0 is not written. Both points have
+/// the same position, normal and gradient, computed once.
 template <class T>
-void label_emit_point(const label_context<T>& c, std::int64_t id, T v, const T* p, std::int64_t i,
-                      std::int64_t j, std::int64_t k, int axis) {
+void label_emit_edge(const label_context<T>& c, std::int64_t ia, T va, std::int64_t ib, T vb,
+                     const T* p, std::int64_t i, std::int64_t j, std::int64_t k, int axis) {
   double x[3] = {c.geo.base[0] + double(i), c.geo.base[1] + double(j), c.geo.base[2] + double(k)};
   x[axis] += 0.5;
-  float* o = c.out.points + 3 * id;
+  float o[3];
   for (int r = 0; r < 3; ++r)
     o[r] = static_cast<float>(c.geo.offset[r] + c.geo.A[3 * r] * x[0] + c.geo.A[3 * r + 1] * x[1] +
                               c.geo.A[3 * r + 2] * x[2]);
-  if (c.scalars) static_cast<T*>(c.out.scalars)[id] = v;
+  const std::int64_t ids[2] = {ia, ib};
+  for (int s = 0; s < 2; ++s)
+    if (ids[s] >= 0)
+      for (int r = 0; r < 3; ++r) c.out.points[3 * ids[s] + r] = o[r];
+  if (c.scalars) {
+    if (ia >= 0) static_cast<T*>(c.out.scalars)[ia] = va;
+    if (ib >= 0) static_cast<T*>(c.out.scalars)[ib] = vb;
+  }
   if (c.normals || c.gradients) {
     double g0[3], g1[3], g[3];
     label_gradient(c, p, i, j, k, g0);
@@ -54,15 +63,17 @@ void label_emit_point(const label_context<T>& c, std::int64_t id, T v, const T* 
     label_gradient(c, axis == 0 ? p : p + c.inc[axis], n[0], n[1], n[2], g1);
     for (int r = 0; r < 3; ++r) g[r] = 0.5 * (g0[r] + g1[r]);
     if (c.gradients)
-      for (int r = 0; r < 3; ++r) c.out.gradients[3 * id + r] = static_cast<float>(g[r]);
+      for (int s = 0; s < 2; ++s)
+        if (ids[s] >= 0)
+          for (int r = 0; r < 3; ++r) c.out.gradients[3 * ids[s] + r] = static_cast<float>(g[r]);
     if (c.normals) {
       const double len = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
-      float* nn = c.out.normals + 3 * id;
-      if (len > 0 && std::isfinite(len)) {
+      float nn[3] = {0.0f, 0.0f, 0.0f};
+      if (len > 0 && std::isfinite(len))
         for (int r = 0; r < 3; ++r) nn[r] = static_cast<float>(-g[r] / len);
-      } else {
-        nn[0] = nn[1] = nn[2] = 0.0f;
-      }
+      for (int s = 0; s < 2; ++s)
+        if (ids[s] >= 0)
+          for (int r = 0; r < 3; ++r) c.out.normals[3 * ids[s] + r] = nn[r];
     }
   }
 }
@@ -81,15 +92,15 @@ void label_generate_pair_points(const label_context<T>& c, std::int64_t ra, std:
                                 int axis, std::int64_t j, std::int64_t k, label_slots& sl) {
   const T* a = c.row(ra);
   const T* b = c.row(rb);
-  std::int64_t lo, hi;
-  c.pair_range(a, b, c.trims[ra], c.trims[rb], lo, hi);
-  for (std::int64_t i = lo; i < hi; ++i) {
+  c.for_each_pair_difference(ra, rb, [&](std::int64_t i) {
     const T va = c.at(a, i), vb = c.at(b, i);
-    if (va == vb) continue;
+    if (va == vb) return;
     const std::int32_t la = c.lookup(va), lb = c.lookup(vb);
-    if (la >= 0) label_emit_point(c, sl.at(la)[kGenX + axis]++, va, a, i, j, k, axis);
-    if (lb >= 0) label_emit_point(c, sl.at(lb)[kGenX + axis]++, vb, a, i, j, k, axis);
-  }
+    if (la < 0 && lb < 0) return;
+    const std::int64_t ia = la >= 0 ? sl.at(la)[kGenX + axis]++ : -1;
+    const std::int64_t ib = lb >= 0 ? sl.at(lb)[kGenX + axis]++ : -1;
+    label_emit_edge(c, ia, va, ib, vb, a, i, j, k, axis);
+  });
 }
 
 template <class T>
@@ -109,14 +120,14 @@ void label_generate_rows(const label_context<T>& c, std::int64_t r0, std::int64_
       n[kGenZ] = en.point_base + en.n[0] + en.n[1];
     }
     const T* p = c.row(r);
-    const label_row_trim t = c.trims[r];
-    for (std::int64_t i = t.xl; i < t.xr; ++i) {
+    c.for_each_x_change(r, [&](std::int64_t i) {
       const T va = c.at(p, i), vb = c.at(p, i + 1);
-      if (va == vb) continue;
       const std::int32_t la = c.lookup(va), lb = c.lookup(vb);
-      if (la >= 0) label_emit_point(c, sl.at(la)[kGenX]++, va, p, i, j, k, 0);
-      if (lb >= 0) label_emit_point(c, sl.at(lb)[kGenX]++, vb, p, i, j, k, 0);
-    }
+      if (la < 0 && lb < 0) return;
+      const std::int64_t ia = la >= 0 ? sl.at(la)[kGenX]++ : -1;
+      const std::int64_t ib = lb >= 0 ? sl.at(lb)[kGenX]++ : -1;
+      label_emit_edge(c, ia, va, ib, vb, p, i, j, k, 0);
+    });
     if (j + 1 < c.ny) label_generate_pair_points(c, r, r + 1, 1, j, k, sl);
     if (k + 1 < c.nz) label_generate_pair_points(c, r, r + c.ny, 2, j, k, sl);
 
@@ -124,10 +135,8 @@ void label_generate_rows(const label_context<T>& c, std::int64_t r0, std::int64_
     if (j + 1 >= c.ny || k + 1 >= c.nz) continue;
     const std::int64_t rr[4] = {r, r + 1, r + c.ny, r + c.ny + 1};
     const T* q[4];
-    label_row_trim tq[4];
     for (int m = 0; m < 4; ++m) {
       q[m] = c.row(rr[m]);
-      tq[m] = c.trims[rr[m]];
       for (std::int64_t e = c.row_first[rr[m]]; e < c.row_first[rr[m] + 1]; ++e) {
         const label_row_entry& en = c.entries[e];
         std::int64_t* n = sl.at(en.label);
@@ -140,12 +149,10 @@ void label_generate_rows(const label_context<T>& c, std::int64_t r0, std::int64_
         }
       }
     }
-    std::int64_t cl, cr;
-    c.cell_range(q, tq, cl, cr);
     T v[8];
-    for (std::int64_t i = cl; i < cr; ++i) {
+    c.for_each_mixed_cell(rr, q, [&](std::int64_t i) {
       load_corners(c, q, i, v);
-      if (all_equal(v)) continue;
+      if (all_equal(v)) return;
       for_each_cell_label(c, v, [&](std::int32_t l, unsigned mask) {
         const cube_case& cs = cases[mask];
         std::int64_t* n = sl.at(l);
@@ -167,7 +174,7 @@ void label_generate_rows(const label_context<T>& c, std::int64_t r0, std::int64_
         n[kQ0x] += cut(0); n[kQ1x] += cut(1); n[kQ2x] += cut(2); n[kQ3x] += cut(3);
         n[kQ0y] += cut(4); n[kQ2y] += cut(6); n[kQ0z] += cut(8); n[kQ1z] += cut(10);
       });
-    }
+    });
   }
 }
 

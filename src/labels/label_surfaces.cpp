@@ -21,7 +21,8 @@
 namespace fleet {
 
 struct label_workspace::impl {
-  buffer<detail::label_row_trim> trims;
+  buffer<detail::label_row_changes> changes;
+  std::vector<std::vector<std::int32_t>> change_lists;  // per pass-1 chunk
   buffer<std::int64_t> row_first;
   buffer<detail::label_row_entry> entries;
 };
@@ -31,12 +32,15 @@ label_workspace::~label_workspace() = default;
 label_workspace::label_workspace(label_workspace&&) noexcept = default;
 label_workspace& label_workspace::operator=(label_workspace&&) noexcept = default;
 void label_workspace::release() noexcept {
-  impl_->trims.release();
+  impl_->changes.release();
+  std::vector<std::vector<std::int32_t>>().swap(impl_->change_lists);
   impl_->row_first.release();
   impl_->entries.release();
 }
 std::size_t label_workspace::bytes() const noexcept {
-  return impl_->trims.capacity() * sizeof(detail::label_row_trim) +
+  std::size_t lists = 0;
+  for (const auto& l : impl_->change_lists) lists += l.capacity() * sizeof(std::int32_t);
+  return lists + impl_->changes.capacity() * sizeof(detail::label_row_changes) +
          impl_->row_first.capacity() * sizeof(std::int64_t) +
          impl_->entries.capacity() * sizeof(detail::label_row_entry);
 }
@@ -138,11 +142,11 @@ label_surfaces_result run(const volume_view& v, const label_options& opt, mesh_s
   };
 
   const std::int64_t rows = c.rows();
-  check_memory(saturating_mul(std::uint64_t(rows) + 1, sizeof(label_row_trim) + 8),
+  check_memory(saturating_mul(std::uint64_t(rows) + 1, sizeof(label_row_changes) + 8),
                opt.memory_limit, "the scratch memory", "label_options::memory_limit");
-  ws.trims.resize(std::size_t(rows));
+  ws.changes.resize(std::size_t(rows));
   ws.row_first.resize(std::size_t(rows) + 1);
-  c.trims = ws.trims.data();
+  c.changes = ws.changes.data();
   c.row_first = ws.row_first.data();
   const std::int64_t grain = std::max<std::int64_t>(1, 16384 / c.nx);
   const std::int64_t chunks = smp::detail::chunk_count(rows, grain);
@@ -155,15 +159,23 @@ label_surfaces_result run(const volume_view& v, const label_options& opt, mesh_s
   auto t0 = clock::now();
   const bool need_present = opt.select != label_selection::list;
   std::vector<std::vector<T>> present(need_present ? std::size_t(chunks) : 0);
+  if (ws.change_lists.size() < std::size_t(chunks)) ws.change_lists.resize(std::size_t(chunks));
   smp::parallel_for(0, chunks, 1, [&](std::int64_t cb, std::int64_t ce) {
     for (std::int64_t ch = cb; ch < ce; ++ch) {
       if (c.cancelled()) return;
       std::int64_t b, e;
       chunk_rows(ch, b, e);
-      label_classify_rows(c, b, e, need_present ? &present[std::size_t(ch)] : nullptr);
+      label_classify_rows(c, b, e, ws.change_lists[std::size_t(ch)],
+                          need_present ? &present[std::size_t(ch)] : nullptr);
     }
   });
   check_cancel();
+  {
+    std::uint64_t changes = 0;
+    for (std::int64_t ch = 0; ch < chunks; ++ch) changes += ws.change_lists[std::size_t(ch)].size();
+    check_memory(saturating_mul(changes, sizeof(std::int32_t)), opt.memory_limit,
+                 "the scratch memory (the label changes along x)", "label_options::memory_limit");
+  }
 
   // The labels, in output order.
   std::vector<T> known;   // the labels that a T can hold, with their output position

@@ -5,6 +5,7 @@ fleet_library(fleet_vtk EXPORT vtk OUTPUT fleet_vtk SOURCES
   image_view.cxx
   mesh_polydata.cxx
   polydata_sink.cxx
+  vtkFleetDiscreteFlyingEdges3D.cxx
   vtkFleetFlyingEdges2D.cxx
   vtkFleetFlyingEdges3D.cxx
   vtkFleetFlyingEdgesPlaneCutter.cxx
@@ -13,5 +14,7 @@ fleet_library(fleet_vtk EXPORT vtk OUTPUT fleet_vtk SOURCES
 )
 target_link_libraries(fleet_vtk
   PUBLIC fleet::interactive VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::FiltersCore
+  # vtkFleetDiscreteFlyingEdges3D derives from vtkDiscreteFlyingEdges3D.
+  VTK::FiltersGeneral
   # vtkFleetSurfacePicker derives from vtkPicker (no OpenGL: RenderingCore only).
   VTK::RenderingCore)

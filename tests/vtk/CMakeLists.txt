@@ -15,6 +15,9 @@ fleet_add_test(test_mesh_polydata SOURCES test_mesh_polydata.cpp
 # written .vtp files) and unnamed scalars left unnamed, as VTK's filters do.
 fleet_add_test(test_vtk_drop_in SOURCES test_vtk_drop_in.cpp
   LIBS fleet::vtk fleet::data_gen fleet_test_support VTK::FiltersCore VTK::IOXML)
+# vtkFleetDiscreteFlyingEdges3D against vtkDiscreteFlyingEdges3D (label maps).
+fleet_add_test(test_vtk_discrete SOURCES test_vtk_discrete.cpp
+  LIBS fleet::vtk fleet::data_gen fleet_test_support VTK::FiltersCore VTK::FiltersGeneral)
 # VTK's own Flying Edges regression tests (their pipelines), Fleet's classes against VTK's.
 find_package(VTK 9.1 QUIET COMPONENTS ImagingHybrid)
 if(TARGET VTK::ImagingHybrid)
