@@ -20,6 +20,15 @@
 // vtkMarchingCubes (case_tables.h), oriented with their right-hand normal pointing out of L's
 // region. Points are not shared between labels: a boundary between labels 3 and 5 is in both
 // surfaces, with its own points in each.
+//
+// Passes 2 and 4 read only the cells and edges near a label change (pass 1 lists each row's
+// changes along x), so the cost follows the surface, not the volume or the number of labels.
+//
+// The shared-boundary form (each face between two labels once, with the label pair) is not
+// implemented yet. VTK's triangle table is not complement-symmetric (120 of the 256 cases, those
+// with an ambiguous face, triangulate the complement differently), so a shared face cannot be
+// both labels' per-label triangles; docs/labels.md gives the rule planned (the larger label's
+// case, the pair larger first).
 #pragma once
 
 #include <atomic>
@@ -84,8 +93,9 @@ struct label_surfaces_result {
   std::vector<std::int64_t> point_offsets, cell_offsets;
 };
 
-/// Scratch memory of label_surfaces: about 8 bytes per x-row, 40 bytes per (row, label) pair
-/// that has a surface, and, per task, about 100 bytes per label. Keeping one across calls avoids
+/// Scratch memory of label_surfaces: about 24 bytes per x-row, 4 bytes per label change along
+/// x, 40 bytes per (row, label) pair that has a surface, and, per task, about 100 bytes per
+/// label. Keeping one across calls avoids
 /// allocating it again. Not thread-safe: one call at a time per workspace.
 class label_workspace {
 public:
