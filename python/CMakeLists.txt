@@ -25,7 +25,8 @@ set(FLEET_PYTHON_MODULE_DIR "${CMAKE_BINARY_DIR}/python/fleet" CACHE PATH
 set(FLEET_PYTHON_INSTALL_DIR "lib/python3/dist-packages" CACHE PATH
   "Where cmake --install puts the package fleet (relative to the prefix)")
 
-pybind11_add_module(fleet_numpy MODULE src/module.cpp src/extract.cpp src/labels.cpp)
+pybind11_add_module(fleet_numpy MODULE src/module.cpp src/extract.cpp src/labels.cpp
+  src/cut_and_pick.cpp)
 set_target_properties(fleet_numpy PROPERTIES
   OUTPUT_NAME _fleet
   LIBRARY_OUTPUT_DIRECTORY "${FLEET_PYTHON_MODULE_DIR}"

@@ -11,9 +11,9 @@ import importlib.util as _util
 from ._version import __version__
 
 if _util.find_spec(__name__ + "._fleet") is not None:
-    from ._api import (Cancelled, backends, contour, label_surfaces, marching_cubes,  # noqa: F401
-                       release_memory)
-    from ._mesh import LabelMesh, Mesh  # noqa: F401
+    from ._api import (Cancelled, backends, contour, cut_plane, label_surfaces,  # noqa: F401
+                       marching_cubes, pick, release_memory)
+    from ._mesh import LabelMesh, Mesh, PickHit  # noqa: F401
 
 
 def __getattr__(name):

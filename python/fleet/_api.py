@@ -4,7 +4,7 @@ import numbers
 import numpy as np
 
 from . import _fleet
-from ._mesh import LabelMesh, Mesh
+from ._mesh import LabelMesh, Mesh, PickHit
 
 Cancelled = _fleet.Cancelled
 backends = _fleet.backends
@@ -297,3 +297,87 @@ def label_surfaces(labels, which="all", *, background=0, spacing=None, origin=No
                                 backend or "", progress,
                                 0 if memory_limit is None else int(memory_limit))
     return LabelMesh._from_labels(out)
+
+
+def _placement_only(spacing, affine):
+    """The placement of fleet.cut_plane and fleet.pick (whose ``origin`` is the plane's or the
+    ray's): spacing, or an affine (which holds the volume's offset)."""
+    return _placement(spacing, None, affine)
+
+
+def _point(value, what):
+    out = tuple(float(v) for v in value)
+    if len(out) != 3:
+        raise ValueError(f"fleet: {what} must have three coordinates, not {len(out)}")
+    return out
+
+
+def cut_plane(volume, origin, normal, *, spacing=None, affine=None, normals=False, scalars=True,
+              sample_rate=1, threads=None, backend=None, progress=None, memory_limit=None):
+    """The slice of a volume by a plane: the triangles where the plane cuts its cells, as a Mesh.
+
+    What ``vtkFlyingEdgesPlaneCutter`` gives: one point where the plane crosses each grid edge,
+    with the data interpolated there (``scalars``, in the input's dtype). Only the rows of cells
+    the plane reaches are visited, so a cut costs what its area costs, not the volume. The array
+    is read in place with the GIL released.
+
+    Parameters
+    ----------
+    volume : (M, N, P) array
+    origin, normal : three floats each
+        A point of the plane and its normal (any length, not zero), in world coordinates.
+    spacing, affine : placement, as for fleet.contour (an affine also moves the volume).
+    normals : bool
+        Per-point normals: the unit plane normal, negated (VTK's).
+    scalars : bool
+        The data at each point.
+    sample_rate : int or three ints
+        Every k-th sample along each array axis (a coarse cut while the plane moves).
+    threads, backend, progress, memory_limit : as for fleet.contour.
+
+    Triangles are wound with their right-hand normal along -normal in the world.
+
+    Raises
+    ------
+    ValueError (bad input, a zero normal), TypeError (dtype), MemoryError, KeyboardInterrupt,
+    fleet.Cancelled.
+    """
+    m, offset = _placement_only(spacing, affine)
+    rate = _three(sample_rate, "sample_rate", int)
+    if min(rate) < 1:
+        raise ValueError(f"fleet: sample_rate must be at least 1, not {sample_rate}")
+    out = _fleet.cut_plane(volume, _point(origin, "origin"), _point(normal, "normal"), m, offset,
+                           rate, bool(normals), bool(scalars), _threads(threads), backend or "",
+                           progress, 0 if memory_limit is None else int(memory_limit))
+    return Mesh._from_core(out, [])
+
+
+def pick(volume, value, origin, direction, *, spacing=None, affine=None,
+         max_distance=float("inf")):
+    """The first point where a ray meets the iso-surface fleet.contour extracts, or None.
+
+    The ray (``origin``, ``direction``, world coordinates) is walked through the cells it
+    crosses, and each is tested against exactly the triangles ``fleet.contour(volume, value)``
+    draws: no mesh is built, so a pick after the value changes costs what any pick costs.
+
+    Parameters
+    ----------
+    volume : (M, N, P) array
+    value : float
+    origin, direction : three floats each (direction any length, not zero)
+    spacing, affine : placement, as for fleet.contour.
+    max_distance : float
+        The farthest hit wanted, in world units.
+
+    Returns
+    -------
+    PickHit (point, distance, normal, face_normal, cell, barycentric, front_face) or None.
+
+    Raises
+    ------
+    ValueError (bad input), TypeError (dtype).
+    """
+    m, offset = _placement_only(spacing, affine)
+    hit = _fleet.pick(volume, float(value), _point(origin, "origin"),
+                      _point(direction, "direction"), float(max_distance), m, offset)
+    return None if hit is None else PickHit(**hit)

@@ -1,5 +1,29 @@
 """fleet.Mesh: what fleet.contour returns, numpy arrays over Fleet's own buffers."""
+from typing import NamedTuple, Tuple
+
 import numpy as np
+
+
+class PickHit(NamedTuple):
+    """What fleet.pick returns: the first hit of a ray on the iso-surface.
+
+    point : (x, y, z) in the world, on the drawn triangle.
+    distance : from the ray's origin, in world units.
+    normal : the mesh's normals at the triangle's points, interpolated (unit; towards
+        decreasing values).
+    face_normal : the triangle's own unit normal, as the mesh winds it.
+    cell : the array index (i, j, k) of the cell's lower corner sample.
+    barycentric : the hit's weights on the triangle's three points.
+    front_face : True when the ray meets the triangle's front.
+    """
+
+    point: Tuple[float, float, float]
+    distance: float
+    normal: Tuple[float, float, float]
+    face_normal: Tuple[float, float, float]
+    cell: Tuple[int, int, int]
+    barycentric: Tuple[float, float, float]
+    front_face: bool
 
 
 class Mesh:

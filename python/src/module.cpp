@@ -7,6 +7,7 @@
 #include <new>
 #include <stdexcept>
 
+#include "cut_and_pick.h"
 #include "extract.h"
 #include "labels.h"
 #include "fleet/flying_edges.h"
@@ -94,6 +95,40 @@ PYBIND11_MODULE(_fleet, m) {
       py::arg("gradients"), py::arg("scalars"), py::arg("threads"), py::arg("backend"),
       py::arg("progress"), py::arg("memory_limit"),
       "Every requested label's surface of a label map read in place; see fleet.label_surfaces.");
+  m.def(
+      "cut_plane",
+      [](const py::handle& volume, std::array<double, 3> point, std::array<double, 3> normal,
+         std::array<double, 9> matrix, std::array<double, 3> offset,
+         std::array<int, 3> sample_rate, bool normals, bool scalars, int threads,
+         std::string backend, py::object progress, std::uint64_t memory_limit) {
+        const array_volume v = read_array(volume);
+        cut_request r;
+        r.point = point;
+        r.normal = normal;
+        r.matrix = matrix;
+        r.offset = offset;
+        r.sample_rate = sample_rate;
+        r.normals = normals;
+        r.scalars = scalars;
+        r.call = {threads, std::move(backend), std::move(progress)};
+        r.memory_limit = memory_limit;
+        return cut_plane(v, r);
+      },
+      py::arg("volume"), py::arg("point"), py::arg("normal"), py::arg("matrix"),
+      py::arg("offset"), py::arg("sample_rate"), py::arg("normals"), py::arg("scalars"),
+      py::arg("threads"), py::arg("backend"), py::arg("progress"), py::arg("memory_limit"),
+      "The triangles where a plane cuts an array's cells; see fleet.cut_plane.");
+  m.def(
+      "pick",
+      [](const py::handle& volume, double value, std::array<double, 3> origin,
+         std::array<double, 3> direction, double max_distance, std::array<double, 9> matrix,
+         std::array<double, 3> offset) {
+        const array_volume v = read_array(volume);
+        return pick(v, value, origin, direction, max_distance, matrix, offset);
+      },
+      py::arg("volume"), py::arg("value"), py::arg("origin"), py::arg("direction"),
+      py::arg("max_distance"), py::arg("matrix"), py::arg("offset"),
+      "The first hit of a ray on the iso-surface; see fleet.pick.");
   m.def(
       "finite_range",
       [](const py::handle& volume) {

@@ -33,6 +33,7 @@ std::span<const command> command_table() noexcept;
 
 command_run setup_contour(CLI::App& sub);
 command_run setup_info(CLI::App& sub);
+command_run setup_slice(CLI::App& sub);
 command_run setup_demo(CLI::App& sub);
 command_run setup_gen(CLI::App& sub);
 command_run setup_version(CLI::App& sub);

@@ -5,7 +5,7 @@
 
 namespace fleet::cli {
 
-void add_input_options(CLI::App& app, io::read_options& opt) {
+void add_input_options(CLI::App& app, io::read_options& opt, const std::string& origin_option) {
   const std::string group = "input";
   app.add_option("--array", opt.array, "the point array (VTK formats) or grid (.vdb) to read")
       ->type_name("NAME")
@@ -37,7 +37,7 @@ void add_input_options(CLI::App& app, io::read_options& opt) {
   add_three_option(app, "--spacing", opt.raw_spacing, "raw input: spacing (default 1,1,1)")
       ->type_name("SX,SY,SZ")
       ->group(group);
-  add_three_option(app, "--origin", opt.raw_origin, "raw input: origin (default 0,0,0)")
+  add_three_option(app, origin_option, opt.raw_origin, "raw input: origin (default 0,0,0)")
       ->type_name("OX,OY,OZ")
       ->group(group);
   app.add_option("--offset", opt.raw_offset, "raw input: bytes to skip at the start (default 0)")

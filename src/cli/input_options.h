@@ -11,8 +11,10 @@ namespace fleet::cli {
 
 /// Adds the input options (--array, --input-format, --dims, --type, --spacing, --origin,
 /// --offset) to @p app, in the help group "input", storing into @p opt (which must outlive the
-/// parse). A malformed value is a usage error naming its option.
-void add_input_options(CLI::App& app, io::read_options& opt);
+/// parse). A malformed value is a usage error naming its option. @p origin_option names the raw
+/// origin's option (fleet slice keeps --origin for its plane).
+void add_input_options(CLI::App& app, io::read_options& opt,
+                       const std::string& origin_option = "--origin");
 
 /// Every k-th sample of @p v along each axis, as a view of the same memory: dims (n - 1) / k + 1,
 /// increments and spacing times k, the first sample where it was (the extent start folded into

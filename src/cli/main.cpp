@@ -16,6 +16,7 @@ constexpr command kCommands[] = {
 #if FLEET_HAVE_VOLUME_READERS
     {"contour", "extract iso-surfaces from a volume file and write the mesh", setup_contour},
     {"info", "print what a volume file holds: dims, placement, type, range", setup_info},
+    {"slice", "cut a volume file by a plane and write the cut, coloured by the data", setup_slice},
 #endif
     {"demo", "contour a generated volume and print what came out", setup_demo},
 #if FLEET_HAVE_VOLUME_WRITERS

@@ -60,6 +60,10 @@ struct grid_geometry {
   bool diagonal;     // A is diagonal (axis-aligned volume)
 };
 
+/// The geometry of a valid view: what pass 4 places points and turns gradients with, and what
+/// the pickers (src/pick) must reproduce bitwise. One baseline copy for every instruction set.
+grid_geometry make_grid_geometry(const volume_view& v);
+
 template <class T>
 struct fe3d_context {
   // Input.

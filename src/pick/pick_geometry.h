@@ -1,5 +1,5 @@
-// The index-to-world map of a volume view as the contouring core forms it (the grid_geometry of
-// fe_driver_common_impl.h's make_geometry, term by term), and its inverse, for the pickers.
+// The index-to-world map of a volume view as the contouring core forms it (make_grid_geometry),
+// and its inverse, for the pickers.
 // Internal.
 #pragma once
 
@@ -23,28 +23,8 @@ struct pick_geometry {
 /// spacing so small or so large that its inverse overflows).
 inline pick_geometry make_pick_geometry(const volume_view& v) {
   pick_geometry p;
-  grid_geometry& g = p.geo;
-  const auto& D = v.direction;
-  // The same expressions, in the same order, as make_geometry (bitwise the same geometry).
-  for (int r = 0; r < 3; ++r)
-    for (int col = 0; col < 3; ++col) g.A[3 * r + col] = D[3 * r + col] * v.spacing[col];
-  for (int r = 0; r < 3; ++r) {
-    g.offset[r] = v.origin[r];
-    g.base[r] = static_cast<double>(v.extent_begin[r]);
-  }
-  const double det = D[0] * (D[4] * D[8] - D[5] * D[7]) - D[1] * (D[3] * D[8] - D[5] * D[6]) +
-                     D[2] * (D[3] * D[7] - D[4] * D[6]);
-  const double cof[9] = {D[4] * D[8] - D[5] * D[7], -(D[3] * D[8] - D[5] * D[6]),
-                         D[3] * D[7] - D[4] * D[6], -(D[1] * D[8] - D[2] * D[7]),
-                         D[0] * D[8] - D[2] * D[6], -(D[0] * D[7] - D[1] * D[6]),
-                         D[1] * D[5] - D[2] * D[4], -(D[0] * D[5] - D[2] * D[3]),
-                         D[0] * D[4] - D[1] * D[3]};
-  for (int n = 0; n < 9; ++n) g.G[n] = cof[n] / det;
-  for (int a = 0; a < 3; ++a) {
-    g.inv_h[a] = 1.0 / v.spacing[a];
-    g.inv_h2[a] = 0.5 / v.spacing[a];
-  }
-  g.diagonal = v.axis_aligned();
+  p.geo = make_grid_geometry(v);  // the core's own, so points and normals are bitwise its
+  const grid_geometry& g = p.geo;
   // A^-1 = diag(1 / spacing) D^-1, and D^-1 = cof(D)^T / det = G^T.
   bool finite = true;
   for (int r = 0; r < 3; ++r)

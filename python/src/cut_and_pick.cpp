@@ -1,0 +1,81 @@
+#include "cut_and_pick.h"
+
+#include <pybind11/stl.h>
+
+#include <memory>
+
+#include "fleet/interactive.h"
+#include "fleet/pick.h"
+#include "fleet/plane_cut.h"
+
+namespace fleet::python {
+
+py::dict cut_plane(const array_volume& av, const cut_request& r) {
+  volume_view v = placed_view(av, r.matrix, r.offset);
+  sample_rate rate{};
+  for (int f = 0; f < 3; ++f) rate[f] = r.sample_rate[av.perm[f]];
+  if (rate != sample_rate{1, 1, 1}) v = strided_view(v, rate);
+  plane_cut_options o;
+  o.origin = r.point;
+  o.normal = r.normal;
+  o.compute_normals = r.normals;
+  o.compute_scalars = r.scalars;
+  o.memory_limit = r.memory_limit;
+  auto mesh = std::make_unique<triangle_mesh>();
+  plane_cut_stats st;
+  run_core_call(r.call, [&](const std::function<bool(double)>& progress,
+                            const std::atomic<bool>* cancel) {
+    o.progress = progress;
+    o.cancel = cancel;
+    st = fleet::cut_plane(v, o, *mesh);
+    // The core's triangles face -normal in its index space; a mirrored placement mirrors them.
+    if (mirrored(av, r.matrix)) reverse_winding(*mesh);
+  });
+  contour_stats cs;
+  cs.points = st.points;
+  cs.cells = st.cells;
+  cs.seconds_classify = st.seconds_classify;
+  cs.seconds_count = st.seconds_count;
+  cs.seconds_allocate = st.seconds_allocate;
+  cs.seconds_generate = st.seconds_generate;
+  cs.seconds_total = st.seconds_total;
+  py::dict out = mesh_dict(std::move(mesh), av.array.dtype(), cs);
+  out["stats"]["cut_cells"] = st.cut_cells;
+  return out;
+}
+
+py::object pick(const array_volume& av, double value, const std::array<double, 3>& origin,
+                const std::array<double, 3>& direction, double max_distance,
+                const std::array<double, 9>& matrix, const std::array<double, 3>& offset) {
+  const volume_view v = placed_view(av, matrix, offset);
+  pick_ray ray;
+  ray.origin = origin;
+  ray.direction = direction;
+  ray.max_distance = max_distance;
+  std::optional<surface_hit> hit;
+  {
+    py::gil_scoped_release nogil;  // one walk along the ray: sequential, no progress
+    hit = pick_surface(v, value, ray);
+  }
+  if (!hit) return py::none();
+  // The cell's structured index, from Fleet's axes back to the array's.
+  std::array<std::int64_t, 3> cell{};
+  for (int f = 0; f < 3; ++f) cell[av.perm[f]] = hit->cell[f] - v.extent_begin[f];
+  py::dict d;
+  d["point"] = hit->position;
+  d["distance"] = hit->distance;
+  d["normal"] = hit->normal;
+  // The array's triangles are wound to face decreasing values in the world (extract() reverses
+  // them where the placement mirrors the core's): the face normal and side follow.
+  const bool flip = mirrored(av, matrix);
+  std::array<double, 3> face = hit->face_normal;
+  if (flip)
+    for (double& c : face) c = -c;
+  d["face_normal"] = face;
+  d["cell"] = cell;
+  d["barycentric"] = hit->barycentric;
+  d["front_face"] = flip ? !hit->front_face : hit->front_face;
+  return d;
+}
+
+}  // namespace fleet::python

@@ -1,0 +1,128 @@
+"""fleet.cut_plane against VTK's vtkFlyingEdgesPlaneCutter, and fleet.pick against a brute-force
+ray-triangle intersection over the mesh fleet.contour draws, under plain, anisotropic and mirrored
+placements."""
+import numpy as np
+import pytest
+from conftest import gyroid, same_mesh, sphere
+
+import fleet
+
+
+def vtk_plane_cut(volume, origin, normal, spacing):
+    """vtkFlyingEdgesPlaneCutter on a C-order array (x = its last axis), back in array order."""
+    numpy_support = pytest.importorskip("vtkmodules.util.numpy_support")
+    from vtkmodules.vtkCommonDataModel import vtkImageData, vtkPlane
+    from vtkmodules.vtkFiltersCore import vtkFlyingEdgesPlaneCutter
+
+    volume = np.ascontiguousarray(volume)
+    img = vtkImageData()
+    img.SetDimensions(*volume.shape[::-1])
+    img.SetSpacing(*spacing[::-1])
+    img.GetPointData().SetScalars(numpy_support.numpy_to_vtk(volume.ravel(), deep=False))
+    plane = vtkPlane()
+    plane.SetOrigin(*origin[::-1])
+    plane.SetNormal(*normal[::-1])
+    f = vtkFlyingEdgesPlaneCutter()
+    f.SetInputData(img)
+    f.SetPlane(plane)
+    f.Update()
+    pd = f.GetOutput()
+    pts = numpy_support.vtk_to_numpy(pd.GetPoints().GetData())[:, ::-1]
+    conn = numpy_support.vtk_to_numpy(pd.GetPolys().GetConnectivityArray()).reshape(-1, 3)[:, ::-1]
+    scalars = numpy_support.vtk_to_numpy(pd.GetPointData().GetScalars())
+    return pts, conn, scalars
+
+
+@pytest.mark.parametrize("normal", [(0.0, 0.0, 1.0), (0.3, -0.5, 0.8), (1.0, 1.0, 1.0)])
+def test_cut_same_as_vtk(normal):
+    pytest.importorskip("vtkmodules")
+    pytest.importorskip("scipy.spatial")
+    v = sphere().astype(np.float32)
+    spacing = (0.5, 1.0, 2.0)
+    origin = (9.3, 21.1, 47.7)
+    mesh = fleet.cut_plane(v, origin, normal, spacing=spacing)
+    pts, conn, scalars = vtk_plane_cut(v, origin, normal, spacing)
+    assert len(mesh.triangles) == len(conn) > 100
+    same_mesh(mesh.points, mesh.triangles, pts, conn, 1e-4)
+    order, ref = np.lexsort(mesh.points.T), np.lexsort(pts.T)
+    np.testing.assert_allclose(mesh.scalars[order], scalars[ref], atol=1e-6)
+    assert mesh.scalars.dtype == v.dtype
+
+
+def test_cut_winding_faces_minus_normal_and_misses():
+    v = gyroid()
+    normal = np.array([0.2, 0.7, -0.4])
+    for affine in (np.diag([1.0, 1.0, 1.0, 1.0]), np.diag([0.8, -1.2, 1.1, 1.0])):
+        mesh = fleet.cut_plane(v, affine[:3, :3] @ np.array([18.0, 20.0, 22.0]), normal,
+                               affine=affine, normals=True)
+        p = mesh.points[mesh.triangles].astype(np.float64)
+        faces = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
+        assert np.all(faces @ normal < 0)
+        np.testing.assert_allclose(mesh.normals, np.broadcast_to(-normal / np.linalg.norm(normal),
+                                                                 mesh.normals.shape), atol=1e-6)
+    assert len(fleet.cut_plane(v, (-50, 0, 0), (1, 0, 0)).triangles) == 0
+    with pytest.raises(ValueError):
+        fleet.cut_plane(v, (0, 0, 0), (0, 0, 0))
+
+
+def brute_force_pick(points, tris, origin, direction):
+    """The nearest Moller-Trumbore hit over every triangle, in double: (distance, triangle) or
+    None."""
+    p = points.astype(np.float64)[tris]
+    d = np.asarray(direction, np.float64) / np.linalg.norm(direction)
+    e1, e2 = p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]
+    h = np.cross(d, e2)
+    a = np.einsum("ij,ij->i", e1, h)
+    ok = np.abs(a) > 1e-14
+    f = np.where(ok, 1.0 / np.where(ok, a, 1.0), 0.0)
+    s = np.asarray(origin, np.float64) - p[:, 0]
+    u = f * np.einsum("ij,ij->i", s, h)
+    q = np.cross(s, e1)
+    w = f * (q @ d)
+    t = f * np.einsum("ij,ij->i", e2, q)
+    hit = ok & (u >= 0) & (w >= 0) & (u + w <= 1) & (t >= 0)
+    if not hit.any():
+        return None
+    n = np.argmin(np.where(hit, t, np.inf))
+    return t[n], n
+
+
+@pytest.mark.parametrize("affine", [np.diag([1.0, 1.0, 1.0, 1.0]), np.diag([0.5, 1.5, 1.0, 1.0]),
+                                    np.diag([0.9, -1.1, 1.2, 1.0])])
+def test_pick_equals_brute_force_on_the_drawn_mesh(affine):
+    v = sphere().astype(np.float32)
+    value = 0.25
+    mesh = fleet.contour(v, value, affine=affine)
+    rng = np.random.default_rng(5)
+    centre = affine[:3, :3] @ (np.asarray(v.shape) / 2.0)
+    hits = misses = 0
+    for _ in range(150):
+        origin = centre + rng.normal(0, 40, 3)
+        direction = centre + rng.normal(0, 15, 3) - origin
+        ref = brute_force_pick(mesh.points, mesh.triangles, origin, direction)
+        got = fleet.pick(v, value, origin, direction, affine=affine)
+        if ref is None:
+            assert got is None
+            misses += 1
+            continue
+        hits += 1
+        assert got is not None
+        assert abs(got.distance - ref[0]) <= 1e-4 * max(1.0, ref[0])
+        assert np.all(np.isfinite(got.point)) and np.all(np.isfinite(got.normal))
+        # The face normal is the drawn triangle's, as fleet.contour winds it.
+        p = mesh.points[mesh.triangles[ref[1]]].astype(np.float64)
+        face = np.cross(p[1] - p[0], p[2] - p[0])
+        assert np.dot(face, got.face_normal) > 0
+    assert hits > 20 and misses > 5
+
+
+def test_pick_misses_and_bad_input():
+    v = sphere()
+    assert fleet.pick(v, 0.25, (-100.0, 0, 0), (-1.0, 0, 0)) is None  # pointing away
+    assert fleet.pick(v, 5.0, (-10.0, 20, 20), (1.0, 0, 0)) is None  # no surface at all
+    hit = fleet.pick(v, 0.25, (-10.0, 20, 22), (1.0, 0, 0))
+    assert hit is not None and hit.cell[1] in (19, 20) and hit.front_face
+    with pytest.raises(ValueError):
+        fleet.pick(v, 0.25, (0, 0, 0), (0, 0, 0))
+    with pytest.raises(ValueError):
+        fleet.pick(v, float("nan"), (0, 0, 0), (1, 0, 0))
