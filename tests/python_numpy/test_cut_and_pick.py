@@ -3,7 +3,9 @@ ray-triangle intersection over the mesh fleet.contour draws, under plain, anisot
 placements."""
 import numpy as np
 import pytest
-from conftest import gyroid, same_mesh, sphere
+from collections import Counter
+
+from conftest import gyroid, sphere
 
 import fleet
 
@@ -33,6 +35,15 @@ def vtk_plane_cut(volume, origin, normal, spacing):
     return pts, conn, scalars
 
 
+def triangle_set(points, tris):
+    """Each triangle as its three rounded corners, in its smallest rotation (a multiset)."""
+    corners = np.round(np.asarray(points, np.float64)[np.asarray(tris)], 4)
+    out = Counter()
+    for t in map(lambda c: [tuple(p) for p in c], corners):
+        out[min(tuple(t[r:] + t[:r]) for r in range(3))] += 1
+    return out
+
+
 @pytest.mark.parametrize("normal", [(0.0, 0.0, 1.0), (0.3, -0.5, 0.8), (1.0, 1.0, 1.0)])
 def test_cut_same_as_vtk(normal):
     pytest.importorskip("vtkmodules")
@@ -43,7 +54,9 @@ def test_cut_same_as_vtk(normal):
     mesh = fleet.cut_plane(v, origin, normal, spacing=spacing)
     pts, conn, scalars = vtk_plane_cut(v, origin, normal, spacing)
     assert len(mesh.triangles) == len(conn) > 100
-    same_mesh(mesh.points, mesh.triangles, pts, conn, 1e-4)
+    # The same triangles, by their corners' coordinates with the winding kept (VTK's row rule
+    # puts some points on top of each other, so points cannot be matched one to one).
+    assert triangle_set(mesh.points, mesh.triangles) == triangle_set(pts, conn)
     order, ref = np.lexsort(mesh.points.T), np.lexsort(pts.T)
     np.testing.assert_allclose(mesh.scalars[order], scalars[ref], atol=1e-6)
     assert mesh.scalars.dtype == v.dtype
@@ -57,7 +70,9 @@ def test_cut_winding_faces_minus_normal_and_misses():
                                affine=affine, normals=True)
         p = mesh.points[mesh.triangles].astype(np.float64)
         faces = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
-        assert np.all(faces @ normal < 0)
+        # Every triangle faces -normal; VTK's row rule leaves some of zero area (coincident points).
+        side = faces @ normal
+        assert np.all(side <= 1e-9) and np.count_nonzero(side < 0) > 0.5 * len(side)
         np.testing.assert_allclose(mesh.normals, np.broadcast_to(-normal / np.linalg.norm(normal),
                                                                  mesh.normals.shape), atol=1e-6)
     assert len(fleet.cut_plane(v, (-50, 0, 0), (1, 0, 0)).triangles) == 0

@@ -218,7 +218,9 @@ void check_all_planes(vtkImageData* img, bool against_cutter = true, double scal
     EXPECT_TRUE(d.same_surface()) << d.first_problem << " (" << d.unmatched_points
                                   << " unmatched points, " << d.cells_differing << " cells differ)";
     EXPECT_LE(d.max_scalar_diff, tol);
-    if (p.name.rfind("missing", 0) == 0) EXPECT_EQ(a.points.size(), 0u);
+    if (p.name.rfind("missing", 0) == 0) {
+      EXPECT_EQ(a.points.size(), 0u);
+    }
     if (against_cutter && !through_samples(p.name)) {
       const plain_mesh c = to_plain(vtk_cutter(img, p), "scalars");
       const fleet::test::surface_diff dc = compare_surfaces(a, c, g);
@@ -280,7 +282,9 @@ TEST(PlaneCutVtk, EveryScalarType) {
       EXPECT_EQ(a.points.size(), b.points.size());
       const fleet::test::surface_diff d = compare_surfaces(a, b, g);
       EXPECT_TRUE(d.same_surface()) << d.first_problem;
-      if (!is_unsigned) EXPECT_LE(d.max_scalar_diff, is_float ? 1e-3 : 1.0);
+      if (!is_unsigned) {
+        EXPECT_LE(d.max_scalar_diff, is_float ? 1e-3 : 1.0);
+      }
       // The exact reference for every type: each point's value is the interpolation, in double,
       // of the two samples of its grid edge (found from the point's position), truncated.
       for (std::size_t n = 0; n < a.points.size(); ++n) {
@@ -293,11 +297,11 @@ TEST(PlaneCutVtk, EveryScalarType) {
         }
         ijk[axis] = std::min<std::int64_t>(std::max<std::int64_t>(0, std::int64_t(std::floor(idx[axis]))),
                                            vol.dims()[axis] - 2);
-        const double t = idx[axis] - double(ijk[axis]);
+        const double f = idx[axis] - double(ijk[axis]);
         std::array<std::int64_t, 3> ijk1 = ijk;
         ++ijk1[axis];
         const double s0 = vol.value(ijk[0], ijk[1], ijk[2]), s1 = vol.value(ijk1[0], ijk1[1], ijk1[2]);
-        const double expect = s0 + t * (s1 - s0);
+        const double expect = s0 + f * (s1 - s0);
         ASSERT_NEAR(a.scalars[n], is_float ? expect : std::trunc(expect),
                     1.0 + 1e-5 * std::abs(s1 - s0) + 1e-6 * std::abs(s0))
             << "point " << n;
@@ -316,12 +320,12 @@ TEST(PlaneCutVtk, RotatedDirectionAndNegativeSpacing) {
   const double ca = std::cos(-0.3), sa = std::sin(-0.3);
   const double rz[9] = {c, -s, 0, s, c, 0, 0, 0, 1};
   const double rx[9] = {1, 0, 0, 0, ca, -sa, 0, sa, ca};
-  double d[9];
+  double dir[9];
   for (int r = 0; r < 3; ++r)
-    for (int q = 0; q < 3; ++q) d[3 * r + q] = rz[3 * r] * rx[q] + rz[3 * r + 1] * rx[3 + q] + rz[3 * r + 2] * rx[6 + q];
+    for (int q = 0; q < 3; ++q) dir[3 * r + q] = rz[3 * r] * rx[q] + rz[3 * r + 1] * rx[3 + q] + rz[3 * r + 2] * rx[6 + q];
   for (bool rotated : {false, true}) {
   SCOPED_TRACE(rotated ? "rotated" : "negative spacing only");
-  if (rotated) img->SetDirectionMatrix(d);
+  if (rotated) img->SetDirectionMatrix(dir);
   // Planes through samples compare with VTK only up to the rounding of the two index-space
   // mappings: keep the generic ones here.
   const fleet::test::grid_transform g = transform_of(img);
