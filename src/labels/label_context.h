@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "flying_edges/fe3d_context.h"
 #include "fleet/label_surfaces.h"
 #include "fleet/mesh.h"
 #include "labels/label_lookup.h"
@@ -36,9 +37,8 @@ struct label_row_entry {
 };
 
 /// World placement: world = offset + A (base + index); gradients to world by G.
-struct label_geometry {
-  double A[9], offset[3], base[3], G[9], inv_h[3], inv_h2[3];
-};
+/// The index-to-world map, the contouring core's own (make_grid_geometry).
+using label_geometry = grid_geometry;
 
 /// Slots of pass 4's per-label counters (label_context::kSlots of them per label): the next id
 /// of the label's points on row r's x-, y- and z-edges as row r's points are written; then, for

@@ -92,29 +92,6 @@ bool exact_label(double d, T& out) {
 }
 
 
-label_geometry make_label_geometry(const volume_view& v) {
-  label_geometry g{};
-  const auto& D = v.direction;
-  for (int r = 0; r < 3; ++r) {
-    for (int col = 0; col < 3; ++col) g.A[3 * r + col] = D[3 * r + col] * v.spacing[col];
-    g.offset[r] = v.origin[r];
-    g.base[r] = static_cast<double>(v.extent_begin[r]);
-    g.inv_h[r] = 1.0 / v.spacing[r];
-    g.inv_h2[r] = 0.5 / v.spacing[r];
-  }
-  // Index-space gradients go to world space by the inverse transpose of the direction matrix
-  // (the spacing is already in the differences), as Fleet's flying_edges_3d does.
-  const double det = D[0] * (D[4] * D[8] - D[5] * D[7]) - D[1] * (D[3] * D[8] - D[5] * D[6]) +
-                     D[2] * (D[3] * D[7] - D[4] * D[6]);
-  const double cof[9] = {D[4] * D[8] - D[5] * D[7], -(D[3] * D[8] - D[5] * D[6]),
-                         D[3] * D[7] - D[4] * D[6], -(D[1] * D[8] - D[2] * D[7]),
-                         D[0] * D[8] - D[2] * D[6], -(D[0] * D[7] - D[1] * D[6]),
-                         D[1] * D[5] - D[2] * D[4], -(D[0] * D[5] - D[2] * D[3]),
-                         D[0] * D[4] - D[1] * D[3]};
-  for (int n = 0; n < 9; ++n) g.G[n] = cof[n] / det;  // (D^-1)^T = cofactor matrix / det
-  return g;
-}
-
 template <class T>
 label_surfaces_result run(const volume_view& v, const label_options& opt, mesh_sink& sink,
                           label_workspace::impl& ws) {
@@ -132,7 +109,7 @@ label_surfaces_result run(const volume_view& v, const label_options& opt, mesh_s
   c.ny = v.dims[1];
   c.nz = v.dims[2];
   for (int a = 0; a < 3; ++a) c.inc[a] = inc[a];
-  c.geo = make_label_geometry(v);
+  c.geo = make_grid_geometry(v);
   c.normals = opt.compute_normals;
   c.gradients = opt.compute_gradients;
   c.scalars = opt.compute_scalars;
