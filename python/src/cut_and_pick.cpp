@@ -11,6 +11,7 @@
 namespace fleet::python {
 
 py::dict cut_plane(const array_volume& av, const cut_request& r) {
+  refuse_broadcast(av, "cut_plane");
   volume_view v = placed_view(av, r.matrix, r.offset);
   sample_rate rate{};
   for (int f = 0; f < 3; ++f) rate[f] = r.sample_rate[av.perm[f]];
@@ -47,6 +48,7 @@ py::dict cut_plane(const array_volume& av, const cut_request& r) {
 py::object pick(const array_volume& av, double value, const std::array<double, 3>& origin,
                 const std::array<double, 3>& direction, double max_distance,
                 const std::array<double, 9>& matrix, const std::array<double, 3>& offset) {
+  refuse_broadcast(av, "pick");
   const volume_view v = placed_view(av, matrix, offset);
   pick_ray ray;
   ray.origin = origin;

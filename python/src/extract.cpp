@@ -214,11 +214,20 @@ array_volume read_array(const py::handle& obj) {
     v.dims[f] = n[out.perm[f]];
     v.increments[f] = n[out.perm[f]] > 1 ? inc[out.perm[f]] : 1;
   }
-  out.constant = true;
+  // Broadcast: more than one sample, all at one address. (An empty or one-sample array is not:
+  // the core refuses it, as it has no cells.)
+  out.constant = v.sample_count() > 1;
   for (int f = 0; f < 3; ++f)
     if (v.dims[f] > 1 && v.increments[f] != 0) out.constant = false;
   if (out.constant) v.increments = {1, 1, 1};  // never read beyond the first sample
   return out;
+}
+
+void refuse_broadcast(const array_volume& v, const char* what) {
+  if (v.constant)
+    throw py::value_error(std::string("fleet: ") + what +
+                          ": the array is one value broadcast (every stride is 0); give "
+                          "numpy.ascontiguousarray(volume)");
 }
 
 std::array<double, 2> finite_range(const array_volume& av) {

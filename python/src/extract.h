@@ -39,6 +39,10 @@ struct array_volume {
 ///        py::value_error for a bad ndim, a stride that is not a multiple of the item size.
 array_volume read_array(const py::handle& obj);
 
+/// @throw py::value_error when @p v is a broadcast value (every stride 0), which only
+/// extract() can answer without reading samples the view cannot address; @p what names the call.
+void refuse_broadcast(const array_volume& v, const char* what);
+
 /// Smallest and largest finite sample of @p v, in parallel with the GIL released; NaNs when none.
 std::array<double, 2> finite_range(const array_volume& v);
 

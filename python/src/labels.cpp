@@ -12,6 +12,7 @@
 namespace fleet::python {
 
 py::dict label_surfaces(const array_volume& av, const label_request& r) {
+  refuse_broadcast(av, "label_surfaces");
   const volume_view v = placed_view(av, r.matrix, r.offset);
   label_options o;
   if (r.select == "all") {
