@@ -24,11 +24,15 @@
 // Passes 2 and 4 read only the cells and edges near a label change (pass 1 lists each row's
 // changes along x), so the cost follows the surface, not the volume or the number of labels.
 //
-// The shared-boundary form (each face between two labels once, with the label pair) is not
-// implemented yet. VTK's triangle table is not complement-symmetric (120 of the 256 cases, those
-// with an ambiguous face, triangulate the complement differently), so a shared face cannot be
-// both labels' per-label triangles; docs/labels.md gives the rule planned (the larger label's
-// case, the pair larger first).
+// The shared-boundary form (label_options::shared_boundaries, as VTK 9.3's vtkSurfaceNets3D
+// gives it): every boundary between two different values once, with the pair of labels on its
+// two sides as a per-triangle array (larger first), oriented out of the larger label; points
+// shared by every triangle that meets them. VTK's triangle table is not complement-symmetric
+// (120 of the 256 cases, those with an ambiguous face, triangulate the complement differently),
+// so a shared face cannot be both labels' per-label triangles: a cell with two values gets the
+// triangles of the larger one's case; a cell with three or more values a fan from its centre
+// over the boundary lines on its faces (docs/labels.md, "Shared boundaries", says what then
+// holds exactly).
 #pragma once
 
 #include <atomic>
@@ -72,8 +76,20 @@ struct label_options {
   /// larger one it points into the label, not out of it (as in VTK).
   bool compute_normals = true;
   bool compute_gradients = false;
-  /// Per-point scalar equal to the point's label, of the input's scalar type.
+  /// Per-point scalar equal to the point's label, of the input's scalar type. Not written in the
+  /// shared-boundary form (a point there lies between labels): the cell pairs replace it.
   bool compute_scalars = true;
+  /// The shared-boundary form instead of one surface per label: every boundary face between two
+  /// different values, at least one of them a selected label, once, with a per-triangle pair of
+  /// the values on its two sides (mesh_layout::cell_labels, of the input's type, the larger
+  /// first; a NaN side of a float map counts as the smaller and is written as NaN), the
+  /// triangle's right-hand normal pointing out of the larger. Triangles of a cell with two
+  /// values are the marching-cubes triangles of the larger value's corners; a cell with three
+  /// or more gets points at the centres of itself and of its faces with three or more values,
+  /// and a fan of triangles from its centre. Points are shared: each crossed edge, face centre
+  /// and cell centre once, in row order. label_surfaces_result::point_offsets and cell_offsets
+  /// are then empty (the output is not split by label).
+  bool shared_boundaries = false;
   /// As contour_options::progress: called between passes with the fraction done; false cancels.
   std::function<bool(double fraction)> progress;
   /// As contour_options::cancel: read by every task before each row of work.
@@ -133,5 +149,22 @@ private:
 /// @param workspace scratch memory to reuse, or null for a temporary one.
 label_surfaces_result label_surfaces(const volume_view& labels, const label_options& options,
                                      mesh_sink& sink, label_workspace* workspace = nullptr);
+
+/// The contour lines of every requested label of a 2D label image, as vtkDiscreteFlyingEdges2D
+/// gives them with one contour value per label: label after label in output order, line
+/// segments (mesh_layout::vertices_per_cell 2) between the midpoints of the pixel edges whose
+/// ends differ and one end holds the label, the marching-squares segments of each pixel's case
+/// for the label (flying_edges_2d's table), running with the label on their left in the image's
+/// (a, b) plane (fleet/flying_edges_2d.h: a and b are the image's two axes in order), each
+/// label's points its own and shared by its segments; float points at origin + direction *
+/// (spacing * index), the collapsed axis included; the label as point scalars
+/// (compute_scalars). No normals or gradients (compute_normals and compute_gradients are
+/// ignored). One pass over the image for all labels; the same selection, background, NaN
+/// rules, memory bound, progress, cancellation and determinism as label_surfaces.
+/// @pre exactly one of image.dims is 1 and the other two are >= 2 (image_normal_axis() >= 0).
+/// @throw fleet::error for an invalid view, a view that is not one sample thick along exactly
+///        one axis, options.shared_boundaries, and as label_surfaces otherwise.
+label_surfaces_result label_contours_2d(const volume_view& image, const label_options& options,
+                                        mesh_sink& sink, label_workspace* workspace = nullptr);
 
 }  // namespace fleet

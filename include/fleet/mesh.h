@@ -36,6 +36,10 @@ struct mesh_layout {
     int components;
   };
   std::vector<attribute> attributes;
+  /// Per-cell pair of values, two of type cell_labels_type per cell: the labels on either side
+  /// of a boundary face (label_options::shared_boundaries, larger first). Off everywhere else.
+  bool cell_labels = false;
+  scalar_type cell_labels_type = scalar_type::int32;
 };
 
 /// Where the core writes. Any pointer for an array that the layout does not ask for is ignored.
@@ -46,6 +50,7 @@ struct mesh_buffers {
   void* scalars = nullptr;     ///< points values of layout.scalars_type.
   std::int64_t* edge_ids = nullptr;  ///< points ids when layout.edge_ids.
   std::vector<void*> attributes;  ///< points * components values of each attribute's type.
+  void* cell_labels = nullptr;  ///< 2 * cells values of layout.cell_labels_type when layout.cell_labels.
   /// Connectivity, vertices_per_cell ids per cell: exactly one of the two is set. 32-bit ids are
   /// only allowed when points <= 2^31 - 1.
   std::int32_t* cells32 = nullptr;
@@ -211,6 +216,7 @@ public:
   buffer<std::byte> scalars; ///< one layout.scalars_type value per point when layout.scalars
   buffer<std::int64_t> edge_ids; ///< one per point when layout.edge_ids
   std::vector<buffer<std::byte>> attributes;
+  buffer<std::byte> cell_labels; ///< two layout.cell_labels_type values per cell when layout.cell_labels
   buffer<std::int32_t> cells; ///< vertices_per_cell ids per cell (32-bit; see use_64bit_ids)
   buffer<std::int64_t> cells64;
   /// When true, connectivity goes to cells64 instead of cells. Set automatically when the point

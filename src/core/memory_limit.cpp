@@ -71,7 +71,8 @@ std::uint64_t output_bytes(const mesh_layout& l) noexcept {
     per_point += std::uint64_t(a.components) * scalar_type_size(a.type);
   const std::uint64_t id_bytes =
       points > std::uint64_t(std::numeric_limits<std::int32_t>::max()) ? 8 : 4;
-  const std::uint64_t per_cell = std::uint64_t(l.vertices_per_cell) * id_bytes;
+  const std::uint64_t per_cell = std::uint64_t(l.vertices_per_cell) * id_bytes +
+                                 (l.cell_labels ? 2 * scalar_type_size(l.cell_labels_type) : 0);
   return saturating_add(saturating_mul(points, per_point), saturating_mul(cells, per_cell));
 }
 

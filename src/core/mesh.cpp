@@ -403,6 +403,7 @@ struct buffer_needs {
   std::size_t points = 0, normals = 0, gradients = 0, scalars = 0, edge_ids = 0;
   std::vector<std::size_t> attributes;  // bytes
   std::size_t cells = 0;                 // connectivity values
+  std::size_t cell_labels = 0;           // bytes
   bool wide = false;                     // they go to cells64
 
   buffer_needs(const mesh_layout& l, bool use_64bit_ids) {
@@ -415,6 +416,7 @@ struct buffer_needs {
     for (const auto& a : l.attributes)
       attributes.push_back(np * static_cast<std::size_t>(a.components) * scalar_type_size(a.type));
     cells = static_cast<std::size_t>(l.cells) * static_cast<std::size_t>(l.vertices_per_cell);
+    cell_labels = l.cell_labels ? 2 * static_cast<std::size_t>(l.cells) * scalar_type_size(l.cell_labels_type) : 0;
     wide = use_64bit_ids || l.points > std::numeric_limits<std::int32_t>::max();
   }
 };
@@ -445,6 +447,8 @@ mesh_buffers triangle_mesh::allocate(const mesh_layout& l) {
     attributes[i].resize(n.attributes[i]);
     b.attributes.push_back(attributes[i].data());
   }
+  cell_labels.resize(n.cell_labels);
+  if (l.cell_labels) b.cell_labels = cell_labels.data();
   use_64bit_ids = n.wide;
   if (use_64bit_ids) {
     cells64.resize(n.cells);
@@ -458,7 +462,7 @@ mesh_buffers triangle_mesh::allocate(const mesh_layout& l) {
 
 std::size_t triangle_mesh::capacity_bytes() const noexcept {
   std::size_t n = (points.capacity() + normals.capacity() + gradients.capacity()) * sizeof(float);
-  n += scalars.capacity() + edge_ids.capacity() * sizeof(std::int64_t);
+  n += scalars.capacity() + edge_ids.capacity() * sizeof(std::int64_t) + cell_labels.capacity();
   n += cells.capacity() * sizeof(std::int32_t) + cells64.capacity() * sizeof(std::int64_t);
   for (const auto& a : attributes) n += a.capacity();
   return n;
@@ -469,7 +473,7 @@ std::size_t triangle_mesh::missing_bytes(const mesh_layout& l) const noexcept {
     const buffer_needs n(l, use_64bit_ids);
     std::size_t m = shortfall(points, n.points) + shortfall(normals, n.normals) +
                     shortfall(gradients, n.gradients) + shortfall(scalars, n.scalars) +
-                    shortfall(edge_ids, n.edge_ids) +
+                    shortfall(edge_ids, n.edge_ids) + shortfall(cell_labels, n.cell_labels) +
                     (n.wide ? shortfall(cells64, n.cells) : shortfall(cells, n.cells));
     for (std::size_t i = 0; i < n.attributes.size(); ++i)
       m += i < attributes.size() ? shortfall(attributes[i], n.attributes[i]) : n.attributes[i];
@@ -486,6 +490,7 @@ void triangle_mesh::reserve(const mesh_layout& l, const std::function<void()>& p
   gradients.resize(0);
   scalars.resize(0);
   edge_ids.resize(0);
+  cell_labels.resize(0);
   for (auto& a : attributes) a.resize(0);
   cells.resize(0);
   cells64.resize(0);
@@ -495,6 +500,7 @@ void triangle_mesh::reserve(const mesh_layout& l, const std::function<void()>& p
   gradients.reserve_touched(n.gradients, pause);
   scalars.reserve_touched(n.scalars, pause);
   edge_ids.reserve_touched(n.edge_ids, pause);
+  cell_labels.reserve_touched(n.cell_labels, pause);
   attributes.resize(n.attributes.size());
   for (std::size_t i = 0; i < n.attributes.size(); ++i)
     attributes[i].reserve_touched(n.attributes[i], pause);

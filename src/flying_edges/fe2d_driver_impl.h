@@ -8,6 +8,7 @@
 
 #include "fleet/flying_edges_2d.h"
 #include "flying_edges/fe_driver_common_impl.h"
+#include "flying_edges/image_plane.h"
 
 FLEET_FE_TARGET_BEGIN
 
@@ -16,24 +17,6 @@ FLEET_FE_TARGET_BEGIN
 
 namespace fleet::detail::FLEET_FE_ISA {
 namespace {
-
-/// @p v with its axes relabelled so that axis 2 is the collapsed one @p n and axes 0 and 1 are
-/// the image's (a, b) in their original order. Index (i, j, 0) of the result is the sample of
-/// @p v at the same place, and lies at the same point of the world.
-volume_view as_plane(const volume_view& v, int n) {
-  const int a = n == 0 ? 1 : 0, b = n == 2 ? 1 : 2;
-  const int from[3] = {a, b, n};
-  const auto inc = v.effective_increments();
-  volume_view p = v;
-  for (int q = 0; q < 3; ++q) {
-    p.dims[q] = v.dims[from[q]];
-    p.increments[q] = inc[from[q]];
-    p.extent_begin[q] = v.extent_begin[from[q]];
-    p.spacing[q] = v.spacing[from[q]];
-    for (int r = 0; r < 3; ++r) p.direction[3 * r + q] = v.direction[3 * r + from[q]];
-  }
-  return p;
-}
 
 template <class T>
 struct fe2d_driver {
@@ -46,7 +29,7 @@ struct fe2d_driver {
     if (opt->progress && !opt->progress(std::min(1.0, done / total))) throw cancelled();
   }
 
-  /// Points the context at @p v, an image already relabelled by as_plane() (its axis 2 the
+  /// Points the context at @p v, an image already relabelled by image_as_plane() (its axis 2 the
   /// collapsed one), and returns the output's layout less its totals.
   mesh_layout bind_input(const volume_view& v, const contour_2d_options& options) {
     opt = &options;
@@ -123,7 +106,7 @@ contour_stats run_typed_2d(const volume_view& image, int normal_axis,
   const auto t_start = clock::now();
   contour_stats st;
   fe2d_driver<T> d;
-  mesh_layout layout = d.bind_input(as_plane(image, normal_axis), opt);
+  mesh_layout layout = d.bind_input(image_as_plane(image, normal_axis), opt);
 
   auto t0 = clock::now();
   d.bind_scratch(ws);

@@ -20,7 +20,7 @@ namespace {
 template <class Driver, class Options>
 class driver_passes final : public fe_passes {
 public:
-  /// @p plane: the volume, or the image relabelled by as_plane(). Runs passes 1 to 4 once.
+  /// @p plane: the volume, or the image relabelled by image_as_plane(). Runs passes 1 to 4 once.
   driver_passes(const volume_view& plane, const Options& options, mesh_sink& sink)
       : options_(options), sink_(sink) {
     layout_ = driver_.bind_input(plane, options_);  // keeps a pointer to options_, not options
@@ -78,7 +78,7 @@ std::unique_ptr<fe_passes> make_fe2d_passes(const volume_view& image, int normal
   return visit_scalar_type(image.type, [&](auto tag) -> std::unique_ptr<fe_passes> {
     using T = typename decltype(tag)::type;
     return std::make_unique<driver_passes<fe2d_driver<T>, contour_2d_options>>(
-        as_plane(image, normal_axis), options, sink);
+        image_as_plane(image, normal_axis), options, sink);
   });
 }
 

@@ -17,6 +17,10 @@
 #include "labels/label_pass1_classify.h"
 #include "labels/label_pass2_count.h"
 #include "labels/label_pass4_generate.h"
+#include "labels/label_pass_2d.h"
+#include "labels/label_shared.h"
+#include "flying_edges/image_plane.h"
+#include "fleet/flying_edges_2d.h"
 
 namespace fleet {
 
@@ -25,6 +29,7 @@ struct label_workspace::impl {
   std::vector<std::vector<std::int32_t>> change_lists;  // per pass-1 chunk
   buffer<std::int64_t> row_first;
   buffer<detail::label_row_entry> entries;
+  buffer<detail::shared_row> shared_rows;  // the shared-boundary form's per-row counts
 };
 
 label_workspace::label_workspace() : impl_(std::make_unique<impl>()) {}
@@ -36,13 +41,15 @@ void label_workspace::release() noexcept {
   std::vector<std::vector<std::int32_t>>().swap(impl_->change_lists);
   impl_->row_first.release();
   impl_->entries.release();
+  impl_->shared_rows.release();
 }
 std::size_t label_workspace::bytes() const noexcept {
   std::size_t lists = 0;
   for (const auto& l : impl_->change_lists) lists += l.capacity() * sizeof(std::int32_t);
   return lists + impl_->changes.capacity() * sizeof(detail::label_row_changes) +
          impl_->row_first.capacity() * sizeof(std::int64_t) +
-         impl_->entries.capacity() * sizeof(detail::label_row_entry);
+         impl_->entries.capacity() * sizeof(detail::label_row_entry) +
+         impl_->shared_rows.capacity() * sizeof(detail::shared_row);
 }
 
 namespace detail {
@@ -53,13 +60,15 @@ double seconds_since(clock::time_point t0) {
   return std::chrono::duration<double>(clock::now() - t0).count();
 }
 
-void check_options(const volume_view& v, const label_options& opt) {
+void check_options(const volume_view& v, const label_options& opt, bool image = false) {
   v.validate();
-  for (int a = 0; a < 3; ++a)
-    if (v.dims[a] < 2)
-      throw error("fleet: label_surfaces needs at least 2 samples along every axis (axis " +
-                  std::to_string(a) + " has " + std::to_string(v.dims[a]) + ")");
-  if ((v.dims[0] - 1) > std::numeric_limits<std::int32_t>::max() / 8)
+  if (!image)
+    for (int a = 0; a < 3; ++a)
+      if (v.dims[a] < 2)
+        throw error("fleet: label_surfaces needs at least 2 samples along every axis (axis " +
+                    std::to_string(a) + " has " + std::to_string(v.dims[a]) + ")");
+  if ((v.dims[image && image_normal_axis(v) == 0 ? 1 : 0] - 1) >
+      std::numeric_limits<std::int32_t>::max() / 8)
     throw error("fleet: x dimension too large for 32-bit per-row counts");
   if (!std::isfinite(opt.background)) throw error("fleet: the background label must be finite");
   if (opt.select == label_selection::list) {
@@ -92,9 +101,84 @@ bool exact_label(double d, T& out) {
 }
 
 
+/// Passes 2 to 4 of the shared-boundary form (label_shared.h), after pass 1 and the selection.
+template <class T, class ChunkRows, class Report>
+void run_shared(label_context<T>& c, const volume_view& v, const label_options& opt,
+                mesh_sink& sink, label_workspace::impl& ws, label_surfaces_result& res,
+                std::int64_t chunks, std::int64_t grain, const ChunkRows& chunk_rows,
+                const Report& report) {
+  contour_stats& st = res.stats;
+  const std::int64_t rows = c.rows();
+  check_memory(saturating_mul(std::uint64_t(rows), sizeof(shared_row)), opt.memory_limit,
+               "the scratch memory", "label_options::memory_limit");
+  ws.shared_rows.resize(std::size_t(rows));
+  shared_row* sr = ws.shared_rows.data();
+
+  // Pass 2: per row, its points and its row of cells' triangles.
+  auto t0 = clock::now();
+  smp::parallel_for(0, chunks, 1, [&](std::int64_t cb, std::int64_t ce) {
+    for (std::int64_t ch = cb; ch < ce; ++ch) {
+      if (c.cancelled()) return;
+      std::int64_t b, e;
+      chunk_rows(ch, b, e);
+      shared_count_rows(c, b, e, sr);
+    }
+  });
+  if (c.cancelled()) throw cancelled();
+  // Pass 3: first ids, in row order.
+  std::int64_t points = 0, tris = 0;
+  for (std::int64_t r = 0; r < rows; ++r) {
+    sr[r].point_base = points;
+    sr[r].tri_base = tris;
+    points += sr[r].points();
+    tris += sr[r].tris;
+  }
+  st.seconds_count = seconds_since(t0);
+  report(0.5);
+
+  t0 = clock::now();
+  mesh_layout layout;
+  layout.points = points;
+  layout.cells = tris;
+  layout.vertices_per_cell = 3;
+  layout.normals = opt.compute_normals;
+  layout.gradients = opt.compute_gradients;
+  layout.cell_labels = true;
+  layout.cell_labels_type = v.type;
+  st.points = points;
+  st.cells = tris;
+  check_memory(output_bytes(layout), opt.memory_limit,
+               "the output (" + std::to_string(points) + " points, " + std::to_string(tris) +
+                   " cells)",
+               "label_options::memory_limit");
+  mesh_buffers out = sink.allocate(layout);
+  if (points > 0 &&
+      (!out.points || (layout.normals && !out.normals) || (layout.gradients && !out.gradients) ||
+       !out.cell_labels || (!out.cells32 && !out.cells64)))
+    throw error("fleet: mesh sink returned incomplete buffers (the shared-boundary form needs "
+                "mesh_buffers::cell_labels)");
+  if (!out.cells64 && points > std::numeric_limits<std::int32_t>::max())
+    throw error("fleet: " + std::to_string(points) +
+                " points need 64-bit connectivity, but the sink gave 32-bit ids");
+  if (out.cells64) out.cells32 = nullptr;
+  c.out = out;
+  c.scalars = false;
+  st.seconds_allocate = seconds_since(t0);
+  report(0.6);
+
+  // Pass 4.
+  t0 = clock::now();
+  if (points > 0) {
+    smp::parallel_for(0, rows, grain,
+                      [&](std::int64_t b, std::int64_t e) { shared_generate_rows(c, b, e, sr); });
+    if (c.cancelled()) throw cancelled();
+  }
+  st.seconds_generate = seconds_since(t0);
+}
+
 template <class T>
 label_surfaces_result run(const volume_view& v, const label_options& opt, mesh_sink& sink,
-                          label_workspace::impl& ws) {
+                          label_workspace::impl& ws, bool image) {
   const auto t_start = clock::now();
   label_surfaces_result res;
   contour_stats& st = res.stats;
@@ -110,8 +194,8 @@ label_surfaces_result run(const volume_view& v, const label_options& opt, mesh_s
   c.nz = v.dims[2];
   for (int a = 0; a < 3; ++a) c.inc[a] = inc[a];
   c.geo = make_grid_geometry(v);
-  c.normals = opt.compute_normals;
-  c.gradients = opt.compute_gradients;
+  c.normals = opt.compute_normals && !image;
+  c.gradients = opt.compute_gradients && !image;
   c.scalars = opt.compute_scalars;
   c.cancel = opt.cancel;
   auto check_cancel = [&] {
@@ -200,6 +284,13 @@ label_surfaces_result run(const volume_view& v, const label_options& opt, mesh_s
   st.seconds_classify = seconds_since(t0);
   report(0.25);
 
+  if (opt.shared_boundaries) {
+    run_shared(c, v, opt, sink, ws, res, chunks, grain, chunk_rows, report);
+    st.seconds_total = seconds_since(t_start);
+    report(1.0);
+    return res;
+  }
+
   // Per-task scratch of passes 2 and 4: about 100 bytes a label.
   const std::uint64_t tasks = std::uint64_t(std::max(1, smp::max_threads())) * 2;
   check_memory(saturating_mul(tasks, saturating_mul(nlabels, 4 + 8 * kSlots)), opt.memory_limit,
@@ -215,7 +306,10 @@ label_surfaces_result run(const volume_view& v, const label_options& opt, mesh_s
       if (c.cancelled()) return;
       std::int64_t b, e;
       chunk_rows(ch, b, e);
-      label_count_rows(c, b, e, acc, lists[std::size_t(ch)], count);
+      if (image)
+        label_count_rows_2d(c, b, e, acc, lists[std::size_t(ch)], count);
+      else
+        label_count_rows(c, b, e, acc, lists[std::size_t(ch)], count);
     }
   });
   check_cancel();
@@ -266,9 +360,9 @@ label_surfaces_result run(const volume_view& v, const label_options& opt, mesh_s
   mesh_layout layout;
   layout.points = pts[nlabels];
   layout.cells = tris[nlabels];
-  layout.vertices_per_cell = 3;
-  layout.normals = opt.compute_normals;
-  layout.gradients = opt.compute_gradients;
+  layout.vertices_per_cell = image ? 2 : 3;
+  layout.normals = c.normals;
+  layout.gradients = c.gradients;
   layout.scalars = opt.compute_scalars;
   layout.scalars_type = v.type;
   st.points = layout.points;
@@ -295,7 +389,10 @@ label_surfaces_result run(const volume_view& v, const label_options& opt, mesh_s
   if (layout.points > 0) {
     smp::parallel_for(0, rows, grain, [&](std::int64_t b, std::int64_t e) {
       label_slots sl(nlabels);
-      label_generate_rows(c, b, e, sl);
+      if (image)
+        label_generate_rows_2d(c, b, e, sl);
+      else
+        label_generate_rows(c, b, e, sl);
     });
     check_cancel();
   }
@@ -315,7 +412,27 @@ label_surfaces_result label_surfaces(const volume_view& labels, const label_opti
   label_workspace::impl& ws = workspace ? workspace->get() : temporary.get();
   return detail::visit_scalar_type(labels.type, [&](auto tag) {
     using T = typename decltype(tag)::type;
-    return detail::run<T>(labels, options, sink, ws);
+    return detail::run<T>(labels, options, sink, ws, false);
+  });
+}
+
+label_surfaces_result label_contours_2d(const volume_view& image, const label_options& options,
+                                        mesh_sink& sink, label_workspace* workspace) {
+  detail::check_options(image, options, true);
+  const int normal = image_normal_axis(image);
+  if (normal < 0)
+    throw error("fleet: label_contours_2d needs an image one sample thick along exactly one axis "
+                "and at least 2 samples along the other two (dims " +
+                std::to_string(image.dims[0]) + " x " + std::to_string(image.dims[1]) + " x " +
+                std::to_string(image.dims[2]) + ")");
+  if (options.shared_boundaries)
+    throw error("fleet: label_contours_2d has no shared-boundary form");
+  label_workspace temporary;
+  label_workspace::impl& ws = workspace ? workspace->get() : temporary.get();
+  const volume_view plane = detail::image_as_plane(image, normal);
+  return detail::visit_scalar_type(image.type, [&](auto tag) {
+    using T = typename decltype(tag)::type;
+    return detail::run<T>(plane, options, sink, ws, true);
   });
 }
 

@@ -5,6 +5,7 @@ fleet_library(fleet_vtk EXPORT vtk OUTPUT fleet_vtk SOURCES
   image_view.cxx
   mesh_polydata.cxx
   polydata_sink.cxx
+  vtkFleetDiscreteFlyingEdges2D.cxx
   vtkFleetDiscreteFlyingEdges3D.cxx
   vtkFleetFlyingEdges2D.cxx
   vtkFleetFlyingEdges3D.cxx

@@ -1,6 +1,7 @@
 #include "vtk/polydata_sink.h"
 
 #include <vtkCellArray.h>
+#include <vtkCellData.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 
@@ -132,6 +133,11 @@ mesh_buffers polydata_sink::allocate(const mesh_layout& l) {
     attributes_.emplace_back(arr);
     b.attributes.push_back(arr->GetVoidPointer(0));
   }
+  if (l.cell_labels) {
+    cell_labels_ = cache_.typed("cell_labels", to_vtk_type(l.cell_labels_type), l.cells, 2);
+    cell_labels_->SetName("BoundaryLabels");
+    b.cell_labels = cell_labels_->GetVoidPointer(0);
+  }
   const vtkIdType nconn = l.cells * l.vertices_per_cell;
   ids64_ = np > std::numeric_limits<std::int32_t>::max() ||
            nconn > std::numeric_limits<std::int32_t>::max();
@@ -184,6 +190,7 @@ void polydata_sink::finish() {
   touch(gradients_);
   touch(scalars_);
   touch(connectivity_);
+  touch(cell_labels_);
   touch(offsets_);
   for (auto& a : attributes_) touch(a);
 
@@ -206,6 +213,7 @@ void polydata_sink::finish() {
   if (scalars_) pd->SetScalars(scalars_);
   if (normals_) pd->SetNormals(normals_);
   if (gradients_) pd->SetVectors(gradients_);
+  if (cell_labels_) output_->GetCellData()->SetScalars(cell_labels_);
 }
 
 }  // namespace fleet::vtk_adapter

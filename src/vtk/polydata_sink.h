@@ -46,7 +46,9 @@ private:
   std::map<std::string, vtkIdType> filled_;
 };
 
-/// Fills @p output: points, triangles (or lines), and the point arrays the layout asks for.
+/// Fills @p output: points, triangles (or lines), the point arrays the layout asks for, and the
+/// per-cell label pairs (mesh_layout::cell_labels) as the 2-component cell scalars
+/// "BoundaryLabels", vtkSurfaceNets3D's name, of the labels' type.
 class polydata_sink final : public mesh_sink {
 public:
   /// @param scalars_name name of the per-point contour-value array: the input scalars' name,
@@ -71,6 +73,7 @@ private:
   vtkSmartPointer<vtkFloatArray> points_, normals_, gradients_;
   vtkSmartPointer<vtkDataArray> scalars_;
   std::vector<vtkSmartPointer<vtkDataArray>> attributes_;
+  vtkSmartPointer<vtkDataArray> cell_labels_;
   vtkSmartPointer<vtkDataArray> connectivity_, offsets_;
   bool ids64_ = false;
 };

@@ -36,13 +36,18 @@ void vtkFleetDiscreteFlyingEdges3D::SetBackend(const char* name) {
 void vtkFleetDiscreteFlyingEdges3D::PrintSelf(ostream& os, vtkIndent indent) {
   this->Superclass::PrintSelf(os, indent);
   va::print_settings(os, indent, this->Backend, this->NumberOfThreads, this->ReuseBuffers);
+  os << indent << "SharedBoundaries: " << (this->SharedBoundaries ? "On" : "Off") << "\n";
 }
 
 int vtkFleetDiscreteFlyingEdges3D::RequestData(vtkInformation* request,
                                                vtkInformationVector** inputVector,
                                                vtkInformationVector* outputVector) {
   Internals& in = *this->Impl;
-  if (this->InterpolateAttributes) {
+  if (this->InterpolateAttributes && this->SharedBoundaries) {
+    if (!in.warned_interpolate)
+      vtkWarningMacro(<< "InterpolateAttributes is ignored with SharedBoundaries on");
+    in.warned_interpolate = true;
+  } else if (this->InterpolateAttributes) {
     // The core does not interpolate point arrays: VTK's own algorithm keeps the output whole.
     if (!in.warned_interpolate) {
       vtkWarningMacro(<< "InterpolateAttributes is on: running vtkDiscreteFlyingEdges3D's own "
@@ -60,6 +65,7 @@ int vtkFleetDiscreteFlyingEdges3D::RequestData(vtkInformation* request,
     opt.compute_normals = this->ComputeNormals != 0;
     opt.compute_gradients = this->ComputeGradients != 0;
     opt.compute_scalars = this->ComputeScalars != 0;
+    opt.shared_boundaries = this->SharedBoundaries;
     opt.progress = req.progress;  // VTK's progress events and abort flag, between passes
     const auto scope = va::filter_smp_scope(this->Backend, this->NumberOfThreads);
     va::polydata_sink sink = req.sink(in.arrays);

@@ -5,3 +5,16 @@ if(FLEET_HAVE_VTK)
     LIBS fleet::data_gen fleet_test_support VTK::CommonDataModel VTK::FiltersCore
          VTK::FiltersGeneral VTK::IOImage)
 endif()
+# The shared-boundary form: brute force over the voxels, vtkDiscreteFlyingEdges3D per label, the
+# VTK filter's BoundaryLabels.
+if(FLEET_HAVE_VTK)
+  fleet_add_test(test_label_shared SOURCES test_label_shared.cpp
+    LIBS fleet::vtk fleet::data_gen fleet_test_support VTK::CommonDataModel VTK::FiltersCore
+         VTK::FiltersGeneral)
+endif()
+# label_contours_2d and vtkFleetDiscreteFlyingEdges2D against vtkDiscreteFlyingEdges2D.
+if(FLEET_HAVE_VTK)
+  fleet_add_test(test_label_contours_2d SOURCES test_label_contours_2d.cpp
+    LIBS fleet::vtk fleet::data_gen fleet_test_support VTK::CommonDataModel VTK::FiltersCore
+         VTK::FiltersGeneral)
+endif()

@@ -72,6 +72,18 @@ public:
   vtkGetMacro(ReuseBuffers, bool);
   vtkBooleanMacro(ReuseBuffers, bool);
 
+  /**
+   * Off (the default): VTK's output, one closed surface per contour value. On: the
+   * shared-boundary form (fleet::label_options::shared_boundaries), as vtkSurfaceNets3D gives
+   * it: every boundary face between two different values, one of them a contour value, once,
+   * with the 2-component cell scalars "BoundaryLabels" (the input's type) holding the values on
+   * its two sides, the larger first, the triangle's normal pointing out of the larger; points
+   * shared; no point scalars. InterpolateAttributes is ignored in this form (a warning).
+   */
+  vtkSetMacro(SharedBoundaries, bool);
+  vtkGetMacro(SharedBoundaries, bool);
+  vtkBooleanMacro(SharedBoundaries, bool);
+
   /** Wall time of the last execution's core (seconds; 0 after a VTK execution). */
   vtkGetMacro(LastExecutionTime, double);
 
@@ -84,6 +96,7 @@ protected:
   std::string Backend;
   int NumberOfThreads = 0;
   bool ReuseBuffers = true;
+  bool SharedBoundaries = false;
   double LastExecutionTime = 0.0;
 
 private:

@@ -7,6 +7,7 @@ vtk_module_add_module(Fleet::vtkFleetFilters
     ${PROJECT_SOURCE_DIR}/include/fleet/vtk/vtkFleetFlyingEdges3D.h
     ${PROJECT_SOURCE_DIR}/include/fleet/vtk/vtkFleetFlyingEdges2D.h
     ${PROJECT_SOURCE_DIR}/include/fleet/vtk/vtkFleetDiscreteFlyingEdges3D.h
+    ${PROJECT_SOURCE_DIR}/include/fleet/vtk/vtkFleetDiscreteFlyingEdges2D.h
     ${PROJECT_SOURCE_DIR}/include/fleet/vtk/vtkFleetFlyingEdgesPlaneCutter.h
     ${PROJECT_SOURCE_DIR}/include/fleet/vtk/vtkFleetLowResInteraction.h
     ${PROJECT_SOURCE_DIR}/include/fleet/vtk/vtkFleetSurfacePicker.h)
