@@ -240,8 +240,8 @@ def contour(volume, values, *, spacing=None, origin=None, affine=None, normals=T
 
 
 def label_surfaces(labels, which="all", *, background=0, spacing=None, origin=None, affine=None,
-                   normals=True, gradients=False, scalars=True, threads=None, backend=None,
-                   progress=None, memory_limit=None):
+                   normals=True, gradients=False, scalars=True, shared_boundaries=False,
+                   threads=None, backend=None, progress=None, memory_limit=None):
     """Every label's surface of a label map (a segmentation), in one pass, as a LabelMesh.
 
     What ``vtkDiscreteFlyingEdges3D`` gives with one contour value per label: label L's region
@@ -265,6 +265,11 @@ def label_surfaces(labels, which="all", *, background=0, spacing=None, origin=No
         the larger label to the smaller one).
     scalars : bool
         Per-point label value, in the input's dtype (VTK's default: on).
+    shared_boundaries : bool
+        Instead of one closed surface per label: every boundary between two values once (at
+        least one of them a selected label), its points shared, each triangle's pair of values
+        in ``cell_labels`` ((m, 2), larger first, facing out of the larger); no point scalars,
+        no per-label offsets (docs/labels.md says exactly what holds).
     threads, backend, progress, memory_limit : as for fleet.contour.
 
     Returns
@@ -293,8 +298,8 @@ def label_surfaces(labels, which="all", *, background=0, spacing=None, origin=No
         select, listed = "list", [float(v) for v in vals]
     m, offset = _placement(spacing, origin, affine)
     out = _fleet.label_surfaces(labels, select, listed, bounds, float(background), m, offset,
-                                bool(normals), bool(gradients), bool(scalars), _threads(threads),
-                                backend or "", progress,
+                                bool(normals), bool(gradients), bool(scalars),
+                                bool(shared_boundaries), _threads(threads), backend or "", progress,
                                 0 if memory_limit is None else int(memory_limit))
     return LabelMesh._from_labels(out)
 

@@ -138,10 +138,13 @@ class LabelMesh(Mesh):
     ----------
     labels : tuple of the labels given a surface, in output order.
     point_offsets, cell_offsets : (len(labels) + 1,) int64: label n's points are
-        points[point_offsets[n]:point_offsets[n + 1]], its triangles likewise.
+        points[point_offsets[n]:point_offsets[n + 1]], its triangles likewise (empty in the
+        shared-boundary form).
+    cell_labels : (m, 2) of the input's dtype, the values on either side of each triangle,
+        larger first, in the shared-boundary form; else None.
     """
 
-    __slots__ = ("labels", "point_offsets", "cell_offsets")
+    __slots__ = ("labels", "point_offsets", "cell_offsets", "cell_labels")
 
     @classmethod
     def _from_labels(cls, out):
@@ -149,6 +152,7 @@ class LabelMesh(Mesh):
         m.labels = tuple(out["labels"])
         m.point_offsets = np.asarray(out["point_offsets"], dtype=np.int64)
         m.cell_offsets = np.asarray(out["cell_offsets"], dtype=np.int64)
+        m.cell_labels = out["cell_labels"]
         return m
 
     def label(self, value):
@@ -157,6 +161,9 @@ class LabelMesh(Mesh):
 
         Raises KeyError when ``value`` was not given a surface.
         """
+        if self.cell_labels is not None:
+            raise ValueError("fleet: a shared-boundary mesh has no per-label surfaces; select "
+                             "its triangles by cell_labels")
         try:
             n = self.labels.index(value)
         except ValueError:

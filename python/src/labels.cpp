@@ -30,7 +30,8 @@ py::dict label_surfaces(const array_volume& av, const label_request& r) {
   o.background = r.background;
   o.compute_normals = r.normals;
   o.compute_gradients = r.gradients;
-  o.compute_scalars = r.scalars;
+  o.compute_scalars = r.scalars && !r.shared;  // the shared form has no point scalars
+  o.shared_boundaries = r.shared;
   o.memory_limit = r.memory_limit;
   auto mesh = std::make_unique<triangle_mesh>();
   label_surfaces_result result;
@@ -42,7 +43,19 @@ py::dict label_surfaces(const array_volume& av, const label_request& r) {
     // Each label's triangles face out of its region in the core's index space.
     if (mirrored(av, r.matrix)) reverse_winding(*mesh);
   });
+  triangle_mesh* m = mesh.get();
   py::dict out = mesh_dict(std::move(mesh), av.array.dtype(), result.stats);
+  if (r.shared) {
+    // A view of the mesh's pair array, kept alive by the points array's owner (the mesh).
+    const py::array points = out["points"];
+    const auto cells = py::ssize_t(m->layout.cells);
+    out["cell_labels"] =
+        cells == 0 ? py::array(av.array.dtype(), std::vector<py::ssize_t>{0, 2})
+                   : py::array(av.array.dtype(), std::vector<py::ssize_t>{cells, 2},
+                               m->cell_labels.data(), points.base());
+  } else {
+    out["cell_labels"] = py::none();
+  }
   out["labels"] = result.labels;
   out["point_offsets"] = result.point_offsets;
   out["cell_offsets"] = result.cell_offsets;

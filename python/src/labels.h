@@ -21,6 +21,8 @@ struct label_request {
   std::array<double, 9> matrix{1, 0, 0, 0, 1, 0, 0, 0, 1};
   std::array<double, 3> offset{0, 0, 0};
   bool normals = true, gradients = false, scalars = true;
+  /// Every boundary once, with its label pair (label_options::shared_boundaries).
+  bool shared = false;
   call_settings call;
   std::uint64_t memory_limit = 0;
 };
@@ -28,7 +30,8 @@ struct label_request {
 /// The surfaces of @p v's labels (fleet::label_surfaces), triangles facing out of each label's
 /// region in the world, as a dict of arrays owning the mesh's buffers (as extract()) plus
 /// labels (the labels in output order), point_offsets and cell_offsets (label n's points and
-/// triangles are [offsets[n], offsets[n + 1])).
+/// triangles are [offsets[n], offsets[n + 1])); with r.shared, cell_labels ((m, 2), the values
+/// on either side of each triangle, larger first, of the input's dtype) and empty offsets.
 /// @throw ValueError (bad input), MemoryError, KeyboardInterrupt, fleet.Cancelled, what
 ///        progress raises.
 py::dict label_surfaces(const array_volume& v, const label_request& r);

@@ -73,10 +73,11 @@ PYBIND11_MODULE(_fleet, m) {
       "label_surfaces",
       [](const py::handle& volume, std::string select, std::vector<double> labels,
          std::array<double, 2> range, double background, std::array<double, 9> matrix,
-         std::array<double, 3> offset, bool normals, bool gradients, bool scalars, int threads,
-         std::string backend, py::object progress, std::uint64_t memory_limit) {
+         std::array<double, 3> offset, bool normals, bool gradients, bool scalars, bool shared,
+         int threads, std::string backend, py::object progress, std::uint64_t memory_limit) {
         const array_volume v = read_array(volume);
         label_request r;
+        r.shared = shared;
         r.select = std::move(select);
         r.labels = std::move(labels);
         r.range = range;
@@ -92,8 +93,8 @@ PYBIND11_MODULE(_fleet, m) {
       },
       py::arg("volume"), py::arg("select"), py::arg("labels"), py::arg("range"),
       py::arg("background"), py::arg("matrix"), py::arg("offset"), py::arg("normals"),
-      py::arg("gradients"), py::arg("scalars"), py::arg("threads"), py::arg("backend"),
-      py::arg("progress"), py::arg("memory_limit"),
+      py::arg("gradients"), py::arg("scalars"), py::arg("shared"), py::arg("threads"),
+      py::arg("backend"), py::arg("progress"), py::arg("memory_limit"),
       "Every requested label's surface of a label map read in place; see fleet.label_surfaces.");
   m.def(
       "cut_plane",

@@ -1,6 +1,7 @@
 // The .vtp and .vtk mesh writers, on VTK's own writers. The mesh's arrays are handed to VTK
 // without copying (the writers only read them).
 #include <vtkCellArray.h>
+#include <vtkCellData.h>
 #include <vtkDataArray.h>
 #include <vtkDataSetAttributes.h>
 #include <vtkIdTypeArray.h>
@@ -71,6 +72,16 @@ void write_vtk_mesh(const std::string& tmp, const std::string& path, const trian
     s->SetName(options.scalars_name.c_str());
     s->SetVoidArray(const_cast<std::byte*>(m.scalars.data()), np, 1);
     pd->GetPointData()->SetScalars(s);
+  }
+  if (m.layout.cell_labels) {
+    // The shared-boundary form's label pairs, as VTK's sink (and vtkSurfaceNets3D) names them.
+    vtkSmartPointer<vtkDataArray> pairs;
+    pairs.TakeReference(
+        vtkDataArray::CreateDataArray(vtk_adapter::to_vtk_type(m.layout.cell_labels_type)));
+    pairs->SetName("BoundaryLabels");
+    pairs->SetNumberOfComponents(2);
+    pairs->SetVoidArray(const_cast<std::byte*>(m.cell_labels.data()), 2 * nt, 1);
+    pd->GetCellData()->SetScalars(pairs);
   }
   if (options.ghost) {
     vtkNew<vtkUnsignedCharArray> g;

@@ -108,3 +108,34 @@ def test_bad_input():
         fleet.label_surfaces(labels.astype(np.complex64))
     with pytest.raises(MemoryError):
         fleet.label_surfaces(labels, memory_limit=1000)
+
+
+def test_shared_boundaries_pairs_and_closed_volumes():
+    labels = voronoi(cells=9)
+    mesh = fleet.label_surfaces(labels, shared_boundaries=True)
+    pairs = mesh.cell_labels
+    assert pairs.shape == (len(mesh.triangles), 2) and pairs.dtype == labels.dtype
+    assert np.all(pairs[:, 0] > pairs[:, 1]) and mesh.scalars is None
+    # The pairs are exactly those of neighbouring samples (along a grid edge) that differ.
+    neighbours = set()
+    for axis in range(3):
+        a = np.moveaxis(labels, axis, 0)
+        lo, hi = a[:-1].ravel(), a[1:].ravel()
+        differ = lo != hi
+        neighbours |= set(zip(np.maximum(lo, hi)[differ].tolist(), np.minimum(lo, hi)[differ].tolist()))
+    assert set(map(tuple, pairs.tolist())) == neighbours
+    # Each boundary once: no triangle twice (by its corners, either winding).
+    corners = np.round(mesh.points[mesh.triangles].astype(np.float64), 5)
+    keys = {tuple(sorted(map(tuple, c))) for c in corners}
+    assert len(keys) == len(corners)
+    # A label's faces (reversed where it is the smaller) enclose about its voxels.
+    for value in range(1, 10):
+        mine = (pairs[:, 0] == value) | (pairs[:, 1] == value)
+        tris = mesh.triangles[mine].copy()
+        flip = pairs[mine, 1] == value
+        tris[flip] = tris[flip][:, ::-1]
+        _, volume = area_and_volume(mesh.points, tris)
+        count = np.count_nonzero(labels == value)
+        assert volume > 0 and abs(volume - count) < 0.1 * count
+    with pytest.raises(ValueError):
+        mesh.label(3)
