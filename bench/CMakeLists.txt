@@ -114,3 +114,9 @@ if(FLEET_HAVE_VTK AND FLEET_HAVE_RENDER)
     fleet_bench_vtk_smp VTK::RenderingCore VTK::RenderingOpenGL2 fleet_build_flags)
   vtk_module_autoinit(TARGETS bench_pick_vs_vtk MODULES VTK::RenderingOpenGL2)
 endif()
+
+# Interactive slices (fleet/slice_session.h): a plane swept one request a frame under the frame
+# budget, beside direct fleet::cut_plane calls (a driver, medians and worst steps).
+add_executable(bench_slice_session bench_slice_session.cpp)
+target_link_libraries(bench_slice_session PRIVATE fleet_cli_options fleet::interactive
+  fleet::data_gen fleet_build_flags)

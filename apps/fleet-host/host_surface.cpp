@@ -146,6 +146,17 @@ std::unique_ptr<fleet::progressive_contour> make_session(const fleet::volume_vie
   return std::make_unique<fleet::progressive_contour>(volume, io);
 }
 
+std::unique_ptr<fleet::slice_session> make_slice_session(const fleet::volume_view& volume,
+                                                         int stride, double budget_seconds) {
+  fleet::slice_options so;
+  so.preview_rate = host_rate(volume, std::max(1, stride));
+  so.frame_budget = budget_seconds;
+  so.refine = true;
+  so.compute_scalars = true;  // the data on the cut, coloured by the lookup table
+  so.compute_normals = false;
+  return std::make_unique<fleet::slice_session>(volume, so);
+}
+
 void show(vtkPolyData* surface, std::shared_ptr<const fleet::triangle_mesh> mesh) {
   // The shallow copy takes the new arrays and lets go of the old ones, whose meshes go back to
   // the session once nothing else holds them. The mapper sees the poly data modified.

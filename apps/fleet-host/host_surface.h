@@ -14,6 +14,7 @@
 #include "fleet/data_gen.h"
 #include "fleet/flying_edges.h"
 #include "fleet/interactive.h"
+#include "fleet/slice_session.h"
 
 namespace fleet::host {
 
@@ -50,6 +51,14 @@ fleet::sample_rate host_rate(const fleet::volume_view& volume, int stride);
 /// level.
 /// @throw fleet::error as fleet::progressive_contour's constructor.
 std::unique_ptr<fleet::progressive_contour> make_session(const fleet::volume_view& volume,
+                                                         int stride, double budget_seconds);
+
+/// The host's slice session over @p volume (whose samples must outlive it): each plane is cut
+/// on the session's thread, first strided at host_rate(volume, stride) or, when
+/// @p budget_seconds > 0, at the factor the frame budget picks, then at full resolution; the data
+/// interpolated onto the cut's points (its scalars, for the lookup table).
+/// @throw fleet::error as fleet::slice_session's constructor.
+std::unique_ptr<fleet::slice_session> make_slice_session(const fleet::volume_view& volume,
                                                          int stride, double budget_seconds);
 
 /// Makes @p surface show @p mesh, without copying it (fleet::vtk::to_polydata): its points,

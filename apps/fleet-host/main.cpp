@@ -10,6 +10,15 @@
 // as it is ready; a newer value cancels the older one's background work. Left/Right turn the
 // head; O toggles opacity 0.5; Esc quits. Prints frame times.
 //
+// Slice mode (S, or --slice): a plane through the volume, cut by a fleet::slice_session (a
+// coarse cut the frame budget or --stride picks, on the session's thread, then the full one) and
+// coloured by a lookup table of the data; Up/Down (the wheel), Page Up/Down move it along its
+// normal, T/G tilt it about the world x axis, F/H about the world y axis, I shows or hides the
+// isosurface with it. The mouse stands in for a VR controller: a ray from the eye through the
+// cursor, handed to the renderer as a controller pose, drawn with a marker at its hit on the
+// surface or the slice; the value there is printed as it changes (--pointer X,Y: a fixed
+// pointer, for scripted runs).
+//
 // Exit status: 0 done; 1 a runtime error (unreadable volume, failed screenshot); 2 a usage error;
 // 77 no display or no OpenGL 3.2 core context could be had.
 #include <GL/glew.h>
@@ -18,6 +27,7 @@
 
 #include <vtkActor.h>
 #include <vtkImageData.h>
+#include <vtkLookupTable.h>
 #include <vtkNew.h>
 #include <vtkPNGWriter.h>
 #include <vtkPointData.h>
@@ -70,6 +80,9 @@ struct options {
   std::string screenshot;
   int threads = 0;
   bool quiet = false;
+  bool slice = false;
+  bool slice_with_surface = false;
+  std::optional<std::array<double, 2>> pointer;  // window pixels, from the top left
 };
 
 using fleet::cli::finite_number;
@@ -81,7 +94,11 @@ void add_options(CLI::App& app, options& o) {
   app.description(
       "A VR-style host: its own OpenGL scene and frame loop, Fleet's isosurface drawn into it\n"
       "for two eyes. Keys: Up/Down (or the mouse wheel) move the iso value, Page Up/Down in\n"
-      "bigger steps; Left/Right turn the head; O toggles opacity 0.5; Esc quits.");
+      "bigger steps; Left/Right turn the head; O toggles opacity 0.5; Esc quits.\n"
+      "Slice mode: S toggles it; Up/Down (the wheel), Page Up/Down move the plane along its\n"
+      "normal; T/G tilt it about the x axis, F/H about the y axis; I shows or hides the\n"
+      "isosurface with the slice. The mouse is the controller: a ray from the eye through the\n"
+      "cursor, a marker at its hit, and the value there printed.");
   // The field's name is checked when the volume is made (a failure, status 1, as a bad file).
   app.add_option("--field", o.field,
                  "built-in volume: " + std::string(fleet::cli::kFieldKinds) + " (default tangle)")
@@ -128,6 +145,33 @@ void add_options(CLI::App& app, options& o) {
       ->check(integer_in(0, 1024))
       ->type_name("N");
   app.add_flag("--quiet", o.quiet, "print only the summary, not every frame");
+  app.add_flag("--slice", o.slice,
+               "start in slice mode (a plane through the volume's centre, normal +z); with "
+               "--sweep the plane moves instead of the iso value");
+  app.add_flag("--slice-with-surface", o.slice_with_surface,
+               "in slice mode, show the isosurface too (key I)");
+  fleet::cli::add_parsed_option(
+      app, "--pointer", o.pointer,
+      [](const std::string& text) {
+        const auto comma = text.find(',');
+        std::size_t used = 0;
+        std::array<double, 2> xy{};
+        try {
+          if (comma == std::string::npos) throw std::invalid_argument("no comma");
+          xy[0] = std::stod(text.substr(0, comma), &used);
+          if (used != comma) throw std::invalid_argument("x");
+          xy[1] = std::stod(text.substr(comma + 1), &used);
+          if (used != text.size() - comma - 1) throw std::invalid_argument("y");
+        } catch (const std::exception&) {
+          throw usage_error("--pointer: needs X,Y (window pixels from the top left)");
+        }
+        if (!(xy[0] >= 0) || !(xy[1] >= 0) || !std::isfinite(xy[0]) || !std::isfinite(xy[1]))
+          throw usage_error("--pointer: needs X,Y >= 0 (window pixels from the top left)");
+        return std::optional<std::array<double, 2>>(xy);
+      },
+      "a fixed mouse pointer for scripted runs (window pixels from the top left): its ray's "
+      "hit and the value there are printed")
+      ->type_name("X,Y");
 }
 
 /// The checks across options, after parsing. @throw usage_error.
@@ -261,6 +305,22 @@ struct app_state {
   double yaw = 0;
   bool translucent = false;
   bool toggled_opacity = false;
+  // Slice mode: the plane through the volume's centre moved by offset along its normal, the
+  // normal +z tilted by tilt_x about x, then tilt_y about y (radians).
+  bool slice = false, slice_with_surface = false;
+  double offset = 0, offset_step = 0, offset_limit = 1, tilt_x = 0, tilt_y = 0;
+  bool plane_changed = false;
+
+  std::array<double, 3> normal() const {
+    const double cx = std::cos(tilt_x), sx = std::sin(tilt_x);
+    const double cy = std::cos(tilt_y), sy = std::sin(tilt_y);
+    // Rx then Ry applied to (0, 0, 1).
+    return {sy * cx, -sx, cy * cx};
+  }
+  void move_plane(double d) {
+    offset = std::clamp(offset + d, -offset_limit, offset_limit);
+    plane_changed = true;
+  }
 };
 
 void on_key(GLFWwindow* w, int key, int, int action, int) {
@@ -272,6 +332,19 @@ void on_key(GLFWwindow* w, int key, int, int action, int) {
     case GLFW_KEY_DOWN: d = -s->step; break;
     case GLFW_KEY_PAGE_UP: d = 10 * s->step; break;
     case GLFW_KEY_PAGE_DOWN: d = -10 * s->step; break;
+    case GLFW_KEY_S:
+      if (action == GLFW_PRESS) {
+        s->slice = !s->slice;
+        s->plane_changed = true;
+      }
+      return;
+    case GLFW_KEY_I:
+      if (action == GLFW_PRESS) s->slice_with_surface = !s->slice_with_surface;
+      return;
+    case GLFW_KEY_T: s->tilt_x += M_PI / 36, s->plane_changed = true; return;
+    case GLFW_KEY_G: s->tilt_x -= M_PI / 36, s->plane_changed = true; return;
+    case GLFW_KEY_F: s->tilt_y -= M_PI / 36, s->plane_changed = true; return;
+    case GLFW_KEY_H: s->tilt_y += M_PI / 36, s->plane_changed = true; return;
     case GLFW_KEY_LEFT: s->yaw -= 0.05; return;
     case GLFW_KEY_RIGHT: s->yaw += 0.05; return;
     case GLFW_KEY_O:
@@ -280,14 +353,52 @@ void on_key(GLFWwindow* w, int key, int, int action, int) {
     case GLFW_KEY_ESCAPE: glfwSetWindowShouldClose(w, GLFW_TRUE); return;
     default: return;
   }
+  if (s->slice) {  // the arrows and pages move the plane in slice mode
+    const bool page = key == GLFW_KEY_PAGE_UP || key == GLFW_KEY_PAGE_DOWN;
+    const bool up = key == GLFW_KEY_UP || key == GLFW_KEY_PAGE_UP;
+    s->move_plane((up ? 1 : -1) * (page ? 10 : 1) * s->offset_step);
+    return;
+  }
   s->iso = std::clamp(s->iso + d, s->lo, s->hi);
   s->changed = true;
 }
 
 void on_scroll(GLFWwindow* w, double, double dy) {
   auto* s = static_cast<app_state*>(glfwGetWindowUserPointer(w));
+  if (s->slice) {
+    s->move_plane(dy * s->offset_step);
+    return;
+  }
   s->iso = std::clamp(s->iso + dy * s->step, s->lo, s->hi);
   s->changed = true;
+}
+
+// The ray from eye @p e through framebuffer pixel (px, py) (y up) as a controller pose: its
+// translation the eye's position, its -z axis the ray (the eye's symmetric perspective of
+// vertical angle @p fovy_deg).
+mat4 pointer_pose(const fleet::render::eye& e, double fovy_deg, double px, double py) {
+  const auto& vp = e.viewport;
+  const double nx = 2 * (px - vp[0]) / vp[2] - 1, ny = 2 * (py - vp[1]) / vp[3] - 1;
+  const double t = std::tan(fovy_deg * M_PI / 360.0), aspect = double(vp[2]) / vp[3];
+  const std::array<double, 3> d_eye{nx * t * aspect, ny * t, -1};
+  // World = R^T eye (R the view's rotation, rows of the upper 3x3); position = -R^T t.
+  const mat4& v = e.view;
+  std::array<double, 3> d{}, pos{};
+  for (int a = 0; a < 3; ++a) {
+    d[a] = v[a * 4 + 0] * d_eye[0] + v[a * 4 + 1] * d_eye[1] + v[a * 4 + 2] * d_eye[2];
+    pos[a] = -(v[a * 4 + 0] * v[12] + v[a * 4 + 1] * v[13] + v[a * 4 + 2] * v[14]);
+  }
+  auto unit = [](std::array<double, 3> u) {
+    const double l = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+    return std::array<double, 3>{u[0] / l, u[1] / l, u[2] / l};
+  };
+  const auto z = unit({-d[0], -d[1], -d[2]});
+  const std::array<double, 3> up{v[1], v[5], v[9]};  // the eye's +y in the world
+  const auto x = unit({up[1] * z[2] - up[2] * z[1], up[2] * z[0] - up[0] * z[2],
+                       up[0] * z[1] - up[1] * z[0]});
+  const std::array<double, 3> y{z[1] * x[2] - z[2] * x[1], z[2] * x[0] - z[0] * x[2],
+                                z[0] * x[1] - z[1] * x[0]};
+  return {x[0], x[1], x[2], 0, y[0], y[1], y[2], 0, z[0], z[1], z[2], 0, pos[0], pos[1], pos[2], 1};
 }
 
 int run(const options& o) {
@@ -337,6 +448,8 @@ int run(const options& o) {
     st.hi = vol.hi;
     st.step = (vol.hi - vol.lo) / 200.0;
     st.translucent = o.opacity < 1.0;
+    st.slice = o.slice;
+    st.slice_with_surface = o.slice_with_surface;
     glfwSetWindowUserPointer(window, &st);
     glfwSetKeyCallback(window, on_key);
     glfwSetScrollCallback(window, on_scroll);
@@ -357,6 +470,9 @@ int run(const options& o) {
       radius += (hi[a] - lo[a]) * (hi[a] - lo[a]) / 4;
     }
     radius = std::sqrt(radius);
+    st.offset_limit = radius;
+    st.offset_step = radius / 100;
+    st.plane_changed = st.slice;
     hd.distance = 2.6 * radius;
     hd.height = 0.4 * radius;
     hd.ipd = 0.064 * radius / 0.5;  // a unit-sized volume seen as if it were a metre across
@@ -378,9 +494,30 @@ int run(const options& o) {
     actor->GetProperty()->SetSpecular(0.2);
     actor->GetProperty()->SetOpacity(st.translucent ? (o.opacity < 1 ? o.opacity : 0.5) : 1.0);
 
+    // The slice: its cut's data (the scalars) through a lookup table over the volume's range,
+    // unlit so that the colour is the table's.
+    vtkNew<vtkPolyData> slice_poly;
+    vtkNew<vtkLookupTable> lut;
+    lut->SetHueRange(0.667, 0.0);
+    lut->SetTableRange(vol.lo, vol.hi);
+    lut->Build();
+    vtkNew<vtkPolyDataMapper> slice_mapper;
+    slice_mapper->SetInputData(slice_poly);
+    slice_mapper->SetLookupTable(lut);
+    slice_mapper->SetScalarRange(vol.lo, vol.hi);
+    slice_mapper->SetScalarModeToUsePointData();
+    slice_mapper->ScalarVisibilityOn();
+    vtkNew<vtkActor> slice_actor;
+    slice_actor->SetMapper(slice_mapper);
+    slice_actor->GetProperty()->LightingOff();
+    slice_actor->VisibilityOff();
+
     fleet::render::external_renderer renderer;
     renderer.initialize();
     renderer.add_prop(actor);
+    renderer.add_prop(slice_actor);
+    // The mouse's ray picks on the volume as drawn.
+    renderer.set_pick_volume(vol.view);
     renderer.set_depth_peeling(true, 8, 0.0);
     // The host's light, handed to VTK: one sun-like directional light, as the host shades with.
     fleet::render::host_light sun;
@@ -391,6 +528,14 @@ int run(const options& o) {
     // The surface session (row min/max of each level computed here, before the first frame).
     const std::unique_ptr<fleet::progressive_contour> session =
         fleet::host::make_session(vol.view, o.stride, o.budget_ms / 1000.0);
+    // The slice session, made when slice mode is first entered.
+    std::unique_ptr<fleet::slice_session> slicer;
+    std::array<double, 3> plane_origin{}, plane_normal{0, 0, 1};
+    std::vector<double> slice_latency, slice_full_latency;
+    long slice_cuts = 0, slice_triangles = 0;
+    int slice_rate = 0;
+    std::optional<fleet::render::controller_hit> last_hit;
+    long pointer_reports = 0;
     double requested_iso = std::nan("");
     fleet::sample_rate shown_rate{0, 0, 0};
     int low_rate = 0;
@@ -434,8 +579,12 @@ int run(const options& o) {
       if (o.sweep) {
         // Scripted: the value moves every frame in the first half, then holds.
         if (frame >= 1 && frame <= sweep_end) {
-          st.iso = std::clamp(st.iso + st.step * ((frame / 20) % 2 ? -1 : 1), st.lo, st.hi);
-          st.changed = true;
+          if (st.slice) {
+            st.move_plane(2 * st.offset_step * ((frame / 20) % 2 ? -1 : 1));
+          } else {
+            st.iso = std::clamp(st.iso + st.step * ((frame / 20) % 2 ? -1 : 1), st.lo, st.hi);
+            st.changed = true;
+          }
         }
       }
       if (st.changed) {
@@ -463,6 +612,35 @@ int run(const options& o) {
         extract_ms = result->stats.seconds_total * 1e3;  // on the session's thread
       }
       const bool new_surface = result.has_value();
+      // Slice mode: a moved plane is asked of the slice session (it never waits); whatever cut
+      // it has finished since is shown (never an older plane than one shown).
+      if (st.slice && !slicer) {
+        slicer = fleet::host::make_slice_session(vol.view, o.stride, o.budget_ms / 1000.0);
+      }
+      slice_actor->SetVisibility(st.slice ? 1 : 0);
+      actor->SetVisibility(!st.slice || st.slice_with_surface ? 1 : 0);
+      if (st.slice && st.plane_changed) {
+        plane_normal = st.normal();
+        for (int a = 0; a < 3; ++a) plane_origin[a] = hd.centre[a] + st.offset * plane_normal[a];
+        slicer->request(plane_origin, plane_normal);
+        st.plane_changed = false;
+      }
+      if (slicer) {
+        if (auto cut = slicer->latest()) {
+          fleet::host::show(slice_poly, cut->mesh);
+          ++slice_cuts;
+          (cut->full_resolution() ? slice_full_latency : slice_latency)
+              .push_back(cut->latency_seconds * 1e3);
+          if (!cut->full_resolution()) slice_rate = cut->rate[0];
+          slice_triangles = long(cut->stats.cells);
+        }
+      }
+      renderer.set_pick_surface(actor->GetVisibility() ? std::optional<double>(st.iso)
+                                                       : std::nullopt);
+      renderer.set_pick_plane(st.slice ? std::optional<fleet::render::pick_plane_spec>(
+                                             fleet::render::pick_plane_spec{plane_origin,
+                                                                            plane_normal})
+                                       : std::nullopt);
       if (result) {
         fleet::host::show(surface, result->mesh);
         shown_rate = result->rate;
@@ -485,6 +663,37 @@ int run(const options& o) {
         eyes[e].view = hd.view((e == 0 ? -0.5 : 0.5) * hd.ipd);
         eyes[e].projection = hd.projection(aspect);
         eyes[e].viewport = {e * eye_w, 0, eye_w, std::max(1, fbh)};
+      }
+      // The mouse as the controller: the ray from the eye under the cursor through it.
+      {
+        std::optional<std::array<double, 2>> cursor = o.pointer;
+        if (!cursor && glfwGetWindowAttrib(window, GLFW_HOVERED)) {
+          double cx = 0, cy = 0;
+          glfwGetCursorPos(window, &cx, &cy);
+          cursor = std::array<double, 2>{cx, cy};
+        }
+        if (cursor) {
+          int ww = 1, wh = 1;
+          glfwGetWindowSize(window, &ww, &wh);
+          const double px = (*cursor)[0] * fbw / std::max(1, ww);
+          const double py = fbh - (*cursor)[1] * fbh / std::max(1, wh);
+          const auto& e = eyes[px >= eye_w ? 1 : 0];
+          renderer.set_controller_pose(pointer_pose(e, hd.fovy, px, py));
+        } else {
+          renderer.set_controller_pose(std::nullopt);
+        }
+        const auto h = renderer.last_hit();
+        const bool moved = h.has_value() != last_hit.has_value() ||
+                           (h && (h->position != last_hit->position || h->value != last_hit->value));
+        if (moved && h) {
+          ++pointer_reports;
+          if (!o.quiet)
+            std::printf("pointer: %s at (%.4g, %.4g, %.4g), value %.6g\n",
+                        h->what == fleet::render::controller_hit::target::plane ? "slice"
+                                                                                 : "surface",
+                        h->position[0], h->position[1], h->position[2], h->value);
+        }
+        last_hit = h;
       }
       scene.set_marker({float(hd.centre[0] + 0.7 * radius), float(hd.centre[1] - 0.3 * radius),
                         float(hd.centre[2] + 0.9 * radius)},
@@ -590,6 +799,25 @@ int run(const options& o) {
       std::printf("  value held: its full-resolution surface had not arrived when the run ended "
                   "(%ld frames held; more --frames give the background extraction longer)\n",
                   o.frames - 1 - sweep_end);
+    }
+    if (slice_cuts > 0) {
+      // A frame that finds both cuts of a plane done shows only the full one.
+      std::printf("  slice: %ld cuts shown (the last %ld triangles); plane request to cut ready:",
+                  slice_cuts, slice_triangles);
+      if (!slice_latency.empty())
+        std::printf(" coarse (k=%d) median %.2f ms over %zu,", slice_rate, median(slice_latency),
+                    slice_latency.size());
+      std::printf(" full resolution median %.2f ms over %zu\n", median(slice_full_latency),
+                  slice_full_latency.size());
+    }
+    if (last_hit) {
+      std::printf("  pointer: %s at (%.4g, %.4g, %.4g), value %.6g (%ld changes)\n",
+                  last_hit->what == fleet::render::controller_hit::target::plane ? "slice"
+                                                                                 : "surface",
+                  last_hit->position[0], last_hit->position[1], last_hit->position[2],
+                  last_hit->value, pointer_reports);
+    } else if (o.pointer) {
+      std::printf("  pointer: nothing under it\n");
     }
     if (!o.screenshot.empty()) std::printf("  wrote %s\n", o.screenshot.c_str());
     // The renderer, the scene and their GL objects go while the context is still current.

@@ -3,6 +3,7 @@
 # (fleet/render/external_renderer.h) includes no VTK header.
 fleet_library(fleet_render EXPORT render OUTPUT fleet_render SOURCES
   camera.cxx
+  controller_pointer.cxx
   external_render_window.cxx
   external_renderer.cxx
 )

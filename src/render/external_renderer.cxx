@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <string>
 
+#include "controller_pointer.h"
 #include "external_render_window.h"
 
 namespace fleet::render {
@@ -23,6 +24,7 @@ struct external_renderer::impl {
   vtkNew<detail::vtkFleetExternalRenderWindow> window;
   vtkNew<vtkOpenGLRenderer> renderer;
   vtkNew<vtkCamera> camera;
+  detail::controller_pointer pointer;
   std::vector<host_light> lights;
   bool lights_dirty = true;
   bool initialized = false;
@@ -44,6 +46,7 @@ external_renderer::external_renderer() : impl_(std::make_unique<impl>()) {
   d.renderer->SetUseDepthPeeling(1);
   d.renderer->SetMaximumNumberOfPeels(8);
   d.renderer->SetOcclusionRatio(0.0);
+  d.pointer.attach(d.renderer);
 }
 
 external_renderer::~external_renderer() {
@@ -179,6 +182,9 @@ void external_renderer::render(const eye& e) {
   vtkOpenGLState* state = d.window->GetState();
   state->Reset();
   state->Push();
+  // VTK enables depth testing when it clears, which it does not do here: without this, a host
+  // that left it off would get VTK's props in drawing order rather than by depth.
+  state->vtkglEnable(GL_DEPTH_TEST);
   d.window->Render();
   state->Pop();
   // Rebind exactly what the host had bound (VTK's cache may know only one of the two).
@@ -200,6 +206,30 @@ void external_renderer::render(std::span<const eye> eyes) {
   for (const eye& e : eyes) {
     render(e);
   }
+}
+
+void external_renderer::set_pick_volume(const volume_view& volume) {
+  impl_->pointer.set_volume(volume);
+}
+
+void external_renderer::clear_pick_volume() noexcept { impl_->pointer.clear_volume(); }
+
+void external_renderer::set_pick_surface(std::optional<double> iso_value) {
+  impl_->pointer.set_surface(iso_value);
+}
+
+void external_renderer::set_pick_plane(const std::optional<pick_plane_spec>& plane) {
+  impl_->pointer.set_plane(plane);
+}
+
+void external_renderer::set_controller_pose(const std::optional<mat4>& pose) {
+  impl_->pointer.set_pose(pose);
+}
+
+std::optional<controller_hit> external_renderer::last_hit() const { return impl_->pointer.hit(); }
+
+void external_renderer::set_pointer_style(const pointer_style& style) {
+  impl_->pointer.set_style(style);
 }
 
 }  // namespace fleet::render

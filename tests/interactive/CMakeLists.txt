@@ -9,3 +9,5 @@ fleet_add_test(test_mesh_pool SOURCES test_mesh_pool.cpp)
 target_include_directories(test_mesh_pool PRIVATE ${PROJECT_SOURCE_DIR}/src)
 fleet_add_test(test_cost_model SOURCES test_cost_model.cpp)
 target_include_directories(test_cost_model PRIVATE ${PROJECT_SOURCE_DIR}/src)
+# Interactive slices (fleet/slice_session.h) against direct fleet::cut_plane calls.
+fleet_add_test(test_slice_session SOURCES test_slice_session.cpp LIBS fleet::data_gen)

@@ -41,6 +41,16 @@ set_tests_properties(render.headless PROPERTIES
   TIMEOUT 300
   ENVIRONMENT "FLEET_TEST_OUTPUT_DIR=${CMAKE_CURRENT_BINARY_DIR};${fleet_gl_environment}")
 
+# The controller's ray and marker (external_renderer::set_controller_pose, last_hit) against
+# fleet::pick_surface and fleet::pick_plane, and where they are drawn.
+add_executable(test_render_pick test_render_pick.cpp)
+target_link_libraries(test_render_pick PRIVATE
+  GTest::gtest fleet::render fleet::vtk fleet::data_gen glfw GLEW::GLEW OpenGL::GL fleet_build_flags)
+vtk_module_autoinit(TARGETS test_render_pick MODULES VTK::RenderingOpenGL2 VTK::RenderingCore)
+add_test(NAME render.pick COMMAND ${fleet_display_wrapper} $<TARGET_FILE:test_render_pick>)
+set_tests_properties(render.pick PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
+  ENVIRONMENT "${fleet_gl_environment}")
+
 # fleet-host: renders frames and writes a screenshot; the sweep reports the latency numbers; a
 # translucent surface read from a .vti file (written by "fleet gen"); bad input exits non-zero
 # with a clear message and writes nothing.
@@ -68,6 +78,22 @@ if(TARGET fleet_host)
   set_tests_properties(host.sweep_budget PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
     ENVIRONMENT "${fleet_gl_environment}"
     PASS_REGULAR_EXPRESSION "iso change to surface on screen, (low|full) resolution: median")
+  # Slice mode, scripted: the plane sweeps (the slice session's cuts shown), the isosurface with
+  # it, and a fixed pointer standing in for the mouse: its ray's hit on the slice and the value
+  # there. Without the slice, the pointer's hit is on the surface, at the iso value.
+  add_test(NAME host.slice
+    COMMAND ${fleet_display_wrapper} ${host} --field tangle --size 48 --slice --slice-with-surface
+            --frames 16 --sweep --quiet --width 320 --height 160 --pointer 80,80
+            --screenshot ${CMAKE_CURRENT_BINARY_DIR}/fleet-host-slice.png)
+  set_tests_properties(host.slice PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
+    ENVIRONMENT "${fleet_gl_environment}"
+    PASS_REGULAR_EXPRESSION "slice: [1-9][0-9]* cuts shown.*full resolution median .*pointer: slice at .*value")
+  add_test(NAME host.pointer_surface
+    COMMAND ${fleet_display_wrapper} ${host} --field sphere --size 40 --iso 0.3 --frames 3
+            --width 320 --height 160 --pointer 80,80)
+  set_tests_properties(host.pointer_surface PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
+    ENVIRONMENT "${fleet_gl_environment}"
+    PASS_REGULAR_EXPRESSION "pointer: surface at .*value 0\\.3 ")
   if(TARGET fleet_cli AND TARGET fleet_io)
     add_test(NAME host.make_vti
       COMMAND fleet_cli gen sphere --dims 24,20,18 --type int16 -o ${CMAKE_CURRENT_BINARY_DIR}/host_input.vti)
@@ -97,7 +123,8 @@ if(TARGET fleet_host)
   fleet_host_expect(bad_opacity 2 "--opacity: needs a number in (0, 1]" --opacity 0)
   fleet_host_expect(bad_budget 2 "--budget: needs a number in (0, 10000]" --budget 0)
   fleet_host_expect(bad_size 2 "--size: needs an integer" --size 1)
-  fleet_host_expect(help 0 "usage: fleet-host;--field;--size;--volume;--iso;--opacity;--stride;--budget;--frames;--screenshot" --help)
+  fleet_host_expect(help 0 "usage: fleet-host;--field;--size;--volume;--iso;--opacity;--stride;--budget;--frames;--screenshot;--slice;--pointer;Slice mode: S toggles it" --help)
+  fleet_host_expect(bad_pointer 2 "--pointer" --pointer 3)
   fleet_host_expect(unknown_field 1 "teapot" --field teapot)
   fleet_host_expect(missing_volume 1 "no such file" --volume ${CMAKE_CURRENT_BINARY_DIR}/missing.vti)
   fleet_host_expect(not_a_volume 1 "not a VTK XML image data"

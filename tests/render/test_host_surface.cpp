@@ -9,6 +9,8 @@
 #include <vtkExtractVOI.h>
 #include <vtkFloatArray.h>
 #include <vtkFlyingEdges3D.h>
+#include <vtkFlyingEdgesPlaneCutter.h>
+#include <vtkPlane.h>
 #include <vtkImageData.h>
 #include <vtkMath.h>
 #include <vtkNew.h>
@@ -18,6 +20,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <optional>
 
 #include "host_surface.h"
 
@@ -138,6 +141,49 @@ TEST(HostSurface, StrideOneIsFullResolutionAtOnce) {
   const fleet::interactive_result r = session->request(vol.iso);
   EXPECT_TRUE(r.full_resolution());
   EXPECT_FALSE(session->wait(0.2).has_value());  // nothing left to refine
+}
+
+TEST(HostSurface, TheSliceSessionsFullCutIsVtkFlyingEdgesPlaneCutters) {
+  fleet::host::loaded_volume vol = fleet::host::load_generated("tangle", 41);
+  auto slicer = fleet::host::make_slice_session(vol.view, 4, 0.0);
+  const std::array<double, 3> origin{0.03, -0.02, 0.05}, normal{0.2, 0.4, 0.9};
+  const std::uint64_t g = slicer->request(origin, normal);
+  std::optional<fleet::slice_result> r;
+  do r = slicer->wait(30.0);
+  while (r && !(r->generation == g && r->full_resolution()));
+  ASSERT_TRUE(r.has_value());
+  vtkNew<vtkPolyData> ours;
+  fleet::host::show(ours, r->mesh);
+  ASSERT_NE(ours->GetPointData()->GetScalars(), nullptr);  // the data, for the lookup table
+
+  auto img = as_image(vol.generated);
+  vtkNew<vtkPlane> plane;
+  plane->SetOrigin(origin.data());
+  plane->SetNormal(normal.data());
+  vtkNew<vtkFlyingEdgesPlaneCutter> cut;
+  cut->SetInputData(img);
+  cut->SetPlane(plane);
+  cut->Update();
+  vtkPolyData* ref = cut->GetOutput();
+  ASSERT_GT(ref->GetNumberOfPolys(), 0);
+  EXPECT_EQ(ours->GetNumberOfPolys(), ref->GetNumberOfPolys());
+  EXPECT_EQ(ours->GetNumberOfPoints(), ref->GetNumberOfPoints());
+  vtkNew<vtkPointLocator> loc;
+  loc->SetDataSet(ref);
+  loc->BuildLocator();
+  double worst = 0, worst_value = 0;
+  vtkDataArray* ref_values = ref->GetPointData()->GetScalars();
+  for (vtkIdType i = 0; i < ours->GetNumberOfPoints(); ++i) {
+    double p[3], q[3];
+    ours->GetPoint(i, p);
+    const vtkIdType j = loc->FindClosestPoint(p);
+    ref->GetPoint(j, q);
+    worst = std::max(worst, std::sqrt(vtkMath::Distance2BetweenPoints(p, q)));
+    worst_value = std::max(worst_value, std::abs(ours->GetPointData()->GetScalars()->GetTuple1(i) -
+                                                 ref_values->GetTuple1(j)));
+  }
+  EXPECT_LT(worst, 1e-5);
+  EXPECT_LT(worst_value, 1e-3);
 }
 
 TEST(HostSurface, LoadErrors) {

@@ -16,10 +16,11 @@
 
 #include <array>
 #include <memory>
+#include <optional>
 #include <span>
 #include <vector>
 
-#include "fleet/volume.h"  // fleet::error
+#include "fleet/volume.h"  // fleet::error, fleet::volume_view
 
 class vtkCamera;
 class vtkProp;
@@ -84,6 +85,42 @@ struct host_light {
   double intensity = 1.0;
 };
 
+/// A plane through the volume (a slice), world coordinates: a point of it and its normal (any
+/// length, not zero).
+struct pick_plane_spec {
+  std::array<double, 3> origin{0, 0, 0};
+  std::array<double, 3> normal{0, 0, 1};
+};
+
+/// What the controller's ray points at (external_renderer::last_hit()).
+struct controller_hit {
+  /// Whether the ray met the isosurface (fleet::pick_surface) or the slice plane
+  /// (fleet::pick_plane); when both are picked, the nearer hit.
+  enum class target { surface, plane };
+  target what = target::surface;
+  /// World position of the hit and its distance from the controller along the ray.
+  std::array<double, 3> position{};
+  double distance = 0;
+  /// The surface's shading normal there (surface_hit::normal), or the plane's unit normal
+  /// turned towards the controller.
+  std::array<double, 3> normal{};
+  /// The data there: the iso value on the surface (the surface is where the data takes it); on
+  /// the plane, the trilinearly interpolated sample value (plane_hit::value).
+  double value = 0;
+  /// The ray it was found along (world): the pose's translation and its unit -z axis.
+  std::array<double, 3> ray_origin{}, ray_direction{};
+};
+
+/// How the controller's ray and the marker at its hit look.
+struct pointer_style {
+  std::array<double, 3> ray_color{1.0, 0.9, 0.1};
+  std::array<double, 3> marker_color{1.0, 0.1, 0.1};
+  /// The marker's radius in world units; 0: 1.5% of the pick volume's diagonal.
+  double marker_radius = 0;
+  /// The ray's length when it hits nothing, in world units; 0: twice the volume's diagonal.
+  double miss_length = 0;
+};
+
 /// Renders VTK props into the host's current OpenGL context and framebuffer.
 ///
 /// Threading: every call must come from the thread on which the host's context is current,
@@ -136,6 +173,35 @@ public:
   void render(const eye& e);
   /// Renders every eye in turn (two for stereo: usually side-by-side viewports).
   void render(std::span<const eye> eyes);
+
+  // --- The controller: a ray from its pose, a marker where it hits ----------------------------
+  // The pick runs on the CPU when the pose, the volume, the iso value or the plane changes (a
+  // ray walk through the cells it crosses: well under a millisecond), not in render(); the ray
+  // and the marker are two props of the renderer, drawn unlit in their colours, that do not
+  // count in the bounds the headlight aims at.
+
+  /// The volume the controller picks on, as drawn (the view's samples must stay alive and
+  /// unchanged until it is replaced or cleared by clear_pick_volume()).
+  /// @throw fleet::error for an invalid view or a dimension < 2.
+  void set_pick_volume(const volume_view& volume);
+  void clear_pick_volume() noexcept;
+  /// The iso value of the surface shown (its hits: fleet::pick_surface on exactly the triangles
+  /// flying_edges_3d makes at that value), or std::nullopt for no surface to pick.
+  /// @throw fleet::error for a non-finite value.
+  void set_pick_surface(std::optional<double> iso_value);
+  /// The slice plane shown (its hits: fleet::pick_plane), or std::nullopt for none.
+  /// @throw fleet::error for a non-finite origin or a non-finite or zero normal.
+  void set_pick_plane(const std::optional<pick_plane_spec>& plane);
+  /// The controller's pose, a rigid world matrix (column-major, as mat4): the ray starts at its
+  /// translation and points along its -z axis, as VR controllers do. std::nullopt hides the ray
+  /// and the marker and clears last_hit().
+  /// @throw fleet::error for a non-finite matrix or one whose -z axis is zero.
+  void set_controller_pose(const std::optional<mat4>& pose);
+  /// What the ray hits now: the nearer of the surface's and the plane's hits, std::nullopt when
+  /// it hits neither, no pose or no volume is set.
+  std::optional<controller_hit> last_hit() const;
+  /// The ray's and marker's colours and sizes.
+  void set_pointer_style(const pointer_style& style);
 
 private:
   struct impl;
