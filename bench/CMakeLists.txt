@@ -120,3 +120,11 @@ endif()
 add_executable(bench_slice_session bench_slice_session.cpp)
 target_link_libraries(bench_slice_session PRIVATE fleet_cli_options fleet::interactive
   fleet::data_gen fleet_build_flags)
+
+# A series of volumes (issue 33): Fleet from memory, from .vti files (the series reader, the
+# playback session's prefetch) against vtkXMLImageDataReader + vtkFlyingEdges3D per step.
+if(FLEET_HAVE_VTK AND FLEET_HAVE_OPENVDB AND TARGET fleet_io)
+  add_executable(bench_series series.cpp)
+  target_link_libraries(bench_series PRIVATE fleet_cli_options fleet::interactive fleet_io
+    fleet_bench_vtk_smp VTK::IOXML VTK::FiltersCore fleet_build_flags)
+endif()

@@ -83,6 +83,7 @@ fleet_library(fleet_interactive EXPORT interactive OUTPUT fleet_interactive SOUR
   interactive/cost_model.cpp
   interactive/progressive.cpp
   interactive/slice_session.cpp
+  interactive/playback.cpp
 )
 target_link_libraries(fleet_interactive PUBLIC fleet_core PRIVATE Threads::Threads)
 

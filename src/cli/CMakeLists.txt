@@ -17,7 +17,8 @@ add_executable(fleet_cli
 # OpenVDB (main.cpp lists the commands by the same condition).
 if(FLEET_HAVE_VTK AND FLEET_HAVE_OPENVDB)
   target_sources(fleet_cli PRIVATE cmd_gen.cpp cmd_info.cpp cmd_contour.cpp input_options.cpp
-    label_maps.cpp cmd_slice.cpp)
+    label_maps.cpp cmd_slice.cpp
+    contour_series.cpp info_series.cpp gen_series.cpp)
 endif()
 set_target_properties(fleet_cli PROPERTIES OUTPUT_NAME fleet)
 # fleet demo generates its volume (fleet::data_gen) and writes PLY (fleet_io).

@@ -25,6 +25,8 @@
 #include "io/mesh_writer.h"
 #include "label_maps.h"
 #include "io/volume_reader.h"
+#include "io/series.h"
+#include "series_commands.h"
 
 namespace fleet::cli {
 namespace {
@@ -86,6 +88,12 @@ int run_contour(const contour_args& args) {
              quiet = args.quiet, verbose = args.verbose;
   const int component = args.component, threads = args.threads, sample_rate = args.sample_rate;
   if (input.empty()) throw usage_error("which volume? (fleet contour INPUT -v VALUE -o OUTPUT)");
+  // A series (a .pvd, a file pattern, a 4D NIfTI, a raw series): one mesh per step and a .pvd.
+  if (io::is_series_path(input, ropt)) {
+    if (!args.labels.empty()) throw usage_error("--labels reads one label map, not a series");
+    return run_contour_series({ropt, input, output, backend, values, normals, gradients, scalars,
+                               quiet, verbose, component, threads, sample_rate});
+  }
   const bool label_mode = !args.labels.empty();
   if (values.empty() && !label_mode)
     throw usage_error("no iso value (-v VALUE), or --labels for a label map");

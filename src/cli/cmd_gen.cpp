@@ -11,6 +11,7 @@
 #include "commands.h"
 #include "fleet/data_gen.h"
 #include "io/volume_writer.h"
+#include "series_commands.h"
 
 namespace fleet::cli {
 namespace {
@@ -23,6 +24,8 @@ struct gen_args {
   std::string kind;
   std::int64_t cells = 100;
   const CLI::Option* type = nullptr;  // --type, to tell whether it was given
+  std::int64_t steps = 1;             // --steps: a series (gen_series.cpp)
+  double change = 0.1, dt = 1.0;
 };
 
 /// The label maps fleet gen writes besides data_gen's fields.
@@ -34,6 +37,20 @@ int run_gen(gen_args& a) {
   std::optional<io::volume_format>& format = a.format;
   if (a.kind.empty())
     throw usage_error("which field? (sphere, gyroid, tangle, ..., voronoi; see --help)");
+  if (a.steps > 1 || a.kind == "front") {
+    if (a.kind != "gyroid" && a.kind != "sphere" && a.kind != "front")
+      throw usage_error("a series (--steps) is a gyroid, a sphere or a front, not '" + a.kind + "'");
+    if (output.empty()) throw usage_error("no output file (-o FILE)");
+    gen_series_args s;
+    s.kind = a.kind;
+    s.p = p;
+    s.steps = a.steps;
+    s.change = a.change;
+    s.dt = a.dt;
+    s.output = output;
+    s.format = format;
+    return run_gen_series(s);
+  }
   const bool labels = a.kind == kLabelKinds;
   if (!labels) p.kind = usage_checked([&] { return data_gen::parse_field_kind(a.kind); });
   if (output.empty()) throw usage_error("no output file (-o FILE)");
@@ -69,7 +86,7 @@ command_run setup_gen(CLI::App& sub) {
   a->p.dims = {64, 64, 64};
   sub.add_option("KIND", a->kind, std::string(kFieldKinds) + " | " + kLabelKinds)
       ->check(accepted_by([](const std::string& k) {
-        if (k != kLabelKinds) data_gen::parse_field_kind(k);
+        if (k != kLabelKinds && k != "front") data_gen::parse_field_kind(k);
         return 0;
       }))
       ->type_name("KIND");
@@ -98,6 +115,16 @@ command_run setup_gen(CLI::App& sub) {
       "vti | nifti | metaimage | raw | vdb (default: by the extension of FILE: "
       ".vti, .nii, .nii.gz, .mha, .raw (+ FILE.json), .vdb)")
       ->type_name("F");
+  sub.add_option("--steps", a->steps,
+                 "a series of N steps (gyroid, sphere, front): .pvd, a %03d name, 4D .nii, .raw")
+      ->check(integer_in(1, 32767))
+      ->type_name("N");
+  sub.add_option("--change", a->change, "front: the width of the moving front, a fraction of z")
+      ->check(number_above(0, 1))
+      ->type_name("F");
+  sub.add_option("--dt", a->dt, "a series: the time between steps (default 1)")
+      ->check(number_above(0, 1e30))
+      ->type_name("DT");
   sub.add_option("-o,--output", a->output, "the volume file")->type_name("FILE");
   return [a] { return run_gen(*a); };
 }

@@ -11,12 +11,18 @@
 #include "input_options.h"
 #include "io/volume_reader.h"
 #include "label_maps.h"
+#include "io/series.h"
+#include "series_commands.h"
 
 namespace fleet::cli {
 namespace {
 
 int run_info(const std::string& input, const io::read_options& opt, bool labels) {
   if (input.empty()) throw usage_error("which file? (fleet info INPUT)");
+  if (io::is_series_path(input, opt)) {
+    if (labels) throw usage_error("--labels reads one label map, not a series");
+    return run_info_series(input, opt);
+  }
 
   const io::volume vol = io::read_volume(input, opt);
   const volume_view& v = vol.view;

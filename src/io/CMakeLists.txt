@@ -20,6 +20,8 @@ if(FLEET_HAVE_VTK AND FLEET_HAVE_OPENVDB)
     raw_samples.cpp raw_sidecar.cpp vdb_check.cpp vdb_dense.cpp
     read_vti.cpp read_vtk.cpp read_mha.cpp read_nrrd.cpp read_nifti.cpp read_dicom.cpp
     read_raw.cpp read_vdb.cpp
+    # Series of volumes (series.h): one file per series format.
+    series.cpp read_series_pvd.cpp read_series_pattern.cpp read_series_nifti.cpp read_series_raw.cpp
     # MetaImage and NRRD: their headers parsed and their samples read by Fleet itself.
     metaimage_header.cpp nrrd_header.cpp sample_data.cpp
     # Volume writers (fleet gen).

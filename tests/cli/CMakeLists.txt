@@ -102,3 +102,12 @@ if(FLEET_HAVE_VTK AND FLEET_HAVE_OPENVDB)
   target_compile_definitions(test_cli_labels PRIVATE FLEET_CLI_PATH="$<TARGET_FILE:fleet_cli>")
   add_dependencies(test_cli_labels fleet_cli)
 endif()
+
+# Series (issue 33): fleet gen --steps, fleet info and fleet contour on .pvd, 4D NIfTI, numbered
+# files and raw series, against VTK's readers, vtkXMLDataParser and vtkFlyingEdges3D.
+if(TARGET fleet_io AND FLEET_HAVE_VTK AND FLEET_HAVE_OPENVDB)
+  fleet_add_test(test_cli_series SOURCES test_cli_series.cpp
+    LIBS VTK::IOXML VTK::IOImage VTK::FiltersCore VTK::ImagingCore)
+  target_compile_definitions(test_cli_series PRIVATE FLEET_CLI_PATH="$<TARGET_FILE:fleet_cli>")
+  add_dependencies(test_cli_series fleet_cli)
+endif()

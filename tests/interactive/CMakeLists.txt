@@ -11,3 +11,6 @@ fleet_add_test(test_cost_model SOURCES test_cost_model.cpp)
 target_include_directories(test_cost_model PRIVATE ${PROJECT_SOURCE_DIR}/src)
 # Interactive slices (fleet/slice_session.h) against direct fleet::cut_plane calls.
 fleet_add_test(test_slice_session SOURCES test_slice_session.cpp LIBS fleet::data_gen)
+# Series playback (fleet/playback.h): each result against a single extraction of its step, the
+# prefetch and its budget, loader failures, the frame budget, every backend.
+fleet_add_test(test_playback SOURCES test_playback.cpp)

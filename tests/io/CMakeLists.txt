@@ -26,3 +26,8 @@ if(TARGET fleet_io AND FLEET_HAVE_VTK)
     LIBS fleet_io fleet::data_gen VTK::IOCore VTK::IOXML VTK::IOLegacy VTK::IOGeometry VTK::IOPLY
     nlohmann_json::nlohmann_json)
 endif()
+# Series of volumes (src/io/series.h): .pvd, patterns, 4D NIfTI and raw series read back against
+# VTK's writers and readers; bad series refused naming the step.
+if(TARGET fleet_io AND FLEET_HAVE_OPENVDB AND FLEET_HAVE_VTK)
+  fleet_add_test(test_series SOURCES test_series.cpp LIBS fleet_io VTK::IOXML VTK::IOImage)
+endif()

@@ -1,0 +1,224 @@
+// A 4D NIfTI-1 (.nii, .nii.gz) whose dim[4] > 1: one step per time point, read one at a time by
+// Fleet itself from the header it checks here (VTK's reader would read every time point as a
+// component of one image, the whole series in memory). The first step's placement is the one
+// read_volume() gives the file (VTK's reader, with the qform/sform applied).
+#include <zlib.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <mutex>
+
+#include "core/memory_limit.h"
+#include "fleet/mesh.h"
+#include "io/path_suffix.h"
+#include "io/raw_samples.h"
+#include "io/reader_common.h"
+#include "io/series_internal.h"
+
+namespace fleet::io::detail {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// What the header says, checked.
+struct nifti_time_header {
+  std::array<std::int64_t, 3> dims{};
+  std::int64_t steps = 0;
+  scalar_type type = scalar_type::uint8;
+  std::uint64_t vox_offset = 0;
+  bool swap = false;
+  double dt = 0, toffset = 0;
+  int time_units = 0;  // xyzt_units & 0x38
+};
+
+/// The open stream of a .nii.gz and where it stands, so that reading the steps in order inflates
+/// the file once (a step behind makes zlib start again).
+struct nifti_state {
+  nifti_time_header h;
+  bool gz = false;
+  std::mutex mutex;
+  gzFile g = nullptr;
+  ~nifti_state() {
+    if (g) gzclose(g);
+  }
+};
+
+/// The header of @p path, or the reason it is not a 4D NIfTI-1 Fleet reads (empty when it is).
+std::string parse_header(const std::string& path, nifti_time_header& out) {
+  unsigned char h[352] = {};
+  int got = 0;
+  if (gzFile g = gzopen(path.c_str(), "rb")) {  // reads plain files too
+    got = gzread(g, h, sizeof h);
+    gzclose(g);
+  }
+  if (got < 348) return "not a NIfTI-1 file: shorter than its header";
+  std::uint32_t size;
+  std::memcpy(&size, h, 4);
+  out.swap = size != 348 && __builtin_bswap32(size) == 348;
+  if (!out.swap && size != 348) return "not a NIfTI-1 file (sizeof_hdr is not 348)";
+  if (std::memcmp(h + 344, "n+1\0", 4) != 0) return "not a single-file NIfTI-1 (no \"n+1\" magic)";
+  auto i16 = [&](int at) {
+    std::uint16_t v;
+    std::memcpy(&v, h + at, 2);
+    if (out.swap) v = __builtin_bswap16(v);
+    return static_cast<std::int16_t>(v);
+  };
+  auto f32 = [&](int at) {
+    std::uint32_t v;
+    std::memcpy(&v, h + at, 4);
+    if (out.swap) v = __builtin_bswap32(v);
+    float f;
+    std::memcpy(&f, &v, 4);
+    return f;
+  };
+  const int nd = i16(40);
+  if (nd < 4 || nd > 7) return "dim[0] is " + std::to_string(nd) + ": no time axis";
+  for (int d = 1; d <= nd; ++d)
+    if (i16(40 + 2 * d) < 1)
+      return "dimension " + std::to_string(d) + " is " + std::to_string(i16(40 + 2 * d));
+  for (int d = 5; d <= nd; ++d)
+    if (i16(40 + 2 * d) != 1)
+      return "dimension " + std::to_string(d) + " is " + std::to_string(i16(40 + 2 * d)) +
+             " (Fleet reads a time axis of scalars: dims 5 to 7 must be 1)";
+  for (int a = 0; a < 3; ++a) out.dims[a] = i16(42 + 2 * a);
+  out.steps = i16(48);
+  static const std::array<std::tuple<int, int, scalar_type>, 10> kTypes{{
+      {2, 8, scalar_type::uint8},      {4, 16, scalar_type::int16},   {8, 32, scalar_type::int32},
+      {16, 32, scalar_type::float32},  {64, 64, scalar_type::float64}, {256, 8, scalar_type::int8},
+      {512, 16, scalar_type::uint16},  {768, 32, scalar_type::uint32},
+      {1024, 64, scalar_type::int64},  {1280, 64, scalar_type::uint64}}};
+  const int datatype = i16(70), bitpix = i16(72);
+  bool known = false;
+  for (const auto& [code, bits, t] : kTypes)
+    if (code == datatype && bits == bitpix) {
+      out.type = t;
+      known = true;
+    }
+  if (!known)
+    return "datatype " + std::to_string(datatype) + " with " + std::to_string(bitpix) +
+           " bits per voxel (Fleet reads the integer and real scalar types of a 4D NIfTI)";
+  if (f32(76) < 0)
+    return "qfac (pixdim[0]) is -1: the slices are stored flipped, which Fleet does not read "
+           "in a 4D NIfTI";
+  const float vox = f32(108);
+  if (!std::isfinite(vox) || vox < 352.0f || vox > 0x1p62f)
+    return "vox_offset " + std::to_string(vox);
+  out.vox_offset = static_cast<std::uint64_t>(vox);
+  const float dt = f32(92), toff = f32(136);
+  out.dt = std::isfinite(dt) && dt > 0 ? dt : 1.0;
+  out.toffset = std::isfinite(toff) ? toff : 0.0;
+  out.time_units = h[123] & 0x38;
+  return "";
+}
+
+}  // namespace
+
+bool nifti_has_time(const std::string& path) {
+  unsigned char h[348] = {};
+  int got = 0;
+  if (gzFile g = gzopen(path.c_str(), "rb")) {
+    got = gzread(g, h, sizeof h);
+    gzclose(g);
+  }
+  if (got < 348) return false;
+  std::uint32_t size;
+  std::memcpy(&size, h, 4);
+  const bool swap = size != 348 && __builtin_bswap32(size) == 348;
+  if (!swap && size != 348) return false;
+  auto i16 = [&](int at) {
+    std::uint16_t v;
+    std::memcpy(&v, h + at, 2);
+    if (swap) v = __builtin_bswap16(v);
+    return static_cast<std::int16_t>(v);
+  };
+  return i16(40) >= 4 && i16(40) <= 7 && i16(48) > 1;
+}
+
+void open_series_nifti4d(series& s) {
+  std::error_code ec;
+  if (!fs::is_regular_file(s.path, ec)) series_fail(s.path, "no such file");
+  auto st = std::make_shared<nifti_state>();
+  if (const std::string why = parse_header(s.path, st->h); !why.empty()) series_fail(s.path, why);
+  st->gz = ends_with_ci(s.path, ".gz");
+  const nifti_time_header& h = st->h;
+  const std::uint64_t step_bytes = fleet::detail::saturating_mul(
+      fleet::detail::saturating_mul(std::uint64_t(h.dims[0]) * std::uint64_t(h.dims[1]),
+                                    std::uint64_t(h.dims[2])),
+      scalar_type_size(h.type));
+  if (!st->gz) {
+    const std::uint64_t size = fs::file_size(s.path, ec);
+    const std::uint64_t need = fleet::detail::saturating_mul(step_bytes, std::uint64_t(h.steps));
+    if (!ec && (size < h.vox_offset || size - h.vox_offset < need)) {
+      const std::uint64_t whole = size < h.vox_offset ? 0 : (size - h.vox_offset) / step_bytes;
+      series_fail(s.path, "truncated: " + std::to_string(h.steps) + " steps need " +
+                              std::to_string(h.vox_offset + need) + " bytes, the file has " +
+                              std::to_string(size) + " (step " + std::to_string(whole) +
+                              " is the first cut short)");
+    }
+  }
+  check_claimed_bytes(s.path, "", step_bytes, "one step");
+  first_step_layout(s, s.path);
+  if (s.layout.type != h.type || s.layout.components != 1 || s.layout.dims != h.dims)
+    series_fail(s.path, "the header and VTK's reading of the first step disagree");
+  s.files.assign(static_cast<std::size_t>(h.steps), s.path);
+  for (std::int64_t t = 0; t < h.steps; ++t) s.times.push_back(h.toffset + double(t) * h.dt);
+  s.times_from_file = true;
+  const char* unit = h.time_units == 8 ? "s" : h.time_units == 16 ? "ms" : h.time_units == 24 ? "us" : "";
+  s.notes.push_back("time values from the NIfTI toffset and pixdim[4]" +
+                    std::string(*unit ? std::string(" (in ") + unit + ")" : " (no time unit)"));
+  s.state = st;
+}
+
+volume read_step_nifti4d(const series& s, std::int64_t step) {
+  auto* st = static_cast<nifti_state*>(const_cast<void*>(s.state.get()));
+  const std::uint64_t bytes = s.step_bytes();
+  const std::uint64_t offset = st->h.vox_offset + std::uint64_t(step) * bytes;
+  const std::string who = "step " + std::to_string(step);
+  if (!st->gz) {
+    raw_source src{s.layout, offset, st->h.swap};
+    try {
+      volume v = read_samples_box(s.path, src, {0, 0, 0}, s.layout.dims);
+      v.format = input_format::nifti;
+      return v;
+    } catch (const error& e) {
+      series_fail(s.path, who + ": " + e.what());
+    }
+  }
+  auto data = std::make_shared<fleet::buffer<std::byte>>();
+  data->resize(std::size_t(bytes));
+  {
+    std::lock_guard lock(st->mutex);
+    if (!st->g) st->g = gzopen(s.path.c_str(), "rb");
+    if (!st->g) series_fail(s.path, who + ": cannot open the file");
+    gzbuffer(st->g, 1 << 20);
+    if (gzseek(st->g, z_off_t(offset), SEEK_SET) != z_off_t(offset))
+      series_fail(s.path, who + ": truncated (the stream ends before it)");
+    std::uint64_t at = 0;
+    while (at < bytes) {
+      const unsigned n = unsigned(std::min<std::uint64_t>(bytes - at, 1u << 30));
+      const int got = gzread(st->g, data->data() + at, n);
+      if (got <= 0) {
+        gzclose(st->g);
+        st->g = nullptr;
+        series_fail(s.path, who + ": truncated (the stream ends " + std::to_string(bytes - at) +
+                                " bytes before the step does)");
+      }
+      at += std::uint64_t(got);
+    }
+  }
+  const std::size_t tsize = scalar_type_size(s.layout.type);
+  if (st->h.swap && tsize > 1)
+    for (std::size_t n = 0; n < data->size(); n += tsize)
+      std::reverse(&(*data)[n], &(*data)[n] + tsize);
+  volume out;
+  out.view = s.layout;
+  out.view.data = data->data();
+  out.format = input_format::nifti;
+  out.owner = data;
+  out.size_bytes = data->size();
+  return out;
+}
+
+}  // namespace fleet::io::detail
