@@ -74,6 +74,7 @@ struct contour_args {
   double background = 0;
   std::optional<io::mesh_format> format;
   bool normals = false, gradients = false, scalars = false, quiet = false, verbose = false;
+  bool shared = false;  // --shared-boundaries
   int component = 0, threads = 0, sample_rate = 1;
 };
 
@@ -108,6 +109,9 @@ int run_contour(const contour_args& args) {
   const bool per_label_files = output.find("{label}") != std::string::npos;
   if (per_label_files && !label_mode)
     throw usage_error("an output name with {label} needs --labels");
+  if (args.shared && !label_mode) throw usage_error("--shared-boundaries needs --labels");
+  if (args.shared && per_label_files)
+    throw usage_error("--shared-boundaries writes every boundary once: one file, not {label}");
   if (output.empty()) throw usage_error("no output file (-o OUTPUT)");
   // Everything about the output is checked before the (possibly long) read.
   if (!format) format = usage_checked([&] {
@@ -157,7 +161,11 @@ int run_contour(const contour_args& args) {
     lopt.background = args.background;
     lopt.compute_normals = normals;
     lopt.compute_gradients = gradients;
-    lopt.compute_scalars = true;  // the label of each point: what tells the surfaces apart
+    // The label of each point tells the surfaces apart; the shared form has label pairs per
+    // triangle instead, and no per-label files.
+    lopt.shared_boundaries = args.shared;
+    lopt.compute_scalars = !args.shared;
+
     if (bar_on)
       lopt.progress = [&bar](double f) {
         bar.update("contouring", f);
@@ -299,6 +307,9 @@ command_run setup_contour(CLI::App& sub) {
                  "a label map's surfaces instead of iso values: all (but the background), a "
                  "list 3,5,9, or a range 1:20")
       ->type_name("L");
+  sub.add_flag("--shared-boundaries", a->shared,
+               "with --labels: every boundary between two labels once, its label pair per "
+               "triangle (BoundaryLabels in .vtp .vtk)");
   sub.add_option("--background", a->background,
                  "the label --labels all leaves out (default 0)")
       ->check(finite_number())

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <nlohmann/json.hpp>
+#include <vtkCellData.h>
 #include <vtkDataArray.h>
 #include <vtkDiscreteFlyingEdges3D.h>
 #include <vtkImageData.h>
@@ -22,6 +23,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
 
@@ -170,6 +172,49 @@ TEST_F(CliLabels, OneFilePerLabelAndOneGltfPrimitivePerLabel) {
     const auto& acc = doc["accessors"][prims[p]["indices"].get<std::size_t>()];
     EXPECT_EQ(acc["count"].get<long long>(), 3 * vtk_label_triangles(img, label));
   }
+}
+
+TEST_F(CliLabels, SharedBoundariesWriteEachBoundaryOnceWithItsLabelPair) {
+  const std::string f = label_map();
+  const std::string out = path("shared.vtp");
+  const result r = run("contour " + f + " --labels all --shared-boundaries -o " + out);
+  ASSERT_EQ(r.status, 0) << r.err;
+  vtkNew<vtkXMLPolyDataReader> reader;
+  reader->SetFileName(out.c_str());
+  reader->Update();
+  vtkPolyData* pd = reader->GetOutput();
+  vtkDataArray* pairs = pd->GetCellData()->GetArray("BoundaryLabels");
+  ASSERT_NE(pairs, nullptr);
+  ASSERT_EQ(pairs->GetNumberOfComponents(), 2);
+  ASSERT_EQ(pairs->GetNumberOfTuples(), pd->GetNumberOfCells());
+  // Every pair is two labels that are neighbours along a grid edge of the file's image.
+  auto img = vtk_image(f);
+  int dims[3];
+  img->GetDimensions(dims);
+  vtkDataArray* s = img->GetPointData()->GetScalars();
+  std::set<std::pair<double, double>> neighbours;
+  for (int k = 0; k < dims[2]; ++k)
+    for (int j = 0; j < dims[1]; ++j)
+      for (int i = 0; i < dims[0]; ++i) {
+        const vtkIdType id = i + dims[0] * (j + vtkIdType(dims[1]) * k);
+        const vtkIdType next[3] = {i + 1 < dims[0] ? id + 1 : -1,
+                                   j + 1 < dims[1] ? id + dims[0] : -1,
+                                   k + 1 < dims[2] ? id + vtkIdType(dims[0]) * dims[1] : -1};
+        for (vtkIdType n : next) {
+          if (n < 0) continue;
+          const double a = s->GetTuple1(id), b = s->GetTuple1(n);
+          if (a != b) neighbours.insert({std::max(a, b), std::min(a, b)});
+        }
+      }
+  std::set<std::pair<double, double>> seen;
+  for (vtkIdType c = 0; c < pairs->GetNumberOfTuples(); ++c) {
+    const double a = pairs->GetComponent(c, 0), b = pairs->GetComponent(c, 1);
+    ASSERT_GT(a, b);
+    seen.insert({a, b});
+  }
+  EXPECT_EQ(seen, neighbours);
+  EXPECT_EQ(run("contour " + f + " -v 3 --shared-boundaries -o " + out).status, 2);
+  EXPECT_EQ(run("contour " + f + " --labels all --shared-boundaries -o " + path("x_{label}.vtp")).status, 2);
 }
 
 TEST_F(CliLabels, BadSelectionsAreRefusedAndLeaveNothing) {
