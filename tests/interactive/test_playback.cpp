@@ -134,6 +134,8 @@ TEST(Playback, PrefetchLoadsAheadInTheDirectionOfPlayWithinTheBudget) {
   EXPECT_EQ(s.direction(), -1);
   ASSERT_TRUE(s.wait_prefetch(10.0));
   EXPECT_TRUE(s.request(8, 4.5).was_held);
+  // The count is compared once the prefetch thread is idle (it counts a load as it starts it).
+  ASSERT_TRUE(s.wait_prefetch(10.0));
   EXPECT_EQ(std::uint64_t(calls.load()), s.loads());
 }
 
