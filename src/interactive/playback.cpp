@@ -68,6 +68,8 @@ struct playback_session::impl {
   detail::cost_model model;
   bool calibrated = false;
   std::optional<std::size_t> last_level;
+  // Written by request() under request_mutex and mutex both; read by the prefetch thread (the
+  // step it must not evict) under mutex.
   std::int64_t last_step = -1;
 
   // Shared with the prefetch thread, under mutex.
@@ -264,13 +266,13 @@ playback_result playback_session::impl::request(std::int64_t step, double value)
     if (opt.loop && d == -(steps - 1)) nd = 1;
     dir.store(nd);
   }
-  last_step = step;
   playback_result res;
   res.step = step;
   res.value = value;
   slot* s = nullptr;
   {
     std::unique_lock lock(mutex);
+    last_step = step;
     res.generation = ++generation;
     wishes = ahead(step);  // the prefetch retargets now: no load for the old direction starts
     changed.notify_all();
