@@ -23,6 +23,7 @@
 #include "support/mesh_compare.h"
 #include "support/vtk_filter_checks.h"
 #include "support/vtk_image.h"
+#include "support/vtk_leak_scope.h"
 #include "support/vtk_mesh.h"
 
 namespace {
@@ -100,7 +101,10 @@ TEST(PlaneCutFilter, DropInForVtkFlyingEdgesPlaneCutterInAPipeline) {
       fleet_cut->SetInterpolateAttributes(attributes);
       vtk_cut->SetInterpolateAttributes(attributes);
       fleet_cut->Update();
-      vtk_cut->Update();
+      {
+        fleet::test::vtk_leak_scope vtk_leaks;
+        vtk_cut->Update();
+      }
       ASSERT_GT(vtk_cut->GetOutput()->GetNumberOfCells(), 100);
       expect_same(fleet_cut->GetOutput(), vtk_cut->GetOutput(), img);
     }
@@ -109,7 +113,10 @@ TEST(PlaneCutFilter, DropInForVtkFlyingEdgesPlaneCutterInAPipeline) {
   plane->SetOrigin(3.0, 2.0, -1.0);
   plane->SetNormal(0, 0, 1);
   fleet_cut->Update();
-  vtk_cut->Update();
+  {
+    fleet::test::vtk_leak_scope vtk_leaks;
+    vtk_cut->Update();
+  }
   EXPECT_NE(fleet_cut->GetOutput()->GetNumberOfCells(), before);
   expect_same(fleet_cut->GetOutput(), vtk_cut->GetOutput(), img);
   EXPECT_GT(fleet_cut->GetLastCutCells(), 0);
@@ -130,7 +137,10 @@ TEST(PlaneCutFilter, SampleRateIsExtractVoiThenVtkCutter) {
     ref->SetInputConnection(voi->GetOutputPort());
     ref->SetPlane(plane);
     ref->SetInterpolateAttributes(true);
-    ref->Update();
+    {
+      fleet::test::vtk_leak_scope vtk_leaks;
+      ref->Update();
+    }
     vtkNew<vtkFleetFlyingEdgesPlaneCutter> f;
     f->SetInputData(img);
     f->SetPlane(plane);

@@ -31,6 +31,7 @@
 #include "support/mesh_compare.h"
 #include "support/vtk_filter_checks.h"
 #include "support/vtk_image.h"
+#include "support/vtk_leak_scope.h"
 #include "support/vtk_mesh.h"
 
 namespace {
@@ -153,7 +154,10 @@ vtkSmartPointer<vtkPolyData> vtk_flying_edges(vtkImageData* img, const plane& p,
   f->SetPlane(pl);
   f->SetComputeNormals(normals);
   f->SetInterpolateAttributes(attributes);
-  f->Update();
+  {
+    fleet::test::vtk_leak_scope vtk_leaks;
+    f->Update();
+  }
   return f->GetOutput();
 }
 
