@@ -70,6 +70,9 @@ raw_sidecar parse_raw_sidecar(const std::string& text, const std::string& json_p
     doc = json::parse(text);
   } catch (const json::parse_error& e) {
     r.bad("not valid JSON (at byte " + std::to_string(e.byte) + ")");
+  } catch (const json::exception&) {
+    // The parser's other errors, such as a number past double's range (1e1111).
+    r.bad("not valid JSON (a number out of range)");
   }
   if (!doc.is_object()) r.bad("not a JSON object");
   raw_sidecar out;
