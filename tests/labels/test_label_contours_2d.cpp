@@ -27,6 +27,7 @@
 #include "fleet/vtk/vtkFleetDiscreteFlyingEdges2D.h"
 #include "support/scalar_types.h"
 #include "support/vtk_image.h"
+#include "support/vtk_sequential.h"
 
 namespace {
 
@@ -195,11 +196,14 @@ void expect_vtk_2d(const fleet::data_gen::volume& vol, const fleet::label_option
     // right): orientation is checked by brute force instead.
     EXPECT_EQ(unoriented(ours.segments), unoriented(vtk.segments)) << what << ", label " << r.labels[n];
     EXPECT_EQ(misoriented(vol, ours.segments, r.labels[n]), 0) << what << ", label " << r.labels[n];
-    if (misoriented(vol, vtk.segments, r.labels[n]) == 0)
+    if (misoriented(vol, vtk.segments, r.labels[n]) == 0) {
       EXPECT_EQ(ours.segments, vtk.segments) << what << ", label " << r.labels[n];
+    }
     EXPECT_EQ(ours.points, vtk.points) << what << ", label " << r.labels[n];
     EXPECT_EQ(ours.point_count, vtk.point_count) << what << ": points shared as VTK shares them";
-    if (!ours.points.empty()) EXPECT_EQ(ours.scalars, std::set<double>{r.labels[n]}) << what;
+    if (!ours.points.empty()) {
+      EXPECT_EQ(ours.scalars, std::set<double>{r.labels[n]}) << what;
+    }
     segments += std::int64_t(ours.segments.size());
   }
   EXPECT_GT(segments, 0) << what;

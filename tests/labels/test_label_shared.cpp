@@ -33,6 +33,7 @@
 #include "fleet/vtk/vtkFleetDiscreteFlyingEdges3D.h"
 #include "support/scalar_types.h"
 #include "support/vtk_image.h"
+#include "support/vtk_sequential.h"
 
 namespace {
 

@@ -30,6 +30,7 @@
 #include "fleet/vtk/vtkFleetSurfacePicker.h"
 #include "support/vtk_filter_checks.h"
 #include "support/vtk_image.h"
+#include "support/vtk_sequential.h"
 
 namespace {
 

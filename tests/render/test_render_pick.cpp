@@ -173,9 +173,9 @@ TEST_F(ControllerPick, SurfaceHitEqualsPickSurfaceAndIsDrawnThere) {
   EXPECT_NEAR(1.0, std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]), 0.01);
 
   const image after = frame();
-  if (const char* dir = std::getenv("FLEET_TEST_OUTPUT_DIR")) {
+  if (const char* out_dir = std::getenv("FLEET_TEST_OUTPUT_DIR")) {
     // For a person to look at: the frame with the pointer (binary PPM, bottom row first).
-    if (FILE* f = std::fopen((std::string(dir) + "/controller_pick.ppm").c_str(), "wb")) {
+    if (FILE* f = std::fopen((std::string(out_dir) + "/controller_pick.ppm").c_str(), "wb")) {
       std::fprintf(f, "P6\n%d %d\n255\n", kW, kH);
       for (int y = kH - 1; y >= 0; --y) std::fwrite(after.at(0, y), 1, 3 * kW, f);
       std::fclose(f);

@@ -33,6 +33,7 @@
 #include "support/vtk_image.h"
 #include "support/vtk_leak_scope.h"
 #include "support/vtk_mesh.h"
+#include "support/vtk_sequential.h"
 
 namespace {
 

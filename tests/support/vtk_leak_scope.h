@@ -15,7 +15,7 @@ public:
   vtk_leak_scope() { __lsan_disable(); }
   ~vtk_leak_scope() { __lsan_enable(); }
 #else
-  vtk_leak_scope() = default;
+  vtk_leak_scope() {}  // user-provided: a scope object is not an unused variable
 #endif
   vtk_leak_scope(const vtk_leak_scope&) = delete;
   vtk_leak_scope& operator=(const vtk_leak_scope&) = delete;
