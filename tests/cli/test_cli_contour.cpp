@@ -3,6 +3,8 @@
 // message, a non-zero exit, and no output file left behind. And `fleet info`.
 #include <gtest/gtest.h>
 
+#include "cli_fixture.h"
+
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -40,43 +42,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct result {
-  int status = -1;
-  std::string out, err;
-};
+using result = fleet::test::cli_result;
+using fleet::test::slurp;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
-class CliContour : public ::testing::Test {
+class CliContour : public fleet::test::cli_fixture {
 protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("fleet_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) +
-            "_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  /// Runs `fleet ARGS` with stdout and stderr to files (so neither is a terminal).
-  result run(const std::string& args) {
-    const fs::path o = dir_ / "stdout.txt", e = dir_ / "stderr.txt";
-    const std::string cmd = std::string(FLEET_CLI_PATH) + " " + args + " >" + o.string() + " 2>" + e.string();
-    const int rc = std::system(cmd.c_str());
-    result r;
-    r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-    r.out = slurp(o);
-    r.err = slurp(e);
-    fs::remove(o);
-    fs::remove(e);
-    return r;
-  }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
 
   /// The input: a float tangle, not cubic, with spacing and origin.
   std::string make_input(const std::string& name = "in.vti") {
@@ -100,7 +70,6 @@ protected:
     }
   }
 
-  fs::path dir_;
 };
 
 /// vtkFlyingEdges3D on @p image at @p values (component @p comp).

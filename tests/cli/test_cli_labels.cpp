@@ -4,6 +4,8 @@
 // glTF primitive per label, and the errors (a message, a non-zero exit, nothing left behind).
 #include <gtest/gtest.h>
 
+#include "cli_fixture.h"
+
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -31,44 +33,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct result {
-  int status = -1;
-  std::string out, err;
-};
+using result = fleet::test::cli_result;
+using fleet::test::slurp;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
-class CliLabels : public ::testing::Test {
+class CliLabels : public fleet::test::cli_fixture {
 protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("fleet_cli_labels_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
-            std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  result run(const std::string& args) {
-    const fs::path o = dir_ / "stdout.txt", e = dir_ / "stderr.txt";
-    const std::string cmd =
-        std::string(FLEET_CLI_PATH) + " " + args + " >" + o.string() + " 2>" + e.string();
-    const int rc = std::system(cmd.c_str());
-    result r;
-    r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-    r.out = slurp(o);
-    r.err = slurp(e);
-    fs::remove(o);
-    fs::remove(e);
-    return r;
-  }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
   /// A 40x36x30 Voronoi label map with 25 labels, written by fleet gen as NIfTI.
   std::string label_map() {
     const std::string f = path("seg.nii");
@@ -83,7 +52,6 @@ protected:
     r->Update();
     return r->GetOutput();
   }
-  fs::path dir_;
 };
 
 /// Voxel count of every value of the image's scalars.

@@ -5,6 +5,8 @@
 // file left behind.
 #include <gtest/gtest.h>
 
+#include "cli_fixture.h"
+
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -31,42 +33,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct result {
-  int status = -1;
-  std::string out, err;
-};
+using result = fleet::test::cli_result;
+using fleet::test::slurp;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
-class CliSeries : public ::testing::Test {
+class CliSeries : public fleet::test::cli_fixture {
 protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("fleet_cli_series_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
-            std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  result run(const std::string& args) {
-    const fs::path o = dir_ / "stdout.txt", e = dir_ / "stderr.txt";
-    const std::string cmd = std::string(FLEET_CLI_PATH) + " " + args + " >" + o.string() + " 2>" + e.string();
-    const int rc = std::system(cmd.c_str());
-    result r;
-    r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-    r.out = slurp(o);
-    r.err = slurp(e);
-    fs::remove(o);
-    fs::remove(e);
-    return r;
-  }
-  std::string path(const std::string& n) const { return (dir_ / n).string(); }
   /// Files in the folder whose name starts with @p prefix.
   int count_files(const std::string& prefix) const {
     int n = 0;
@@ -74,7 +45,6 @@ protected:
       n += e.path().filename().string().rfind(prefix, 0) == 0;
     return n;
   }
-  fs::path dir_;
 };
 
 /// The DataSet entries of a .pvd, by VTK's own XML parser: {timestep, file}.
