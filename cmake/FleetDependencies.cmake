@@ -68,6 +68,24 @@ if(FLEET_ENABLE_MPI AND FLEET_HAVE_VTK AND FLEET_HAVE_OPENVDB AND NOT FLEET_SANI
   set(FLEET_HAVE_MPI 1)
 endif()
 
+# ParaView's development files for the plugin (paraview/). Only located here, never loaded: its
+# VTK would clash with Debian's in this project (cmake/FleetParaView.cmake builds the plugin as
+# a project of its own). Not in the sanitizer builds: the plugin loads into an uninstrumented
+# ParaView.
+set(FLEET_PARAVIEW_DIR "")
+if(FLEET_ENABLE_PARAVIEW AND NOT FLEET_SANITIZER)
+  find_path(FLEET_PARAVIEW_CONFIG_DIR paraview-config.cmake
+    PATH_SUFFIXES lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/paraview-5.11 lib/cmake/paraview-5.11
+    HINTS "${ParaView_DIR}"
+    DOC "The folder of ParaView 5.11's paraview-config.cmake")
+  if(FLEET_PARAVIEW_CONFIG_DIR)
+    set(FLEET_PARAVIEW_DIR "${FLEET_PARAVIEW_CONFIG_DIR}")
+    set(FLEET_PARAVIEW_VERSION 5.11)
+  endif()
+  fleet_require(FLEET_PARAVIEW_DIR "ParaView 5.11's development files"
+    "--no-install-recommends paraview-dev" FLEET_ENABLE_PARAVIEW)
+endif()
+
 if(FLEET_BUILD_TESTS)
   find_package(GTest QUIET)
   fleet_require(GTest_FOUND "GoogleTest" "googletest libgtest-dev" FLEET_BUILD_TESTS)

@@ -43,29 +43,60 @@ FLEET_APT_PACKAGES=(
   libopenmpi-dev
   openmpi-bin
 )
+# Installed without their recommended packages: paraview-dev's (through paraview) recommend
+# python3-paraview, which removes python3-vtk9 and libvtk9-dev. The plugin's tests unpack
+# python3-paraview into the build tree instead (paraview/cmake/FleetParaViewPython.cmake).
+FLEET_APT_PACKAGES_NO_RECOMMENDS=(
+  paraview-dev
+)
 
-fleet_install_deps() {
+# The packages of the arguments that are not installed, one per line.
+fleet_missing_packages() {
   local pkg
-  local -a missing=()
-  for pkg in "${FLEET_APT_PACKAGES[@]}"; do
+  for pkg in "$@"; do
     if ! dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q 'install ok installed'; then
-      missing+=("$pkg")
+      echo "$pkg"
     fi
   done
-  if [ "${#missing[@]}" -eq 0 ]; then
+}
+
+# apt-get install "$@", after checking with a simulated run that it removes no package; when it
+# would, nothing is installed and the packages are named.
+fleet_apt_install_removing_nothing() {
+  local removed
+  removed="$("${sudo[@]}" apt-get install -s "$@" | sed -n 's/^Remv \([^ ]*\).*/\1/p')"
+  if [ -n "$removed" ]; then
+    echo "fleet: apt-get install $* would remove: $(echo $removed); installing nothing." >&2
+    echo "fleet: install the packages yourself, or turn off what needs them (docs/building.md)." >&2
+    return 1
+  fi
+  "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y "$@"
+}
+
+fleet_install_deps() {
+  local -a missing=() missing_no_recommends=()
+  mapfile -t missing < <(fleet_missing_packages "${FLEET_APT_PACKAGES[@]}")
+  mapfile -t missing_no_recommends < <(fleet_missing_packages "${FLEET_APT_PACKAGES_NO_RECOMMENDS[@]}")
+  if [ "${#missing[@]}" -eq 0 ] && [ "${#missing_no_recommends[@]}" -eq 0 ]; then
     return 0
   fi
-  echo "fleet: installing missing packages: ${missing[*]}"
+  echo "fleet: installing missing packages: ${missing[*]} ${missing_no_recommends[*]}"
   local -a sudo=()
   if [ "$(id -u)" -ne 0 ]; then
     if ! command -v sudo >/dev/null 2>&1; then
-      echo "fleet: not root and sudo is not available; install as root: apt-get install ${missing[*]}" >&2
+      echo "fleet: not root and sudo is not available; install as root: apt-get install ${missing[*]}" \
+           "and apt-get install --no-install-recommends ${missing_no_recommends[*]}" >&2
       return 1
     fi
     sudo=(sudo)
   fi
   "${sudo[@]}" apt-get update
-  "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y "${missing[@]}"
+  if [ "${#missing[@]}" -gt 0 ]; then
+    fleet_apt_install_removing_nothing "${missing[@]}"
+  fi
+  if [ "${#missing_no_recommends[@]}" -gt 0 ]; then
+    fleet_apt_install_removing_nothing --no-install-recommends "${missing_no_recommends[@]}"
+  fi
 }
 
 # Run directly rather than sourced: install now.

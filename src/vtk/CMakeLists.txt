@@ -1,18 +1,8 @@
 # fleet::vtk: VTK filters over Fleet's core. They translate VTK's requests and fill vtkPolyData
 # in place; no contouring happens here.
-fleet_library(fleet_vtk EXPORT vtk OUTPUT fleet_vtk SOURCES
-  filter_common.cxx
-  image_view.cxx
-  mesh_polydata.cxx
-  polydata_sink.cxx
-  vtkFleetDiscreteFlyingEdges2D.cxx
-  vtkFleetDiscreteFlyingEdges3D.cxx
-  vtkFleetFlyingEdges2D.cxx
-  vtkFleetFlyingEdges3D.cxx
-  vtkFleetFlyingEdgesPlaneCutter.cxx
-  vtkFleetLowResInteraction.cxx
-  vtkFleetSurfacePicker.cxx
-)
+include(${PROJECT_SOURCE_DIR}/src/vtk/sources.cmake)
+list(TRANSFORM FLEET_VTK_LAYER_SOURCES PREPEND "${PROJECT_SOURCE_DIR}/")
+fleet_library(fleet_vtk EXPORT vtk OUTPUT fleet_vtk SOURCES ${FLEET_VTK_LAYER_SOURCES})
 target_link_libraries(fleet_vtk
   PUBLIC fleet::interactive VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::FiltersCore
   # vtkFleetDiscreteFlyingEdges3D derives from vtkDiscreteFlyingEdges3D.

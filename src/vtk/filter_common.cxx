@@ -36,7 +36,9 @@ std::function<bool(double)> progress_bridge(vtkAlgorithm* filter) {
 }  // namespace
 
 void set_backend(vtkObject* filter, std::string& backend, const char* name) {
-  const std::string value = name ? name : "";
+  // "default" is the name ParaView's menu shows for the process-wide default.
+  std::string value = name ? name : "";
+  if (value == "default") value.clear();
   if (const std::string problem = backend_name_error(value); !problem.empty()) {
     vtkErrorWithObjectMacro(filter, << problem);
     return;

@@ -32,7 +32,7 @@ namespace fleet::vtk_adapter {
 
 // --- The Fleet settings: SetBackend, SetNumberOfThreads, SetReuseBuffers -----------------------
 
-/// A filter's SetBackend(@p name): stores @p name (nullptr as "") in @p backend and calls
+/// A filter's SetBackend(@p name): stores @p name (nullptr and "default" as "") in @p backend and calls
 /// @p filter's Modified() when it changes. A name that is neither "" nor a backend compiled in
 /// is reported with vtkErrorMacro on @p filter (the message lists the available backends) and
 /// leaves @p backend unchanged.

@@ -573,6 +573,14 @@ TEST(VtkFleetFlyingEdges3D, ErrorsFailTheRequestWithAMessage) {
     EXPECT_NE(c.last.find("available"), std::string::npos) << c.last;
     EXPECT_STREQ(f->GetBackend(), "");
   }
+  {  // "default" (ParaView's menu entry) is the process-wide default, as "" is
+    vtkNew<vtkFleetFlyingEdges3D> f;
+    error_catcher c(f);
+    f->SetBackend("sequential");
+    f->SetBackend("default");
+    EXPECT_EQ(c.errors, 0);
+    EXPECT_STREQ(f->GetBackend(), "");
+  }
 }
 
 }  // namespace

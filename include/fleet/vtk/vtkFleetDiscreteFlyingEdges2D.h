@@ -43,9 +43,9 @@ public:
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   /**
-   * SMP backend: "sequential", "openmp" or "tbb" (those compiled in), or nullptr / "" for the
-   * process-wide default. An unknown name is reported with vtkErrorMacro and leaves the setting
-   * unchanged.
+   * SMP backend: "sequential", "openmp" or "tbb" (those compiled in), or nullptr, "" or
+   * "default" for the process-wide default. An unknown name is reported with vtkErrorMacro and
+   * leaves the setting unchanged.
    */
   void SetBackend(const char* name);
   const char* GetBackend() const { return this->Backend.c_str(); }

@@ -1,16 +1,11 @@
 # The VTK module around fleet::vtk. Its library holds no filter code: the classes live in
 # fleet_vtk (src/vtk), which this module links; the module exists so that vtkWrapHierarchy and
 # vtkWrapPython see the headers with VTK's module metadata.
+include(${PROJECT_SOURCE_DIR}/src/vtk/sources.cmake)
+list(TRANSFORM FLEET_VTK_LAYER_HEADERS PREPEND "${PROJECT_SOURCE_DIR}/")
 vtk_module_add_module(Fleet::vtkFleetFilters
   SOURCES fleet_vtk_module.cxx
-  HEADERS
-    ${PROJECT_SOURCE_DIR}/include/fleet/vtk/vtkFleetFlyingEdges3D.h
-    ${PROJECT_SOURCE_DIR}/include/fleet/vtk/vtkFleetFlyingEdges2D.h
-    ${PROJECT_SOURCE_DIR}/include/fleet/vtk/vtkFleetDiscreteFlyingEdges3D.h
-    ${PROJECT_SOURCE_DIR}/include/fleet/vtk/vtkFleetDiscreteFlyingEdges2D.h
-    ${PROJECT_SOURCE_DIR}/include/fleet/vtk/vtkFleetFlyingEdgesPlaneCutter.h
-    ${PROJECT_SOURCE_DIR}/include/fleet/vtk/vtkFleetLowResInteraction.h
-    ${PROJECT_SOURCE_DIR}/include/fleet/vtk/vtkFleetSurfacePicker.h)
+  HEADERS ${FLEET_VTK_LAYER_HEADERS})
 vtk_module_link(Fleet::vtkFleetFilters PUBLIC fleet::vtk)
 # The generated wrappers include the header by its bare name.
 vtk_module_include(Fleet::vtkFleetFilters PUBLIC

@@ -1,0 +1,37 @@
+# Fleet's ParaView plugin in ParaView itself: pvpython (python3-paraview's, unpacked into the
+# plugin's build tree by paraview/cmake/FleetParaViewPython.cmake) under xvfb-run, loading the
+# plugin from an install tree of this build.
+set(fleet_pv_python_root "${FLEET_PARAVIEW_BUILD_DIR}/paraview-python")
+set(fleet_pv_install "${CMAKE_CURRENT_BINARY_DIR}/install")
+set(fleet_pv_data "${CMAKE_CURRENT_BINARY_DIR}/data")
+find_program(FLEET_XVFB_RUN xvfb-run)
+set(fleet_pv_display "")
+if(FLEET_XVFB_RUN)
+  # Its own range of server numbers: two xvfb-run -a starting from the same number at once can
+  # pick the same one (the other display tests start at 99).
+  set(fleet_pv_display ${FLEET_XVFB_RUN} -a -n 150 -s "-screen 0 1024x768x24")
+endif()
+
+# The install tree (the core libraries and the plugin, as a user gets them) and the inputs,
+# written by Fleet's own command line: a scalar field, a CT-like head in NIfTI, a label map.
+add_test(NAME paraview.install
+  COMMAND ${CMAKE_COMMAND} --install ${CMAKE_BINARY_DIR} --prefix ${fleet_pv_install})
+add_test(NAME paraview.inputs
+  COMMAND ${CMAKE_COMMAND} -E env FLEET=$<TARGET_FILE:fleet_cli> DATA=${fleet_pv_data}
+          sh -c [[mkdir -p "$DATA" && "$FLEET" gen sphere --size 40 -o "$DATA/sphere.vti" && "$FLEET" gen shepp_logan --size 48 --type int16 -o "$DATA/head.nii" && "$FLEET" gen voronoi --size 48 --cells 12 -o "$DATA/labels.vti"]])
+set_tests_properties(paraview.install PROPERTIES FIXTURES_SETUP paraview_install
+  RESOURCE_LOCK fleet_install)
+set_tests_properties(paraview.inputs PROPERTIES FIXTURES_SETUP paraview_inputs)
+
+add_test(NAME paraview.plugin_against_paraview
+  COMMAND ${fleet_pv_display} ${fleet_pv_python_root}/usr/bin/pvpython
+          ${CMAKE_CURRENT_SOURCE_DIR}/test_paraview_plugin.py
+          ${fleet_pv_python_root}/usr/lib/python3/dist-packages
+          ${fleet_pv_install}/${CMAKE_INSTALL_LIBDIR}/paraview-${FLEET_PARAVIEW_VERSION}/plugins/FleetFilters/FleetFilters.so
+          ${FLEET_PARAVIEW_DIR}/../../paraview-${FLEET_PARAVIEW_VERSION}/plugins
+          ${fleet_pv_data} ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(paraview.plugin_against_paraview PROPERTIES
+  FIXTURES_REQUIRED "paraview_install;paraview_inputs"
+  PASS_REGULAR_EXPRESSION "all checks passed"
+  FAIL_REGULAR_EXPRESSION "FAIL "
+  TIMEOUT 300)
