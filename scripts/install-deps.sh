@@ -46,8 +46,12 @@ FLEET_APT_PACKAGES=(
 # Installed without their recommended packages: paraview-dev's (through paraview) recommend
 # python3-paraview, which removes python3-vtk9 and libvtk9-dev. The plugin's tests unpack
 # python3-paraview into the build tree instead (paraview/cmake/FleetParaViewPython.cmake).
+# Qt's help and XML tools build the plugin's pages for ParaView's Help browser.
 FLEET_APT_PACKAGES_NO_RECOMMENDS=(
   paraview-dev
+  qttools5-dev
+  qttools5-dev-tools
+  qtxmlpatterns5-dev-tools
 )
 
 # The packages of the arguments that are not installed, one per line.
