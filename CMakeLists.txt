@@ -67,8 +67,10 @@ endif()
 if(FLEET_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
-# Fuzz targets: replayed over their corpus by the test suite, fuzzed by scripts/fuzz.sh.
-if(FLEET_BUILD_TESTS OR FLEET_SANITIZER STREQUAL "fuzzer")
+# Fuzz targets: replayed over their corpus by the test suite, fuzzed by scripts/fuzz.sh. Not in
+# the TSan build: the replays parse files on one thread (the release, ASan and fuzz builds run
+# them).
+if((FLEET_BUILD_TESTS AND NOT FLEET_SANITIZER STREQUAL "thread") OR FLEET_SANITIZER STREQUAL "fuzzer")
   add_subdirectory(fuzz)
 endif()
 

@@ -428,6 +428,7 @@ TEST(LabelSurfaces, BadInputIsAClearError) {
 // --- A real segmentation ------------------------------------------------------------------------
 
 TEST(LabelSurfaces, RealKmeansSegmentationGivesVtkTriangles) {
+  FLEET_SKIP_LARGE_VTK_COMPARISON_UNDER_TSAN();
   const char* path =
       "/usr/share/doc/insighttoolkit5-examples/examples/Data/KmeansTest_T1KmeansPrelimSegmentation.nii.gz";
   if (!std::filesystem::exists(path)) GTEST_SKIP() << "no " << path << " (insighttoolkit5-examples)";

@@ -401,6 +401,7 @@ TEST(PlaneCutVtk, NormalsAndAttributes) {
 }
 
 TEST(PlaneCutVtk, RealMri) {
+  FLEET_SKIP_LARGE_VTK_COMPARISON_UNDER_TSAN();
   vtkSmartPointer<vtkNIFTIImageReader> reader = fleet::test::read_mri_volume();
   if (!reader) GTEST_SKIP() << "no MRI volume installed (see fleet::data_gen::find_mri_volume)";
   vtkImageData* img = reader->GetOutput();

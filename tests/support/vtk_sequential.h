@@ -14,3 +14,14 @@ inline const bool vtk_references_sequential =
 #endif
 
 }  // namespace fleet::test
+
+/// The first statement of a large comparison with VTK's own filters (a real MRI, a 256^3 field
+/// with every array): under ThreadSanitizer its serial VTK reference and instrumented Fleet take
+/// a minute or more, and the threaded passes it drives are the ones the smaller comparisons
+/// drive too, so TSan skips it (saying so); the release and ASan builds run it.
+#if defined(__SANITIZE_THREAD__)
+#define FLEET_SKIP_LARGE_VTK_COMPARISON_UNDER_TSAN() \
+  GTEST_SKIP() << "a large VTK comparison: run by the release and ASan builds, not under TSan"
+#else
+#define FLEET_SKIP_LARGE_VTK_COMPARISON_UNDER_TSAN() static_cast<void>(0)
+#endif

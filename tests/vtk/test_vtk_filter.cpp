@@ -37,6 +37,7 @@
 #include "support/vtk_filter_checks.h"
 #include "support/vtk_image.h"
 #include "support/vtk_mesh.h"
+#include "support/vtk_sequential.h"
 
 namespace {
 
@@ -128,6 +129,7 @@ INSTANTIATE_TEST_SUITE_P(Fields, SyntheticVsMarchingCubes,
                          [](const auto& p) { return std::string(fleet::data_gen::field_kind_name(p.param)); });
 
 TEST(VtkFleetFlyingEdges3D, RealMriVolumeGivesVtkMarchingCubesPolygons) {
+  FLEET_SKIP_LARGE_VTK_COMPARISON_UNDER_TSAN();
   const auto reader = fleet::test::read_mri_volume();
   if (!reader) GTEST_SKIP() << "no MRI volume (install insighttoolkit5-examples)";
   vtkImageData* img = reader->GetOutput();

@@ -55,6 +55,7 @@
 #include "support/vtk_filter_checks.h"
 #include "support/vtk_image.h"
 #include "support/vtk_mesh.h"
+#include "support/vtk_sequential.h"
 
 namespace {
 
@@ -173,6 +174,7 @@ configure as(std::function<void(F*)> f) {
 // --- TestFlyingEdges.cxx -------------------------------------------------------------------------
 
 TEST(VtkRegressions, TestFlyingEdgesWaveletSixValuesAllArrays) {
+  FLEET_SKIP_LARGE_VTK_COMPARISON_UNDER_TSAN();
   vtkNew<vtkRTAnalyticSource> wavelet;
   wavelet->SetWholeExtent(-63, 64, -63, 64, -63, 64);
   wavelet->SetCenter(0.0, 0.0, 0.0);
@@ -200,6 +202,7 @@ TEST(VtkRegressions, TestFlyingEdgesWaveletSixValuesAllArrays) {
 // --- TestFlyingEdges3D.py ------------------------------------------------------------------------
 
 TEST(VtkRegressions, TestFlyingEdges3DSampledSphereAgainstFlyingEdgesAndSynchronizedTemplates) {
+  FLEET_SKIP_LARGE_VTK_COMPARISON_UNDER_TSAN();
   vtkNew<vtkSphere> sphere;
   sphere->SetCenter(0.0, 0.0, 0.0);
   sphere->SetRadius(0.25);
@@ -254,6 +257,7 @@ TEST(VtkRegressions, TestFlyingEdges3DIntegerSpike) {
 }
 
 TEST(VtkRegressions, TestFlyingEdges3DHeadsqSizedVolume) {
+  FLEET_SKIP_LARGE_VTK_COMPARISON_UNDER_TSAN();
   // The script's commented-out input, headsq/quarter: 64 x 64 x 93 uint16 (15 bits), spacing
   // 3.2, 3.2, 1.5, contoured at GenerateValues(12, 500, 1150). A generated volume of that type,
   // size and spacing, its values spread over 0 .. 2000.
