@@ -81,10 +81,20 @@ fleet_install_deps() {
   local -a missing=() missing_no_recommends=()
   mapfile -t missing < <(fleet_missing_packages "${FLEET_APT_PACKAGES[@]}")
   mapfile -t missing_no_recommends < <(fleet_missing_packages "${FLEET_APT_PACKAGES_NO_RECOMMENDS[@]}")
-  if [ "${#missing[@]}" -eq 0 ] && [ "${#missing_no_recommends[@]}" -eq 0 ]; then
+  # The plugin's build downloads python3-paraview (apt-get download), which needs the package
+  # lists to know it.
+  local need_lists=0
+  if ! apt-cache policy python3-paraview 2>/dev/null | grep -q 'Candidate: [0-9]'; then
+    need_lists=1
+  fi
+  if [ "${#missing[@]}" -eq 0 ] && [ "${#missing_no_recommends[@]}" -eq 0 ] && [ "$need_lists" -eq 0 ]; then
     return 0
   fi
-  echo "fleet: installing missing packages: ${missing[*]} ${missing_no_recommends[*]}"
+  if [ "${#missing[@]}" -gt 0 ] || [ "${#missing_no_recommends[@]}" -gt 0 ]; then
+    echo "fleet: installing missing packages: ${missing[*]} ${missing_no_recommends[*]}"
+  else
+    echo "fleet: updating the package lists (the ParaView plugin's build downloads python3-paraview)"
+  fi
   local -a sudo=()
   if [ "$(id -u)" -ne 0 ]; then
     if ! command -v sudo >/dev/null 2>&1; then

@@ -4,12 +4,11 @@
 set(fleet_pv_python_root "${FLEET_PARAVIEW_BUILD_DIR}/paraview-python")
 set(fleet_pv_install "${CMAKE_CURRENT_BINARY_DIR}/install")
 set(fleet_pv_data "${CMAKE_CURRENT_BINARY_DIR}/data")
+# Under Xvfb (tests/paraview/run_with_display.sh), which ParaView's rendering needs.
 find_program(FLEET_XVFB_RUN xvfb-run)
 set(fleet_pv_display "")
 if(FLEET_XVFB_RUN)
-  # Its own range of server numbers: two xvfb-run -a starting from the same number at once can
-  # pick the same one (the other display tests start at 99).
-  set(fleet_pv_display ${FLEET_XVFB_RUN} -a -n 150 -s "-screen 0 1024x768x24")
+  set(fleet_pv_display sh ${CMAKE_CURRENT_SOURCE_DIR}/run_with_display.sh)
 endif()
 
 # The install tree (the core libraries and the plugin, as a user gets them) and the inputs,
@@ -35,3 +34,12 @@ set_tests_properties(paraview.plugin_against_paraview PROPERTIES
   PASS_REGULAR_EXPRESSION "all checks passed"
   FAIL_REGULAR_EXPRESSION "FAIL "
   TIMEOUT 300)
+
+# The README's other way in: PV_PLUGIN_PATH, and ParaView loads the plugin at start-up.
+add_test(NAME paraview.plugin_path_loads_at_startup
+  COMMAND ${CMAKE_COMMAND} -E env
+          PV_PLUGIN_PATH=${fleet_pv_install}/${CMAKE_INSTALL_LIBDIR}/paraview-${FLEET_PARAVIEW_VERSION}/plugins/FleetFilters
+          ${fleet_pv_python_root}/usr/bin/pvpython ${CMAKE_CURRENT_SOURCE_DIR}/test_plugin_path.py
+          ${fleet_pv_python_root}/usr/lib/python3/dist-packages)
+set_tests_properties(paraview.plugin_path_loads_at_startup PROPERTIES
+  FIXTURES_REQUIRED paraview_install TIMEOUT 120)
