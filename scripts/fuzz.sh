@@ -28,6 +28,10 @@ fleet_install_deps
 
 build=build/fuzz
 mkdir -p build
+# Two campaigns at once (one target each, on a 2-core machine) share the build: one configures
+# and builds at a time.
+exec 9> "$build.lock"
+flock 9
 launcher=()
 command -v ccache > /dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
 CC=clang CXX=clang++ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo "${launcher[@]}" \
@@ -43,6 +47,7 @@ declare -A runs=([fuzz_contour]=10000 [fuzz_read_vti]=8000 [fuzz_read_vtk]=8000
                  [fuzz_read_mha]=8000 [fuzz_read_nrrd]=8000 [fuzz_read_nifti]=8000
                  [fuzz_read_raw]=40000 [fuzz_read_dicom]=2000 [fuzz_read_vdb]=60000)
 cmake --build "$build" -j2 --target "${targets[@]}" >> "$build.log" 2>&1 || { tail -50 "$build.log"; exit 1; }
+flock -u 9
 
 status=0
 for t in "${targets[@]}"; do
