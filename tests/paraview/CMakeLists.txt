@@ -43,3 +43,16 @@ add_test(NAME paraview.plugin_path_loads_at_startup
           ${fleet_pv_python_root}/usr/lib/python3/dist-packages)
 set_tests_properties(paraview.plugin_path_loads_at_startup PROPERTIES
   FIXTURES_REQUIRED paraview_install TIMEOUT 120)
+
+# The ParaView application itself (its GUI, under Xvfb) imports the plugin from PV_PLUGIN_PATH at
+# start-up, as its log says at verbosity 9, and exits.
+find_program(FLEET_PARAVIEW_GUI paraview HINTS "${FLEET_PARAVIEW_DIR}/../../../../bin")
+if(FLEET_PARAVIEW_GUI)
+  add_test(NAME paraview.gui_imports_the_plugin
+    COMMAND ${CMAKE_COMMAND} -E env
+            PV_PLUGIN_PATH=${fleet_pv_install}/${CMAKE_INSTALL_LIBDIR}/paraview-${FLEET_PARAVIEW_VERSION}/plugins/FleetFilters
+            ${fleet_pv_display} ${FLEET_PARAVIEW_GUI} --disable-registry --verbosity 9 --exit)
+  set_tests_properties(paraview.gui_imports_the_plugin PROPERTIES
+    FIXTURES_REQUIRED paraview_install TIMEOUT 120
+    PASS_REGULAR_EXPRESSION "Importing plugin: \\*\\*FleetFilters\\*\\*")
+endif()

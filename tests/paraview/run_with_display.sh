@@ -7,7 +7,7 @@ trap 'rm -f "$out"' EXIT
 for display in 150 170; do
   xvfb-run -a -n "$display" -s "-screen 0 1024x768x24" "$@" > "$out" 2>&1
   rc=$?
-  if [ "$rc" -eq 0 ] || ! grep -q "bad X server connection\|Xvfb failed to start\|cannot open display" "$out"; then
+  if ! grep -q "bad X server connection\|Xvfb failed to start\|cannot open display\|no Qt platform plugin could be initialized" "$out"; then
     break
   fi
   echo "run_with_display: no X server on display $display; once more on another"
