@@ -83,8 +83,10 @@ fleet_install_deps() {
   mapfile -t missing_no_recommends < <(fleet_missing_packages "${FLEET_APT_PACKAGES_NO_RECOMMENDS[@]}")
   # The plugin's build downloads python3-paraview (apt-get download), which needs the package
   # lists to know it.
-  local need_lists=0
-  if ! apt-cache policy python3-paraview 2>/dev/null | grep -q 'Candidate: [0-9]'; then
+  local need_lists=0 policy
+  # Captured first: under pipefail, grep -q closing the pipe early would fail the pipeline.
+  policy="$(apt-cache policy python3-paraview 2>/dev/null || true)"
+  if ! grep -q 'Candidate: [0-9]' <<< "$policy"; then
     need_lists=1
   fi
   if [ "${#missing[@]}" -eq 0 ] && [ "${#missing_no_recommends[@]}" -eq 0 ] && [ "$need_lists" -eq 0 ]; then
