@@ -12,6 +12,9 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
+#include <string>
+#include <utility>
 
 #include "core/memory_limit.h"
 #include "io/reader_table.h"
@@ -54,6 +57,46 @@ std::string base64_prefix(const std::string& s, std::size_t p, std::size_t n) {
       reinterpret_cast<const unsigned char*>(digits.data()), digits.size(),
       reinterpret_cast<unsigned char*>(out.data()), out.size()));
   return out;
+}
+
+/// The bytes the values of the <DataArray> whose tag @p tag starts at @p at in @p text take, as
+/// VTK reads them: the tuples of the enclosing piece's extent (points, or cells for CellData)
+/// times NumberOfComponents times the type's size; 0 when that cannot be told from the text
+/// (VTK then refuses the array itself).
+std::uint64_t array_bytes(const std::string& text, std::size_t at, const std::string& tag) {
+  auto attribute = [](const std::string& t, const std::string& key) -> std::string {
+    const std::size_t b = t.find(" " + key + "=\"");
+    if (b == std::string::npos) return "";
+    const std::size_t v = b + key.size() + 3;
+    return t.substr(v, t.find('"', v) - v);
+  };
+  static const std::pair<const char*, unsigned> sizes[] = {
+      {"Int8", 1},  {"UInt8", 1},  {"Int16", 2},   {"UInt16", 2},  {"Int32", 4},
+      {"UInt32", 4}, {"Int64", 8}, {"UInt64", 8}, {"Float32", 4}, {"Float64", 8}};
+  const std::string type = attribute(tag, "type");
+  unsigned size = 0;
+  for (const auto& [n, s] : sizes)
+    if (type == n) size = s;
+  const std::size_t piece = text.rfind("<Piece", at);
+  if (size == 0 || piece == std::string::npos) return 0;
+  const std::string piece_tag = text.substr(piece, text.find('>', piece) - piece);
+  std::istringstream extent(attribute(piece_tag, "Extent"));
+  long long e[6];
+  for (long long& v : e)
+    if (!(extent >> v)) return 0;
+  const std::size_t point_data = text.rfind("<PointData", at), cell_data = text.rfind("<CellData", at);
+  const bool cells = cell_data != std::string::npos && cell_data > piece &&
+                     (point_data == std::string::npos || cell_data > point_data);
+  std::uint64_t tuples = 1;
+  for (int a = 0; a < 3; ++a) {
+    const long long n = e[2 * a + 1] - e[2 * a] + 1;
+    if (n <= 0) return 0;
+    // A structured extent's cells: n - 1 along each axis of two or more points (VTK's count).
+    tuples = fleet::detail::saturating_mul(tuples, std::uint64_t(cells && n > 1 ? n - 1 : n));
+  }
+  const std::string components = attribute(tag, "NumberOfComponents");
+  const std::uint64_t c = components.empty() ? 1 : std::strtoull(components.c_str(), nullptr, 10);
+  return fleet::detail::saturating_mul(fleet::detail::saturating_mul(tuples, c), size);
 }
 
 /// vtkXMLDataParser 9.1 sizes its block tables and buffers by the compression header of each
@@ -143,6 +186,13 @@ void check_vti_compression_headers(const std::string& path) {
     if (h[2] > h[1])
       fail(path, "corrupt .vti: array '" + name + "' has a last block larger than its blocks");
     check_claimed_bytes(path, "corrupt .vti: ", std::max(bytes, h[1]), "array '" + name + "'");
+    // VTK reads the array's values from its blocks without checking that the blocks hold them:
+    // fewer uncompressed bytes than the values take (no block at all, say) makes it read past
+    // its block table (fuzz/regressions/fuzz_read_vti/vti-compressed-blocks-hold-fewer-...).
+    if (const std::uint64_t needed = array_bytes(text, at, tag); bytes < needed)
+      fail(path, "corrupt .vti: array '" + name + "' holds " + std::to_string(bytes) +
+                     " bytes in its compressed blocks, fewer than its values take (" +
+                     std::to_string(needed) + ")");
   }
 }
 
