@@ -7,6 +7,7 @@
 #include <cctype>
 #include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <iterator>
 #include <string>
@@ -37,6 +38,8 @@ void check_legacy_field_blocks(const std::string& path) {
   std::size_t bytes = 0;
   while (tokens.size() < 4096 && bytes < (1u << 20) && f >> t) {
     bytes += t.size() + 1;
+    // VTK reads a token into a char buffer and compares it as a C string: up to its first NUL.
+    t.resize(std::strlen(t.c_str()));
     tokens.push_back(t);
   }
   auto lower = [](std::string v) {
@@ -56,9 +59,10 @@ void check_legacy_field_blocks(const std::string& path) {
     return !v.empty() && end == v.c_str() + v.size();
   };
   auto corrupt = [&](const std::string& what) { fail(path, "corrupt legacy VTK file: " + what); };
-  const bool binary = !tokens.empty() && lower(tokens[0]) == "binary";
+  // Keywords by their prefix, as VTK compares them ("DATASETSET" is DATASET to VTK).
+  const bool binary = !tokens.empty() && starts(lower(tokens[0]), "binary");
   std::size_t i = 0;
-  while (i < tokens.size() && lower(tokens[i]) != "dataset") ++i;
+  while (i < tokens.size() && !starts(lower(tokens[i]), "dataset")) ++i;
   if (i + 1 >= tokens.size() || !starts(lower(tokens[i + 1]), "structured_points")) return;
   // VTK reads a number with operator>>, which stops where the number does: "0field" is 0, then
   // the keyword "field". So a value is taken from the front of its token, and what is left of
