@@ -1,16 +1,36 @@
 #!/bin/sh
-# Runs "$@" under xvfb-run on a display of its own. When the X server could not be reached (the
-# one failure that is not the test's: xvfb-run -a can race another test for a display number),
-# runs it once more on another; a failed check fails again and is reported as is.
+# Runs "$@" with DISPLAY on an Xvfb server of its own (ParaView renders through GLX), on the
+# first free display number from 150, stopped after. On this project's loaded 2-core machines
+# ParaView's first connection to a running Xvfb fails now and then ("bad X server connection",
+# or Qt's "could not connect to display": about one run in six while two fuzzers ran); such a
+# run, which has not drawn anything yet, is run again on a fresh server, up to three times. A
+# failed check fails every time and is reported as is.
 out=$(mktemp)
 trap 'rm -f "$out"' EXIT
-for display in 150 170; do
-  xvfb-run -a -n "$display" -s "-screen 0 1024x768x24" "$@" > "$out" 2>&1
+for attempt in 1 2 3; do
+  display=150
+  while [ -e "/tmp/.X${display}-lock" ] || [ -e "/tmp/.X11-unix/X${display}" ]; do
+    display=$((display + 1))
+  done
+  Xvfb ":${display}" -screen 0 1024x768x24 -nolisten tcp > /dev/null 2>&1 &
+  server=$!
+  tries=0
+  while [ ! -S "/tmp/.X11-unix/X${display}" ]; do  # ready when its socket is there
+    tries=$((tries + 1))
+    if [ "$tries" -gt 100 ] || ! kill -0 "$server" 2> /dev/null; then
+      echo "run_with_display: Xvfb did not start on :${display}" >&2
+      exit 1
+    fi
+    sleep 0.1
+  done
+  DISPLAY=":${display}" "$@" > "$out" 2>&1
   rc=$?
-  if ! grep -q "bad X server connection\|Xvfb failed to start\|cannot open display\|no Qt platform plugin could be initialized" "$out"; then
+  kill "$server" 2> /dev/null
+  wait "$server" 2> /dev/null
+  if ! grep -q "bad X server connection\|could not connect to display\|no Qt platform plugin could be initialized" "$out"; then
     break
   fi
-  echo "run_with_display: no X server on display $display; once more on another"
+  echo "run_with_display: no connection to the X server on :${display} (attempt ${attempt})"
 done
 cat "$out"
 exit "$rc"

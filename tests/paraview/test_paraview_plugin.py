@@ -4,10 +4,9 @@ Loads the plugin from an install tree, builds pipelines on a Wavelet source, a .
 .nii volume, runs each Fleet filter next to its reference on the same input (ParaView's Contour
 for the isosurface; ParaView's own VTK classes, vtkFlyingEdges2D, vtkDiscreteFlyingEdges3D/2D
 and vtkFlyingEdgesPlaneCutter, for the others) and compares the outputs: points, cells, arrays
-and their ranges. Then renders Fleet's surface and checks the screenshot shows it.
+and their ranges. test_paraview_screenshot.py renders Fleet's surface.
 
 usage: pvpython test_paraview_plugin.py PARAVIEW_PYTHONPATH PLUGIN PARAVIEW_PLUGIN_DIR INPUT_DIR
-       OUTPUT_DIR
 """
 import os
 import sys
@@ -25,9 +24,8 @@ from vtkmodules.vtkFiltersGeneral import (  # noqa: E402
     vtkDiscreteFlyingEdges2D, vtkDiscreteFlyingEdges3D)
 from vtkmodules.vtkFiltersCore import vtkAppendPolyData, vtkFlyingEdgesPlaneCutter  # noqa: E402
 from vtkmodules.vtkCommonDataModel import vtkPlane  # noqa: E402
-from vtkmodules.vtkIOImage import vtkPNGReader  # noqa: E402
 
-plugin, paraview_plugins, input_dir, output_dir = sys.argv[2:6]
+plugin, paraview_plugins, input_dir = sys.argv[2:5]
 failures = []
 
 
@@ -153,6 +151,25 @@ for name, source, array, value in sources:
           f"isosurface of {name}: sample rate 2 gives a coarser surface "
           f"({coarse.GetNumberOfCells()} cells)")
 
+# --- A time series (.pvd, ParaView's reader) plays through Fleet's filter ---------------------
+# Scrubbed out of order, so that a filter keeping anything from one step for the next shows it.
+series = pv.OpenDataFile(os.path.join(input_dir, "series.pvd"))
+times = list(series.TimestepValues)
+check(len(times) == 4, f"series.pvd: ParaView's reader gives {len(times)} time steps {times}")
+series_array = series.PointData.keys()[0]
+lo, hi = series.PointData[series_array].GetRange()
+kw = dict(Input=series, ContourBy=["POINTS", series_array], Isosurfaces=[lo + 0.4137 * (hi - lo)],
+          ComputeNormals=1)
+fleet_series, contour_series = pv.FleetIsosurface(**kw), pv.Contour(**kw)
+for t in [times[2], times[0], times[3], times[1], times[2]]:
+    fleet_series.UpdatePipeline(t)
+    contour_series.UpdatePipeline(t)
+    fleet_step = dsa.WrapDataObject(sm.Fetch(fleet_series))
+    contour_step = dsa.WrapDataObject(sm.Fetch(contour_series))
+    data_time = fleet_step.VTKObject.GetInformation().Get(fleet_step.VTKObject.DATA_TIME_STEP())
+    check(data_time == t, f"series at t={t}: Fleet's output is stamped with that time ({data_time})")
+    compare(f"series at t={t}", fleet_step, contour_step, [series_array, "Normals"])
+
 # --- The other filters against ParaView's VTK classes on the same images ----------------------
 image = sm.Fetch(wavelet)
 slice_source = pv.ExtractSubset(Input=wavelet, VOI=[-31, 32, -31, 32, 4, 4])
@@ -232,24 +249,6 @@ def setup_plane(a):
 
 compare("slice of a Wavelet by an oblique plane", fleet,
         vtk_reference(vtkFlyingEdgesPlaneCutter(), image, setup_plane), ["RTData"])
-
-# --- A rendered screenshot shows the surface ----------------------------------------------------
-surface = pv.FleetIsosurface(Input=wavelet, ContourBy=["POINTS", "RTData"], Isosurfaces=[157.0])
-view = pv.CreateRenderView(ViewSize=[400, 300], OrientationAxesVisibility=0)
-display = pv.Show(surface, view)
-display.DiffuseColor = [1.0, 0.6, 0.2]
-pv.ColorBy(display, None)
-view.ResetCamera()
-png = os.path.join(output_dir, "fleet_isosurface.png")
-pv.SaveScreenshot(png, view, ImageResolution=[400, 300])
-reader = vtkPNGReader()
-reader.SetFileName(png)
-reader.Update()
-pixels = np.asarray(dsa.WrapDataObject(reader.GetOutput()).PointData[0])[:, :3].astype(int)
-background = pixels[0]  # a corner: the view's background, whatever the palette
-drawn = int(np.count_nonzero(np.abs(pixels - background).max(axis=1) > 40))
-check(0.05 * len(pixels) < drawn < 0.95 * len(pixels),
-      f"screenshot {png}: the surface covers {drawn} of {len(pixels)} pixels")
 
 if failures:
     print(f"{len(failures)} check(s) failed")
