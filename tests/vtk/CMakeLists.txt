@@ -25,3 +25,6 @@ if(TARGET VTK::ImagingHybrid)
     LIBS fleet::vtk fleet::data_gen fleet_test_support VTK::FiltersCore VTK::FiltersGeneral
          VTK::ImagingCore VTK::ImagingHybrid VTK::IOImage)
 endif()
+# In a time-aware pipeline (TIME_STEPS, UPDATE_TIME_STEP), each step against vtkFlyingEdges3D.
+fleet_add_test(test_vtk_time_steps SOURCES test_vtk_time_steps.cpp
+  LIBS fleet::vtk fleet::data_gen fleet_test_support VTK::FiltersCore)
