@@ -56,15 +56,18 @@ two_parts split_input(const std::uint8_t* data, std::size_t size) {
 }
 
 int read_and_check(const std::string& path) {
+  fleet::io::volume v;
   try {
-    const fleet::io::volume v = fleet::io::read_volume(path);
-    v.view.validate();  // a volume the reader returns must be one the core accepts
-    // Touch every value: a view that promises more samples than the reader allocated is a bug
-    // that AddressSanitizer reports here.
-    (void)fleet::io::value_range(v.view);
+    v = fleet::io::read_volume(path);
   } catch (const fleet::error&) {
-    // a clear refusal: the expected outcome for most inputs
+    return 0;  // a clear refusal: the expected outcome for most inputs
   }
+  // A volume the reader returns must be one the core accepts: a refusal here escapes (uncaught,
+  // a finding), as the test suite's HostileDoors would fail on it.
+  v.view.validate();
+  // Touch every value: a view that promises more samples than the reader allocated is a bug
+  // that AddressSanitizer reports here.
+  (void)fleet::io::value_range(v.view);
   return 0;
 }
 

@@ -218,12 +218,19 @@ std::optional<raw_source> plain_samples(vtkNIFTIImageReader* r, const volume_inf
   return src;
 }
 
+/// place_nifti, then the placement checked: a qform or sform with a non-finite or singular part
+/// (a NaN quaternion, a zero pixdim) is refused, naming what is wrong.
+void place_nifti_checked(const std::string& path, volume& out, vtkNIFTIImageReader* r) {
+  place_nifti(out, r);
+  check_placement(path, out);
+}
+
 volume read_nifti(const std::string& path, const read_options& opt) {
   check_nifti_header(path);
   vtkNew<vtkNIFTIImageReader> r;
   check_can_read(r.Get(), path, "NIfTI-1 or NIfTI-2");
   volume out = read_image(r.Get(), path, opt, input_format::nifti);
-  place_nifti(out, r);
+  place_nifti_checked(path, out, r);
   return out;
 }
 
@@ -244,7 +251,7 @@ volume read_nifti_box(const std::string& path, const read_options& opt, const vo
   } else {
     out = read_extent(path, r, opt, info, begin, end);
   }
-  place_nifti(out, r);
+  place_nifti_checked(path, out, r);
   return out;
 }
 

@@ -3,6 +3,8 @@
 // fuzz/fuzz_read_vti.
 #include <vtkBase64Utilities.h>
 #include <vtkNew.h>
+#include <vtkXMLDataElement.h>
+#include <vtkXMLDataParser.h>
 #include <vtkXMLImageDataReader.h>
 #include <vtkXMLPImageDataReader.h>
 
@@ -15,6 +17,7 @@
 #include <sstream>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "core/memory_limit.h"
 #include "io/reader_table.h"
@@ -59,113 +62,119 @@ std::string base64_prefix(const std::string& s, std::size_t p, std::size_t n) {
   return out;
 }
 
-/// The bytes the values of the <DataArray> whose tag @p tag starts at @p at in @p text take, as
-/// VTK reads them: the tuples of the enclosing piece's extent (points, or cells for CellData)
-/// times NumberOfComponents times the type's size; 0 when that cannot be told from the text
-/// (VTK then refuses the array itself).
-std::uint64_t array_bytes(const std::string& text, std::size_t at, const std::string& tag) {
-  auto attribute = [](const std::string& t, const std::string& key) -> std::string {
-    const std::size_t b = t.find(" " + key + "=\"");
-    if (b == std::string::npos) return "";
-    const std::size_t v = b + key.size() + 3;
-    return t.substr(v, t.find('"', v) - v);
-  };
+/// The bytes the values of @p array (a <DataArray> element) take as VTK reads them: the tuples
+/// of its piece's extent (points, or cells under <CellData>) times NumberOfComponents times the
+/// type's size; 0 when that cannot be told (VTK then refuses the array itself).
+std::uint64_t array_bytes(vtkXMLDataElement* array) {
   static const std::pair<const char*, unsigned> sizes[] = {
-      {"Int8", 1},  {"UInt8", 1},  {"Int16", 2},   {"UInt16", 2},  {"Int32", 4},
-      {"UInt32", 4}, {"Int64", 8}, {"UInt64", 8}, {"Float32", 4}, {"Float64", 8}};
-  const std::string type = attribute(tag, "type");
+      {"Int8", 1},   {"UInt8", 1},  {"Int16", 2},  {"UInt16", 2},  {"Int32", 4},
+      {"UInt32", 4}, {"Int64", 8},  {"UInt64", 8}, {"Float32", 4}, {"Float64", 8}};
+  const char* type = array->GetAttribute("type");
   unsigned size = 0;
-  for (const auto& [n, s] : sizes)
-    if (type == n) size = s;
-  const std::size_t piece = text.rfind("<Piece", at);
-  if (size == 0 || piece == std::string::npos) return 0;
-  const std::string piece_tag = text.substr(piece, text.find('>', piece) - piece);
-  std::istringstream extent(attribute(piece_tag, "Extent"));
-  long long e[6];
-  for (long long& v : e)
-    if (!(extent >> v)) return 0;
-  const std::size_t point_data = text.rfind("<PointData", at), cell_data = text.rfind("<CellData", at);
-  const bool cells = cell_data != std::string::npos && cell_data > piece &&
-                     (point_data == std::string::npos || cell_data > point_data);
+  for (const auto& [n, b] : sizes)
+    if (type && std::strcmp(type, n) == 0) size = b;
+  vtkXMLDataElement* section = array->GetParent();
+  vtkXMLDataElement* piece = section ? section->GetParent() : nullptr;
+  int e[6];
+  if (size == 0 || !piece || piece->GetVectorAttribute("Extent", 6, e) != 6) return 0;
+  const bool cells = section->GetName() && std::strcmp(section->GetName(), "CellData") == 0;
   std::uint64_t tuples = 1;
   for (int a = 0; a < 3; ++a) {
-    const long long n = e[2 * a + 1] - e[2 * a] + 1;
+    const long long n = (long long)e[2 * a + 1] - e[2 * a] + 1;
     if (n <= 0) return 0;
     // A structured extent's cells: n - 1 along each axis of two or more points (VTK's count).
     tuples = fleet::detail::saturating_mul(tuples, std::uint64_t(cells && n > 1 ? n - 1 : n));
   }
-  const std::string components = attribute(tag, "NumberOfComponents");
-  const std::uint64_t c = components.empty() ? 1 : std::strtoull(components.c_str(), nullptr, 10);
-  return fleet::detail::saturating_mul(fleet::detail::saturating_mul(tuples, c), size);
+  int components = 1;
+  if (array->GetAttribute("NumberOfComponents") &&
+      (!array->GetScalarAttribute("NumberOfComponents", components) || components < 1))
+    return 0;
+  return fleet::detail::saturating_mul(fleet::detail::saturating_mul(tuples, std::uint64_t(components)),
+                                       size);
+}
+
+/// Every <DataArray> under @p e, in document order.
+void data_arrays(vtkXMLDataElement* e, std::vector<vtkXMLDataElement*>& out) {
+  for (int n = 0; n < e->GetNumberOfNestedElements(); ++n) {
+    vtkXMLDataElement* c = e->GetNestedElement(n);
+    if (c->GetName() && std::strcmp(c->GetName(), "DataArray") == 0) out.push_back(c);
+    data_arrays(c, out);
+  }
 }
 
 /// vtkXMLDataParser 9.1 sizes its block tables and buffers by the compression header of each
 /// compressed array (block count, block size, last block size, then a compressed size per
-/// block) before reading any of it: a block count or size from a corrupt file makes it allocate
-/// gigabytes (fuzz/fuzz_read_vti: minutes, then out of memory). So each array's header is read
-/// here first, appended (raw or base64) or inline (base64, within the first 64 MiB): the block
-/// table must fit in the file and the uncompressed bytes it describes in the memory available.
+/// block) before reading any of it, and then reads the array's values from the blocks without
+/// checking that they hold them: a block count or size from a corrupt file makes it allocate
+/// gigabytes (fuzz/fuzz_read_vti: minutes, then out of memory), and blocks that hold fewer bytes
+/// than the values take make it read past its block table (a SEGV). So each array's header is
+/// read here first, appended (raw or base64) or inline (base64): the block table must fit in the
+/// file, the uncompressed bytes it describes in the memory available, and they must hold the
+/// array's values. The file's XML is parsed by VTK's own parser (expat, which the reader uses
+/// too), so that every attribute, entity and tag is seen exactly as the reader sees it; the
+/// headers themselves are decoded here.
 void check_vti_compression_headers(const std::string& path) {
   std::error_code ec;
   const std::uint64_t size = fs::file_size(path, ec);
-  // The XML part and the start of the appended data: headers are read from here, and an
-  // appended array's header from the file at its offset (the samples are not read twice).
-  const std::string text = file_head(path, std::size_t(std::min<std::uint64_t>(size, 64u << 20)));
-  const std::size_t xml_end = std::min(text.find("<AppendedData"), text.size());
-  const std::size_t root = text.find("<VTKFile");
-  if (root == std::string::npos || text.find("compressor=", root) > text.find('>', root)) return;
-  const std::string root_tag = text.substr(root, text.find('>', root) - root);
-  const std::uint64_t word = root_tag.find("header_type=\"UInt64\"") != std::string::npos ? 8 : 4;
-  std::size_t data = std::string::npos;
-  bool appended_base64 = false;
-  if (xml_end < text.size()) {
-    const std::size_t tag_end = text.find('>', xml_end);
-    appended_base64 = text.substr(xml_end, tag_end - xml_end).find("base64") != std::string::npos;
-    // VTK takes the first character after the tag and its white space as the '_' that opens
-    // the data, whatever it is, and reads the arrays from the next one on.
-    data = tag_end == std::string::npos ? tag_end : tag_end + 1;
-    while (data < text.size() && std::isspace(static_cast<unsigned char>(text[data]))) ++data;
-    if (data >= text.size() || text[data] != '_')
+  vtkNew<vtkXMLDataParser> parser;
+  parser->SetFileName(path.c_str());
+  {
+    capture_vtk_output quiet;  // a file VTK cannot parse is refused by the reader itself, in its words
+    if (!parser->Parse()) return;
+  }
+  vtkXMLDataElement* root = parser->GetRootElement();
+  if (!root || !root->GetAttribute("compressor")) return;
+  const char* header_type = root->GetAttribute("header_type");
+  const std::uint64_t word = header_type && std::strcmp(header_type, "UInt64") == 0 ? 8 : 4;
+  vtkXMLDataElement* appended_element = root->FindNestedElementWithName("AppendedData");
+  const char* encoding = appended_element ? appended_element->GetAttribute("encoding") : nullptr;
+  const bool appended_base64 = encoding && std::strcmp(encoding, "base64") == 0;
+  // Where VTK reads appended arrays from: after the first character that follows the tag and its
+  // white space, whatever it is (the format calls for '_').
+  const std::int64_t appended = appended_element ? parser->GetAppendedDataPosition() : -1;
+  std::ifstream f(path, std::ios::binary);
+  auto read_at = [&](std::uint64_t p, std::size_t n) {
+    std::string raw(n, '\0');
+    f.clear();
+    f.seekg(std::streamoff(p));
+    f.read(raw.data(), std::streamsize(n));
+    raw.resize(std::size_t(f.gcount()));
+    return raw;
+  };
+  if (appended_element) {
+    if (appended <= 0 || std::uint64_t(appended) > size || read_at(std::uint64_t(appended) - 1, 1) != "_")
       fail(path, "corrupt .vti: the <AppendedData> section does not open with '_'");
   }
-  auto has_attribute = [](const std::string& tag, const std::string& name) {
-    return tag.find(" " + name + "=\"") != std::string::npos;
-  };
-  auto attribute = [&](const std::string& tag, const std::string& name) -> std::string {
-    if (!has_attribute(tag, name)) return "";
-    const std::size_t b = tag.find(" " + name + "=\"") + name.size() + 3;
-    return tag.substr(b, tag.find('"', b) - b);
-  };
-  for (std::size_t at = text.find("<DataArray"); at < xml_end;
-       at = text.find("<DataArray", at + 1)) {
-    const std::size_t close = text.find('>', at);
-    if (close == std::string::npos) return;
-    const std::string tag = text.substr(at, close - at);
-    const std::string format = attribute(tag, "format"), name = attribute(tag, "Name");
+  std::vector<vtkXMLDataElement*> arrays;
+  data_arrays(root, arrays);
+  for (vtkXMLDataElement* array : arrays) {
+    const char* format = array->GetAttribute("format");
+    const std::string name = array->GetAttribute("Name") ? array->GetAttribute("Name") : "";
     std::string header;
     std::uint64_t left = 0;
     // As VTK decides: an array with an offset is appended, whatever its format says; one
     // without is ASCII unless its format is exactly "binary".
-    const bool appended = has_attribute(tag, "offset");
-    const double scale = !appended || appended_base64 ? 4.0 / 3.0 : 1.0;  // base64: 4 for 3
-    if (!appended && format == "binary") {
+    const bool is_appended = array->GetAttribute("offset") != nullptr;
+    const double scale = !is_appended || appended_base64 ? 4.0 / 3.0 : 1.0;  // base64: 4 for 3
+    if (!is_appended && format && std::strcmp(format, "binary") == 0) {
+      // VTK finds inline data after the first '>' from the element's start (its start tag's
+      // end, as it scans for it), then skips white space.
+      const std::int64_t tag = array->GetXMLByteIndex();
+      if (tag < 0 || std::uint64_t(tag) >= size) continue;  // VTK finds no data and says so
+      const std::string text = read_at(std::uint64_t(tag), std::size_t(1) << 16);
+      const std::size_t close = text.find('>');
+      if (close == std::string::npos) continue;
       header = base64_prefix(text, close + 1, 3 * word);
-      left = text.size() - close;
-    } else if (appended) {
-      // VTK finds appended data after the '_' that opens it; without one it decodes whatever
-      // follows as the header.
-      if (data == std::string::npos)
+      left = size - std::uint64_t(tag) - close;
+    } else if (is_appended) {
+      if (!appended_element)
         fail(path, "corrupt .vti: array '" + name +
                        "' is appended, but the file has no <AppendedData> section");
-      const std::uint64_t off = std::strtoull(attribute(tag, "offset").c_str(), nullptr, 10);
-      if (off >= size - data - 1)
+      const std::uint64_t off = std::strtoull(array->GetAttribute("offset"), nullptr, 10);
+      if (off >= size - std::uint64_t(appended))
         fail(path, "corrupt .vti: array '" + name + "' starts past the end of the file");
-      const std::uint64_t p = data + 1 + off;
-      std::ifstream f(path, std::ios::binary);
-      f.seekg(std::streamoff(p));
-      std::string raw(std::size_t(4 * word), '\0');  // 3 words, base64 or not
-      f.read(raw.data(), std::streamsize(raw.size()));
-      raw.resize(std::size_t(f.gcount()));
+      const std::uint64_t p = std::uint64_t(appended) + off;
+      const std::string raw = read_at(p, std::size_t(4 * word));  // 3 words, base64 or not
       header = appended_base64 ? base64_prefix(raw, 0, 3 * word) : raw.substr(0, 3 * word);
       left = size - p;
     } else {
@@ -186,10 +195,7 @@ void check_vti_compression_headers(const std::string& path) {
     if (h[2] > h[1])
       fail(path, "corrupt .vti: array '" + name + "' has a last block larger than its blocks");
     check_claimed_bytes(path, "corrupt .vti: ", std::max(bytes, h[1]), "array '" + name + "'");
-    // VTK reads the array's values from its blocks without checking that the blocks hold them:
-    // fewer uncompressed bytes than the values take (no block at all, say) makes it read past
-    // its block table (fuzz/regressions/fuzz_read_vti/vti-compressed-blocks-hold-fewer-...).
-    if (const std::uint64_t needed = array_bytes(text, at, tag); bytes < needed)
+    if (const std::uint64_t needed = array_bytes(array); bytes < needed)
       fail(path, "corrupt .vti: array '" + name + "' holds " + std::to_string(bytes) +
                      " bytes in its compressed blocks, fewer than its values take (" +
                      std::to_string(needed) + ")");

@@ -59,6 +59,34 @@ void check_legacy_field_blocks(const std::string& path) {
     return !v.empty() && end == v.c_str() + v.size();
   };
   auto corrupt = [&](const std::string& what) { fail(path, "corrupt legacy VTK file: " + what); };
+  // An attribute array (SCALARS, VECTORS, NORMALS, TENSORS, TEXTURE_COORDINATES, keywords by
+  // their prefix) of a type that is not numeric (VTK takes "string..." as strings, by prefix too)
+  // is refused before VTK reads it: it reads each string of a binary file by a length the file
+  // gives, which ran a 1.5 KB file out of 4 GB (fuzz/regressions/fuzz_read_vtk/vtk-string-...).
+  {
+    static const char* const kNumeric[] = {
+        "bit",          "unsigned_char", "char",  "signed_char", "unsigned_short",
+        "short",        "unsigned_int",  "int",   "unsigned_long", "long",
+        "vtktypeint64", "vtktypeuint64", "float", "double",      "vtkidtype"};
+    static const std::pair<const char*, std::size_t> kAttributes[] = {
+        {"scalars", 2}, {"vectors", 2}, {"normals", 2}, {"tensors", 2},
+        {"texture_coordinates", 3}};
+    bool in_attributes = false;
+    for (std::size_t k = 0; k < tokens.size(); ++k) {
+      const std::string w = lower(tokens[k]);
+      if (starts(w, "point_data") || starts(w, "cell_data")) in_attributes = true;
+      if (!in_attributes) continue;
+      for (const auto& [keyword, type_at] : kAttributes) {
+        if (!starts(w, keyword) || k + type_at >= tokens.size()) continue;
+        const std::string type = lower(tokens[k + type_at]);
+        bool numeric = false;
+        for (const char* n : kNumeric) numeric = numeric || starts(type, n);
+        if (!numeric)
+          corrupt("an attribute array of type '" + tokens[k + type_at] +
+                  "' (Fleet reads numeric arrays only)");
+      }
+    }
+  }
   // Keywords by their prefix, as VTK compares them ("DATASETSET" is DATASET to VTK).
   const bool binary = !tokens.empty() && starts(lower(tokens[0]), "binary");
   std::size_t i = 0;

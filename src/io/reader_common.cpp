@@ -40,6 +40,16 @@ std::uint64_t array_bytes(const volume& v) noexcept {
          scalar_type_size(v.view.type);
 }
 
+void check_placement(const std::string& path, const volume& v) {
+  try {
+    v.view.validate();
+  } catch (const error& e) {
+    std::string why = e.what();
+    if (why.rfind("fleet: ", 0) == 0) why.erase(0, 7);  // fail() names Fleet and the file
+    fail(path, why);
+  }
+}
+
 void check_claimed_bytes(const std::string& path, const std::string& prefix, std::uint64_t bytes,
                          const std::string& what) {
   try {

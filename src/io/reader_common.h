@@ -17,6 +17,12 @@ namespace fleet::io::detail {
 /// The first @p n bytes of a file (fewer when it is shorter; none when it cannot be read).
 std::string file_head(const std::string& path, std::size_t n);
 
+/// Refuses a volume whose placement the core would not take (a non-finite or zero spacing, a
+/// non-finite origin, a singular direction), naming what is wrong: for the readers that place
+/// the samples themselves after a library read them (NIfTI's qform and sform, OpenVDB's
+/// transform). @throw fleet::error "fleet: cannot read '<path>': <what>".
+void check_placement(const std::string& path, const volume& v);
+
 /// Refuses a file cut short: its samples, @p bytes of them, start at byte @p data_start.
 /// (Several of VTK's readers read a short file without a word.)
 void check_samples_fit(const std::string& path, std::uint64_t data_start, std::uint64_t bytes);
