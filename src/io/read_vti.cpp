@@ -112,8 +112,8 @@ void data_arrays(vtkXMLDataElement* e, std::vector<vtkXMLDataElement*>& out) {
 /// file, the uncompressed bytes it describes in the memory available, and they must hold the
 /// array's values. The file's XML is parsed by VTK's own parser (expat, which the reader uses
 /// too), so that every attribute, entity and tag is seen exactly as the reader sees it; the
-/// headers themselves are decoded here.
-void check_vti_compression_headers(const std::string& path) {
+/// headers themselves are decoded here. The image's extents are checked first.
+void check_vti_xml(const std::string& path) {
   std::error_code ec;
   const std::uint64_t size = fs::file_size(path, ec);
   vtkNew<vtkXMLDataParser> parser;
@@ -123,7 +123,34 @@ void check_vti_compression_headers(const std::string& path) {
     if (!parser->Parse()) return;
   }
   vtkXMLDataElement* root = parser->GetRootElement();
-  if (!root || !root->GetAttribute("compressor")) return;
+  if (!root) return;
+  // The extents: VTK 9.1 copies a piece's rows by the whole and piece extents without checking
+  // them against each other, so a whole extent with a negative length, or a piece outside the
+  // whole extent, made it copy with overlapping or negative sizes (fuzz/regressions/
+  // fuzz_read_vti/vti-piece-outside-an-inverted-whole-extent).
+  for (int n = 0; n < root->GetNumberOfNestedElements(); ++n) {
+    vtkXMLDataElement* image = root->GetNestedElement(n);
+    if (!image->GetName() || (std::strcmp(image->GetName(), "ImageData") != 0 &&
+                              std::strcmp(image->GetName(), "PImageData") != 0))
+      continue;
+    int whole[6];
+    if (image->GetVectorAttribute("WholeExtent", 6, whole) != 6) continue;  // VTK refuses it
+    for (int a = 0; a < 3; ++a)
+      if (whole[2 * a] > whole[2 * a + 1])
+        fail(path, "corrupt .vti: WholeExtent is empty along axis " + std::to_string(a));
+    for (int m = 0; m < image->GetNumberOfNestedElements(); ++m) {
+      vtkXMLDataElement* piece = image->GetNestedElement(m);
+      int e[6];
+      if (!piece->GetName() || std::strcmp(piece->GetName(), "Piece") != 0 ||
+          piece->GetVectorAttribute("Extent", 6, e) != 6)
+        continue;
+      for (int a = 0; a < 3; ++a)
+        if (e[2 * a] > e[2 * a + 1] || e[2 * a] < whole[2 * a] || e[2 * a + 1] > whole[2 * a + 1])
+          fail(path, "corrupt .vti: a piece's Extent is not within WholeExtent along axis " +
+                         std::to_string(a));
+    }
+  }
+  if (!root->GetAttribute("compressor")) return;
   const char* header_type = root->GetAttribute("header_type");
   const std::uint64_t word = header_type && std::strcmp(header_type, "UInt64") == 0 ? 8 : 4;
   vtkXMLDataElement* appended_element = root->FindNestedElementWithName("AppendedData");
@@ -208,7 +235,7 @@ volume read_xml_image(const std::string& path, const read_options& opt, input_fo
                       const char* what) {
   vtkNew<Reader> r;
   check_can_read(r.Get(), path, what);
-  check_vti_compression_headers(path);
+  check_vti_xml(path);
   return read_image(r.Get(), path, opt, format);
 }
 
@@ -223,6 +250,7 @@ vtkSmartPointer<Reader> extent_reader(const std::string& path) {
 template <class Reader>
 volume read_box_with(const std::string& path, const read_options& opt, const volume_info& info,
                      const box_corner& begin, const box_corner& end) {
+  check_vti_xml(path);  // a box is read by the same code as the whole image
   const auto r = extent_reader<Reader>(path);
   whole_extent(path, r);
   return read_extent(path, r, opt, info, begin, end);
