@@ -56,7 +56,12 @@ for t in "${targets[@]}"; do
   # The seeds go in as a list in name order, the corpus folder starting empty: libFuzzer takes a
   # folder's files in directory order, which differs between file systems, and under a fixed
   # seed the order decides which inputs are tried.
-  seeds="$(find "$root/fuzz/corpus/$t" -type f | LC_ALL=C sort | paste -sd, -)"
+  # The seeded runs (CI) start from the hand-made seeds only (seed*), so that what they try does
+  # not move as campaigns grow the corpus; a campaign starts from the whole corpus. The list goes
+  # in a file (-seed_inputs=@FILE): a grown corpus's names overflow one argument.
+  pattern='*'
+  [ -n "${FLEET_FUZZ_SEED:-}" ] && pattern='seed*'
+  find "$root/fuzz/corpus/$t" -type f -name "$pattern" | LC_ALL=C sort | paste -sd, - > "$work/seeds"
   echo "fleet fuzz: $t for ${seconds}s"
   # The readers' target runs without leak detection (memory errors are still caught): VTK's
   # bundled MetaIO leaks a buffer on some corrupt .mha headers, and OpenVDB keeps a one-time
@@ -74,7 +79,7 @@ for t in "${targets[@]}"; do
   fi
   start=$SECONDS
   if ! ASAN_OPTIONS="detect_leaks=$leaks" "$build/fuzz/$t" "${fixed[@]}" -detect_leaks="$leaks" -max_total_time="$seconds" -max_len="$max_len" -timeout=10 -rss_limit_mb=4096 \
-      -print_final_stats=1 -artifact_prefix="$work/artifacts/" -seed_inputs="$seeds" "$work/corpus" 2> "$work/log"; then
+      -print_final_stats=1 -artifact_prefix="$work/artifacts/" -seed_inputs=@"$work/seeds" "$work/corpus" 2> "$work/log"; then
     tail -40 "$work/log"
     for f in "$work/artifacts"/*; do
       [ -e "$f" ] || continue
