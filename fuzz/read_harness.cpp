@@ -58,7 +58,12 @@ two_parts split_input(const std::uint8_t* data, std::size_t size) {
 int read_and_check(const std::string& path) {
   fleet::io::volume v;
   try {
-    v = fleet::io::read_volume(path);
+    // Read under a memory limit: a valid 15 KB sparse .vdb, or a compressed stream, can claim
+    // gigabytes, which would take seconds to fill and say nothing new; refused at once, they
+    // drive the limit's checks instead.
+    fleet::io::read_options options;
+    options.memory_limit = kReadMemoryLimit;
+    v = fleet::io::read_volume(path, options);
   } catch (const fleet::error&) {
     return 0;  // a clear refusal: the expected outcome for most inputs
   }

@@ -29,8 +29,12 @@ struct two_parts {
 };
 two_parts split_input(const std::uint8_t* data, std::size_t size);
 
-/// Reads @p path with fleet::io::read_volume() and checks the result (see the file comment);
-/// a fleet::error is the expected refusal. Other exceptions propagate (a finding). Returns 0.
+/// The read_options::memory_limit the targets read with (256 MiB): above any seed's volume.
+inline constexpr std::uint64_t kReadMemoryLimit = std::uint64_t(256) << 20;
+
+/// Reads @p path with fleet::io::read_volume() under kReadMemoryLimit and checks the result
+/// (see the file comment); a fleet::error is the expected refusal. Other exceptions propagate
+/// (a finding). Returns 0.
 int read_and_check(const std::string& path);
 
 /// The whole of most targets: writes the input to scratch()/@p file_name and read_and_check()s it.

@@ -44,6 +44,13 @@ void add_input_options(CLI::App& app, io::read_options& opt, const std::string& 
       ->check(integer_in(0, 1LL << 40))
       ->type_name("BYTES")
       ->group(group);
+  app.add_option("--max-input-size", opt.memory_limit,
+                 "refuse an input whose samples would take more memory than SIZE, in bytes or "
+                 "with a unit (256MB, 2GB: powers of 1024), before they are read where the "
+                 "file's header tells (default: the memory available)")
+      ->transform(CLI::AsSizeValue(false))
+      ->type_name("SIZE")
+      ->group(group);
 }
 
 volume_view strided_view(const volume_view& v, int k) {

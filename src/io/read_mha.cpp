@@ -29,8 +29,9 @@ volume read_metaimage(const std::string& path, const read_options& opt) {
   s.encoding = h.compressed ? sample_encoding::zlib
                : h.binary   ? sample_encoding::raw
                             : sample_encoding::text;
+  s.memory_limit = opt.memory_limit;
   check_claimed_bytes(path, "corrupt MetaImage header: ", sample_bytes(s),
-                      "the image its header describes");
+                      "the image its header describes", opt.memory_limit);
   if (h.local) {
     s.data_path = path;
     s.offset = h.header_bytes;

@@ -58,9 +58,11 @@ void apply_affine(volume_view& v, const vtkMatrix4x4* m) {
 /// fuzz/fuzz_read_nifti: a 348-byte header without the magic, datatype 0, vox_offset 0), so a
 /// single-file NIfTI-1 header is checked first: sizeof_hdr 348 (either byte order), the magic
 /// "n+1", 1 to 7 dimensions each >= 1, a known datatype whose bitpix matches, a finite
-/// vox_offset >= 352, and (uncompressed) a file long enough for the samples. NIfTI-2 headers
-/// (sizeof_hdr 540) get the magic and dimension checks.
-void check_nifti_header(const std::string& path) {
+/// vox_offset >= 352, and (uncompressed) a file long enough for the samples. For a whole read
+/// (@p memory_limit set: read_options::memory_limit, 0 meaning the memory available), the
+/// samples must also fit it: a small .nii.gz can claim any size. NIfTI-2 headers (sizeof_hdr
+/// 540) get the magic and dimension checks.
+void check_nifti_header(const std::string& path, std::optional<std::uint64_t> memory_limit) {
   unsigned char h[540] = {};
   int got = 0;
   if (gzFile g = gzopen(path.c_str(), "rb")) {  // reads plain files too
@@ -119,6 +121,10 @@ void check_nifti_header(const std::string& path) {
     // Also bounded above: converting a float beyond 2^64 to an integer is undefined.
     if (!std::isfinite(vox) || vox < 352.0f || vox > 0x1p62f)
       fail(path, "corrupt NIfTI-1 header: vox_offset " + std::to_string(vox));
+    if (memory_limit)
+      check_claimed_bytes(path, "",
+                          saturating_mul(count, static_cast<std::uint64_t>(bitpix)) / 8,
+                          "the image its header describes", *memory_limit);
     if (!ends_with_ci(path, ".gz")) {
       std::error_code ec;
       const std::uint64_t size = fs::file_size(path, ec);
@@ -180,7 +186,7 @@ void place_nifti(volume& out, vtkNIFTIImageReader* r) {
 
 /// A reader set on @p path, its header checked first, for the information pass and update extent.
 vtkSmartPointer<vtkNIFTIImageReader> extent_reader(const std::string& path) {
-  check_nifti_header(path);
+  check_nifti_header(path, std::nullopt);  // a box of a file larger than memory can be read
   auto r = vtkSmartPointer<vtkNIFTIImageReader>::New();
   r->SetFileName(path.c_str());
   return r;
@@ -226,7 +232,7 @@ void place_nifti_checked(const std::string& path, volume& out, vtkNIFTIImageRead
 }
 
 volume read_nifti(const std::string& path, const read_options& opt) {
-  check_nifti_header(path);
+  check_nifti_header(path, opt.memory_limit);
   vtkNew<vtkNIFTIImageReader> r;
   check_can_read(r.Get(), path, "NIfTI-1 or NIfTI-2");
   volume out = read_image(r.Get(), path, opt, input_format::nifti);

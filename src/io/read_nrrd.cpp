@@ -60,8 +60,10 @@ volume read_nrrd(const std::string& path, const read_options& opt) {
   s.dims = h.dims;
   s.big_endian = h.big_endian;
   s.encoding = h.encoding;
+  s.memory_limit = opt.memory_limit;
   const std::uint64_t bytes = sample_bytes(s);
-  check_claimed_bytes(path, "corrupt NRRD header: ", bytes, "the image its header describes");
+  check_claimed_bytes(path, "corrupt NRRD header: ", bytes, "the image its header describes",
+                      opt.memory_limit);
   std::uint64_t start = h.header_bytes;
   if (h.data_file.empty()) {
     s.data_path = path;

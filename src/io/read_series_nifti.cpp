@@ -158,7 +158,7 @@ void open_series_nifti4d(series& s) {
                               " is the first cut short)");
     }
   }
-  check_claimed_bytes(s.path, "", step_bytes, "one step");
+  check_claimed_bytes(s.path, "", step_bytes, "one step", s.options.memory_limit);
   first_step_layout(s, s.path);
   if (s.layout.type != h.type || s.layout.components != 1 || s.layout.dims != h.dims)
     series_fail(s.path, "the header and VTK's reading of the first step disagree");

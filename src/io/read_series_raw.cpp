@@ -97,7 +97,7 @@ void open_series_raw(series& s) {
                                                " is the first cut short)"
                                          : ""));
   }
-  check_claimed_bytes(s.path, "", step_bytes, "one step");
+  check_claimed_bytes(s.path, "", step_bytes, "one step", s.options.memory_limit);
   s.layout = v;
   s.files.assign(std::size_t(steps), s.path);
   s.times = times;

@@ -46,7 +46,7 @@ volume read_vdb(const std::string& path, const read_options& opt) {
     }
     openvdb::GridBase::Ptr base = file.readGrid(name);
     file.close();
-    volume out = dense_volume_of_grid(path, base);
+    volume out = dense_volume_of_grid(path, base, opt.memory_limit);
     // The grid's transform places the samples: a non-finite or zero voxel size is refused.
     check_placement(path, out);
     out.available_arrays = names;

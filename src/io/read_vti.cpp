@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -112,8 +113,12 @@ void data_arrays(vtkXMLDataElement* e, std::vector<vtkXMLDataElement*>& out) {
 /// file, the uncompressed bytes it describes in the memory available, and they must hold the
 /// array's values. The file's XML is parsed by VTK's own parser (expat, which the reader uses
 /// too), so that every attribute, entity and tag is seen exactly as the reader sees it; the
-/// headers themselves are decoded here. The image's extents are checked first.
-void check_vti_xml(const std::string& path) {
+/// headers themselves are decoded here. The image's extents are checked first. Each array's
+/// uncompressed bytes must fit @p memory_limit (read_options::memory_limit; 0: the memory
+/// available), and for a whole read (@p whole_read) so must all the arrays together: VTK allocates
+/// them by their pieces' extents before reading, so a few bytes of XML can claim any size. (A
+/// box read allocates only the box: a file larger than memory can be read by boxes.)
+void check_vti_xml(const std::string& path, std::uint64_t memory_limit, bool whole_read) {
   std::error_code ec;
   const std::uint64_t size = fs::file_size(path, ec);
   vtkNew<vtkXMLDataParser> parser;
@@ -150,6 +155,16 @@ void check_vti_xml(const std::string& path) {
                          std::to_string(a));
     }
   }
+  std::vector<vtkXMLDataElement*> arrays;
+  data_arrays(root, arrays);
+  if (whole_read) {
+    std::uint64_t total = 0;
+    for (vtkXMLDataElement* array : arrays) {
+      const std::uint64_t b = array_bytes(array);
+      total = b > UINT64_MAX - total ? UINT64_MAX : total + b;
+    }
+    check_claimed_bytes(path, "", total, "its arrays", memory_limit);
+  }
   if (!root->GetAttribute("compressor")) return;
   const char* header_type = root->GetAttribute("header_type");
   const std::uint64_t word = header_type && std::strcmp(header_type, "UInt64") == 0 ? 8 : 4;
@@ -172,8 +187,6 @@ void check_vti_xml(const std::string& path) {
     if (appended <= 0 || std::uint64_t(appended) > size || read_at(std::uint64_t(appended) - 1, 1) != "_")
       fail(path, "corrupt .vti: the <AppendedData> section does not open with '_'");
   }
-  std::vector<vtkXMLDataElement*> arrays;
-  data_arrays(root, arrays);
   for (vtkXMLDataElement* array : arrays) {
     const char* format = array->GetAttribute("format");
     const std::string name = array->GetAttribute("Name") ? array->GetAttribute("Name") : "";
@@ -221,7 +234,10 @@ void check_vti_xml(const std::string& path) {
                                                 std::min<std::uint64_t>(h[2] ? h[2] : h[1], h[1]);
     if (h[2] > h[1])
       fail(path, "corrupt .vti: array '" + name + "' has a last block larger than its blocks");
-    check_claimed_bytes(path, "corrupt .vti: ", std::max(bytes, h[1]), "array '" + name + "'");
+    // The values against the limit; the block buffer VTK decompresses into (a block's size,
+    // 32 KiB by default, whatever the array's) against the memory available.
+    check_claimed_bytes(path, "corrupt .vti: ", std::max(bytes, h[1]), "array '" + name + "'", 0);
+    check_claimed_bytes(path, "", bytes, "array '" + name + "'", memory_limit);
     if (const std::uint64_t needed = array_bytes(array); bytes < needed)
       fail(path, "corrupt .vti: array '" + name + "' holds " + std::to_string(bytes) +
                      " bytes in its compressed blocks, fewer than its values take (" +
@@ -235,7 +251,7 @@ volume read_xml_image(const std::string& path, const read_options& opt, input_fo
                       const char* what) {
   vtkNew<Reader> r;
   check_can_read(r.Get(), path, what);
-  check_vti_xml(path);
+  check_vti_xml(path, opt.memory_limit, true);
   return read_image(r.Get(), path, opt, format);
 }
 
@@ -250,7 +266,7 @@ vtkSmartPointer<Reader> extent_reader(const std::string& path) {
 template <class Reader>
 volume read_box_with(const std::string& path, const read_options& opt, const volume_info& info,
                      const box_corner& begin, const box_corner& end) {
-  check_vti_xml(path);  // a box is read by the same code as the whole image
+  check_vti_xml(path, opt.memory_limit, false);  // a box is read by the same code as the whole image
   const auto r = extent_reader<Reader>(path);
   whole_extent(path, r);
   return read_extent(path, r, opt, info, begin, end);

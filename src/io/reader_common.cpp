@@ -51,12 +51,18 @@ void check_placement(const std::string& path, const volume& v) {
 }
 
 void check_claimed_bytes(const std::string& path, const std::string& prefix, std::uint64_t bytes,
-                         const std::string& what) {
+                         const std::string& what, std::uint64_t limit) {
   try {
-    fleet::detail::check_memory(bytes, 0, what, nullptr);
+    fleet::detail::check_memory(bytes, limit, what,
+                                limit != 0 ? "read_options::memory_limit, fleet --max-input-size" : nullptr);
   } catch (const error& e) {
     fail(path, prefix + std::string(e.what()).substr(std::strlen("fleet: ")));
   }
+}
+
+void check_read_bytes(const std::string& path, const read_options& opt, const volume& v) {
+  if (opt.memory_limit != 0)
+    check_claimed_bytes(path, "", v.size_bytes, "its samples", opt.memory_limit);
 }
 
 volume crop(const std::string& path, volume v, const std::array<std::int64_t, 3>& whole_begin,

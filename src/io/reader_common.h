@@ -34,11 +34,16 @@ void check_single_array(const std::string& path, const read_options& opt, const 
 /// Bytes of the samples of the array that was read (all components).
 std::uint64_t array_bytes(const volume& v) noexcept;
 
-/// Refuses, before anything is allocated, a size that a file's header claims and the machine
-/// cannot give (fleet::detail::check_memory): fails naming @p path, with @p prefix (such as
-/// "corrupt .vti: ") before the memory check's own message about @p what.
+/// Refuses, before anything is allocated, a size that a file's header claims and that is more
+/// than @p limit (read_options::memory_limit; 0: what the machine can give;
+/// fleet::detail::check_memory): fails naming @p path, with @p prefix (such as "corrupt .vti: ")
+/// before the memory check's own message about @p what.
 void check_claimed_bytes(const std::string& path, const std::string& prefix, std::uint64_t bytes,
-                         const std::string& what);
+                         const std::string& what, std::uint64_t limit);
+
+/// Refuses a volume just read whose samples take more than @p opt.memory_limit (when set): for
+/// the formats whose sizes only the library knows before it reads, bounded by the file's size.
+void check_read_bytes(const std::string& path, const read_options& opt, const volume& v);
 
 /// The samples [b, e) (counted from the first sample of the whole volume, @p whole_begin being
 /// its structured index) of a volume that holds at least them: a view into the same memory.

@@ -69,7 +69,7 @@ bool store_number(std::string_view w, std::byte* out, std::uint64_t n) {
 void read_text(const sample_source& s, std::byte* out, std::uint64_t count) {
   const std::uint64_t size = file_size_of(s);
   if (size < s.offset) fail(s.path, "truncated: no text samples after the header");
-  check_claimed_bytes(s.path, "", size - s.offset, "its text samples");
+  check_claimed_bytes(s.path, "", size - s.offset, "its text samples", s.memory_limit);
   std::ifstream f(s.data_path, std::ios::binary);
   f.seekg(static_cast<std::streamoff>(s.offset));
   std::string text(std::size_t(size - s.offset), '\0');

@@ -34,6 +34,8 @@ struct sample_source {
   /// Values per sample and samples per axis.
   int components = 1;
   std::array<std::int64_t, 3> dims{1, 1, 1};
+  /// read_options::memory_limit: also bounds the text that text samples are read from.
+  std::uint64_t memory_limit = 0;
 };
 
 /// Bytes of all the values @p s describes; UINT64_MAX when that overflows.

@@ -14,7 +14,7 @@ namespace {
 using fleet::detail::saturating_mul;
 
 template <class GridT>
-volume dense_from_grid(const std::string& path, const GridT& grid) {
+volume dense_from_grid(const std::string& path, const GridT& grid, std::uint64_t memory_limit) {
   using T = typename GridT::ValueType;
   const openvdb::CoordBBox box = grid.evalActiveVoxelBoundingBox();
   if (box.empty()) fail(path, "grid '" + grid.getName() + "' has no active voxels");
@@ -37,7 +37,8 @@ volume dense_from_grid(const std::string& path, const GridT& grid) {
       std::uint64_t(std::uint32_t(d.z())));
   check_claimed_bytes(path, "", saturating_mul(count, sizeof(T)),
                       "the dense copy of grid '" + grid.getName() + "' (" + std::to_string(d.x()) +
-                          "x" + std::to_string(d.y()) + "x" + std::to_string(d.z()) + " voxels)");
+                          "x" + std::to_string(d.y()) + "x" + std::to_string(d.z()) + " voxels)",
+                      memory_limit);
   auto data = std::make_shared<std::vector<T>>(static_cast<std::size_t>(count));
   openvdb::tools::Dense<T, openvdb::tools::LayoutXYZ> dense(box, data->data());
   openvdb::tools::copyToDense(grid, dense);
@@ -67,9 +68,12 @@ volume dense_from_grid(const std::string& path, const GridT& grid) {
 
 }  // namespace
 
-volume dense_volume_of_grid(const std::string& path, const openvdb::GridBase::Ptr& grid) {
-  if (auto f = openvdb::gridPtrCast<openvdb::FloatGrid>(grid)) return dense_from_grid(path, *f);
-  if (auto d = openvdb::gridPtrCast<openvdb::DoubleGrid>(grid)) return dense_from_grid(path, *d);
+volume dense_volume_of_grid(const std::string& path, const openvdb::GridBase::Ptr& grid,
+                            std::uint64_t memory_limit) {
+  if (auto f = openvdb::gridPtrCast<openvdb::FloatGrid>(grid))
+    return dense_from_grid(path, *f, memory_limit);
+  if (auto d = openvdb::gridPtrCast<openvdb::DoubleGrid>(grid))
+    return dense_from_grid(path, *d, memory_limit);
   fail(path, "grid '" + grid->getName() + "' has unsupported type " + grid->type() +
                  " (Fleet reads float and double grids)");
 }

@@ -14,8 +14,10 @@ namespace fleet::io::detail {
 /// voxels taking the background value; origin, spacing and direction from the grid's linear
 /// transform. Float and double grids only.
 /// @throw fleet::error for another value type, an empty grid, a non-linear (frustum)
-///        transform, active voxels 2^30 or more from the origin, or a copy larger than the
-///        memory available.
-volume dense_volume_of_grid(const std::string& path, const openvdb::GridBase::Ptr& grid);
+///        transform, active voxels 2^30 or more from the origin, or a copy larger than
+///        @p memory_limit (read_options::memory_limit; 0: the memory available), before it is
+///        allocated.
+volume dense_volume_of_grid(const std::string& path, const openvdb::GridBase::Ptr& grid,
+                            std::uint64_t memory_limit);
 
 }  // namespace fleet::io::detail

@@ -58,7 +58,9 @@ volume read_volume(const std::string& path, const read_options& opt) {
     detail::fail(path, "is a directory (only a DICOM series is read from a directory)");
   if (f == input_format::dicom && !fs::is_directory(path, ec))
     detail::fail(path, "a DICOM series is read from the directory that holds its files");
-  return detail::reader_for(f).read(path, opt);
+  volume v = detail::reader_for(f).read(path, opt);
+  detail::check_read_bytes(path, opt, v);
+  return v;
 }
 
 volume_info probe_volume(const std::string& path, const read_options& opt) {
@@ -82,7 +84,11 @@ volume read_volume_box(const std::string& path, const read_options& opt,
                              ") on axis " + std::to_string(a) + " is outside its " +
                              std::to_string(info.dims[a]) + " samples");
   const detail::format_reader& r = detail::reader_for(info.format);
-  if (r.read_box) return r.read_box(path, opt, info, begin, end);
+  if (r.read_box) {
+    volume box = r.read_box(path, opt, info, begin, end);
+    detail::check_read_bytes(path, opt, box);
+    return box;
+  }
   volume whole = read_volume(path, opt);
   whole.notes.push_back("read whole: this format has no partial reads");
   return detail::crop(path, std::move(whole), info.extent_begin, begin, end);

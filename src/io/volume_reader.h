@@ -46,6 +46,13 @@ struct read_options {
   std::array<double, 3> raw_origin{0.0, 0.0, 0.0};
   /// Bytes to skip at the start of a raw file (a header Fleet does not know).
   std::uint64_t raw_offset = 0;
+  /// The most bytes the samples read may take; 0: the memory available when the file is read.
+  /// A file whose header (or OpenVDB grid) claims more is refused before the samples are
+  /// allocated; a format whose samples are bounded by the file's own size (raw, legacy .vtk,
+  /// DICOM, uncompressed .nii) is refused after the read when they take more. For a service that
+  /// reads files it did not write: a small file can claim gigabytes (a compressed stream, a
+  /// sparse grid's dense box).
+  std::uint64_t memory_limit = 0;
 };
 
 /// A volume read from a file: it owns its samples (through owner) and views them. Move-only in

@@ -40,7 +40,13 @@ if(TARGET fleet_io AND FLEET_HAVE_VTK AND FLEET_HAVE_OPENVDB)
     contour in.vti -v 0 --no-such-flag -o out.ply)
   fleet_cli_expect(contour_bad_dims 2 "--dims: needs 3 positive integers, got '4,4'"
     contour in.raw --dims 4,4 -v 0 -o out.ply)
-  fleet_cli_expect(info_help 0 "usage: fleet info;INPUT;--array;--input-format;--dims" info --help)
+  fleet_cli_expect(info_help 0 "usage: fleet info;INPUT;--array;--input-format;--dims;--max-input-size" info --help)
+  fleet_cli_expect(contour_bad_max_input_size 2 "--max-input-size"
+    contour in.vti -v 0 -o out.ply --max-input-size lots)
+  # A valid 15 KB sparse .vdb whose dense box takes 780 MB: refused under 256 MB, by its claim.
+  fleet_cli_expect(contour_max_input_size 1 "the dense copy of grid;--max-input-size"
+    contour ${PROJECT_SOURCE_DIR}/fuzz/regressions/fuzz_read_vdb/vdb-15kb-file-describing-a-780mb-dense-box
+    --input-format vdb -v 0 -o ${CMAKE_CURRENT_BINARY_DIR}/max_input_size.ply --max-input-size 256MB)
   fleet_cli_expect(gen_help 0 "usage: fleet gen;KIND;--size;--dims;--type;--periods;--seed;--format;-o,--output"
     gen --help)
   fleet_cli_expect(gen_bad_type 2 "--type: unknown type 'int7'" gen sphere --type int7 -o x.vti)

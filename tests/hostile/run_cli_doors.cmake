@@ -17,7 +17,9 @@ foreach(glob IN LISTS GLOBS)
     file(MAKE_DIRECTORY "${WORK}/in")
     configure_file("${input}" "${WORK}/in/${name}" COPYONLY)
     foreach(cmd IN ITEMS info contour)
-      set(args ${cmd} "${WORK}/in/${name}")
+      # Under the fuzz targets' read limit (fuzz/read_harness.h): valid sparse .vdb files whose
+      # dense box is gigabytes are refused, not read for seconds.
+      set(args ${cmd} "${WORK}/in/${name}" --max-input-size 256MB)
       if(cmd STREQUAL "contour")
         list(APPEND args -v 0 -q -o "${WORK}/out.ply")
       endif()

@@ -15,6 +15,12 @@ if(TARGET fleet_io AND FLEET_HAVE_OPENVDB AND FLEET_HAVE_VTK)
   # files; headers outside the grammar refused.
   fleet_add_test(test_header_readers SOURCES test_header_readers.cpp
     LIBS fleet_io VTK::IOImage VTK::CommonDataModel ZLIB::ZLIB)
+  # read_options::memory_limit through every reader, and headers that claim more than it.
+  fleet_add_test(test_read_memory_limit SOURCES test_read_memory_limit.cpp
+    ${PROJECT_SOURCE_DIR}/tests/support/dicom_slice.cpp
+    LIBS fleet_io fleet::data_gen VTK::IOLegacy VTK::CommonDataModel)
+  target_include_directories(test_read_memory_limit PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_compile_definitions(test_read_memory_limit PRIVATE FLEET_FUZZ_DIR="${PROJECT_SOURCE_DIR}/fuzz")
   # Every fuzz input of the single-file readers through read_volume and the VTK filter.
   fleet_add_test(test_hostile_doors SOURCES test_hostile_doors.cpp
     LIBS fleet_io fleet::vtk fleet::data_gen fleet_test_support VTK::CommonDataModel)

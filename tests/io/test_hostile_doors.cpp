@@ -76,7 +76,11 @@ door_counts run_doors(const std::string& target, const std::string& name) {
       SCOPED_TRACE(e.path().string());
       fleet::io::volume v;
       try {
-        v = fleet::io::read_volume(f.string());
+        // Under the fuzz targets' limit, as a service reading files it did not write would:
+        // the valid sparse .vdb files whose dense boxes take gigabytes are refused.
+        fleet::io::read_options o;
+        o.memory_limit = std::uint64_t(256) << 20;
+        v = fleet::io::read_volume(f.string(), o);
       } catch (const fleet::error& err) {
         EXPECT_EQ(std::string(err.what()).rfind("fleet: ", 0), 0u) << err.what();
         ++c.refused;
