@@ -8,16 +8,20 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <string>
 #include <vector>
 
+#include "core/memory_limit.h"
 #include "io/reader_table.h"
 #include "io/vtk_image_volume.h"
 
 namespace fleet::io::detail {
 namespace {
+
+namespace fs = std::filesystem;
 
 /// vtkStructuredPointsReader (VTK 9.1) crashes on a FIELD block at the dataset level that it
 /// cannot read whole (a name, an array count, then each array's header and values): its
@@ -71,10 +75,23 @@ void check_legacy_field_blocks(const std::string& path) {
     static const std::pair<const char*, std::size_t> kAttributes[] = {
         {"scalars", 2}, {"vectors", 2}, {"normals", 2}, {"tensors", 2},
         {"texture_coordinates", 3}};
+    // VTK allocates an attribute array (tuples from POINT_DATA or CELL_DATA, times its
+    // components) before reading its values: a SCALARS component count of 11111111111111112 (an
+    // int overflow in VTK's atoi) made it allocate 65 GB and take 20 s to give up on a 157-byte
+    // file (fuzz/regressions/fuzz_read_vtk/vtk-scalars-component-count-past-int-range-allocates-65gb). Every value takes at least a byte
+    // of the file, so an array of more values than the file has bytes is refused.
+    std::error_code ec;
+    const std::uint64_t file_bytes = fs::file_size(path, ec);
+    std::uint64_t tuples = 0;
     bool in_attributes = false;
     for (std::size_t k = 0; k < tokens.size(); ++k) {
       const std::string w = lower(tokens[k]);
-      if (starts(w, "point_data") || starts(w, "cell_data")) in_attributes = true;
+      if (starts(w, "point_data") || starts(w, "cell_data")) {
+        in_attributes = true;
+        std::uint64_t n = 0;
+        // A count VTK cannot read as one is its to report; one past 12 digits is huge.
+        tuples = k + 1 < tokens.size() && count(tokens[k + 1], n) ? n : UINT64_MAX;
+      }
       if (!in_attributes) continue;
       for (const auto& [keyword, type_at] : kAttributes) {
         if (!starts(w, keyword) || k + type_at >= tokens.size()) continue;
@@ -84,6 +101,28 @@ void check_legacy_field_blocks(const std::string& path) {
         if (!numeric)
           corrupt("an attribute array of type '" + tokens[k + type_at] +
                   "' (Fleet reads numeric arrays only)");
+        std::uint64_t components = 1;
+        if (starts(keyword, "vectors") || starts(keyword, "normals")) components = 3;
+        if (starts(keyword, "tensors")) components = 9;
+        if (starts(keyword, "texture_coordinates") && !count(tokens[k + 2], components))
+          components = UINT64_MAX;
+        if (starts(keyword, "scalars") && k + 3 < tokens.size() &&
+            !starts(lower(tokens[k + 3]), "lookup_table")) {
+          // VTK reads the optional component count with atoi: any digits (overflowing an int).
+          const std::string& c = tokens[k + 3];
+          if (!count(c, components))
+            components = !c.empty() && std::isdigit(static_cast<unsigned char>(c[0]))
+                             ? UINT64_MAX
+                             : 1;
+        }
+        if (!ec && fleet::detail::saturating_mul(tuples, components) > file_bytes)
+          corrupt("an attribute array of " +
+                  (tuples == UINT64_MAX ? std::string("an unreadable count of") : std::to_string(tuples)) +
+                  " tuples of " +
+                  (components == UINT64_MAX ? std::string("an out-of-range count of")
+                                            : std::to_string(components)) +
+                  " components, more values than the file (" + std::to_string(file_bytes) +
+                  " bytes) can hold");
       }
     }
   }
