@@ -78,8 +78,9 @@ void check_legacy_field_blocks(const std::string& path) {
     // VTK allocates an attribute array (tuples from POINT_DATA or CELL_DATA, times its
     // components) before reading its values: a SCALARS component count of 11111111111111112 (an
     // int overflow in VTK's atoi) made it allocate 65 GB and take 20 s to give up on a 157-byte
-    // file (fuzz/regressions/fuzz_read_vtk/vtk-scalars-component-count-past-int-range-allocates-65gb). Every value takes at least a byte
-    // of the file, so an array of more values than the file has bytes is refused.
+    // file (fuzz/regressions/fuzz_read_vtk/vtk-scalars-component-count-past-int-range-...).
+    // Every value takes at least a byte of the file, so an array of more values than the file
+    // has bytes is refused.
     std::error_code ec;
     const std::uint64_t file_bytes = fs::file_size(path, ec);
     std::uint64_t tuples = 0;
@@ -117,7 +118,8 @@ void check_legacy_field_blocks(const std::string& path) {
         }
         if (!ec && fleet::detail::saturating_mul(tuples, components) > file_bytes)
           corrupt("an attribute array of " +
-                  (tuples == UINT64_MAX ? std::string("an unreadable count of") : std::to_string(tuples)) +
+                  (tuples == UINT64_MAX ? std::string("an unreadable count of")
+                                        : std::to_string(tuples)) +
                   " tuples of " +
                   (components == UINT64_MAX ? std::string("an out-of-range count of")
                                             : std::to_string(components)) +
