@@ -234,10 +234,11 @@ void check_vti_xml(const std::string& path, std::uint64_t memory_limit, bool who
                                                 std::min<std::uint64_t>(h[2] ? h[2] : h[1], h[1]);
     if (h[2] > h[1])
       fail(path, "corrupt .vti: array '" + name + "' has a last block larger than its blocks");
-    // The values against the limit; the block buffer VTK decompresses into (a block's size,
-    // 32 KiB by default, whatever the array's) against the memory available.
+    // The block buffer VTK decompresses into (a block's size, 32 KiB by default, whatever the
+    // array's) against the memory available; the values also against a limit when one is set.
     check_claimed_bytes(path, "corrupt .vti: ", std::max(bytes, h[1]), "array '" + name + "'", 0);
-    check_claimed_bytes(path, "", bytes, "array '" + name + "'", memory_limit);
+    if (memory_limit != 0)
+      check_claimed_bytes(path, "", bytes, "array '" + name + "'", memory_limit);
     if (const std::uint64_t needed = array_bytes(array); bytes < needed)
       fail(path, "corrupt .vti: array '" + name + "' holds " + std::to_string(bytes) +
                      " bytes in its compressed blocks, fewer than its values take (" +
@@ -266,7 +267,8 @@ vtkSmartPointer<Reader> extent_reader(const std::string& path) {
 template <class Reader>
 volume read_box_with(const std::string& path, const read_options& opt, const volume_info& info,
                      const box_corner& begin, const box_corner& end) {
-  check_vti_xml(path, opt.memory_limit, false);  // a box is read by the same code as the whole image
+  // A box is read by the same code as the whole image.
+  check_vti_xml(path, opt.memory_limit, false);
   const auto r = extent_reader<Reader>(path);
   whole_extent(path, r);
   return read_extent(path, r, opt, info, begin, end);

@@ -53,8 +53,9 @@ void check_placement(const std::string& path, const volume& v) {
 void check_claimed_bytes(const std::string& path, const std::string& prefix, std::uint64_t bytes,
                          const std::string& what, std::uint64_t limit) {
   try {
-    fleet::detail::check_memory(bytes, limit, what,
-                                limit != 0 ? "read_options::memory_limit, fleet --max-input-size" : nullptr);
+    fleet::detail::check_memory(
+        bytes, limit, what,
+        limit != 0 ? "read_options::memory_limit, fleet --max-input-size" : nullptr);
   } catch (const error& e) {
     fail(path, prefix + std::string(e.what()).substr(std::strlen("fleet: ")));
   }
