@@ -465,6 +465,7 @@ void progressive_contour::impl::worker_main() {
     o.ranges = opt.skip_rows ? &full_res.ranges : nullptr;
     o.cancel = &j->cancel;
     auto mesh = full_pool->take();
+    std::exception_ptr caught;
     try {
       smp::scoped_backend scope(j->backend, j->threads);
       interactive_result res;
@@ -490,10 +491,15 @@ void progressive_contour::impl::worker_main() {
           std::max(max_cancel_latency, seconds_between(j->cancel_time, clock::now()));
       done.notify_all();
     } catch (...) {
+      caught = std::current_exception();
+    }
+    // Published only after the handler has ended, so the worker holds no reference to the
+    // exception once the caller may rethrow it (and destroy it on the caller's thread).
+    if (caught) {
       if (mesh) full_pool->give_back(std::move(mesh));
       std::lock_guard lock(mutex);
       running.reset();
-      if (j->generation == generation) failure = std::current_exception();
+      if (j->generation == generation) failure = std::move(caught);
       done.notify_all();
     }
   }

@@ -265,6 +265,7 @@ void slice_session::impl::worker_main() {
       j = std::move(pending);
       running = j;
     }
+    std::exception_ptr caught;
     try {
       smp::scoped_backend scope(j->backend, j->threads);
       // The coarse cut: the budget's level, or the preview's. It is never cancelled by a newer
@@ -361,9 +362,14 @@ void slice_session::impl::worker_main() {
       cancelled.fetch_add(1);
       done.notify_all();
     } catch (...) {
+      caught = std::current_exception();
+    }
+    // Published only after the handler has ended, so the worker holds no reference to the
+    // exception once the caller may rethrow it (and destroy it on the caller's thread).
+    if (caught) {
       std::lock_guard lock(mutex);
       running.reset();
-      if (j->generation == generation) failure = std::current_exception();
+      if (j->generation == generation) failure = std::move(caught);
       done.notify_all();
     }
   }
