@@ -5,8 +5,11 @@
 #include <vtkDICOMImageReader.h>
 #include <vtkNew.h>
 
+#include <array>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <initializer_list>
 #include <optional>
 #include <utility>
@@ -20,34 +23,28 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// DICOMParser::ReadHeader() on @p f. DICOMAppHelper 9.1's callbacks make a std::string of a
-/// value without looking at its length: an empty or unreadable one (a null pointer) throws
-/// std::logic_error out of the parser (found by fuzz/fuzz_read_dicom), which becomes a
-/// fleet::error.
-void read_dicom_header(const std::string& path, const fs::path& f, DICOMParser& parser) {
-  try {
-    parser.ReadHeader();
-  } catch (const std::exception& e) {
-    fail(path, "DICOM file '" + f.filename().string() + "': " + e.what());
-  }
-}
+/// What checked_dicom_helper throws out of DICOMParser::ReadHeader() for an element without a
+/// value, or with one cut short by the end of the file: (group, element).
+struct dicom_missing_value {
+  unsigned group;
+  unsigned element;
+};
 
 /// DICOMAppHelper whose callbacks first look at the value: 9.1's own read a number or a string
 /// from it without looking at its length, and the parser passes a null pointer for an empty or
 /// unreadable value (a SIGSEGV in HeightCallback, found by fuzz/fuzz_read_dicom). The callbacks
 /// are virtual, and RegisterCallbacks() binds them by member pointer, so these overrides run.
+/// They throw rather than return: DICOMParser's own callback for the transfer syntax, which
+/// ReadHeader() registers after the helper's, strcmp()s the same value (a SIGSEGV, found by
+/// fuzz/fuzz_read_dicom), and throwing is the only way to keep it from being called. So every
+/// record the parser's own walk reaches is checked, wherever that walk goes. The null value owns
+/// no memory, so the parser leaks nothing when the exception passes through it.
 class checked_dicom_helper : public DICOMAppHelper {
 public:
-  /// The first element whose value was missing, as (group, element).
-  std::optional<std::pair<unsigned, unsigned>> missing;
-
 #define FLEET_CHECKED_CALLBACK(name)                                                              \
   void name(DICOMParser* p, doublebyte g, doublebyte e, DICOMParser::VRTypes t, unsigned char* v, \
             quadbyte l) override {                                                                \
-    if (!v || l <= 0) {                                                                           \
-      if (!missing) missing = std::pair<unsigned, unsigned>(g, e);                                \
-      return;                                                                                     \
-    }                                                                                             \
+    if (!v || l <= 0 || p->GetDICOMFile()->Tell() < 0) throw dicom_missing_value{g, e};           \
     DICOMAppHelper::name(p, g, e, t, v, l);                                                       \
   }
   FLEET_CHECKED_CALLBACK(RescaleSlopeCallback)
@@ -66,87 +63,95 @@ public:
   FLEET_CHECKED_CALLBACK(PixelRepresentationCallback)
   FLEET_CHECKED_CALLBACK(PhotometricInterpretationCallback)
   FLEET_CHECKED_CALLBACK(RescaleOffsetCallback)
+  FLEET_CHECKED_CALLBACK(PixelDataCallback)
 #undef FLEET_CHECKED_CALLBACK
 };
 
-/// DICOMParser 9.1 compares the transfer syntax (0002,0010) with strcmp() on the pointer it
-/// read, null when the value is empty or lies past the end of the file (a SIGSEGV, found by
-/// fuzz/fuzz_read_dicom). The file meta group after the "DICM" magic is explicit VR little endian
-/// by the standard: each of its elements must lie within the file and the transfer syntax must
-/// have a value.
-void check_dicom_meta(const std::string& path, const fs::path& f) {
-  const std::string h = file_head(f.string(), 1 << 16);
+/// DICOMParser::ReadHeader() on @p f with a checked_dicom_helper's callbacks. DICOMAppHelper
+/// 9.1's callbacks make a std::string of a value without looking at its length: an empty or
+/// unreadable one throws std::logic_error out of the parser (found by fuzz/fuzz_read_dicom). Both
+/// that and a missing value become a fleet::error.
+void read_dicom_header(const std::string& path, const fs::path& f, DICOMParser& parser) {
+  try {
+    parser.ReadHeader();
+  } catch (const dicom_missing_value& m) {
+    char tag[16];
+    std::snprintf(tag, sizeof tag, "(%04x,%04x)", m.group, m.element);
+    fail(path, "DICOM file '" + f.filename().string() + "': element " + tag +
+                   " has no value, or one cut short (vtkDICOMImageReader 9.1 cannot read it then)");
+  } catch (const std::exception& e) {
+    fail(path, "DICOM file '" + f.filename().string() + "': " + e.what());
+  }
+}
+
+/// DICOMParser 9.1 walks a file's records to its end, reading the value of each record it has a
+/// callback for into a buffer of the record's stated length (new char[length + 1]) and seeking
+/// past the others. A record whose header or value runs past the end of the file makes it
+/// allocate what the length says (up to 2 GiB) and hand on bytes memory held; a cut header leaves
+/// the length uninitialised. So its walk is followed here, record by record as it reads them,
+/// and every record must lie within the file. The walk starts after a "DICM" magic at byte 0,
+/// else after one at byte 128, else at byte 0 (IsDICOMFile() has said yes); a record is a tag,
+/// then one of the parser's VRs with a 2-byte length, or OB, OW, UN, UT or SQ with 2 reserved
+/// bytes and a 4-byte length, or no VR (implicit) and a 4-byte length; a length that is not
+/// positive as a signed number advances nothing.
+void check_dicom_records(const std::string& path, const fs::path& f) {
+  std::ifstream in(f, std::ios::binary);
   std::error_code ec;
   const std::uint64_t size = fs::file_size(f, ec);
-  auto u16 = [&](std::size_t at) {
-    return std::uint16_t(std::uint8_t(h[at]) | std::uint8_t(h[at + 1]) << 8);
+  if (!in || ec) fail(path, "cannot read DICOM file '" + f.filename().string() + "'");
+  auto read_at = [&](std::uint64_t at, std::size_t n) {
+    std::array<unsigned char, 12> b{};
+    in.clear();
+    in.seekg(std::streamoff(at));
+    in.read(reinterpret_cast<char*>(b.data()), std::streamsize(n));
+    return b;
   };
-  // DICOMParser reads the transfer syntax and the pixel data where its own walk of the records
-  // finds them, and that walk goes on past records the walk of the meta group below stops at (a
-  // group other than 2, a VR that is no VR, no "DICM" at byte 128): found by fuzz_read_dicom,
-  // which reached its strcmp() of a null transfer syntax that way. So its walk is followed here,
-  // as far as the first 64 KiB go: a record is a tag, then a VR with a 2-byte length, or OB, OW,
-  // UN or SQ with 2 reserved bytes and a 4-byte length, or no VR (implicit) and a 4-byte length;
-  // a length that is negative as a signed number is not skipped.
-  //  - (0002,0010) must have a value of at least one byte, within the file;
-  //  - the pixel data (7FE0,0010) must be within the file: DICOMParser keeps its stated length and
-  //    the reader copies what memory held for the bytes a cut file lacks.
-  auto u32 = [&](std::size_t at) {
-    return std::uint32_t(u16(at)) | std::uint32_t(u16(at + 2)) << 16;
+  auto u16 = [](const unsigned char* b) { return std::uint16_t(b[0] | b[1] << 8); };
+  auto u32 = [&](const unsigned char* b) {
+    return std::uint32_t(u16(b)) | std::uint32_t(u16(b + 2)) << 16;
   };
-  auto one_of = [](const std::string& vr, std::initializer_list<const char*> set) {
+  auto is_vr = [](std::uint16_t vr, std::initializer_list<const char*> set) {
     for (const char* v : set)
-      if (vr == v) return true;
+      if (vr == std::uint16_t(std::uint8_t(v[0]) | std::uint8_t(v[1]) << 8)) return true;
     return false;
   };
-  std::size_t at = h.size() >= 132 && h.compare(128, 4, "DICM") == 0 ? 132 : 0;
-  for (int records = 0; at + 8 <= h.size() && records < 100000; ++records) {
-    const std::uint16_t group = u16(at), element = u16(at + 2);
-    const std::string vr = h.substr(at + 4, 2);
-    std::uint32_t len;
-    std::size_t value;
-    if (one_of(vr, {"AW", "AE", "AS", "CS", "UI", "DA", "DS", "DT", "IS", "LO", "LT", "PN",
-                    "ST", "TM", "UT", "SH", "FL", "SL", "AT", "UL", "US", "SS", "FD"})) {
-      len = u16(at + 6);
+  auto cut = [&](std::uint64_t at, const char* what, std::uint16_t group, std::uint16_t element) {
+    char tag[16];
+    std::snprintf(tag, sizeof tag, "(%04x,%04x)", group, element);
+    const char* name = group == 0x7fe0 && element == 0x0010   ? " (the pixel data)"
+                       : group == 0x0002 && element == 0x0010 ? " (the transfer syntax)"
+                                                              : "";
+    fail(path, "DICOM file '" + f.filename().string() + "': the " + what + " of record " + tag +
+                   name + " at byte " + std::to_string(at) + " runs past the end of the file (" +
+                   std::to_string(size) + " bytes): cut short?");
+  };
+  const auto head = read_at(0, 4);
+  const auto at128 = size >= 132 ? read_at(128, 4) : std::array<unsigned char, 12>{};
+  auto magic = [](const std::array<unsigned char, 12>& b) {
+    return std::memcmp(b.data(), "DICM", 4) == 0;
+  };
+  std::uint64_t at = size >= 4 && magic(head) ? 4 : magic(at128) ? 132 : 0;
+  while (at < size) {
+    const auto r = read_at(at, 8);
+    const std::uint16_t group = u16(r.data()), element = u16(r.data() + 2);
+    if (at + 8 > size) cut(at, "header", group, element);
+    const std::uint16_t vr = u16(r.data() + 4);
+    std::uint64_t value;
+    std::int32_t length;
+    if (is_vr(vr, {"AW", "AE", "AS", "CS", "UI", "DA", "DS", "DT", "IS", "LO", "LT",
+                   "PN", "ST", "TM", "SH", "FL", "SL", "AT", "UL", "US", "SS", "FD"})) {
+      length = u16(r.data() + 6);
       value = at + 8;
-    } else if (one_of(vr, {"OB", "OW", "UN", "SQ"})) {
-      if (at + 12 > h.size()) break;
-      len = u32(at + 8);
+    } else if (is_vr(vr, {"OB", "OW", "UN", "UT", "SQ"})) {
+      if (at + 12 > size) cut(at, "header", group, element);
+      length = std::int32_t(u32(read_at(at + 8, 4).data()));
       value = at + 12;
     } else {
-      len = u32(at + 4);
+      length = std::int32_t(u32(r.data() + 4));
       value = at + 8;
     }
-    const bool undefined = len == 0xffffffffu;
-    if (group == 0x0002 && element == 0x0010 &&
-        (len == 0 || undefined || value + std::uint64_t(len) > size))
-      fail(path, "DICOM file '" + f.filename().string() +
-                     "': its transfer syntax (0002,0010) at "
-                     "byte " +
-                     std::to_string(at) + " is empty or runs past the end of the file");
-    if (group == 0x7fe0 && element == 0x0010) {
-      if (!undefined && value + std::uint64_t(len) > size)
-        fail(path, "DICOM file '" + f.filename().string() + "': its pixel data (" +
-                       std::to_string(len) + " bytes) runs past the end of the file (" +
-                       std::to_string(size) + " bytes): cut short?");
-      break;
-    }
-    if (undefined) break;  // a sequence of undefined length: the walk stops being followable
-    at = value + (static_cast<std::int32_t>(len) > 0 ? std::size_t(len) : 0);
-  }
-  if (h.size() < 132 || h.compare(128, 4, "DICM") != 0) return;
-  for (std::size_t pos = 132; pos + 8 <= h.size() && u16(pos) == 0x0002;) {
-    const std::string vr = h.substr(pos + 4, 2);
-    const bool long_form =
-        vr == "OB" || vr == "OW" || vr == "OF" || vr == "SQ" || vr == "UT" || vr == "UN";
-    if (long_form && pos + 12 > h.size()) break;
-    const std::uint64_t len =
-        long_form ? std::uint64_t(u16(pos + 8)) | std::uint64_t(u16(pos + 10)) << 16 : u16(pos + 6);
-    const std::uint64_t header = long_form ? 12 : 8;
-    if (pos + header + len > size || (u16(pos + 2) == 0x0010 && len == 0))
-      fail(path, "DICOM file '" + f.filename().string() + "': its meta element (0002," +
-                     std::to_string(u16(pos + 2)) + ") is empty or runs past the end of the file");
-    pos += std::size_t(header + len);
+    if (length > 0 && value + std::uint64_t(length) > size) cut(at, "value", group, element);
+    at = value + (length > 0 ? std::uint64_t(length) : 0);
   }
 }
 
@@ -163,17 +168,11 @@ void check_dicom_slices(const std::string& path, const std::vector<fs::path>& fi
     DICOMParser parser;
     if (!parser.OpenFile(f.string()) || !parser.IsDICOMFile())
       continue;  // the reader skips them too
-    check_dicom_meta(path, f);
+    check_dicom_records(path, f);
     checked_dicom_helper helper;
     helper.RegisterCallbacks(&parser);
     helper.RegisterPixelDataCallback(&parser);
     read_dicom_header(path, f, parser);
-    if (helper.missing) {
-      char tag[16];
-      std::snprintf(tag, sizeof tag, "(%04x,%04x)", helper.missing->first, helper.missing->second);
-      fail(path, "DICOM file '" + f.filename().string() + "': element " + tag +
-                     " has no value (vtkDICOMImageReader 9.1 cannot read it then)");
-    }
     void* data = nullptr;
     DICOMParser::VRTypes type{};
     unsigned long bytes = 0;
