@@ -56,6 +56,7 @@ fleet_library(fleet_core EXPORT core OUTPUT fleet SOURCES
   slice/cut_pass4_triangles.cpp
   pick/pick_surface.cpp
   pick/pick_plane.cpp
+  pick/pick_labels.cpp
 )
 target_link_libraries(fleet_core PUBLIC fleet_smp)
 # The AVX2 and AVX-512 copies rely on GCC's target pragma; other compilers (clang, for the fuzz

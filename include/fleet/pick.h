@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "fleet/flying_edges.h"
+#include "fleet/label_surfaces.h"
 #include "fleet/volume.h"
 
 namespace fleet {
@@ -100,6 +101,51 @@ struct surface_hit {
 /// Threading: sequential, on the calling thread; concurrent calls on the same volume are safe.
 std::optional<surface_hit> pick_surface(const volume_view& volume, double value,
                                         const pick_ray& ray, const pick_options& options = {});
+
+/// The first point where a ray meets the surfaces of a label map.
+struct label_hit {
+  /// World position of the hit, on the triangle (as surface_hit::position).
+  std::array<double, 3> position{};
+  /// Distance from the ray's origin, in world units (>= 0).
+  double distance = 0.0;
+  /// The label whose surface holds the hit triangle (a value of the map).
+  double label = 0.0;
+  /// True when the ray enters the label's region there (it comes from another value); false
+  /// when it leaves it (the ray started inside the region).
+  bool entering = false;
+  /// The cell holding the triangle (as surface_hit::cell).
+  std::array<std::int64_t, 3> cell{};
+  /// The cell's case for the label (bit c set when corner c = x + 2y + 4z holds the label) and
+  /// the triangle's index among the case's triangles, in the order label_surfaces writes them.
+  std::uint8_t cell_case = 0;
+  int triangle = 0;
+  /// The triangle's points, bitwise as label_surfaces writes them, in its vertex order.
+  std::array<std::array<float, 3>, 3> vertices{};
+  /// Barycentric weights of the hit on vertices 0, 1, 2 (each in [0, 1], summing to 1).
+  std::array<double, 3> barycentric{};
+  /// The triangle's own unit normal, (v1 - v0) x (v2 - v0) normalized ((0, 0, 0) when
+  /// degenerate): out of the label's region, mirrored with a mirroring index-to-world map.
+  std::array<double, 3> face_normal{};
+  /// True when the ray meets the triangle's front (its face_normal points back at the ray).
+  bool front_face = false;
+};
+
+/// The first point, along @p ray, of the per-label surfaces that label_surfaces(@p labels,
+/// @p options) extracts (the same triangles: each hit triangle's points are bitwise the points
+/// it writes), with the label hit; std::nullopt when the ray meets none within [0,
+/// ray.max_distance]. options.select, labels, range_first, range_last and background choose
+/// the labels as there (label_selection::all: every value but the background); the array
+/// options, progress, cancel and memory_limit are ignored. Where two labels meet, both of
+/// their surfaces pass through the boundary: of triangles met within rounding of each other
+/// (1e-9 of a cell), the hit is on the label the ray enters. Reads only the samples of the
+/// cells the ray crosses (and their neighbours within rounding); nothing depends on the labels
+/// chosen, so a pick after a change of selection costs what any pick costs.
+/// @pre labels.dims are all >= 2.
+/// @throw fleet::error for an invalid view, a dimension < 2, options.shared_boundaries (not
+///        offered), a selection label_surfaces refuses, or a bad ray (as pick_surface()).
+/// Threading: sequential, on the calling thread; concurrent calls on the same map are safe.
+std::optional<label_hit> pick_labels(const volume_view& labels, const pick_ray& ray,
+                                     const label_options& options = {});
 
 /// Where a ray meets a plane through the volume, and the data there.
 struct plane_hit {

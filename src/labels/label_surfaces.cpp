@@ -18,6 +18,7 @@
 #include "labels/label_pass2_count.h"
 #include "labels/label_pass4_generate.h"
 #include "labels/label_pass_2d.h"
+#include "labels/label_selection_check.h"
 #include "labels/label_shared.h"
 #include "flying_edges/image_plane.h"
 #include "fleet/flying_edges_2d.h"
@@ -70,19 +71,7 @@ void check_options(const volume_view& v, const label_options& opt, bool image = 
   if ((v.dims[image && image_normal_axis(v) == 0 ? 1 : 0] - 1) >
       std::numeric_limits<std::int32_t>::max() / 8)
     throw error("fleet: x dimension too large for 32-bit per-row counts");
-  if (!std::isfinite(opt.background)) throw error("fleet: the background label must be finite");
-  if (opt.select == label_selection::list) {
-    if (opt.labels.empty()) throw error("fleet: label_selection::list with no labels");
-    for (double l : opt.labels)
-      if (!std::isfinite(l)) throw error("fleet: labels must be finite");
-  } else if (opt.select == label_selection::range) {
-    if (!std::isfinite(opt.range_first) || !std::isfinite(opt.range_last))
-      throw error("fleet: the label range must be finite");
-    if (opt.range_first > opt.range_last)
-      throw error("fleet: the label range is reversed (range_first > range_last)");
-  } else if (opt.select != label_selection::all) {
-    throw error("fleet: unknown label_selection");
-  }
+  check_label_selection(opt);
 }
 
 /// @p d as a T when a T holds it exactly.

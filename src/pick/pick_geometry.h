@@ -43,8 +43,8 @@ inline std::array<double, 3> world_to_local_index(const pick_geometry& p,
   const double d[3] = {w[0] - p.geo.offset[0], w[1] - p.geo.offset[1], w[2] - p.geo.offset[2]};
   std::array<double, 3> u{};
   for (int r = 0; r < 3; ++r)
-    u[r] = p.Ainv[3 * r] * d[0] + p.Ainv[3 * r + 1] * d[1] + p.Ainv[3 * r + 2] * d[2] -
-           p.geo.base[r];
+    u[r] =
+        p.Ainv[3 * r] * d[0] + p.Ainv[3 * r + 1] * d[1] + p.Ainv[3 * r + 2] * d[2] - p.geo.base[r];
   return u;
 }
 
@@ -73,8 +73,8 @@ checked_ray check_ray(const Ray& ray) {
     throw error("fleet: pick ray max_distance must be >= 0 (got " +
                 std::to_string(ray.max_distance) + ")");
   // Scaled first so that neither tiny nor huge directions over- or underflow the length.
-  double m = std::max({std::fabs(ray.direction[0]), std::fabs(ray.direction[1]),
-                       std::fabs(ray.direction[2])});
+  double m = std::max(
+      {std::fabs(ray.direction[0]), std::fabs(ray.direction[1]), std::fabs(ray.direction[2])});
   if (m == 0.0) throw error("fleet: pick ray direction is zero");
   const double s[3] = {ray.direction[0] / m, ray.direction[1] / m, ray.direction[2] / m};
   const double len = std::sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);

@@ -22,64 +22,12 @@
 #include "flying_edges/row_minmax_access.h"
 #include "pick/pick_cells.h"
 #include "pick/pick_geometry.h"
+#include "pick/pick_ray_triangle.h"
+#include "pick/pick_walk.h"
 
 namespace fleet {
 namespace detail {
 namespace {
-
-/// A ray sheared so that it runs along +z (Woop et al.): edge functions of a triangle then take
-/// two products each, and the same two vertices give exactly opposite values in the two
-/// triangles that share them, so no ray slips between neighbours.
-struct sheared_ray {
-  double org[3], dir[3];
-  int kx, ky, kz;
-  double sx, sy, sz;
-
-  explicit sheared_ray(const checked_ray& r) {
-    for (int a = 0; a < 3; ++a) {
-      org[a] = r.origin[a];
-      dir[a] = r.dir[a];
-    }
-    const double ad[3] = {std::fabs(r.dir[0]), std::fabs(r.dir[1]), std::fabs(r.dir[2])};
-    kz = ad[0] >= ad[1] ? (ad[0] >= ad[2] ? 0 : 2) : (ad[1] >= ad[2] ? 1 : 2);
-    kx = (kz + 1) % 3;
-    ky = (kx + 1) % 3;
-    if (r.dir[kz] < 0.0) std::swap(kx, ky);  // keeps the winding
-    sx = r.dir[kx] / r.dir[kz];
-    sy = r.dir[ky] / r.dir[kz];
-    sz = 1.0 / r.dir[kz];
-  }
-
-  /// Distance and barycentric weights where the ray meets triangle (a, b, c), or false. Points on
-  /// an edge or a vertex count as inside (both neighbours report them; the first wins).
-  bool hit(const float* a, const float* b, const float* c, double& t, double w[3]) const {
-    const double A[3] = {a[0] - org[0], a[1] - org[1], a[2] - org[2]};
-    const double B[3] = {b[0] - org[0], b[1] - org[1], b[2] - org[2]};
-    const double C[3] = {c[0] - org[0], c[1] - org[1], c[2] - org[2]};
-    const double ax = A[kx] - sx * A[kz], ay = A[ky] - sy * A[kz];
-    const double bx = B[kx] - sx * B[kz], by = B[ky] - sy * B[kz];
-    const double cx = C[kx] - sx * C[kz], cy = C[ky] - sy * C[kz];
-    const double u = cx * by - cy * bx, v = ax * cy - ay * cx, ww = bx * ay - by * ax;
-    if ((u < 0.0 || v < 0.0 || ww < 0.0) && (u > 0.0 || v > 0.0 || ww > 0.0)) return false;
-    const double det = u + v + ww;
-    if (det == 0.0 || !std::isfinite(det)) return false;  // degenerate, or seen edge-on
-    // A ray in the triangle's plane (within 1e-9 radians) only touches it along a line, where
-    // its distance is undefined; the triangles beside it, or none (a grazing touch), count.
-    const double e1[3] = {B[0] - A[0], B[1] - A[1], B[2] - A[2]};
-    const double e2[3] = {C[0] - A[0], C[1] - A[1], C[2] - A[2]};
-    const double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
-                         e1[0] * e2[1] - e1[1] * e2[0]};
-    const double nd = n[0] * dir[0] + n[1] * dir[1] + n[2] * dir[2];
-    if (nd * nd <= 1e-18 * (n[0] * n[0] + n[1] * n[1] + n[2] * n[2])) return false;
-    const double tt = (u * (sz * A[kz]) + v * (sz * B[kz]) + ww * (sz * C[kz])) / det;
-    if (!std::isfinite(tt)) return false;
-    t = tt;
-    w[0] = u / det;
-    w[1] = v / det;
-    w[2] = ww / det;
-    return true;
-  }
-};
 
 /// Interpolates one extra array at the edge's crossing exactly as flying_edges_3d's attribute
 /// interpolation does (into float, or double for a float64 array), for components [0, n).
@@ -124,9 +72,9 @@ template <class T>
 struct surface_picker {
   // Gradients in float for floats and integers of 16 bits or less, in double otherwise: the
   // choice of pass 4's fe3d_point_writer, whose arithmetic the normals repeat.
-  using G = std::conditional_t<std::is_same_v<T, float> ||
-                                   (std::is_integral_v<T> && sizeof(T) <= 2),
-                               float, double>;
+  using G =
+      std::conditional_t<std::is_same_v<T, float> || (std::is_integral_v<T> && sizeof(T) <= 2),
+                         float, double>;
 
   const T* s = nullptr;
   std::int64_t n[3]{};
@@ -274,123 +222,16 @@ struct surface_picker {
     }
   }
 
-  /// The slack, in index units, by which a triangle's float points can stray out of their cell:
-  /// a few float ulps of the largest world coordinate of the volume, mapped to index space.
-  double index_slack() const noexcept {
-    const grid_geometry& g = pg.geo;
-    double wmax = 0.0;
-    for (int c = 0; c < 8; ++c) {
-      const double q[3] = {g.base[0] + double((c & 1) ? n[0] - 1 : 0),
-                           g.base[1] + double((c & 2) ? n[1] - 1 : 0),
-                           g.base[2] + double((c & 4) ? n[2] - 1 : 0)};
-      for (int r = 0; r < 3; ++r)
-        wmax = std::max(wmax, std::fabs(g.offset[r] + g.A[3 * r] * q[0] + g.A[3 * r + 1] * q[1] +
-                                        g.A[3 * r + 2] * q[2]));
-    }
-    double ainv = 0.0;
-    for (int r = 0; r < 3; ++r)
-      ainv = std::max(ainv, std::fabs(pg.Ainv[3 * r]) + std::fabs(pg.Ainv[3 * r + 1]) +
-                                std::fabs(pg.Ainv[3 * r + 2]));
-    const double slack = 8.0 * std::ldexp(1.0, -24) * wmax * ainv + 1e-9;
-    return std::min(slack, 0.25);
-  }
-
   std::optional<surface_hit> pick(const checked_ray& r) const {
     if (none_inside) return std::nullopt;
     const sheared_ray sray(r);
-    const std::array<double, 3> o = world_to_local_index(pg, r.origin);
-    const std::array<double, 3> d = world_to_index_direction(pg, r.dir);
-    const double eps = index_slack();
-
-    // Clip the ray to the box of the samples, grown by the slack.
-    double t_lo = 0.0, t_hi = r.max_distance;
-    for (int a = 0; a < 3; ++a) {
-      const double lo = -eps, hi = double(n[a] - 1) + eps;
-      if (!std::isfinite(o[a]) || !std::isfinite(d[a])) return std::nullopt;
-      if (d[a] == 0.0) {
-        if (o[a] < lo || o[a] > hi) return std::nullopt;
-        continue;
-      }
-      double ta = (lo - o[a]) / d[a], tb = (hi - o[a]) / d[a];
-      if (ta > tb) std::swap(ta, tb);
-      t_lo = std::max(t_lo, ta);
-      t_hi = std::min(t_hi, tb);
-    }
-    if (!(t_lo <= t_hi)) return std::nullopt;
-
-    // The cell the clipped ray starts in, and the DDA's state.
-    std::int64_t c[3];
-    double t_next[3], t_delta[3];
-    int step[3];
-    for (int a = 0; a < 3; ++a) {
-      const double p = o[a] + d[a] * t_lo;
-      c[a] = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(p)), 0, n[a] - 2);
-      if (d[a] > 0.0) {
-        step[a] = 1;
-        t_next[a] = (double(c[a] + 1) - o[a]) / d[a];
-        t_delta[a] = 1.0 / d[a];
-      } else if (d[a] < 0.0) {
-        step[a] = -1;
-        t_next[a] = (double(c[a]) - o[a]) / d[a];
-        t_delta[a] = -1.0 / d[a];
-      } else {
-        step[a] = 0;
-        t_next[a] = t_delta[a] = std::numeric_limits<double>::infinity();
-      }
-    }
-
     best_triangle best;
-    // Cells tested lately (a ray along a face visits each neighbour from several cells).
-    std::int64_t recent[8];
-    int recent_n = 0, recent_at = 0;
-    auto test_once = [&](std::int64_t i, std::int64_t j, std::int64_t k) {
-      const std::int64_t id = i + n[0] * (j + n[1] * k);
-      for (int q = 0; q < recent_n; ++q)
-        if (recent[q] == id) return;
-      recent[recent_at] = id;
-      recent_at = (recent_at + 1) & 7;
-      recent_n = std::min(recent_n + 1, 8);
-      test_cell(i, j, k, sray, 0.0, r.max_distance, best);
-    };
-
-    double t0 = t_lo;
-    const std::int64_t max_steps = n[0] + n[1] + n[2] + 8;
-    for (std::int64_t steps = 0; steps < max_steps; ++steps) {
-      const double t1 = std::min({t_next[0], t_next[1], t_next[2]});
-      const double ta = std::max(t0, t_lo), tb = std::min(t1, t_hi);
-      // Where the ray runs within the slack of a face of this cell, the cell beyond the face
-      // may hold a triangle the ray meets here: test it too.
-      int lo_off[3], hi_off[3];
-      for (int a = 0; a < 3; ++a) {
-        const double pa = o[a] + d[a] * ta, pb = o[a] + d[a] * std::max(ta, tb);
-        const double lo = std::min(pa, pb), hi = std::max(pa, pb);
-        lo_off[a] = (c[a] > 0 && lo - double(c[a]) < eps) ? -1 : 0;
-        hi_off[a] = (c[a] + 2 < n[a] && double(c[a] + 1) - hi < eps) ? 1 : 0;
-      }
-      if ((lo_off[0] | hi_off[0] | lo_off[1] | hi_off[1] | lo_off[2] | hi_off[2]) == 0) {
-        test_cell(c[0], c[1], c[2], sray, 0.0, r.max_distance, best);
-      } else {
-        for (int dz = lo_off[2]; dz <= hi_off[2]; ++dz)
-          for (int dy = lo_off[1]; dy <= hi_off[1]; ++dy)
-            for (int dx = lo_off[0]; dx <= hi_off[0]; ++dx)
-              test_once(c[0] + dx, c[1] + dy, c[2] + dz);
-      }
-      // Every triangle the ray meets before t1 has been tested: the first hit is final.
-      if (best.found && best.t <= t1) break;
-      if (t1 > t_hi) break;
-      const int a = t_next[0] <= t_next[1] ? (t_next[0] <= t_next[2] ? 0 : 2)
-                                           : (t_next[1] <= t_next[2] ? 1 : 2);
-      t0 = t_next[a];
-      if (c[a] + step[a] < 0 || c[a] + step[a] > n[a] - 2) {
-        // Past the last cell along this axis: the clip keeps the rest of the ray within the
-        // slack of that face (a ray along a boundary face, rounded just outside it), so it stays
-        // in this layer of cells until t_hi.
-        t_next[a] = std::numeric_limits<double>::infinity();
-        continue;
-      }
-      c[a] += step[a];
-      t_next[a] += t_delta[a];
-    }
+    walk_cells(
+        n, pg, r,
+        [&](std::int64_t i, std::int64_t j, std::int64_t k) {
+          test_cell(i, j, k, sray, 0.0, r.max_distance, best);
+        },
+        [&] { return best.found ? best.t : std::numeric_limits<double>::infinity(); });
     if (!best.found) return std::nullopt;
     return finish(best, r);
   }
@@ -401,37 +242,23 @@ struct surface_picker {
     for (int a = 0; a < 3; ++a) h.cell[a] = static_cast<std::int64_t>(pg.geo.base[a]) + b.cell[a];
     h.cell_case = static_cast<std::uint8_t>(b.cell_case);
     h.triangle = b.triangle;
-    // Weights clamped into [0, 1] and renormalized: rounding can leave one a hair below 0.
-    double w[3], sum = 0.0;
-    for (int q = 0; q < 3; ++q) sum += (w[q] = std::clamp(b.w[q], 0.0, 1.0));
-    for (int q = 0; q < 3; ++q) h.barycentric[q] = sum > 0.0 ? w[q] / sum : 1.0 / 3.0;
     for (int q = 0; q < 3; ++q)
       for (int a = 0; a < 3; ++a) h.vertices[q][a] = b.p[q].x[a];
-    const auto& v = h.vertices;
-    for (int a = 0; a < 3; ++a)
-      h.position[a] = double(v[0][a]) + h.barycentric[1] * (double(v[1][a]) - double(v[0][a])) +
-                      h.barycentric[2] * (double(v[2][a]) - double(v[0][a]));
+    const triangle_hit_geometry geo(b.w, h.vertices, r.dir);
+    h.barycentric = geo.barycentric;
+    h.position = geo.position;
+    h.face_normal = geo.face_normal;
+    h.front_face = geo.front_face;
     for (int q = 0; q < 3; ++q) h.vertex_normals[q] = normal_at(b.p[q]);
     double nn[3], len2 = 0.0;
     for (int a = 0; a < 3; ++a) {
-      nn[a] = h.barycentric[0] * h.vertex_normals[0][a] + h.barycentric[1] * h.vertex_normals[1][a] +
-              h.barycentric[2] * h.vertex_normals[2][a];
+      nn[a] = h.barycentric[0] * h.vertex_normals[0][a] +
+              h.barycentric[1] * h.vertex_normals[1][a] + h.barycentric[2] * h.vertex_normals[2][a];
       len2 += nn[a] * nn[a];
     }
     const double len = std::sqrt(len2);
     if (len > 0.0 && std::isfinite(len))
       for (int a = 0; a < 3; ++a) h.normal[a] = nn[a] / len;
-    const double e1[3] = {double(v[1][0]) - v[0][0], double(v[1][1]) - v[0][1],
-                          double(v[1][2]) - v[0][2]};
-    const double e2[3] = {double(v[2][0]) - v[0][0], double(v[2][1]) - v[0][1],
-                          double(v[2][2]) - v[0][2]};
-    const double fn[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
-                          e1[0] * e2[1] - e1[1] * e2[0]};
-    const double fl = std::sqrt(fn[0] * fn[0] + fn[1] * fn[1] + fn[2] * fn[2]);
-    if (fl > 0.0 && std::isfinite(fl))
-      for (int a = 0; a < 3; ++a) h.face_normal[a] = fn[a] / fl;
-    h.front_face = h.face_normal[0] * r.dir[0] + h.face_normal[1] * r.dir[1] +
-                       h.face_normal[2] * r.dir[2] < 0.0;
     // Extra arrays: onto each point as flying_edges_3d interpolates them, then to the hit.
     std::size_t total = 0;
     for (const pick_attribute& at : attributes) total += static_cast<std::size_t>(at.components);
