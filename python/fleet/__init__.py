@@ -12,8 +12,8 @@ from ._version import __version__
 
 if _util.find_spec(__name__ + "._fleet") is not None:
     from ._api import (Cancelled, backends, contour, cut_plane, label_surfaces,  # noqa: F401
-                       marching_cubes, pick, release_memory)
-    from ._mesh import LabelMesh, Mesh, PickHit  # noqa: F401
+                       marching_cubes, pick, pick_label, release_memory)
+    from ._mesh import LabelHit, LabelMesh, Mesh, PickHit  # noqa: F401
 
 
 def __getattr__(name):

@@ -4,7 +4,7 @@ import numbers
 import numpy as np
 
 from . import _fleet
-from ._mesh import LabelMesh, Mesh, PickHit
+from ._mesh import LabelHit, LabelMesh, Mesh, PickHit
 
 Cancelled = _fleet.Cancelled
 backends = _fleet.backends
@@ -283,6 +283,17 @@ def label_surfaces(labels, which="all", *, background=0, spacing=None, origin=No
     ValueError (bad input, a NaN label), TypeError (dtype), MemoryError, KeyboardInterrupt,
     fleet.Cancelled.
     """
+    select, listed, bounds = _label_selection(which)
+    m, offset = _placement(spacing, origin, affine)
+    out = _fleet.label_surfaces(labels, select, listed, bounds, float(background), m, offset,
+                                bool(normals), bool(gradients), bool(scalars),
+                                bool(shared_boundaries), _threads(threads), backend or "", progress,
+                                0 if memory_limit is None else int(memory_limit))
+    return LabelMesh._from_labels(out)
+
+
+def _label_selection(which):
+    """fleet.label_surfaces' ``which`` as the core's (select, labels, range)."""
     select, listed, bounds = "all", [], (0.0, 0.0)
     if isinstance(which, str):
         if which != "all":
@@ -296,12 +307,7 @@ def label_surfaces(labels, which="all", *, background=0, spacing=None, origin=No
         if not vals:
             raise ValueError("fleet: no labels given")
         select, listed = "list", [float(v) for v in vals]
-    m, offset = _placement(spacing, origin, affine)
-    out = _fleet.label_surfaces(labels, select, listed, bounds, float(background), m, offset,
-                                bool(normals), bool(gradients), bool(scalars),
-                                bool(shared_boundaries), _threads(threads), backend or "", progress,
-                                0 if memory_limit is None else int(memory_limit))
-    return LabelMesh._from_labels(out)
+    return select, listed, bounds
 
 
 def _placement_only(spacing, affine):
@@ -386,3 +392,38 @@ def pick(volume, value, origin, direction, *, spacing=None, affine=None,
     hit = _fleet.pick(volume, float(value), _point(origin, "origin"),
                       _point(direction, "direction"), float(max_distance), m, offset)
     return None if hit is None else PickHit(**hit)
+
+
+def pick_label(labels, origin, direction, which="all", *, background=0, spacing=None,
+               affine=None, max_distance=float("inf")):
+    """The first point where a ray meets the surfaces fleet.label_surfaces extracts, or None.
+
+    The ray (``origin``, ``direction``, world coordinates) is walked through the cells it
+    crosses, and each is tested against exactly the triangles ``fleet.label_surfaces(labels,
+    which, background=background)`` draws: no mesh is built. Where two labels meet, both of
+    their surfaces pass through the boundary; the hit names the label the ray enters.
+
+    Parameters
+    ----------
+    labels : (M, N, P) array
+    origin, direction : three floats each (direction any length, not zero)
+    which, background : the labels, as for fleet.label_surfaces.
+    spacing, affine : placement, as for fleet.contour.
+    max_distance : float
+        The farthest hit wanted, in world units.
+
+    Returns
+    -------
+    LabelHit (point, distance, label, entering, face_normal, cell, barycentric, front_face) or
+    None.
+
+    Raises
+    ------
+    ValueError (bad input), TypeError (dtype).
+    """
+    select, listed, bounds = _label_selection(which)
+    m, offset = _placement_only(spacing, affine)
+    hit = _fleet.pick_label(labels, select, listed, bounds, float(background),
+                            _point(origin, "origin"), _point(direction, "direction"),
+                            float(max_distance), m, offset)
+    return None if hit is None else LabelHit(**hit)

@@ -26,6 +26,29 @@ class PickHit(NamedTuple):
     front_face: bool
 
 
+class LabelHit(NamedTuple):
+    """What fleet.pick_label returns: the first hit of a ray on a label map's surfaces.
+
+    point : (x, y, z) in the world, on the drawn triangle.
+    distance : from the ray's origin, in world units.
+    label : the label whose surface holds the triangle.
+    entering : True when the ray enters the label's region there, False when it leaves it.
+    face_normal : the triangle's own unit normal, as the mesh winds it (out of the label).
+    cell : the array index (i, j, k) of the cell's lower corner sample.
+    barycentric : the hit's weights on the triangle's three points.
+    front_face : True when the ray meets the triangle's front.
+    """
+
+    point: Tuple[float, float, float]
+    distance: float
+    label: float
+    entering: bool
+    face_normal: Tuple[float, float, float]
+    cell: Tuple[int, int, int]
+    barycentric: Tuple[float, float, float]
+    front_face: bool
+
+
 class Mesh:
     """A contouring result: numpy arrays that own Fleet's buffers (no copy was made).
 

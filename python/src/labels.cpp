@@ -1,19 +1,23 @@
-// fleet._fleet.label_surfaces: the core's label_surfaces on an array read in place, as
-// extract() does for contour values (placement, winding, GIL, Ctrl-C, progress).
+// fleet._fleet.label_surfaces and pick_label: the core's label_surfaces and pick_labels on an
+// array read in place, as extract() and pick() do for contour values (placement, winding, GIL,
+// Ctrl-C, progress).
 #include "labels.h"
 
 #include <pybind11/stl.h>
 
 #include <cmath>
 #include <memory>
+#include <optional>
 
 #include "fleet/label_surfaces.h"
+#include "fleet/pick.h"
 
 namespace fleet::python {
 
-py::dict label_surfaces(const array_volume& av, const label_request& r) {
-  refuse_broadcast(av, "label_surfaces");
-  const volume_view v = placed_view(av, r.matrix, r.offset);
+namespace {
+
+/// The request's selection (select, labels, range, background) as label_options.
+label_options selection_options(const label_request& r) {
   label_options o;
   if (r.select == "all") {
     o.select = label_selection::all;
@@ -28,6 +32,15 @@ py::dict label_surfaces(const array_volume& av, const label_request& r) {
     throw py::value_error("fleet: select must be 'all', 'list' or 'range', not '" + r.select + "'");
   }
   o.background = r.background;
+  return o;
+}
+
+}  // namespace
+
+py::dict label_surfaces(const array_volume& av, const label_request& r) {
+  refuse_broadcast(av, "label_surfaces");
+  const volume_view v = placed_view(av, r.matrix, r.offset);
+  label_options o = selection_options(r);
   o.compute_normals = r.normals;
   o.compute_gradients = r.gradients;
   o.compute_scalars = r.scalars && !r.shared;  // the shared form has no point scalars
@@ -60,6 +73,41 @@ py::dict label_surfaces(const array_volume& av, const label_request& r) {
   out["point_offsets"] = result.point_offsets;
   out["cell_offsets"] = result.cell_offsets;
   return out;
+}
+
+py::object pick_label(const array_volume& av, const label_request& r,
+                      const std::array<double, 3>& origin, const std::array<double, 3>& direction,
+                      double max_distance) {
+  refuse_broadcast(av, "pick_label");
+  const volume_view v = placed_view(av, r.matrix, r.offset);
+  const label_options o = selection_options(r);
+  pick_ray ray;
+  ray.origin = origin;
+  ray.direction = direction;
+  ray.max_distance = max_distance;
+  std::optional<label_hit> hit;
+  {
+    py::gil_scoped_release nogil;  // one walk along the ray: sequential, no progress
+    hit = pick_labels(v, ray, o);
+  }
+  if (!hit) return py::none();
+  std::array<std::int64_t, 3> cell{};
+  for (int f = 0; f < 3; ++f) cell[av.perm[f]] = hit->cell[f] - v.extent_begin[f];
+  py::dict d;
+  d["point"] = hit->position;
+  d["distance"] = hit->distance;
+  d["label"] = hit->label;
+  d["entering"] = hit->entering;  // a fact of the regions, whatever the winding
+  // label_surfaces() rewinds the array's triangles where the placement mirrors the core's.
+  const bool flip = mirrored(av, r.matrix);
+  std::array<double, 3> face = hit->face_normal;
+  if (flip)
+    for (double& c : face) c = -c;
+  d["face_normal"] = face;
+  d["cell"] = cell;
+  d["barycentric"] = hit->barycentric;
+  d["front_face"] = flip ? !hit->front_face : hit->front_face;
+  return d;
 }
 
 }  // namespace fleet::python

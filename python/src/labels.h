@@ -36,4 +36,10 @@ struct label_request {
 ///        progress raises.
 py::dict label_surfaces(const array_volume& v, const label_request& r);
 
+/// The first hit of a ray on the surfaces label_surfaces(v, r) would extract (r's selection and
+/// placement; its array and call settings unused), as a dict, or None.
+py::object pick_label(const array_volume& v, const label_request& r,
+                      const std::array<double, 3>& origin, const std::array<double, 3>& direction,
+                      double max_distance);
+
 }  // namespace fleet::python

@@ -131,6 +131,26 @@ PYBIND11_MODULE(_fleet, m) {
       py::arg("max_distance"), py::arg("matrix"), py::arg("offset"),
       "The first hit of a ray on the iso-surface; see fleet.pick.");
   m.def(
+      "pick_label",
+      [](const py::handle& volume, std::string select, std::vector<double> labels,
+         std::array<double, 2> range, double background, std::array<double, 3> origin,
+         std::array<double, 3> direction, double max_distance, std::array<double, 9> matrix,
+         std::array<double, 3> offset) {
+        const array_volume v = read_array(volume);
+        label_request r;
+        r.select = std::move(select);
+        r.labels = std::move(labels);
+        r.range = range;
+        r.background = background;
+        r.matrix = matrix;
+        r.offset = offset;
+        return pick_label(v, r, origin, direction, max_distance);
+      },
+      py::arg("volume"), py::arg("select"), py::arg("labels"), py::arg("range"),
+      py::arg("background"), py::arg("origin"), py::arg("direction"), py::arg("max_distance"),
+      py::arg("matrix"), py::arg("offset"),
+      "The first hit of a ray on a label map's surfaces; see fleet.pick_label.");
+  m.def(
       "finite_range",
       [](const py::handle& volume) {
         const array_volume v = read_array(volume);

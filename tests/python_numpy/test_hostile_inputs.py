@@ -1,6 +1,6 @@
 """The input-validation table (docs/input-validation.md) through the numpy door: each hostile
 volume given to fleet.contour, fleet.marching_cubes, fleet.label_surfaces, fleet.cut_plane and
-fleet.pick gives a clear error (its Python type, a message naming the problem) or a correct
+fleet.pick and fleet.pick_label give a clear error (its Python type, a message naming the problem) or a correct
 result (checked against the same call on a well-formed copy, or against what must hold), never a
 crash or a hang."""
 import numpy as np
@@ -15,12 +15,13 @@ DOORS = {
     "label_surfaces": lambda v, **kw: fleet.label_surfaces(v, **kw),
     "cut_plane": lambda v, **kw: fleet.cut_plane(v, (0.5, 0.5, 0.5), (0.2, 0.3, 1.0), **kw),
     "pick": lambda v, **kw: fleet.pick(v, 0.5, (-5.0, 0.5, 0.5), (1.0, 0.0, 0.0), **kw),
+    "pick_label": lambda v, **kw: fleet.pick_label(v, (-5.0, 0.5, 0.5), (1.0, 0.0, 0.0), **kw),
 }
 
 
 def cells_of(out):
     """The cells of a door's result (a Mesh, marching_cubes' tuple, a PickHit or None)."""
-    if out is None or isinstance(out, fleet.PickHit):
+    if out is None or isinstance(out, (fleet.PickHit, fleet.LabelHit)):
         return None
     if isinstance(out, tuple):
         return out[1]
@@ -55,6 +56,9 @@ def test_nan_and_infinite_samples_give_finite_output(door):
     out = DOORS[door](v)
     if door == "pick":
         assert out is None or np.all(np.isfinite(out.point + out.normal))
+        return
+    if door == "pick_label":
+        assert out is None or np.all(np.isfinite(out.point + out.face_normal))
         return
     points = out[0] if isinstance(out, tuple) else out.points
     assert np.all(np.isfinite(points))
@@ -105,11 +109,11 @@ def test_memory_limit(door):
 @pytest.mark.parametrize("door", DOORS)
 def test_negative_strides_read_in_place_give_the_copy_s_result(door):
     base = sphere((20, 22, 24)).astype(np.float32)
-    if door == "label_surfaces":
+    if door in ("label_surfaces", "pick_label"):
         base = (base > 0.5).astype(np.uint8) + (base > 0.8).astype(np.uint8)
     flipped = base[::-1, :, ::-1]
     a, b = DOORS[door](flipped), DOORS[door](np.ascontiguousarray(flipped))
-    if door == "pick":
+    if door in ("pick", "pick_label"):
         assert (a is None) == (b is None)
         if a is not None:
             np.testing.assert_allclose(a.point, b.point, atol=1e-5)
@@ -139,6 +143,8 @@ def test_non_finite_values_are_errors(value):
     v = sphere((10, 11, 12))
     for call in (lambda: fleet.contour(v, value), lambda: fleet.pick(v, value, (0, 0, 0), (1, 0, 0)),
                  lambda: fleet.label_surfaces(v.astype(np.int32), [value]),
+                 lambda: fleet.pick_label(v.astype(np.int32), (0, 0, 0), (1, 0, 0), [value]),
+                 lambda: fleet.pick_label(v.astype(np.int32), (value, 0, 0), (1, 0, 0)),
                  lambda: fleet.cut_plane(v, (value, 0, 0), (0, 0, 1))):
         with pytest.raises(ValueError):
             call()

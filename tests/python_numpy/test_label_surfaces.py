@@ -139,3 +139,76 @@ def test_shared_boundaries_pairs_and_closed_volumes():
         assert volume > 0 and abs(volume - count) < 0.1 * count
     with pytest.raises(ValueError):
         mesh.label(3)
+
+
+def brute_force_label_hits(mesh, origin, direction):
+    """Every triangle of every label's surface the ray meets (Moller-Trumbore in double, edges
+    included within 1e-9): (distances, labels, whether each faces the ray), nearest first."""
+    p = mesh.points.astype(np.float64)[mesh.triangles]
+    d = np.asarray(direction, np.float64) / np.linalg.norm(direction)
+    e1, e2 = p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]
+    h = np.cross(d, e2)
+    a = np.einsum("ij,ij->i", e1, h)
+    ok = np.abs(a) > 1e-14
+    f = np.where(ok, 1.0 / np.where(ok, a, 1.0), 0.0)
+    s = np.asarray(origin, np.float64) - p[:, 0]
+    u = f * np.einsum("ij,ij->i", s, h)
+    q = np.cross(s, e1)
+    w = f * (q @ d)
+    t = f * np.einsum("ij,ij->i", e2, q)
+    hit = ok & (u >= -1e-9) & (w >= -1e-9) & (u + w <= 1 + 1e-9) & (t >= 0)
+    label_of = np.repeat(np.asarray(mesh.labels), np.diff(mesh.cell_offsets))
+    facing = np.cross(e1, e2) @ d < 0
+    order = np.argsort(np.where(hit, t, np.inf))[: np.count_nonzero(hit)]
+    return t[order], label_of[order], facing[order]
+
+
+@pytest.mark.parametrize("affine", [np.diag([1.0, 1.0, 1.0, 1.0]), np.diag([0.6, 1.4, 1.0, 1.0]),
+                                    np.diag([0.9, -1.1, 1.2, 1.0])])
+def test_pick_label_equals_brute_force_on_the_drawn_surfaces(affine):
+    labels = voronoi(dtype=np.uint8)
+    mesh = fleet.label_surfaces(labels, affine=affine)
+    rng = np.random.default_rng(11)
+    centre = affine[:3, :3] @ (np.asarray(labels.shape) / 2.0)
+    hits = entering = 0
+    for n in range(120):
+        # From outside, and from inside (where the first crossing may leave a label for the next).
+        origin = centre + rng.normal(0, 40 if n % 2 else 4, 3)
+        direction = rng.normal(0, 1, 3) if n % 2 == 0 else centre + rng.normal(0, 10, 3) - origin
+        t, lab, facing = brute_force_label_hits(mesh, origin, direction)
+        got = fleet.pick_label(labels, origin, direction, affine=affine)
+        if len(t) == 0:
+            assert got is None
+            continue
+        hits += 1
+        assert got is not None
+        assert abs(got.distance - t[0]) <= 1e-4 * max(1.0, t[0])
+        # The label is one whose drawn triangle lies there, facing the ray exactly when the ray
+        # enters the label (label_surfaces winds every surface out of its region).
+        there = np.abs(t - got.distance) <= 1e-4 * max(1.0, t[0])
+        assert got.label in set(lab[there])
+        assert got.front_face == got.entering
+        assert any(f == got.entering for f, l in zip(facing[there], lab[there]) if l == got.label)
+        # Of two labels meeting there, the one entered is named.
+        if np.any(facing[there]):
+            assert got.entering
+        entering += got.entering
+        assert np.all(np.isfinite(got.point)) and np.all(np.isfinite(got.face_normal))
+    assert hits > 60 and entering > 30
+
+
+def test_pick_label_selection_and_misses():
+    labels = voronoi(dtype=np.int16)
+    centre = np.asarray(labels.shape) / 2.0
+    inside = fleet.pick_label(labels, centre, (1.0, 0.2, 0.1))
+    assert inside is not None and inside.entering  # from one label into the next
+    only = int(labels[tuple(centre.astype(int))])
+    hit = fleet.pick_label(labels, centre, (1.0, 0.2, 0.1), [only])
+    assert hit is not None and hit.label == only and not hit.entering  # it leaves that label
+    assert fleet.pick_label(labels, (-10.0, 5.0, 5.0), (-1.0, 0.0, 0.0)) is None
+    assert fleet.pick_label(labels, (-10.0, 5.0, 5.0), (1.0, 0.0, 0.0), max_distance=5) is None
+    assert fleet.pick_label(labels, (-10.0, 5.0, 5.0), (1.0, 0.0, 0.0), [250]) is None
+    with pytest.raises(ValueError):
+        fleet.pick_label(labels, centre, (0.0, 0.0, 0.0))
+    with pytest.raises(ValueError):
+        fleet.pick_label(labels, centre, (1.0, 0.0, 0.0), [])
