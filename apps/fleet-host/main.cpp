@@ -206,6 +206,11 @@ double process_cpu_ms() {
   return double(ts.tv_sec) * 1e3 + double(ts.tv_nsec) * 1e-6;
 }
 
+/// ", on the stride-k surface" for a pick on a coarse surface (k > 1), else nothing.
+std::string stride_note(int k) {
+  return k > 1 ? ", on the stride-" + std::to_string(k) + " surface" : std::string();
+}
+
 double ms_since(clock_type::time_point t) {
   return std::chrono::duration<double, std::milli>(clock_type::now() - t).count();
 }
@@ -516,7 +521,8 @@ int run(const options& o) {
     renderer.initialize();
     renderer.add_prop(actor);
     renderer.add_prop(slice_actor);
-    // The mouse's ray picks on the volume as drawn.
+    // The mouse's ray picks on the volume as drawn (switched to the coarse surface's view while
+    // that is shown, below).
     renderer.set_pick_volume(vol.view);
     renderer.set_depth_peeling(true, 8, 0.0);
     // The host's light, handed to VTK: one sun-like directional light, as the host shades with.
@@ -535,9 +541,11 @@ int run(const options& o) {
     long slice_cuts = 0, slice_triangles = 0;
     int slice_rate = 0;
     std::optional<fleet::render::controller_hit> last_hit;
+    int last_hit_rate = 1;  // the sample rate of the surface it was picked on
     long pointer_reports = 0;
     double requested_iso = std::nan("");
     fleet::sample_rate shown_rate{0, 0, 0};
+    fleet::sample_rate picked_rate{1, 1, 1};  // of the pick volume the renderer holds
     int low_rate = 0;
     long mesh_triangles = 0;
     std::vector<double> steady_frames, lowres_latency, fullres_latency, upgrade_latency,
@@ -653,6 +661,17 @@ int run(const options& o) {
         }
         result->mesh.reset();  // the poly data holds it now
       }
+      // The pointer picks the surface drawn: while a coarse one is shown, on the strided view
+      // the session extracted it from (so the hit lies on its triangles); the slice's values,
+      // in slice mode, at full resolution.
+      const fleet::sample_rate pick_rate =
+          st.slice ? fleet::sample_rate{1, 1, 1} : shown_rate;
+      if (pick_rate != picked_rate && pick_rate[0] > 0) {
+        renderer.set_pick_volume(pick_rate == fleet::sample_rate{1, 1, 1}
+                                     ? vol.view
+                                     : fleet::strided_view(vol.view, pick_rate));
+        picked_rate = pick_rate;
+      }
       hd.yaw = st.yaw;
       int fbw = 0, fbh = 0;
       glfwGetFramebufferSize(window, &fbw, &fbh);
@@ -687,11 +706,12 @@ int run(const options& o) {
                            (h && (h->position != last_hit->position || h->value != last_hit->value));
         if (moved && h) {
           ++pointer_reports;
+          const bool plane = h->what == fleet::render::controller_hit::target::plane;
+          last_hit_rate = plane ? 1 : picked_rate[0];
           if (!o.quiet)
-            std::printf("pointer: %s at (%.4g, %.4g, %.4g), value %.6g\n",
-                        h->what == fleet::render::controller_hit::target::plane ? "slice"
-                                                                                 : "surface",
-                        h->position[0], h->position[1], h->position[2], h->value);
+            std::printf("pointer: %s at (%.4g, %.4g, %.4g), value %.6g%s\n",
+                        plane ? "slice" : "surface", h->position[0], h->position[1],
+                        h->position[2], h->value, stride_note(last_hit_rate).c_str());
         }
         last_hit = h;
       }
@@ -811,11 +831,11 @@ int run(const options& o) {
                   slice_full_latency.size());
     }
     if (last_hit) {
-      std::printf("  pointer: %s at (%.4g, %.4g, %.4g), value %.6g (%ld changes)\n",
+      std::printf("  pointer: %s at (%.4g, %.4g, %.4g), value %.6g%s (%ld changes)\n",
                   last_hit->what == fleet::render::controller_hit::target::plane ? "slice"
                                                                                  : "surface",
                   last_hit->position[0], last_hit->position[1], last_hit->position[2],
-                  last_hit->value, pointer_reports);
+                  last_hit->value, stride_note(last_hit_rate).c_str(), pointer_reports);
     } else if (o.pointer) {
       std::printf("  pointer: nothing under it\n");
     }

@@ -94,6 +94,14 @@ if(TARGET fleet_host)
   set_tests_properties(host.pointer_surface PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
     ENVIRONMENT "${fleet_gl_environment}"
     PASS_REGULAR_EXPRESSION "pointer: surface at .*value 0\\.3 ")
+  # While the coarse surface is drawn (one frame at --stride 4), the pointer picks it, not the
+  # full-resolution surface that is not on screen.
+  add_test(NAME host.pointer_coarse_surface
+    COMMAND ${fleet_display_wrapper} ${host} --field sphere --size 40 --iso 0.3 --stride 4
+            --frames 1 --width 320 --height 160 --pointer 80,80)
+  set_tests_properties(host.pointer_coarse_surface PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
+    ENVIRONMENT "${fleet_gl_environment}"
+    PASS_REGULAR_EXPRESSION "pointer: surface at .*value 0\\.3, on the stride-4 surface ")
   if(TARGET fleet_cli AND TARGET fleet_io)
     add_test(NAME host.make_vti
       COMMAND fleet_cli gen sphere --dims 24,20,18 --type int16 -o ${CMAKE_CURRENT_BINARY_DIR}/host_input.vti)
