@@ -41,6 +41,19 @@ if(TARGET fleet_io AND FLEET_HAVE_VTK AND FLEET_HAVE_OPENVDB)
   foreach(format vti vtk mha nrrd nifti raw dicom vdb)
     fleet_add_fuzz_target(fuzz_read_${format} SOURCES read_harness.cpp LIBS fleet_io)
   endforeach()
+  # The .vti findings where VTK's XML reader leaks its arrays: replayed with that leak (and only
+  # that one) suppressed, so that the ASan build still checks everything else on them.
+  if(FLEET_BUILD_TESTS)
+    set(vti_leaks ${CMAKE_CURRENT_SOURCE_DIR}/regressions/fuzz_read_vti/leaks-inside-vtk)
+    add_test(NAME Fuzz.fuzz_read_vti.LeaksInsideVtk COMMAND fuzz_read_vti_replay ${vti_leaks})
+    set(vti_leaks_env "${FLEET_TEST_ENVIRONMENT}")
+    if(FLEET_SANITIZER STREQUAL "address")
+      list(APPEND vti_leaks_env
+        "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_vtk_xml.supp:print_suppressions=0")
+    endif()
+    set_tests_properties(Fuzz.fuzz_read_vti.LeaksInsideVtk PROPERTIES TIMEOUT 120
+      ENVIRONMENT "${vti_leaks_env}")
+  endif()
   # The generator of the seeds that are not text (fuzz/corpus/fuzz_read_{dicom,vdb,nifti}).
   if(FLEET_BUILD_TESTS)
     add_executable(fuzz_make_seeds make_seeds.cpp read_harness.cpp
