@@ -6,7 +6,7 @@ fleet_add_test(test_pick_labels SOURCES test_pick_labels.cpp LIBS fleet::data_ge
 # Against vtkCellPicker (a renderer is needed for it, never rendered): with VTK's OpenGL classes.
 if(FLEET_HAVE_VTK AND FLEET_HAVE_RENDER)
   fleet_add_test(test_pick_vtk SOURCES test_pick_vtk.cpp
-    LIBS fleet::vtk fleet::data_gen fleet_test_support VTK::IOImage VTK::RenderingCore
+    LIBS fleet::vtk fleet::data_gen fleet_test_support VTK::IOImage VTK::FiltersGeneral VTK::RenderingCore
          VTK::RenderingOpenGL2)
   vtk_module_autoinit(TARGETS test_pick_vtk MODULES VTK::RenderingOpenGL2)
 endif()

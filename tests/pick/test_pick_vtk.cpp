@@ -8,6 +8,10 @@
 #include <vtkCamera.h>
 #include <vtkCellArray.h>
 #include <vtkCellPicker.h>
+#include <vtkDataArray.h>
+#include <vtkDiscreteFlyingEdges3D.h>
+#include <vtkNIFTIImageReader.h>
+#include <vtkPointData.h>
 #include <vtkIdList.h>
 #include <vtkImageData.h>
 #include <vtkNew.h>
@@ -21,6 +25,8 @@
 
 #include <array>
 #include <cmath>
+#include <filesystem>
+#include <set>
 #include <random>
 #include <string>
 
@@ -174,6 +180,152 @@ TEST(PickVtk, RealMriAgreesWithCellPicker) {
     scene s(img, iso);
     EXPECT_GT(compare_with_cell_picker(s, img, 800, 4, 8, "MRI at " + std::to_string(iso)), 100);
   }
+}
+
+/// fleet::pick_labels against vtkCellPicker (with a static locator) on vtkDiscreteFlyingEdges3D's
+/// surfaces of every label of @p image: the same hit position; the same label, or, where the
+/// two labels meet there (VTK's picker takes either side's triangle), a cell holding both.
+/// Returns the rays both hit at the same place.
+int compare_labels_with_cell_picker(vtkImageData* image, int rays, unsigned seed,
+                                    int max_disagree, const std::string& name) {
+  vtkDataArray* scalars = image->GetPointData()->GetScalars();
+  std::set<double> present;
+  for (vtkIdType i = 0; i < scalars->GetNumberOfTuples(); ++i) present.insert(scalars->GetTuple1(i));
+  present.erase(0.0);
+  vtkNew<vtkDiscreteFlyingEdges3D> discrete;
+  discrete->SetInputData(image);
+  int n_values = 0;
+  for (double l : present) discrete->SetValue(n_values++, l);
+  discrete->ComputeNormalsOff();
+  discrete->ComputeScalarsOn();
+  discrete->Update();
+  vtkPolyData* out = discrete->GetOutput();
+  EXPECT_GT(out->GetNumberOfCells(), 100) << name;
+  vtkNew<vtkPolyDataMapper> mapper;
+  mapper->SetInputData(out);
+  vtkNew<vtkActor> actor;
+  actor->SetMapper(mapper);
+  vtkNew<vtkRenderer> renderer;
+  renderer->AddActor(actor);
+  vtkNew<vtkRenderWindow> window;  // never rendered: the picker asks the renderer's camera
+  window->SetSize(400, 300);
+  window->AddRenderer(renderer);
+  window->SetOffScreenRendering(1);
+  renderer->ResetCamera();
+  vtkNew<vtkStaticCellLocator> locator;
+  locator->SetDataSet(out);
+  locator->BuildLocator();
+  vtkNew<vtkCellPicker> cell_picker;
+  cell_picker->AddLocator(locator);
+  cell_picker->SetTolerance(1e-9);
+  vtkDataArray* out_labels = out->GetPointData()->GetScalars();
+
+  fleet::volume_view v;
+  v.data = image->GetScalarPointer();
+  v.type = scalars->GetDataType() == VTK_UNSIGNED_CHAR    ? fleet::scalar_type::uint8
+           : scalars->GetDataType() == VTK_SHORT          ? fleet::scalar_type::int16
+           : scalars->GetDataType() == VTK_UNSIGNED_SHORT ? fleet::scalar_type::uint16
+                                                          : fleet::scalar_type::int32;
+  EXPECT_TRUE(scalars->GetDataType() == VTK_UNSIGNED_CHAR || scalars->GetDataType() == VTK_SHORT ||
+              scalars->GetDataType() == VTK_UNSIGNED_SHORT || scalars->GetDataType() == VTK_INT)
+      << name;
+  int ext[6];
+  image->GetExtent(ext);
+  for (int a = 0; a < 3; ++a) {
+    v.dims[a] = ext[2 * a + 1] - ext[2 * a] + 1;
+    v.extent_begin[a] = ext[2 * a];
+    v.spacing[a] = image->GetSpacing()[a];
+    v.origin[a] = image->GetOrigin()[a];
+  }
+  auto sample = [&](std::int64_t i, std::int64_t j, std::int64_t k) {
+    int ijk[3] = {int(i), int(j), int(k)};
+    return scalars->GetTuple1(image->ComputePointId(ijk));
+  };
+
+  double b[6];
+  image->GetBounds(b);
+  const vec3 c = {(b[0] + b[1]) / 2, (b[2] + b[3]) / 2, (b[4] + b[5]) / 2};
+  const double ext_len = std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) +
+                                   (b[5] - b[4]) * (b[5] - b[4]));
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  int same = 0, disagree = 0, other_side = 0;
+  for (int n = 0; n < rays; ++n) {
+    double p1[3], p2[3];
+    for (int a = 0; a < 3; ++a) {
+      p1[a] = c[a] + u(rng) * 2.0 * ext_len;
+      p2[a] = c[a] + u(rng) * 0.6 * ext_len;
+    }
+    const double len = dist(p1, p2);
+    for (int a = 0; a < 3; ++a) p2[a] = p1[a] + (p2[a] - p1[a]) / len * 3.0 * ext_len;
+    const int ref = cell_picker->Pick3DPoint(p1, p2, renderer);
+    fleet::pick_ray ray;
+    ray.origin = {p1[0], p1[1], p1[2]};
+    ray.direction = {p2[0] - p1[0], p2[1] - p1[1], p2[2] - p1[2]};
+    ray.max_distance = 3.0 * ext_len;
+    const auto hit = fleet::pick_labels(v, ray);
+    if (bool(ref) != hit.has_value()) {
+      ++disagree;
+      continue;
+    }
+    if (!hit) continue;
+    const double* rp = cell_picker->GetPickPosition();
+    EXPECT_LT(dist(rp, hit->position.data()), 1e-5 * ext_len) << name << " ray " << n;
+    if (dist(rp, hit->position.data()) < 1e-5 * ext_len) ++same;
+    vtkNew<vtkIdList> ids;
+    out->GetCellPoints(cell_picker->GetCellId(), ids);
+    const double vtk_label = out_labels->GetTuple1(ids->GetId(0));
+    if (vtk_label != hit->label) {
+      ++other_side;
+      bool has_ours = false, has_vtks = false;
+      for (int q = 0; q < 8; ++q) {
+        const double s8 = sample(hit->cell[0] + (q & 1), hit->cell[1] + ((q >> 1) & 1),
+                                 hit->cell[2] + ((q >> 2) & 1));
+        has_ours = has_ours || s8 == hit->label;
+        has_vtks = has_vtks || s8 == vtk_label;
+      }
+      EXPECT_TRUE(has_ours && has_vtks)
+          << name << " ray " << n << ": Fleet picked label " << hit->label << ", VTK "
+          << vtk_label << ", not both in the hit cell";
+      // Where two labels' surfaces meet at the hit, Fleet names the one the ray enters.
+      EXPECT_TRUE(hit->entering) << name << " ray " << n << ": Fleet picked label " << hit->label
+                                 << " (left), VTK " << vtk_label;
+    }
+    if (::testing::Test::HasFailure()) break;
+  }
+  EXPECT_LE(disagree, max_disagree) << name;
+  // VTK takes either side's triangle where two labels meet; most hits are elsewhere.
+  EXPECT_LT(other_side, same / 2 + 1) << name;
+  return same;
+}
+
+TEST(PickVtk, LabelMapAgreesWithCellPickerOnDiscreteFlyingEdges) {
+  vtkNew<vtkImageData> img;
+  img->SetDimensions(30, 28, 26);
+  img->SetSpacing(0.8, 1.1, 0.9);
+  img->SetOrigin(-4, 3, 1);
+  img->AllocateScalars(VTK_UNSIGNED_CHAR, 1);
+  auto* p = static_cast<unsigned char*>(img->GetScalarPointer());
+  for (int k = 0; k < 26; ++k)
+    for (int j = 0; j < 28; ++j)
+      for (int i = 0; i < 30; ++i) {
+        const double x = i - 14.2, y = j - 13.1, z = k - 12.7, r = std::sqrt(x * x + y * y + z * z);
+        *p++ = r < 4 ? 5 : (std::abs(x) < 7 && std::abs(y) < 6 && std::abs(z) < 6) ? 3
+                       : r < 11.5                                               ? (x > 0 ? 2 : 1)
+                                                                                : 0;
+      }
+  EXPECT_GT(compare_labels_with_cell_picker(img, 800, 7, 4, "synthetic labels"), 300);
+}
+
+TEST(PickVtk, RealSegmentationAgreesWithCellPicker) {
+  const char* path =
+      "/usr/share/doc/insighttoolkit5-examples/examples/Data/KmeansTest_T1KmeansPrelimSegmentation.nii.gz";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << "no " << path << " (insighttoolkit5-examples)";
+  vtkNew<vtkNIFTIImageReader> reader;
+  reader->SetFileName(path);
+  reader->Update();
+  EXPECT_GT(compare_labels_with_cell_picker(reader->GetOutput(), 500, 8, 6, "k-means segmentation"),
+            150);
 }
 
 TEST(PickVtk, PickerFollowsTheFiltersValueAndSampleRate) {
