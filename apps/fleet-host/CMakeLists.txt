@@ -15,6 +15,16 @@ target_link_libraries(fleet_host PRIVATE
   fleet_cli_options fleet_host_surface fleet::render fleet::data_gen fleet::core glfw GLEW::GLEW OpenGL::GL
   VTK::IOXML VTK::IOImage VTK::RenderingCore VTK::RenderingOpenGL2
   fleet_build_flags)
+# --series: the series readers of fleet_io (with VTK and OpenVDB) and the core's playback
+# session, in a library the tests use too.
+if(FLEET_HAVE_VTK AND FLEET_HAVE_OPENVDB)
+  add_library(fleet_host_series STATIC host_series.cpp)
+  target_include_directories(fleet_host_series PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(fleet_host_series PUBLIC fleet::core fleet::interactive fleet_io
+    PRIVATE fleet_build_flags)
+  target_link_libraries(fleet_host PRIVATE fleet_host_series)
+  target_compile_definitions(fleet_host PRIVATE FLEET_HOST_SERIES=1)
+endif()
 vtk_module_autoinit(TARGETS fleet_host
   MODULES VTK::RenderingOpenGL2 VTK::IOXML VTK::IOImage VTK::RenderingCore)
 install(TARGETS fleet_host RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -57,6 +57,9 @@
 #include "fleet/smp.h"
 #include "host_scene.h"
 #include "host_surface.h"
+#if FLEET_HOST_SERIES
+#include "host_series.h"
+#endif
 #include "options.h"
 
 namespace {
@@ -70,6 +73,8 @@ struct options {
   std::string field = "tangle";
   int size = 128;
   std::string volume_path;
+  std::string series_path;
+  double fps = 10;
   std::optional<double> iso;
   double opacity = 1.0;
   int stride = 4;
@@ -98,7 +103,9 @@ void add_options(CLI::App& app, options& o) {
       "Slice mode: S toggles it; Up/Down (the wheel), Page Up/Down move the plane along its\n"
       "normal; T/G tilt it about the x axis, F/H about the y axis; I shows or hides the\n"
       "isosurface with the slice. The mouse is the controller: a ray from the eye through the\n"
-      "cursor, a marker at its hit, and the value there printed.");
+      "cursor, a marker at its hit, and the value there printed.\n"
+      "A series (--series): Space plays or pauses, . and , step, L loops, ] and [ double or\n"
+      "halve the rate.");
   // The field's name is checked when the volume is made (a failure, status 1, as a bad file).
   app.add_option("--field", o.field,
                  "built-in volume: " + std::string(fleet::cli::kFieldKinds) + " (default tangle)")
@@ -108,6 +115,14 @@ void add_options(CLI::App& app, options& o) {
       ->type_name("N");
   app.add_option("--volume", o.volume_path, "read the volume from a VTK XML image file instead")
       ->type_name("FILE.vti");
+  app.add_option("--series", o.series_path,
+                 "play a series of volumes instead (a .pvd, a numbered pattern such as "
+                 "'ct_%03d.nii.gz', a 4D NIfTI, raw steps with a sidecar); keys: Space plays or "
+                 "pauses, . and , step, L loops, ] and [ double or halve the rate")
+      ->type_name("SERIES");
+  app.add_option("--fps", o.fps, "a series' steps a second while it plays (default 10)")
+      ->check(number_above(0, 240))
+      ->type_name("N");
   app.add_option("--iso", o.iso,
                  "initial iso value (default: the field's suggested one / mid-range)")
       ->check(finite_number())
@@ -189,6 +204,12 @@ void check(const options& o) {
     }
   }
   if (o.sweep && o.frames < 4) throw usage_error("--sweep needs --frames N with N >= 4");
+  if (!o.series_path.empty()) {
+    if (!o.volume_path.empty()) throw usage_error("--series and --volume: give one of them");
+    // The session holds a series' samples; slices and picks need a volume of their own.
+    if (o.slice) throw usage_error("--slice is not offered with --series");
+    if (o.pointer) throw usage_error("--pointer is not offered with --series");
+  }
 }
 
 double median(std::vector<double> v) {
@@ -306,6 +327,9 @@ void write_screenshot(const std::string& path, int w, int h) {
 
 struct app_state {
   double iso = 0, step = 0, lo = 0, hi = 1;
+#if FLEET_HOST_SERIES
+  fleet::host::series_player* player = nullptr;  // --series: the keys that play it
+#endif
   bool changed = false;
   double yaw = 0;
   bool translucent = false;
@@ -331,6 +355,25 @@ struct app_state {
 void on_key(GLFWwindow* w, int key, int, int action, int) {
   if (action != GLFW_PRESS && action != GLFW_REPEAT) return;
   auto* s = static_cast<app_state*>(glfwGetWindowUserPointer(w));
+#if FLEET_HOST_SERIES
+  if (s->player) {
+    switch (key) {
+      case GLFW_KEY_SPACE:
+        if (action == GLFW_PRESS) s->player->toggle_play();
+        return;
+      case GLFW_KEY_PERIOD: s->player->step_by(1); return;
+      case GLFW_KEY_COMMA: s->player->step_by(-1); return;
+      case GLFW_KEY_L:
+        if (action == GLFW_PRESS) s->player->toggle_loop();
+        return;
+      case GLFW_KEY_RIGHT_BRACKET: s->player->faster(); return;
+      case GLFW_KEY_LEFT_BRACKET: s->player->slower(); return;
+      case GLFW_KEY_S:
+      case GLFW_KEY_I: return;  // no slice mode with a series
+      default: break;
+    }
+  }
+#endif
   double d = 0;
   switch (key) {
     case GLFW_KEY_UP: d = s->step; break;
@@ -409,9 +452,27 @@ mat4 pointer_pose(const fleet::render::eye& e, double fovy_deg, double px, doubl
 int run(const options& o) {
   if (o.threads > 0) fleet::smp::set_num_threads(o.threads);
   // The volume first: a bad file is reported before any window opens.
-  fleet::host::loaded_volume vol = o.volume_path.empty()
-                                       ? fleet::host::load_generated(o.field, o.size)
-                                       : fleet::host::load_vti(o.volume_path);
+#if FLEET_HOST_SERIES
+  std::unique_ptr<fleet::host::series_player> player;
+#endif
+  fleet::host::loaded_volume vol = [&] {
+    if (o.series_path.empty())
+      return o.volume_path.empty() ? fleet::host::load_generated(o.field, o.size)
+                                   : fleet::host::load_vti(o.volume_path);
+    fleet::host::loaded_volume v;
+#if FLEET_HOST_SERIES
+    player = std::make_unique<fleet::host::series_player>(o.series_path, o.fps,
+                                                          o.budget_ms / 1000.0);
+    v.view = player->layout();  // the placement only: the session holds the samples
+    v.lo = player->lo();
+    v.hi = player->hi();
+    v.iso = player->suggested_iso();
+    v.description = player->description();
+    return v;
+#else
+    throw fleet::error("this build of fleet-host reads no series (no volume readers)");
+#endif
+  }();
 
   if (!glfwInit()) {
     std::fprintf(stderr, "fleet-host: cannot open a window (no display?)\n");
@@ -455,6 +516,9 @@ int run(const options& o) {
     st.translucent = o.opacity < 1.0;
     st.slice = o.slice;
     st.slice_with_surface = o.slice_with_surface;
+#if FLEET_HOST_SERIES
+    st.player = player.get();
+#endif
     glfwSetWindowUserPointer(window, &st);
     glfwSetKeyCallback(window, on_key);
     glfwSetScrollCallback(window, on_scroll);
@@ -522,8 +586,9 @@ int run(const options& o) {
     renderer.add_prop(actor);
     renderer.add_prop(slice_actor);
     // The mouse's ray picks on the volume as drawn (switched to the coarse surface's view while
-    // that is shown, below).
-    renderer.set_pick_volume(vol.view);
+    // that is shown, below); a series' samples are the session's: no picks then.
+    const bool series = !o.series_path.empty();
+    if (!series) renderer.set_pick_volume(vol.view);
     renderer.set_depth_peeling(true, 8, 0.0);
     // The host's light, handed to VTK: one sun-like directional light, as the host shades with.
     fleet::render::host_light sun;
@@ -533,7 +598,7 @@ int run(const options& o) {
 
     // The surface session (row min/max of each level computed here, before the first frame).
     const std::unique_ptr<fleet::progressive_contour> session =
-        fleet::host::make_session(vol.view, o.stride, o.budget_ms / 1000.0);
+        series ? nullptr : fleet::host::make_session(vol.view, o.stride, o.budget_ms / 1000.0);
     // The slice session, made when slice mode is first entered.
     std::unique_ptr<fleet::slice_session> slicer;
     std::array<double, 3> plane_origin{}, plane_normal{0, 0, 1};
@@ -548,6 +613,7 @@ int run(const options& o) {
     fleet::sample_rate picked_rate{1, 1, 1};  // of the pick volume the renderer holds
     int low_rate = 0;
     long mesh_triangles = 0;
+    std::vector<double> step_latency, step_extract;  // a series: each new step's surface
     std::vector<double> steady_frames, lowres_latency, fullres_latency, upgrade_latency,
         lowres_extract, fullres_extract, upgrade_extract, steady_cpu;
     long full_triangles = 0, low_triangles = 0;
@@ -609,6 +675,24 @@ int run(const options& o) {
       double extract_ms = 0;
       std::optional<fleet::interactive_result> result;
       bool upgrade = false;
+#if FLEET_HOST_SERIES
+      if (series) {
+        // The frame's step (play advances it at the rate) and, if it or the value changed, its
+        // surface, extracted here by the session from the samples it prefetched.
+        const auto te = clock_type::now();
+        if (auto r = player->update(st.iso, t0)) {
+          extract_ms = ms_since(te);
+          fleet::interactive_result ir;
+          ir.generation = r->generation;
+          ir.value = r->value;
+          ir.rate = r->rate;
+          ir.stats = r->stats;
+          ir.mesh = std::move(r->mesh);
+          result = std::move(ir);
+        }
+        requested_iso = st.iso;
+      } else
+#endif
       if (!(st.iso == requested_iso)) {
         const auto te = clock_type::now();
         result = session->request(st.iso);
@@ -622,7 +706,7 @@ int run(const options& o) {
       const bool new_surface = result.has_value();
       // Slice mode: a moved plane is asked of the slice session (it never waits); whatever cut
       // it has finished since is shown (never an older plane than one shown).
-      if (st.slice && !slicer) {
+      if (st.slice && !slicer && !series) {
         slicer = fleet::host::make_slice_session(vol.view, o.stride, o.budget_ms / 1000.0);
       }
       slice_actor->SetVisibility(st.slice ? 1 : 0);
@@ -666,7 +750,7 @@ int run(const options& o) {
       // in slice mode, at full resolution.
       const fleet::sample_rate pick_rate =
           st.slice ? fleet::sample_rate{1, 1, 1} : shown_rate;
-      if (pick_rate != picked_rate && pick_rate[0] > 0) {
+      if (!series && pick_rate != picked_rate && pick_rate[0] > 0) {
         renderer.set_pick_volume(pick_rate == fleet::sample_rate{1, 1, 1}
                                      ? vol.view
                                      : fleet::strided_view(vol.view, pick_rate));
@@ -738,7 +822,12 @@ int run(const options& o) {
       // screen; for the full-resolution surface that replaces a low-resolution one, from the
       // start of the frame that asked for the value it shows (the value held since).
       double latency = -1;
-      if (new_surface && frame > 0) {
+      if (new_surface && frame > 0 && series) {
+        // A series: from the start of the frame that asked for the step to it on screen.
+        latency = ms_since(t0);
+        step_latency.push_back(latency);
+        step_extract.push_back(extract_ms);
+      } else if (new_surface && frame > 0) {
         if (upgrade) {
           latency = ms_since(request_time);
           upgrade_latency.push_back(latency);
@@ -763,7 +852,15 @@ int run(const options& o) {
             "frame %.2f ms (cpu %.2f ms)",
             frame, st.iso, shown_rate == fleet::sample_rate{1, 1, 1} ? "full" : "low-res",
             shown_rate[0], mesh_triangles, extract_ms, render_ms, frame_ms, frame_cpu_ms);
-        if (latency >= 0) std::printf(", iso change to screen %.2f ms", latency);
+        if (latency >= 0)
+          std::printf(series ? ", step to screen %.2f ms" : ", iso change to screen %.2f ms",
+                      latency);
+#if FLEET_HOST_SERIES
+        if (series)
+          std::printf(", step %lld/%lld%s", static_cast<long long>(player->step()),
+                      static_cast<long long>(player->steps()),
+                      player->playing() ? "" : " (paused)");
+#endif
         std::printf("\n");
       }
     }
@@ -788,6 +885,21 @@ int run(const options& o) {
                 full_triangles);
     if (low_triangles > 0) std::printf(", %ld at stride %d", low_triangles, low_rate);
     std::printf(")\n");
+#if FLEET_HOST_SERIES
+    if (series)
+      std::printf("  series: %lld steps, %lld advanced at %.3g steps/s (%s, %s), %lld surfaces "
+                  "shown, %lld of them prefetched, %llu step reads\n",
+                  static_cast<long long>(player->steps()),
+                  static_cast<long long>(player->steps_advanced()), player->rate(),
+                  player->playing() ? "playing" : "paused",
+                  player->looping() ? "looping" : "not looping",
+                  static_cast<long long>(player->surfaces()),
+                  static_cast<long long>(player->held_hits()),
+                  static_cast<unsigned long long>(player->loads()));
+    if (series && !step_latency.empty())
+      std::printf("  step to surface on screen: median %.2f ms (extract %.2f ms) over %zu steps\n",
+                  median(step_latency), median(step_extract), step_latency.size());
+#endif
     if (!steady_frames.empty()) {
       std::printf(
           "  frame time, surface unchanged: median %.2f ms (process cpu %.2f ms) over %zu frames\n",

@@ -102,6 +102,19 @@ if(TARGET fleet_host)
   set_tests_properties(host.pointer_coarse_surface PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
     ENVIRONMENT "${fleet_gl_environment}"
     PASS_REGULAR_EXPRESSION "pointer: surface at .*value 0\\.3, on the stride-4 surface ")
+  # A series played: fleet gen writes it, fleet-host plays it at 240 steps a second for 6 frames
+  # (each frame takes longer than a step's period here: one step a frame).
+  if(TARGET fleet_cli AND TARGET fleet_host_series)
+    add_test(NAME host.make_series
+      COMMAND fleet_cli gen gyroid --dims 24,24,24 --steps 4 -o ${CMAKE_CURRENT_BINARY_DIR}/host_series.pvd)
+    set_tests_properties(host.make_series PROPERTIES FIXTURES_SETUP fleet_host_series)
+    add_test(NAME host.series_play
+      COMMAND ${fleet_display_wrapper} ${host} --series ${CMAKE_CURRENT_BINARY_DIR}/host_series.pvd
+              --frames 6 --fps 240 --width 320 --height 160)
+    set_tests_properties(host.series_play PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
+      ENVIRONMENT "${fleet_gl_environment}" FIXTURES_REQUIRED fleet_host_series
+      PASS_REGULAR_EXPRESSION "frame 5: .*step [0-3]/4.*series: 4 steps, [1-9][0-9]* advanced at 240 steps/s \\(playing, looping\\), 6 surfaces shown")
+  endif()
   if(TARGET fleet_cli AND TARGET fleet_io)
     add_test(NAME host.make_vti
       COMMAND fleet_cli gen sphere --dims 24,20,18 --type int16 -o ${CMAKE_CURRENT_BINARY_DIR}/host_input.vti)
@@ -131,12 +144,20 @@ if(TARGET fleet_host)
   fleet_host_expect(bad_opacity 2 "--opacity: needs a number in (0, 1]" --opacity 0)
   fleet_host_expect(bad_budget 2 "--budget: needs a number in (0, 10000]" --budget 0)
   fleet_host_expect(bad_size 2 "--size: needs an integer" --size 1)
-  fleet_host_expect(help 0 "usage: fleet-host;--field;--size;--volume;--iso;--opacity;--stride;--budget;--frames;--screenshot;--slice;--pointer;Slice mode: S toggles it" --help)
+  fleet_host_expect(help 0 "usage: fleet-host;--field;--size;--volume;--series;--fps;--iso;--opacity;--stride;--budget;--frames;--screenshot;--slice;--pointer;Slice mode: S toggles it" --help)
   fleet_host_expect(bad_pointer 2 "--pointer" --pointer 3)
   fleet_host_expect(unknown_field 1 "teapot" --field teapot)
   fleet_host_expect(missing_volume 1 "no such file" --volume ${CMAKE_CURRENT_BINARY_DIR}/missing.vti)
   fleet_host_expect(not_a_volume 1 "not a VTK XML image data"
     --volume ${CMAKE_CURRENT_BINARY_DIR}/not_a_volume.vti)
+  if(TARGET fleet_host_series)
+    fleet_host_expect(series_with_slice 2 "--slice is not offered with --series"
+      --series x.pvd --slice)
+    fleet_host_expect(series_with_volume 2 "--series and --volume" --series x.pvd --volume y.vti)
+    fleet_host_expect(missing_series 1 "missing_series.pvd"
+      --series ${CMAKE_CURRENT_BINARY_DIR}/missing_series.pvd)
+    fleet_host_expect(bad_fps 2 "--fps: needs a number in (0, 240]" --fps 0)
+  endif()
 endif()
 
 # fleet-host's low-resolution strided view and poly data sink against vtkExtractVOI and
@@ -145,4 +166,8 @@ if(TARGET fleet_host_surface)
   fleet_add_test(test_host_surface SOURCES test_host_surface.cpp
     LIBS fleet_host_surface VTK::FiltersCore VTK::ImagingCore VTK::CommonDataModel)
   vtk_module_autoinit(TARGETS test_host_surface MODULES VTK::FiltersCore VTK::ImagingCore)
+endif()
+# fleet-host's series player: every surface against a fresh extraction of its step (no display).
+if(TARGET fleet_host_series)
+  fleet_add_test(test_host_series SOURCES test_host_series.cpp LIBS fleet_host_series fleet::data_gen)
 endif()
