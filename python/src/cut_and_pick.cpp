@@ -24,14 +24,15 @@ py::dict cut_plane(const array_volume& av, const cut_request& r) {
   o.memory_limit = r.memory_limit;
   auto mesh = std::make_unique<triangle_mesh>();
   plane_cut_stats st;
-  run_core_call(r.call, [&](const std::function<bool(double)>& progress,
-                            const std::atomic<bool>* cancel) {
-    o.progress = progress;
-    o.cancel = cancel;
-    st = fleet::cut_plane(v, o, *mesh);
-    // The core's triangles face -normal in its index space; a mirrored placement mirrors them.
-    if (mirrored(av, r.matrix)) reverse_winding(*mesh);
-  });
+  run_core_call(r.call,
+                [&](const std::function<bool(double)>& progress, const std::atomic<bool>* cancel) {
+                  o.progress = progress;
+                  o.cancel = cancel;
+                  st = fleet::cut_plane(v, o, *mesh);
+                  // The core's triangles face -normal in its index space; a mirrored placement
+                  // mirrors them.
+                  if (mirrored(av, r.matrix)) reverse_winding(*mesh);
+                });
   contour_stats cs;
   cs.points = st.points;
   cs.cells = st.cells;
@@ -60,23 +61,33 @@ py::object pick(const array_volume& av, double value, const std::array<double, 3
     hit = pick_surface(v, value, ray);
   }
   if (!hit) return py::none();
+  py::dict d = triangle_hit_dict(av, v, matrix, hit->position, hit->distance, hit->cell,
+                                 hit->face_normal, hit->barycentric, hit->front_face);
+  d["normal"] = hit->normal;
+  return d;
+}
+
+py::dict triangle_hit_dict(const array_volume& av, const volume_view& v,
+                           const std::array<double, 9>& matrix, const std::array<double, 3>& point,
+                           double distance, const std::array<std::int64_t, 3>& core_cell,
+                           const std::array<double, 3>& face_normal,
+                           const std::array<double, 3>& barycentric, bool front_face) {
   // The cell's structured index, from Fleet's axes back to the array's.
   std::array<std::int64_t, 3> cell{};
-  for (int f = 0; f < 3; ++f) cell[av.perm[f]] = hit->cell[f] - v.extent_begin[f];
+  for (int f = 0; f < 3; ++f) cell[av.perm[f]] = core_cell[f] - v.extent_begin[f];
   py::dict d;
-  d["point"] = hit->position;
-  d["distance"] = hit->distance;
-  d["normal"] = hit->normal;
-  // The array's triangles are wound to face decreasing values in the world (extract() reverses
-  // them where the placement mirrors the core's): the face normal and side follow.
+  d["point"] = point;
+  d["distance"] = distance;
+  // The array's triangles are wound as the core's, reversed where the placement mirrors the
+  // core's (extract(), label_surfaces()): the face normal and side follow.
   const bool flip = mirrored(av, matrix);
-  std::array<double, 3> face = hit->face_normal;
+  std::array<double, 3> face = face_normal;
   if (flip)
     for (double& c : face) c = -c;
   d["face_normal"] = face;
   d["cell"] = cell;
-  d["barycentric"] = hit->barycentric;
-  d["front_face"] = flip ? !hit->front_face : hit->front_face;
+  d["barycentric"] = barycentric;
+  d["front_face"] = flip ? !front_face : front_face;
   return d;
 }
 

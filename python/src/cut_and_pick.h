@@ -12,7 +12,7 @@ namespace fleet::python {
 
 /// What one cut_plane call asks for.
 struct cut_request {
-  std::array<double, 3> point{0, 0, 0}, normal{0, 0, 1};  ///< the plane, world coordinates
+  std::array<double, 3> point{0, 0, 0}, normal{0, 0, 1};    ///< the plane, world coordinates
   std::array<double, 9> matrix{1, 0, 0, 0, 1, 0, 0, 0, 1};  ///< placement, as request
   std::array<double, 3> offset{0, 0, 0};
   std::array<int, 3> sample_rate{1, 1, 1};  ///< in array-axis order
@@ -31,6 +31,15 @@ py::dict cut_plane(const array_volume& v, const cut_request& r);
 /// at @p value, as a dict (point, distance, normal, face_normal, cell in array-axis order,
 /// barycentric, front_face), or None.
 /// @throw ValueError (bad input).
+/// What fleet.pick and fleet.pick_label report of a triangle hit, in the array's terms: point,
+/// distance, the cell as an array index (from the core's @p core_cell), and the face normal and
+/// side as the array's triangles are wound (mirrored placements reverse them).
+py::dict triangle_hit_dict(const array_volume& av, const volume_view& v,
+                           const std::array<double, 9>& matrix, const std::array<double, 3>& point,
+                           double distance, const std::array<std::int64_t, 3>& core_cell,
+                           const std::array<double, 3>& face_normal,
+                           const std::array<double, 3>& barycentric, bool front_face);
+
 py::object pick(const array_volume& v, double value, const std::array<double, 3>& origin,
                 const std::array<double, 3>& direction, double max_distance,
                 const std::array<double, 9>& matrix, const std::array<double, 3>& offset);

@@ -9,6 +9,7 @@
 #include <memory>
 #include <optional>
 
+#include "cut_and_pick.h"
 #include "fleet/label_surfaces.h"
 #include "fleet/pick.h"
 
@@ -48,24 +49,24 @@ py::dict label_surfaces(const array_volume& av, const label_request& r) {
   o.memory_limit = r.memory_limit;
   auto mesh = std::make_unique<triangle_mesh>();
   label_surfaces_result result;
-  run_core_call(r.call, [&](const std::function<bool(double)>& progress,
-                            const std::atomic<bool>* cancel) {
-    o.progress = progress;
-    o.cancel = cancel;
-    result = fleet::label_surfaces(v, o, *mesh);
-    // Each label's triangles face out of its region in the core's index space.
-    if (mirrored(av, r.matrix)) reverse_winding(*mesh);
-  });
+  run_core_call(r.call,
+                [&](const std::function<bool(double)>& progress, const std::atomic<bool>* cancel) {
+                  o.progress = progress;
+                  o.cancel = cancel;
+                  result = fleet::label_surfaces(v, o, *mesh);
+                  // Each label's triangles face out of its region in the core's index space.
+                  if (mirrored(av, r.matrix)) reverse_winding(*mesh);
+                });
   triangle_mesh* m = mesh.get();
   py::dict out = mesh_dict(std::move(mesh), av.array.dtype(), result.stats);
   if (r.shared) {
     // A view of the mesh's pair array, kept alive by the points array's owner (the mesh).
     const py::array points = out["points"];
     const auto cells = py::ssize_t(m->layout.cells);
-    out["cell_labels"] =
-        cells == 0 ? py::array(av.array.dtype(), std::vector<py::ssize_t>{0, 2})
-                   : py::array(av.array.dtype(), std::vector<py::ssize_t>{cells, 2},
-                               m->cell_labels.data(), points.base());
+    out["cell_labels"] = cells == 0
+                             ? py::array(av.array.dtype(), std::vector<py::ssize_t>{0, 2})
+                             : py::array(av.array.dtype(), std::vector<py::ssize_t>{cells, 2},
+                                         m->cell_labels.data(), points.base());
   } else {
     out["cell_labels"] = py::none();
   }
@@ -91,22 +92,10 @@ py::object pick_label(const array_volume& av, const label_request& r,
     hit = pick_labels(v, ray, o);
   }
   if (!hit) return py::none();
-  std::array<std::int64_t, 3> cell{};
-  for (int f = 0; f < 3; ++f) cell[av.perm[f]] = hit->cell[f] - v.extent_begin[f];
-  py::dict d;
-  d["point"] = hit->position;
-  d["distance"] = hit->distance;
+  py::dict d = triangle_hit_dict(av, v, r.matrix, hit->position, hit->distance, hit->cell,
+                                 hit->face_normal, hit->barycentric, hit->front_face);
   d["label"] = hit->label;
   d["entering"] = hit->entering;  // a fact of the regions, whatever the winding
-  // label_surfaces() rewinds the array's triangles where the placement mirrors the core's.
-  const bool flip = mirrored(av, r.matrix);
-  std::array<double, 3> face = hit->face_normal;
-  if (flip)
-    for (double& c : face) c = -c;
-  d["face_normal"] = face;
-  d["cell"] = cell;
-  d["barycentric"] = hit->barycentric;
-  d["front_face"] = flip ? !hit->front_face : hit->front_face;
   return d;
 }
 

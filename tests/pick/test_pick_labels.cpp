@@ -20,6 +20,7 @@
 #include "fleet/data_gen.h"
 #include "fleet/label_surfaces.h"
 #include "fleet/pick.h"
+#include "support/ray_hits.h"
 
 namespace {
 
@@ -27,22 +28,12 @@ using fleet::label_hit;
 using fleet::label_options;
 using fleet::pick_ray;
 using fleet::volume_view;
-using vec3 = std::array<double, 3>;
-
-vec3 sub(const vec3& a, const vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-vec3 cross(const vec3& a, const vec3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-double dot(const vec3& a, const vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-vec3 unit(const vec3& a) {
-  const double l = std::sqrt(dot(a, a));
-  return {a[0] / l, a[1] / l, a[2] / l};
-}
-std::string text(const vec3& a) {
-  char b[128];
-  std::snprintf(b, sizeof b, "%.17g %.17g %.17g", a[0], a[1], a[2]);
-  return b;
-}
+using fleet::test::cross;
+using fleet::test::dot;
+using fleet::test::sub;
+using fleet::test::text;
+using fleet::test::unit;
+using fleet::test::vec3;
 
 /// Every label's surface, each triangle with its label, and a lookup by the three points.
 struct reference {
@@ -52,9 +43,7 @@ struct reference {
   vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
   bool mirrored = false;
 
-  vec3 point(std::int64_t id) const {
-    return {mesh.points[3 * id], mesh.points[3 * id + 1], mesh.points[3 * id + 2]};
-  }
+  vec3 point(std::int64_t id) const { return fleet::test::mesh_point(mesh, id); }
   static std::array<std::uint32_t, 9> key(const std::array<std::array<float, 3>, 3>& v) {
     std::array<std::uint32_t, 9> k{};
     std::memcpy(k.data(), v.data(), sizeof k);
@@ -100,31 +89,15 @@ struct brute_hit {
   bool entering = false;
 };
 
-/// Every triangle the ray meets within [0, tmax] with barycentric weights all >= -slack, nearest
-/// first.
+/// Every triangle the ray meets (for_each_ray_hit), nearest first; entering: the triangle faces
+/// the ray as the map's orientation draws it (mirrored maps flip the winding).
 std::vector<brute_hit> brute_hits(const reference& r, const vec3& o, const vec3& d, double tmax,
                                   double slack) {
   std::vector<brute_hit> out;
-  const auto& m = r.mesh;
-  for (std::int64_t t = 0; t < m.cell_count(); ++t) {
-    const vec3 a = r.point(m.cell_vertex(t, 0)), b = r.point(m.cell_vertex(t, 1)),
-               c = r.point(m.cell_vertex(t, 2));
-    const vec3 e1 = sub(b, a), e2 = sub(c, a);
-    const vec3 p = cross(d, e2);
-    const double det = dot(e1, p);
-    const double scale = std::sqrt(dot(e1, e1) * dot(e2, e2));
-    if (std::fabs(det) <= 1e-14 * scale) continue;
-    const double inv = 1.0 / det;
-    const vec3 s = sub(o, a);
-    const double u = dot(s, p) * inv;
-    if (u < -slack || u > 1.0 + slack) continue;
-    const vec3 q = cross(s, e1);
-    const double v = dot(d, q) * inv;
-    if (v < -slack || u + v > 1.0 + slack) continue;
-    const double tt = dot(e2, q) * inv;
-    if (tt < -1e-9 || tt > tmax) continue;
-    out.push_back({tt, t, (dot(cross(e1, e2), d) < 0) != r.mirrored});
-  }
+  fleet::test::for_each_ray_hit(r.mesh, o, d, tmax, slack,
+                                [&](double t, std::int64_t tri, bool faces) {
+                                  out.push_back({t, tri, faces != r.mirrored});
+                                });
   std::sort(out.begin(), out.end(),
             [](const brute_hit& x, const brute_hit& y) { return x.t < y.t; });
   return out;
@@ -183,7 +156,8 @@ bool check_ray(const volume_view& v, const label_options& opt, const reference& 
       if (std::fabs(b.t - h.distance) > 1e-10 * cell) continue;
       EXPECT_FALSE(b.entering) << where << ": label " << r.tri_label[std::size_t(b.tri)]
                                << " is entered at t = " << b.t << ", the pick left label "
-                               << h.label << " at t = " << h.distance << " (" << text(h.position) << ")" << ray_text;
+                               << h.label << " at t = " << h.distance << " (" << text(h.position)
+                               << ")" << ray_text;
     }
   for (int a = 0; a < 3; ++a) {
     EXPECT_TRUE(std::isfinite(h.position[a]) && std::isfinite(h.face_normal[a])) << where;

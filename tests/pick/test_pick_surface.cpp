@@ -20,6 +20,7 @@
 #include "fleet/flying_edges.h"
 #include "fleet/pick.h"
 #include "fleet/smp.h"
+#include "support/ray_hits.h"
 
 namespace {
 
@@ -28,17 +29,12 @@ using fleet::pick_ray;
 using fleet::surface_hit;
 using fleet::triangle_mesh;
 using fleet::volume_view;
-using vec3 = std::array<double, 3>;
-
-vec3 sub(const vec3& a, const vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-vec3 cross(const vec3& a, const vec3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-double dot(const vec3& a, const vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-vec3 unit(const vec3& a) {
-  const double l = std::sqrt(dot(a, a));
-  return {a[0] / l, a[1] / l, a[2] / l};
-}
+using fleet::test::cross;
+using fleet::test::dot;
+using fleet::test::sub;
+using fleet::test::text;
+using fleet::test::unit;
+using fleet::test::vec3;
 
 /// The mesh and a lookup of its triangles by their three points (bitwise).
 struct reference_mesh {
@@ -46,9 +42,7 @@ struct reference_mesh {
   std::map<std::array<std::uint32_t, 9>, std::int64_t> by_points;
   vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
 
-  vec3 point(std::int64_t id) const {
-    return {mesh.points[3 * id], mesh.points[3 * id + 1], mesh.points[3 * id + 2]};
-  }
+  vec3 point(std::int64_t id) const { return fleet::test::mesh_point(mesh, id); }
   std::array<std::uint32_t, 9> key(const std::array<std::array<float, 3>, 3>& v) const {
     std::array<std::uint32_t, 9> k{};
     std::memcpy(k.data(), v.data(), sizeof k);
@@ -78,39 +72,14 @@ reference_mesh extract(const volume_view& v, double value,
   return r;
 }
 
-/// Moller-Trumbore in double over every triangle: the nearest t in [0, tmax] where the ray
-/// meets a triangle with barycentric weights all >= -slack (slack > 0 takes grazing hits,
-/// slack < 0 only clear ones). Returns +infinity for none.
+/// The nearest t in [0, tmax] where the ray meets a triangle of the mesh (for_each_ray_hit),
+/// +infinity for none.
 double brute_first_hit(const reference_mesh& r, const vec3& o, const vec3& d, double tmax,
                        double slack) {
   double best = std::numeric_limits<double>::infinity();
-  const auto& m = r.mesh;
-  for (std::int64_t t = 0; t < m.cell_count(); ++t) {
-    const vec3 a = r.point(m.cell_vertex(t, 0)), b = r.point(m.cell_vertex(t, 1)),
-               c = r.point(m.cell_vertex(t, 2));
-    const vec3 e1 = sub(b, a), e2 = sub(c, a);
-    const vec3 p = cross(d, e2);
-    const double det = dot(e1, p);
-    const double scale = std::sqrt(dot(e1, e1) * dot(e2, e2));
-    if (std::fabs(det) <= 1e-14 * scale) continue;  // parallel or degenerate
-    const double inv = 1.0 / det;
-    const vec3 s = sub(o, a);
-    const double u = dot(s, p) * inv;
-    if (u < -slack || u > 1.0 + slack) continue;
-    const vec3 q = cross(s, e1);
-    const double v = dot(d, q) * inv;
-    if (v < -slack || u + v > 1.0 + slack) continue;
-    const double tt = dot(e2, q) * inv;
-    if (tt < -1e-9 || tt > tmax) continue;
-    best = std::min(best, tt);
-  }
+  fleet::test::for_each_ray_hit(r.mesh, o, d, tmax, slack,
+                                [&](double t, std::int64_t, bool) { best = std::min(best, t); });
   return best;
-}
-
-std::string text(const vec3& a) {
-  char b[128];
-  std::snprintf(b, sizeof b, "%.17g %.17g %.17g", a[0], a[1], a[2]);
-  return b;
 }
 
 /// Checks one pick against the brute force and the mesh. Returns whether it hit.
@@ -127,11 +96,12 @@ bool check_ray(const volume_view& v, double value, const reference_mesh& r, cons
   const double strict = brute_first_hit(r, o, d, tmax, -1e-7);
   const double tol = 1e-6 * (diag + std::sqrt(dot(o, o)));
   if (std::isfinite(strict)) {
-    EXPECT_TRUE(hit.has_value()) << where << ": the mesh is hit at t = " << strict
-                                 << " (ray " << text(o) << " along " << text(dir) << ")";
+    EXPECT_TRUE(hit.has_value()) << where << ": the mesh is hit at t = " << strict << " (ray "
+                                 << text(o) << " along " << text(dir) << ")";
   }
   if (!std::isfinite(loose)) {
-    EXPECT_FALSE(hit.has_value()) << where << ": no triangle is near the ray, but the pick hit at t = "
+    EXPECT_FALSE(hit.has_value()) << where
+                                  << ": no triangle is near the ray, but the pick hit at t = "
                                   << hit->distance;
   }
   if (!hit) return false;
@@ -188,9 +158,11 @@ ray_set make_rays(const reference_mesh& r, const volume_view& v, int random_coun
   for (int n = 0; n < random_count; ++n) {
     vec3 o;
     for (int a = 0; a < 3; ++a) o[a] = c[a] + (u01(rng) - 0.5) * 1.6 * ext;
-    vec3 d = (n % 2) ? random_dir() : sub({c[0] + (u01(rng) - 0.5) * ext * 0.5,
-                                            c[1] + (u01(rng) - 0.5) * ext * 0.5,
-                                            c[2] + (u01(rng) - 0.5) * ext * 0.5}, o);
+    vec3 d = (n % 2)
+                 ? random_dir()
+                 : sub({c[0] + (u01(rng) - 0.5) * ext * 0.5, c[1] + (u01(rng) - 0.5) * ext * 0.5,
+                        c[2] + (u01(rng) - 0.5) * ext * 0.5},
+                       o);
     if (dot(d, d) == 0) d = {1, 0, 0};
     s.rays.push_back({o, d});
   }
@@ -201,8 +173,8 @@ ray_set make_rays(const reference_mesh& r, const volume_view& v, int random_coun
     for (int n = 0; n < random_count / 4; ++n) {
       const std::int64_t t = static_cast<std::int64_t>(u01(rng) * double(nt)) % nt;
       const vec3 p0 = r.point(m.cell_vertex(t, 0)), p1 = r.point(m.cell_vertex(t, 1));
-      const vec3 target = (n % 2) ? p0 : vec3{(p0[0] + p1[0]) / 2, (p0[1] + p1[1]) / 2,
-                                             (p0[2] + p1[2]) / 2};
+      const vec3 target =
+          (n % 2) ? p0 : vec3{(p0[0] + p1[0]) / 2, (p0[1] + p1[1]) / 2, (p0[2] + p1[2]) / 2};
       const vec3 d = random_dir();
       const vec3 o = {target[0] - d[0] * ext, target[1] - d[1] * ext, target[2] - d[2] * ext};
       s.rays.push_back({o, d});
@@ -219,8 +191,8 @@ ray_set make_rays(const reference_mesh& r, const volume_view& v, int random_coun
     for (int row = 0; row < 3; ++row) {
       w[row] = v.origin[row];
       for (int col = 0; col < 3; ++col)
-        w[row] += v.direction[3 * row + col] * v.spacing[col] *
-                  (double(v.extent_begin[col]) + q[col]);
+        w[row] +=
+            v.direction[3 * row + col] * v.spacing[col] * (double(v.extent_begin[col]) + q[col]);
     }
     return w;
   };
@@ -329,8 +301,8 @@ TEST(PickSurface, GyroidMatchesBruteForce) {
 
 TEST(PickSurface, WaveletMatchesBruteForce) {
   const std::array<std::int64_t, 3> d{25, 21, 23};
-  const placed pl = make_placed(dg::field_kind::wavelet, d, fleet::scalar_type::float32,
-                                {1, 1, 1}, {0, 0, 0}, {-12, -10, -11});
+  const placed pl = make_placed(dg::field_kind::wavelet, d, fleet::scalar_type::float32, {1, 1, 1},
+                                {0, 0, 0}, {-12, -10, -11});
   run_field(pl, 157.09, 1200, 3, "wavelet", 200);
 }
 
@@ -343,10 +315,11 @@ TEST(PickSurface, ExtentAnisotropicSpacingAndOrigin) {
 
 TEST(PickSurface, MirroredPlacement) {
   const std::array<std::int64_t, 3> d{22, 24, 20};
-  for (const auto& sp : {std::array<double, 3>{-1.0, 1.0, 1.0}, std::array<double, 3>{-0.8, -1.1, 0.9},
-                         std::array<double, 3>{-1.0, -1.0, -1.0}}) {
-    const placed pl =
-        make_placed(dg::field_kind::gyroid, d, fleet::scalar_type::float32, sp, {3, 4, -5}, {-3, 2, 1});
+  for (const auto& sp :
+       {std::array<double, 3>{-1.0, 1.0, 1.0}, std::array<double, 3>{-0.8, -1.1, 0.9},
+        std::array<double, 3>{-1.0, -1.0, -1.0}}) {
+    const placed pl = make_placed(dg::field_kind::gyroid, d, fleet::scalar_type::float32, sp,
+                                  {3, 4, -5}, {-3, 2, 1});
     run_field(pl, 0.3, 600, 5, "mirrored " + std::to_string(sp[0]) + "," + std::to_string(sp[1]),
               150);
   }
@@ -396,7 +369,8 @@ TEST(PickSurface, RaysAlongGridLinesThroughCellCornersHitWhereTheMeshIs) {
       hits += check_ray(pl.view, value, r, {25.0, double(j), double(k) + 0.5}, {-1, 0, 0},
                         "face -x " + std::to_string(j) + "," + std::to_string(k));
       hits += check_ray(pl.view, value, r, {double(j), -3.0, double(k)}, {0, 1, 0}, "grid line +y");
-      hits += check_ray(pl.view, value, r, {double(j), double(k), 30.0}, {0, 0, -1}, "grid line -z");
+      hits +=
+          check_ray(pl.view, value, r, {double(j), double(k), 30.0}, {0, 0, -1}, "grid line -z");
       // Diagonals through cell corners.
       hits += check_ray(pl.view, value, r, {-3.0, double(j) - 3.0, double(k) - 3.0}, {1, 1, 1},
                         "diagonal");
@@ -459,7 +433,8 @@ TEST(PickSurface, MaxDistanceAndOriginsOnTheSurface) {
   const auto again = fleet::pick_surface(pl.view, value, ray);
   ASSERT_TRUE(again);
   // The same triangle at distance ~0 (or, rounded just behind the origin, the far side).
-  EXPECT_TRUE(again->distance < 1e-4 || std::fabs(again->distance - 16.0) < 0.05) << again->distance;
+  EXPECT_TRUE(again->distance < 1e-4 || std::fabs(again->distance - 16.0) < 0.05)
+      << again->distance;
   check_ray(pl.view, value, r, {11.5, 11.5, 11.5}, {0.3, -0.2, 0.9}, "from the centre", 100);
   check_ray(pl.view, value, r, {11.5, 11.5, 11.5}, {0.3, -0.2, 0.9}, "from the centre, short", 3.0);
 }
@@ -488,8 +463,8 @@ TEST(PickSurface, NoHitWithoutSurface) {
 
 TEST(PickSurface, AttributesInterpolateAsTheMeshDoes) {
   const std::array<std::int64_t, 3> d{20, 22, 18};
-  const placed pl = make_placed(dg::field_kind::gyroid, d, fleet::scalar_type::float32,
-                                {1, 1, 1}, {0, 0, 0}, {0, 0, 0}, rotation(0.2, 0.1, 0.3));
+  const placed pl = make_placed(dg::field_kind::gyroid, d, fleet::scalar_type::float32, {1, 1, 1},
+                                {0, 0, 0}, {0, 0, 0}, rotation(0.2, 0.1, 0.3));
   // Two extra arrays: a 3-component uint16 and a 1-component double.
   const std::int64_t n = d[0] * d[1] * d[2];
   std::vector<std::uint16_t> a(3 * n);
@@ -676,8 +651,8 @@ TEST(PickPlane, TrilinearValueOfALinearFieldIsExact) {
   for (std::int64_t k = 0; k < d[2]; ++k)
     for (std::int64_t j = 0; j < d[1]; ++j)
       for (std::int64_t i = 0; i < d[0]; ++i)
-        s[i + d[0] * (j + d[1] * k)] = 2.0 * double(i + e[0]) - 3.0 * double(j + e[1]) +
-                                       0.5 * double(k + e[2]) + 7.0;
+        s[i + d[0] * (j + d[1] * k)] =
+            2.0 * double(i + e[0]) - 3.0 * double(j + e[1]) + 0.5 * double(k + e[2]) + 7.0;
   volume_view v;
   v.data = s.data();
   v.type = fleet::scalar_type::float64;
@@ -723,7 +698,8 @@ TEST(PickPlane, TrilinearValueOfALinearFieldIsExact) {
   ray.direction = sub(p, ray.origin);
   const vec3 axis_z = unit(sub(world({0, 0, 1}), world({0, 0, 0})));
   ASSERT_TRUE(fleet::pick_plane(v, p, axis_z, ray));
-  EXPECT_FALSE(fleet::pick_plane(v, p, cross(axis_z, unit(sub(world({1, 0, 0}), world({0, 0, 0})))), ray));
+  EXPECT_FALSE(
+      fleet::pick_plane(v, p, cross(axis_z, unit(sub(world({1, 0, 0}), world({0, 0, 0})))), ray));
   ray.direction = {-ray.direction[0], -ray.direction[1], -ray.direction[2]};
   EXPECT_FALSE(fleet::pick_plane(v, p, axis_z, ray));
   pick_ray outside;

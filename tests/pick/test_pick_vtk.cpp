@@ -220,23 +220,10 @@ int compare_labels_with_cell_picker(vtkImageData* image, int rays, unsigned seed
   cell_picker->SetTolerance(1e-9);
   vtkDataArray* out_labels = out->GetPointData()->GetScalars();
 
-  fleet::volume_view v;
-  v.data = image->GetScalarPointer();
-  v.type = scalars->GetDataType() == VTK_UNSIGNED_CHAR    ? fleet::scalar_type::uint8
-           : scalars->GetDataType() == VTK_SHORT          ? fleet::scalar_type::int16
-           : scalars->GetDataType() == VTK_UNSIGNED_SHORT ? fleet::scalar_type::uint16
-                                                          : fleet::scalar_type::int32;
-  EXPECT_TRUE(scalars->GetDataType() == VTK_UNSIGNED_CHAR || scalars->GetDataType() == VTK_SHORT ||
-              scalars->GetDataType() == VTK_UNSIGNED_SHORT || scalars->GetDataType() == VTK_INT)
-      << name;
-  int ext[6];
-  image->GetExtent(ext);
-  for (int a = 0; a < 3; ++a) {
-    v.dims[a] = ext[2 * a + 1] - ext[2 * a] + 1;
-    v.extent_begin[a] = ext[2 * a];
-    v.spacing[a] = image->GetSpacing()[a];
-    v.origin[a] = image->GetOrigin()[a];
-  }
+  const std::optional<fleet::volume_view> view = fleet::test::view_of(image);
+  EXPECT_TRUE(view.has_value()) << name << ": scalars of VTK type " << scalars->GetDataType();
+  if (!view) return 0;
+  const fleet::volume_view& v = *view;
   auto sample = [&](std::int64_t i, std::int64_t j, std::int64_t k) {
     int ijk[3] = {int(i), int(j), int(k)};
     return scalars->GetTuple1(image->ComputePointId(ijk));

@@ -86,3 +86,23 @@ def same_surface(pa, ta, pb, tb, tol):
     (aa, va), (ab, vb) = area_and_volume(pa, ta), area_and_volume(pb, tb)
     assert abs(aa - ab) <= 2e-2 * ab
     assert abs(va - vb) <= 1e-2 * abs(vb) + 1e-9 * ab
+
+
+def ray_hits(points, tris, origin, direction, slack=0.0):
+    """Moller-Trumbore in double over every triangle: (t, hit, facing) per triangle, hit where
+    the ray meets it at t >= 0 with barycentric weights all >= -slack, facing where its
+    right-hand normal points back at the ray (direction: any length)."""
+    p = points.astype(np.float64)[tris]
+    d = np.asarray(direction, np.float64) / np.linalg.norm(direction)
+    e1, e2 = p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]
+    h = np.cross(d, e2)
+    a = np.einsum("ij,ij->i", e1, h)
+    ok = np.abs(a) > 1e-14
+    f = np.where(ok, 1.0 / np.where(ok, a, 1.0), 0.0)
+    s = np.asarray(origin, np.float64) - p[:, 0]
+    u = f * np.einsum("ij,ij->i", s, h)
+    q = np.cross(s, e1)
+    w = f * (q @ d)
+    t = f * np.einsum("ij,ij->i", e2, q)
+    hit = ok & (u >= -slack) & (w >= -slack) & (u + w <= 1 + slack) & (t >= 0)
+    return t, hit, np.cross(e1, e2) @ d < 0

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from collections import Counter
 
-from conftest import gyroid, sphere
+from conftest import gyroid, ray_hits, sphere
 
 import fleet
 
@@ -81,21 +81,8 @@ def test_cut_winding_faces_minus_normal_and_misses():
 
 
 def brute_force_pick(points, tris, origin, direction):
-    """The nearest Moller-Trumbore hit over every triangle, in double: (distance, triangle) or
-    None."""
-    p = points.astype(np.float64)[tris]
-    d = np.asarray(direction, np.float64) / np.linalg.norm(direction)
-    e1, e2 = p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]
-    h = np.cross(d, e2)
-    a = np.einsum("ij,ij->i", e1, h)
-    ok = np.abs(a) > 1e-14
-    f = np.where(ok, 1.0 / np.where(ok, a, 1.0), 0.0)
-    s = np.asarray(origin, np.float64) - p[:, 0]
-    u = f * np.einsum("ij,ij->i", s, h)
-    q = np.cross(s, e1)
-    w = f * (q @ d)
-    t = f * np.einsum("ij,ij->i", e2, q)
-    hit = ok & (u >= 0) & (w >= 0) & (u + w <= 1) & (t >= 0)
+    """The nearest hit over every triangle (conftest.ray_hits): (distance, triangle) or None."""
+    t, hit, _ = ray_hits(points, tris, origin, direction)
     if not hit.any():
         return None
     n = np.argmin(np.where(hit, t, np.inf))

@@ -3,7 +3,7 @@ facing out of each region in the world whatever the array order and placement; s
 sub-meshes, errors."""
 import numpy as np
 import pytest
-from conftest import area_and_volume, same_mesh
+from conftest import area_and_volume, ray_hits, same_mesh
 
 import fleet
 
@@ -142,23 +142,10 @@ def test_shared_boundaries_pairs_and_closed_volumes():
 
 
 def brute_force_label_hits(mesh, origin, direction):
-    """Every triangle of every label's surface the ray meets (Moller-Trumbore in double, edges
-    included within 1e-9): (distances, labels, whether each faces the ray), nearest first."""
-    p = mesh.points.astype(np.float64)[mesh.triangles]
-    d = np.asarray(direction, np.float64) / np.linalg.norm(direction)
-    e1, e2 = p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]
-    h = np.cross(d, e2)
-    a = np.einsum("ij,ij->i", e1, h)
-    ok = np.abs(a) > 1e-14
-    f = np.where(ok, 1.0 / np.where(ok, a, 1.0), 0.0)
-    s = np.asarray(origin, np.float64) - p[:, 0]
-    u = f * np.einsum("ij,ij->i", s, h)
-    q = np.cross(s, e1)
-    w = f * (q @ d)
-    t = f * np.einsum("ij,ij->i", e2, q)
-    hit = ok & (u >= -1e-9) & (w >= -1e-9) & (u + w <= 1 + 1e-9) & (t >= 0)
+    """Every triangle of every label's surface the ray meets (conftest.ray_hits, edges included
+    within 1e-9): (distances, labels, whether each faces the ray), nearest first."""
+    t, hit, facing = ray_hits(mesh.points, mesh.triangles, origin, direction, 1e-9)
     label_of = np.repeat(np.asarray(mesh.labels), np.diff(mesh.cell_offsets))
-    facing = np.cross(e1, e2) @ d < 0
     order = np.argsort(np.where(hit, t, np.inf))[: np.count_nonzero(hit)]
     return t[order], label_of[order], facing[order]
 

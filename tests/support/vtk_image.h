@@ -1,4 +1,5 @@
-// Generated volumes as vtkImageData, for the tests of Fleet's VTK filters.
+// Generated volumes as vtkImageData, and an image's scalars as a volume view, for the tests of
+// Fleet's VTK filters.
 #pragma once
 
 #include <vtkDataArray.h>
@@ -8,6 +9,7 @@
 #include <vtkType.h>
 
 #include <cstring>
+#include <optional>
 
 #include "fleet/data_gen.h"
 
@@ -46,6 +48,34 @@ inline vtkSmartPointer<vtkImageData> to_image(const fleet::data_gen::volume& vol
   std::memcpy(a->GetVoidPointer(0), v.data, v.sample_count() * fleet::scalar_type_size(v.type));
   img->GetPointData()->SetScalars(a);
   return img;
+}
+
+/// A view of @p img's active point scalars (one component, an axis-aligned image), placed as the
+/// image is, without a copy; nothing for a type this helper does not map (written out here,
+/// independently of src/vtk).
+inline std::optional<fleet::volume_view> view_of(vtkImageData* img) {
+  vtkDataArray* a = img->GetPointData()->GetScalars();
+  if (!a || a->GetNumberOfComponents() != 1) return std::nullopt;
+  fleet::volume_view v;
+  switch (a->GetDataType()) {
+    case VTK_UNSIGNED_CHAR: v.type = fleet::scalar_type::uint8; break;
+    case VTK_SHORT: v.type = fleet::scalar_type::int16; break;
+    case VTK_UNSIGNED_SHORT: v.type = fleet::scalar_type::uint16; break;
+    case VTK_INT: v.type = fleet::scalar_type::int32; break;
+    case VTK_FLOAT: v.type = fleet::scalar_type::float32; break;
+    case VTK_DOUBLE: v.type = fleet::scalar_type::float64; break;
+    default: return std::nullopt;
+  }
+  v.data = a->GetVoidPointer(0);
+  int ext[6];
+  img->GetExtent(ext);
+  for (int axis = 0; axis < 3; ++axis) {
+    v.dims[axis] = ext[2 * axis + 1] - ext[2 * axis] + 1;
+    v.extent_begin[axis] = ext[2 * axis];
+    v.spacing[axis] = img->GetSpacing()[axis];
+    v.origin[axis] = img->GetOrigin()[axis];
+  }
+  return v;
 }
 
 }  // namespace fleet::test
