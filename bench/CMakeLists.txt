@@ -113,6 +113,12 @@ if(FLEET_HAVE_VTK AND FLEET_HAVE_RENDER)
   target_link_libraries(bench_pick_vs_vtk PRIVATE fleet_cli_options fleet::vtk fleet::data_gen
     fleet_bench_vtk_smp VTK::RenderingCore VTK::RenderingOpenGL2 fleet_build_flags)
   vtk_module_autoinit(TARGETS bench_pick_vs_vtk MODULES VTK::RenderingOpenGL2)
+  # fleet::pick_labels against vtkCellPicker on vtkDiscreteFlyingEdges3D's surfaces.
+  add_executable(bench_pick_labels_vs_vtk pick_labels_vs_vtk.cpp)
+  target_link_libraries(bench_pick_labels_vs_vtk PRIVATE fleet_cli_options fleet::vtk
+    fleet::data_gen fleet_bench_vtk_smp VTK::FiltersGeneral VTK::RenderingCore
+    VTK::RenderingOpenGL2 fleet_build_flags)
+  vtk_module_autoinit(TARGETS bench_pick_labels_vs_vtk MODULES VTK::RenderingOpenGL2)
 endif()
 
 # Interactive slices (fleet/slice_session.h): a plane swept one request a frame under the frame

@@ -31,42 +31,15 @@
 #include "fleet/pick.h"
 #include "fleet/smp.h"
 #include "fleet/vtk/vtkFleetFlyingEdges3D.h"
+#include "pick_rays.h"
 #include "vtk_smp_shim.h"
 
 namespace {
 
+using fleet_bench::make_rays;
 using fleet_bench::median;
+using fleet_bench::ray3;
 using fleet_bench::time_ms;
-
-struct ray3 {
-  double o[3], d[3];
-};
-
-/// Rays from a sphere around the volume through random points of its middle half: most of them
-/// meet the surface, after crossing a part of the volume as a user's pointer would.
-std::vector<ray3> make_rays(const fleet::volume_view& v, int n, unsigned seed) {
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  std::normal_distribution<double> g(0.0, 1.0);
-  double c[3], ext = 0;
-  for (int a = 0; a < 3; ++a) {
-    const double len = (double(v.dims[a]) - 1) * v.spacing[a];
-    c[a] = v.origin[a] + len / 2;
-    ext += len * len;
-  }
-  ext = std::sqrt(ext);
-  std::vector<ray3> rays(static_cast<std::size_t>(n));
-  for (ray3& r : rays) {
-    double s[3] = {g(rng), g(rng), g(rng)};
-    const double l = std::sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
-    for (int a = 0; a < 3; ++a) {
-      r.o[a] = c[a] + s[a] / l * ext;
-      const double target = c[a] + (u(rng) - 0.5) * 0.5 * ext / std::sqrt(3.0);
-      r.d[a] = target - r.o[a];
-    }
-  }
-  return rays;
-}
 
 }  // namespace
 
@@ -77,17 +50,21 @@ int main(int argc, char** argv) {
   int rays_n = 2000, threads = 1, rounds = 5;
   fleet_bench::add_volume_options(app, sizes, fields, "per axis", "data_gen fields");
   app.add_option("--rays", rays_n, "rays per round (default 2000)")->check(CLI::Range(1, 1 << 24));
-  app.add_option("--rounds", rounds, "rounds; medians over them (default 5)")->check(CLI::Range(1, 1000));
+  app.add_option("--rounds", rounds, "rounds; medians over them (default 5)")
+      ->check(CLI::Range(1, 1000));
   app.add_option("--threads", threads, "threads for extraction and VTK's locator build (default 1)")
       ->check(CLI::Range(1, 1024));
   if (const auto rc = fleet_bench::parse(app, argc, argv)) return *rc;
   fleet::smp::set_num_threads(threads);
-  if (threads == 1) fleet_bench::vtk_smp_use("Sequential", 1);
-  else fleet_bench::vtk_smp_use("STDThread", threads);
+  if (threads == 1)
+    fleet_bench::vtk_smp_use("Sequential", 1);
+  else
+    fleet_bench::vtk_smp_use("STDThread", threads);
 
-  std::printf("| field | size | triangles | Fleet pick (us) | Fleet pick, row ranges (us) | "
-              "row ranges build (ms) | VTK pick (us) | VTK locator build (ms) | "
-              "after iso change: Fleet (us) | VTK rebuild+pick (ms) | ratio | hit rate |\n");
+  std::printf(
+      "| field | size | triangles | Fleet pick (us) | Fleet pick, row ranges (us) | "
+      "row ranges build (ms) | VTK pick (us) | VTK locator build (ms) | "
+      "after iso change: Fleet (us) | VTK rebuild+pick (ms) | ratio | hit rate |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const std::string& field : fields)
     for (int size : sizes) {
@@ -185,14 +162,15 @@ int main(int argc, char** argv) {
         }));
       }
       const double fa = median(f_after), va = median(v_after);
-      std::printf("| %s | %d^3 | %lld | %.1f | %.1f | %.0f | %.1f | %.0f | %.1f | %.0f | %.0fx | "
-                  "%.0f%% (VTK %.0f%%) |\n",
-                  field.c_str(), size, static_cast<long long>(triangles), median(f_plain),
-                  median(f_ranges), median(rr_build), median(v_pick), median(v_build), fa, va,
-                  va * 1000.0 / fa, 100.0 * hits / double(rays.size()),
-                  100.0 * vhits / double(rays.size()));
-      std::printf("|   | (extraction of the new surface, both need it to draw: %.0f ms) |||||||||||\n",
-                  median(v_extract));
+      std::printf(
+          "| %s | %d^3 | %lld | %.1f | %.1f | %.0f | %.1f | %.0f | %.1f | %.0f | %.0fx | "
+          "%.0f%% (VTK %.0f%%) |\n",
+          field.c_str(), size, static_cast<long long>(triangles), median(f_plain), median(f_ranges),
+          median(rr_build), median(v_pick), median(v_build), fa, va, va * 1000.0 / fa,
+          100.0 * hits / double(rays.size()), 100.0 * vhits / double(rays.size()));
+      std::printf(
+          "|   | (extraction of the new surface, both need it to draw: %.0f ms) |||||||||||\n",
+          median(v_extract));
       std::fflush(stdout);
     }
   return 0;
