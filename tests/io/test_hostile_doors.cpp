@@ -54,6 +54,16 @@ vtkSmartPointer<vtkImageData> to_image(const fleet::volume_view& v) {
   return img;
 }
 
+/// The fuzz targets' read limit (fuzz/read_harness.h, 256 MiB). Under ThreadSanitizer, 32 MiB:
+/// OpenVDB's dense copy is template code compiled into Fleet's reader, so TSan instruments it,
+/// and the corpus's sparse grids with dense boxes near 256 MiB made its .vdb case take over an
+/// hour there; the release and ASan builds read every input under the full limit.
+#if defined(__SANITIZE_THREAD__)
+constexpr std::uint64_t kDoorReadLimit = std::uint64_t(32) << 20;
+#else
+constexpr std::uint64_t kDoorReadLimit = std::uint64_t(256) << 20;
+#endif
+
 struct door_counts {
   int files = 0, refused = 0, read = 0;
 };
@@ -79,7 +89,7 @@ door_counts run_doors(const std::string& target, const std::string& name) {
         // Under the fuzz targets' limit, as a service reading files it did not write would:
         // the valid sparse .vdb files whose dense boxes take gigabytes are refused.
         fleet::io::read_options o;
-        o.memory_limit = std::uint64_t(256) << 20;
+        o.memory_limit = kDoorReadLimit;
         v = fleet::io::read_volume(f.string(), o);
       } catch (const fleet::error& err) {
         EXPECT_EQ(std::string(err.what()).rfind("fleet: ", 0), 0u) << err.what();
