@@ -173,62 +173,11 @@ bool check_ray(const volume_view& v, const label_options& opt, const reference& 
   return true;
 }
 
-/// Rays of every kind: random from inside and outside, through mesh vertices, along grid lines
-/// (they run through the edge midpoints where the points lie) and cell faces.
+/// Rays of every kind around the surfaces (pick_test_rays): through mesh vertices and along grid
+/// lines they run through the edge midpoints where the points lie.
 std::vector<std::pair<vec3, vec3>> make_rays(const reference& r, const volume_view& v, int count,
                                              unsigned seed) {
-  std::vector<std::pair<vec3, vec3>> rays;
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u01(0.0, 1.0);
-  std::normal_distribution<double> g(0.0, 1.0);
-  const vec3 c = {(r.lo[0] + r.hi[0]) / 2, (r.lo[1] + r.hi[1]) / 2, (r.lo[2] + r.hi[2]) / 2};
-  const double ext = std::sqrt(dot(sub(r.hi, r.lo), sub(r.hi, r.lo))) + 1.0;
-  auto random_dir = [&] { return unit({g(rng), g(rng), g(rng)}); };
-  for (int n = 0; n < count; ++n) {
-    vec3 o;
-    for (int a = 0; a < 3; ++a) o[a] = c[a] + (u01(rng) - 0.5) * 1.4 * ext;
-    vec3 d = (n % 2)
-                 ? random_dir()
-                 : sub({c[0] + (u01(rng) - 0.5) * ext * 0.5, c[1] + (u01(rng) - 0.5) * ext * 0.5,
-                        c[2] + (u01(rng) - 0.5) * ext * 0.5},
-                       o);
-    if (dot(d, d) == 0) d = {1, 0, 0};
-    rays.push_back({o, d});
-  }
-  const std::int64_t nt = r.mesh.cell_count();
-  for (int n = 0; n < count / 4 && nt > 0; ++n) {
-    const std::int64_t t = static_cast<std::int64_t>(u01(rng) * double(nt)) % nt;
-    const vec3 p = r.point(r.mesh.cell_vertex(t, 0));
-    const vec3 d = random_dir();
-    rays.push_back({{p[0] - d[0] * ext, p[1] - d[1] * ext, p[2] - d[2] * ext}, d});
-  }
-  auto world = [&](const vec3& q) {
-    vec3 w;
-    for (int row = 0; row < 3; ++row) {
-      w[row] = v.origin[row];
-      for (int col = 0; col < 3; ++col)
-        w[row] +=
-            v.direction[3 * row + col] * v.spacing[col] * (double(v.extent_begin[col]) + q[col]);
-    }
-    return w;
-  };
-  for (int axis = 0; axis < 3; ++axis) {
-    const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
-    for (int n = 0; n < count / 8; ++n) {
-      vec3 q0{}, q1{};
-      const double f1 = std::floor(u01(rng) * double(v.dims[a1] - 1));
-      const double f2 = (n % 2) ? std::floor(u01(rng) * double(v.dims[a2] - 1))
-                                : u01(rng) * double(v.dims[a2] - 1);
-      q0[a1] = q1[a1] = f1;
-      q0[a2] = q1[a2] = f2;
-      q0[axis] = (n % 4 < 2) ? -2.0 : double(v.dims[axis]) + 1.0;
-      q1[axis] = (n % 4 < 2) ? double(v.dims[axis]) + 1.0 : -2.0;
-      const vec3 w0 = world(q0), w1 = world(q1);
-      rays.push_back({w0, sub(w1, w0)});
-    }
-  }
-  for (int n = 0; n < count / 8; ++n) rays.push_back({c, random_dir()});
-  return rays;
+  return fleet::test::pick_test_rays(r.mesh, r.lo, r.hi, v, count, seed);
 }
 
 /// A label map of @p T filled from f(i, j, k), placed as given.

@@ -141,83 +141,13 @@ bool check_ray(const volume_view& v, double value, const reference_mesh& r, cons
   return true;
 }
 
-/// Ray origins and directions of every kind around the mesh's bounds.
+/// Ray origins and directions of every kind around the mesh's bounds (pick_test_rays).
 struct ray_set {
   std::vector<std::pair<vec3, vec3>> rays;
 };
 
 ray_set make_rays(const reference_mesh& r, const volume_view& v, int random_count, unsigned seed) {
-  ray_set s;
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u01(0.0, 1.0);
-  std::normal_distribution<double> g(0.0, 1.0);
-  const vec3 c = {(r.lo[0] + r.hi[0]) / 2, (r.lo[1] + r.hi[1]) / 2, (r.lo[2] + r.hi[2]) / 2};
-  const double ext = std::sqrt(dot(sub(r.hi, r.lo), sub(r.hi, r.lo))) + 1.0;
-  auto random_dir = [&] { return unit({g(rng), g(rng), g(rng)}); };
-  // Random: origins inside and outside the bounds, aimed near the centre or anywhere.
-  for (int n = 0; n < random_count; ++n) {
-    vec3 o;
-    for (int a = 0; a < 3; ++a) o[a] = c[a] + (u01(rng) - 0.5) * 1.6 * ext;
-    vec3 d = (n % 2)
-                 ? random_dir()
-                 : sub({c[0] + (u01(rng) - 0.5) * ext * 0.5, c[1] + (u01(rng) - 0.5) * ext * 0.5,
-                        c[2] + (u01(rng) - 0.5) * ext * 0.5},
-                       o);
-    if (dot(d, d) == 0) d = {1, 0, 0};
-    s.rays.push_back({o, d});
-  }
-  const auto& m = r.mesh;
-  const std::int64_t nt = m.cell_count();
-  if (nt > 0) {
-    // Through mesh vertices and along mesh edges (at their midpoints), from outside.
-    for (int n = 0; n < random_count / 4; ++n) {
-      const std::int64_t t = static_cast<std::int64_t>(u01(rng) * double(nt)) % nt;
-      const vec3 p0 = r.point(m.cell_vertex(t, 0)), p1 = r.point(m.cell_vertex(t, 1));
-      const vec3 target =
-          (n % 2) ? p0 : vec3{(p0[0] + p1[0]) / 2, (p0[1] + p1[1]) / 2, (p0[2] + p1[2]) / 2};
-      const vec3 d = random_dir();
-      const vec3 o = {target[0] - d[0] * ext, target[1] - d[1] * ext, target[2] - d[2] * ext};
-      s.rays.push_back({o, d});
-      // The same point along the mesh edge's own direction (a ray along a triangle edge).
-      const vec3 e = sub(p1, p0);
-      if (dot(e, e) > 0)
-        s.rays.push_back({{p0[0] - e[0] * 3, p0[1] - e[1] * 3, p0[2] - e[2] * 3}, e});
-    }
-  }
-  // Along grid lines and cell faces: axis-aligned rays at sample positions (index space) and
-  // on faces between samples, from outside the volume, both ways.
-  const auto inc_world = [&](const vec3& q) {  // local index -> world, as the view places it
-    vec3 w;
-    for (int row = 0; row < 3; ++row) {
-      w[row] = v.origin[row];
-      for (int col = 0; col < 3; ++col)
-        w[row] +=
-            v.direction[3 * row + col] * v.spacing[col] * (double(v.extent_begin[col]) + q[col]);
-    }
-    return w;
-  };
-  for (int axis = 0; axis < 3; ++axis) {
-    const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
-    for (int n = 0; n < random_count / 8; ++n) {
-      vec3 q0{}, q1{};
-      const double f1 = std::floor(u01(rng) * double(v.dims[a1] - 1));
-      const double f2 = (n % 2) ? std::floor(u01(rng) * double(v.dims[a2] - 1))
-                                : u01(rng) * double(v.dims[a2] - 1);  // on a face
-      q0[a1] = q1[a1] = f1;
-      q0[a2] = q1[a2] = f2;
-      q0[axis] = (n % 4 < 2) ? -2.0 : double(v.dims[axis]) + 1.0;
-      q1[axis] = (n % 4 < 2) ? double(v.dims[axis]) + 1.0 : -2.0;
-      const vec3 w0 = inc_world(q0), w1 = inc_world(q1);
-      s.rays.push_back({w0, sub(w1, w0)});
-    }
-  }
-  // Starting inside, at the centre, all directions; and missing: pointing away from outside.
-  for (int n = 0; n < random_count / 8; ++n) {
-    s.rays.push_back({c, random_dir()});
-    const vec3 d = random_dir();
-    s.rays.push_back({{c[0] + d[0] * 2 * ext, c[1] + d[1] * 2 * ext, c[2] + d[2] * 2 * ext}, d});
-  }
-  return s;
+  return {fleet::test::pick_test_rays(r.mesh, r.lo, r.hi, v, random_count, seed)};
 }
 
 /// A volume's samples with a placement of our own.
