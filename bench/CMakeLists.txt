@@ -64,7 +64,7 @@ endif()
 # OpenVDB, with the memory floors.
 if(FLEET_HAVE_VTK AND FLEET_HAVE_OPENVDB)
   add_executable(bench_compare_methods compare_methods.cpp)
-  target_link_libraries(bench_compare_methods PRIVATE fleet_cli_options fleet::vtk fleet::data_gen fleet_io fleet_bench_vtk_smp
+  target_link_libraries(bench_compare_methods PRIVATE fleet_cli_options fleet::vtk fleet::data_gen fleet_io fleet_io_vdb_objects fleet_bench_vtk_smp
     VTK::FiltersCore OpenVDB::openvdb fleet_build_flags)
   # The conversion of a file's samples to float32 uses the core's type dispatch
   # (src/core/scalar_dispatch.h), an internal header.
@@ -132,5 +132,6 @@ target_link_libraries(bench_slice_session PRIVATE fleet_cli_options fleet::inter
 if(FLEET_HAVE_VTK AND FLEET_HAVE_OPENVDB AND TARGET fleet_io)
   add_executable(bench_series series.cpp)
   target_link_libraries(bench_series PRIVATE fleet_cli_options fleet::interactive fleet_io
+    fleet_io_vdb_objects
     fleet_bench_vtk_smp VTK::IOXML VTK::FiltersCore fleet_build_flags)
 endif()

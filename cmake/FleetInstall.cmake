@@ -17,6 +17,10 @@ install(TARGETS ${_fleet_export_targets} EXPORT fleetTargets
 install(DIRECTORY include/fleet DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 if(TARGET fleet_cli)
   install(TARGETS fleet_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(TARGETS fleet_cli_commands LIBRARY DESTINATION ${FLEET_COMMAND_MODULE_INSTALL_DIR})
+  if(TARGET fleet_io_vdb)
+    install(TARGETS fleet_io_vdb LIBRARY DESTINATION ${FLEET_COMMAND_MODULE_INSTALL_DIR})
+  endif()
 endif()
 install(EXPORT fleetTargets NAMESPACE fleet:: DESTINATION ${FLEET_INSTALL_CMAKEDIR})
 

@@ -39,7 +39,7 @@ fleet_add_fuzz_target(fuzz_contour)
 # regressions; they share read_harness.cpp. The readers exist with VTK and OpenVDB.
 if(TARGET fleet_io AND FLEET_HAVE_VTK AND FLEET_HAVE_OPENVDB)
   foreach(format vti vtk mha nrrd nifti raw dicom vdb)
-    fleet_add_fuzz_target(fuzz_read_${format} SOURCES read_harness.cpp LIBS fleet_io)
+    fleet_add_fuzz_target(fuzz_read_${format} SOURCES read_harness.cpp LIBS fleet_io fleet_io_vdb_objects)
   endforeach()
   # The .vti findings where VTK's XML reader leaks its arrays: replayed with that leak (and only
   # that one) suppressed, so that the ASan build still checks everything else on them.
@@ -59,6 +59,6 @@ if(TARGET fleet_io AND FLEET_HAVE_VTK AND FLEET_HAVE_OPENVDB)
     add_executable(fuzz_make_seeds make_seeds.cpp read_harness.cpp
       ${PROJECT_SOURCE_DIR}/tests/support/dicom_slice.cpp)
     target_include_directories(fuzz_make_seeds PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-    target_link_libraries(fuzz_make_seeds PRIVATE fleet_io fleet::data_gen fleet_build_flags)
+    target_link_libraries(fuzz_make_seeds PRIVATE fleet_io fleet_io_vdb_objects fleet::data_gen fleet_build_flags)
   endif()
 endif()

@@ -100,6 +100,10 @@ endif()
 if(FLEET_HAVE_RENDER)
   add_subdirectory(render)
 endif()
+# The fleet command's modules (its commands, OpenVDB's I/O), loaded on demand: beside the fleet
+# executable in the build tree, in <libdir>/fleet once installed.
+set(FLEET_COMMAND_MODULE_BUILD_DIR ${CMAKE_CURRENT_BINARY_DIR}/cli)
+set(FLEET_COMMAND_MODULE_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/fleet CACHE INTERNAL "")
 add_subdirectory(io)
 add_subdirectory(cli)
 if(FLEET_HAVE_MPI)

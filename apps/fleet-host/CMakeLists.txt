@@ -22,6 +22,7 @@ if(FLEET_HAVE_VTK AND FLEET_HAVE_OPENVDB)
   target_include_directories(fleet_host_series PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(fleet_host_series PUBLIC fleet::core fleet::interactive fleet_io
     PRIVATE fleet_build_flags)
+  fleet_give_vdb_io(fleet_host_series)  # a .vdb series
   target_link_libraries(fleet_host PRIVATE fleet_host_series)
   target_compile_definitions(fleet_host PRIVATE FLEET_HOST_SERIES=1)
 endif()

@@ -1,21 +1,8 @@
-// fleet version (also fleet --version): the library version, the SMP backends compiled in and
-// the contouring core's instruction-set copy that this CPU runs.
-#include <cstdio>
-
+// fleet version (also fleet --version, which the launcher answers without loading this module).
 #include "commands.h"
-#include "fleet/smp.h"
-#include "fleet/version.h"
+#include "print_version.h"
 
 namespace fleet::cli {
-
-int print_version() {
-  std::printf("fleet %s\n", fleet::version_string());
-  std::fputs("backends:", stdout);
-  for (smp::backend b : smp::available_backends()) std::printf(" %s", smp::backend_name(b));
-  std::fputs("\n", stdout);
-  std::printf("core: %s\n", fleet::instruction_set_name());
-  return 0;
-}
 
 command_run setup_version(CLI::App& /*sub*/) { return print_version; }
 

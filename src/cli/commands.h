@@ -10,6 +10,7 @@
 #include <string_view>
 
 #include "options.h"
+#include "print_version.h"
 
 namespace fleet::cli {
 
@@ -38,8 +39,5 @@ command_run setup_demo(CLI::App& sub);
 command_run setup_gen(CLI::App& sub);
 command_run setup_version(CLI::App& sub);
 command_run setup_help(CLI::App& sub);
-
-/// Prints what `fleet version` prints: the version, the SMP backends, the core copy.
-int print_version();
 
 }  // namespace fleet::cli

@@ -9,6 +9,16 @@ set_tests_properties(cli.version_core_copy PROPERTIES ENVIRONMENT "FLEET_ISA=gen
 add_test(NAME cli.version_command COMMAND fleet_cli version)
 set_tests_properties(cli.version_command PROPERTIES
   PASS_REGULAR_EXPRESSION "^fleet ${PROJECT_VERSION}\n")
+# fleet_cli_libraries(<name> "<loaded>" "<not loaded>" "<gen arguments>" <argument>...): runs
+# fleet under LD_DEBUG=libs and checks which libraries it loaded (regular expressions).
+function(fleet_cli_libraries name loaded not_loaded gen)
+  add_test(NAME cli.${name}
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:fleet_cli> "-DARGS=${ARGN}" "-DGEN_ARGS=${gen}"
+            "-DLOADED=${loaded}" "-DNOT_LOADED=${not_loaded}"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_libraries.cmake)
+endfunction()
+# fleet --version loads the core and the SMP layer only: no command module, no VTK, no OpenVDB.
+fleet_cli_libraries(version_loads_no_vtk "libfleet" "fleet_commands;libvtk;openvdb" "" --version)
 add_test(NAME cli.help COMMAND fleet_cli --help)
 set_tests_properties(cli.help PROPERTIES PASS_REGULAR_EXPRESSION "usage: fleet .*demo.*version")
 # A small volume keeps the sanitizer builds quick; the output goes to the build tree.
@@ -80,6 +90,15 @@ if(TARGET fleet_io AND FLEET_HAVE_OPENVDB)
     set_tests_properties(cli.gen_${name} PROPERTIES PASS_REGULAR_EXPRESSION "wrote .*gen\\.${name}")
   endforeach()
   set_tests_properties(cli.gen_nii_gz PROPERTIES PASS_REGULAR_EXPRESSION "wrote .*gen\\.nii\\.gz")
+  # OpenVDB is loaded for a .vdb file only (src/io/vdb_module.h).
+  fleet_cli_libraries(raw_loads_no_openvdb "fleet_commands" "openvdb;fleet_io_vdb"
+    "gen;sphere;--size;12;-o;${CMAKE_CURRENT_BINARY_DIR}/libs.raw"
+    info ${CMAKE_CURRENT_BINARY_DIR}/libs.raw)
+  if(NOT FLEET_SANITIZER STREQUAL "thread")
+    fleet_cli_libraries(vdb_loads_openvdb "fleet_io_vdb;openvdb" ""
+      "gen;sphere;--size;12;-o;${CMAKE_CURRENT_BINARY_DIR}/libs.vdb"
+      info ${CMAKE_CURRENT_BINARY_DIR}/libs.vdb)
+  endif()
   add_test(NAME cli.gen_bad_extension
     COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:fleet_cli>
             "-DARGS=gen;sphere;-o;${CMAKE_CURRENT_BINARY_DIR}/gen.xyz" "-DEXPECT_STATUS=2"
@@ -94,7 +113,7 @@ endif()
 # output format and flag, and every bad input (message, exit status, no output left).
 if(TARGET fleet_io AND FLEET_HAVE_VTK AND FLEET_HAVE_OPENVDB)
   fleet_add_test(test_cli_contour SOURCES test_cli_contour.cpp
-    LIBS fleet_io fleet::data_gen VTK::IOXML VTK::IOPLY VTK::FiltersCore
+    LIBS fleet_io fleet_io_vdb_objects fleet::data_gen VTK::IOXML VTK::IOPLY VTK::FiltersCore
          VTK::FiltersModeling VTK::ImagingCore)
   target_compile_definitions(test_cli_contour PRIVATE FLEET_CLI_PATH="$<TARGET_FILE:fleet_cli>")
   add_dependencies(test_cli_contour fleet_cli)

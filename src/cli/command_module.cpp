@@ -1,17 +1,19 @@
-// The fleet command: "fleet <command> [args...]", one CLI11 subcommand per entry of the table
-// below. Each subcommand lives in its own cmd_<name>.cpp.
+// The fleet command's subcommands, in the module the launcher (launcher.cpp) loads: "fleet
+// <command> [args...]", one CLI11 subcommand per entry of the table below. Each subcommand lives
+// in its own cmd_<name>.cpp.
 #include <cstdio>
 #include <exception>
 #include <string>
 #include <vector>
 
+#include "command_module.h"
 #include "commands.h"
 
 namespace fleet::cli {
 namespace {
 
 // To add a subcommand: write cmd_<name>.cpp, declare its setup in commands.h, add one line here
-// and the file to src/cli/CMakeLists.txt.
+// and the file to src/cli/CMakeLists.txt (the module's sources).
 constexpr command kCommands[] = {
 #if FLEET_HAVE_VOLUME_READERS
     {"contour", "extract iso-surfaces from a volume file and write the mesh", setup_contour},
@@ -32,7 +34,9 @@ std::span<const command> command_table() noexcept { return kCommands; }
 
 }  // namespace fleet::cli
 
-int main(int argc, char** argv) {
+namespace {
+
+int run_fleet(int argc, char** argv) {
   using namespace fleet::cli;
   fleet::cli::app app("Fleet: parallel isosurface extraction (Flying Edges).", "fleet");
   app.require_subcommand(0, 1);
@@ -73,4 +77,15 @@ int main(int argc, char** argv) {
   }
   std::fputs(app.help().c_str(), stderr);  // no command
   return exit_usage;
+}
+
+}  // namespace
+
+int fleet_cli_main(int argc, char** argv) {
+  try {
+    return run_fleet(argc, argv);
+  } catch (const std::exception& e) {  // building the command line itself failed (no memory)
+    std::fprintf(stderr, "fleet: error: %s\n", e.what());
+    return fleet::cli::exit_failure;
+  }
 }

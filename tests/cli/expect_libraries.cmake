@@ -1,0 +1,36 @@
+# Runs EXE with ARGS (a CMake list) under the dynamic loader's LD_DEBUG=libs and fails unless it
+# exits 0, the loader initialised a library matching each of LOADED (a CMake list of regular
+# expressions) and none matching NOT_LOADED. GEN_ARGS, when set, is run first (fleet gen to make
+# the input). Checks that the fleet command loads a format's libraries only when it meets one.
+if(GEN_ARGS)
+  execute_process(COMMAND ${EXE} ${GEN_ARGS} RESULT_VARIABLE status OUTPUT_QUIET ERROR_VARIABLE err)
+  if(NOT status EQUAL 0)
+    message(FATAL_ERROR "${EXE} ${GEN_ARGS}: exit status ${status}\n${err}")
+  endif()
+endif()
+execute_process(COMMAND ${CMAKE_COMMAND} -E env LD_DEBUG=libs ${EXE} ${ARGS}
+  RESULT_VARIABLE status OUTPUT_QUIET ERROR_VARIABLE err)
+if(NOT status EQUAL 0)
+  message(FATAL_ERROR "${EXE} ${ARGS}: exit status ${status}\n${err}")
+endif()
+# The loader prints "calling init: <path>" for each library it initialises.
+string(REGEX MATCHALL "calling init: [^\n]*" inits "${err}")
+if(NOT inits)
+  message(FATAL_ERROR "no 'calling init' lines from LD_DEBUG=libs: not glibc's loader?\n${err}")
+endif()
+list(LENGTH inits count)
+foreach(pattern IN LISTS LOADED)
+  set(hit ${inits})
+  list(FILTER hit INCLUDE REGEX "${pattern}")
+  if(NOT hit)
+    message(FATAL_ERROR "${EXE} ${ARGS}: loaded no library matching '${pattern}':\n${inits}")
+  endif()
+endforeach()
+foreach(pattern IN LISTS NOT_LOADED)
+  set(hit ${inits})
+  list(FILTER hit INCLUDE REGEX "${pattern}")
+  if(hit)
+    message(FATAL_ERROR "${EXE} ${ARGS}: loaded '${hit}', which it should not need")
+  endif()
+endforeach()
+message(STATUS "ok: ${count} libraries initialised")
