@@ -4,9 +4,10 @@
 Measures, in one run on the same files:
   - the process start: `fleet --version` (the launcher alone) and `fleet contour --help` (the
     command module and its libraries), against an empty process (/bin/true);
-  - `fleet contour IN -v V -o OUT` for each input format, against its floor: reading the input's
-    bytes (and inflating them for .nii.gz) plus writing the bytes fleet wrote, done here in
-    Python in the same run. The ratio is (contour - command start) / floor.
+  - `fleet contour IN -v V -o OUT` for each input format, against its floor: mapping the input
+    and touching each page (inflating it for .nii.gz; a .vti's own encoding is not undone) plus
+    writing the bytes fleet wrote to a new file renamed onto the old, done here in the same run.
+    The ratio is (contour - command start) / floor.
 Each figure is the median of --reps runs; peak memory is the largest child's maximum RSS.
 
 usage: python3 bench/cli_end_to_end.py [--fleet build/release/src/cli/fleet] [--size 256]
@@ -14,6 +15,7 @@ usage: python3 bench/cli_end_to_end.py [--fleet build/release/src/cli/fleet] [--
 """
 import argparse
 import gzip
+import mmap
 import os
 import statistics
 import subprocess
@@ -53,20 +55,26 @@ def median_run(args):
 
 
 def floor_ms(src, inflate, out_bytes, dst):
-    """Median ms of reading src (inflating it for .gz) and writing out_bytes to dst."""
+    """Median ms of the least a reader and a writer do: map src and touch each of its pages
+    (inflate it for .gz), then write out_bytes to a new file renamed onto dst, as fleet does."""
     times = []
     for _ in range(a.reps):
         t = time.perf_counter()
-        with open(src, "rb") as f:
-            size = os.fstat(f.fileno()).st_size
-            buf = bytearray(size)
-            f.readinto(buf)
-        if inflate:
-            buf = gzip.decompress(buf)
-        with open(dst, "wb") as f:
-            f.write(out_bytes)
+        with open(src, "rb") as f, mmap.mmap(f.fileno(), 0, access=mmap.ACCESS_READ) as m:
+            view = memoryview(m)
+            touched = bytes(view[::mmap.PAGESIZE])  # one byte a page
+            if inflate:
+                touched = gzip.decompress(view)
+            view.release()
+        tmp = dst + ".tmp"
+        fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o644)
+        with memoryview(out_bytes) as rest:
+            while rest:
+                rest = rest[os.write(fd, rest):]
+        os.close(fd)
+        os.rename(tmp, dst)
         times.append(time.perf_counter() - t)
-        del buf
+        del touched
     return statistics.median(times) * 1e3
 
 

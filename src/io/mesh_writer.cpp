@@ -11,6 +11,7 @@
 #include <cstring>
 #include <filesystem>
 #include <limits>
+#include <memory>
 #include <string_view>
 #include <vector>
 
@@ -41,14 +42,15 @@ void check_folder(const std::string& path) {
 }
 
 /// A file written under a temporary name and renamed over the target on commit(); removed if
-/// destroyed before. Writes go through a buffer of its own: stdio's is small for meshes.
+/// destroyed before. Writes go through a buffer of its own (stdio's is small for meshes), in
+/// which binary records are made in place, a buffer's worth at a time (write_records).
 class atomic_file {
 public:
-  explicit atomic_file(const std::string& path) : path_(path), tmp_(temporary_name(path)) {
+  explicit atomic_file(const std::string& path)
+      : path_(path), tmp_(temporary_name(path)), buf_(new char[kBuffer]) {
     check_folder(path);
     f_ = std::fopen(tmp_.c_str(), "wb");
     if (!f_) throw error("fleet: cannot write '" + path + "': " + std::strerror(errno));
-    buf_.reserve(kBuffer);
   }
   ~atomic_file() {
     if (f_) std::fclose(f_);
@@ -58,15 +60,28 @@ public:
   atomic_file& operator=(const atomic_file&) = delete;
 
   void write(const void* data, std::size_t bytes) {
-    if (buf_.size() + bytes > kBuffer) flush();
+    if (size_ + bytes > kBuffer) flush();
     if (bytes >= kBuffer) {
       raw_write(data, bytes);
       return;
     }
-    const auto* b = static_cast<const char*>(data);
-    buf_.insert(buf_.end(), b, b + bytes);
+    std::memcpy(buf_.get() + size_, data, bytes);
+    size_ += bytes;
   }
   void write(std::string_view s) { write(s.data(), s.size()); }
+  /// Writes @p count records of @p record_bytes (at most 1 MiB) each, which @p make(dst, first,
+  /// last) writes to dst for records [first, last).
+  template <class Make>
+  void write_records(std::int64_t count, std::size_t record_bytes, Make make) {
+    const auto per = static_cast<std::int64_t>(kBuffer / record_bytes);
+    for (std::int64_t first = 0; first < count; first += per) {
+      const std::int64_t last = std::min(count, first + per);
+      const std::size_t bytes = static_cast<std::size_t>(last - first) * record_bytes;
+      if (size_ + bytes > kBuffer) flush();
+      make(buf_.get() + size_, first, last);
+      size_ += bytes;
+    }
+  }
   void commit() {
     flush();
     const int rc = std::fclose(f_);
@@ -80,8 +95,8 @@ public:
 private:
   static constexpr std::size_t kBuffer = std::size_t(1) << 20;
   void flush() {
-    raw_write(buf_.data(), buf_.size());
-    buf_.clear();
+    raw_write(buf_.get(), size_);
+    size_ = 0;
   }
   void raw_write(const void* data, std::size_t bytes) {
     if (bytes && std::fwrite(data, 1, bytes, f_) != bytes)
@@ -89,9 +104,19 @@ private:
   }
   std::string path_, tmp_;
   std::FILE* f_ = nullptr;
-  std::vector<char> buf_;
+  std::unique_ptr<char[]> buf_;
+  std::size_t size_ = 0;
   bool committed_ = false;
 };
+
+/// Calls @p f(ids) with the mesh's connectivity, of whichever width it stores.
+template <class F>
+void with_cells(const triangle_mesh& m, F f) {
+  if (m.use_64bit_ids)
+    f(m.cells64.data());
+  else
+    f(m.cells.data());
+}
 
 /// Triangles (3) or line segments (2, from flying_edges_2d): the writers take both.
 void check_cells(const triangle_mesh& m) {
@@ -118,28 +143,38 @@ void write_ply_file(const std::string& path, const triangle_mesh& m, const mesh_
     header += "element face " + std::to_string(m.cell_count()) +
               "\nproperty list uchar int vertex_indices\nend_header\n";
   f.write(header);
-  for (std::int64_t i = 0; i < m.point_count(); ++i) {
-    f.write(&m.points[3 * i], 3 * sizeof(float));
-    if (normals) f.write(&m.normals[3 * i], 3 * sizeof(float));
+  if (normals) {
+    f.write_records(m.point_count(), 6 * sizeof(float), [&](char* dst, std::int64_t a, std::int64_t b) {
+      for (std::int64_t i = a; i < b; ++i, dst += 6 * sizeof(float)) {
+        std::memcpy(dst, &m.points[3 * i], 3 * sizeof(float));
+        std::memcpy(dst + 3 * sizeof(float), &m.normals[3 * i], 3 * sizeof(float));
+      }
+    });
+  } else {  // the points as they are: x, y, z float32 per vertex
+    f.write(m.points.data(), std::size_t(m.point_count()) * 3 * sizeof(float));
   }
-  if (lines) {
-    for (std::int64_t t = 0; t < m.cell_count(); ++t) {
-      const std::int32_t e[2] = {static_cast<std::int32_t>(m.cell_vertex(t, 0)),
-                                 static_cast<std::int32_t>(m.cell_vertex(t, 1))};
-      f.write(e, sizeof e);
+  with_cells(m, [&](const auto* ids) {
+    if (lines) {
+      f.write_records(m.cell_count(), 8, [&](char* dst, std::int64_t a, std::int64_t b) {
+        for (std::int64_t t = a; t < b; ++t, dst += 8) {
+          const std::int32_t e[2] = {static_cast<std::int32_t>(ids[2 * t]),
+                                     static_cast<std::int32_t>(ids[2 * t + 1])};
+          std::memcpy(dst, e, sizeof e);
+        }
+      });
+      return;
     }
-    f.commit();
-    return;
-  }
-  unsigned char face[13];
-  face[0] = 3;
-  for (std::int64_t t = 0; t < m.cell_count(); ++t) {
-    for (int c = 0; c < 3; ++c) {
-      const std::int32_t id = static_cast<std::int32_t>(m.cell_vertex(t, c));
-      std::memcpy(face + 1 + 4 * c, &id, 4);
-    }
-    f.write(face, sizeof face);
-  }
+    // A face: the count 3 (uchar), then three int32 ids.
+    f.write_records(m.cell_count(), 13, [&](char* dst, std::int64_t a, std::int64_t b) {
+      for (std::int64_t t = a; t < b; ++t, dst += 13) {
+        const std::int32_t id[3] = {static_cast<std::int32_t>(ids[3 * t]),
+                                    static_cast<std::int32_t>(ids[3 * t + 1]),
+                                    static_cast<std::int32_t>(ids[3 * t + 2])};
+        dst[0] = 3;
+        std::memcpy(dst + 1, id, sizeof id);
+      }
+    });
+  });
   f.commit();
 }
 
@@ -156,21 +191,26 @@ void write_stl(const std::string& path, const triangle_mesh& m, const mesh_write
   f.write(header, sizeof header);
   const std::uint32_t n = static_cast<std::uint32_t>(m.cell_count());
   f.write(&n, 4);
-  unsigned char rec[50] = {};
-  for (std::int64_t t = 0; t < m.cell_count(); ++t) {
-    const float* p[3];
-    for (int c = 0; c < 3; ++c) p[c] = &m.points[3 * static_cast<std::size_t>(m.cell_vertex(t, c))];
-    // The facet normal by the right-hand rule, as STL asks (zero for a degenerate triangle).
-    const double u[3] = {double(p[1][0]) - p[0][0], double(p[1][1]) - p[0][1], double(p[1][2]) - p[0][2]};
-    const double w[3] = {double(p[2][0]) - p[0][0], double(p[2][1]) - p[0][1], double(p[2][2]) - p[0][2]};
-    double nrm[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
-    const double len = std::sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
-    float nf[3];
-    for (int c = 0; c < 3; ++c) nf[c] = len > 0 ? float(nrm[c] / len) : 0.0f;
-    std::memcpy(rec, nf, 12);
-    for (int c = 0; c < 3; ++c) std::memcpy(rec + 12 + 12 * c, p[c], 12);
-    f.write(rec, sizeof rec);
-  }
+  f.write_records(m.cell_count(), 50, [&](char* dst, std::int64_t a, std::int64_t b) {
+    for (std::int64_t t = a; t < b; ++t, dst += 50) {
+      const float* p[3];
+      for (int c = 0; c < 3; ++c)
+        p[c] = &m.points[3 * static_cast<std::size_t>(m.cell_vertex(t, c))];
+      // The facet normal by the right-hand rule, as STL asks (zero for a degenerate triangle).
+      const double u[3] = {double(p[1][0]) - p[0][0], double(p[1][1]) - p[0][1],
+                           double(p[1][2]) - p[0][2]};
+      const double w[3] = {double(p[2][0]) - p[0][0], double(p[2][1]) - p[0][1],
+                           double(p[2][2]) - p[0][2]};
+      double nrm[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2],
+                       u[0] * w[1] - u[1] * w[0]};
+      const double len = std::sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
+      float nf[3];
+      for (int c = 0; c < 3; ++c) nf[c] = len > 0 ? float(nrm[c] / len) : 0.0f;
+      std::memcpy(dst, nf, 12);
+      for (int c = 0; c < 3; ++c) std::memcpy(dst + 12 + 12 * c, p[c], 12);
+      std::memset(dst + 48, 0, 2);  // the attribute byte count
+    }
+  });
   f.commit();
 }
 

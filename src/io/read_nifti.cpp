@@ -1,5 +1,5 @@
 // NIfTI-1 and NIfTI-2, .nii and .nii.gz (vtkNIFTIImageReader), placed by the sform or qform
-// as NIfTI says; boxes of uncompressed files are read by Fleet itself. Fuzzed by
+// as NIfTI says; the samples of uncompressed files (whole or a box) are read by Fleet itself. Fuzzed by
 // fuzz/fuzz_read_nifti.
 #include <vtkDataObject.h>
 #include <vtkInformation.h>
@@ -231,8 +231,26 @@ void place_nifti_checked(const std::string& path, volume& out, vtkNIFTIImageRead
   check_placement(path, out);
 }
 
+/// The name vtkNIFTIImageReader gives the one array it reads.
+constexpr const char* kVtkArrayName = "NIFTI";
+
 volume read_nifti(const std::string& path, const read_options& opt) {
   check_nifti_header(path, opt.memory_limit);
+  if (!ends_with_ci(path, ".gz")) {
+    // A plain file's samples are read by Fleet into memory that is not zero-filled first
+    // (vtkNIFTIImageReader's image is: a fresh page each 4 KiB), placed as VTK places them.
+    const auto r = extent_reader(path);
+    const volume_info info = probe_extent(path, r, input_format::nifti, true);
+    if (const auto src = plain_samples(r, info)) {
+      check_single_array(path, opt, kVtkArrayName);
+      volume out = read_samples_box(path, *src, {0, 0, 0}, src->view.dims);
+      out.format = input_format::nifti;
+      out.array_name = kVtkArrayName;
+      out.available_arrays = {kVtkArrayName};
+      place_nifti_checked(path, out, r);
+      return out;
+    }
+  }
   vtkNew<vtkNIFTIImageReader> r;
   check_can_read(r.Get(), path, "NIfTI-1 or NIfTI-2");
   volume out = read_image(r.Get(), path, opt, input_format::nifti);

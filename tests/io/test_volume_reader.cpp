@@ -233,6 +233,63 @@ TEST(VolumeReader, NiftiQformAndSformAreApplied) {
   fs::remove_all(d);
 }
 
+// Fleet reads an uncompressed .nii's samples itself; a .nii.gz goes through vtkNIFTIImageReader.
+// The same image written both ways by VTK's writer, with no placement, a qform, a qform and an
+// sform, and a mirroring qform (qfac -1: VTK flips the slices, so Fleet leaves those to VTK),
+// must read back the same: samples, dims, placement, array and notes.
+TEST(VolumeReader, PlainNiftiReadAsVtkReadsTheCompressedCopy) {
+  const fs::path d = fresh_dir("nifti_plain");
+  const auto ref = make();
+  const auto img = to_image(ref, false);
+  img->SetSpacing(ref.spacing().data());
+  const double c = std::cos(0.4), s = std::sin(0.4);
+  const double rotate[16] = {c, -s, 0, 10, s, c, 0, -20, 0, 0, 1, 5, 0, 0, 0, 1};
+  const double shear[16] = {1, 0.2, 0, -7, 0, c, -s, 3, 0, s, c, 11, 0, 0, 0, 1};
+  const double mirror[16] = {1, 0, 0, 1, 0, 1, 0, 2, 0, 0, -1, 3, 0, 0, 0, 1};
+  struct placement {
+    const char* name;
+    const double* qform;
+    const double* sform;
+  };
+  for (const placement& p : {placement{"none", nullptr, nullptr}, placement{"qform", rotate, nullptr},
+                             placement{"sform", rotate, shear}, placement{"mirror", mirror, nullptr}}) {
+    for (const char* ext : {".nii", ".nii.gz"}) {
+      vtkNew<vtkNIFTIImageWriter> w;
+      w->SetFileName((d / (std::string(p.name) + ext)).c_str());
+      w->SetInputData(img);
+      vtkNew<vtkMatrix4x4> q, sf;
+      if (p.qform) {
+        q->DeepCopy(p.qform);
+        w->SetQFormMatrix(q);
+      }
+      if (p.sform) {
+        sf->DeepCopy(p.sform);
+        w->SetSFormMatrix(sf);
+      }
+      w->Write();
+    }
+    const std::string plain = (d / (std::string(p.name) + ".nii")).string();
+    const auto a = read_volume(plain);
+    const auto b = read_volume((d / (std::string(p.name) + ".nii.gz")).string());
+    expect_same_samples(a, ref, plain);
+    expect_same_samples(b, ref, plain + ".gz");
+    EXPECT_EQ(a.view.extent_begin, b.view.extent_begin) << plain;
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_DOUBLE_EQ(a.view.spacing[i], b.view.spacing[i]) << plain;
+      EXPECT_DOUBLE_EQ(a.view.origin[i], b.view.origin[i]) << plain;
+    }
+    for (int i = 0; i < 9; ++i) EXPECT_DOUBLE_EQ(a.view.direction[i], b.view.direction[i]) << plain;
+    EXPECT_EQ(a.array_name, b.array_name) << plain;
+    EXPECT_EQ(a.available_arrays, b.available_arrays) << plain;
+    EXPECT_EQ(a.notes, b.notes) << plain;
+    EXPECT_EQ(a.format, fleet::io::input_format::nifti);
+    fleet::io::read_options other;
+    other.array = "density";
+    EXPECT_THROW(read_volume(plain, other), fleet::error) << plain;
+  }
+  fs::remove_all(d);
+}
+
 TEST(VolumeReader, NrrdWrittenByHand) {
   const fs::path d = fresh_dir("nrrd");
   const auto ref = make();
