@@ -214,12 +214,21 @@ int main(int argc, char** argv) {
           fleet::contour_workspace w;
           const double t_s = median_ms(reps, [&] { st = fleet::flying_edges_3d(sv, ol, m, &w); });
           const long long tris_s = st.cells;
+          // The session's default: the strided samples copied compact once (compact_copy).
+          fleet::buffer<std::byte> copy;
+          fleet::volume_view cv;
+          const double t_copy = time_ms([&] { cv = fleet::compact_copy(sv, copy); });
+          const fleet::row_minmax cr(cv);
+          ol.ranges = &cr;
+          const double t_c = median_ms(reps, [&] { st = fleet::flying_edges_3d(cv, ol, m, &w); });
+          std::printf("  k=%d strided, compact copy %8.3f ms (copied once in %.1f ms, %.1f MiB)\n", k,
+                      t_c, t_copy, double(copy.size()) / (1 << 20));
           fleet::volume_view av;
           const double t_build = time_ms([&] { av = pyr.level(r); });
           const fleet::row_minmax ar(av);
           ol.ranges = &ar;
           const double t_a = median_ms(reps, [&] { st = fleet::flying_edges_3d(av, ol, m, &w); });
-          std::printf("  k=%d strided %8.3f ms (%lld tris)   averaged %8.3f ms (%lld tris; level built once in %.0f ms)\n",
+          std::printf("  k=%d strided in place %8.3f ms (%lld tris)   averaged %8.3f ms (%lld tris; level built once in %.0f ms)\n",
                       k, t_s, tris_s, t_a, (long long)st.cells, t_build);
           if (run_vtk) {
             auto img = fleet_bench::image_of(full);

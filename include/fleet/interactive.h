@@ -56,9 +56,21 @@ std::array<std::int64_t, 3> averaged_dims(const std::array<std::int64_t, 3>& dim
 /// @throw fleet::error for an invalid view (volume_view::validate()) or a factor < 1.
 volume_view strided_view(const volume_view& volume, sample_rate rate);
 
+/// Copies the contoured component of every sample of @p view into @p out (resized to fit:
+/// sample_count() values of view.type), contiguous, x fastest, in parallel on the SMP backend;
+/// returns the view of the copy: the same type, dims, extent, origin, spacing and direction, one
+/// component. For a strided_view() of a large volume, whose samples lie k apart in rows k apart:
+/// contouring the copy gives the same triangles, bitwise, reading contiguous rows of 1/k^3 of
+/// the bytes instead.
+/// @throw fleet::error for an invalid view, or (before @p out grows) for a copy larger than
+///        @p memory_limit (0: the memory available, as contour_options::memory_limit);
+///        std::bad_alloc.
+volume_view compact_copy(const volume_view& view, buffer<std::byte>& out,
+                         std::uint64_t memory_limit = 0);
+
 /// How a low-resolution level is made.
 enum class downsample_mode {
-  strided,   ///< every k-th sample, in place (no memory, no preprocessing)
+  strided,   ///< every k-th sample (in place, or a compact copy: interactive_options::strided_copy)
   averaged,  ///< mean of each k-block (volume_pyramid: smoother, costs memory and a build)
 };
 
@@ -105,6 +117,12 @@ private:
 /// Options of a progressive_contour session.
 struct interactive_options {
   downsample_mode mode = downsample_mode::strided;
+  /// In strided mode, each coarse level's samples are copied once, by the constructor, into a
+  /// compact buffer of its own (compact_copy(): 1/k^3 of the volume's samples, of its type; the
+  /// contoured component only), which the level's extractions then read: the same surfaces,
+  /// bitwise, several times faster on volumes larger than the caches. false: every level reads
+  /// the volume in place (strided_view()) and the session holds no copy.
+  bool strided_copy = true;
   /// The factor of the immediate surface when frame_budget is 0.
   sample_rate preview_rate{4, 4, 4};
   /// Seconds for the immediate surface (e.g. 0.0111). When > 0 the session picks, for each

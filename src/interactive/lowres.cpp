@@ -73,6 +73,39 @@ volume_view strided_view(const volume_view& volume, sample_rate rate) {
   return v;
 }
 
+volume_view compact_copy(const volume_view& view, buffer<std::byte>& out,
+                         std::uint64_t memory_limit) {
+  view.validate();
+  const std::size_t size = scalar_type_size(view.type);
+  const std::uint64_t bytes =
+      detail::saturating_mul(std::uint64_t(view.sample_count()), std::uint64_t(size));
+  detail::check_memory(bytes, memory_limit, "a compact copy of a strided level",
+                       "the memory limit (interactive_options::memory_limit)");
+  out.resize(static_cast<std::size_t>(bytes));
+  const auto inc = view.effective_increments();
+  const std::array<std::int64_t, 3> d = view.dims;
+  detail::visit_scalar_type(view.type, [&](auto tag) {
+    using T = typename decltype(tag)::type;
+    const T* s = static_cast<const T*>(view.data) + view.component;
+    T* o = reinterpret_cast<T*>(out.data());
+    // One row (j, k) per item: each reads its fine row's cache lines once.
+    smp::parallel_for(0, d[1] * d[2], std::max<std::int64_t>(1, 16384 / d[0]),
+                      [&](std::int64_t b, std::int64_t e) {
+                        for (std::int64_t r = b; r < e; ++r) {
+                          const T* p = s + (r % d[1]) * inc[1] + (r / d[1]) * inc[2];
+                          T* q = o + r * d[0];
+                          for (std::int64_t i = 0; i < d[0]; ++i) q[i] = p[i * inc[0]];
+                        }
+                      });
+  });
+  volume_view v = view;
+  v.data = out.data();
+  v.components = 1;
+  v.component = 0;
+  v.increments = {0, 0, 0};
+  return v;
+}
+
 struct volume_pyramid::impl {
   struct stored_level {
     sample_rate rate{};

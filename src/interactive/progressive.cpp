@@ -51,6 +51,7 @@ contour_options extraction_options(const interactive_options& opt, double value)
 /// what the cost model knows of it.
 struct level {
   volume_view view{};
+  buffer<std::byte> copy;  // the samples view reads, when a compact copy (strided_copy)
   row_minmax ranges;
   contour_workspace workspace;  // used by request() only (the worker has its own)
   detail::level_record record;
@@ -190,6 +191,8 @@ level& progressive_contour::impl::level_for(sample_rate rate) {
   l->record.rate = rate;
   if (rate == sample_rate{1, 1, 1})
     l->view = full;
+  else if (opt.mode == downsample_mode::strided && opt.strided_copy)
+    l->view = compact_copy(strided_view(full, rate), l->copy, opt.memory_limit);
   else if (opt.mode == downsample_mode::strided)
     l->view = strided_view(full, rate);
   else

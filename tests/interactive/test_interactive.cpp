@@ -192,6 +192,72 @@ TEST(StridedView, StridedInputAndExtentStart) {
                    "two-component strided");
 }
 
+// compact_copy() of a strided view: the same surface, bitwise (points, normals, gradients,
+// scalars, triangles), for every type, a second component, an extent not starting at 0 and a
+// rotated direction; the copy is contiguous and single-component.
+TEST(StridedView, CompactCopyGivesTheSameSurface) {
+  const sample_rate rates[] = {{2, 2, 2}, {4, 4, 4}, {3, 1, 2}};
+  for (scalar_type t : {scalar_type::uint8, scalar_type::int16, scalar_type::float32,
+                        scalar_type::float64}) {
+    dg::field_params p;
+    p.kind = dg::field_kind::gyroid;
+    p.dims = {37, 33, 30};
+    p.type = t;
+    p.periods = 2;
+    p.spacing = {0.5, 0.75, 1.25};
+    p.extent_begin = std::array<std::int64_t, 3>{-3, 5, 2};
+    const dg::volume v = dg::make_field(p);
+    double lo = 1e300, hi = -1e300;
+    for (std::int64_t k = 0; k < p.dims[2]; ++k)
+      for (std::int64_t j = 0; j < p.dims[1]; ++j)
+        for (std::int64_t i = 0; i < p.dims[0]; ++i) {
+          lo = std::min(lo, v.value(i, j, k));
+          hi = std::max(hi, v.value(i, j, k));
+        }
+    const double iso = 0.5 * (lo + hi) + 0.25;  // between integer samples too
+    volume_view view = v.view();
+    const double c = std::cos(0.3), s = std::sin(0.3);
+    view.direction = {c, -s, 0, s, c, 0, 0, 0, 1};
+    for (const sample_rate& r : rates) {
+      SCOPED_TRACE(std::string(fleet::scalar_type_name(t)) + " rate " + std::to_string(r[0]) +
+                   "," + std::to_string(r[1]) + "," + std::to_string(r[2]));
+      const volume_view strided = fleet::strided_view(view, r);
+      fleet::buffer<std::byte> copy;
+      const volume_view compact = fleet::compact_copy(strided, copy);
+      EXPECT_NE(compact.data, strided.data);
+      EXPECT_EQ(copy.size(), std::size_t(strided.sample_count()) * fleet::scalar_type_size(t));
+      EXPECT_EQ(compact.effective_increments(),
+                (std::array<std::int64_t, 3>{1, strided.dims[0], strided.dims[0] * strided.dims[1]}));
+      EXPECT_EQ(compact.dims, strided.dims);
+      contour_options o;
+      o.values = {iso};
+      o.compute_normals = o.compute_gradients = o.compute_scalars = true;
+      triangle_mesh a, b;
+      fleet::flying_edges_3d(strided, o, a);
+      fleet::flying_edges_3d(compact, o, b);
+      ASSERT_GT(a.cell_count(), 0);
+      expect_same_mesh(a, b, "compact copy vs strided view");
+      const std::size_t np = static_cast<std::size_t>(3 * a.point_count());
+      EXPECT_EQ(0, std::memcmp(a.gradients.data(), b.gradients.data(), np * sizeof(float)));
+      EXPECT_EQ(0, std::memcmp(a.scalars.data(), b.scalars.data(),
+                               std::size_t(a.point_count()) * fleet::scalar_type_size(t)));
+    }
+  }
+  // The second of two interleaved components: only that component is copied.
+  const dg::volume v = field(dg::field_kind::tangle, {30, 31, 29});
+  std::vector<float> two;
+  const volume_view strided = fleet::strided_view(second_of_two_components(v, 1e6f, two), {2, 3, 2});
+  fleet::buffer<std::byte> copy;
+  const volume_view compact = fleet::compact_copy(strided, copy);
+  EXPECT_EQ(1, compact.components);
+  EXPECT_EQ(0, compact.component);
+  expect_same_mesh(extract(strided, 0.0), extract(compact, 0.0), "second component");
+  // Beyond the memory limit: refused before the buffer grows.
+  fleet::buffer<std::byte> none;
+  EXPECT_THROW(fleet::compact_copy(strided, none, 64), fleet::error);
+  EXPECT_EQ(0u, none.capacity());
+}
+
 /// The block means, summed in double in x-fastest order (dz, dy, dx), as float; centred.
 copied_volume average_blocks(const dg::volume& v, sample_rate r) {
   copied_volume out;
@@ -597,6 +663,27 @@ TEST(Progressive, ImmediateThenFullResolution) {
   EXPECT_FALSE(s.poll().has_value());  // handed over once
   EXPECT_FALSE(s.wait(0.01).has_value());
   EXPECT_THROW(s.request(std::numeric_limits<double>::quiet_NaN()), fleet::error);
+}
+
+// Strided levels read from compact copies (the default) or in place: the same surfaces, bitwise,
+// with and without a frame budget.
+TEST(Progressive, StridedCopyOrInPlaceGiveTheSameSurfaces) {
+  const dg::volume v = field(dg::field_kind::gyroid, {66, 61, 58});
+  for (double budget : {0.0, 0.0111}) {
+    fleet::interactive_options o = preview({2, 2, 2});
+    o.frame_budget = budget;
+    o.refine = false;
+    fleet::interactive_options in_place = o;
+    in_place.strided_copy = false;
+    fleet::progressive_contour a(v.view(), o), b(v.view(), in_place);
+    for (double value : {0.0, 0.4, -0.7}) {
+      const fleet::interactive_result ra = a.request(value);
+      // The same level in both, whichever the budget picked for the first.
+      const auto expected = extract(fleet::strided_view(v.view(), ra.rate), value);
+      expect_same_mesh(expected, *ra.mesh, "compact copy");
+      if (budget == 0.0) expect_same_mesh(expected, *b.request(value).mesh, "in place");
+    }
+  }
 }
 
 TEST(Progressive, NeverAStaleResultAndCancelsOlderWork) {
