@@ -135,3 +135,11 @@ if(FLEET_HAVE_VTK AND FLEET_HAVE_OPENVDB AND TARGET fleet_io)
     fleet_io_vdb_objects
     fleet_bench_vtk_smp VTK::IOXML VTK::FiltersCore fleet_build_flags)
 endif()
+
+# The first extraction in a fresh process against the warm one (a driver that runs itself once
+# per sample; cold_call.cpp).
+if(TARGET fleet_io AND FLEET_HAVE_VTK AND FLEET_HAVE_OPENVDB)
+  add_executable(bench_cold_call cold_call.cpp)
+  target_link_libraries(bench_cold_call PRIVATE fleet_cli_options fleet::data_gen fleet_io
+    fleet_build_flags)
+endif()

@@ -150,6 +150,12 @@ void* allocate_bytes(std::size_t bytes, std::size_t* usable = nullptr);
 /// only what the cache cannot give. Otherwise a new block replaces it. On failure @p p is still
 /// valid. @throw std::bad_alloc.
 void* regrow_bytes(void* p, std::size_t bytes, std::size_t* usable = nullptr);
+/// Faults in the pages of [p, p + bytes) for writing, in one system call (Linux 5.14's
+/// MADV_POPULATE_WRITE, where the kernel has it; else nothing): a page faulted in that way costs
+/// a fraction of the trap a first write takes on its own (about 0.6 against 9 us on the
+/// project's VMs). Contents are unchanged; pages already there cost almost nothing. Ranges under
+/// 16 KiB are left to the writes.
+void prefault_bytes(void* p, std::size_t bytes) noexcept;
 /// Returns a block from allocate_bytes(); @p bytes is the size asked for.
 void free_bytes(void* p, std::size_t bytes) noexcept;
 /// Returns a block from allocate_bytes() whose size the caller does not know (a VTK array's
@@ -181,6 +187,8 @@ void buffer<T>::resize(std::size_t n) {
       data_ = static_cast<T*>(detail::allocate_bytes(n * sizeof(T), &usable));
     }
     capacity_ = usable / sizeof(T);
+    // The caller writes the n elements next: their fresh pages in one call, not a trap each.
+    detail::prefault_bytes(data_, n * sizeof(T));
   }
   size_ = n;
 }

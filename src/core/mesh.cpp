@@ -348,6 +348,21 @@ void* regrow_bytes(void* p, std::size_t bytes, std::size_t* usable) {
   return q;
 }
 
+void prefault_bytes(void* p, std::size_t bytes) noexcept {
+#ifndef MADV_POPULATE_WRITE
+  constexpr int MADV_POPULATE_WRITE = 23;  // Linux 5.14; older kernels refuse it (EINVAL)
+#endif
+  constexpr std::size_t kMin = std::size_t{16} << 10;
+  if (!p || bytes < kMin) return;
+  static const std::size_t page = static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
+  // Whole pages only: a partial first or last page may hold another allocation's bytes, which
+  // populating would not change anyway, but madvise wants page-aligned starts.
+  const auto a = reinterpret_cast<std::uintptr_t>(p);
+  const std::uintptr_t lo = (a + page - 1) & ~(page - 1);
+  const std::uintptr_t hi = (a + bytes) & ~(page - 1);
+  if (hi > lo) ::madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_POPULATE_WRITE);
+}
+
 void free_bytes(void* p, std::size_t bytes) noexcept {
   if (!p) return;
   if (bytes < kHugeThreshold && bytes != 0) {
