@@ -7,6 +7,10 @@
 //
 //   bench_cold_call [--sizes 256] [--fields sphere,gyroid,wavelet,tangle,mri] [--threads 2]
 //                   [--processes 9] [--warm-reps 5] [--normals on|off] [--prewarm]
+//                   [--backends tbb,openmp]
+// "extra faults" counts the cold call's page faults beyond a warm call's, the pages populated in
+// one call (fleet::detail::prefault_bytes) included; "us per fault" divides the cold call's extra
+// time by them.
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -87,7 +91,11 @@ int child(const std::string& field, int n, bool normals, int warm_reps, bool pre
   for (int r = 0; r < warm_reps; ++r) {
     f0 = minor_faults();
     t0 = clock::now();
-    fleet::flying_edges_3d(view, o, mesh, &ws);
+    const fleet::contour_stats ws_st = fleet::flying_edges_3d(view, o, mesh, &ws);
+    if (std::getenv("FLEET_COLD_PASSES") && r + 1 == warm_reps)
+      std::fprintf(stderr, "warm passes: total %.3f classify %.3f count %.3f allocate %.3f generate %.3f ms\n", 1e3 * ws_st.seconds_total,
+                   1e3 * ws_st.seconds_classify, 1e3 * ws_st.seconds_count,
+                   1e3 * ws_st.seconds_allocate, 1e3 * ws_st.seconds_generate);
     warm.push_back(std::chrono::duration<double, std::milli>(clock::now() - t0).count());
     faults.push_back(minor_faults() - f0);
   }
@@ -96,9 +104,10 @@ int child(const std::string& field, int n, bool normals, int warm_reps, bool pre
   return 0;
 }
 
-sample run_child(const std::string& self, const std::string& field, int n, int threads,
-                 bool normals, int warm_reps, bool prewarm) {
-  const std::string cmd = "FLEET_NUM_THREADS=" + std::to_string(threads) + " '" + self +
+sample run_child(const std::string& self, const std::string& backend, const std::string& field,
+                 int n, int threads, bool normals, int warm_reps, bool prewarm) {
+  const std::string cmd = "FLEET_BACKEND=" + backend + " FLEET_NUM_THREADS=" +
+                          std::to_string(threads) + " '" + self +
                           "' --child --fields " + field + " --sizes " + std::to_string(n) +
                           " --normals " + (normals ? "on" : "off") + " --warm-reps " +
                           std::to_string(warm_reps) + (prewarm ? " --prewarm" : "");
@@ -119,12 +128,15 @@ int main(int argc, char** argv) try {
   std::vector<std::string> fields{"sphere", "gyroid", "wavelet", "tangle", "mri"};
   int threads = 2, processes = 9, warm_reps = 5;
   std::string normals = "on";
+  std::vector<std::string> backends{fleet::smp::backend_name(fleet::smp::current_backend())};
   bool is_child = false, prewarm = false;
   fleet_bench::add_volume_options(app, sizes, fields, "per axis", "data_gen fields, or mri (the MRI head)");
   app.add_option("--threads", threads, "threads (default 2)");
   app.add_option("--processes", processes, "fresh processes per volume (default 9)");
   app.add_option("--warm-reps", warm_reps, "warm calls after the cold one (default 5)");
   app.add_option("--normals", normals, "on or off (default on)")->check(CLI::IsMember({"on", "off"}));
+  fleet_bench::add_list_option(app, "--backends", backends,
+                               "SMP backends, interleaved process by process (default: $FLEET_BACKEND's)");
   app.add_flag("--prewarm", prewarm,
                "run a small extraction before the cold one (the process's one-time costs paid)");
   app.add_flag("--child", is_child, "(internal) measure once and print one line");
@@ -135,31 +147,42 @@ int main(int argc, char** argv) try {
   char path[4096] = {};
   const ssize_t len = readlink(self.c_str(), path, sizeof path - 1);
   if (len <= 0) throw std::runtime_error("cannot find this program's path");
-  std::printf("threads %d, normals %s, backend %s, %d fresh processes per volume%s, medians\n",
-              threads, normals.c_str(), fleet::smp::backend_name(fleet::smp::current_backend()),
-              processes, prewarm ? " (each prewarmed on a 24^3 sphere)" : "");
-  std::printf("%-16s %10s %9s %9s %6s %12s %12s\n", "volume", "triangles", "cold ms", "warm ms",
-              "ratio", "extra faults", "us per fault");
+  std::printf("threads %d, normals %s, %d fresh processes per volume and backend%s, medians\n",
+              threads, normals.c_str(), processes,
+              prewarm ? " (each prewarmed on a 24^3 sphere)" : "");
+  std::printf("%-16s %-10s %10s %9s %9s %6s %12s %12s\n", "volume", "backend", "triangles",
+              "cold ms", "warm ms", "ratio", "extra faults", "us per fault");
   for (const std::string& field : fields)
     for (int n : sizes) {
       if (field == "mri" && n != sizes.front()) continue;
-      std::vector<double> cold, warm, ratio;
-      std::vector<long> extra;
+      const std::size_t nb = backends.size();
+      std::vector<std::vector<double>> cold(nb), warm(nb), ratio(nb);
+      std::vector<std::vector<long>> extra(nb);
       long long triangles = 0;
-      for (int p = 0; p < processes; ++p) {
-        const sample s = run_child(path, field, n, threads, normals == "on", warm_reps, prewarm);
-        cold.push_back(s.cold_ms);
-        warm.push_back(s.warm_ms);
-        ratio.push_back(s.cold_ms / s.warm_ms);
-        extra.push_back(s.cold_faults - s.warm_faults);
-        triangles = s.triangles;
-      }
-      std::sort(extra.begin(), extra.end());
-      const long faults = extra[extra.size() / 2];
-      const double c = fleet_bench::median(cold), w = fleet_bench::median(warm);
+      // Backends take turns, process by process, so that the machine's drift hits them alike.
+      for (int p = 0; p < processes; ++p)
+        for (std::size_t b = 0; b < nb; ++b) {
+          const sample s = run_child(path, backends[b], field, n, threads, normals == "on",
+                                     warm_reps, prewarm);
+          cold[b].push_back(s.cold_ms);
+          warm[b].push_back(s.warm_ms);
+          ratio[b].push_back(s.cold_ms / s.warm_ms);
+          extra[b].push_back(s.cold_faults - s.warm_faults);
+          triangles = s.triangles;
+        }
       const std::string name = field == "mri" ? "mri" : field + " " + std::to_string(n) + "^3";
-      std::printf("%-16s %10lld %9.2f %9.2f %6.2f %12ld %12.2f\n", name.c_str(), triangles, c, w,
-                  fleet_bench::median(ratio), faults, faults > 0 ? 1e3 * (c - w) / double(faults) : 0.0);
+      for (std::size_t b = 0; b < nb; ++b) {
+        std::sort(extra[b].begin(), extra[b].end());
+        const long faults = extra[b][extra[b].size() / 2];
+        const double c = fleet_bench::median(cold[b]), w = fleet_bench::median(warm[b]);
+        std::printf("%-16s %-10s %10lld %9.2f %9.2f %6.2f %12ld %12.2f\n", name.c_str(),
+                    backends[b].c_str(), triangles, c, w, fleet_bench::median(ratio[b]), faults,
+                    faults > 0 ? 1e3 * (c - w) / double(faults) : 0.0);
+      }
+      for (std::size_t b = 1; b < nb; ++b)
+        std::printf("%-16s %s / %s: warm %.3f, cold %.3f\n", name.c_str(), backends[b].c_str(),
+                    backends[0].c_str(), fleet_bench::median(warm[b]) / fleet_bench::median(warm[0]),
+                    fleet_bench::median(cold[b]) / fleet_bench::median(cold[0]));
     }
   return 0;
 } catch (const std::exception& e) {

@@ -59,6 +59,7 @@ int main(int argc, char** argv) {
   std::vector<int> threads{1, 2};
   int reps = 7, ms_reps = 3;
   std::string csv, markdown;
+  std::string fleet_backend = "tbb";
   fleet::cli::app app(
       "vtkFleetFlyingEdges2D against vtkFlyingEdges2D and vtkMarchingSquares on the "
       "same images, in one process, interleaved; medians and ratios.",
@@ -70,6 +71,8 @@ int main(int argc, char** argv) {
   app.add_option("--ms-reps", ms_reps, "repetitions of vtkMarchingSquares, 0 to skip (default 3)")
       ->check(fleet::cli::integer_in(0, 1000));
   fleet_bench::add_table_options(app, csv, markdown);
+  app.add_option("--fleet-backend", fleet_backend, "Fleet's SMP backend (default tbb; VTK's stays TBB)")
+      ->check(CLI::IsMember({"sequential", "openmp", "tbb"}));
   if (const auto status = fleet_bench::parse(app, argc, argv)) return *status;
   fleet_bench::keep_freed_memory();
 
@@ -110,7 +113,7 @@ int main(int argc, char** argv) {
           auto f = vtkSmartPointer<vtkFleetFlyingEdges2D>::New();
           f->SetInputData(image);
           f->SetValue(0, iso);
-          f->SetBackend("tbb");
+          f->SetBackend(fleet_backend.c_str());
           f->SetNumberOfThreads(t);
           return f;
         };
@@ -122,7 +125,7 @@ int main(int argc, char** argv) {
         std::vector<method> methods;
         methods.push_back({"Fleet core",
                            [&]() {
-                             fleet::smp::scoped_backend scope(fleet::smp::backend::tbb, t);
+                             fleet::smp::scoped_backend scope(fleet::smp::parse_backend(fleet_backend), t);
                              fleet::contour_2d_options o;
                              o.values = {iso};
                              return fleet_bench::time_ms(

@@ -87,6 +87,7 @@ int main(int argc, char** argv) {
   int reps = 7;
   double min_ms = 250;
   std::string csv, markdown;
+  std::string fleet_backend = "tbb";
   bool glibc_default = false;
   fleet::cli::app app(
       "vtkFleetFlyingEdges3D against vtkFlyingEdges3D on the same volumes, in one "
@@ -100,6 +101,8 @@ int main(int argc, char** argv) {
   app.add_option("--min-ms", min_ms, "time each filter's repetitions span, about (default 250)")
       ->check(fleet::cli::finite_number());
   fleet_bench::add_table_options(app, csv, markdown);
+  app.add_option("--fleet-backend", fleet_backend, "Fleet's SMP backend (default tbb; VTK's stays TBB)")
+      ->check(CLI::IsMember({"sequential", "openmp", "tbb"}));
   app.add_flag("--glibc-default", glibc_default,
                "leave glibc's heap as a plain process has it (VTK's arrays then fresh mmaps)");
   if (const auto status = fleet_bench::parse(app, argc, argv)) return *status;
@@ -125,7 +128,7 @@ int main(int argc, char** argv) {
                 keep_f->SetValue(0, vc.iso);
                 keep_f->SetComputeNormals(normals);
                 keep_f->SetComputeScalars(false);
-                keep_f->SetBackend("tbb");
+                keep_f->SetBackend(fleet_backend.c_str());
                 keep_f->SetNumberOfThreads(t);
               }
               keep_f->Modified();
