@@ -151,6 +151,7 @@ int main(int argc, char** argv) {
   bool run_vtk = true, normals = true;
   double baseline_ms = 9.0;  // about a 256^3 wavelet scrub step here
   int paced_rounds = 5;
+  std::string fleet_backend = "tbb";
   fleet::cli::app app(
       "Interactive mode: low-resolution and full-resolution latency, iso-value scrubs, "
       "the frame budget, beside vtkExtractVOI + vtkFlyingEdges3D; medians in ms.",
@@ -174,15 +175,18 @@ int main(int argc, char** argv) {
       ->check(fleet::cli::finite_number());
   app.add_option("--paced-rounds", paced_rounds, "rounds of the paced scrub, 0 to skip (default 5)")
       ->check(fleet::cli::integer_in(0, 1000));
+  app.add_option("--fleet-backend", fleet_backend, "Fleet's SMP backend (default tbb; VTK's stays TBB)")
+      ->check(CLI::IsMember({"sequential", "openmp", "tbb"}));
   if (const auto status = fleet_bench::parse(app, argc, argv)) return *status;
   fleet_bench::keep_freed_memory();
-  fleet::smp::scoped_backend scope(fleet::smp::backend::tbb, threads);
+  fleet::smp::scoped_backend scope(fleet::smp::parse_backend(fleet_backend), threads);
   if (run_vtk && !fleet_bench::vtk_smp_use("TBB", threads)) {
     std::fprintf(stderr, "VTK's TBB backend is not available\n");
     return 1;
   }
-  std::printf("threads %d, normals %s, reps %d (VTK %d), core copy %s, medians in ms\n", threads,
-              normals ? "on" : "off", reps, vtk_reps, fleet::instruction_set_name());
+  std::printf("threads %d, normals %s, reps %d (VTK %d), core copy %s, Fleet's backend %s, medians in ms\n",
+              threads, normals ? "on" : "off", reps, vtk_reps, fleet::instruction_set_name(),
+              fleet_backend.c_str());
   try {
     for (int n : sizes)
       for (const std::string& field : fields) {
