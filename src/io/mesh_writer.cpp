@@ -60,6 +60,7 @@ public:
   atomic_file& operator=(const atomic_file&) = delete;
 
   void write(const void* data, std::size_t bytes) {
+    if (bytes == 0) return;  // an empty mesh's buffers may be null
     if (size_ + bytes > kBuffer) flush();
     if (bytes >= kBuffer) {
       raw_write(data, bytes);

@@ -253,7 +253,18 @@ public:
 
   /// From the root's first tile to the end of the topology; @p tiles and @p children as read.
   void topology(std::uint32_t tiles, std::uint32_t children) {
-    c_.skip(std::uint64_t(tiles) * (12 + value_ + 1), "the root tiles of " + owner_);
+    // RootNode::readTopology() reads each tile's active flag straight into a bool: a byte other
+    // than 0 or 1 is undefined behaviour there. (The caller checked that the tiles fit the file.)
+    const std::uint64_t tile_bytes = 12 + value_ + 1;
+    std::vector<std::uint8_t> block(static_cast<std::size_t>(std::min<std::uint64_t>(tiles, 4096) * tile_bytes));
+    for (std::uint64_t first = 0; first < tiles; first += 4096) {
+      const std::uint64_t n = std::min<std::uint64_t>(4096, tiles - first);
+      c_.read(block.data(), n * tile_bytes, "the root tiles of " + owner_);
+      for (std::uint64_t t = 0; t < n; ++t)
+        if (const std::uint8_t active = block[t * tile_bytes + tile_bytes - 1]; active > 1)
+          c_.bad("the active flag of root tile " + std::to_string(first + t) + " of " + owner_ +
+                 " is " + std::to_string(active) + ", not 0 or 1");
+    }
     for (std::uint32_t n = 0; n < children; ++n) {
       std::array<std::int32_t, 3> origin{};
       c_.read(origin.data(), 12, "the origin of root child " + std::to_string(n) + " of " + owner_);
