@@ -131,9 +131,11 @@ int main(int argc, char** argv) try {
   std::vector<std::string> backends{fleet::smp::backend_name(fleet::smp::current_backend())};
   bool is_child = false, prewarm = false;
   fleet_bench::add_volume_options(app, sizes, fields, "per axis", "data_gen fields, or mri (the MRI head)");
-  app.add_option("--threads", threads, "threads (default 2)");
-  app.add_option("--processes", processes, "fresh processes per volume (default 9)");
-  app.add_option("--warm-reps", warm_reps, "warm calls after the cold one (default 5)");
+  app.add_option("--threads", threads, "threads (default 2)")->check(fleet::cli::integer_in(1, 1024));
+  app.add_option("--processes", processes, "fresh processes per volume (default 9)")
+      ->check(fleet::cli::integer_in(1, 1000));
+  app.add_option("--warm-reps", warm_reps, "warm calls after the cold one (default 5)")
+      ->check(fleet::cli::integer_in(1, 1000));
   app.add_option("--normals", normals, "on or off (default on)")->check(CLI::IsMember({"on", "off"}));
   fleet_bench::add_list_option(app, "--backends", backends,
                                "SMP backends, interleaved process by process (default: $FLEET_BACKEND's)");
