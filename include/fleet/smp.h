@@ -80,6 +80,15 @@ int configured_threads();
 /// True on a thread that is currently running a parallel body.
 bool in_parallel() noexcept;
 
+/// Starts, without waiting for them, the worker threads that the calling thread's next parallel
+/// call will use (current_backend() at configured_threads()), so that a program that reads its
+/// data first finds them running: the first parallel call of a process otherwise waits for
+/// them (about 2.7 ms on the project's 2-core VM). oneTBB: a no-op task is queued in the arena
+/// of that thread count, which wakes its workers. OpenMP and sequential: nothing (an OpenMP team
+/// belongs to the thread that starts it, and starting one blocks). Never throws: an unknown
+/// $FLEET_BACKEND is left for the next parallel call to report.
+void warm_up() noexcept;
+
 /// RAII override of the backend and, optionally, the thread count for the calling thread.
 /// Overrides nest; the destructor restores what was in force before.
 class scoped_backend {

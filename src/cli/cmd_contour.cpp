@@ -129,6 +129,7 @@ int run_contour(const contour_args& args) {
   std::optional<smp::scoped_backend> scope;
   if (!backend.empty() || threads > 0)
     scope.emplace(backend.empty() ? smp::current_backend() : smp::parse_backend(backend), threads);
+  smp::warm_up();  // the backend's threads start while the input is read
 
   const bool bar_on = !quiet && ::isatty(STDERR_FILENO);
   progress_bar bar(bar_on);

@@ -82,6 +82,7 @@ int run_slice(const slice_args& a) {
   if (!a.backend.empty() || a.threads > 0)
     scope.emplace(a.backend.empty() ? smp::current_backend() : smp::parse_backend(a.backend),
                   a.threads);
+  smp::warm_up();  // the backend's threads start while the input is read
 
   auto t0 = std::chrono::steady_clock::now();
   const io::volume vol = io::read_volume(a.input, a.read);

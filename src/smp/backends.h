@@ -56,6 +56,8 @@ int openmp_default_threads();
 #endif
 #if FLEET_HAVE_TBB
 void run_tbb(const job& j);
+/// Queues a no-op task in the arena of @p threads (warm_up()).
+void warm_up_tbb(int threads) noexcept;
 #endif
 
 }  // namespace fleet::smp::detail

@@ -145,6 +145,17 @@ int max_threads() {
 
 bool in_parallel() noexcept { return t_in_parallel; }
 
+void warm_up() noexcept {
+  try {
+    if (t_in_parallel) return;
+#if FLEET_HAVE_TBB
+    if (current_backend() == backend::tbb && configured_threads() > 1)
+      detail::warm_up_tbb(configured_threads());
+#endif
+  } catch (...) {  // an unknown $FLEET_BACKEND: the next parallel call reports it
+  }
+}
+
 scoped_backend::scoped_backend(backend b, int threads) : prev_backend_(t_backend), prev_threads_(t_threads) {
   require_available(b);
   if (threads < 0) throw std::invalid_argument("fleet: thread count must be >= 0 (0 = keep)");

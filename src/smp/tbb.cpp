@@ -34,6 +34,13 @@ tbb::task_arena& arena_for(int threads) {
 
 }  // namespace
 
+void warm_up_tbb(int threads) noexcept {
+  try {
+    arena_for(threads).enqueue([] {});
+  } catch (...) {  // nothing started: the first parallel call starts the workers itself
+  }
+}
+
 void run_tbb(const job& j) {
   // Tasks of exactly task_size() items, as on OpenMP, so every backend cuts the range alike.
   const std::int64_t size = task_size(j);

@@ -18,8 +18,10 @@ struct vtkFleetDiscreteFlyingEdges2D::Internals {
   fleet::label_workspace workspace;
 };
 
-vtkFleetDiscreteFlyingEdges2D::vtkFleetDiscreteFlyingEdges2D()
-    : Impl(std::make_unique<Internals>()) {}
+vtkFleetDiscreteFlyingEdges2D::vtkFleetDiscreteFlyingEdges2D() : Impl(std::make_unique<Internals>()) {
+  // The SMP backend's threads start now, while the pipeline reads its input.
+  fleet::smp::warm_up();
+}
 vtkFleetDiscreteFlyingEdges2D::~vtkFleetDiscreteFlyingEdges2D() = default;
 
 void vtkFleetDiscreteFlyingEdges2D::SetBackend(const char* name) {

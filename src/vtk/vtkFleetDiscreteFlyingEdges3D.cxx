@@ -25,8 +25,10 @@ struct vtkFleetDiscreteFlyingEdges3D::Internals {
   }
 };
 
-vtkFleetDiscreteFlyingEdges3D::vtkFleetDiscreteFlyingEdges3D()
-    : Impl(std::make_unique<Internals>()) {}
+vtkFleetDiscreteFlyingEdges3D::vtkFleetDiscreteFlyingEdges3D() : Impl(std::make_unique<Internals>()) {
+  // The SMP backend's threads start now, while the pipeline reads its input.
+  fleet::smp::warm_up();
+}
 vtkFleetDiscreteFlyingEdges3D::~vtkFleetDiscreteFlyingEdges3D() = default;
 
 void vtkFleetDiscreteFlyingEdges3D::SetBackend(const char* name) {

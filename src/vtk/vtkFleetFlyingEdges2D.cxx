@@ -23,7 +23,10 @@ struct vtkFleetFlyingEdges2D::Internals {
   va::filter_buffers buffers;
 };
 
-vtkFleetFlyingEdges2D::vtkFleetFlyingEdges2D() : Impl(std::make_unique<Internals>()) {}
+vtkFleetFlyingEdges2D::vtkFleetFlyingEdges2D() : Impl(std::make_unique<Internals>()) {
+  // The SMP backend's threads start now, while the pipeline reads its input.
+  fleet::smp::warm_up();
+}
 vtkFleetFlyingEdges2D::~vtkFleetFlyingEdges2D() = default;
 
 void vtkFleetFlyingEdges2D::SetBackend(const char* name) {

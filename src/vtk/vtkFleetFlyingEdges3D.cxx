@@ -78,7 +78,10 @@ void vtkFleetFlyingEdges3D::SetSampleRate(int i, int j, int k) {
   }
 }
 
-vtkFleetFlyingEdges3D::vtkFleetFlyingEdges3D() : Impl(std::make_unique<Internals>()) {}
+vtkFleetFlyingEdges3D::vtkFleetFlyingEdges3D() : Impl(std::make_unique<Internals>()) {
+  // The SMP backend's threads start now, while the pipeline reads its input.
+  fleet::smp::warm_up();
+}
 vtkFleetFlyingEdges3D::~vtkFleetFlyingEdges3D() = default;
 
 void vtkFleetFlyingEdges3D::SetBackend(const char* name) {

@@ -26,8 +26,10 @@ struct vtkFleetFlyingEdgesPlaneCutter::Internals {
   va::polydata_arrays arrays;
 };
 
-vtkFleetFlyingEdgesPlaneCutter::vtkFleetFlyingEdgesPlaneCutter()
-    : Impl(std::make_unique<Internals>()) {}
+vtkFleetFlyingEdgesPlaneCutter::vtkFleetFlyingEdgesPlaneCutter() : Impl(std::make_unique<Internals>()) {
+  // The SMP backend's threads start now, while the pipeline reads its input.
+  fleet::smp::warm_up();
+}
 vtkFleetFlyingEdgesPlaneCutter::~vtkFleetFlyingEdgesPlaneCutter() = default;
 
 void vtkFleetFlyingEdgesPlaneCutter::SetBackend(const char* name) {

@@ -188,6 +188,23 @@ TEST_P(SmpConformance, VisitsEveryIndexExactlyOnce) {
     for (auto [b, e] : ranges) expect_visits_once(b, e, grain);
 }
 
+// warm_up() starts the backend's workers without waiting; called again, from inside a parallel
+// body, or right before a call, it changes nothing that the calls do.
+TEST_P(SmpConformance, WarmUpLeavesCallsAsTheyWere) {
+  for (int i = 0; i < 3; ++i) fleet::smp::warm_up();
+  expect_visits_once(0, 250'007, 1);
+  std::atomic<int64_t> inner{0};
+  parallel_for(0, 64, 1, [&](int64_t b, int64_t e) {
+    fleet::smp::warm_up();
+    inner += e - b;
+  });
+  EXPECT_EQ(inner.load(), 64);
+  EXPECT_EQ(current_backend(), backend_param());
+  EXPECT_EQ(configured_threads(), threads());
+  fleet::smp::warm_up();
+  expect_visits_once(-500, 1237, 7);
+}
+
 TEST_P(SmpConformance, SmallRangeRunsInlineOnCaller) {
   const auto caller = std::this_thread::get_id();
   int calls = 0;  // a plain int: the body must run on this thread
