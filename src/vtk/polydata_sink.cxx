@@ -54,6 +54,9 @@ vtkDataArray* polydata_arrays::get(const std::string& key, int vtk_type, vtkIdTy
         // The old block is regrow_bytes' now (grown in place, or replaced and freed): VTK must
         // not free it too.
         a->SetArrayFreeFunction(nullptr);
+        // The values about to be written, not the headroom: their pages in one call, not a trap each.
+        fleet::detail::prefault_bytes(
+            mem, static_cast<std::size_t>(values) * static_cast<std::size_t>(a->GetDataTypeSize()));
         adopt_block(a, mem, usable);
         filled_.erase(key);  // the contents need not have been kept
       }
@@ -69,6 +72,8 @@ vtkDataArray* polydata_arrays::get(const std::string& key, int vtk_type, vtkIdTy
   a->SetNumberOfComponents(comps);
   std::size_t usable = 0;
   void* mem = fleet::detail::allocate_bytes(block_bytes(a, values), &usable);
+  fleet::detail::prefault_bytes(
+      mem, static_cast<std::size_t>(values) * static_cast<std::size_t>(a->GetDataTypeSize()));
   adopt_block(a, mem, usable);
   a->SetNumberOfTuples(tuples);
   cache_[key] = a;
