@@ -61,7 +61,9 @@ for t in "${targets[@]}"; do
   # in a file (-seed_inputs=@FILE): a grown corpus's names overflow one argument.
   pattern='*'
   [ -n "${FLEET_FUZZ_SEED:-}" ] && pattern='seed*'
-  find "$root/fuzz/corpus/$t" -type f -name "$pattern" | LC_ALL=C sort | paste -sd, - > "$work/seeds"
+  # No newline after the last name: libFuzzer would take it as part of that file's name.
+  find "$root/fuzz/corpus/$t" -type f -name "$pattern" | LC_ALL=C sort | paste -sd, - |
+    tr -d '\n' > "$work/seeds"
   echo "fleet fuzz: $t for ${seconds}s"
   # The readers' target runs without leak detection (memory errors are still caught): VTK's
   # bundled MetaIO leaks a buffer on some corrupt .mha headers, and OpenVDB keeps a one-time
