@@ -175,8 +175,7 @@ int main(int argc, char** argv) {
       ->check(fleet::cli::finite_number());
   app.add_option("--paced-rounds", paced_rounds, "rounds of the paced scrub, 0 to skip (default 5)")
       ->check(fleet::cli::integer_in(0, 1000));
-  app.add_option("--fleet-backend", fleet_backend, "Fleet's SMP backend (default tbb; VTK's stays TBB)")
-      ->check(CLI::IsMember({"sequential", "openmp", "tbb"}));
+  fleet_bench::add_fleet_backend_option(app, fleet_backend);
   if (const auto status = fleet_bench::parse(app, argc, argv)) return *status;
   fleet_bench::keep_freed_memory();
   fleet::smp::scoped_backend scope(fleet::smp::parse_backend(fleet_backend), threads);

@@ -103,6 +103,13 @@ inline CLI::Option* add_list_option(CLI::App& app, const std::string& name, std:
       ->type_name("N,N,...");
 }
 
+/// --fleet-backend NAME: the SMP backend Fleet runs on in a comparison with VTK (whose own backend
+/// the benchmark sets apart), into @p out (its default, "tbb", until given).
+inline CLI::Option* add_fleet_backend_option(CLI::App& app, std::string& out) {
+  return app.add_option("--fleet-backend", out, "Fleet's SMP backend (default tbb; VTK's stays TBB)")
+      ->check(CLI::IsMember({"sequential", "openmp", "tbb"}));
+}
+
 /// --name "a,b,c": a comma-separated list of names into @p out (its default until given).
 inline CLI::Option* add_list_option(CLI::App& app, const std::string& name,
                                     std::vector<std::string>& out, const std::string& help) {

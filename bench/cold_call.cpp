@@ -8,6 +8,7 @@
 //   bench_cold_call [--sizes 256] [--fields sphere,gyroid,wavelet,tangle,mri] [--threads 2]
 //                   [--processes 9] [--warm-reps 5] [--normals on|off] [--prewarm]
 //                   [--backends tbb,openmp] [--warm-up]
+// FLEET_COLD_PASSES=1 also prints, from each process, the cold and the last warm call's passes.
 // "extra faults" counts the cold call's page faults beyond a warm call's, the pages populated in
 // one call (fleet::detail::prefault_bytes) included; "us per fault" divides the cold call's extra
 // time by them.

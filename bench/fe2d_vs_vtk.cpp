@@ -71,8 +71,7 @@ int main(int argc, char** argv) {
   app.add_option("--ms-reps", ms_reps, "repetitions of vtkMarchingSquares, 0 to skip (default 3)")
       ->check(fleet::cli::integer_in(0, 1000));
   fleet_bench::add_table_options(app, csv, markdown);
-  app.add_option("--fleet-backend", fleet_backend, "Fleet's SMP backend (default tbb; VTK's stays TBB)")
-      ->check(CLI::IsMember({"sequential", "openmp", "tbb"}));
+  fleet_bench::add_fleet_backend_option(app, fleet_backend);
   if (const auto status = fleet_bench::parse(app, argc, argv)) return *status;
   fleet_bench::keep_freed_memory();
 

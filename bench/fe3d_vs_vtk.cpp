@@ -101,8 +101,7 @@ int main(int argc, char** argv) {
   app.add_option("--min-ms", min_ms, "time each filter's repetitions span, about (default 250)")
       ->check(fleet::cli::finite_number());
   fleet_bench::add_table_options(app, csv, markdown);
-  app.add_option("--fleet-backend", fleet_backend, "Fleet's SMP backend (default tbb; VTK's stays TBB)")
-      ->check(CLI::IsMember({"sequential", "openmp", "tbb"}));
+  fleet_bench::add_fleet_backend_option(app, fleet_backend);
   app.add_flag("--glibc-default", glibc_default,
                "leave glibc's heap as a plain process has it (VTK's arrays then fresh mmaps)");
   if (const auto status = fleet_bench::parse(app, argc, argv)) return *status;

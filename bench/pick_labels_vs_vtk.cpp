@@ -47,17 +47,10 @@ int main(int argc, char** argv) {
   std::vector<int> label_counts{10, 100};
   app.add_option("--size", size, "samples per axis (default 256)")->check(CLI::Range(8, 2048));
   fleet_bench::add_list_option(app, "--labels", label_counts, "Voronoi cells (default 10,100)");
-  app.add_option("--rays", rays_n, "rays per round (default 2000)")->check(CLI::Range(1, 1 << 24));
-  app.add_option("--rounds", rounds, "rounds; medians over them (default 3)")
-      ->check(CLI::Range(1, 1000));
-  app.add_option("--threads", threads, "threads for VTK's extraction and locator (default 1)")
-      ->check(CLI::Range(1, 1024));
+  fleet_bench::add_pick_options(app, rays_n, rounds, threads,
+                                "threads for VTK's extraction and locator");
   if (const auto rc = fleet_bench::parse(app, argc, argv)) return *rc;
-  fleet::smp::set_num_threads(threads);
-  if (threads == 1)
-    fleet_bench::vtk_smp_use("Sequential", 1);
-  else
-    fleet_bench::vtk_smp_use("STDThread", threads);
+  fleet_bench::use_pick_threads(threads);
 
   std::printf(
       "| size | labels | triangles | Fleet pick (us) | VTK pick (us) | VTK extraction "

@@ -5,9 +5,35 @@
 #include <random>
 #include <vector>
 
+#include "bench_util.h"
+#include "fleet/smp.h"
+#include "vtk_smp_shim.h"
 #include "fleet/volume.h"
 
 namespace fleet_bench {
+
+/// --rays, --rounds (default @p rounds as given) and --threads, as both picking benchmarks take
+/// them.
+inline void add_pick_options(CLI::App& app, int& rays, int& rounds, int& threads,
+                             const std::string& threads_help) {
+  app.add_option("--rays", rays, "rays per round (default " + std::to_string(rays) + ")")
+      ->check(CLI::Range(1, 1 << 24));
+  app.add_option("--rounds", rounds,
+                 "rounds; medians over them (default " + std::to_string(rounds) + ")")
+      ->check(CLI::Range(1, 1000));
+  app.add_option("--threads", threads, threads_help + " (default " + std::to_string(threads) + ")")
+      ->check(CLI::Range(1, 1024));
+}
+
+/// Fleet's and VTK's thread counts for a picking benchmark: VTK sequential at 1 thread, else
+/// its STDThread backend.
+inline void use_pick_threads(int threads) {
+  fleet::smp::set_num_threads(threads);
+  if (threads == 1)
+    vtk_smp_use("Sequential", 1);
+  else
+    vtk_smp_use("STDThread", threads);
+}
 
 struct ray3 {
   double o[3], d[3];

@@ -49,17 +49,10 @@ int main(int argc, char** argv) {
   std::vector<std::string> fields{"gyroid", "sphere"};
   int rays_n = 2000, threads = 1, rounds = 5;
   fleet_bench::add_volume_options(app, sizes, fields, "per axis", "data_gen fields");
-  app.add_option("--rays", rays_n, "rays per round (default 2000)")->check(CLI::Range(1, 1 << 24));
-  app.add_option("--rounds", rounds, "rounds; medians over them (default 5)")
-      ->check(CLI::Range(1, 1000));
-  app.add_option("--threads", threads, "threads for extraction and VTK's locator build (default 1)")
-      ->check(CLI::Range(1, 1024));
+  fleet_bench::add_pick_options(app, rays_n, rounds, threads,
+                                "threads for extraction and VTK's locator build");
   if (const auto rc = fleet_bench::parse(app, argc, argv)) return *rc;
-  fleet::smp::set_num_threads(threads);
-  if (threads == 1)
-    fleet_bench::vtk_smp_use("Sequential", 1);
-  else
-    fleet_bench::vtk_smp_use("STDThread", threads);
+  fleet_bench::use_pick_threads(threads);
 
   std::printf(
       "| field | size | triangles | Fleet pick (us) | Fleet pick, row ranges (us) | "
