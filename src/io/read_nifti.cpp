@@ -239,7 +239,8 @@ volume read_nifti(const std::string& path, const read_options& opt) {
   if (!ends_with_ci(path, ".gz")) {
     // A plain file's samples are read by Fleet into memory that is not zero-filled first
     // (vtkNIFTIImageReader's image is: a fresh page each 4 KiB), placed as VTK places them.
-    const auto r = extent_reader(path);
+    auto r = vtkSmartPointer<vtkNIFTIImageReader>::New();  // the header is checked above
+    r->SetFileName(path.c_str());
     const volume_info info = probe_extent(path, r, input_format::nifti, true);
     if (const auto src = plain_samples(r, info)) {
       check_single_array(path, opt, kVtkArrayName);
