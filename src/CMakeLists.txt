@@ -45,6 +45,7 @@ fleet_library(fleet_core EXPORT core OUTPUT fleet SOURCES
   flying_edges/isa.cpp
   flying_edges/flying_edges_2d.cpp
   flying_edges/flying_edges_3d.cpp
+  flying_edges/changed_rows.cpp
   flying_edges/row_minmax.cpp
   flying_edges/grid_geometry.cpp
   labels/label_surfaces.cpp

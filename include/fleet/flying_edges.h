@@ -117,6 +117,9 @@ struct contour_stats {
   /// x-rows (summed over the contour values) that pass 1 classified from row_minmax alone,
   /// without reading their samples.
   std::int64_t rows_skipped = 0;
+  /// Rows of cells whose points and triangles flying_edges_3d_changed_rows (fleet/changed_rows.h)
+  /// copied from the previous output instead of extracting them; 0 for every other call.
+  std::int64_t rows_reused = 0;
 };
 
 /// The smallest and largest sample of every x-row (j, k) of a volume (the contoured component),

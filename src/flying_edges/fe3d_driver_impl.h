@@ -208,11 +208,34 @@ struct fe3d_driver {
   }
 };
 
+/// Records in @p p what the scratch of @p d now holds: a whole extraction of one value, which
+/// the changed-rows path (changed_rows_impl.h) may update.
+template <class T>
+void remember_extraction(const fe3d_driver<T>& d, const mesh_layout& layout,
+                         previous_extraction& p) {
+  p.type = d.view->type;
+  p.components = d.view->components;
+  p.component = d.view->component;
+  p.dims = d.view->dims;
+  p.geometry = d.c.geo;
+  p.value = d.c.value;
+  p.normals = layout.normals;
+  p.gradients = layout.gradients;
+  p.scalars = layout.scalars;
+  p.edge_ids = layout.edge_ids;
+  p.points = layout.points;
+  p.cells = layout.cells;
+  bool halo = false;
+  for (int a = 0; a < 3; ++a) halo |= d.c.grad_lo[a] != 0 || d.c.grad_hi[a] != p.dims[a] - 1;
+  p.valid = layout.attributes.empty() && !halo;
+}
+
 template <class T>
 contour_stats run_typed(const volume_view& v, const contour_options& opt, mesh_sink& sink,
                   contour_workspace::impl& ws) {
   const auto t_start = clock::now();
   contour_stats st;
+  ws.previous.valid = false;  // until this call has finished
   fe3d_driver<T> d;
   mesh_layout layout = d.bind_input(v, opt);
 
@@ -224,6 +247,7 @@ contour_stats run_typed(const volume_view& v, const contour_options& opt, mesh_s
   st.seconds_allocate += seconds_since(t0);
 
   count_allocate_generate(d, opt.values, opt.progress, sink, layout, st);
+  if (opt.values.size() == 1) remember_extraction(d, layout, ws.previous);
   st.seconds_total = seconds_since(t_start);
   return st;
 }
@@ -245,5 +269,7 @@ contour_stats run_3d(const volume_view& volume, const contour_options& options, 
 }
 
 }  // namespace fleet::detail::FLEET_FE_ISA
+
+#include "flying_edges/changed_rows_impl.h"
 
 FLEET_FE_TARGET_END

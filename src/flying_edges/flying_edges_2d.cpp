@@ -50,6 +50,7 @@ contour_stats flying_edges_2d(const volume_view& image, const contour_2d_options
   const int normal = check_image(image, options);
   contour_workspace temporary;
   contour_workspace::impl& ws = workspace ? workspace->get() : temporary.get();
+  ws.previous.valid = false;  // its scratch now holds a 2D run's
 #if FLEET_HAVE_AVX2_PATH
   switch (detail::selected_isa()) {
     case detail::isa::avx512: return detail::avx512::run_2d(image, normal, options, sink, ws);

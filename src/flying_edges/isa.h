@@ -23,13 +23,16 @@ void compute_row_ranges(const volume_view& volume, void* out);
 
 // Each instruction set's copy of the core (fe_isa_*.cpp) has the same entry points, in its own
 // namespace: compute_ranges (row_minmax's ranges of a validated volume, laid out as
-// row_minmax::data()), run_3d, and run_2d (on an image relabelled so that its normal axis, checked
+// row_minmax::data()), run_3d, run_3d_changed (fleet/changed_rows.h, checked by the caller), and run_2d (on an image relabelled so that its normal axis, checked
 // by the caller, is the collapsed one).
 #define FLEET_DECLARE_ISA_COPY(ns)                                                               \
   namespace ns {                                                                                 \
   void compute_ranges(const volume_view& volume, void* out);                                     \
   contour_stats run_3d(const volume_view& volume, const contour_options& options,                \
                        mesh_sink& sink, contour_workspace::impl& ws);                            \
+  contour_stats run_3d_changed(const volume_view& volume, const contour_options& options,        \
+                               const std::uint8_t* changed, const triangle_mesh& previous,       \
+                               mesh_sink& sink, contour_workspace::impl& ws);                    \
   contour_stats run_2d(const volume_view& image, int normal_axis,                                \
                        const contour_2d_options& options, mesh_sink& sink,                       \
                        contour_workspace::impl& ws);                                             \

@@ -553,21 +553,28 @@ void pass4_generate_tile(const fe3d_context<T>& c, std::int64_t j0, std::int64_t
   }
 }
 
+/// Pass 4 on the rows of cells [j0, j1) x [k0, k1), y fastest.
+template <class T>
+void pass4_generate_box(const fe3d_context<T>& c, std::int64_t j0, std::int64_t j1,
+                        std::int64_t k0, std::int64_t k1) {
+  const bool grad = c.out.normals || c.out.gradients;
+  if (c.geo.diagonal) {
+    if (grad) pass4_generate_tile<T, true, true>(c, j0, j1, k0, k1);
+    else pass4_generate_tile<T, false, true>(c, j0, j1, k0, k1);
+  } else {
+    if (grad) pass4_generate_tile<T, true, false>(c, j0, j1, k0, k1);
+    else pass4_generate_tile<T, false, false>(c, j0, j1, k0, k1);
+  }
+}
+
 /// Pass 4 on tiles [tile_begin, tile_end) of @p tiles (made for c's dimensions).
 template <class T>
 void pass4_generate(const fe3d_context<T>& c, const cell_tiles& tiles, std::int64_t tile_begin,
                     std::int64_t tile_end) {
-  const bool grad = c.out.normals || c.out.gradients;
   for (std::int64_t t = tile_begin; t < tile_end; ++t) {
     std::int64_t j0, j1, k0, k1;
     tiles.bounds(t, j0, j1, k0, k1);
-    if (c.geo.diagonal) {
-      if (grad) pass4_generate_tile<T, true, true>(c, j0, j1, k0, k1);
-      else pass4_generate_tile<T, false, true>(c, j0, j1, k0, k1);
-    } else {
-      if (grad) pass4_generate_tile<T, true, false>(c, j0, j1, k0, k1);
-      else pass4_generate_tile<T, false, false>(c, j0, j1, k0, k1);
-    }
+    pass4_generate_box(c, j0, j1, k0, k1);
   }
 }
 

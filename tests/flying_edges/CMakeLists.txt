@@ -19,3 +19,6 @@ if(FLEET_HAVE_VTK)
   add_test(NAME flying_edges.vtk_triangle_cases_current
     COMMAND fleet_gen_case_tables --check ${PROJECT_SOURCE_DIR}/src/flying_edges/vtk_triangle_cases.inc)
 endif()
+# The changed-rows path against full extractions (and the instruction-set copies through isa.h).
+fleet_add_test(test_changed_rows SOURCES test_changed_rows.cpp)
+target_include_directories(test_changed_rows PRIVATE ${PROJECT_SOURCE_DIR}/src)
