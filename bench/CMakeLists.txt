@@ -136,6 +136,10 @@ if(FLEET_HAVE_VTK AND FLEET_HAVE_OPENVDB AND TARGET fleet_io)
     fleet_bench_vtk_smp VTK::IOXML VTK::FiltersCore fleet_build_flags)
 endif()
 
+# The changed-rows path against full extractions, and in a playback session (issue 33).
+add_executable(bench_changed_rows changed_rows.cpp)
+target_link_libraries(bench_changed_rows PRIVATE fleet_cli_options fleet::interactive fleet_build_flags)
+
 # The first extraction in a fresh process against the warm one (a driver that runs itself once
 # per sample; cold_call.cpp).
 if(TARGET fleet_io AND FLEET_HAVE_VTK AND FLEET_HAVE_OPENVDB)

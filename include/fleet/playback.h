@@ -52,6 +52,13 @@ struct playback_options {
   bool skip_rows = true;
   /// As contour_options::memory_limit, for each extraction's output and scratch.
   std::uint64_t memory_limit = 0;
+  /// Changed rows only: when the prefetch thread loads a step next to one it holds, it also marks
+  /// the x-rows whose samples differ between the two (find_changed_rows, on that thread alone),
+  /// and a request for that step at the value and level of the last request there, which was
+  /// for the neighbour, re-extracts only what those rows reach (flying_edges_3d_changed_rows,
+  /// fleet/changed_rows.h): the same surface, bitwise, from a fraction of the work when few rows
+  /// change. Every other request is a full extraction.
+  bool changed_rows = true;
 };
 
 /// One surface delivered by a playback_session.
@@ -66,6 +73,9 @@ struct playback_result {
   double predicted_seconds = 0.0;
   /// Whether the step was already held (loaded ahead, or by an earlier request) when asked for.
   bool was_held = false;
+  /// Whether the surface came from the changed-rows path (playback_options::changed_rows);
+  /// stats.rows_reused then counts the rows of cells it copied rather than extracted.
+  bool changed_rows_only = false;
   contour_stats stats;
   /// The surface, in the world coordinates of the layout. The session reuses a mesh's memory for
   /// a later result once every copy of this pointer is gone.

@@ -4,8 +4,13 @@
 // previous output at their new first ids. Included at the end of fe3d_driver_impl.h. Internal.
 #pragma once
 
+#include <immintrin.h>
+
+#include <algorithm>
+#include <array>
 #include <atomic>
 #include <cstring>
+#include <vector>
 
 namespace fleet::detail::FLEET_FE_ISA {
 namespace {
@@ -63,6 +68,50 @@ void for_each_marked_run(const std::uint8_t* marks, std::int64_t begin, std::int
   }
 }
 
+/// Below this many bytes a copy takes memcpy; from it, the streaming stores below.
+inline constexpr std::size_t kStreamBytes = 4096;
+
+#if FLEET_FE_AVX2
+using stream_vec = __m256i;
+inline stream_vec stream_load(const void* p) { return _mm256_loadu_si256(static_cast<const __m256i*>(p)); }
+inline void stream_store(void* p, stream_vec v) { _mm256_stream_si256(static_cast<__m256i*>(p), v); }
+inline stream_vec add_lanes(stream_vec v, std::int32_t s, std::int32_t) { return _mm256_add_epi32(v, _mm256_set1_epi32(s)); }
+inline stream_vec add_lanes(stream_vec v, std::int64_t s, std::int64_t) { return _mm256_add_epi64(v, _mm256_set1_epi64x(s)); }
+#else
+using stream_vec = __m128i;
+inline stream_vec stream_load(const void* p) { return _mm_loadu_si128(static_cast<const __m128i*>(p)); }
+inline void stream_store(void* p, stream_vec v) { _mm_stream_si128(static_cast<__m128i*>(p), v); }
+inline stream_vec add_lanes(stream_vec v, std::int32_t s, std::int32_t) { return _mm_add_epi32(v, _mm_set1_epi32(s)); }
+inline stream_vec add_lanes(stream_vec v, std::int64_t s, std::int64_t) { return _mm_add_epi64(v, _mm_set1_epi64x(s)); }
+#endif
+
+/// dst[i] = src[i] + shift for @p n ids of one width, the stores non-temporal from the first
+/// aligned one: the output is far larger than the caches and this call does not read it again,
+/// so the stores need not read each line first. The caller fences (_mm_sfence) before the
+/// output is handed on.
+template <class Id>
+void stream_shifted(const Id* src, Id* dst, std::int64_t n, Id shift) {
+  std::int64_t i = 0;
+  for (; i < n && (reinterpret_cast<std::uintptr_t>(dst + i) % sizeof(stream_vec)) != 0; ++i)
+    dst[i] = static_cast<Id>(src[i] + shift);
+  constexpr std::int64_t lanes = sizeof(stream_vec) / sizeof(Id);
+  for (; i + lanes <= n; i += lanes) {
+    const stream_vec v = stream_load(src + i);
+    stream_store(dst + i, shift ? add_lanes(v, shift, Id{}) : v);
+  }
+  for (; i < n; ++i) dst[i] = static_cast<Id>(src[i] + shift);
+}
+
+/// memcpy, with stream_shifted's stores for a large copy.
+inline void copy_bytes(void* dst, const void* src, std::size_t bytes) {
+  if (bytes < kStreamBytes || bytes % 4 != 0 || reinterpret_cast<std::uintptr_t>(dst) % 4 != 0) {
+    std::memcpy(dst, src, bytes);
+    return;
+  }
+  stream_shifted(static_cast<const std::int32_t*>(src), static_cast<std::int32_t*>(dst),
+                 std::int64_t(bytes / 4), std::int32_t{0});
+}
+
 /// Copies @p n triangles' ids from @p src to @p dst, each id moved by the shift of the x-row it
 /// belongs to: ids below @p bound[0] by shift[0], then below bound[1] by shift[1], below
 /// bound[2] by shift[2], the rest by shift[3] (the four x-rows of a row of cells, in id order).
@@ -72,6 +121,11 @@ void copy_shifted_ids(const Src* src, Dst* dst, std::int64_t n, const std::int64
   const std::int64_t ids = 3 * n;
   if (shift[0] == shift[1] && shift[1] == shift[2] && shift[2] == shift[3]) {
     const std::int64_t s = shift[0];
+    if constexpr (std::is_same_v<Src, Dst>) {
+      // One width: the shift fits it (every id before and after does).
+      if (ids * std::int64_t(sizeof(Dst)) >= std::int64_t(kStreamBytes))
+        return stream_shifted(src, dst, ids, static_cast<Dst>(s));
+    }
     for (std::int64_t i = 0; i < ids; ++i) dst[i] = static_cast<Dst>(std::int64_t{src[i]} + s);
     return;
   }
@@ -173,43 +227,88 @@ contour_stats run_changed_typed(const volume_view& v, const contour_options& opt
     return st;
   }
 
-  // Pass 4 on the rows of cells redone, a run within one slice at a time.
+  // Pass 4 on the rows of cells redone: runs of whole slices in the full pass's tiles (which
+  // keep the sample rows that gradients read again within a tile in the caches), the rest a run
+  // within one slice at a time.
   t0 = clock::now();
-  d.sliced_for(0, cell_rows, grain, [&](std::int64_t b, std::int64_t e) {
-    for_each_marked_run(dirty, b, e, [&](std::int64_t rb, std::int64_t re) {
-      while (rb < re) {
-        const std::int64_t k = rb / cy, end = std::min(re, (k + 1) * cy);
-        pass4_generate_box(c, rb - k * cy, end - k * cy, k, k + 1);
-        rb = end;
-      }
-    });
+  const cell_tiles tiles(c.nx, ny, nz, sizeof(T), c.out.normals || c.out.gradients);
+  std::vector<std::array<std::int64_t, 4>> boxes;  // j0, j1, k0, k1
+  for (std::int64_t k = 0; k < nz - 1;) {
+    const std::uint8_t* slice = dirty + k * cy;
+    if (std::all_of(slice, slice + cy, [](std::uint8_t x) { return x != 0; })) {
+      std::int64_t k1 = k + 1;
+      while (k1 < nz - 1 && std::all_of(dirty + k1 * cy, dirty + (k1 + 1) * cy, [](std::uint8_t x) { return x != 0; }))
+        ++k1;
+      for (std::int64_t kb = k; kb < k1; kb += tiles.depth)
+        for (std::int64_t jb = 0; jb < cy; jb += tiles.height)
+          boxes.push_back({jb, std::min(cy, jb + tiles.height), kb, std::min(k1, kb + tiles.depth)});
+      k = k1;
+      continue;
+    }
+    for_each_marked_run(slice, 0, cy, [&](std::int64_t j0, std::int64_t j1) { boxes.push_back({j0, j1, k, k + 1}); });
+    ++k;
+  }
+  d.sliced_for(0, std::int64_t(boxes.size()), 1, [&](std::int64_t b, std::int64_t e) {
+    for (std::int64_t n = b; n < e; ++n) {
+      const auto& x = boxes[std::size_t(n)];
+      pass4_generate_box(c, x[0], x[1], x[2], x[3]);
+    }
   });
 
   // The others' points: each x-row's, where the row of cells that writes them (the one it
-  // starts, or on the +y and +z faces the one below) was not redone.
+  // starts, or on the +y and +z faces the one below) was not redone; consecutive such rows that
+  // moved by the same shift are one copy.
   const std::size_t scalar_bytes = scalar_type_size(layout.scalars_type);
   const mesh_buffers& out = c.out;
-  d.sliced_for(0, rows, 256, [&](std::int64_t b, std::int64_t e) {
+  auto copy_points = [&](std::int64_t from, std::int64_t to, std::int64_t n) {
+    if (n == 0) return;
+    const std::size_t n3 = std::size_t(3 * n) * sizeof(float);
+    copy_bytes(out.points + 3 * to, prev.points.data() + 3 * from, n3);
+    if (out.normals) copy_bytes(out.normals + 3 * to, prev.normals.data() + 3 * from, n3);
+    if (out.gradients) copy_bytes(out.gradients + 3 * to, prev.gradients.data() + 3 * from, n3);
+    if (out.scalars)
+      copy_bytes(static_cast<std::byte*>(out.scalars) + std::size_t(to) * scalar_bytes,
+                 prev.scalars.data() + std::size_t(from) * scalar_bytes, std::size_t(n) * scalar_bytes);
+    if (out.edge_ids)
+      copy_bytes(out.edge_ids + to, prev.edge_ids.data() + from, std::size_t(n) * sizeof(std::int64_t));
+  };
+  d.sliced_for(0, rows, 1024, [&](std::int64_t b, std::int64_t e) {
+    std::int64_t run_from = 0, run_to = 0, run_n = 0;
     for (std::int64_t r = b; r < e; ++r) {
       const std::int64_t j = r % ny, k = r / ny;
       if (dirty[std::min(k, nz - 2) * cy + std::min(j, ny - 2)]) continue;
       const std::int64_t to = c.point_base[r], n = (r + 1 < rows ? c.point_base[r + 1] : points) - to;
       if (n == 0) continue;
       const std::int64_t from = old_pb[r];
-      const std::size_t n3 = std::size_t(3 * n) * sizeof(float);
-      std::memcpy(out.points + 3 * to, prev.points.data() + 3 * from, n3);
-      if (out.normals) std::memcpy(out.normals + 3 * to, prev.normals.data() + 3 * from, n3);
-      if (out.gradients) std::memcpy(out.gradients + 3 * to, prev.gradients.data() + 3 * from, n3);
-      if (out.scalars)
-        std::memcpy(static_cast<std::byte*>(out.scalars) + std::size_t(to) * scalar_bytes,
-                    prev.scalars.data() + std::size_t(from) * scalar_bytes, std::size_t(n) * scalar_bytes);
-      if (out.edge_ids)
-        std::memcpy(out.edge_ids + to, prev.edge_ids.data() + from, std::size_t(n) * sizeof(std::int64_t));
+      if (run_n && from == run_from + run_n && to == run_to + run_n) {
+        run_n += n;
+        continue;
+      }
+      copy_points(run_from, run_to, run_n);
+      run_from = from, run_to = to, run_n = n;
     }
+    copy_points(run_from, run_to, run_n);
+    _mm_sfence();  // the streamed stores are seen before the task ends
   });
 
-  // ... and their triangles, each id moved as far as its x-row's first id moved.
-  d.sliced_for(0, cell_rows, 256, [&](std::int64_t b, std::int64_t e) {
+  // ... and their triangles, each id moved as far as its x-row's first id moved; consecutive rows
+  // of cells whose four x-rows all moved by one shift are one loop.
+  auto copy_ids = [&](std::int64_t from, std::int64_t to, std::int64_t n, const std::int64_t bound[3],
+                      const std::int64_t shift[4]) {
+    if (n == 0) return;
+    if (prev.use_64bit_ids) {
+      const std::int64_t* src = prev.cells64.data() + 3 * from;
+      if (out.cells64) copy_shifted_ids(src, out.cells64 + 3 * to, n, bound, shift);
+      else copy_shifted_ids(src, out.cells32 + 3 * to, n, bound, shift);
+    } else {
+      const std::int32_t* src = prev.cells.data() + 3 * from;
+      if (out.cells64) copy_shifted_ids(src, out.cells64 + 3 * to, n, bound, shift);
+      else copy_shifted_ids(src, out.cells32 + 3 * to, n, bound, shift);
+    }
+  };
+  d.sliced_for(0, cell_rows, 1024, [&](std::int64_t b, std::int64_t e) {
+    const std::int64_t none[3] = {0, 0, 0};
+    std::int64_t run_from = 0, run_to = 0, run_n = 0, run_shift[4] = {0, 0, 0, 0};
     for (std::int64_t cr = b; cr < e; ++cr) {
       if (dirty[cr]) continue;
       const std::int64_t r0 = c.row_index(cr % cy, cr / cy);
@@ -217,19 +316,25 @@ contour_stats run_changed_typed(const volume_view& v, const contour_options& opt
       if (n == 0) continue;
       const std::int64_t from = old_tb[r0];
       const std::int64_t r[4] = {r0, r0 + 1, r0 + ny, r0 + ny + 1};
-      const std::int64_t bound[3] = {old_pb[r[1]], old_pb[r0 + 2], old_pb[r[3]]};
       std::int64_t shift[4];
       for (int q = 0; q < 4; ++q) shift[q] = c.point_base[r[q]] - old_pb[r[q]];
-      if (prev.use_64bit_ids) {
-        const std::int64_t* src = prev.cells64.data() + 3 * from;
-        if (out.cells64) copy_shifted_ids(src, out.cells64 + 3 * to, n, bound, shift);
-        else copy_shifted_ids(src, out.cells32 + 3 * to, n, bound, shift);
+      const bool one_shift = shift[0] == shift[1] && shift[1] == shift[2] && shift[2] == shift[3];
+      if (one_shift && run_n && shift[0] == run_shift[0] && from == run_from + run_n && to == run_to + run_n) {
+        run_n += n;
+        continue;
+      }
+      copy_ids(run_from, run_to, run_n, none, run_shift);
+      run_n = 0;
+      if (one_shift) {
+        run_from = from, run_to = to, run_n = n;
+        for (int q = 0; q < 4; ++q) run_shift[q] = shift[0];
       } else {
-        const std::int32_t* src = prev.cells.data() + 3 * from;
-        if (out.cells64) copy_shifted_ids(src, out.cells64 + 3 * to, n, bound, shift);
-        else copy_shifted_ids(src, out.cells32 + 3 * to, n, bound, shift);
+        const std::int64_t bound[3] = {old_pb[r[1]], old_pb[r0 + 2], old_pb[r[3]]};
+        copy_ids(from, to, n, bound, shift);
       }
     }
+    copy_ids(run_from, run_to, run_n, none, run_shift);
+    _mm_sfence();
   });
   st.seconds_generate += seconds_since(t0);
   d.report(2);

@@ -1,8 +1,11 @@
 // playback_session: the held steps and their slots, the prefetch thread that fills them in the
-// direction of play, and each request's extraction, at the level the frame budget picks with the
-// interactive mode's own cost model and choice (cost_model.h, budget_choice.h) and into meshes of
-// its mesh pool (mesh_pool.h).
+// direction of play (and marks the rows that differ from a neighbouring step it holds), and each
+// request's extraction, at the level the frame budget picks with the interactive mode's own cost
+// model and choice (cost_model.h, budget_choice.h), into meshes of its mesh pool (mesh_pool.h),
+// whole or, after the neighbouring step at the same value, from the changed rows only.
 #include "fleet/playback.h"
+
+#include "fleet/changed_rows.h"
 
 #include <algorithm>
 #include <atomic>
@@ -27,8 +30,11 @@ struct slot {
   enum class state { free, loading, ready } st = state::free;
   buffer<std::byte> data;
   std::map<int, row_minmax> ranges;  // by factor; valid for this step's samples only
-  int pinned = 0;                    // requests extracting from it
+  int pinned = 0;                    // requests extracting from it, or the prefetch thread's diff
   std::uint64_t used = 0;            // the generation that last asked for it
+  /// The x-rows whose samples differ from step changed_from's (-1: none marked).
+  std::vector<std::uint8_t> changed;
+  std::int64_t changed_from = -1;
 };
 
 /// One uniform factor of the series (the same for every step), with the cost model's record of
@@ -37,6 +43,12 @@ struct level {
   int k = 1;
   detail::level_record record;
   contour_workspace workspace;
+  /// What the workspace holds: the last extraction at this level (step -1: none, or another
+  /// call since), and its surface, which the changed-rows path copies from.
+  std::int64_t last_step = -1;
+  double last_value = 0.0;
+  std::shared_ptr<const triangle_mesh> last_mesh;
+  std::vector<std::uint8_t> changed;  // the request's copy of the rows marked, at this level
 };
 
 }  // namespace
@@ -53,6 +65,8 @@ struct playback_session::impl {
   volume_view view_of(const slot& s, int k) const;
   level& pick_level(double value, slot& s, const triangle_mesh& into, double& predicted);
   void calibrate(double value, slot& s);
+  const std::uint8_t* changed_rows(std::int64_t step, double value, const slot& s, level& l);
+  void mark_changed(slot& loaded, std::unique_lock<std::mutex>& lock);
   void prefetch_main();
 
   volume_view layout;
@@ -164,6 +178,7 @@ void playback_session::impl::load_into(slot& s, std::int64_t step, std::unique_l
   s.step = step;
   s.st = slot::state::loading;
   s.ranges.clear();  // the same memory will hold other samples
+  s.changed_from = -1;
   lock.unlock();
   try {
     s.data.resize(step_bytes);
@@ -224,6 +239,8 @@ void playback_session::impl::calibrate(double value, slot& s) {
   contour_stats st[2];
   const std::size_t n = std::min<std::size_t>(2, levels.size());
   for (std::size_t l = 0; l < n; ++l) {
+    levels[l]->last_step = -1;  // its workspace is about to hold another call's
+    levels[l]->last_mesh.reset();
     auto mesh = pool->take();
     for (int rep = 0; rep < 2; ++rep) {
       const contour_stats r = flying_edges_3d(view_of(s, levels[l]->k), o, *mesh, &levels[l]->workspace);
@@ -312,17 +329,102 @@ playback_result playback_session::impl::request(std::int64_t step, double value)
       o.build_ranges = &r;
   }
   const std::size_t before = mesh->capacity_bytes();
+  const std::uint8_t* marks = changed_rows(step, value, *s, *l);
   try {
-    res.stats = flying_edges_3d(v, o, *mesh, &l->workspace);
+    if (marks) {
+      o.build_ranges = nullptr;  // only the changed rows are read
+      res.stats = flying_edges_3d_changed_rows(v, o, marks, *l->last_mesh, *mesh, l->workspace);
+      res.changed_rows_only = true;
+    } else {
+      res.stats = flying_edges_3d(v, o, *mesh, &l->workspace);
+    }
   } catch (...) {
+    l->last_step = -1;
+    l->last_mesh.reset();
     pool->give_back(std::move(mesh));
     throw;
   }
-  if (opt.frame_budget > 0)
+  // The model predicts whole extractions: a changed-rows one would teach it too little.
+  if (opt.frame_budget > 0 && !marks)
     model.learn(l->record, res.predicted_seconds, res.stats, mesh->layout,
                 mesh->capacity_bytes() > before);
   res.mesh = pool->share(std::move(mesh));
+  l->last_step = step;
+  l->last_value = value;
+  l->last_mesh = res.mesh;
   return res;
+}
+
+const std::uint8_t* playback_session::impl::changed_rows(std::int64_t step, double value,
+                                                        const slot& s, level& l) {
+  // The rows of this step that differ from the step last extracted at this level, when that was
+  // at the same value and one of the two was marked against the other on loading.
+  if (!opt.changed_rows || l.last_step < 0 || l.last_step == step || !l.last_mesh ||
+      l.last_value != value)
+    return nullptr;
+  const std::vector<std::uint8_t>* fine = nullptr;
+  {
+    std::lock_guard lock(mutex);
+    if (s.changed_from == l.last_step) {
+      fine = &s.changed;
+    } else {
+      for (const auto& o : slots)
+        if (o->st == slot::state::ready && o->step == l.last_step && o->changed_from == step) fine = &o->changed;
+    }
+    if (!fine) return nullptr;
+    if (l.k == 1) {
+      l.changed = *fine;  // the other slot may be reloaded while this request extracts
+    } else {
+      // Strided level: coarse row (j, k) holds samples of fine row (j k, k k) alone.
+      const auto d = strided_dims(layout.dims, {l.k, l.k, l.k});
+      l.changed.resize(std::size_t(d[1] * d[2]));
+      for (std::int64_t kc = 0; kc < d[2]; ++kc)
+        for (std::int64_t jc = 0; jc < d[1]; ++jc)
+          l.changed[std::size_t(kc * d[1] + jc)] = (*fine)[std::size_t(kc * l.k * layout.dims[1] + jc * l.k)];
+    }
+  }
+  return l.changed.data();
+}
+
+void playback_session::impl::mark_changed(slot& loaded, std::unique_lock<std::mutex>& lock) {
+  // On the prefetch thread, after loading: the rows that differ from the step before it in the
+  // direction of play (else the one after), if held. Both slots stay pinned meanwhile, so neither
+  // is reloaded; requests read the marks under the mutex once they are stored.
+  const std::int64_t t = loaded.step;
+  slot* other = nullptr;
+  for (const int d : {-dir.load(), dir.load()}) {
+    std::int64_t n = t + d;
+    if (opt.loop) n = ((n % steps) + steps) % steps;
+    if (n < 0 || n >= steps || n == t) continue;
+    for (auto& o : slots)
+      if (o->st == slot::state::ready && o->step == n) other = o.get();
+    if (other) break;
+  }
+  if (!other) return;
+  loaded.pinned++;
+  other->pinned++;
+  const std::int64_t from = other->step;
+  lock.unlock();
+  std::vector<std::uint8_t> marks;
+  try {
+    marks.resize(std::size_t(layout.dims[1] * layout.dims[2]));
+    // One thread: the requests' extractions have the others.
+    smp::scoped_backend alone(smp::backend::sequential, 1);
+    volume_view a = layout, b = layout;
+    a.data = loaded.data.data();
+    b.data = other->data.data();
+    find_changed_rows(a, b, marks.data());
+  } catch (...) {
+    marks.clear();  // no marks: the step is extracted whole
+  }
+  lock.lock();
+  if (!marks.empty()) {
+    loaded.changed = std::move(marks);
+    loaded.changed_from = from;
+  }
+  loaded.pinned--;
+  other->pinned--;
+  changed.notify_all();
 }
 
 void playback_session::impl::prefetch_main() {
@@ -354,7 +456,9 @@ void playback_session::impl::prefetch_main() {
     } catch (...) {
       // The request that needs this step loads it itself and gets the loader's error then.
       wishes.erase(std::remove(wishes.begin(), wishes.end(), next), wishes.end());
+      continue;
     }
+    if (opt.changed_rows) mark_changed(*into, lock);
   }
 }
 

@@ -1,7 +1,8 @@
 // playback_session (fleet/playback.h): every result is exactly the surface of the step asked for
 // (bitwise against a fresh single extraction of that step's volume, on every backend and thread
 // count), whatever the order of requests; the prefetch loads ahead in the direction of play
-// within the memory budget; a loader's failure reaches the request that needed the step.
+// within the memory budget; a loader's failure reaches the request that needed the step; a step
+// next to the one extracted before it comes from its changed rows alone, with the same output.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -39,10 +40,26 @@ void fill_step(std::int64_t t, float* out) {
       }
 }
 
-std::vector<float> step_samples(std::int64_t t) {
+/// Step t of a still sphere with a band of slices (k in [2t mod 16, 2t mod 16 + 3)) where a wave
+/// is added: a front that moves through a still volume.
+void fill_front_step(std::int64_t t, float* out) {
+  const auto d = layout().dims;
+  const std::int64_t k0 = (2 * t) % 16;
+  for (std::int64_t k = 0; k < d[2]; ++k)
+    for (std::int64_t j = 0; j < d[1]; ++j)
+      for (std::int64_t i = 0; i < d[0]; ++i) {
+        const double x = double(i) - 11.0, y = double(j) - 10.0, z = double(k) - 9.0;
+        const double wave = k >= k0 && k < k0 + 3 ? 1.5 * std::sin(0.4 * double(i) + double(t)) : 0.0;
+        out[i + d[0] * (j + d[1] * k)] = float(std::sqrt(x * x + y * y + z * z) + wave);
+      }
+}
+
+using fill_fn = void (*)(std::int64_t, float*);
+
+std::vector<float> step_samples(std::int64_t t, fill_fn fill = fill_step) {
   const auto d = layout().dims;
   std::vector<float> s(std::size_t(d[0] * d[1] * d[2]));
-  fill_step(t, s.data());
+  fill(t, s.data());
   return s;
 }
 
@@ -60,8 +77,9 @@ bool same_bytes(const fleet::buffer<T>& a, const fleet::buffer<T>& b, std::size_
 }
 
 /// @p r equals a fresh extraction of step r.step's samples (strided by its rate) at r.value.
-void expect_single_extraction(const fleet::playback_result& r, bool normals = true) {
-  const std::vector<float> s = step_samples(r.step);
+void expect_single_extraction(const fleet::playback_result& r, bool normals = true,
+                              fill_fn fill = fill_step) {
+  const std::vector<float> s = step_samples(r.step, fill);
   fleet::volume_view v = layout();
   v.data = s.data();
   if (r.rate != fleet::sample_rate{1, 1, 1}) v = fleet::strided_view(v, r.rate);
@@ -179,6 +197,46 @@ TEST(Playback, SameOutputOnEveryBackendAndThreadCount) {
       fleet::playback_session s(layout(), 5, loader(), options());
       for (std::int64_t t : {0, 1, 2, 4, 3}) expect_single_extraction(s.request(t, 5.0));
     }
+}
+
+TEST(Playback, AStepNextToTheLastOneComesFromItsChangedRowsWithTheSameSurface) {
+  auto front = [](std::int64_t t, void* out, std::size_t) { fill_front_step(t, static_cast<float*>(out)); };
+  const std::int64_t T = 10;
+  for (const double budget : {0.0, 1e-9}) {  // full resolution, and the coarsest level
+    auto o = options();
+    o.frame_budget = budget;
+    fleet::playback_session s(layout(), T, front, o);
+    std::int64_t from_changed = 0, reused = 0;
+    auto check = [&](std::int64_t t, double v) {
+      ASSERT_TRUE(s.wait_prefetch(10.0));  // the marks are made on loading ahead
+      const auto r = s.request(t, v);
+      expect_single_extraction(r, true, fill_front_step);
+      from_changed += r.changed_rows_only;
+      reused += r.stats.rows_reused;
+      if (!r.changed_rows_only) EXPECT_EQ(r.stats.rows_reused, 0);
+    };
+    for (std::int64_t t = 0; t < T; ++t) check(t, 8.5);       // forwards
+    EXPECT_EQ(from_changed, T - 1) << "budget " << budget;    // all but the first
+    for (std::int64_t t = T - 2; t >= 0; --t) check(t, 8.5);  // backwards
+    EXPECT_EQ(from_changed, 2 * T - 2) << "budget " << budget;
+    if (budget == 0.0) {
+      EXPECT_GT(reused, 0);
+    }
+    check(1, 7.5);  // another value: whole
+    check(2, 8.5);  // the last request was at 7.5: whole
+    check(3, 8.5);
+    EXPECT_EQ(from_changed, 2 * T - 1) << "budget " << budget;
+  }
+  // Off, the same surfaces, every one whole.
+  auto o = options();
+  o.changed_rows = false;
+  fleet::playback_session off(layout(), T, front, o);
+  for (std::int64_t t = 0; t < 4; ++t) {
+    ASSERT_TRUE(off.wait_prefetch(10.0));
+    const auto r = off.request(t, 8.5);
+    EXPECT_FALSE(r.changed_rows_only);
+    expect_single_extraction(r, true, fill_front_step);
+  }
 }
 
 TEST(Playback, BadArgumentsAreRefused) {
