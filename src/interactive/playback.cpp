@@ -391,17 +391,27 @@ void playback_session::impl::mark_changed(slot& loaded, std::unique_lock<std::mu
   // direction of play (else the one after), if held. Both slots stay pinned meanwhile, so neither
   // is reloaded; requests read the marks under the mutex once they are stored.
   const std::int64_t t = loaded.step;
+  loaded.pinned++;  // not evicted while this waits for a neighbour or reads it
   slot* other = nullptr;
   for (const int d : {-dir.load(), dir.load()}) {
     std::int64_t n = t + d;
     if (opt.loop) n = ((n % steps) + steps) % steps;
     if (n < 0 || n >= steps || n == t) continue;
     for (auto& o : slots)
-      if (o->st == slot::state::ready && o->step == n) other = o.get();
+      if (o->st != slot::state::free && o->step == n) other = o.get();
+    // A neighbour the requesting thread is loading (the first request's step, loaded while this
+    // thread loaded the next) is waited for: it is the one the next request follows.
+    if (other && other->st == slot::state::loading) {
+      changed.wait(lock, [&] { return stop || other->st != slot::state::loading; });
+      if (stop || other->st != slot::state::ready || other->step != n) other = nullptr;
+    }
     if (other) break;
   }
-  if (!other) return;
-  loaded.pinned++;
+  if (!other) {
+    loaded.pinned--;
+    changed.notify_all();
+    return;
+  }
   other->pinned++;
   const std::int64_t from = other->step;
   lock.unlock();

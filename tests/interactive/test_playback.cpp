@@ -213,7 +213,9 @@ TEST(Playback, AStepNextToTheLastOneComesFromItsChangedRowsWithTheSameSurface) {
       expect_single_extraction(r, true, fill_front_step);
       from_changed += r.changed_rows_only;
       reused += r.stats.rows_reused;
-      if (!r.changed_rows_only) EXPECT_EQ(r.stats.rows_reused, 0);
+      if (!r.changed_rows_only) {
+        EXPECT_EQ(r.stats.rows_reused, 0);
+      }
     };
     for (std::int64_t t = 0; t < T; ++t) check(t, 8.5);       // forwards
     EXPECT_EQ(from_changed, T - 1) << "budget " << budget;    // all but the first
