@@ -7,7 +7,11 @@
 //    distinct points of one cell's edges, and each cell's triangle count;
 //  - both: no NaN coordinate, unit or zero normals, and output bitwise identical to the
 //    sequential backend's (in 3D, half the runs with row/segment skipping by row_minmax, which
-//    must change nothing).
+//    must change nothing);
+//  - 3D with one value: a second volume, some of its rows rewritten from the remaining bytes,
+//    through the changed-rows path (fleet/changed_rows.h) from the first's extraction, bitwise
+//    equal to a full extraction of it, with the rows find_changed_rows marks (and, in half the
+//    runs, more rows marked than changed, which must change nothing either).
 // Invalid inputs it builds on purpose (a non-finite contour value) must throw fleet::error.
 // Any failed check aborts with a message, which libFuzzer reports as a crash.
 #include <cmath>
@@ -20,6 +24,7 @@
 #include <set>
 #include <vector>
 
+#include "fleet/changed_rows.h"
 #include "fleet/flying_edges.h"
 #include "fleet/flying_edges_2d.h"
 #include "fleet/smp.h"
@@ -84,6 +89,46 @@ bool same_bytes(const fleet::triangle_mesh& a, const fleet::triangle_mesh& b) {
   };
   return eq(a.points, b.points) && eq(a.normals, b.normals) && eq(a.gradients, b.gradients) &&
          eq(a.scalars, b.scalars) && eq(a.cells, b.cells) && eq(a.cells64, b.cells64);
+}
+
+/// The changed-rows check: rewrites some rows of @p v's samples (a copy) from @p in, and expects
+/// flying_edges_3d_changed_rows from @p v's extraction to equal a full extraction of the result.
+void check_changed_rows(const fleet::volume_view& v, const std::vector<std::uint8_t>& samples,
+                        const fleet::contour_options& o, byte_reader& in) {
+  const std::int64_t rows = v.dims[1] * v.dims[2];
+  const std::size_t tuple = fleet::scalar_type_size(v.type) * std::size_t(v.components);
+  const std::size_t row_bytes = tuple * std::size_t(v.dims[0]);
+  std::vector<std::uint8_t> next = samples;
+  const std::uint32_t rewrites = in.next(6);
+  for (std::uint32_t n = 0; n < rewrites; ++n) {
+    const std::int64_t r = std::int64_t(in.next(std::uint32_t(rows)));
+    std::vector<std::uint8_t> fresh;
+    fleet::test::with_scalar_type(v.type, [&](auto tag) {
+      fill<typename decltype(tag)::type>(fresh, std::size_t(v.dims[0] * v.components), in);
+    });
+    std::memcpy(next.data() + std::size_t(r) * row_bytes, fresh.data(), row_bytes);
+  }
+  fleet::volume_view w = v;
+  w.data = next.data();
+  std::vector<std::uint8_t> changed(static_cast<std::size_t>(rows));
+  fleet::find_changed_rows(v, w, changed.data());
+  for (std::int64_t r = 0; r < rows; ++r)
+    FUZZ_CHECK((changed[std::size_t(r)] != 0) ==
+                   (std::memcmp(samples.data() + std::size_t(r) * row_bytes,
+                                next.data() + std::size_t(r) * row_bytes, row_bytes) != 0),
+               "find_changed_rows marks a row wrongly", r);
+  if (in.next(2))  // more rows marked than changed
+    for (std::uint32_t n = in.next(4); n > 0; --n) changed[in.next(std::uint32_t(rows))] = 1;
+  fleet::contour_options one = o;
+  one.ranges = nullptr;
+  one.build_ranges = nullptr;
+  fleet::contour_workspace ws;
+  fleet::triangle_mesh before, after, full;
+  fleet::flying_edges_3d(v, one, before, &ws);
+  fleet::flying_edges_3d_changed_rows(w, one, changed.data(), before, after, ws);
+  fleet::flying_edges_3d(w, one, full);
+  FUZZ_CHECK(same_bytes(after, full), "the changed-rows path differs from a full extraction",
+             after.cell_count(), full.cell_count());
 }
 
 }  // namespace
@@ -245,6 +290,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
   }
   FUZZ_CHECK(unmatched == 0, "3D points differ from the crossed grid edges", unmatched);
+  if (values.size() == 1) {
+    fleet::smp::scoped_backend scope(backend, threads);
+    check_changed_rows(v, samples, o, in);
+  }
   // Every triangle: three distinct points.
   for (std::int64_t t = 0; t < out.cell_count(); ++t) {
     const std::int64_t a = out.cell_vertex(t, 0), b = out.cell_vertex(t, 1), c = out.cell_vertex(t, 2);

@@ -32,8 +32,9 @@ void find_changed_rows(const volume_view& a, const volume_view& b, std::uint8_t*
 /// @p workspace (flying_edges_3d or this one) and its output @p previous: only the rows of cells
 /// within reach of a changed row are extracted again (row of cells (j, k) reads x-rows j .. j+2,
 /// k .. k+1, and with normals or gradients j-1 .. j+2, k-1 .. k+2); the others' points and triangles
-/// are copied from @p previous. The output is bitwise identical to flying_edges_3d(volume,
-/// options, ...) on any backend and thread count.
+/// are copied from @p previous (when every row of cells is within reach, the call is a whole
+/// extraction). The output is bitwise identical to flying_edges_3d(volume, options, ...) on any
+/// backend and thread count.
 /// @p changed: per x-row of @p volume (index k * dims[1] + j), nonzero where the row's samples
 /// may differ from those of the last call's volume (find_changed_rows gives it; a caller that
 /// knows which rows it wrote may mark them itself).

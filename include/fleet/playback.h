@@ -57,7 +57,8 @@ struct playback_options {
   /// and a request for that step at the value and level of the last request there, which was
   /// for the neighbour, re-extracts only what those rows reach (flying_edges_3d_changed_rows,
   /// fleet/changed_rows.h): the same surface, bitwise, from a fraction of the work when few rows
-  /// change. Every other request is a full extraction.
+  /// change. Every other request is a full extraction. Relies on the loader giving a step the
+  /// same samples every time it loads it (as Fleet's series readers do).
   bool changed_rows = true;
 };
 

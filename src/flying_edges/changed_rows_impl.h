@@ -75,14 +75,14 @@ inline constexpr std::size_t kStreamBytes = 4096;
 using stream_vec = __m256i;
 inline stream_vec stream_load(const void* p) { return _mm256_loadu_si256(static_cast<const __m256i*>(p)); }
 inline void stream_store(void* p, stream_vec v) { _mm256_stream_si256(static_cast<__m256i*>(p), v); }
-inline stream_vec add_lanes(stream_vec v, std::int32_t s, std::int32_t) { return _mm256_add_epi32(v, _mm256_set1_epi32(s)); }
-inline stream_vec add_lanes(stream_vec v, std::int64_t s, std::int64_t) { return _mm256_add_epi64(v, _mm256_set1_epi64x(s)); }
+inline stream_vec add_lanes(stream_vec v, std::int32_t s) { return _mm256_add_epi32(v, _mm256_set1_epi32(s)); }
+inline stream_vec add_lanes(stream_vec v, std::int64_t s) { return _mm256_add_epi64(v, _mm256_set1_epi64x(s)); }
 #else
 using stream_vec = __m128i;
 inline stream_vec stream_load(const void* p) { return _mm_loadu_si128(static_cast<const __m128i*>(p)); }
 inline void stream_store(void* p, stream_vec v) { _mm_stream_si128(static_cast<__m128i*>(p), v); }
-inline stream_vec add_lanes(stream_vec v, std::int32_t s, std::int32_t) { return _mm_add_epi32(v, _mm_set1_epi32(s)); }
-inline stream_vec add_lanes(stream_vec v, std::int64_t s, std::int64_t) { return _mm_add_epi64(v, _mm_set1_epi64x(s)); }
+inline stream_vec add_lanes(stream_vec v, std::int32_t s) { return _mm_add_epi32(v, _mm_set1_epi32(s)); }
+inline stream_vec add_lanes(stream_vec v, std::int64_t s) { return _mm_add_epi64(v, _mm_set1_epi64x(s)); }
 #endif
 
 /// dst[i] = src[i] + shift for @p n ids of one width, the stores non-temporal from the first
@@ -97,7 +97,7 @@ void stream_shifted(const Id* src, Id* dst, std::int64_t n, Id shift) {
   constexpr std::int64_t lanes = sizeof(stream_vec) / sizeof(Id);
   for (; i + lanes <= n; i += lanes) {
     const stream_vec v = stream_load(src + i);
-    stream_store(dst + i, shift ? add_lanes(v, shift, Id{}) : v);
+    stream_store(dst + i, shift ? add_lanes(v, shift) : v);
   }
   for (; i < n; ++i) dst[i] = static_cast<Id>(src[i] + shift);
 }
@@ -159,6 +159,20 @@ contour_stats run_changed_typed(const volume_view& v, const contour_options& opt
   std::uint8_t* const dirty = ws.dirty.data() + cy * nz;
   st.seconds_allocate += seconds_since(t0);
 
+  // The rows of cells to extract again. All of them: the whole extraction does less.
+  t0 = clock::now();
+  const std::int64_t redone = mark_dirty_cell_rows(changed, ny, nz, opt.compute_normals || opt.compute_gradients,
+                                                   ws.dirty.data(), dirty);
+  if (redone == cell_rows) {
+    st.seconds_count += seconds_since(t0);
+    count_allocate_generate(d, opt.values, opt.progress, sink, layout, st);
+    remember_extraction(d, layout, ws.previous);
+    st.seconds_total = seconds_since(t_start);
+    return st;
+  }
+  st.rows_reused = cell_rows - redone;
+  st.seconds_count += seconds_since(t0);
+
   // The last call's first ids aside, and its triangle counts back from them.
   t0 = clock::now();
   smp::parallel_for(0, rows, 4096, [&](std::int64_t b, std::int64_t e) {
@@ -182,9 +196,6 @@ contour_stats run_changed_typed(const volume_view& v, const contour_options& opt
   // Pass 2 on the rows of cells they reach, each row's own counts cleared first (pass 1 cleared
   // only the changed rows'), then pass 3 on every row.
   t0 = clock::now();
-  const std::int64_t redone = mark_dirty_cell_rows(changed, ny, nz, opt.compute_normals || opt.compute_gradients,
-                                                   ws.dirty.data(), dirty);
-  st.rows_reused = cell_rows - redone;
   std::uint64_t lists_limit = 0;
   if (opt.memory_limit != 0) {
     const std::uint64_t fixed = row_scratch_bytes(rows, c.row_words);
@@ -210,7 +221,8 @@ contour_stats run_changed_typed(const volume_view& v, const contour_options& opt
         cases.end_slice(c.row_cases);
       },
       [&](case_writer& cases) { cases.commit(c.row_cases); });
-  const auto [points, tris] = d.prefix_sums();
+  const auto totals = d.prefix_sums();
+  const std::int64_t points = totals.first, tris = totals.second;  // captured below (not a binding: clang 14)
   st.points = layout.points = points;
   st.cells = layout.cells = tris;
   st.seconds_count += seconds_since(t0);
