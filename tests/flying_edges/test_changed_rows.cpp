@@ -109,7 +109,7 @@ volume_view view_of(const std::vector<T>& v, dims3 d) {
 
 template <class B>
 bool same_bytes(const B& x, const B& y, std::size_t n) {
-  return std::memcmp(x.data(), y.data(), n * sizeof(x[0])) == 0;
+  return n == 0 || std::memcmp(x.data(), y.data(), n * sizeof(x[0])) == 0;  // empty: maybe null
 }
 
 /// Every array of @p a and @p b (as far as their layouts say) bitwise equal.
