@@ -3,7 +3,7 @@
 // VTK's TBB backend): the table of issue 32.
 //
 //   bench_plane_cut_vs_vtk [--sizes 256,512] [--threads 1,2] [--reps 9] [--cutter-reps 3]
-//                          [--sweep 100] [--vtk-sweep 10]
+//                          [--sweep 100] [--vtk-sweep 10] [--sweep-trace]
 //
 // Per volume and thread count: an oblique plane and an axis-aligned one through the centre,
 // each filter's median (Fleet: the core call re-cutting into the same mesh and workspace, as a
@@ -96,6 +96,8 @@ int main(int argc, char** argv) {
   app.add_option("--cutter-reps", cutter_reps, "repetitions of vtkCutter (default 3; 0 skips it)")
       ->check(fleet::cli::integer_in(0, 1000));
   app.add_option("--sweep", sweep, "planes in the sweep (default 100)")->check(fleet::cli::integer_in(2, 100000));
+  bool trace = false;
+  app.add_flag("--sweep-trace", trace, "each sweep plane's time and passes, on stderr");
   app.add_option("--vtk-sweep", vtk_sweep, "sweep planes VTK's cutter also cuts (default 10)")
       ->check(fleet::cli::integer_in(0, 100000));
   if (const auto status = fleet_bench::parse(app, argc, argv)) return *status;
@@ -161,6 +163,10 @@ int main(int argc, char** argv) {
         const V3 nn = unit({0.6 * a - 0.4 * u, 0.4 * a + 0.5 * u * u, 1.0});
         fleet::plane_cut_stats st;
         const double ms = fleet_bench::time_ms([&] { st = cu.fleet_cut(o, nn); });
+        if (trace)
+          std::fprintf(stderr, "sweep %d: %.2f ms, %lld cut cells, classify %.2f count %.2f alloc %.2f generate %.2f\n", s, ms,
+                       (long long)st.cut_cells, 1e3 * st.seconds_classify, 1e3 * st.seconds_count,
+                       1e3 * st.seconds_allocate, 1e3 * st.seconds_generate);
         ts.push_back(ms);
         ns.push_back(1e6 * ms / double(std::max<std::int64_t>(1, st.cut_cells)));
         if (ms > max_ms) {
