@@ -4,6 +4,7 @@
 // writes straight into vtkPoints and vtkCellArray storage.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -126,6 +127,9 @@ public:
   const T* end() const noexcept { return data_ + size_; }
 
 private:
+  /// Grows the capacity to at least @p n (as resize() describes), without touching the memory.
+  void grow(std::size_t n);
+
   T* data_ = nullptr;
   std::size_t size_ = 0;
   std::size_t capacity_ = 0;
@@ -150,11 +154,12 @@ void* allocate_bytes(std::size_t bytes, std::size_t* usable = nullptr);
 /// only what the cache cannot give. Otherwise a new block replaces it. On failure @p p is still
 /// valid. @throw std::bad_alloc.
 void* regrow_bytes(void* p, std::size_t bytes, std::size_t* usable = nullptr);
-/// Faults in the pages of [p, p + bytes) for writing, in one system call (Linux 5.14's
-/// MADV_POPULATE_WRITE, where the kernel has it; else nothing): a page faulted in that way costs
-/// a fraction of the trap a first write takes on its own (about 0.6 against 9 us on the
-/// project's VMs). Contents are unchanged; pages already there cost almost nothing. Ranges under
-/// 16 KiB are left to the writes.
+/// Faults in the pages of [p, p + bytes) for writing (Linux 5.14's MADV_POPULATE_WRITE, where
+/// the kernel has it; else nothing): a page faulted in that way costs a fraction of the trap a
+/// first write takes on its own (about 0.6 against 9 us on the project's VMs). Ranges of 4 MiB
+/// and more go in 2 MiB pieces on the SMP backend in force on the calling thread (inline inside
+/// a parallel region), so that the kernel zeroes them on every thread. Contents are unchanged;
+/// pages already there cost almost nothing. Ranges under 16 KiB are left to the writes.
 void prefault_bytes(void* p, std::size_t bytes) noexcept;
 /// Returns a block from allocate_bytes(); @p bytes is the size asked for.
 void free_bytes(void* p, std::size_t bytes) noexcept;
@@ -177,16 +182,21 @@ void set_fresh_memory_seconds_per_byte(double seconds_per_byte) noexcept;
 }  // namespace detail
 
 template <class T>
+void buffer<T>::grow(std::size_t n) {
+  std::size_t usable = 0;
+  if (data_) {
+    void* p = detail::regrow_bytes(data_, (n + n / 4) * sizeof(T), &usable);
+    data_ = static_cast<T*>(p);
+  } else {
+    data_ = static_cast<T*>(detail::allocate_bytes(n * sizeof(T), &usable));
+  }
+  capacity_ = usable / sizeof(T);
+}
+
+template <class T>
 void buffer<T>::resize(std::size_t n) {
   if (n > capacity_) {
-    std::size_t usable = 0;
-    if (data_) {
-      void* p = detail::regrow_bytes(data_, (n + n / 4) * sizeof(T), &usable);
-      data_ = static_cast<T*>(p);
-    } else {
-      data_ = static_cast<T*>(detail::allocate_bytes(n * sizeof(T), &usable));
-    }
-    capacity_ = usable / sizeof(T);
+    grow(n);
     // The caller writes the n elements next: their fresh pages in one call, not a trap each.
     detail::prefault_bytes(data_, n * sizeof(T));
   }
@@ -195,14 +205,18 @@ void buffer<T>::resize(std::size_t n) {
 
 template <class T>
 void buffer<T>::reserve_touched(std::size_t n, const std::function<void()>& pause) {
-  resize(n);
+  if (n > capacity_) grow(n);
   size_ = 0;
-  // A write per 4 KiB page faults it in (a whole huge page at the first write into it).
+  // 512 KiB at a time, the pause before each: populated in one call (prefault_bytes), then a
+  // write per 4 KiB page, which faults in what the kernel did not populate.
+  constexpr std::size_t kPiece = std::size_t(512) << 10;
   auto* bytes = reinterpret_cast<volatile unsigned char*>(data_);
   const std::size_t len = n * sizeof(T);
-  for (std::size_t i = 0; i < len; i += 4096) {
-    if (pause && i % (std::size_t(512) << 10) == 0) pause();
-    bytes[i] = 0;
+  for (std::size_t at = 0; at < len; at += kPiece) {
+    if (pause) pause();
+    const std::size_t end = std::min(len, at + kPiece);
+    detail::prefault_bytes(data_ ? reinterpret_cast<unsigned char*>(data_) + at : nullptr, end - at);
+    for (std::size_t i = at; i < end; i += 4096) bytes[i] = 0;
   }
 }
 

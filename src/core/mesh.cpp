@@ -1,6 +1,8 @@
 // Output buffers: uninitialized, 64-byte aligned, huge pages for large blocks.
 #include "fleet/mesh.h"
 
+#include "fleet/smp.h"
+
 #include <sys/mman.h>
 #include <unistd.h>
 
@@ -360,7 +362,22 @@ void prefault_bytes(void* p, std::size_t bytes) noexcept {
   const auto a = reinterpret_cast<std::uintptr_t>(p);
   const std::uintptr_t lo = (a + page - 1) & ~(page - 1);
   const std::uintptr_t hi = (a + bytes) & ~(page - 1);
-  if (hi > lo) ::madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_POPULATE_WRITE);
+  if (hi <= lo) return;
+  // Large ranges in 2 MiB pieces on the SMP layer's threads: the kernel zeroes each thread's
+  // pages on that thread, so a fresh output's zeroing (most of a cold call's extra time) is
+  // shared out as the extraction's work is. Inside a parallel region the call runs inline.
+  constexpr std::size_t kPiece = std::size_t{2} << 20;
+  const std::size_t len = hi - lo;
+  if (len < 2 * kPiece || smp::in_parallel()) {
+    ::madvise(reinterpret_cast<void*>(lo), len, MADV_POPULATE_WRITE);
+    return;
+  }
+  const auto pieces = static_cast<std::int64_t>((len + kPiece - 1) / kPiece);
+  smp::parallel_for(0, pieces, 1, [&](std::int64_t b, std::int64_t e) {
+    const std::uintptr_t from = lo + std::size_t(b) * kPiece;
+    const std::uintptr_t to = std::min(hi, lo + std::size_t(e) * kPiece);
+    ::madvise(reinterpret_cast<void*>(from), to - from, MADV_POPULATE_WRITE);
+  });
 }
 
 void free_bytes(void* p, std::size_t bytes) noexcept {
