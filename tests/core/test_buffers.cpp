@@ -158,6 +158,13 @@ TEST(MeshBuffer, ABufferThatOutgrowsItsReservedAddressSpaceMovesToANewBlock) {
 TEST(MeshBuffer, BuffersKeepTheirContentsWhileOthersGrowAndFree) {
   // Random growth, shrinking and freeing of a few buffers, large and small, which move pages
   // between blocks: the buffers an operation does not touch keep every byte.
+  {
+    // A large block's populate runs on the SMP layer's threads: they (and their stacks) start
+    // here, not in the count below.
+    fleet::buffer<std::byte> first;
+    first.resize(16 * MiB);
+  }
+  fleet::detail::trim_block_cache();
   const int mappings_before = mapping_count();
   constexpr int kSlots = 6;
   fleet::buffer<std::byte> slot[kSlots];
