@@ -1,7 +1,9 @@
 // fleet contour on a series: one mesh per step and a ParaView collection (.pvd) that plays them
 // as a time series. A reader thread reads the steps in order, at most two ahead of the one being
-// contoured, so reading overlaps contouring and writing and memory stays at a few steps; a
-// failure anywhere removes every file the run wrote.
+// contoured, so reading overlaps contouring and writing and memory stays at a few steps; with one
+// contour value each step after the first is extracted from the rows that changed since the step
+// before (fleet/changed_rows.h: the same mesh, bitwise); a failure anywhere removes every file
+// the run wrote.
 #include <unistd.h>
 #if defined(__GLIBC__)
 #include <malloc.h>
@@ -21,6 +23,7 @@
 #include <optional>
 #include <thread>
 
+#include "fleet/changed_rows.h"
 #include "fleet/flying_edges.h"
 #include "fleet/smp.h"
 #include "input_options.h"
@@ -201,16 +204,31 @@ int run_contour_series(const series_contour_args& a) {
   try {
     keep_step_memory_warm();
     step_reader reader(s, 2);
-    triangle_mesh mesh;  // reused: every step's output fits in the memory of the largest so far
+    // Two meshes in turn, each reused (every step's output fits in the memory of the largest so
+    // far): the step before's, which the changed rows are taken from, and this step's.
+    triangle_mesh meshes[2];
     contour_workspace ws;
+    io::volume before;  // the step before's samples, for its changed rows
+    volume_view before_view{};
+    std::vector<std::uint8_t> changed;
     for (std::int64_t t = 0; t < s.steps(); ++t) {
-      const io::volume vol = reader.next();
+      io::volume vol = reader.next();
       volume_view v = vol.view;
       v.component = a.component;
       v = strided_view(v, a.sample_rate);
+      triangle_mesh& mesh = meshes[t % 2];
       auto t0 = clock_type::now();
-      const contour_stats st = flying_edges_3d(v, opt, mesh, &ws);
+      contour_stats st;
+      if (t > 0 && opt.values.size() == 1) {
+        changed.resize(std::size_t(v.dims[1] * v.dims[2]));
+        find_changed_rows(before_view, v, changed.data());
+        st = flying_edges_3d_changed_rows(v, opt, changed.data(), meshes[(t + 1) % 2], mesh, ws);
+      } else {
+        st = flying_edges_3d(v, opt, mesh, &ws);
+      }
       contour_s += seconds_since(t0);
+      before = std::move(vol);  // a move keeps the samples where v points
+      before_view = v;
       cells += st.cells;
       points += st.points;
       t0 = clock_type::now();
@@ -226,9 +244,12 @@ int run_contour_series(const series_contour_args& a) {
         std::fflush(stderr);
       }
       if (a.verbose)
-        std::fprintf(stderr, "fleet contour: step %lld (time %g): %lld triangles, contour %.2f ms\n",
+        std::fprintf(stderr,
+                     "fleet contour: step %lld (time %g): %lld triangles, contour %.2f ms (%lld rows of "
+                     "cells reused from the step before)\n",
                      static_cast<long long>(t), s.times[std::size_t(t)],
-                     static_cast<long long>(st.cells), st.seconds_total * 1e3);
+                     static_cast<long long>(st.cells), st.seconds_total * 1e3,
+                     static_cast<long long>(st.rows_reused));
     }
     read_s = reader.read_seconds();
     // The collection last, under a temporary name: it exists only once every step does.

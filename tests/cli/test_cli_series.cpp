@@ -117,6 +117,41 @@ TEST_F(CliSeries, PvdOfVtiInOnePvdOfMeshesOutEachStepAsVtkContoursIt) {
   EXPECT_NE(area(a->GetOutput()), area(b->GetOutput()));
 }
 
+TEST_F(CliSeries, AFrontThroughAStillVolumeComesFromTheChangedRowsWithTheSameFiles) {
+  // A front moving through a still volume: each step after the first is extracted from the rows
+  // that changed; its .vtp is byte for byte the file `fleet contour` writes for that step's
+  // volume alone (a whole extraction), and matches vtkFlyingEdges3D on it. At 1.2 the surface
+  // lies in the still region beyond the front too (the gyroid / 3 + 1 there), so rows of cells
+  // with triangles are copied from the step before.
+  ASSERT_EQ(run("gen front --steps 6 --change 0.15 --dims 26,22,40 -o " + path("f.pvd")).status, 0);
+  const result c = run("contour " + path("f.pvd") + " -v 1.2 --verbose -o " + path("out.pvd"));
+  ASSERT_EQ(c.status, 0) << c.err;
+  const auto in = pvd_entries(path("f.pvd")), out = pvd_entries(path("out.pvd"));
+  ASSERT_EQ(out.size(), 6u);
+  for (std::size_t t = 0; t < 6; ++t) {
+    const std::string alone = path("alone_" + std::to_string(t) + ".vtp");
+    ASSERT_EQ(run("contour " + path(in[t].second) + " -v 1.2 -q -o " + alone).status, 0);
+    EXPECT_EQ(slurp(path(out[t].second)), slurp(alone)) << "step " << t;
+    vtkNew<vtkXMLImageDataReader> ri;
+    ri->SetFileName(path(in[t].second).c_str());
+    ri->Update();
+    vtkNew<vtkXMLPolyDataReader> rm;
+    rm->SetFileName(path(out[t].second).c_str());
+    rm->Update();
+    const auto ref = vtk_surface(ri->GetOutput(), 1.2);
+    ASSERT_GT(ref->GetNumberOfPolys(), 0);
+    EXPECT_EQ(rm->GetOutput()->GetNumberOfPolys(), ref->GetNumberOfPolys()) << "step " << t;
+    EXPECT_NEAR(area(rm->GetOutput()), area(ref), 1e-6 * area(ref)) << "step " << t;
+  }
+  // Steps 1 to 5 reused rows of cells of the step before (the verbose lines say how many).
+  int reusing = 0;
+  std::istringstream lines(c.err);
+  for (std::string line; std::getline(lines, line);)
+    if (line.find("rows of cells reused") != std::string::npos && line.find("(0 rows") == std::string::npos)
+      ++reusing;
+  EXPECT_EQ(reusing, 5) << c.err;
+}
+
 TEST_F(CliSeries, FourDNiftiAndNumberedFilesAndRaw) {
   ASSERT_EQ(run("gen sphere --steps 4 --dims 16,16,16 --type int16 -o " + path("s.nii.gz")).status, 0);
   const result info = run("info " + path("s.nii.gz"));
