@@ -2,12 +2,13 @@
 # Runs "$@" with DISPLAY on an Xvfb server of its own (ParaView renders through GLX), on the
 # first free display number from 150, stopped after. On this project's loaded 2-core machines
 # ParaView's first connection to a running Xvfb fails now and then ("bad X server connection",
-# or Qt's "could not connect to display": about one run in six while two fuzzers ran); such a
-# run, which has not drawn anything yet, is run again on a fresh server, up to three times. A
+# or Qt's "could not connect to display": about one run in six while two fuzzers ran; once, after
+# two such failures, a crash inside XSync, the connection lost as the window opened); such a
+# run, which has not drawn anything yet, is run again on a fresh server, up to five times. A
 # failed check fails every time and is reported as is.
 out=$(mktemp)
 trap 'rm -f "$out"' EXIT
-for attempt in 1 2 3; do
+for attempt in 1 2 3 4 5; do
   display=150
   while [ -e "/tmp/.X${display}-lock" ] || [ -e "/tmp/.X11-unix/X${display}" ]; do
     display=$((display + 1))
@@ -27,7 +28,7 @@ for attempt in 1 2 3; do
   rc=$?
   kill "$server" 2> /dev/null
   wait "$server" 2> /dev/null
-  if ! grep -q "bad X server connection\|could not connect to display\|no Qt platform plugin could be initialized" "$out"; then
+  if ! grep -q "bad X server connection\|could not connect to display\|no Qt platform plugin could be initialized\| XSync + " "$out"; then
     break
   fi
   echo "run_with_display: no connection to the X server on :${display} (attempt ${attempt})"
