@@ -80,6 +80,23 @@ vtkSmartPointer<vtkPolyData> vtk_surface(vtkImageData* image, double value) {
   return fe->GetOutput();
 }
 
+/// The mesh Fleet wrote to @p vtp against vtkFlyingEdges3D on the image in @p vti, both read by
+/// VTK's readers: the same triangle and point counts, the same area.
+void expect_as_vtk_contours(const std::string& vti, const std::string& vtp, double value,
+                            std::size_t step) {
+  vtkNew<vtkXMLImageDataReader> ri;
+  ri->SetFileName(vti.c_str());
+  ri->Update();
+  vtkNew<vtkXMLPolyDataReader> rm;
+  rm->SetFileName(vtp.c_str());
+  rm->Update();
+  const auto ref = vtk_surface(ri->GetOutput(), value);
+  ASSERT_GT(ref->GetNumberOfPolys(), 0) << "step " << step;
+  EXPECT_EQ(rm->GetOutput()->GetNumberOfPolys(), ref->GetNumberOfPolys()) << "step " << step;
+  EXPECT_EQ(rm->GetOutput()->GetNumberOfPoints(), ref->GetNumberOfPoints()) << "step " << step;
+  EXPECT_NEAR(area(rm->GetOutput()), area(ref), 1e-6 * area(ref)) << "step " << step;
+}
+
 TEST_F(CliSeries, PvdOfVtiInOnePvdOfMeshesOutEachStepAsVtkContoursIt) {
   const result g = run("gen gyroid --steps 5 --dt 0.5 --dims 20,18,16 -o " + path("g.pvd"));
   ASSERT_EQ(g.status, 0) << g.err;
@@ -96,17 +113,7 @@ TEST_F(CliSeries, PvdOfVtiInOnePvdOfMeshesOutEachStepAsVtkContoursIt) {
   for (std::size_t t = 0; t < 5; ++t) {
     EXPECT_DOUBLE_EQ(out[t].first, 0.5 * double(t));  // the time values carried over
     EXPECT_EQ(out[t].second, "out_000" + std::to_string(t) + ".vtp");
-    vtkNew<vtkXMLImageDataReader> ri;
-    ri->SetFileName(path(in[t].second).c_str());
-    ri->Update();
-    vtkNew<vtkXMLPolyDataReader> rm;
-    rm->SetFileName(path(out[t].second).c_str());
-    rm->Update();
-    const auto ref = vtk_surface(ri->GetOutput(), 0.2);
-    ASSERT_GT(ref->GetNumberOfPolys(), 0);
-    EXPECT_EQ(rm->GetOutput()->GetNumberOfPolys(), ref->GetNumberOfPolys()) << "step " << t;
-    EXPECT_EQ(rm->GetOutput()->GetNumberOfPoints(), ref->GetNumberOfPoints()) << "step " << t;
-    EXPECT_NEAR(area(rm->GetOutput()), area(ref), 1e-6 * area(ref)) << "step " << t;
+    expect_as_vtk_contours(path(in[t].second), path(out[t].second), 0.2, t);
   }
   // The phase moves: the steps differ.
   vtkNew<vtkXMLPolyDataReader> a, b;
@@ -132,16 +139,7 @@ TEST_F(CliSeries, AFrontThroughAStillVolumeComesFromTheChangedRowsWithTheSameFil
     const std::string alone = path("alone_" + std::to_string(t) + ".vtp");
     ASSERT_EQ(run("contour " + path(in[t].second) + " -v 1.2 -q -o " + alone).status, 0);
     EXPECT_EQ(slurp(path(out[t].second)), slurp(alone)) << "step " << t;
-    vtkNew<vtkXMLImageDataReader> ri;
-    ri->SetFileName(path(in[t].second).c_str());
-    ri->Update();
-    vtkNew<vtkXMLPolyDataReader> rm;
-    rm->SetFileName(path(out[t].second).c_str());
-    rm->Update();
-    const auto ref = vtk_surface(ri->GetOutput(), 1.2);
-    ASSERT_GT(ref->GetNumberOfPolys(), 0);
-    EXPECT_EQ(rm->GetOutput()->GetNumberOfPolys(), ref->GetNumberOfPolys()) << "step " << t;
-    EXPECT_NEAR(area(rm->GetOutput()), area(ref), 1e-6 * area(ref)) << "step " << t;
+    expect_as_vtk_contours(path(in[t].second), path(out[t].second), 1.2, t);
   }
   // Steps 1 to 5 reused rows of cells of the step before (the verbose lines say how many).
   int reusing = 0;
