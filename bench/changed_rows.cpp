@@ -10,7 +10,8 @@
 //   - full: flying_edges_3d on the step (workspace and meshes reused, as a player does);
 //   - marks: find_changed_rows between the step and the one before (what a playback_session's
 //     prefetch thread does on loading, off the request's path);
-//   - changed rows: flying_edges_3d_changed_rows from the step before's surface;
+//   - changed rows: flying_edges_3d_changed_rows from the step before's surface (with --verbose,
+//     its parts and a plain copy of the step before's output: the floor of any path that copies);
 //   - playback_session requests (loader copies from memory; each request after wait_prefetch, so
 //     the step is held and marked, as in steady play), with changed_rows on and off.
 // Per-step medians over the steps of each run, the median run of --reps.
@@ -161,22 +162,25 @@ int main(int argc, char** argv) {
           const fleet::triangle_mesh& pm = meshes[(t + 1) % 2];
           const std::size_t pb = std::size_t(pm.point_count()) * 24, cb = std::size_t(pm.cell_count()) * 12;
           rt.mesh_mib += double(pb + cb) / double(1 << 20) / double(steps - 1);
-          // The floor of a copy: the previous output's bytes copied whole, on the same threads.
-          copy_to.resize(pb + cb);
-          rt.copy.push_back(time_ms([&] {
-            fleet::smp::parallel_for(0, 64, 1, [&](std::int64_t b, std::int64_t e) {
-              for (std::int64_t q = b; q < e; ++q) {
-                const std::size_t p0 = pb * std::size_t(q) / 64, p1 = pb * std::size_t(q + 1) / 64;
-                const std::size_t c0 = cb * std::size_t(q) / 64, c1 = cb * std::size_t(q + 1) / 64;
-                const auto* pts = reinterpret_cast<const std::byte*>(pm.points.data());
-                const auto* nrm = reinterpret_cast<const std::byte*>(pm.normals.data());
-                const auto* ids = reinterpret_cast<const std::byte*>(pm.cells.data());
-                std::memcpy(copy_to.data() + p0 / 2, pts + p0 / 2, p1 / 2 - p0 / 2);
-                std::memcpy(copy_to.data() + pb / 2 + p0 / 2, nrm + p0 / 2, p1 / 2 - p0 / 2);
-                std::memcpy(copy_to.data() + pb + c0, ids + c0, c1 - c0);
-              }
-            });
-          }));
+          // The floor of a copy (--verbose): the previous output's bytes copied whole, on the
+          // same threads.
+          if (verbose) {
+            copy_to.resize(pb + cb);
+            rt.copy.push_back(time_ms([&] {
+              fleet::smp::parallel_for(0, 64, 1, [&](std::int64_t b, std::int64_t e) {
+                for (std::int64_t q = b; q < e; ++q) {
+                  const std::size_t p0 = pb * std::size_t(q) / 64, p1 = pb * std::size_t(q + 1) / 64;
+                  const std::size_t c0 = cb * std::size_t(q) / 64, c1 = cb * std::size_t(q + 1) / 64;
+                  const auto* pts = reinterpret_cast<const std::byte*>(pm.points.data());
+                  const auto* nrm = reinterpret_cast<const std::byte*>(pm.normals.data());
+                  const auto* ids = reinterpret_cast<const std::byte*>(pm.cells.data());
+                  std::memcpy(copy_to.data() + p0 / 2, pts + p0 / 2, p1 / 2 - p0 / 2);
+                  std::memcpy(copy_to.data() + pb / 2 + p0 / 2, nrm + p0 / 2, p1 / 2 - p0 / 2);
+                  std::memcpy(copy_to.data() + pb + c0, ids + c0, c1 - c0);
+                }
+              });
+            }));
+          }
           rt.classify.push_back(1e3 * st.seconds_classify);
           rt.count.push_back(1e3 * st.seconds_count);
           rt.allocate.push_back(1e3 * st.seconds_allocate);
