@@ -41,8 +41,8 @@ void find_changed_rows(const volume_view& a, const volume_view& b, std::uint8_t*
 /// @pre the last call with @p workspace succeeded on a volume whose rows not marked in @p changed
 ///      hold the same samples as @p volume's, and @p previous is that call's output, unchanged.
 ///      (Checked: the workspace's last call was a whole extraction of one value of the same
-///      type, component, dims and geometry, with the same arrays, at the same value, and
-///      @p previous has its sizes. Not checked: the samples of the rows not marked.)
+///      type, component, dims and geometry, with the same arrays and winding, at the same
+///      value, and @p previous has its sizes. Not checked: the samples of the rows not marked.)
 /// @throw fleet::error for what flying_edges_3d refuses, more than one contour value,
 ///        interpolated attributes, halo faces, options.build_ranges, a null @p changed, a
 ///        workspace whose last call does not match as above, or @p sink being @p previous;

@@ -57,6 +57,11 @@ struct contour_options {
   /// 3 * (i + dims[0] * (j + dims[1] * k)) + a. Two calls on views of the same samples give a
   /// point on the same edge the same id, which is how pieces of a distributed run are welded.
   bool compute_edge_ids = false;
+  /// Write each triangle's last two vertices swapped: the same triangles, oriented the other
+  /// way (right-hand normals from outside to inside), at no cost. For a caller whose placement
+  /// mirrors the index space (a direction of negative determinant, an array whose axes are
+  /// read in reversed order) and who wants the world orientation that VTK gives unmirrored.
+  bool reverse_winding = false;
   /// For a view that is a piece of a larger volume (a distributed run): the faces beyond which
   /// the larger volume has one more sample, readable through the view's increments (index -1
   /// along axis a for halo_below[a], index dims[a] for halo_above[a]). Gradients and normals on

@@ -372,8 +372,8 @@ py::dict extract(const array_volume& av, const request& r) {
   if (rate != sample_rate{1, 1, 1}) v = strided_view(v, rate);
   const bool image = image_normal_axis(v) >= 0;
   // The core winds triangles towards decreasing values in its index space, which the axis
-  // permutation and the placement may mirror in the world: then each triangle's last two
-  // vertices are swapped, after the call. (Reading the volume mirrored instead would cost
+  // permutation and the placement may mirror in the world: then the core writes each
+  // triangle's last two vertices swapped. (Reading the volume mirrored instead would cost
   // nothing, but the mirrored cases would then be triangulated unlike VTK's.)
   const bool flip = !image && (mirrored(av, r.matrix) ? -1 : 1) != r.winding;
   auto mesh = std::make_unique<triangle_mesh>();
@@ -398,8 +398,8 @@ py::dict extract(const array_volume& av, const request& r) {
                       o.progress = progress;
                       o.cancel = cancel;
                       o.memory_limit = r.memory_limit;
+                      o.reverse_winding = flip;
                       stats = flying_edges_3d(v, o, *mesh, ws.get());
-                      if (flip) reverse_winding(*mesh);
                     }
                   });
   } else {

@@ -39,6 +39,16 @@ const std::array<cube_case, 256>& cube_cases() noexcept {
   return table;
 }
 
+const std::array<cube_case, 256>& cube_cases_reversed() noexcept {
+  static const std::array<cube_case, 256> table = [] {
+    std::array<cube_case, 256> t = cube_cases();
+    for (cube_case& cc : t)
+      for (int n = 0; n < cc.triangles; ++n) std::swap(cc.edges[3 * n + 1], cc.edges[3 * n + 2]);
+    return t;
+  }();
+  return table;
+}
+
 namespace {
 
 // A pixel's table from its geometry: the crossed edges, joined in pairs (per inside corner when

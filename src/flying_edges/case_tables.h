@@ -37,6 +37,10 @@ struct cube_case {
 /// its own), the same choice on both sides of every face, so the surface is watertight.
 const std::array<cube_case, 256>& cube_cases() noexcept;
 
+/// cube_cases() with each triangle's last two edges swapped: the same triangles, the opposite
+/// orientation (contour_options::reverse_winding).
+const std::array<cube_case, 256>& cube_cases_reversed() noexcept;
+
 /// Marching squares, for Flying Edges 2D. Pixel corners are numbered like voxel corners in the
 /// plane of the image's two axes (a, b): corner c sits at (c & 1, (c >> 1) & 1), and a case
 /// index has bit c set when corner c is inside; with x-edge cases ec(row) as above, the case of

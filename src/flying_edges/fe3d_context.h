@@ -58,6 +58,11 @@ struct grid_geometry {
   double inv_h2[3];  // 1 / (2 spacing): central differences
   double inv_h[3];   // 1 / spacing: one-sided differences at the border
   bool diagonal;     // A is diagonal (axis-aligned volume)
+  /// Not diagonal, but one nonzero entry per row of A (a volume whose axes are the world's in
+  /// another order or sense, as a numpy array's or a medical image's often are): world axis r
+  /// then takes index axis perm[r] alone, and G has the same pattern.
+  bool permutation;
+  int perm[3];
 };
 
 /// The geometry of a valid view: what pass 4 places points and turns gradients with, and what
@@ -73,6 +78,7 @@ struct fe3d_context {
   double value = 0;
   T threshold{};         // inside <=> s >= threshold (exact equivalent of s >= value)
   bool none_inside = false;
+  bool reverse_winding = false;  // contour_options::reverse_winding
   grid_geometry geo{};
   /// Gradients take central differences at index n on axis a when grad_lo[a] < n < grad_hi[a]:
   /// {0, dims - 1} for a whole volume; one further on a face with a halo (contour_options).

@@ -89,6 +89,7 @@ struct fe3d_driver {
     const auto inc = v.effective_increments();
     for (int a = 0; a < 3; ++a) c.inc[a] = inc[a];
     c.geo = make_geometry(v);
+    c.reverse_winding = options.reverse_winding;
     for (int a = 0; a < 3; ++a) {
       c.grad_lo[a] = options.halo_below[a] ? -1 : 0;
       c.grad_hi[a] = options.halo_above[a] ? v.dims[a] : v.dims[a] - 1;
@@ -223,6 +224,7 @@ void remember_extraction(const fe3d_driver<T>& d, const mesh_layout& layout,
   p.gradients = layout.gradients;
   p.scalars = layout.scalars;
   p.edge_ids = layout.edge_ids;
+  p.reverse_winding = d.c.reverse_winding;
   p.points = layout.points;
   p.cells = layout.cells;
   bool halo = false;

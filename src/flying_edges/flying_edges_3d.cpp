@@ -87,10 +87,11 @@ void check_changed_rows(const volume_view& v, const contour_options& opt, const 
                     std::memcmp(&last.geometry, &geo, sizeof geo) == 0 &&
                     last.value == opt.values[0] && last.normals == opt.compute_normals &&
                     last.gradients == opt.compute_gradients && last.scalars == opt.compute_scalars &&
-                    last.edge_ids == opt.compute_edge_ids;
+                    last.edge_ids == opt.compute_edge_ids &&
+                    last.reverse_winding == opt.reverse_winding;
   if (!same)
     throw error("fleet: the workspace holds no extraction of this volume's type, dims and geometry at "
-                "this value with these arrays (its last call was another, or failed): run "
+                "this value with these arrays and winding (its last call was another, or failed): run "
                 "flying_edges_3d first");
   const mesh_layout& l = previous.layout;
   const std::size_t n = static_cast<std::size_t>(l.points), ids = static_cast<std::size_t>(3 * l.cells);

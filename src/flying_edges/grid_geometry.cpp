@@ -27,6 +27,23 @@ grid_geometry make_grid_geometry(const volume_view& v) {
     g.inv_h2[a] = 0.5 / v.spacing[a];
   }
   g.diagonal = v.axis_aligned();
+  // The pattern is checked on A and G as computed (a product or quotient may underflow), so
+  // that the permutation path's products are exactly the general path's nonzero terms.
+  g.permutation = !g.diagonal;
+  for (int r = 0; r < 3; ++r) {
+    int nonzero = 0;
+    for (int col = 0; col < 3; ++col)
+      if (g.A[3 * r + col] != 0.0) {
+        g.perm[r] = col;
+        ++nonzero;
+      }
+    if (nonzero != 1) g.permutation = false;
+  }
+  for (int r = 0; r < 3 && g.permutation; ++r)
+    for (int col = 0; col < 3; ++col)
+      if ((g.G[3 * r + col] != 0.0) != (col == g.perm[r])) g.permutation = false;
+  if (!g.permutation)
+    for (int r = 0; r < 3; ++r) g.perm[r] = r;
   return g;
 }
 

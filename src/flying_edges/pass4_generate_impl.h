@@ -17,11 +17,20 @@
 
 namespace fleet::detail::FLEET_FE_ISA {
 
-/// Writes one point and its arrays. Grad (normals or gradients wanted) and Diag (axis-aligned
-/// volume) are template parameters so that the common configurations run without per-point
-/// tests for them.
-template <class T, bool Grad, bool Diag>
+/// How pass 4 turns index coordinates and gradients into the world's (grid_geometry):
+/// `diagonal` one product a coordinate and none for gradients; `permutation` one product each,
+/// index axis c giving world axis inv[c] (grid_geometry::perm inverted), a normal's length
+/// summed in index order; `general` the whole matrices. The first two leave out the general
+/// sums' zero products, which change a result only in the sign of a zero (or make NaN of an
+/// infinite gradient component). The pickers (src/pick) repeat the same arithmetic.
+enum class placement { diagonal, permutation, general };
+
+/// Writes one point and its arrays. Grad (normals or gradients wanted) and Geo are template
+/// parameters so that the common configurations run without per-point tests for them.
+template <class T, bool Grad, placement Geo>
 struct fe3d_point_writer {
+  static constexpr bool Diag = Geo == placement::diagonal;
+  static constexpr bool Perm = Geo == placement::permutation;
   // Samples of 16 bits or less, and floats, take their differences in float: exact for the
   // integers, and within an ulp or two of double for floats, far below the 1e-5 that normals are
   // compared at. Wider types need double.
@@ -38,6 +47,11 @@ struct fe3d_point_writer {
   G ih2[3];                  // 1 / (2 spacing), in G
   float *points, *normals, *gradients;
   bool extras;               // scalars, edge ids or attributes to write as well
+  // Permutation, by index axis c: its world axis inv[c], origin po[c], and its entries of A
+  // (pa[c]) and of G (pg[c], in G).
+  std::int64_t inv[3];
+  double po[3], pa[3];
+  G pg[3];
 
   explicit fe3d_point_writer(const fe3d_context<T>& context)
       : c(context),
@@ -47,7 +61,15 @@ struct fe3d_point_writer {
         points(context.out.points),
         normals(context.out.normals),
         gradients(context.out.gradients),
-        extras(context.out.scalars || context.out.edge_ids || !context.attributes.empty()) {}
+        extras(context.out.scalars || context.out.edge_ids || !context.attributes.empty()) {
+    for (int r = 0; r < 3; ++r) {
+      const int col = context.geo.perm[r];
+      inv[col] = r;
+      po[col] = context.geo.offset[r];
+      pa[col] = context.geo.A[3 * r + col];
+      pg[col] = static_cast<G>(context.geo.G[3 * r + col]);
+    }
+  }
 
   /// The gradient at sample (i, j, k) into @p g.
   void vertex_gradient(std::int64_t i, std::int64_t j, std::int64_t k, G g[3]) const {
@@ -101,23 +123,35 @@ struct fe3d_point_writer {
     }
   }
 
-  /// The world coordinates that a row of edges along @p Axis in sample row (j, k) shares, for
-  /// an axis-aligned volume: [1] (y, from j) unless Axis is 1, [2] (z, from k) unless Axis is 2;
-  /// computed as write_on would, once per row instead of once per point.
+  /// For a permutation: the world coordinate (of axis inv[@p a]) that index coordinate @p q of
+  /// axis @p a gives.
+  float permuted_coordinate(int a, double q) const {
+    return static_cast<float>(po[a] + pa[a] * q);
+  }
+
+  /// The world coordinates that a row of edges along @p Axis in sample row (j, k) shares
+  /// (diagonal or permutation), by the index axis they come from: [1] from j unless Axis is 1,
+  /// [2] from k unless Axis is 2; computed as write_on would, once per row instead of once per
+  /// point.
   template <int Axis>
   std::array<float, 3> row_coordinates(std::int64_t j, std::int64_t k) const {
     const grid_geometry& g = c.geo;
     std::array<float, 3> f{0.0f, 0.0f, 0.0f};
     const double q1 = (g.base[1] + static_cast<double>(j)) + 0.0;  // write_on's q, term by term
     const double q2 = (g.base[2] + static_cast<double>(k)) + 0.0;
-    if constexpr (Axis != 1) f[1] = static_cast<float>(g.offset[1] + g.A[4] * q1);
-    if constexpr (Axis != 2) f[2] = static_cast<float>(g.offset[2] + g.A[8] * q2);
+    if constexpr (Perm) {
+      if constexpr (Axis != 1) f[1] = permuted_coordinate(1, q1);
+      if constexpr (Axis != 2) f[2] = permuted_coordinate(2, q2);
+    } else {
+      if constexpr (Axis != 1) f[1] = static_cast<float>(g.offset[1] + g.A[4] * q1);
+      if constexpr (Axis != 2) f[2] = static_cast<float>(g.offset[2] + g.A[8] * q2);
+    }
     return f;
   }
 
   /// Writes point @p id on the edge from sample (i, j, k) one step along @p Axis, with its
   /// normal, gradient and extras. @p row_in: row_interior<Axis>(j, k); @p fixed:
-  /// row_coordinates<Axis>(j, k) (used when Diag).
+  /// row_coordinates<Axis>(j, k) (used unless Geo is general).
   template <int Axis>
   void write_on(std::int64_t id, std::int64_t i, std::int64_t j, std::int64_t k, bool row_in,
                 const std::array<float, 3>& fixed) const {
@@ -135,6 +169,10 @@ struct fe3d_point_writer {
       x[0] = static_cast<float>(g.offset[0] + g.A[0] * q[0]);
       x[1] = axis == 1 ? static_cast<float>(g.offset[1] + g.A[4] * q[1]) : fixed[1];
       x[2] = axis == 2 ? static_cast<float>(g.offset[2] + g.A[8] * q[2]) : fixed[2];
+    } else if constexpr (Perm) {
+      x[inv[0]] = permuted_coordinate(0, q[0]);
+      x[inv[1]] = axis == 1 ? permuted_coordinate(1, q[1]) : fixed[1];
+      x[inv[2]] = axis == 2 ? permuted_coordinate(2, q[2]) : fixed[2];
     } else {
       for (int r = 0; r < 3; ++r)
         x[r] = static_cast<float>(g.offset[r] + g.A[3 * r] * q[0] + g.A[3 * r + 1] * q[1] +
@@ -154,6 +192,19 @@ struct fe3d_point_writer {
       const G tg = static_cast<G>(t);
       G gl[3];
       for (int r = 0; r < 3; ++r) gl[r] = g0[r] + tg * (g1[r] - g0[r]);
+      if constexpr (Perm) {
+        // In index order, each stored at its world axis.
+        const G s0 = pg[0] * gl[0], s1 = pg[1] * gl[1], s2 = pg[2] * gl[2];
+        if (gradients) {
+          float* o = gradients + 3 * id;
+          o[inv[0]] = static_cast<float>(s0);
+          o[inv[1]] = static_cast<float>(s1);
+          o[inv[2]] = static_cast<float>(s2);
+        }
+        if (normals) write_normal(normals + 3 * id, s0, s1, s2, inv);
+        if (extras) write_extras(id, axis, i, j, k, t);
+        return;
+      }
       G gw[3];
       if constexpr (Diag) {
         gw[0] = gl[0];
@@ -175,19 +226,21 @@ struct fe3d_point_writer {
 
   /// The unit normal, against the gradient (gx, gy, gz), into @p o; 0 where the gradient is
   /// zero or not finite.
-  static void write_normal(float* o, G gx, G gy, G gz) {
+  /// Its components at o[at[0]], o[at[1]], o[at[2]] (a permutation's world axes).
+  static void write_normal(float* o, G gx, G gy, G gz, const std::int64_t at[3] = kInOrder) {
     const G len = std::sqrt(gx * gx + gy * gy + gz * gz);
     // A square root is never negative, so len < infinity is isfinite(len) with one compare (NaN
     // fails both tests).
     if (len > G(0) && len < std::numeric_limits<G>::infinity()) {
       const G f = G(-1) / len;
-      o[0] = static_cast<float>(gx * f);
-      o[1] = static_cast<float>(gy * f);
-      o[2] = static_cast<float>(gz * f);
+      o[at[0]] = static_cast<float>(gx * f);
+      o[at[1]] = static_cast<float>(gy * f);
+      o[at[2]] = static_cast<float>(gz * f);
     } else {
       o[0] = o[1] = o[2] = 0.0f;
     }
   }
+  static constexpr std::int64_t kInOrder[3] = {0, 1, 2};
 
   /// Scalars, edge ids and attributes of point @p id (t: its crossing parameter).
   void write_extras(std::int64_t id, int axis, std::int64_t i, std::int64_t j, std::int64_t k,
@@ -327,24 +380,29 @@ struct triangle_lanes {
   alignas(16) std::uint8_t advance[16];
 };
 
-inline const std::array<triangle_lanes, 256>& triangle_lane_table() noexcept {
-  static const std::array<triangle_lanes, 256> table = [] {
-    std::array<triangle_lanes, 256> t{};
-    const auto& cases = cube_cases();
-    for (int k = 0; k < 256; ++k) {
-      const cube_case& cs = cases[k];
-      for (int n = 0; n < 12; ++n) t[k].source[n] = n < 3 * cs.triangles ? cs.edges[n] : 0;
-      // Lanes hold the ids of edges 0..11; running ids: x0 x1 x2 x3 y0 y0 y2 y2 z0 z0 z1 z1.
-      static constexpr int kRunner[12] = {0, 1, 2, 3, 4, 4, 6, 6, 8, 8, 10, 10};
-      for (int e = 0; e < 12; ++e) {
-        const int r = kRunner[e];
-        t[k].plus[e] = r != e ? static_cast<std::uint8_t>((cs.edge_mask >> r) & 1) : 0;
-        t[k].advance[e] = static_cast<std::uint8_t>((cs.edge_mask >> r) & 1);
-      }
+/// The lanes of @p cases (cube_cases() or cube_cases_reversed()).
+inline std::array<triangle_lanes, 256> make_triangle_lanes(const std::array<cube_case, 256>& cases) {
+  std::array<triangle_lanes, 256> t{};
+  for (int k = 0; k < 256; ++k) {
+    const cube_case& cs = cases[k];
+    for (int n = 0; n < 12; ++n) t[k].source[n] = n < 3 * cs.triangles ? cs.edges[n] : 0;
+    // Lanes hold the ids of edges 0..11; running ids: x0 x1 x2 x3 y0 y0 y2 y2 z0 z0 z1 z1.
+    static constexpr int kRunner[12] = {0, 1, 2, 3, 4, 4, 6, 6, 8, 8, 10, 10};
+    for (int e = 0; e < 12; ++e) {
+      const int r = kRunner[e];
+      t[k].plus[e] = r != e ? static_cast<std::uint8_t>((cs.edge_mask >> r) & 1) : 0;
+      t[k].advance[e] = static_cast<std::uint8_t>((cs.edge_mask >> r) & 1);
     }
-    return t;
-  }();
-  return table;
+  }
+  return t;
+}
+
+/// The lanes of cube_cases(), or with @p reversed of cube_cases_reversed().
+inline const std::array<triangle_lanes, 256>& triangle_lane_table(bool reversed) noexcept {
+  static const std::array<triangle_lanes, 256> forward = make_triangle_lanes(cube_cases());
+  static const std::array<triangle_lanes, 256> backward =
+      make_triangle_lanes(cube_cases_reversed());
+  return reversed ? backward : forward;
 }
 
 /// The twelve edge ids of a row's current cell, as 32-bit lanes (edges 0..7, then 8..11), and
@@ -428,12 +486,12 @@ void for_each_listed_case(const std::uint8_t* list, F f) {
   for (const std::uint8_t *p = list + 4, *e = list + 4 + n; p != e; ++p) f(*p);
 }
 
-template <class T, bool Grad, bool Diag>
+template <class T, bool Grad, placement Geo>
 void pass4_generate_tile(const fe3d_context<T>& c, std::int64_t j0, std::int64_t j1,
                          std::int64_t k0, std::int64_t k1) {
   const std::int64_t edges = c.nx - 1;
-  const auto& cases = cube_cases();
-  const fe3d_point_writer<T, Grad, Diag> writer(c);
+  const auto& cases = c.reverse_winding ? cube_cases_reversed() : cube_cases();
+  const fe3d_point_writer<T, Grad, Geo> writer(c);
   const std::uint8_t* const case_data = c.case_pool->data();
   const bool prefetch_samples =
       c.nx * c.ny * c.nz * static_cast<std::int64_t>(sizeof(T)) > kPrefetchVolumeBytes;
@@ -501,7 +559,7 @@ void pass4_generate_tile(const fe3d_context<T>& c, std::int64_t j0, std::int64_t
       const cube_case* const case_table = cases.data();
 #if FLEET_FE_AVX2
       if (c.out.cells32) {
-        const triangle_lanes* const lanes = triangle_lane_table().data();
+        const triangle_lanes* const lanes = triangle_lane_table(c.reverse_winding).data();
         std::int32_t* const out = c.out.cells32;
         auto write_cell = [lanes, case_table, out, tri_room_end, tri = tri_begin,
                            ids = triangle_ids32(bx[0], bx[1], bx[2], bx[3], by0, by2, bz0, bz1)](
@@ -558,13 +616,13 @@ template <class T>
 void pass4_generate_box(const fe3d_context<T>& c, std::int64_t j0, std::int64_t j1,
                         std::int64_t k0, std::int64_t k1) {
   const bool grad = c.out.normals || c.out.gradients;
-  if (c.geo.diagonal) {
-    if (grad) pass4_generate_tile<T, true, true>(c, j0, j1, k0, k1);
-    else pass4_generate_tile<T, false, true>(c, j0, j1, k0, k1);
-  } else {
-    if (grad) pass4_generate_tile<T, true, false>(c, j0, j1, k0, k1);
-    else pass4_generate_tile<T, false, false>(c, j0, j1, k0, k1);
-  }
+  const auto run = [&]<placement Geo>() {
+    if (grad) pass4_generate_tile<T, true, Geo>(c, j0, j1, k0, k1);
+    else pass4_generate_tile<T, false, Geo>(c, j0, j1, k0, k1);
+  };
+  if (c.geo.diagonal) run.template operator()<placement::diagonal>();
+  else if (c.geo.permutation) run.template operator()<placement::permutation>();
+  else run.template operator()<placement::general>();
 }
 
 /// Pass 4 on tiles [tile_begin, tile_end) of @p tiles (made for c's dimensions).

@@ -21,6 +21,7 @@ struct previous_extraction {
   detail::grid_geometry geometry{};
   double value = 0;
   bool normals = false, gradients = false, scalars = false, edge_ids = false;
+  bool reverse_winding = false;
   std::int64_t points = 0, cells = 0;
 };
 

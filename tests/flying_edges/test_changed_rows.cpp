@@ -140,6 +140,7 @@ bool same_bytes(const B& x, const B& y, std::size_t n) {
 struct config {
   const char* name;
   bool normals, gradients, scalars, edge_ids, oblique;
+  bool permuted = false;  // a direction that permutes and flips the axes, and reversed winding
 };
 
 /// Plays @p s through the changed-rows path (each step from the one before) and through a full
@@ -153,6 +154,7 @@ std::int64_t play(const series& s, const config& cf, double scale, double value,
   o.compute_gradients = cf.gradients;
   o.compute_scalars = cf.scalars;
   o.compute_edge_ids = cf.edge_ids;
+  o.reverse_winding = cf.permuted;
   fleet::contour_workspace ws;
   triangle_mesh meshes[2];
   meshes[0].use_64bit_ids = ids64_prev;
@@ -165,6 +167,11 @@ std::int64_t play(const series& s, const config& cf, double scale, double value,
       v.spacing = {0.7, 1.1, 0.9};
       v.origin = {-3.0, 2.5, 1.0};
       v.extent_begin = {2, -1, 5};
+    }
+    if (cf.permuted) {
+      v.direction = {0, 0, -1, 0, 1, 0, 1, 0, 0};
+      v.spacing = {0.7, 1.1, 0.9};
+      v.origin = {-3.0, 2.5, 1.0};
     }
     return v;
   };
@@ -194,6 +201,7 @@ const config kConfigs[] = {
     {"nothing but points", false, false, false, false, false},
     {"gradients, scalars and edge ids", true, true, true, true, false},
     {"oblique with normals", true, false, true, false, true},
+    {"permuted, reversed, with gradients", true, true, false, false, false, true},
 };
 
 TEST(ChangedRows, EveryStepEqualsAFullExtraction) {
@@ -361,6 +369,9 @@ TEST(ChangedRows, WhatCannotBeUpdatedIsAClearError) {
   other = o;
   other.compute_normals = false;
   refused(other, vb, changed.data(), true, "with these arrays");
+  other = o;
+  other.reverse_winding = true;
+  refused(other, vb, changed.data(), true, "and winding");
   other = o;
   other.values = {0.2, 0.3};
   refused(other, vb, changed.data(), true, "exactly one contour value");

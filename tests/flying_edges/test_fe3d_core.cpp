@@ -601,6 +601,126 @@ TEST(FlyingEdges3D, BaselineAndVectorCopiesGiveBitwiseIdenticalOutput) {
   expect_vector_copies_match(v, o, "rotated");
 }
 
+/// Whether two buffers hold the same bytes.
+template <class B>
+bool bitwise_equal(const B& x, const B& y) {
+  return x.size() == y.size() &&
+         (x.size() == 0 || std::memcmp(x.data(), y.data(), x.size() * sizeof(x[0])) == 0);
+}
+
+TEST(FlyingEdges3D, BaselineAndVectorCopiesAgreeOnPermutedDirections) {
+  const std::array<std::int64_t, 3> d{70, 33, 41};
+  auto s = sample<std::int16_t>(d, [](auto i, auto j, auto k) {
+    return 3000.0 * (std::sin(0.29 * i) * std::cos(0.31 * j) + std::sin(0.27 * k + 0.1 * i));
+  });
+  contour_options o = values({450.5});
+  o.compute_gradients = true;
+  volume_view v = view_of(s, d);
+  v.direction = {0, 0, -1, 0, 1, 0, 1, 0, 0};
+  v.spacing = {0.7, 1.1, 1.3};
+  v.origin = {2.0, -1.0, 0.5};
+  expect_vector_copies_match(v, o, "permuted");
+}
+
+// A direction that permutes (and flips) the axes, the way a C-order numpy array or a medical
+// image's affine places a volume, takes pass 4's one-product-a-coordinate path: its points,
+// gradients and normals must be the identity placement's turned by the matrix (computed here in
+// double), and its triangles the same.
+TEST(FlyingEdges3D, PermutedDirectionsPlaceAsTheMatrixDoes) {
+  const std::array<std::int64_t, 3> d{23, 19, 21};
+  auto s = sample<float>(d, [](auto i, auto j, auto k) {
+    return std::sin(0.37 * i) * std::cos(0.41 * j) + std::sin(0.33 * k + 0.13 * i);
+  });
+  volume_view base = view_of(s, d);
+  base.spacing = {0.7, 1.1, 1.3};
+  base.origin = {-3.0, 2.5, 0.25};
+  base.extent_begin = {-5, 3, 0};
+  contour_options o = values({0.3});
+  o.compute_gradients = true;
+  const triangle_mesh ref = contour(base, o);
+  ASSERT_GT(ref.cell_count(), 500);
+  const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+  int tried = 0;
+  for (const auto& pm : perms) {
+    for (int signs = 0; signs < 8; ++signs) {
+      // Row r of D has its one entry in column pm[r]; the 0.5 keeps every D off the identity
+      // (whose own path is tested above) and off the rotations.
+      std::array<double, 9> D{};
+      for (int r = 0; r < 3; ++r) D[3 * r + pm[r]] = ((signs >> r) & 1 ? -1.0 : 1.0) * (r == 1 ? 0.5 : 1.0);
+      ++tried;
+      volume_view v = base;
+      v.direction = D;
+      const triangle_mesh m = contour(v, o);
+      const std::string what = "perm " + std::to_string(pm[0]) + std::to_string(pm[1]) +
+                               std::to_string(pm[2]) + " signs " + std::to_string(signs);
+      ASSERT_EQ(m.point_count(), ref.point_count()) << what;
+      ASSERT_TRUE(bitwise_equal(m.cells, ref.cells)) << what;
+      for (std::int64_t n = 0; n < m.point_count(); ++n) {
+        double g[3], nl[3], len = 0;
+        for (int r = 0; r < 3; ++r) {
+          // ref's point minus the origin is diag(spacing) (extent + q): D turns it. Gradients
+          // turn by D^-T (D's rows scaled by 1/|entry|^2 here), normals likewise, unit again.
+          double x = base.origin[r];
+          g[r] = 0;
+          for (int c = 0; c < 3; ++c) {
+            x += D[3 * r + c] * (ref.points[3 * n + c] - base.origin[c]);
+            if (D[3 * r + c] != 0) g[r] += ref.gradients[3 * n + c] / D[3 * r + c];
+          }
+          ASSERT_NEAR(m.points[3 * n + r], x, 1e-5) << what << " point " << n;
+          ASSERT_NEAR(m.gradients[3 * n + r], g[r], 1e-4 * (1 + std::abs(g[r]))) << what << " point " << n;
+          nl[r] = -g[r];
+          len += g[r] * g[r];
+        }
+        for (int r = 0; r < 3; ++r)
+          ASSERT_NEAR(m.normals[3 * n + r], nl[r] / std::sqrt(len), 1e-5) << what << " point " << n;
+      }
+    }
+  }
+  EXPECT_EQ(tried, 48);
+}
+
+// reverse_winding writes the same triangles with their last two vertices swapped, on every
+// instruction-set copy, with 32- and 64-bit ids, and on the changed-rows path's copies too.
+TEST(FlyingEdges3D, ReverseWindingSwapsEachTrianglesLastTwoVertices) {
+  const std::array<std::int64_t, 3> d{77, 29, 23};
+  auto s = sample<float>(d, [](auto i, auto j, auto k) {
+    return std::sin(0.37 * i) * std::cos(0.41 * j) + std::sin(0.33 * k + 0.13 * i);
+  });
+  const volume_view v = view_of(s, d);
+  contour_options o = values({0.2});
+  const triangle_mesh fwd = contour(v, o);
+  ASSERT_GT(fwd.cell_count(), 1000);
+  o.reverse_winding = true;
+  std::vector<fleet::detail::isa> copies = vector_copies();
+  copies.push_back(fleet::detail::isa::generic);
+  for (auto copy : copies) {
+    fleet::detail::set_isa(copy);
+    const std::string where = fleet::instruction_set_name();
+    triangle_mesh rev;
+    fleet::flying_edges_3d(v, o, rev);
+    fleet::detail::set_isa(fleet::detail::isa::best);
+    ASSERT_EQ(rev.cells.size(), fwd.cells.size()) << where;
+    EXPECT_TRUE(bitwise_equal(rev.points, fwd.points)) << where;
+    EXPECT_TRUE(bitwise_equal(rev.normals, fwd.normals)) << where;
+    bool swapped = true;
+    for (std::size_t t = 0; t < fwd.cells.size(); t += 3)
+      swapped = swapped && rev.cells[t] == fwd.cells[t] && rev.cells[t + 1] == fwd.cells[t + 2] &&
+                rev.cells[t + 2] == fwd.cells[t + 1];
+    EXPECT_TRUE(swapped) << where;
+  }
+  // 64-bit ids.
+  triangle_mesh rev64;
+  rev64.use_64bit_ids = true;  // kept by allocate: the ids go to cells64
+  fleet::flying_edges_3d(v, o, rev64);
+  ASSERT_TRUE(rev64.use_64bit_ids);
+  ASSERT_EQ(rev64.cells64.size(), fwd.cells.size());
+  bool swapped = true;
+  for (std::size_t t = 0; t < fwd.cells.size(); t += 3)
+    swapped = swapped && rev64.cells64[t] == fwd.cells[t] && rev64.cells64[t + 1] == fwd.cells[t + 2] &&
+              rev64.cells64[t + 2] == fwd.cells[t + 1];
+  EXPECT_TRUE(swapped);
+}
+
 // The vector and baseline copies must also agree bit for bit on axis-aligned volumes (the test
 // above is rotated) of every type, with normals alone, gradients alone and both, two contour
 // values, an x size that is not a multiple of 8 or 64, spacing, an origin and an extent that
