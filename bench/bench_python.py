@@ -125,6 +125,7 @@ def main():
     p.add_argument("--threads", default="1,2")
     p.add_argument("--no-skimage", action="store_true")
     p.add_argument("--no-vtk", action="store_true")
+    p.add_argument("--only", default="", help="comma-separated volume names (prefixes) to run")
     args = p.parse_args()
     threads = [int(t) for t in args.threads.split(",")]
 
@@ -157,7 +158,10 @@ def main():
     m = mri()
     if m is not None:
         cases.append(("mri-" + "x".join(map(str, m[0].shape)), lambda: m[0], m[1]))
+    only = [o for o in args.only.split(",") if o]
     for name, make, level in cases:
+        if only and not any(name.startswith(o) for o in only):
+            continue
         volume = np.ascontiguousarray(make())
         sk = {}
         if sk_mc is not None:
@@ -189,7 +193,7 @@ def main():
             lew = sk.get("lewiner", float("nan"))
             print(f"| {name} | {tris} | {n} | {ms(lew)} | {ms(sk.get('lorensen', float('nan')))} | "
                   f"{ms(vtk_t)} | {ms(mc_t)} | {ms(c_t)} | {ms(core_t)} | {c_t / core_t:.2f} | "
-                  f"{lew / c_t:.0f}x | {peak:.1f} | {out_mib:.1f} |", flush=True)
+                  f"{lew / c_t:.1f}x | {peak:.1f} | {out_mib:.1f} |", flush=True)
         del volume
 
 

@@ -1,4 +1,5 @@
 """fleet.marching_cubes (scikit-image's call) and fleet.contour (Fleet's own) on numpy arrays."""
+import math
 import numbers
 
 import numpy as np
@@ -172,9 +173,13 @@ def _placement(spacing, origin, affine):
             raise ValueError("fleet: affine's last row must be (0, 0, 0, 1)")
         m, offset = a[:3, :3], a[:3, 3]
     else:
+        # Diagonal: no numpy (a few microseconds a call, which weigh on small volumes).
         s = _three(1.0 if spacing is None else spacing, "spacing")
-        m = np.diag(s)
-        offset = np.asarray(_three(0.0 if origin is None else origin, "origin"))
+        offset = _three(0.0 if origin is None else origin, "origin")
+        det = s[0] * s[1] * s[2]
+        if not math.isfinite(det) or det == 0:
+            raise ValueError("fleet: the placement (spacing or affine) is singular")
+        return (s[0], 0.0, 0.0, 0.0, s[1], 0.0, 0.0, 0.0, s[2]), offset
     det = np.linalg.det(m)
     if not np.isfinite(det) or det == 0:
         raise ValueError("fleet: the placement (spacing or affine) is singular")

@@ -330,10 +330,11 @@ struct cell_tiles {
       const std::int64_t row_bytes = std::max<std::int64_t>(1, nx * sample_bytes);
       height = std::clamp<std::int64_t>((std::int64_t{64} << 10) / row_bytes, 1, rows_y);
       // About half a million cells a tile (a millisecond or two at one thread, the slice of
-      // work a cancellation waits for), but 16 tiles or more where the volume allows, for
-      // balance.
+      // work a cancellation waits for), but 48 tiles or more where the volume allows, for
+      // balance: a surface crowded into a few slices (a head in a scan) leaves the last
+      // thread's tile alone otherwise.
       const std::int64_t cells = std::max<std::int64_t>(1, (std::int64_t{1} << 19) / nx);
-      const std::int64_t balanced = std::max<std::int64_t>(1, rows_y * rows_z / 16);
+      const std::int64_t balanced = std::max<std::int64_t>(1, rows_y * rows_z / 48);
       depth = std::clamp<std::int64_t>(std::min(cells, balanced) / height, 1, rows_z);
     } else {
       height = rows_y;
