@@ -17,10 +17,62 @@
 
 namespace fleet::detail::FLEET_FE_ISA {
 
+#if FLEET_FE_AVX512
+/// Lane tables for finish_16_normals: sixteen xyz points in three vectors (a, b, c) to one
+/// vector per component and back, each in two two-source permutes.
+struct normal_lanes {
+  alignas(64) std::int32_t split1[3][16], split2[3][16];  // per component, from (a, b) then c
+  alignas(64) std::int32_t join1[3][16], join2[3][16];    // per vector, from (x, y) then z
+};
+
+inline const normal_lanes& normal_lane_table() noexcept {
+  static const normal_lanes t = [] {
+    normal_lanes l{};
+    for (int comp = 0; comp < 3; ++comp)
+      for (int n = 0; n < 16; ++n) {
+        const int p = 3 * n + comp, v = p / 16, lane = p % 16;
+        l.split1[comp][n] = v == 0 ? lane : v == 1 ? 16 + lane : 0;
+        l.split2[comp][n] = v == 2 ? 16 + lane : n;
+      }
+    for (int v = 0; v < 3; ++v)
+      for (int lane = 0; lane < 16; ++lane) {
+        const int p = 16 * v + lane, n = p / 3, comp = p % 3;
+        l.join1[v][lane] = comp == 0 ? n : comp == 1 ? 16 + n : 0;
+        l.join2[v][lane] = comp == 2 ? 16 + n : lane;
+      }
+    return l;
+  }();
+  return t;
+}
+
+/// write_normal on the sixteen points (48 floats) at @p o, in place.
+inline void finish_16_normals(float* o) noexcept {
+  const normal_lanes& t = normal_lane_table();
+  const __m512 a = _mm512_loadu_ps(o), b = _mm512_loadu_ps(o + 16), c = _mm512_loadu_ps(o + 32);
+  __m512 g[3];
+  for (int comp = 0; comp < 3; ++comp)
+    g[comp] = _mm512_permutex2var_ps(_mm512_permutex2var_ps(a, _mm512_load_si512(t.split1[comp]), b),
+                                     _mm512_load_si512(t.split2[comp]), c);
+  // maskz with every lane: _mm512_sqrt_ps's undefined source makes GCC 12 warn.
+  const __m512 len = _mm512_maskz_sqrt_ps(
+      __mmask16(0xFFFF),
+      _mm512_add_ps(_mm512_add_ps(_mm512_mul_ps(g[0], g[0]), _mm512_mul_ps(g[1], g[1])),
+                    _mm512_mul_ps(g[2], g[2])));
+  const __mmask16 ok = _mm512_cmp_ps_mask(len, _mm512_setzero_ps(), _CMP_GT_OQ) &
+                       _mm512_cmp_ps_mask(len, _mm512_set1_ps(std::numeric_limits<float>::infinity()), _CMP_LT_OQ);
+  const __m512 f = _mm512_div_ps(_mm512_set1_ps(-1.0f), len);
+  for (int comp = 0; comp < 3; ++comp) g[comp] = _mm512_maskz_mul_ps(ok, g[comp], f);
+  for (int v = 0; v < 3; ++v)
+    _mm512_storeu_ps(o + 16 * v,
+                     _mm512_permutex2var_ps(_mm512_permutex2var_ps(g[0], _mm512_load_si512(t.join1[v]), g[1]),
+                                            _mm512_load_si512(t.join2[v]), g[2]));
+}
+#endif
+
 /// How pass 4 turns index coordinates and gradients into the world's (grid_geometry):
 /// `diagonal` one product a coordinate and none for gradients; `permutation` one product each,
-/// index axis c giving world axis inv[c] (grid_geometry::perm inverted), a normal's length
-/// summed in index order; `general` the whole matrices. The first two leave out the general
+/// index axis c giving world axis inv[c] (grid_geometry::perm inverted); `general` the whole
+/// matrices. The first two leave out the general
 /// sums' zero products, which change a result only in the sign of a zero (or make NaN of an
 /// infinite gradient component). The pickers (src/pick) repeat the same arithmetic.
 enum class placement { diagonal, permutation, general };
@@ -37,6 +89,9 @@ struct fe3d_point_writer {
   using G = std::conditional_t<std::is_same_v<T, float> ||
                                    (std::is_integral_v<T> && sizeof(T) <= 2),
                                float, double>;
+  // With G float, write_on can leave the world gradient, exact, in the normals, and
+  // finish_normals turn it into the unit normal afterwards.
+  static constexpr bool kLaterNormals = Grad && std::is_same_v<G, float>;
 
   const fe3d_context<T>& c;
   // Copies of what every point reads, made once: the loops in write_row_points work on a local
@@ -193,15 +248,25 @@ struct fe3d_point_writer {
       G gl[3];
       for (int r = 0; r < 3; ++r) gl[r] = g0[r] + tg * (g1[r] - g0[r]);
       if constexpr (Perm) {
-        // In index order, each stored at its world axis.
+        // Each index axis's product stored at its world axis.
+        float* const o = kLaterNormals && normals ? normals + 3 * id
+                         : gradients           ? gradients + 3 * id
+                                               : nullptr;
         const G s0 = pg[0] * gl[0], s1 = pg[1] * gl[1], s2 = pg[2] * gl[2];
-        if (gradients) {
-          float* o = gradients + 3 * id;
+        if (o) {
           o[inv[0]] = static_cast<float>(s0);
           o[inv[1]] = static_cast<float>(s1);
           o[inv[2]] = static_cast<float>(s2);
+          if (gradients && o != gradients + 3 * id)
+            for (int r = 0; r < 3; ++r) gradients[3 * id + r] = o[r];
         }
-        if (normals) write_normal(normals + 3 * id, s0, s1, s2, inv);
+        if (!kLaterNormals && normals) {
+          G gw[3];
+          gw[inv[0]] = s0;
+          gw[inv[1]] = s1;
+          gw[inv[2]] = s2;
+          write_normal(normals + 3 * id, gw[0], gw[1], gw[2]);
+        }
         if (extras) write_extras(id, axis, i, j, k, t);
         return;
       }
@@ -219,28 +284,46 @@ struct fe3d_point_writer {
         float* o = gradients + 3 * id;
         for (int r = 0; r < 3; ++r) o[r] = static_cast<float>(gw[r]);
       }
-      if (normals) write_normal(normals + 3 * id, gw[0], gw[1], gw[2]);
+      if (normals) {
+        if constexpr (kLaterNormals) {
+          float* o = normals + 3 * id;
+          for (int r = 0; r < 3; ++r) o[r] = static_cast<float>(gw[r]);
+        } else {
+          write_normal(normals + 3 * id, gw[0], gw[1], gw[2]);
+        }
+      }
     }
     if (extras) write_extras(id, axis, i, j, k, t);
   }
 
   /// The unit normal, against the gradient (gx, gy, gz), into @p o; 0 where the gradient is
   /// zero or not finite.
-  /// Its components at o[at[0]], o[at[1]], o[at[2]] (a permutation's world axes).
-  static void write_normal(float* o, G gx, G gy, G gz, const std::int64_t at[3] = kInOrder) {
+  static void write_normal(float* o, G gx, G gy, G gz) {
     const G len = std::sqrt(gx * gx + gy * gy + gz * gz);
     // A square root is never negative, so len < infinity is isfinite(len) with one compare (NaN
     // fails both tests).
     if (len > G(0) && len < std::numeric_limits<G>::infinity()) {
       const G f = G(-1) / len;
-      o[at[0]] = static_cast<float>(gx * f);
-      o[at[1]] = static_cast<float>(gy * f);
-      o[at[2]] = static_cast<float>(gz * f);
+      o[0] = static_cast<float>(gx * f);
+      o[1] = static_cast<float>(gy * f);
+      o[2] = static_cast<float>(gz * f);
     } else {
       o[0] = o[1] = o[2] = 0.0f;
     }
   }
-  static constexpr std::int64_t kInOrder[3] = {0, 1, 2};
+
+  /// With kLaterNormals: turns the world gradients that write_on left in the normals of points
+  /// [@p begin, @p end) into their unit normals (write_normal's arithmetic), sixteen at a time
+  /// in the AVX-512 copy: a point's square root and division cost most of its normal.
+  void finish_normals(std::int64_t begin, std::int64_t end) const {
+    float* o = normals + 3 * begin;
+    float* const e = normals + 3 * end;
+#if FLEET_FE_AVX512
+    // Sixteen points at a time, the same operations in each lane (IEEE rounds them alike).
+    for (; e - o >= 48; o += 48) finish_16_normals(o);
+#endif
+    for (; o != e; o += 3) write_normal(o, o[0], o[1], o[2]);
+  }
 
   /// Scalars, edge ids and attributes of point @p id (t: its crossing parameter).
   void write_extras(std::int64_t id, int axis, std::int64_t i, std::int64_t j, std::int64_t k,
@@ -549,6 +632,19 @@ void pass4_generate_tile(const fe3d_context<T>& c, std::int64_t j0, std::int64_t
         write_row_points<1>(writer, by2, yz_begin, yz_end, j, k + 1, rw.b[2], rw.b[3], nx);
       }
       if (jend && kend) x_edges(3, j + 1, k + 1);
+      if constexpr (fe3d_point_writer<T, Grad, Geo>::kLaterNormals) {
+        if (c.out.normals) {
+          // Each sample row's points are contiguous: its x-, then y-, then z-edges'.
+          auto finish = [&](int q, std::int64_t rr) {
+            const row_meta& m = c.rows[rr];
+            writer.finish_normals(bx[q], bx[q] + m.xpts + m.ypts + m.zpts);
+          };
+          finish(0, r0);
+          if (jend) finish(1, r1);
+          if (kend) finish(2, r2);
+          if (jend && kend) finish(3, r3);
+        }
+      }
 
       // Triangles, in cell order. This row's triangles end where the next row's begin (pass 3
       // scanned every row, and rows without cells count none); while four more fit before that

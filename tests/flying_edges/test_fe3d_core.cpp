@@ -622,6 +622,38 @@ TEST(FlyingEdges3D, BaselineAndVectorCopiesAgreeOnPermutedDirections) {
   expect_vector_copies_match(v, o, "permuted");
 }
 
+// Normals are finished sixteen points at a time in the AVX-512 copy: lanes whose gradient is
+// zero or infinite must give the zero normal, as the scalar code does, beside lanes that do not.
+TEST(FlyingEdges3D, ZeroAndInfiniteGradientsGiveZeroNormalsOnEveryCopy) {
+  const std::array<std::int64_t, 3> d{70, 33, 41};
+  for (const double big : {1.0, 3.0e38}) {
+    // Samples alternating along x (every central difference zero, or infinite for 3e38) in
+    // half of the rows, a smooth field in the others.
+    auto s = sample<float>(d, [&](auto i, auto j, auto k) {
+      if (j < 16) return (i % 2 ? big : -big);
+      return std::sin(0.29 * i) * std::cos(0.31 * j) + std::sin(0.27 * k + 0.1 * i);
+    });
+    contour_options o = values({0.1});
+    expect_vector_copies_match(view_of(s, d), o, big == 1.0 ? "zero gradients" : "infinite gradients");
+    const triangle_mesh m = contour(view_of(s, d), o);
+    std::int64_t zero = 0;
+    for (std::int64_t n = 0; n < m.point_count(); ++n) {
+      const float* nl = &m.normals[3 * n];
+      const float x = m.points[3 * n], y = m.points[3 * n + 1];
+      if (y < 14.0f && x > 1.0f && x < float(d[0] - 2)) {  // off the one-sided borders
+        // +0, exactly, as write_normal writes it.
+        EXPECT_TRUE(std::signbit(nl[0]) == false && nl[0] == 0.0f && nl[1] == 0.0f && nl[2] == 0.0f &&
+                    !std::signbit(nl[1]) && !std::signbit(nl[2]))
+            << n;
+        ++zero;
+      } else if (y > 17.0f) {
+        EXPECT_NEAR(double(nl[0]) * nl[0] + double(nl[1]) * nl[1] + double(nl[2]) * nl[2], 1.0, 1e-5) << n;
+      }
+    }
+    EXPECT_GT(zero, 1000);
+  }
+}
+
 // A direction that permutes (and flips) the axes, the way a C-order numpy array or a medical
 // image's affine places a volume, takes pass 4's one-product-a-coordinate path: its points,
 // gradients and normals must be the identity placement's turned by the matrix (computed here in
