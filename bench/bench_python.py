@@ -149,7 +149,7 @@ def main():
           f"  numpy {np.__version__}  python {platform.python_version()}")
     print(f"# {' '.join(sys.argv)}")
     head = ("volume", "triangles", "threads", "skimage lewiner", "skimage lorensen", "vtkFE3D",
-            "fleet.mc", "fleet.contour", "core", "contour/core", "lewiner/contour",
+            "fleet.mc", "fleet.contour", "core", "contour/core", "lewiner/contour", "lewiner/mc",
             "peak MiB (contour)", "output MiB")
     print("| " + " | ".join(head) + " |")
     print("|" + "---|" * len(head))
@@ -172,8 +172,6 @@ def main():
             if vtk_smp is not None:
                 vtk_smp.Initialize(n)
                 vtk_t = timed(vtk_runner(volume, level), args.reps)
-            mc_t = timed(lambda: fleet.marching_cubes(volume, level), args.reps) if n == max(threads) \
-                else float("nan")
             cores = []
 
             def contour():
@@ -184,16 +182,22 @@ def main():
             cores.clear()
             c_t = timed(contour, args.reps)
             core_t = statistics.median(cores)
+            mc_t = float("nan")
+            if n == max(threads):
+                # After fleet.contour's runs, which also let VTK's worker threads go quiet.
+                fleet.marching_cubes(volume, level)  # warm, as for contour
+                mc_t = timed(lambda: fleet.marching_cubes(volume, level), args.reps)
             mesh = contour()
             out_mib = sum(a.nbytes for a in (mesh.points, mesh.triangles, mesh.normals)) / 2 ** 20
             tris = len(mesh.triangles)
             del mesh
             peak = peak_mib(lambda: fleet.contour(volume, level, threads=n))
             ms = lambda t: f"{t * 1e3:.1f}" if t == t else "-"
+            ratio = lambda a, b: f"{a / b:.1f}x" if a == a and b == b else "-"
             lew = sk.get("lewiner", float("nan"))
             print(f"| {name} | {tris} | {n} | {ms(lew)} | {ms(sk.get('lorensen', float('nan')))} | "
                   f"{ms(vtk_t)} | {ms(mc_t)} | {ms(c_t)} | {ms(core_t)} | {c_t / core_t:.2f} | "
-                  f"{lew / c_t:.1f}x | {peak:.1f} | {out_mib:.1f} |", flush=True)
+                  f"{lew / c_t:.1f}x | {ratio(lew, mc_t)} | {peak:.1f} | {out_mib:.1f} |", flush=True)
         del volume
 
 
