@@ -17,6 +17,72 @@
 
 namespace fleet::detail::FLEET_FE_ISA {
 
+#if FLEET_FE_AVX2 && !FLEET_FE_AVX512
+/// Lane tables for finish_8_normals: eight xyz points in three vectors to one vector per
+/// component and back: per output, a permute of each input and two blends.
+struct normal_lanes8 {
+  alignas(32) std::int32_t split[3][3][8];  // [component][input vector][lane]
+  alignas(32) std::int32_t split_mask[3][2][8];  // [component][b, c]: all ones where taken
+  alignas(32) std::int32_t join[3][3][8];   // [output vector][component][lane]
+  alignas(32) std::int32_t join_mask[3][2][8];   // [output vector][y, z]
+};
+
+inline const normal_lanes8& normal_lane_table8() noexcept {
+  static const normal_lanes8 t = [] {
+    normal_lanes8 l{};
+    for (int comp = 0; comp < 3; ++comp)
+      for (int n = 0; n < 8; ++n) {
+        const int p = 3 * n + comp, v = p / 8;
+        l.split[comp][v][n] = p % 8;
+        if (v > 0) l.split_mask[comp][v - 1][n] = -1;
+      }
+    for (int v = 0; v < 3; ++v)
+      for (int lane = 0; lane < 8; ++lane) {
+        const int p = 8 * v + lane, comp = p % 3;
+        l.join[v][comp][lane] = p / 3;
+        if (comp > 0) l.join_mask[v][comp - 1][lane] = -1;
+      }
+    return l;
+  }();
+  return t;
+}
+
+// (Functions, not lambdas: GCC 12 does not give a lambda the target of the code around it.)
+inline __m256i lanes8(const std::int32_t* p) noexcept {
+  return _mm256_load_si256(reinterpret_cast<const __m256i*>(p));
+}
+inline __m256 mask8(const std::int32_t* p) noexcept { return _mm256_castsi256_ps(lanes8(p)); }
+
+/// write_normal on the eight points (24 floats) at @p o, in place.
+inline void finish_8_normals(float* o) noexcept {
+  const normal_lanes8& t = normal_lane_table8();
+  const __m256 in[3] = {_mm256_loadu_ps(o), _mm256_loadu_ps(o + 8), _mm256_loadu_ps(o + 16)};
+  __m256 g[3];
+  for (int comp = 0; comp < 3; ++comp) {
+    const __m256 a = _mm256_permutevar8x32_ps(in[0], lanes8(t.split[comp][0]));
+    const __m256 b = _mm256_permutevar8x32_ps(in[1], lanes8(t.split[comp][1]));
+    const __m256 c = _mm256_permutevar8x32_ps(in[2], lanes8(t.split[comp][2]));
+    g[comp] = _mm256_blendv_ps(_mm256_blendv_ps(a, b, mask8(t.split_mask[comp][0])), c,
+                               mask8(t.split_mask[comp][1]));
+  }
+  const __m256 len = _mm256_sqrt_ps(
+      _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(g[0], g[0]), _mm256_mul_ps(g[1], g[1])),
+                    _mm256_mul_ps(g[2], g[2])));
+  const __m256 ok =
+      _mm256_and_ps(_mm256_cmp_ps(len, _mm256_setzero_ps(), _CMP_GT_OQ),
+                    _mm256_cmp_ps(len, _mm256_set1_ps(std::numeric_limits<float>::infinity()), _CMP_LT_OQ));
+  const __m256 f = _mm256_div_ps(_mm256_set1_ps(-1.0f), len);
+  for (int comp = 0; comp < 3; ++comp) g[comp] = _mm256_and_ps(_mm256_mul_ps(g[comp], f), ok);
+  for (int v = 0; v < 3; ++v) {
+    const __m256 x = _mm256_permutevar8x32_ps(g[0], lanes8(t.join[v][0]));
+    const __m256 y = _mm256_permutevar8x32_ps(g[1], lanes8(t.join[v][1]));
+    const __m256 z = _mm256_permutevar8x32_ps(g[2], lanes8(t.join[v][2]));
+    _mm256_storeu_ps(o + 8 * v, _mm256_blendv_ps(_mm256_blendv_ps(x, y, mask8(t.join_mask[v][0])), z,
+                                                 mask8(t.join_mask[v][1])));
+  }
+}
+#endif
+
 #if FLEET_FE_AVX512
 /// Lane tables for finish_16_normals: sixteen xyz points in three vectors (a, b, c) to one
 /// vector per component and back, each in two two-source permutes.
@@ -314,13 +380,17 @@ struct fe3d_point_writer {
 
   /// With kLaterNormals: turns the world gradients that write_on left in the normals of points
   /// [@p begin, @p end) into their unit normals (write_normal's arithmetic), sixteen at a time
-  /// in the AVX-512 copy: a point's square root and division cost most of its normal.
+  /// in the AVX-512 copy and eight in the AVX2 one: a point's square root and division cost
+  /// most of its normal.
   void finish_normals(std::int64_t begin, std::int64_t end) const {
     float* o = normals + 3 * begin;
     float* const e = normals + 3 * end;
 #if FLEET_FE_AVX512
-    // Sixteen points at a time, the same operations in each lane (IEEE rounds them alike).
+    // Sixteen (eight) points at a time, the same operations in each lane (IEEE rounds them
+    // alike).
     for (; e - o >= 48; o += 48) finish_16_normals(o);
+#elif FLEET_FE_AVX2
+    for (; e - o >= 24; o += 24) finish_8_normals(o);
 #endif
     for (; o != e; o += 3) write_normal(o, o[0], o[1], o[2]);
   }
