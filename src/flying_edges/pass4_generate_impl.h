@@ -53,8 +53,9 @@ inline __m256i lanes8(const std::int32_t* p) noexcept {
 }
 inline __m256 mask8(const std::int32_t* p) noexcept { return _mm256_castsi256_ps(lanes8(p)); }
 
-/// write_normal on the eight points (24 floats) at @p o, in place.
-inline void finish_8_normals(float* o) noexcept {
+/// write_normal on the eight points (24 floats) at @p o, in place; the normal of index components
+/// (a, b, c) goes to world axes at[0], at[1], at[2].
+inline void finish_8_normals(float* o, const std::int64_t at[3]) noexcept {
   const normal_lanes8& t = normal_lane_table8();
   const __m256 in[3] = {_mm256_loadu_ps(o), _mm256_loadu_ps(o + 8), _mm256_loadu_ps(o + 16)};
   __m256 g[3];
@@ -72,11 +73,12 @@ inline void finish_8_normals(float* o) noexcept {
       _mm256_and_ps(_mm256_cmp_ps(len, _mm256_setzero_ps(), _CMP_GT_OQ),
                     _mm256_cmp_ps(len, _mm256_set1_ps(std::numeric_limits<float>::infinity()), _CMP_LT_OQ));
   const __m256 f = _mm256_div_ps(_mm256_set1_ps(-1.0f), len);
-  for (int comp = 0; comp < 3; ++comp) g[comp] = _mm256_and_ps(_mm256_mul_ps(g[comp], f), ok);
+  __m256 w[3];
+  for (int comp = 0; comp < 3; ++comp) w[at[comp]] = _mm256_and_ps(_mm256_mul_ps(g[comp], f), ok);
   for (int v = 0; v < 3; ++v) {
-    const __m256 x = _mm256_permutevar8x32_ps(g[0], lanes8(t.join[v][0]));
-    const __m256 y = _mm256_permutevar8x32_ps(g[1], lanes8(t.join[v][1]));
-    const __m256 z = _mm256_permutevar8x32_ps(g[2], lanes8(t.join[v][2]));
+    const __m256 x = _mm256_permutevar8x32_ps(w[0], lanes8(t.join[v][0]));
+    const __m256 y = _mm256_permutevar8x32_ps(w[1], lanes8(t.join[v][1]));
+    const __m256 z = _mm256_permutevar8x32_ps(w[2], lanes8(t.join[v][2]));
     _mm256_storeu_ps(o + 8 * v, _mm256_blendv_ps(_mm256_blendv_ps(x, y, mask8(t.join_mask[v][0])), z,
                                                  mask8(t.join_mask[v][1])));
   }
@@ -111,8 +113,9 @@ inline const normal_lanes& normal_lane_table() noexcept {
   return t;
 }
 
-/// write_normal on the sixteen points (48 floats) at @p o, in place.
-inline void finish_16_normals(float* o) noexcept {
+/// write_normal on the sixteen points (48 floats) at @p o, in place; the normal of index
+/// components (a, b, c) goes to world axes at[0], at[1], at[2].
+inline void finish_16_normals(float* o, const std::int64_t at[3]) noexcept {
   const normal_lanes& t = normal_lane_table();
   const __m512 a = _mm512_loadu_ps(o), b = _mm512_loadu_ps(o + 16), c = _mm512_loadu_ps(o + 32);
   __m512 g[3];
@@ -127,18 +130,20 @@ inline void finish_16_normals(float* o) noexcept {
   const __mmask16 ok = _mm512_cmp_ps_mask(len, _mm512_setzero_ps(), _CMP_GT_OQ) &
                        _mm512_cmp_ps_mask(len, _mm512_set1_ps(std::numeric_limits<float>::infinity()), _CMP_LT_OQ);
   const __m512 f = _mm512_div_ps(_mm512_set1_ps(-1.0f), len);
-  for (int comp = 0; comp < 3; ++comp) g[comp] = _mm512_maskz_mul_ps(ok, g[comp], f);
+  __m512 w[3];
+  for (int comp = 0; comp < 3; ++comp) w[at[comp]] = _mm512_maskz_mul_ps(ok, g[comp], f);
   for (int v = 0; v < 3; ++v)
     _mm512_storeu_ps(o + 16 * v,
-                     _mm512_permutex2var_ps(_mm512_permutex2var_ps(g[0], _mm512_load_si512(t.join1[v]), g[1]),
-                                            _mm512_load_si512(t.join2[v]), g[2]));
+                     _mm512_permutex2var_ps(_mm512_permutex2var_ps(w[0], _mm512_load_si512(t.join1[v]), w[1]),
+                                            _mm512_load_si512(t.join2[v]), w[2]));
 }
 #endif
 
 /// How pass 4 turns index coordinates and gradients into the world's (grid_geometry):
 /// `diagonal` one product a coordinate and none for gradients; `permutation` one product each,
-/// index axis c giving world axis inv[c] (grid_geometry::perm inverted); `general` the whole
-/// matrices. The first two leave out the general
+/// index axis c giving world axis inv[c] (grid_geometry::perm inverted), a normal's length
+/// summed in index order (so that a volume read through a permutation gets the normals of the
+/// same samples axis-aligned, bit for bit); `general` the whole matrices. The first two leave out the general
 /// sums' zero products, which change a result only in the sign of a zero (or make NaN of an
 /// infinite gradient component). The pickers (src/pick) repeat the same arithmetic.
 enum class placement { diagonal, permutation, general };
@@ -314,24 +319,24 @@ struct fe3d_point_writer {
       G gl[3];
       for (int r = 0; r < 3; ++r) gl[r] = g0[r] + tg * (g1[r] - g0[r]);
       if constexpr (Perm) {
-        // Each index axis's product stored at its world axis.
-        float* const o = kLaterNormals && normals ? normals + 3 * id
-                         : gradients           ? gradients + 3 * id
-                                               : nullptr;
+        // Each index axis's product: the gradient at its world axis, the normal's summed in
+        // index order (write_normal).
         const G s0 = pg[0] * gl[0], s1 = pg[1] * gl[1], s2 = pg[2] * gl[2];
-        if (o) {
+        if (gradients) {
+          float* o = gradients + 3 * id;
           o[inv[0]] = static_cast<float>(s0);
           o[inv[1]] = static_cast<float>(s1);
           o[inv[2]] = static_cast<float>(s2);
-          if (gradients && o != gradients + 3 * id)
-            for (int r = 0; r < 3; ++r) gradients[3 * id + r] = o[r];
         }
-        if (!kLaterNormals && normals) {
-          G gw[3];
-          gw[inv[0]] = s0;
-          gw[inv[1]] = s1;
-          gw[inv[2]] = s2;
-          write_normal(normals + 3 * id, gw[0], gw[1], gw[2]);
+        if (normals) {
+          float* o = normals + 3 * id;
+          if constexpr (kLaterNormals) {
+            o[0] = s0;  // in index order until finish_normals
+            o[1] = s1;
+            o[2] = s2;
+          } else {
+            write_normal(o, s0, s1, s2, inv);
+          }
         }
         if (extras) write_extras(id, axis, i, j, k, t);
         return;
@@ -363,16 +368,17 @@ struct fe3d_point_writer {
   }
 
   /// The unit normal, against the gradient (gx, gy, gz), into @p o; 0 where the gradient is
-  /// zero or not finite.
-  static void write_normal(float* o, G gx, G gy, G gz) {
+  /// zero or not finite. Its components go to o[at[0]], o[at[1]], o[at[2]]: a permutation's
+  /// gradient comes in index order, so that its normal is bitwise the axis-aligned volume's.
+  static void write_normal(float* o, G gx, G gy, G gz, const std::int64_t at[3] = kInOrder) {
     const G len = std::sqrt(gx * gx + gy * gy + gz * gz);
     // A square root is never negative, so len < infinity is isfinite(len) with one compare (NaN
     // fails both tests).
     if (len > G(0) && len < std::numeric_limits<G>::infinity()) {
       const G f = G(-1) / len;
-      o[0] = static_cast<float>(gx * f);
-      o[1] = static_cast<float>(gy * f);
-      o[2] = static_cast<float>(gz * f);
+      o[at[0]] = static_cast<float>(gx * f);
+      o[at[1]] = static_cast<float>(gy * f);
+      o[at[2]] = static_cast<float>(gz * f);
     } else {
       o[0] = o[1] = o[2] = 0.0f;
     }
@@ -385,15 +391,18 @@ struct fe3d_point_writer {
   void finish_normals(std::int64_t begin, std::int64_t end) const {
     float* o = normals + 3 * begin;
     float* const e = normals + 3 * end;
+    // A permutation's gradients wait in index order (write_on).
+    const std::int64_t* const at = Perm ? inv : kInOrder;
 #if FLEET_FE_AVX512
     // Sixteen (eight) points at a time, the same operations in each lane (IEEE rounds them
     // alike).
-    for (; e - o >= 48; o += 48) finish_16_normals(o);
+    for (; e - o >= 48; o += 48) finish_16_normals(o, at);
 #elif FLEET_FE_AVX2
-    for (; e - o >= 24; o += 24) finish_8_normals(o);
+    for (; e - o >= 24; o += 24) finish_8_normals(o, at);
 #endif
-    for (; o != e; o += 3) write_normal(o, o[0], o[1], o[2]);
+    for (; o != e; o += 3) write_normal(o, o[0], o[1], o[2], at);
   }
+  static constexpr std::int64_t kInOrder[3] = {0, 1, 2};
 
   /// Scalars, edge ids and attributes of point @p id (t: its crossing parameter).
   void write_extras(std::int64_t id, int axis, std::int64_t i, std::int64_t j, std::int64_t k,

@@ -176,13 +176,16 @@ struct surface_picker {
     G gl[3];
     for (int r = 0; r < 3; ++r) gl[r] = g0[r] + tg * (g1[r] - g0[r]);
     G gw[3];
+    int at[3] = {0, 1, 2};  // where gw[c] goes in the world
     const grid_geometry& g = pg.geo;
     if (g.diagonal) {
       for (int r = 0; r < 3; ++r) gw[r] = gl[r];
     } else if (g.permutation) {
+      // In index order (the length summed so), each at its world axis.
       for (int r = 0; r < 3; ++r) {
         const int col = g.perm[r];
-        gw[r] = static_cast<G>(g.G[3 * r + col]) * gl[col];
+        gw[col] = static_cast<G>(g.G[3 * r + col]) * gl[col];
+        at[col] = r;
       }
     } else {
       for (int r = 0; r < 3; ++r)
@@ -193,7 +196,7 @@ struct surface_picker {
     std::array<float, 3> o{0.0f, 0.0f, 0.0f};
     if (len > G(0) && len < std::numeric_limits<G>::infinity()) {
       const G f = G(-1) / len;
-      for (int r = 0; r < 3; ++r) o[r] = static_cast<float>(gw[r] * f);
+      for (int c = 0; c < 3; ++c) o[at[c]] = static_cast<float>(gw[c] * f);
     }
     return o;
   }

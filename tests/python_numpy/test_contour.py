@@ -58,6 +58,11 @@ def test_same_as_vtk(cls_name, field):
     order = np.lexsort(mesh.points.T)
     ref_order = np.lexsort(pts.T)
     np.testing.assert_allclose(mesh.normals[order], normals[ref_order], atol=1e-5)
+    if cls_name.startswith("vtkFleet"):
+        # The same core on the same samples, placed through a permutation here and axis-aligned
+        # there: the same points and normals, bit for bit and in the same order.
+        np.testing.assert_array_equal(mesh.points, pts)
+        np.testing.assert_array_equal(mesh.normals, normals)
 
 
 def test_winding_is_vtks_whatever_the_placement():
