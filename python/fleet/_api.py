@@ -171,19 +171,18 @@ def _placement(spacing, origin, affine):
             raise ValueError(f"fleet: affine must be 4x4 or 3x4, not {a.shape}")
         if a.shape == (4, 4) and not np.array_equal(a[3], [0., 0., 0., 1.]):
             raise ValueError("fleet: affine's last row must be (0, 0, 0, 1)")
-        m, offset = a[:3, :3], a[:3, 3]
+        det = float(np.linalg.det(a[:3, :3]))
+        m = tuple(float(x) for x in a[:3, :3].ravel())
+        offset = tuple(float(x) for x in a[:3, 3])
     else:
         # Diagonal: no numpy (a few microseconds a call, which weigh on small volumes).
         s = _three(1.0 if spacing is None else spacing, "spacing")
         offset = _three(0.0 if origin is None else origin, "origin")
         det = s[0] * s[1] * s[2]
-        if not math.isfinite(det) or det == 0:
-            raise ValueError("fleet: the placement (spacing or affine) is singular")
-        return (s[0], 0.0, 0.0, 0.0, s[1], 0.0, 0.0, 0.0, s[2]), offset
-    det = np.linalg.det(m)
-    if not np.isfinite(det) or det == 0:
+        m = (s[0], 0.0, 0.0, 0.0, s[1], 0.0, 0.0, 0.0, s[2])
+    if not math.isfinite(det) or det == 0:
         raise ValueError("fleet: the placement (spacing or affine) is singular")
-    return tuple(float(x) for x in m.ravel()), tuple(float(x) for x in offset)
+    return m, offset
 
 
 def contour(volume, values, *, spacing=None, origin=None, affine=None, normals=True,

@@ -21,9 +21,9 @@ namespace fleet::detail::FLEET_FE_ISA {
 /// Lane tables for finish_8_normals: eight xyz points in three vectors to one vector per
 /// component and back: per output, a permute of each input and two blends.
 struct normal_lanes8 {
-  alignas(32) std::int32_t split[3][3][8];  // [component][input vector][lane]
+  alignas(32) std::int32_t split[3][3][8];       // [component][input vector][lane]
   alignas(32) std::int32_t split_mask[3][2][8];  // [component][b, c]: all ones where taken
-  alignas(32) std::int32_t join[3][3][8];   // [output vector][component][lane]
+  alignas(32) std::int32_t join[3][3][8];        // [output vector][component][lane]
   alignas(32) std::int32_t join_mask[3][2][8];   // [output vector][y, z]
 };
 
@@ -69,9 +69,9 @@ inline void finish_8_normals(float* o, const std::int64_t at[3]) noexcept {
   const __m256 len = _mm256_sqrt_ps(
       _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(g[0], g[0]), _mm256_mul_ps(g[1], g[1])),
                     _mm256_mul_ps(g[2], g[2])));
-  const __m256 ok =
-      _mm256_and_ps(_mm256_cmp_ps(len, _mm256_setzero_ps(), _CMP_GT_OQ),
-                    _mm256_cmp_ps(len, _mm256_set1_ps(std::numeric_limits<float>::infinity()), _CMP_LT_OQ));
+  const __m256 ok = _mm256_and_ps(
+      _mm256_cmp_ps(len, _mm256_setzero_ps(), _CMP_GT_OQ),
+      _mm256_cmp_ps(len, _mm256_set1_ps(std::numeric_limits<float>::infinity()), _CMP_LT_OQ));
   const __m256 f = _mm256_div_ps(_mm256_set1_ps(-1.0f), len);
   __m256 w[3];
   for (int comp = 0; comp < 3; ++comp) w[at[comp]] = _mm256_and_ps(_mm256_mul_ps(g[comp], f), ok);
@@ -79,8 +79,8 @@ inline void finish_8_normals(float* o, const std::int64_t at[3]) noexcept {
     const __m256 x = _mm256_permutevar8x32_ps(w[0], lanes8(t.join[v][0]));
     const __m256 y = _mm256_permutevar8x32_ps(w[1], lanes8(t.join[v][1]));
     const __m256 z = _mm256_permutevar8x32_ps(w[2], lanes8(t.join[v][2]));
-    _mm256_storeu_ps(o + 8 * v, _mm256_blendv_ps(_mm256_blendv_ps(x, y, mask8(t.join_mask[v][0])), z,
-                                                 mask8(t.join_mask[v][1])));
+    _mm256_storeu_ps(o + 8 * v, _mm256_blendv_ps(_mm256_blendv_ps(x, y, mask8(t.join_mask[v][0])),
+                                                 z, mask8(t.join_mask[v][1])));
   }
 }
 #endif
@@ -120,22 +120,25 @@ inline void finish_16_normals(float* o, const std::int64_t at[3]) noexcept {
   const __m512 a = _mm512_loadu_ps(o), b = _mm512_loadu_ps(o + 16), c = _mm512_loadu_ps(o + 32);
   __m512 g[3];
   for (int comp = 0; comp < 3; ++comp)
-    g[comp] = _mm512_permutex2var_ps(_mm512_permutex2var_ps(a, _mm512_load_si512(t.split1[comp]), b),
-                                     _mm512_load_si512(t.split2[comp]), c);
+    g[comp] =
+        _mm512_permutex2var_ps(_mm512_permutex2var_ps(a, _mm512_load_si512(t.split1[comp]), b),
+                               _mm512_load_si512(t.split2[comp]), c);
   // maskz with every lane: _mm512_sqrt_ps's undefined source makes GCC 12 warn.
   const __m512 len = _mm512_maskz_sqrt_ps(
       __mmask16(0xFFFF),
       _mm512_add_ps(_mm512_add_ps(_mm512_mul_ps(g[0], g[0]), _mm512_mul_ps(g[1], g[1])),
                     _mm512_mul_ps(g[2], g[2])));
-  const __mmask16 ok = _mm512_cmp_ps_mask(len, _mm512_setzero_ps(), _CMP_GT_OQ) &
-                       _mm512_cmp_ps_mask(len, _mm512_set1_ps(std::numeric_limits<float>::infinity()), _CMP_LT_OQ);
+  const __mmask16 ok =
+      _mm512_cmp_ps_mask(len, _mm512_setzero_ps(), _CMP_GT_OQ) &
+      _mm512_cmp_ps_mask(len, _mm512_set1_ps(std::numeric_limits<float>::infinity()), _CMP_LT_OQ);
   const __m512 f = _mm512_div_ps(_mm512_set1_ps(-1.0f), len);
   __m512 w[3];
   for (int comp = 0; comp < 3; ++comp) w[at[comp]] = _mm512_maskz_mul_ps(ok, g[comp], f);
   for (int v = 0; v < 3; ++v)
-    _mm512_storeu_ps(o + 16 * v,
-                     _mm512_permutex2var_ps(_mm512_permutex2var_ps(w[0], _mm512_load_si512(t.join1[v]), w[1]),
-                                            _mm512_load_si512(t.join2[v]), w[2]));
+    _mm512_storeu_ps(
+        o + 16 * v,
+        _mm512_permutex2var_ps(_mm512_permutex2var_ps(w[0], _mm512_load_si512(t.join1[v]), w[1]),
+                               _mm512_load_si512(t.join2[v]), w[2]));
 }
 #endif
 
@@ -143,9 +146,9 @@ inline void finish_16_normals(float* o, const std::int64_t at[3]) noexcept {
 /// `diagonal` one product a coordinate and none for gradients; `permutation` one product each,
 /// index axis c giving world axis inv[c] (grid_geometry::perm inverted), a normal's length
 /// summed in index order (so that a volume read through a permutation gets the normals of the
-/// same samples axis-aligned, bit for bit); `general` the whole matrices. The first two leave out the general
-/// sums' zero products, which change a result only in the sign of a zero (or make NaN of an
-/// infinite gradient component). The pickers (src/pick) repeat the same arithmetic.
+/// same samples axis-aligned, bit for bit); `general` the whole matrices. The first two leave
+/// out the general sums' zero products, which change a result only in the sign of a zero (or
+/// make NaN of an infinite gradient component). The pickers (src/pick) repeat the arithmetic.
 enum class placement { diagonal, permutation, general };
 
 /// Writes one point and its arrays. Grad (normals or gradients wanted) and Geo are template
@@ -384,8 +387,9 @@ struct fe3d_point_writer {
     }
   }
 
-  /// With kLaterNormals: turns the world gradients that write_on left in the normals of points
-  /// [@p begin, @p end) into their unit normals (write_normal's arithmetic), sixteen at a time
+  /// With kLaterNormals: turns the gradients that write_on left in the normals of points
+  /// [@p begin, @p end) (in world order, in index order for a permutation) into their unit
+  /// normals at their world axes (write_normal's arithmetic), sixteen at a time
   /// in the AVX-512 copy and eight in the AVX2 one: a point's square root and division cost
   /// most of its normal.
   void finish_normals(std::int64_t begin, std::int64_t end) const {
@@ -544,7 +548,8 @@ struct triangle_lanes {
 };
 
 /// The lanes of @p cases (cube_cases() or cube_cases_reversed()).
-inline std::array<triangle_lanes, 256> make_triangle_lanes(const std::array<cube_case, 256>& cases) {
+inline std::array<triangle_lanes, 256> make_triangle_lanes(
+    const std::array<cube_case, 256>& cases) {
   std::array<triangle_lanes, 256> t{};
   for (int k = 0; k < 256; ++k) {
     const cube_case& cs = cases[k];

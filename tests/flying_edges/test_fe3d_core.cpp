@@ -634,20 +634,22 @@ TEST(FlyingEdges3D, ZeroAndInfiniteGradientsGiveZeroNormalsOnEveryCopy) {
       return std::sin(0.29 * i) * std::cos(0.31 * j) + std::sin(0.27 * k + 0.1 * i);
     });
     contour_options o = values({0.1});
-    expect_vector_copies_match(view_of(s, d), o, big == 1.0 ? "zero gradients" : "infinite gradients");
+    expect_vector_copies_match(view_of(s, d), o,
+                               big == 1.0 ? "zero gradients" : "infinite gradients");
     const triangle_mesh m = contour(view_of(s, d), o);
     std::int64_t zero = 0;
     for (std::int64_t n = 0; n < m.point_count(); ++n) {
       const float* nl = &m.normals[3 * n];
       const float x = m.points[3 * n], y = m.points[3 * n + 1];
       if (y < 14.0f && x > 1.0f && x < float(d[0] - 2)) {  // off the one-sided borders
-        // +0, exactly, as write_normal writes it.
-        EXPECT_TRUE(std::signbit(nl[0]) == false && nl[0] == 0.0f && nl[1] == 0.0f && nl[2] == 0.0f &&
-                    !std::signbit(nl[1]) && !std::signbit(nl[2]))
-            << n;
+        // +0, bit for bit, as write_normal writes it.
+        const float plus_zero[3] = {0.0f, 0.0f, 0.0f};
+        EXPECT_EQ(std::memcmp(nl, plus_zero, sizeof plus_zero), 0) << n;
         ++zero;
       } else if (y > 17.0f) {
-        EXPECT_NEAR(double(nl[0]) * nl[0] + double(nl[1]) * nl[1] + double(nl[2]) * nl[2], 1.0, 1e-5) << n;
+        EXPECT_NEAR(double(nl[0]) * nl[0] + double(nl[1]) * nl[1] + double(nl[2]) * nl[2], 1.0,
+                    1e-5)
+            << n;
       }
     }
     EXPECT_GT(zero, 1000);
@@ -678,7 +680,8 @@ TEST(FlyingEdges3D, PermutedDirectionsPlaceAsTheMatrixDoes) {
       // Row r of D has its one entry in column pm[r]; the 0.5 keeps every D off the identity
       // (whose own path is tested above) and off the rotations.
       std::array<double, 9> D{};
-      for (int r = 0; r < 3; ++r) D[3 * r + pm[r]] = ((signs >> r) & 1 ? -1.0 : 1.0) * (r == 1 ? 0.5 : 1.0);
+      for (int r = 0; r < 3; ++r)
+        D[3 * r + pm[r]] = ((signs >> r) & 1 ? -1.0 : 1.0) * (r == 1 ? 0.5 : 1.0);
       ++tried;
       volume_view v = base;
       v.direction = D;
@@ -699,7 +702,8 @@ TEST(FlyingEdges3D, PermutedDirectionsPlaceAsTheMatrixDoes) {
             if (D[3 * r + c] != 0) g[r] += ref.gradients[3 * n + c] / D[3 * r + c];
           }
           ASSERT_NEAR(m.points[3 * n + r], x, 1e-5) << what << " point " << n;
-          ASSERT_NEAR(m.gradients[3 * n + r], g[r], 1e-4 * (1 + std::abs(g[r]))) << what << " point " << n;
+          ASSERT_NEAR(m.gradients[3 * n + r], g[r], 1e-4 * (1 + std::abs(g[r])))
+              << what << " point " << n;
           nl[r] = -g[r];
           len += g[r] * g[r];
         }
@@ -748,8 +752,8 @@ TEST(FlyingEdges3D, ReverseWindingSwapsEachTrianglesLastTwoVertices) {
   ASSERT_EQ(rev64.cells64.size(), fwd.cells.size());
   bool swapped = true;
   for (std::size_t t = 0; t < fwd.cells.size(); t += 3)
-    swapped = swapped && rev64.cells64[t] == fwd.cells[t] && rev64.cells64[t + 1] == fwd.cells[t + 2] &&
-              rev64.cells64[t + 2] == fwd.cells[t + 1];
+    swapped = swapped && rev64.cells64[t] == fwd.cells[t] &&
+              rev64.cells64[t + 1] == fwd.cells[t + 2] && rev64.cells64[t + 2] == fwd.cells[t + 1];
   EXPECT_TRUE(swapped);
 }
 
