@@ -3,9 +3,16 @@
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
+#include <type_traits>
 #include <vector>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "flying_edges/fe3d_context.h"
 #include "fleet/label_surfaces.h"
@@ -36,6 +43,22 @@ struct label_row_entry {
   std::int64_t tri_base;
 };
 
+/// A requested label in a cell with more than one label on its corners, from pass 2 (its case
+/// is the mask of the corners holding it): pass 4 writes the label's triangles in that cell from
+/// this, without reading the corners again.
+struct label_cell_item {
+  std::int32_t x;
+  std::int32_t label;
+  std::uint32_t mask;
+};
+
+/// The items of one row of cells, in increasing x and, in a cell, in the order of the labels'
+/// first corners.
+struct label_row_items {
+  const label_cell_item* at;
+  std::int64_t n;
+};
+
 /// World placement: world = offset + A (base + index); gradients to world by G.
 /// The index-to-world map, the contouring core's own (make_grid_geometry).
 using label_geometry = grid_geometry;
@@ -61,6 +84,7 @@ struct label_context {
   label_row_changes* changes = nullptr;  // ny * nz
   std::int64_t* row_first = nullptr;  // ny * nz + 1: entries of row r are [row_first[r], row_first[r+1])
   label_row_entry* entries = nullptr;
+  label_row_items* cell_items = nullptr;  // ny * nz: the row of cells each row starts
   mesh_buffers out;
 
   std::int64_t rows() const noexcept { return ny * nz; }
@@ -130,33 +154,93 @@ struct label_context {
   }
 };
 
-/// The eight corner values of cell i between rows q (corner c = x + 2y + 4z).
+/// The eight corner values of cell i between rows q (corner c = x + 2y + 4z). On rows of
+/// contiguous samples each row's pair is one load and @p v is written in whole words, so that
+/// corners_equal's vector load of it is forwarded from the stores.
 template <class T>
 inline void load_corners(const label_context<T>& c, const T* const q[4], std::int64_t i, T v[8]) {
+  if constexpr (std::is_integral_v<T> && sizeof(T) <= 4) {
+    if (c.inc[0] == 1) {
+      using pair_t = std::conditional_t<sizeof(T) == 1, std::uint16_t,
+                                        std::conditional_t<sizeof(T) == 2, std::uint32_t,
+                                                           std::uint64_t>>;
+      pair_t p[4];
+      for (int n = 0; n < 4; ++n) std::memcpy(&p[n], q[n] + i, sizeof(pair_t));
+      if constexpr (sizeof(T) == 1) {
+        const std::uint64_t w = std::uint64_t(p[0]) | std::uint64_t(p[1]) << 16 |
+                                std::uint64_t(p[2]) << 32 | std::uint64_t(p[3]) << 48;
+        std::memcpy(v, &w, 8);
+      } else if constexpr (sizeof(T) == 2) {
+#if defined(__SSE2__)
+        const __m128i w = _mm_set_epi64x(
+            static_cast<long long>(std::uint64_t(p[2]) | std::uint64_t(p[3]) << 32),
+            static_cast<long long>(std::uint64_t(p[0]) | std::uint64_t(p[1]) << 32));
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(v), w);
+#else
+        std::memcpy(v, p, 16);
+#endif
+      } else {
+#if defined(__SSE2__)
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(v),
+                         _mm_set_epi64x(static_cast<long long>(p[1]), static_cast<long long>(p[0])));
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(v + 4),
+                         _mm_set_epi64x(static_cast<long long>(p[3]), static_cast<long long>(p[2])));
+#else
+        std::memcpy(v, p, 32);
+#endif
+      }
+      return;
+    }
+  }
   const std::int64_t a = i * c.inc[0], b = a + c.inc[0];
   v[0] = q[0][a]; v[1] = q[0][b]; v[2] = q[1][a]; v[3] = q[1][b];
   v[4] = q[2][a]; v[5] = q[2][b]; v[6] = q[3][a]; v[7] = q[3][b];
 }
 
+/// Bit m set where corner m of @p v holds @p x (eight compares at once where SSE2 has them).
 template <class T>
-inline bool all_equal(const T v[8]) {
-  return v[0] == v[1] && v[0] == v[2] && v[0] == v[3] && v[0] == v[4] && v[0] == v[5] &&
-         v[0] == v[6] && v[0] == v[7];
+inline unsigned corners_equal(const T v[8], T x) noexcept {
+#if defined(__SSE2__)
+  if constexpr (std::is_integral_v<T> && sizeof(T) == 1) {
+    const __m128i a = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(v));
+    const __m128i e = _mm_cmpeq_epi8(a, _mm_set1_epi8(static_cast<char>(x)));
+    return unsigned(_mm_movemask_epi8(e)) & 0xffu;
+  } else if constexpr (std::is_integral_v<T> && sizeof(T) == 2) {
+    const __m128i a = _mm_loadu_si128(reinterpret_cast<const __m128i*>(v));
+    const __m128i e = _mm_cmpeq_epi16(a, _mm_set1_epi16(static_cast<short>(x)));
+    return unsigned(_mm_movemask_epi8(_mm_packs_epi16(e, _mm_setzero_si128())));
+  } else if constexpr (std::is_integral_v<T> && sizeof(T) == 4) {
+    const __m128i b = _mm_set1_epi32(static_cast<int>(x));
+    const __m128i lo = _mm_cmpeq_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(v)), b);
+    const __m128i hi =
+        _mm_cmpeq_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(v + 4)), b);
+    return unsigned(_mm_movemask_ps(_mm_castsi128_ps(lo))) |
+           unsigned(_mm_movemask_ps(_mm_castsi128_ps(hi))) << 4;
+  } else if constexpr (std::is_same_v<T, float>) {
+    const __m128 b = _mm_set1_ps(x);
+    return unsigned(_mm_movemask_ps(_mm_cmpeq_ps(_mm_loadu_ps(v), b))) |
+           unsigned(_mm_movemask_ps(_mm_cmpeq_ps(_mm_loadu_ps(v + 4), b))) << 4;
+  }
+#endif
+  unsigned m = 0;
+  for (int n = 0; n < 8; ++n) m |= unsigned(v[n] == x) << n;
+  return m;
 }
 
-/// Calls f(label index, case mask) for every requested label among the corners of a cell that
-/// does not have one label on all eight.
+/// Calls f(label index, case mask) for every requested label among the corners of a cell, in
+/// the order of their first corners; nothing for a cell with one label on all eight.
 template <class T, class F>
 inline void for_each_cell_label(const label_context<T>& c, const T v[8], F&& f) {
-  for (int n = 0; n < 8; ++n) {
-    bool seen = false;
-    for (int m = 0; m < n && !seen; ++m) seen = v[m] == v[n];
-    if (seen) continue;
+  unsigned mask = corners_equal(v, v[0]) | 1u;  // | 1: a NaN equals nothing, itself included
+  if (mask == 0xffu) return;
+  unsigned left = 0xffu;
+  for (int n = 0;;) {
+    left &= ~mask;
     const std::int32_t l = c.lookup(v[n]);
-    if (l < 0) continue;
-    unsigned mask = 0;
-    for (int m = n; m < 8; ++m) mask |= unsigned(v[m] == v[n]) << m;
-    f(l, mask);
+    if (l >= 0) f(l, mask);
+    if (left == 0) return;
+    n = std::countr_zero(left);
+    mask = corners_equal(v, v[n]) | (1u << n);
   }
 }
 

@@ -2,7 +2,8 @@
 // row's x-, y- and z-edges (each edge whose ends differ gives a point to each requested label at
 // its ends) and its triangles in the row of cells that the row starts, as a sparse list of
 // label_row_entry: a row holds only the labels it meets, so thousands of labels cost no more
-// than ten. Internal.
+// than ten. Each (mixed cell, requested label) is kept as a label_cell_item for pass 4, which so
+// never reads the cells' corners again. Internal.
 #pragma once
 
 #include <cstdlib>
@@ -58,12 +59,17 @@ void label_count_pair(const label_context<T>& c, std::int64_t ra, std::int64_t r
   });
 }
 
-/// Rows [r0, r1): their entries appended to @p out in row order, their counts into @p count.
+/// Rows [r0, r1): their entries appended to @p out in row order, their counts into @p count;
+/// their rows of cells' items into @p items (cleared first; c.cell_items of the rows point into
+/// it, so it must not change until pass 4 is done).
 template <class T>
 void label_count_rows(const label_context<T>& c, std::int64_t r0, std::int64_t r1,
-                      label_counter& acc, std::vector<label_row_entry>& out, std::int64_t* count) {
+                      label_counter& acc, std::vector<label_row_entry>& out, std::int64_t* count,
+                      std::vector<label_cell_item>& items) {
   const auto& cases = cube_cases();
+  items.clear();
   for (std::int64_t r = r0; r < r1; ++r) {
+    const std::size_t first_item = items.size();
     if (c.cancelled()) return;
     const std::int64_t j = r % c.ny, k = r / c.ny;
     const T* p = c.row(r);
@@ -82,14 +88,21 @@ void label_count_rows(const label_context<T>& c, std::int64_t r0, std::int64_t r
       T v[8];
       c.for_each_mixed_cell(rr, q, [&](std::int64_t i) {
         load_corners(c, q, i, v);
-        if (all_equal(v)) return;
         for_each_cell_label(c, v, [&](std::int32_t l, unsigned mask) {
           acc.at(l).tris += cases[mask].triangles;
+          items.push_back({std::int32_t(i), l, mask});
         });
       });
     }
+    c.cell_items[r].n = std::int64_t(items.size() - first_item);
     count[r] = std::int64_t(acc.list.size());
     acc.flush(out);
+  }
+  // The items have stopped growing: the rows may point into them now.
+  const label_cell_item* at = items.data();
+  for (std::int64_t r = r0; r < r1; ++r) {
+    c.cell_items[r].at = at;
+    at += c.cell_items[r].n;
   }
 }
 

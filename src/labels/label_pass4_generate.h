@@ -1,26 +1,39 @@
 // Pass 4 of label_surfaces: for each row of a range, the points of its x-, y- and z-edges (each
-// label's at the ids pass 3 gave the row) and the triangles of the row of cells it starts. A
-// triangle's vertex on an edge gets the id of that edge's point: the edge row's first id for the
-// label and axis plus the number of the label's crossings before it on that edge row, counted as
-// the cells are walked in x. Internal.
+// label's at the ids pass 3 gave the row) and the triangles of the row of cells it starts, from
+// the cells' labels and cases that pass 2 kept (label_cell_item). A triangle's vertex on an edge
+// gets the id of that edge's point: the edge row's first id for the label and axis plus the
+// number of the label's crossings before it on that edge row, counted as the cells are walked
+// in x. Internal.
 #pragma once
 
 #include <cmath>
 #include <cstdint>
 #include <memory>
+#include <type_traits>
 
 #include "flying_edges/case_tables.h"
 #include "labels/label_context.h"
 
 namespace fleet::detail {
 
-/// The gradient of the label values at sample (i, j, k) of row pointer @p p, in world units.
+/// The gradient of the label values at sample (i, j, k) of row pointer @p p along the index axes,
+/// in world units: central differences inside, one-sided ones on the volume's faces.
 template <class T>
-inline void label_gradient(const label_context<T>& c, const T* p, std::int64_t i, std::int64_t j,
-                    std::int64_t k, double g[3]) {
-  const std::int64_t idx[3] = {i, j, k}, dims[3] = {c.nx, c.ny, c.nz};
+[[gnu::always_inline]] inline void label_index_gradient(const label_context<T>& c, const T* p,
+                                                        std::int64_t i, std::int64_t j,
+                                                        std::int64_t k, double gl[3]) {
   const T* s = p + i * c.inc[0];
-  double gl[3];
+  if (i > 0 && j > 0 && k > 0 && i + 1 < c.nx && j + 1 < c.ny && k + 1 < c.nz) {
+    for (int a = 0; a < 3; ++a) {
+      if constexpr (std::is_integral_v<T> && sizeof(T) <= 4)
+        // Exact in 64 bits, and so the same double as the difference of the two doubles.
+        gl[a] = double(std::int64_t(s[c.inc[a]]) - std::int64_t(s[-c.inc[a]])) * c.geo.inv_h2[a];
+      else
+        gl[a] = (double(s[c.inc[a]]) - double(s[-c.inc[a]])) * c.geo.inv_h2[a];
+    }
+    return;
+  }
+  const std::int64_t idx[3] = {i, j, k}, dims[3] = {c.nx, c.ny, c.nz};
   for (int a = 0; a < 3; ++a) {
     const std::int64_t st = c.inc[a];
     if (idx[a] == 0)
@@ -30,8 +43,27 @@ inline void label_gradient(const label_context<T>& c, const T* p, std::int64_t i
     else
       gl[a] = (double(s[st]) - double(s[-st])) * c.geo.inv_h2[a];
   }
+}
+
+/// @p gl (along the index axes) turned to world axes by G.
+[[gnu::always_inline]] inline void label_world_gradient(const label_geometry& geo,
+                                                        const double gl[3], double g[3]) {
+  if (geo.diagonal) {
+    for (int r = 0; r < 3; ++r) g[r] = geo.G[4 * r] * gl[r];
+    return;
+  }
   for (int r = 0; r < 3; ++r)
-    g[r] = c.geo.G[3 * r] * gl[0] + c.geo.G[3 * r + 1] * gl[1] + c.geo.G[3 * r + 2] * gl[2];
+    g[r] = geo.G[3 * r] * gl[0] + geo.G[3 * r + 1] * gl[1] + geo.G[3 * r + 2] * gl[2];
+}
+
+/// The gradient of the label values at sample (i, j, k) of row pointer @p p, in world units.
+template <class T>
+[[gnu::always_inline]] inline void label_gradient(const label_context<T>& c, const T* p,
+                                                  std::int64_t i, std::int64_t j, std::int64_t k,
+                                                  double g[3]) {
+  double gl[3];
+  label_index_gradient(c, p, i, j, k, gl);
+  label_world_gradient(c.geo, gl, g);
 }
 
 /// Writes the point of the edge from sample (i, j, k) (on row pointer @p p) one step along
@@ -41,12 +73,22 @@ inline void label_gradient(const label_context<T>& c, const T* p, std::int64_t i
 template <class T>
 void label_emit_edge(const label_context<T>& c, std::int64_t ia, T va, std::int64_t ib, T vb,
                      const T* p, std::int64_t i, std::int64_t j, std::int64_t k, int axis) {
-  double x[3] = {c.geo.base[0] + double(i), c.geo.base[1] + double(j), c.geo.base[2] + double(k)};
-  x[axis] += 0.5;
+  // Scalars, not an array indexed by axis: a store to one element then a read of all three
+  // stalls on store forwarding.
+  const double x0 = c.geo.base[0] + double(i) + (axis == 0 ? 0.5 : 0.0);
+  const double x1 = c.geo.base[1] + double(j) + (axis == 1 ? 0.5 : 0.0);
+  const double x2 = c.geo.base[2] + double(k) + (axis == 2 ? 0.5 : 0.0);
+  const double* A = c.geo.A;
   float o[3];
-  for (int r = 0; r < 3; ++r)
-    o[r] = static_cast<float>(c.geo.offset[r] + c.geo.A[3 * r] * x[0] + c.geo.A[3 * r + 1] * x[1] +
-                              c.geo.A[3 * r + 2] * x[2]);
+  if (c.geo.diagonal) {
+    o[0] = static_cast<float>(c.geo.offset[0] + A[0] * x0);
+    o[1] = static_cast<float>(c.geo.offset[1] + A[4] * x1);
+    o[2] = static_cast<float>(c.geo.offset[2] + A[8] * x2);
+  } else {
+    for (int r = 0; r < 3; ++r)
+      o[r] = static_cast<float>(c.geo.offset[r] + A[3 * r] * x0 + A[3 * r + 1] * x1 +
+                                A[3 * r + 2] * x2);
+  }
   const std::int64_t ids[2] = {ia, ib};
   for (int s = 0; s < 2; ++s)
     if (ids[s] >= 0)
@@ -58,9 +100,8 @@ void label_emit_edge(const label_context<T>& c, std::int64_t ia, T va, std::int6
   if (c.normals || c.gradients) {
     double g0[3], g1[3], g[3];
     label_gradient(c, p, i, j, k, g0);
-    std::int64_t n[3] = {i, j, k};
-    ++n[axis];
-    label_gradient(c, axis == 0 ? p : p + c.inc[axis], n[0], n[1], n[2], g1);
+    label_gradient(c, axis == 0 ? p : p + c.inc[axis], i + (axis == 0), j + (axis == 1),
+                   k + (axis == 2), g1);
     for (int r = 0; r < 3; ++r) g[r] = 0.5 * (g0[r] + g1[r]);
     if (c.gradients)
       for (int s = 0; s < 2; ++s)
@@ -134,9 +175,7 @@ void label_generate_rows(const label_context<T>& c, std::int64_t r0, std::int64_
     // The triangles of the row of cells (j, k).
     if (j + 1 >= c.ny || k + 1 >= c.nz) continue;
     const std::int64_t rr[4] = {r, r + 1, r + c.ny, r + c.ny + 1};
-    const T* q[4];
     for (int m = 0; m < 4; ++m) {
-      q[m] = c.row(rr[m]);
       for (std::int64_t e = c.row_first[rr[m]]; e < c.row_first[rr[m] + 1]; ++e) {
         const label_row_entry& en = c.entries[e];
         std::int64_t* n = sl.at(en.label);
@@ -149,32 +188,29 @@ void label_generate_rows(const label_context<T>& c, std::int64_t r0, std::int64_
         }
       }
     }
-    T v[8];
-    c.for_each_mixed_cell(rr, q, [&](std::int64_t i) {
-      load_corners(c, q, i, v);
-      if (all_equal(v)) return;
-      for_each_cell_label(c, v, [&](std::int32_t l, unsigned mask) {
-        const cube_case& cs = cases[mask];
-        std::int64_t* n = sl.at(l);
-        const unsigned u = cs.edge_mask;
-        auto cut = [u](int e) -> std::int64_t { return (u >> e) & 1u; };
-        const std::int64_t id[12] = {n[kQ0x], n[kQ1x], n[kQ2x], n[kQ3x],
-                                     n[kQ0y], n[kQ0y] + cut(4), n[kQ2y], n[kQ2y] + cut(6),
-                                     n[kQ0z], n[kQ0z] + cut(8), n[kQ1z], n[kQ1z] + cut(10)};
-        for (int tri = 0; tri < cs.triangles; ++tri) {
-          const std::int64_t tid = n[kTri]++;
-          for (int m = 0; m < 3; ++m) {
-            const std::int64_t vid = id[cs.edges[3 * tri + m]];
-            if (ids64)
-              c.out.cells64[3 * tid + m] = vid;
-            else
-              c.out.cells32[3 * tid + m] = static_cast<std::int32_t>(vid);
-          }
+    const label_row_items items = c.cell_items[r];
+    for (std::int64_t it = 0; it < items.n; ++it) {
+      const label_cell_item& item = items.at[it];
+      const cube_case& cs = cases[item.mask];
+      std::int64_t* n = sl.at(item.label);
+      const unsigned u = cs.edge_mask;
+      auto cut = [u](int e) -> std::int64_t { return (u >> e) & 1u; };
+      const std::int64_t id[12] = {n[kQ0x], n[kQ1x], n[kQ2x], n[kQ3x],
+                                   n[kQ0y], n[kQ0y] + cut(4), n[kQ2y], n[kQ2y] + cut(6),
+                                   n[kQ0z], n[kQ0z] + cut(8), n[kQ1z], n[kQ1z] + cut(10)};
+      for (int tri = 0; tri < cs.triangles; ++tri) {
+        const std::int64_t tid = n[kTri]++;
+        for (int m = 0; m < 3; ++m) {
+          const std::int64_t vid = id[cs.edges[3 * tri + m]];
+          if (ids64)
+            c.out.cells64[3 * tid + m] = vid;
+          else
+            c.out.cells32[3 * tid + m] = static_cast<std::int32_t>(vid);
         }
-        n[kQ0x] += cut(0); n[kQ1x] += cut(1); n[kQ2x] += cut(2); n[kQ3x] += cut(3);
-        n[kQ0y] += cut(4); n[kQ2y] += cut(6); n[kQ0z] += cut(8); n[kQ1z] += cut(10);
-      });
-    });
+      }
+      n[kQ0x] += cut(0); n[kQ1x] += cut(1); n[kQ2x] += cut(2); n[kQ3x] += cut(3);
+      n[kQ0y] += cut(4); n[kQ2y] += cut(6); n[kQ0z] += cut(8); n[kQ1z] += cut(10);
+    }
   }
 }
 

@@ -16,6 +16,7 @@
 #include "labels/label_context.h"
 #include "labels/label_pass1_classify.h"
 #include "labels/label_pass2_count.h"
+#include "labels/label_pass3_prefix.h"
 #include "labels/label_pass4_generate.h"
 #include "labels/label_pass_2d.h"
 #include "labels/label_selection_check.h"
@@ -30,6 +31,8 @@ struct label_workspace::impl {
   std::vector<std::vector<std::int32_t>> change_lists;  // per pass-1 chunk
   buffer<std::int64_t> row_first;
   buffer<detail::label_row_entry> entries;
+  std::vector<std::vector<detail::label_cell_item>> cell_items;  // per pass-2 chunk
+  buffer<detail::label_row_items> row_items;
   buffer<detail::shared_row> shared_rows;  // the shared-boundary form's per-row counts
 };
 
@@ -42,14 +45,18 @@ void label_workspace::release() noexcept {
   std::vector<std::vector<std::int32_t>>().swap(impl_->change_lists);
   impl_->row_first.release();
   impl_->entries.release();
+  std::vector<std::vector<detail::label_cell_item>>().swap(impl_->cell_items);
+  impl_->row_items.release();
   impl_->shared_rows.release();
 }
 std::size_t label_workspace::bytes() const noexcept {
   std::size_t lists = 0;
   for (const auto& l : impl_->change_lists) lists += l.capacity() * sizeof(std::int32_t);
+  for (const auto& l : impl_->cell_items) lists += l.capacity() * sizeof(detail::label_cell_item);
   return lists + impl_->changes.capacity() * sizeof(detail::label_row_changes) +
          impl_->row_first.capacity() * sizeof(std::int64_t) +
          impl_->entries.capacity() * sizeof(detail::label_row_entry) +
+         impl_->row_items.capacity() * sizeof(detail::label_row_items) +
          impl_->shared_rows.capacity() * sizeof(detail::shared_row);
 }
 
@@ -208,15 +215,16 @@ label_surfaces_result run(const volume_view& v, const label_options& opt, mesh_s
   // Pass 1: classify the x-edges of every row (and gather the labels present, when needed).
   auto t0 = clock::now();
   const bool need_present = opt.select != label_selection::list;
-  std::vector<std::vector<T>> present(need_present ? std::size_t(chunks) : 0);
+  label_presence<T> present(need_present ? std::size_t(chunks) : 0);
   if (ws.change_lists.size() < std::size_t(chunks)) ws.change_lists.resize(std::size_t(chunks));
   smp::parallel_for(0, chunks, 1, [&](std::int64_t cb, std::int64_t ce) {
     for (std::int64_t ch = cb; ch < ce; ++ch) {
       if (c.cancelled()) return;
       std::int64_t b, e;
       chunk_rows(ch, b, e);
+      auto adder = present.for_chunk(std::size_t(ch));
       label_classify_rows(c, b, e, ws.change_lists[std::size_t(ch)],
-                          need_present ? &present[std::size_t(ch)] : nullptr);
+                          need_present ? &adder : nullptr);
     }
   });
   check_cancel();
@@ -231,11 +239,7 @@ label_surfaces_result run(const volume_view& v, const label_options& opt, mesh_s
   std::vector<T> known;   // the labels that a T can hold, with their output position
   std::vector<std::int32_t> known_pos;
   if (need_present) {
-    std::vector<T> all;
-    for (auto& p : present) all.insert(all.end(), p.begin(), p.end());
-    present.clear();
-    std::sort(all.begin(), all.end());
-    all.erase(std::unique(all.begin(), all.end()), all.end());
+    const std::vector<T> all = present.values();
     T bg{};
     const bool has_bg = exact_label(opt.background, bg);
     for (T l : all) {
@@ -289,6 +293,13 @@ label_surfaces_result run(const volume_view& v, const label_options& opt, mesh_s
   t0 = clock::now();
   std::vector<std::vector<label_row_entry>> lists(static_cast<std::size_t>(chunks));
   std::int64_t* count = c.row_first + 1;
+  if (!image) {
+    check_memory(saturating_mul(std::uint64_t(rows), sizeof(label_row_items)), opt.memory_limit,
+                 "the scratch memory", "label_options::memory_limit");
+    ws.row_items.resize(std::size_t(rows));
+    c.cell_items = ws.row_items.data();
+    if (ws.cell_items.size() < std::size_t(chunks)) ws.cell_items.resize(std::size_t(chunks));
+  }
   smp::parallel_for(0, chunks, 1, [&](std::int64_t cb, std::int64_t ce) {
     label_counter acc(nlabels);
     for (std::int64_t ch = cb; ch < ce; ++ch) {
@@ -298,10 +309,17 @@ label_surfaces_result run(const volume_view& v, const label_options& opt, mesh_s
       if (image)
         label_count_rows_2d(c, b, e, acc, lists[std::size_t(ch)], count);
       else
-        label_count_rows(c, b, e, acc, lists[std::size_t(ch)], count);
+        label_count_rows(c, b, e, acc, lists[std::size_t(ch)], count,
+                         ws.cell_items[std::size_t(ch)]);
     }
   });
   check_cancel();
+  if (!image) {
+    std::uint64_t items = 0;
+    for (std::int64_t ch = 0; ch < chunks; ++ch) items += ws.cell_items[std::size_t(ch)].size();
+    check_memory(saturating_mul(items, sizeof(label_cell_item)), opt.memory_limit,
+                 "the scratch memory (the cells' labels)", "label_options::memory_limit");
+  }
 
   // Pass 3: prefix sums. Rows first (where each row's entries go), then label by label.
   c.row_first[0] = 0;
@@ -311,36 +329,29 @@ label_surfaces_result run(const volume_view& v, const label_options& opt, mesh_s
                "the scratch memory", "label_options::memory_limit");
   ws.entries.resize(std::size_t(nentries));
   c.entries = ws.entries.data();
-  {
-    std::int64_t at = 0;
-    for (auto& l : lists) {
-      std::copy(l.begin(), l.end(), c.entries + at);
-      at += std::int64_t(l.size());
+  auto chunk_entries = [&](std::int64_t ch) {
+    std::int64_t b, e;
+    chunk_rows(ch, b, e);
+    return c.row_first[b];
+  };
+  smp::parallel_for(0, chunks, 1, [&](std::int64_t cb, std::int64_t ce) {
+    for (std::int64_t ch = cb; ch < ce; ++ch) {
+      auto& l = lists[std::size_t(ch)];
+      std::copy(l.begin(), l.end(), c.entries + chunk_entries(ch));
       std::vector<label_row_entry>().swap(l);
     }
-  }
-  std::vector<std::int64_t> pts(nlabels + 1, 0), tris(nlabels + 1, 0);
-  for (std::int64_t e = 0; e < nentries; ++e) {
-    const label_row_entry& en = c.entries[e];
-    pts[std::size_t(en.label) + 1] += std::int64_t(en.n[0]) + en.n[1] + en.n[2];
-    tris[std::size_t(en.label) + 1] += en.tris;
-  }
-  for (std::size_t l = 0; l < nlabels; ++l) {
-    pts[l + 1] += pts[l];
-    tris[l + 1] += tris[l];
-  }
+  });
+  // Blocks of whole chunks, as many as threads while their per-label sums stay small.
+  std::int64_t blocks = std::min<std::int64_t>(chunks, std::max(1, smp::max_threads()));
+  while (blocks > 1 && std::uint64_t(blocks) * nlabels > (std::uint64_t(1) << 21)) --blocks;
+  std::vector<std::int64_t> block_begin(std::size_t(blocks) + 1);
+  for (std::int64_t bl = 0; bl < blocks; ++bl)
+    block_begin[std::size_t(bl)] = chunk_entries(bl * chunks / blocks);
+  block_begin[std::size_t(blocks)] = nentries;
+  std::vector<std::int64_t> pts, tris;
+  label_number_entries(c.entries, block_begin, nlabels, pts, tris);
   res.point_offsets = pts;
   res.cell_offsets = tris;
-  {
-    std::vector<std::int64_t> np(pts.begin(), pts.end() - 1), nt(tris.begin(), tris.end() - 1);
-    for (std::int64_t e = 0; e < nentries; ++e) {
-      label_row_entry& en = c.entries[e];
-      en.point_base = np[std::size_t(en.label)];
-      en.tri_base = nt[std::size_t(en.label)];
-      np[std::size_t(en.label)] += std::int64_t(en.n[0]) + en.n[1] + en.n[2];
-      nt[std::size_t(en.label)] += en.tris;
-    }
-  }
   st.seconds_count = seconds_since(t0);
   report(0.5);
 
