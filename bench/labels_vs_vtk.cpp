@@ -4,6 +4,7 @@
 //
 //   bench_labels_vs_vtk [--size N] [--labels 10,100,1000,10000] [--threads 1,2] [--repeats R]
 //                       [--vtk-labels K] [--mode plain|fixed|both] [--fixed-cells C] [--no-mc]
+//                       [--settle-ms MS]
 //
 // Two tables:
 //   plain: a Voronoi partition with N cells, labels 1..N (more labels: more, smaller cells, so
@@ -22,12 +23,14 @@
 #include <vtkPolyData.h>
 #include <vtkSmartPointer.h>
 
+#include <chrono>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "bench_util.h"
@@ -58,11 +61,18 @@ vtkSmartPointer<vtkImageData> image_of(const fleet::data_gen::volume& vol) {
   return img;
 }
 
+/// Idle time before each timed call: a library's worker threads keep spinning for a while after
+/// its parallel loops end, and would take the cores from the next call, whichever library made
+/// it; so every call, Fleet's and VTK's alike, starts on idle cores.
+int settle_ms = 50;
+void settle() { std::this_thread::sleep_for(std::chrono::milliseconds(settle_ms)); }
+
 template <class Filter>
 double vtk_ms(vtkImageData* img, int labels) {
   vtkNew<Filter> f;
   f->SetInputData(img);
   for (int n = 0; n < labels; ++n) f->SetValue(n, double(n + 1));
+  settle();
   return time_ms([&] { f->Update(); });
 }
 
@@ -101,6 +111,7 @@ void measure(const fleet::data_gen::volume& vol, int nl, const settings& s) {
     const double load = load_average();
     for (int r = 0; r < s.repeats; ++r) {
       fleet::label_surfaces_result res;
+      settle();
       ours.push_back(time_ms([&] { res = fleet::label_surfaces(vol.view(), opt, mesh, &ws); }));
       p1.push_back(1e3 * res.stats.seconds_classify);
       p2.push_back(1e3 * res.stats.seconds_count);
@@ -151,6 +162,7 @@ int main(int argc, char** argv) {
     else if (k == "--vtk-labels") s.vtk_labels = std::atoi(v);
     else if (k == "--mode") mode = v;
     else if (k == "--fixed-cells") fixed_cells = std::atoi(v);
+    else if (k == "--settle-ms") settle_ms = std::atoi(v);
     else {
       std::fprintf(stderr, "unknown option %s\n", k.c_str());
       return 2;

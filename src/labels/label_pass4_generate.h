@@ -144,10 +144,32 @@ void label_generate_pair_points(const label_context<T>& c, std::int64_t ra, std:
   });
 }
 
+/// Writes the triangles of a row of cells' items into @p cells, at and advancing the labels'
+/// counters in @p sl.
+template <class Id>
+void label_write_triangles(const label_row_items& items, label_slots& sl, Id* cells) {
+  const auto& cases = cube_cases();
+  for (std::int64_t it = 0; it < items.n; ++it) {
+    const label_cell_item& item = items.at[it];
+    const cube_case& cs = cases[item.mask];
+    std::int64_t* n = sl.at(item.label);
+    const unsigned u = cs.edge_mask;
+    auto cut = [u](int e) -> std::int64_t { return (u >> e) & 1u; };
+    const std::int64_t id[12] = {n[kQ0x], n[kQ1x], n[kQ2x], n[kQ3x],
+                                 n[kQ0y], n[kQ0y] + cut(4), n[kQ2y], n[kQ2y] + cut(6),
+                                 n[kQ0z], n[kQ0z] + cut(8), n[kQ1z], n[kQ1z] + cut(10)};
+    Id* out = cells + 3 * n[kTri];
+    const int vertices = 3 * cs.triangles;
+    for (int v = 0; v < vertices; ++v) out[v] = static_cast<Id>(id[cs.edges[v]]);
+    n[kTri] += cs.triangles;
+    n[kQ0x] += cut(0); n[kQ1x] += cut(1); n[kQ2x] += cut(2); n[kQ3x] += cut(3);
+    n[kQ0y] += cut(4); n[kQ2y] += cut(6); n[kQ0z] += cut(8); n[kQ1z] += cut(10);
+  }
+}
+
 template <class T>
 void label_generate_rows(const label_context<T>& c, std::int64_t r0, std::int64_t r1,
                          label_slots& sl) {
-  const auto& cases = cube_cases();
   const bool ids64 = c.out.cells64 != nullptr;
   for (std::int64_t r = r0; r < r1; ++r) {
     if (c.cancelled()) return;
@@ -189,28 +211,10 @@ void label_generate_rows(const label_context<T>& c, std::int64_t r0, std::int64_
       }
     }
     const label_row_items items = c.cell_items[r];
-    for (std::int64_t it = 0; it < items.n; ++it) {
-      const label_cell_item& item = items.at[it];
-      const cube_case& cs = cases[item.mask];
-      std::int64_t* n = sl.at(item.label);
-      const unsigned u = cs.edge_mask;
-      auto cut = [u](int e) -> std::int64_t { return (u >> e) & 1u; };
-      const std::int64_t id[12] = {n[kQ0x], n[kQ1x], n[kQ2x], n[kQ3x],
-                                   n[kQ0y], n[kQ0y] + cut(4), n[kQ2y], n[kQ2y] + cut(6),
-                                   n[kQ0z], n[kQ0z] + cut(8), n[kQ1z], n[kQ1z] + cut(10)};
-      for (int tri = 0; tri < cs.triangles; ++tri) {
-        const std::int64_t tid = n[kTri]++;
-        for (int m = 0; m < 3; ++m) {
-          const std::int64_t vid = id[cs.edges[3 * tri + m]];
-          if (ids64)
-            c.out.cells64[3 * tid + m] = vid;
-          else
-            c.out.cells32[3 * tid + m] = static_cast<std::int32_t>(vid);
-        }
-      }
-      n[kQ0x] += cut(0); n[kQ1x] += cut(1); n[kQ2x] += cut(2); n[kQ3x] += cut(3);
-      n[kQ0y] += cut(4); n[kQ2y] += cut(6); n[kQ0z] += cut(8); n[kQ1z] += cut(10);
-    }
+    if (ids64)
+      label_write_triangles(items, sl, c.out.cells64);
+    else
+      label_write_triangles(items, sl, c.out.cells32);
   }
 }
 

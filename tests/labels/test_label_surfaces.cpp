@@ -204,6 +204,42 @@ TYPED_TEST(LabelTypes, NestedShapesGiveVtkTriangles) {
         << "label " << l.res.labels[n];
 }
 
+// Contiguous rows take vector paths (pass 1's change search, the corner loads); a component of
+// interleaved samples takes the sample-by-sample ones. Both must give the same bits.
+TYPED_TEST(LabelTypes, ComponentOfInterleavedSamplesGivesTheContiguousSurfaces) {
+  using T = TypeParam;
+  const auto type = fleet::scalar_type_of<T>();
+  const auto vol = fleet::data_gen::make_voronoi_labels({37, 19, 17}, 40, 3, type);
+  const std::int64_t n = vol.sample_count();
+  std::vector<T> pairs(std::size_t(2 * n));
+  const T* src = vol.template data_as<T>();
+  for (std::int64_t s = 0; s < n; ++s) {
+    pairs[std::size_t(2 * s)] = T(s % 7);  // another array's values: must not be read as labels
+    pairs[std::size_t(2 * s + 1)] = src[s];
+  }
+  fleet::volume_view v = vol.view();
+  v.data = pairs.data();
+  v.components = 2;
+  v.component = 1;
+  fleet::label_options o = vtk_like();
+  o.compute_gradients = true;
+  const labelled ref = run_labels(vol.view(), o);
+  const labelled got = run_labels(v, o);
+  ASSERT_GT(ref.mesh.cell_count(), 0);
+  ASSERT_EQ(got.res.labels, ref.res.labels);
+  ASSERT_EQ(got.res.point_offsets, ref.res.point_offsets);
+  ASSERT_EQ(got.res.cell_offsets, ref.res.cell_offsets);
+  const std::size_t np = std::size_t(3 * ref.mesh.point_count());
+  EXPECT_EQ(0, std::memcmp(got.mesh.points.data(), ref.mesh.points.data(), np * 4));
+  EXPECT_EQ(0, std::memcmp(got.mesh.normals.data(), ref.mesh.normals.data(), np * 4));
+  EXPECT_EQ(0, std::memcmp(got.mesh.gradients.data(), ref.mesh.gradients.data(), np * 4));
+  EXPECT_EQ(0, std::memcmp(got.mesh.scalars.data(), ref.mesh.scalars.data(), np / 3 * sizeof(T)));
+  EXPECT_EQ(0, std::memcmp(got.mesh.cells.data(), ref.mesh.cells.data(),
+                           std::size_t(3 * ref.mesh.cell_count()) * sizeof(ref.mesh.cells[0])));
+  // And the contiguous run is VTK's.
+  expect_vtk_labels(fleet::test::to_image(vol), ref, fleet::scalar_type_name(type), false);
+}
+
 TEST(LabelSurfaces, ExtentNotAtZeroSpacingAndOrigin) {
   auto vol = make_map({19, 17, 15}, fleet::scalar_type::uint8,
                       [](auto i, auto j, auto k, auto) {
