@@ -57,7 +57,7 @@ endif()
 if(FLEET_HAVE_VTK)
   add_executable(bench_labels_vs_vtk labels_vs_vtk.cpp)
   target_link_libraries(bench_labels_vs_vtk PRIVATE fleet_cli_options fleet::data_gen fleet_bench_vtk_smp
-    VTK::FiltersGeneral VTK::CommonDataModel fleet_build_flags)
+    VTK::FiltersGeneral VTK::CommonDataModel VTK::IOImage fleet_build_flags)
 endif()
 
 # Every method on one volume (issue 5's comparison driver): Fleet, VTK's contouring filters and

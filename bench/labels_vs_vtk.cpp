@@ -4,7 +4,7 @@
 //
 //   bench_labels_vs_vtk [--size N] [--labels 10,100,1000,10000] [--threads 1,2] [--repeats R]
 //                       [--vtk-labels K] [--mode plain|fixed|both] [--fixed-cells C] [--no-mc]
-//                       [--settle-ms MS]
+//                       [--settle-ms MS] [--input LABELS.nii.gz]
 //
 // Two tables:
 //   plain: a Voronoi partition with N cells, labels 1..N (more labels: more, smaller cells, so
@@ -18,6 +18,7 @@
 #include <vtkDiscreteFlyingEdges3D.h>
 #include <vtkDiscreteMarchingCubes.h>
 #include <vtkImageData.h>
+#include <vtkNIFTIImageReader.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
@@ -68,10 +69,10 @@ int settle_ms = 50;
 void settle() { std::this_thread::sleep_for(std::chrono::milliseconds(settle_ms)); }
 
 template <class Filter>
-double vtk_ms(vtkImageData* img, int labels) {
+double vtk_ms(vtkImageData* img, const std::vector<double>& values) {
   vtkNew<Filter> f;
   f->SetInputData(img);
-  for (int n = 0; n < labels; ++n) f->SetValue(n, double(n + 1));
+  for (std::size_t n = 0; n < values.size(); ++n) f->SetValue(int(n), values[n]);
   settle();
   return time_ms([&] { f->Update(); });
 }
@@ -98,8 +99,11 @@ void header(const char* title) {
               title);
 }
 
-void measure(const fleet::data_gen::volume& vol, int nl, const settings& s) {
-  const auto img = image_of(vol);
+/// Fleet (every label but the background 0) and VTK (the first vtk_labels of @p values, its time
+/// scaled to all of them) on the same samples: @p view and @p img.
+void measure(const fleet::volume_view& view, vtkImageData* img, const std::vector<double>& values,
+             const settings& s) {
+  const int nl = int(values.size());
   for (int t : s.threads) {
     fleet::smp::scoped_backend scope(fleet::smp::current_backend(), t);
     fleet_bench::vtk_smp_use("TBB", t);
@@ -108,17 +112,19 @@ void measure(const fleet::data_gen::volume& vol, int nl, const settings& s) {
     fleet::label_workspace ws;
     std::vector<double> ours, fe, mc, p1, p2, pa, p4;
     const int vl = std::min(nl, s.vtk_labels);
+    const std::vector<double> vtk_values(values.begin(), values.begin() + vl);
     const double load = load_average();
     for (int r = 0; r < s.repeats; ++r) {
       fleet::label_surfaces_result res;
       settle();
-      ours.push_back(time_ms([&] { res = fleet::label_surfaces(vol.view(), opt, mesh, &ws); }));
+      ours.push_back(time_ms([&] { res = fleet::label_surfaces(view, opt, mesh, &ws); }));
       p1.push_back(1e3 * res.stats.seconds_classify);
       p2.push_back(1e3 * res.stats.seconds_count);
       pa.push_back(1e3 * res.stats.seconds_allocate);
       p4.push_back(1e3 * res.stats.seconds_generate);
-      fe.push_back(vtk_ms<vtkDiscreteFlyingEdges3D>(img, vl) * double(nl) / double(vl));
-      if (s.mc) mc.push_back(vtk_ms<vtkDiscreteMarchingCubes>(img, vl) * double(nl) / double(vl));
+      fe.push_back(vtk_ms<vtkDiscreteFlyingEdges3D>(img, vtk_values) * double(nl) / double(vl));
+      if (s.mc)
+        mc.push_back(vtk_ms<vtkDiscreteMarchingCubes>(img, vtk_values) * double(nl) / double(vl));
     }
     const double o = median(ours), f = median(fe), m = median(mc);
     const char* scaled = vl < nl ? " (scaled)" : "";
@@ -136,11 +142,58 @@ void measure(const fleet::data_gen::volume& vol, int nl, const settings& s) {
   }
 }
 
+/// 1..n, the labels of the synthetic maps.
+std::vector<double> one_to(int n) {
+  std::vector<double> v(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) v[std::size_t(i)] = i + 1;
+  return v;
+}
+
+void measure(const fleet::data_gen::volume& vol, int nl, const settings& s) {
+  measure(vol.view(), image_of(vol), one_to(nl), s);
+}
+
+/// A label map from a NIfTI file (read by VTK's reader, as the tests read it), its labels those
+/// Fleet finds.
+int measure_file(const std::string& path, const settings& s) {
+  vtkNew<vtkNIFTIImageReader> reader;
+  reader->SetFileName(path.c_str());
+  reader->Update();
+  vtkImageData* img = reader->GetOutput();
+  fleet::volume_view v;
+  v.data = img->GetScalarPointer();
+  switch (img->GetNumberOfScalarComponents() == 1 ? img->GetScalarType() : -1) {
+    case VTK_UNSIGNED_CHAR: v.type = fleet::scalar_type::uint8; break;
+    case VTK_SHORT: v.type = fleet::scalar_type::int16; break;
+    case VTK_UNSIGNED_SHORT: v.type = fleet::scalar_type::uint16; break;
+    case VTK_INT: v.type = fleet::scalar_type::int32; break;
+    default:
+      std::fprintf(stderr, "%s: not a one-component 8-, 16- or 32-bit integer label map\n",
+                   path.c_str());
+      return 1;
+  }
+  int ext[6];
+  img->GetExtent(ext);
+  for (int a = 0; a < 3; ++a) {
+    v.dims[a] = ext[2 * a + 1] - ext[2 * a] + 1;
+    v.extent_begin[a] = ext[2 * a];
+    v.spacing[a] = img->GetSpacing()[a];
+    v.origin[a] = img->GetOrigin()[a];
+  }
+  fleet::triangle_mesh probe;
+  const auto labels = fleet::label_surfaces(v, fleet::label_options{}, probe).labels;
+  std::printf("\n%s: %lld x %lld x %lld, %zu labels\n", path.c_str(), (long long)v.dims[0],
+              (long long)v.dims[1], (long long)v.dims[2], labels.size());
+  header("a label map from a file, every label but 0");
+  measure(v, img, labels, s);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   int size = 256, fixed_cells = 10000;
-  std::string mode = "both";
+  std::string mode = "both", input;
   settings s;
   s.threads = {1, 2};
   std::vector<int> label_counts{10, 100, 1000, 10000};
@@ -163,6 +216,7 @@ int main(int argc, char** argv) {
     else if (k == "--mode") mode = v;
     else if (k == "--fixed-cells") fixed_cells = std::atoi(v);
     else if (k == "--settle-ms") settle_ms = std::atoi(v);
+    else if (k == "--input") input = v;
     else {
       std::fprintf(stderr, "unknown option %s\n", k.c_str());
       return 2;
@@ -173,6 +227,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   keep_freed_memory();
+  if (!input.empty()) return measure_file(input, s);
   std::printf("%d^3 uint16 Voronoi label maps, normals and scalars on; Fleet passes in ms "
               "(medians); load = load average before-after the row\n", size);
   if (mode != "fixed") {
