@@ -35,6 +35,7 @@ function(fleet_add_fuzz_target name)
 endfunction()
 
 fleet_add_fuzz_target(fuzz_contour)
+fleet_add_fuzz_target(fuzz_labels)
 # One target per volume reader (src/io/read_<format>.cpp), each with its own corpus and
 # regressions; they share read_harness.cpp. The readers exist with VTK and OpenVDB.
 if(TARGET fleet_io AND FLEET_HAVE_VTK AND FLEET_HAVE_OPENVDB)

@@ -39,13 +39,14 @@ CC=clang CXX=clang++ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo "$
   -DFLEET_ENABLE_VTK=ON -DFLEET_ENABLE_OPENVDB=ON -DFLEET_ENABLE_RENDER=OFF -DFLEET_ENABLE_PYTHON=OFF \
   -DFLEET_ENABLE_OPENMP=OFF > "$build.log" 2>&1 ||
   { cat "$build.log"; exit 1; }
-targets=(fuzz_contour fuzz_read_vti fuzz_read_vtk fuzz_read_mha fuzz_read_nrrd fuzz_read_nifti
-         fuzz_read_raw fuzz_read_dicom fuzz_read_vdb)
+targets=(fuzz_contour fuzz_labels fuzz_read_vti fuzz_read_vtk fuzz_read_mha fuzz_read_nrrd
+         fuzz_read_nifti fuzz_read_raw fuzz_read_dicom fuzz_read_vdb)
 [ "$#" -gt 1 ] && targets=("${@:2}")
 # Inputs per target under FLEET_FUZZ_SEED (measured: docs/testing.md, "Fuzzing").
-declare -A runs=([fuzz_contour]=10000 [fuzz_read_vti]=8000 [fuzz_read_vtk]=8000
-                 [fuzz_read_mha]=8000 [fuzz_read_nrrd]=8000 [fuzz_read_nifti]=8000
-                 [fuzz_read_raw]=40000 [fuzz_read_dicom]=2000 [fuzz_read_vdb]=60000)
+declare -A runs=([fuzz_contour]=10000 [fuzz_labels]=1500 [fuzz_read_vti]=8000
+                 [fuzz_read_vtk]=8000 [fuzz_read_mha]=8000 [fuzz_read_nrrd]=8000
+                 [fuzz_read_nifti]=8000 [fuzz_read_raw]=40000 [fuzz_read_dicom]=2000
+                 [fuzz_read_vdb]=60000)
 cmake --build "$build" -j2 --target "${targets[@]}" >> "$build.log" 2>&1 || { tail -50 "$build.log"; exit 1; }
 flock -u 9
 

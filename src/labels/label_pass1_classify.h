@@ -39,7 +39,7 @@ public:
     }
   }
 
-  /// What chunk @p ch's task adds to.
+  /// Adds the values of one chunk's rows.
   class adder {
   public:
     void add(T v) {
@@ -69,11 +69,12 @@ public:
     std::vector<T>* list_ = nullptr;
   };
 
+  /// What chunk @p ch's task adds to (nothing when the set was made for no chunks).
   adder for_chunk(std::size_t ch) {
     adder a;
     if constexpr (bitmap)
       a.bits_ = bits_.get();
-    else
+    else if (ch < lists_.size())
       a.list_ = &lists_[ch];
     return a;
   }
