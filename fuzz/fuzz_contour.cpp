@@ -28,35 +28,18 @@
 #include "fleet/flying_edges.h"
 #include "fleet/flying_edges_2d.h"
 #include "fleet/smp.h"
+#include "fuzz_input.h"
 #include "support/brute_force.h"
 #include "support/line_compare.h"
 #include "support/scalar_types.h"
 
 namespace {
 
-/// Reads the fuzzer's bytes as small integers; past the end it yields zeros.
-struct byte_reader {
-  const std::uint8_t* p;
-  std::size_t n;
-  std::uint32_t next(std::uint32_t bound) {  // [0, bound)
-    std::uint32_t v = 0;
-    if (n) {
-      v = *p++;
-      --n;
-    }
-    return bound ? v % bound : 0;
-  }
-};
+using fleet_fuzz::byte_reader;
 
 [[noreturn]] void fail(const char* what, long long a = 0, long long b = 0) {
-  std::fprintf(stderr, "fuzz_contour: %s (%lld, %lld)\n", what, a, b);
-  std::abort();
+  fleet_fuzz::fail("fuzz_contour", what, a, b);
 }
-
-#define FUZZ_CHECK(cond, ...) \
-  do {                        \
-    if (!(cond)) fail(__VA_ARGS__); \
-  } while (0)
 
 template <class T>
 void fill(std::vector<std::uint8_t>& bytes, std::size_t count, byte_reader& in) {

@@ -24,33 +24,16 @@
 #include "fleet/flying_edges.h"
 #include "fleet/label_surfaces.h"
 #include "fleet/smp.h"
+#include "fuzz_input.h"
 #include "support/scalar_types.h"
 
 namespace {
 
-/// Reads the fuzzer's bytes as small integers; past the end it yields zeros.
-struct byte_reader {
-  const std::uint8_t* p;
-  std::size_t n;
-  std::uint32_t next(std::uint32_t bound) {  // [0, bound)
-    std::uint32_t v = 0;
-    if (n) {
-      v = *p++;
-      --n;
-    }
-    return bound ? v % bound : 0;
-  }
-};
+using fleet_fuzz::byte_reader;
 
 [[noreturn]] void fail(const char* what, long long a = 0, long long b = 0) {
-  std::fprintf(stderr, "fuzz_labels: %s (%lld, %lld)\n", what, a, b);
-  std::abort();
+  fleet_fuzz::fail("fuzz_labels", what, a, b);
 }
-
-#define FUZZ_CHECK(cond, ...)       \
-  do {                              \
-    if (!(cond)) fail(__VA_ARGS__); \
-  } while (0)
 
 /// The label values a map draws from: small values, the type's limits, and in float maps -0,
 /// +0, infinities and NaN.
