@@ -1,3 +1,6 @@
+# Every backend and thread count against the sequential backend, bitwise, without VTK (so that
+# the thread-sanitizer build runs the label core's parallel passes).
+fleet_add_test(test_label_threads SOURCES test_label_threads.cpp LIBS fleet::data_gen)
 # label_surfaces (src/labels): per label, the triangles of vtkDiscreteFlyingEdges3D and
 # vtkDiscreteMarchingCubes; closed, oriented surfaces; determinism; hostile label maps.
 if(FLEET_HAVE_VTK)
