@@ -159,7 +159,9 @@ struct label_context {
 /// corners_equal's vector load of it is forwarded from the stores.
 template <class T>
 inline void load_corners(const label_context<T>& c, const T* const q[4], std::int64_t i, T v[8]) {
-  if constexpr (std::is_integral_v<T> && sizeof(T) <= 4) {
+  // The words are assembled for little-endian memory.
+  if constexpr (std::is_integral_v<T> && sizeof(T) <= 4 &&
+                std::endian::native == std::endian::little) {
     if (c.inc[0] == 1) {
       using pair_t = std::conditional_t<sizeof(T) == 1, std::uint16_t,
                                         std::conditional_t<sizeof(T) == 2, std::uint32_t,
