@@ -66,6 +66,9 @@ template <class T>
   label_world_gradient(c.geo, gl, g);
 }
 
+/// How many points (or triangles) ahead of its writes pass 4 asks for a label's output lines.
+constexpr std::int64_t kWriteAhead = 48;
+
 /// Writes the point of the edge from sample (i, j, k) (on row pointer @p p) one step along
 /// @p axis, at its midpoint: as point @p ia of label value @p va (the edge's first end) and as
 /// point @p ib of label value @p vb (its second end); an id < 0 is not written. Both points have
@@ -91,8 +94,13 @@ void label_emit_edge(const label_context<T>& c, std::int64_t ia, T va, std::int6
   }
   const std::int64_t ids[2] = {ia, ib};
   for (int s = 0; s < 2; ++s)
-    if (ids[s] >= 0)
+    if (ids[s] >= 0) {
+      // Each label's points are a stream of their own, too many streams for the hardware
+      // prefetcher: ask for the lines a few points ahead of the write.
+      __builtin_prefetch(c.out.points + 3 * (ids[s] + kWriteAhead), 1);
+      if (c.normals) __builtin_prefetch(c.out.normals + 3 * (ids[s] + kWriteAhead), 1);
       for (int r = 0; r < 3; ++r) c.out.points[3 * ids[s] + r] = o[r];
+    }
   if (c.scalars) {
     if (ia >= 0) static_cast<T*>(c.out.scalars)[ia] = va;
     if (ib >= 0) static_cast<T*>(c.out.scalars)[ib] = vb;
@@ -159,6 +167,7 @@ void label_write_triangles(const label_row_items& items, label_slots& sl, Id* ce
                                  n[kQ0y], n[kQ0y] + cut(4), n[kQ2y], n[kQ2y] + cut(6),
                                  n[kQ0z], n[kQ0z] + cut(8), n[kQ1z], n[kQ1z] + cut(10)};
     Id* out = cells + 3 * n[kTri];
+    __builtin_prefetch(out + 3 * kWriteAhead, 1);  // as label_emit_edge's points
     const int vertices = 3 * cs.triangles;
     for (int v = 0; v < vertices; ++v) out[v] = static_cast<Id>(id[cs.edges[v]]);
     n[kTri] += cs.triangles;
