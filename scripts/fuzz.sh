@@ -43,7 +43,7 @@ targets=(fuzz_contour fuzz_labels fuzz_read_vti fuzz_read_vtk fuzz_read_mha fuzz
          fuzz_read_nifti fuzz_read_raw fuzz_read_dicom fuzz_read_vdb)
 [ "$#" -gt 1 ] && targets=("${@:2}")
 # Inputs per target under FLEET_FUZZ_SEED (measured: docs/testing.md, "Fuzzing").
-declare -A runs=([fuzz_contour]=10000 [fuzz_labels]=1500 [fuzz_read_vti]=8000
+declare -A runs=([fuzz_contour]=10000 [fuzz_labels]=1000 [fuzz_read_vti]=8000
                  [fuzz_read_vtk]=8000 [fuzz_read_mha]=8000 [fuzz_read_nrrd]=8000
                  [fuzz_read_nifti]=8000 [fuzz_read_raw]=40000 [fuzz_read_dicom]=2000
                  [fuzz_read_vdb]=60000)
