@@ -58,6 +58,8 @@ if(FLEET_HAVE_VTK)
   add_executable(bench_labels_vs_vtk labels_vs_vtk.cpp)
   target_link_libraries(bench_labels_vs_vtk PRIVATE fleet_cli_options fleet::data_gen fleet_bench_vtk_smp
     VTK::FiltersGeneral VTK::CommonDataModel VTK::IOImage fleet_build_flags)
+  # tests/support/vtk_image.h: a volume as a vtkImageData and back, as the tests make them.
+  target_include_directories(bench_labels_vs_vtk PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 endif()
 
 # Every method on one volume (issue 5's comparison driver): Fleet, VTK's contouring filters and

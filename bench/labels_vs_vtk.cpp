@@ -20,7 +20,6 @@
 #include <vtkImageData.h>
 #include <vtkNIFTIImageReader.h>
 #include <vtkNew.h>
-#include <vtkPointData.h>
 #include <vtkPolyData.h>
 #include <vtkSmartPointer.h>
 
@@ -28,7 +27,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -38,6 +37,7 @@
 #include "fleet/data_gen.h"
 #include "fleet/label_surfaces.h"
 #include "fleet/smp.h"
+#include "support/vtk_image.h"
 #include "vtk_smp_shim.h"
 
 using namespace fleet_bench;
@@ -50,16 +50,6 @@ std::vector<int> parse_list(const char* s) {
   std::string item;
   while (std::getline(in, item, ',')) out.push_back(std::atoi(item.c_str()));
   return out;
-}
-
-vtkSmartPointer<vtkImageData> image_of(const fleet::data_gen::volume& vol) {
-  auto img = vtkSmartPointer<vtkImageData>::New();
-  const auto d = vol.dims();
-  img->SetDimensions(int(d[0]), int(d[1]), int(d[2]));
-  img->AllocateScalars(VTK_UNSIGNED_SHORT, 1);
-  std::memcpy(img->GetScalarPointer(), vol.data(), vol.size_bytes());
-  img->GetPointData()->GetScalars()->SetName("labels");
-  return img;
 }
 
 /// Idle time before each timed call: a library's worker threads keep spinning for a while after
@@ -150,36 +140,22 @@ std::vector<double> one_to(int n) {
 }
 
 void measure(const fleet::data_gen::volume& vol, int nl, const settings& s) {
-  measure(vol.view(), image_of(vol), one_to(nl), s);
+  measure(vol.view(), fleet::test::to_image(vol), one_to(nl), s);
 }
 
-/// A label map from a NIfTI file (read by VTK's reader, as the tests read it), its labels those
-/// Fleet finds.
+/// A label map from a NIfTI file (read by VTK's reader, as the tests read it; placed by
+/// fleet::test::view_of), its labels those Fleet finds.
 int measure_file(const std::string& path, const settings& s) {
   vtkNew<vtkNIFTIImageReader> reader;
   reader->SetFileName(path.c_str());
   reader->Update();
   vtkImageData* img = reader->GetOutput();
-  fleet::volume_view v;
-  v.data = img->GetScalarPointer();
-  switch (img->GetNumberOfScalarComponents() == 1 ? img->GetScalarType() : -1) {
-    case VTK_UNSIGNED_CHAR: v.type = fleet::scalar_type::uint8; break;
-    case VTK_SHORT: v.type = fleet::scalar_type::int16; break;
-    case VTK_UNSIGNED_SHORT: v.type = fleet::scalar_type::uint16; break;
-    case VTK_INT: v.type = fleet::scalar_type::int32; break;
-    default:
-      std::fprintf(stderr, "%s: not a one-component 8-, 16- or 32-bit integer label map\n",
-                   path.c_str());
-      return 1;
+  const std::optional<fleet::volume_view> view = fleet::test::view_of(img);
+  if (!view) {
+    std::fprintf(stderr, "%s: not a one-component label map of a type Fleet reads\n", path.c_str());
+    return 1;
   }
-  int ext[6];
-  img->GetExtent(ext);
-  for (int a = 0; a < 3; ++a) {
-    v.dims[a] = ext[2 * a + 1] - ext[2 * a] + 1;
-    v.extent_begin[a] = ext[2 * a];
-    v.spacing[a] = img->GetSpacing()[a];
-    v.origin[a] = img->GetOrigin()[a];
-  }
+  const fleet::volume_view& v = *view;
   fleet::triangle_mesh probe;
   const auto labels = fleet::label_surfaces(v, fleet::label_options{}, probe).labels;
   std::printf("\n%s: %lld x %lld x %lld, %zu labels\n", path.c_str(), (long long)v.dims[0],

@@ -348,10 +348,9 @@ label_surfaces_result run(const volume_view& v, const label_options& opt, mesh_s
   for (std::int64_t bl = 0; bl < blocks; ++bl)
     block_begin[std::size_t(bl)] = chunk_entries(bl * chunks / blocks);
   block_begin[std::size_t(blocks)] = nentries;
-  std::vector<std::int64_t> pts, tris;
-  label_number_entries(c.entries, block_begin, nlabels, pts, tris);
-  res.point_offsets = pts;
-  res.cell_offsets = tris;
+  label_number_entries(c.entries, block_begin, nlabels, res.point_offsets, res.cell_offsets);
+  const std::vector<std::int64_t>& pts = res.point_offsets;
+  const std::vector<std::int64_t>& tris = res.cell_offsets;
   st.seconds_count = seconds_since(t0);
   report(0.5);
 
