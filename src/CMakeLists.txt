@@ -41,6 +41,7 @@ fleet_library(fleet_core EXPORT core OUTPUT fleet SOURCES
   core/volume.cpp
   core/mesh.cpp
   core/memory_limit.cpp
+  core/point_arrays.cpp
   flying_edges/case_tables.cpp
   flying_edges/isa.cpp
   flying_edges/flying_edges_2d.cpp

@@ -90,6 +90,12 @@ struct label_options {
   /// and cell centre once, in row order. label_surfaces_result::point_offsets and cell_offsets
   /// are then empty (the output is not split by label).
   bool shared_boundaries = false;
+  /// Extra point arrays interpolated onto each label's points (vtkDiscreteFlyingEdges3D's
+  /// InterpolateAttributes): one tuple per sample each, as contour_options::interpolate; a
+  /// point's tuple is the mean of its edge's two ends' (first end + 0.5 (second - first), in
+  /// double), float64 for a float64 array and float32 for any other. Per-label surfaces of a 3D
+  /// volume only: refused with shared_boundaries and by label_contours_2d.
+  std::vector<point_array_view> interpolate;
   /// As contour_options::progress: called between passes with the fraction done; false cancels.
   std::function<bool(double fraction)> progress;
   /// As contour_options::cancel: read by every task before each row of work.
@@ -142,6 +148,7 @@ private:
 /// listed by label_selection::all.
 /// @throw fleet::error for an invalid view (volume_view::validate()), a dimension < 2, an empty
 ///        or non-finite label list, a non-finite or reversed range, a non-finite background, an
+///        interpolated array with no data or components, or with shared_boundaries, an
 ///        output or scratch memory larger than options.memory_limit (fleet::memory_limit_error);
 ///        fleet::cancelled (options.progress, options.cancel); whatever the sink's allocate()
 ///        throws. Nothing is written to the sink on error, except that allocate() has been called
@@ -163,7 +170,8 @@ label_surfaces_result label_surfaces(const volume_view& labels, const label_opti
 /// rules, memory bound, progress, cancellation and determinism as label_surfaces.
 /// @pre exactly one of image.dims is 1 and the other two are >= 2 (image_normal_axis() >= 0).
 /// @throw fleet::error for an invalid view, a view that is not one sample thick along exactly
-///        one axis, options.shared_boundaries, and as label_surfaces otherwise.
+///        one axis, options.shared_boundaries, options.interpolate not empty, and as
+///        label_surfaces otherwise.
 label_surfaces_result label_contours_2d(const volume_view& image, const label_options& options,
                                         mesh_sink& sink, label_workspace* workspace = nullptr);
 

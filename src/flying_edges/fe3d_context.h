@@ -9,6 +9,7 @@
 
 #include "fleet/flying_edges.h"
 #include "fleet/mesh.h"
+#include "core/point_arrays.h"
 #include "flying_edges/case_tables.h"
 #include "flying_edges/cut_cell_cases.h"
 
@@ -34,17 +35,6 @@ inline void next_row(std::int64_t& j, std::int64_t& k, std::int64_t rows_y) noex
 
 /// fe3d_context::row_state values.
 inline constexpr std::uint8_t kRowOutside = 0, kRowInside = 1, kRowMixed = 2;
-
-/// Interpolates one point array onto an edge: out[out_id] = a[id0] + t (a[id1] - a[id0]).
-using attribute_fn = void (*)(const void* in, int components, std::int64_t id0, std::int64_t id1,
-                              double t, void* out, std::int64_t out_id);
-
-struct attribute_binding {
-  const void* data;
-  int components;
-  std::array<std::int64_t, 3> inc;  // in tuples' values
-  attribute_fn interpolate;
-};
 
 /// Geometry: world = offset + A * (base + (i, j, k)), gradients to world by G (= D^-T scaled).
 /// The structured index base + i is formed first (exact in double), so a sample's world

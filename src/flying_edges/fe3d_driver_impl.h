@@ -14,23 +14,6 @@ FLEET_FE_TARGET_BEGIN
 namespace fleet::detail::FLEET_FE_ISA {
 namespace {
 
-/// Integer attributes are interpolated into float (as vtkFlyingEdges3D's attribute lists
-/// promote them); float and double keep their type.
-template <class A>
-using interpolated_t = std::conditional_t<std::is_same_v<A, double>, double, float>;
-
-template <class A>
-void interpolate_attribute(const void* in, int components, std::int64_t id0, std::int64_t id1,
-                           double t, void* out, std::int64_t out_id) {
-  using O = interpolated_t<A>;
-  const A* a = static_cast<const A*>(in);
-  O* o = static_cast<O*>(out) + out_id * components;
-  for (int n = 0; n < components; ++n) {
-    const double v0 = static_cast<double>(a[id0 + n]), v1 = static_cast<double>(a[id1 + n]);
-    o[n] = static_cast<O>(v0 + t * (v1 - v0));
-  }
-}
-
 template <class T>
 struct fe3d_driver {
   fe3d_context<T> c;
@@ -107,23 +90,7 @@ struct fe3d_driver {
     layout.scalars = options.compute_scalars;
     layout.scalars_type = v.type;
     layout.edge_ids = options.compute_edge_ids;
-    for (const point_array_view& a : options.interpolate) {
-      layout.attributes.push_back({a.name,
-                                   a.type == scalar_type::float64 ? scalar_type::float64
-                                                                  : scalar_type::float32,
-                                   a.components});
-      attribute_binding b{};
-      b.data = a.data;
-      b.components = a.components;
-      if (a.increments[0] == 0 && a.increments[1] == 0 && a.increments[2] == 0)
-        b.inc = {a.components, a.components * c.nx, a.components * c.nx * c.ny};
-      else
-        b.inc = a.increments;
-      b.interpolate = visit_scalar_type(a.type, [](auto tag) -> attribute_fn {
-        return &interpolate_attribute<typename decltype(tag)::type>;
-      });
-      c.attributes.push_back(b);
-    }
+    bind_point_arrays(options.interpolate, c.nx, c.ny, layout.attributes, c.attributes);
     return layout;
   }
 

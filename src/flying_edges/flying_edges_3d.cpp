@@ -58,11 +58,7 @@ void check_options(const volume_view& v, const contour_options& opt) {
     if (!std::isfinite(x)) throw error("fleet: contour values must be finite");
   if (opt.ranges && !opt.ranges->matches(v))
     throw error("fleet: contour_options::ranges were computed for another volume view");
-  for (const point_array_view& a : opt.interpolate) {
-    if (!a.data) throw error("fleet: attribute array '" + a.name + "' has no data");
-    if (a.components < 1)
-      throw error("fleet: attribute array '" + a.name + "' has no components");
-  }
+  check_point_arrays(opt.interpolate);
 }
 
 /// What flying_edges_3d_changed_rows() refuses beyond check_options().

@@ -85,6 +85,7 @@ struct label_context {
   std::int64_t* row_first = nullptr;  // ny * nz + 1: entries of row r are [row_first[r], row_first[r+1])
   label_row_entry* entries = nullptr;
   label_row_items* cell_items = nullptr;  // ny * nz: the row of cells each row starts
+  std::vector<attribute_binding> attributes;  // label_options::interpolate
   mesh_buffers out;
 
   std::int64_t rows() const noexcept { return ny * nz; }

@@ -105,6 +105,14 @@ void label_emit_edge(const label_context<T>& c, std::int64_t ia, T va, std::int6
     if (ia >= 0) static_cast<T*>(c.out.scalars)[ia] = va;
     if (ib >= 0) static_cast<T*>(c.out.scalars)[ib] = vb;
   }
+  for (std::size_t n = 0; n < c.attributes.size(); ++n) {
+    const attribute_binding& ab = c.attributes[n];
+    const std::int64_t t0 = i * ab.inc[0] + j * ab.inc[1] + k * ab.inc[2];
+    for (int s = 0; s < 2; ++s)
+      if (ids[s] >= 0)
+        ab.interpolate(ab.data, ab.components, t0, t0 + ab.inc[axis], 0.5, c.out.attributes[n],
+                       ids[s]);
+  }
   if (c.normals || c.gradients) {
     double g0[3], g1[3], g[3];
     label_gradient(c, p, i, j, k, g0);

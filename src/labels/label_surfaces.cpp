@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/memory_limit.h"
+#include "core/point_arrays.h"
 #include "core/scalar_dispatch.h"
 #include "fleet/smp.h"
 #include "labels/label_context.h"
@@ -79,6 +80,11 @@ void check_options(const volume_view& v, const label_options& opt, bool image = 
       std::numeric_limits<std::int32_t>::max() / 8)
     throw error("fleet: x dimension too large for 32-bit per-row counts");
   check_label_selection(opt);
+  check_point_arrays(opt.interpolate);
+  if (!opt.interpolate.empty() && (image || opt.shared_boundaries))
+    throw error(image ? "fleet: label_contours_2d does not interpolate point arrays"
+                      : "fleet: label_surfaces interpolates point arrays onto per-label surfaces "
+                        "only, not in the shared-boundary form");
 }
 
 /// @p d as a T when a T holds it exactly.
@@ -364,6 +370,7 @@ label_surfaces_result run(const volume_view& v, const label_options& opt, mesh_s
   layout.gradients = c.gradients;
   layout.scalars = opt.compute_scalars;
   layout.scalars_type = v.type;
+  bind_point_arrays(opt.interpolate, c.nx, c.ny, layout.attributes, c.attributes);
   st.points = layout.points;
   st.cells = layout.cells;
   check_memory(output_bytes(layout), opt.memory_limit,
@@ -373,7 +380,8 @@ label_surfaces_result run(const volume_view& v, const label_options& opt, mesh_s
   mesh_buffers out = sink.allocate(layout);
   if (layout.points > 0 &&
       (!out.points || (layout.normals && !out.normals) || (layout.gradients && !out.gradients) ||
-       (layout.scalars && !out.scalars) || (!out.cells32 && !out.cells64)))
+       (layout.scalars && !out.scalars) || out.attributes.size() < layout.attributes.size() ||
+       (!out.cells32 && !out.cells64)))
     throw error("fleet: mesh sink returned incomplete buffers");
   if (!out.cells64 && layout.points > std::numeric_limits<std::int32_t>::max())
     throw error("fleet: " + std::to_string(layout.points) +

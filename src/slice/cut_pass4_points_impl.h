@@ -11,22 +11,12 @@
 #include <type_traits>
 #include <vector>
 
+#include "core/point_arrays.h"
 #include "fleet/mesh.h"
 #include "flying_edges/prefetch.h"
 #include "slice/cut_passes.h"
 
 namespace fleet::detail::slice {
-
-/// Interpolates one point array onto an edge: out[out_id] = a[id0] + t (a[id1] - a[id0]).
-using cut_attribute_fn = void (*)(const void* in, int components, std::int64_t id0,
-                                  std::int64_t id1, double t, void* out, std::int64_t out_id);
-
-struct cut_attribute {
-  const void* data;
-  int components;
-  std::int64_t inc[3];  // in values
-  cut_attribute_fn interpolate;
-};
 
 /// Where the samples are and where the points go.
 template <class T>
@@ -37,7 +27,7 @@ struct point_source {
   double offset[3];
   double base[3];
   float normal[3];   // the output normal (-unit plane normal)
-  std::vector<cut_attribute> attributes;
+  std::vector<attribute_binding> attributes;
 };
 
 /// A double as T: floating types rounded, integers truncated toward zero (as VTK's cutter
@@ -89,7 +79,7 @@ void generate_points(const cut_context& c, const point_source<T>& src, const mes
       n[2] = src.normal[2];
     }
     for (std::size_t a = 0; a < src.attributes.size(); ++a) {
-      const cut_attribute& at = src.attributes[a];
+      const attribute_binding& at = src.attributes[a];
       const std::int64_t a0 = i * at.inc[0] + j * at.inc[1] + k * at.inc[2];
       at.interpolate(at.data, at.components, a0, a0 + at.inc[axis], t, out.attributes[a], id);
     }

@@ -6,8 +6,10 @@
 #include <limits>
 #include <string>
 #include <type_traits>
+#include <utility>
 
 #include "core/memory_limit.h"
+#include "core/point_arrays.h"
 #include "core/scalar_dispatch.h"
 #include "fleet/plane_cut.h"
 #include "fleet/smp.h"
@@ -64,10 +66,7 @@ void check_input(const volume_view& v, const plane_cut_options& opt) {
   }
   if (opt.normal[0] == 0.0 && opt.normal[1] == 0.0 && opt.normal[2] == 0.0)
     throw error("fleet: cut_plane: the plane normal is zero");
-  for (const point_array_view& a : opt.interpolate) {
-    if (!a.data) throw error("fleet: attribute array '" + a.name + "' has no data");
-    if (a.components < 1) throw error("fleet: attribute array '" + a.name + "' has no components");
-  }
+  check_point_arrays(opt.interpolate);
 }
 
 /// The plane in index space: N = A^T n (A = direction * diag(spacing)) and C = A^-1 (p - origin)
@@ -108,21 +107,6 @@ index_plane to_index_space(const volume_view& v, const plane_cut_options& opt) {
   return P;
 }
 
-template <class A>
-using attribute_out_t = std::conditional_t<std::is_same_v<A, double>, double, float>;
-
-template <class A>
-void interpolate_attribute(const void* in, int components, std::int64_t id0, std::int64_t id1,
-                           double t, void* out, std::int64_t out_id) {
-  using O = attribute_out_t<A>;
-  const A* a = static_cast<const A*>(in);
-  O* o = static_cast<O*>(out) + out_id * components;
-  for (int n = 0; n < components; ++n) {
-    const double v0 = static_cast<double>(a[id0 + n]), v1 = static_cast<double>(a[id1 + n]);
-    o[n] = static_cast<O>(v0 + t * (v1 - v0));
-  }
-}
-
 mesh_buffers allocate_checked(mesh_sink& sink, const mesh_layout& layout, std::uint64_t limit) {
   check_memory(output_bytes(layout), limit,
                "the output (" + std::to_string(layout.points) + " points, " +
@@ -145,8 +129,10 @@ mesh_buffers allocate_checked(mesh_sink& sink, const mesh_layout& layout, std::u
 }
 
 template <class T>
-point_source<T> make_source(const volume_view& v, const plane_cut_options& opt) {
+point_source<T> make_source(const volume_view& v, const plane_cut_options& opt,
+                            std::vector<attribute_binding> attributes) {
   point_source<T> src;
+  src.attributes = std::move(attributes);
   src.s = static_cast<const T*>(v.data) + v.component;
   const auto inc = v.effective_increments();
   for (int a = 0; a < 3; ++a) src.inc[a] = inc[a];
@@ -158,22 +144,6 @@ point_source<T> make_source(const volume_view& v, const plane_cut_options& opt) 
   const double len = std::sqrt(opt.normal[0] * opt.normal[0] + opt.normal[1] * opt.normal[1] +
                                opt.normal[2] * opt.normal[2]);
   for (int a = 0; a < 3; ++a) src.normal[a] = static_cast<float>(-opt.normal[a] / len);
-  for (const point_array_view& a : opt.interpolate) {
-    cut_attribute b{};
-    b.data = a.data;
-    b.components = a.components;
-    if (a.increments[0] == 0 && a.increments[1] == 0 && a.increments[2] == 0) {
-      b.inc[0] = a.components;
-      b.inc[1] = a.components * v.dims[0];
-      b.inc[2] = a.components * v.dims[0] * v.dims[1];
-    } else {
-      for (int n = 0; n < 3; ++n) b.inc[n] = a.increments[n];
-    }
-    b.interpolate = visit_scalar_type(a.type, [](auto tag) -> cut_attribute_fn {
-      return &interpolate_attribute<typename decltype(tag)::type>;
-    });
-    src.attributes.push_back(b);
-  }
   return src;
 }
 
@@ -252,10 +222,9 @@ plane_cut_stats cut_plane(const volume_view& volume, const plane_cut_options& op
   layout.normals = options.compute_normals;
   layout.scalars = options.compute_scalars;
   layout.scalars_type = volume.type;
-  for (const point_array_view& a : options.interpolate)
-    layout.attributes.push_back(
-        {a.name, a.type == scalar_type::float64 ? scalar_type::float64 : scalar_type::float32,
-         a.components});
+  std::vector<detail::attribute_binding> attributes;
+  detail::bind_point_arrays(options.interpolate, volume.dims[0], volume.dims[1],
+                            layout.attributes, attributes);
   t0 = clock::now();
   const mesh_buffers out = allocate_checked(sink, layout, options.memory_limit);
   st.seconds_allocate += seconds_since(t0);
@@ -266,7 +235,7 @@ plane_cut_stats cut_plane(const volume_view& volume, const plane_cut_options& op
     // Pass 4: points (typed: the samples are read here only), then triangles.
     detail::visit_scalar_type(volume.type, [&](auto tag) {
       using T = typename decltype(tag)::type;
-      generate_points<T>(c, make_source<T>(volume, options), out);
+      generate_points<T>(c, make_source<T>(volume, options, std::move(attributes)), out);
     });
     generate_triangles(c, out);
     st.seconds_generate = seconds_since(t0);

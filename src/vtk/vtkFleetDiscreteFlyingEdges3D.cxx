@@ -41,7 +41,7 @@ void vtkFleetDiscreteFlyingEdges3D::PrintSelf(ostream& os, vtkIndent indent) {
   os << indent << "SharedBoundaries: " << (this->SharedBoundaries ? "On" : "Off") << "\n";
 }
 
-int vtkFleetDiscreteFlyingEdges3D::RequestData(vtkInformation* request,
+int vtkFleetDiscreteFlyingEdges3D::RequestData(vtkInformation*,
                                                vtkInformationVector** inputVector,
                                                vtkInformationVector* outputVector) {
   Internals& in = *this->Impl;
@@ -49,15 +49,6 @@ int vtkFleetDiscreteFlyingEdges3D::RequestData(vtkInformation* request,
     if (!in.warned_interpolate)
       vtkWarningMacro(<< "InterpolateAttributes is ignored with SharedBoundaries on");
     in.warned_interpolate = true;
-  } else if (this->InterpolateAttributes) {
-    // The core does not interpolate point arrays: VTK's own algorithm keeps the output whole.
-    if (!in.warned_interpolate) {
-      vtkWarningMacro(<< "InterpolateAttributes is on: running vtkDiscreteFlyingEdges3D's own "
-                         "algorithm (Fleet's core does not interpolate point arrays)");
-      in.warned_interpolate = true;
-    }
-    this->LastExecutionTime = 0.0;
-    return this->Superclass::RequestData(request, inputVector, outputVector);
   }
   const auto find_scalars = [&] { return this->GetInputArrayToProcess(0, inputVector); };
   const auto contour = [this, &in](const va::contour_request& req) {
@@ -69,6 +60,9 @@ int vtkFleetDiscreteFlyingEdges3D::RequestData(vtkInformation* request,
     opt.compute_scalars = this->ComputeScalars != 0;
     opt.shared_boundaries = this->SharedBoundaries;
     opt.progress = req.progress;  // VTK's progress events and abort flag, between passes
+    std::vector<vtkSmartPointer<vtkDataArray>> holders;  // AOS copies of the arrays
+    if (this->InterpolateAttributes && !this->SharedBoundaries)
+      opt.interpolate = va::interpolated_arrays(req.input, req.scalars, nullptr, holders);
     const auto scope = va::filter_smp_scope(this->Backend, this->NumberOfThreads);
     va::polydata_sink sink = req.sink(in.arrays);
     const fleet::label_surfaces_result res =

@@ -324,6 +324,10 @@ TEST(LabelContours2D, BadInputIsAClearError) {
   o = {};
   o.select = fleet::label_selection::list;
   EXPECT_THROW(fleet::label_contours_2d(img.view(), o, m), fleet::error);
+  o = {};
+  const std::vector<float> values(30, 1.0f);
+  o.interpolate = {{"a", values.data(), fleet::scalar_type::float32, 1, {0, 0, 0}}};
+  EXPECT_THROW(fleet::label_contours_2d(img.view(), o, m), fleet::error);  // no 2D arrays
 }
 
 }  // namespace

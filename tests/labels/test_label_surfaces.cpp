@@ -461,6 +461,72 @@ TEST(LabelSurfaces, BadInputIsAClearError) {
   EXPECT_THROW(fleet::label_surfaces(vol.view(), o, m), fleet::cancelled);
 }
 
+TEST(LabelSurfaces, InterpolatedArraysAreTheMeanOfEachEdgesEnds) {
+  // A Voronoi map at unit spacing from the origin: a point's position is its edge's midpoint in
+  // index space, which names the edge's two ends. A float array of two components interleaved
+  // with a third value (increments of 3 values a sample) and an int32 array (promoted to
+  // float32); each point's tuple must be first end + 0.5 (second - first), in double, rounded.
+  const std::array<std::int64_t, 3> dims{13, 11, 9};
+  const auto vol = fleet::data_gen::make_voronoi_labels(dims, 7, 3);
+  const std::int64_t n = dims[0] * dims[1] * dims[2];
+  std::vector<float> interleaved(std::size_t(3 * n));
+  std::vector<std::int32_t> ints(static_cast<std::size_t>(n));
+  for (std::int64_t i = 0; i < n; ++i) {
+    for (int c = 0; c < 3; ++c) interleaved[std::size_t(3 * i + c)] = std::sin(0.7f * float(i + c)) * 50;
+    ints[std::size_t(i)] = std::int32_t((i * 2654435761u) % 4000000) - 2000000;
+  }
+  fleet::label_options o = vtk_like();
+  fleet::point_array_view two{"two", interleaved.data(), fleet::scalar_type::float32, 2,
+                              {3, 3 * dims[0], 3 * dims[0] * dims[1]}};
+  fleet::point_array_view one{"one", ints.data(), fleet::scalar_type::int32, 1, {0, 0, 0}};
+  o.interpolate = {two, one};
+  const labelled l = run_labels(vol.view(), o);
+  ASSERT_GT(l.mesh.point_count(), 0);
+  ASSERT_EQ(l.mesh.layout.attributes.size(), 2u);
+  EXPECT_EQ(l.mesh.layout.attributes[0].name, "two");
+  EXPECT_EQ(l.mesh.layout.attributes[0].components, 2);
+  EXPECT_EQ(l.mesh.layout.attributes[1].type, fleet::scalar_type::float32);
+  const float* a2 = reinterpret_cast<const float*>(l.mesh.attributes[0].data());
+  const float* a1 = reinterpret_cast<const float*>(l.mesh.attributes[1].data());
+  std::int64_t wrong = 0;
+  for (std::int64_t p = 0; p < l.mesh.point_count(); ++p) {
+    std::int64_t lo[3], hi[3];
+    int half = 0;
+    for (int a = 0; a < 3; ++a) {
+      const double x = l.mesh.points[std::size_t(3 * p + a)];
+      lo[a] = std::int64_t(std::floor(x));
+      hi[a] = std::int64_t(std::ceil(x));
+      half += lo[a] != hi[a];
+    }
+    ASSERT_EQ(half, 1) << "point " << p << " is not an edge midpoint";
+    const std::int64_t s0 = lo[0] + dims[0] * (lo[1] + dims[1] * lo[2]);
+    const std::int64_t s1 = hi[0] + dims[0] * (hi[1] + dims[1] * hi[2]);
+    auto mean = [](double v0, double v1) { return float(v0 + 0.5 * (v1 - v0)); };
+    for (int c = 0; c < 2; ++c)
+      wrong += a2[2 * p + c] != mean(interleaved[std::size_t(3 * s0 + c)],
+                                     interleaved[std::size_t(3 * s1 + c)]);
+    wrong += a1[p] != mean(ints[std::size_t(s0)], ints[std::size_t(s1)]);
+  }
+  EXPECT_EQ(wrong, 0);
+
+  // The same surfaces as without arrays, bit for bit.
+  fleet::label_options plain = vtk_like();
+  const labelled r = run_labels(vol.view(), plain);
+  ASSERT_EQ(r.mesh.point_count(), l.mesh.point_count());
+  EXPECT_EQ(std::memcmp(r.mesh.points.data(), l.mesh.points.data(),
+                        sizeof(float) * 3 * std::size_t(r.mesh.point_count())), 0);
+  EXPECT_EQ(std::memcmp(r.mesh.cells.data(), l.mesh.cells.data(),
+                        sizeof(std::int32_t) * 3 * std::size_t(r.mesh.cell_count())), 0);
+
+  // Refused where a point is not an edge's midpoint, and for an array without data.
+  fleet::triangle_mesh m;
+  o.shared_boundaries = true;
+  EXPECT_THROW(fleet::label_surfaces(vol.view(), o, m), fleet::error);
+  o.shared_boundaries = false;
+  o.interpolate[1].data = nullptr;
+  EXPECT_THROW(fleet::label_surfaces(vol.view(), o, m), fleet::error);
+}
+
 // --- A real segmentation ------------------------------------------------------------------------
 
 TEST(LabelSurfaces, RealKmeansSegmentationGivesVtkTriangles) {

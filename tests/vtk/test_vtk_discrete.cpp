@@ -1,28 +1,31 @@
 // vtkFleetDiscreteFlyingEdges3D against vtkDiscreteFlyingEdges3D, both run through a VTK
 // pipeline on the same label maps: the same oriented triangles, the same (point, normal,
 // gradient, label) tuples as multisets, the same arrays and defaults; GenerateValues; errors,
-// abort, determinism over backends and threads, and VTK's own execution for
-// InterpolateAttributes.
+// abort, determinism over backends and threads, and InterpolateAttributes' values.
 #include <gtest/gtest.h>
 #include <vtkCallbackCommand.h>
 #include <vtkCellArray.h>
 #include <vtkCommand.h>
 #include <vtkDataArray.h>
 #include <vtkDiscreteFlyingEdges3D.h>
+#include <vtkDoubleArray.h>
 #include <vtkExecutive.h>
 #include <vtkFloatArray.h>
 #include <vtkImageData.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
+#include <vtkShortArray.h>
 #include <vtkSmartPointer.h>
 #include <vtkTrivialProducer.h>
+#include <vtkUnsignedCharArray.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <initializer_list>
 #include <string>
 #include <vector>
 
@@ -275,24 +278,80 @@ TEST(VtkFleetDiscreteFlyingEdges3D, ProgressEventsAndAbort) {
   EXPECT_EQ(errors.errors, 0);
 }
 
-TEST(VtkFleetDiscreteFlyingEdges3D, InterpolateAttributesRunsVtksAlgorithm) {
-  auto img = label_image({16, 18, 14}, 8);
-  vtkNew<vtkFloatArray> extra;  // a second point array to interpolate
-  extra->SetName("extra");
-  extra->SetNumberOfTuples(img->GetNumberOfPoints());
-  for (vtkIdType i = 0; i < img->GetNumberOfPoints(); ++i) extra->SetValue(i, float(i % 97));
-  img->GetPointData()->AddArray(extra);
-  vtkNew<vtkFleetDiscreteFlyingEdges3D> ours;
-  vtkNew<vtkDiscreteFlyingEdges3D> vtk;
-  for (vtkDiscreteFlyingEdges3D* f : {static_cast<vtkDiscreteFlyingEdges3D*>(ours), vtk.Get()}) {
-    f->SetInputData(img);
-    f->GenerateValues(8, 1, 8);
-    f->InterpolateAttributesOn();
+TEST(VtkFleetDiscreteFlyingEdges3D, InterpolateAttributesGivesEachEdgesMean) {
+  // VTK 9.1's own filter cannot be the reference here: with InterpolateAttributes on, its output
+  // arrays have no tuples, and with several arrays it corrupts its heap. So the triangles and
+  // the other arrays are VTK's (its run without InterpolateAttributes), and each point's
+  // interpolated values are checked against the two samples of the edge its position names.
+  auto img = label_image({19, 17, 14}, 9);
+  const vtkIdType n = img->GetNumberOfPoints();
+  vtkNew<vtkFloatArray> f32;
+  vtkNew<vtkDoubleArray> f64;
+  vtkNew<vtkShortArray> i16;
+  vtkNew<vtkUnsignedCharArray> u8;
+  const std::vector<vtkDataArray*> extra{f32, f64, i16, u8};
+  f32->SetName("f32");
+  f64->SetName("f64");
+  f64->SetNumberOfComponents(3);
+  i16->SetName("i16");
+  u8->SetName("u8");
+  for (vtkDataArray* a : extra) a->SetNumberOfTuples(n);
+  for (vtkIdType i = 0; i < n; ++i) {
+    f32->SetValue(i, std::sin(0.37f * float(i)) * 100.0f);
+    for (int c = 0; c < 3; ++c) f64->SetComponent(i, c, std::cos(0.11 * double(i) + c) / 3.0);
+    i16->SetValue(i, static_cast<short>((i * 7919) % 65536 - 32768));
+    u8->SetValue(i, static_cast<unsigned char>(i * 31));
   }
-  error_catcher warnings(ours);
-  ours->Update();
-  vtk->Update();
-  EXPECT_EQ(warnings.warnings, 1);
-  ASSERT_NE(ours->GetOutput()->GetPointData()->GetArray("extra"), nullptr);
-  expect_same_output(ours->GetOutput(), vtk->GetOutput(), img, "InterpolateAttributes");
+  for (vtkDataArray* a : extra) img->GetPointData()->AddArray(a);
+  const auto g = fleet::test::transform_of(img);
+  const int* dims = img->GetDimensions();
+  for (bool normals : {false, true}) {
+    const std::string what = normals ? "InterpolateAttributes, normals" : "InterpolateAttributes";
+    vtkNew<vtkFleetDiscreteFlyingEdges3D> ours;
+    vtkNew<vtkDiscreteFlyingEdges3D> vtk;
+    for (vtkDiscreteFlyingEdges3D* f : {static_cast<vtkDiscreteFlyingEdges3D*>(ours), vtk.Get()}) {
+      f->SetInputData(img);
+      f->GenerateValues(9, 1, 9);
+      f->SetComputeNormals(normals);
+    }
+    ours->InterpolateAttributesOn();
+    error_catcher warnings(ours);
+    ours->Update();
+    vtk->Update();
+    EXPECT_EQ(warnings.warnings, 0);
+    vtkPolyData* out = ours->GetOutput();
+    vtkNew<vtkPolyData> rest;  // ours less the interpolated arrays: VTK's output
+    rest->ShallowCopy(out);
+    for (vtkDataArray* a : extra) rest->GetPointData()->RemoveArray(a->GetName());
+    expect_same_output(rest, vtk->GetOutput(), img, what);
+
+    std::size_t wrong = 0;
+    for (vtkDataArray* a : extra) {
+      vtkDataArray* o = out->GetPointData()->GetArray(a->GetName());
+      ASSERT_NE(o, nullptr) << what << ": no " << a->GetName();
+      // As vtkFlyingEdges3D's attributes: double stays double, every other type is float.
+      EXPECT_EQ(o->GetDataType(), a->GetDataType() == VTK_DOUBLE ? VTK_DOUBLE : VTK_FLOAT);
+      ASSERT_EQ(o->GetNumberOfComponents(), a->GetNumberOfComponents());
+      ASSERT_EQ(o->GetNumberOfTuples(), out->GetNumberOfPoints());
+      for (vtkIdType p = 0; p < out->GetNumberOfPoints(); ++p) {
+        std::array<double, 3> x;
+        out->GetPoint(p, x.data());
+        const auto u = g.to_index(x);
+        std::array<vtkIdType, 3> lo, hi;
+        for (int c = 0; c < 3; ++c) {
+          lo[c] = vtkIdType(std::floor(u[c] + 1e-4));
+          hi[c] = vtkIdType(std::ceil(u[c] - 1e-4));
+        }
+        const vtkIdType s0 = lo[0] + dims[0] * (lo[1] + vtkIdType(dims[1]) * lo[2]);
+        const vtkIdType s1 = hi[0] + dims[0] * (hi[1] + vtkIdType(dims[1]) * hi[2]);
+        for (int c = 0; c < a->GetNumberOfComponents(); ++c) {
+          const double v0 = a->GetComponent(s0, c), v1 = a->GetComponent(s1, c);
+          const double mean = v0 + 0.5 * (v1 - v0);
+          const double want = o->GetDataType() == VTK_DOUBLE ? mean : double(float(mean));
+          wrong += o->GetComponent(p, c) != want;
+        }
+      }
+    }
+    EXPECT_EQ(wrong, 0u) << what << ": interpolated values that are not their edge's mean";
+  }
 }

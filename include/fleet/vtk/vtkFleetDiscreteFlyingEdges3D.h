@@ -23,9 +23,9 @@
  *    the output is bitwise the same on every backend and thread count;
  *  - re-executing reuses the output arrays and the scratch memory (ReuseBuffers).
  *
- * InterpolateAttributes (off by default, as in VTK) is not implemented by Fleet's core: when it
- * is on, the execution is VTK's own (vtkDiscreteFlyingEdges3D::RequestData), with a warning the
- * first time, so that the output keeps the interpolated arrays.
+ * InterpolateAttributes (off by default, as in VTK) interpolates every numeric point array of
+ * the input but the labels onto each label's points, in the core (label_options::interpolate):
+ * the mean of the edge's two ends, float for every type but double, as VTK's filter gives it.
  *
  * Progress events are sent between the core's passes, and AbortExecuteOn() stops the execution
  * before the next pass, leaving an empty output. Errors (no image input, no scalars, an unknown
