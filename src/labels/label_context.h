@@ -43,6 +43,13 @@ struct label_row_entry {
   std::int64_t tri_base;
 };
 
+/// The entries of one row, in order of the labels' first crossing, in its pass-2 task's list
+/// (pass 3 numbers them in place).
+struct label_row_span {
+  label_row_entry* at;
+  std::int64_t n;
+};
+
 /// A requested label in a cell with more than one label on its corners, from pass 2 (its case
 /// is the mask of the corners holding it): pass 4 writes the label's triangles in that cell from
 /// this, without reading the corners again.
@@ -82,8 +89,7 @@ struct label_context {
   const std::atomic<bool>* cancel = nullptr;
 
   label_row_changes* changes = nullptr;  // ny * nz
-  std::int64_t* row_first = nullptr;  // ny * nz + 1: entries of row r are [row_first[r], row_first[r+1])
-  label_row_entry* entries = nullptr;
+  label_row_span* row_entries = nullptr;  // ny * nz
   label_row_items* cell_items = nullptr;  // ny * nz: the row of cells each row starts
   std::vector<attribute_binding> attributes;  // label_options::interpolate
   mesh_buffers out;

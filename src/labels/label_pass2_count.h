@@ -12,6 +12,7 @@
 
 #include "flying_edges/case_tables.h"
 #include "labels/label_context.h"
+#include "labels/label_lists.h"
 
 namespace fleet::detail {
 
@@ -34,9 +35,11 @@ struct label_counter {
     return list[std::size_t(s - 1)];
   }
   /// Appends the row's entries to @p out and empties the accumulator.
-  void flush(std::vector<label_row_entry>& out) {
-    for (const label_row_entry& e : list) slot[e.label] = 0;
-    out.insert(out.end(), list.begin(), list.end());
+  void flush(block_lists<label_row_entry>& out) {
+    for (const label_row_entry& e : list) {
+      slot[e.label] = 0;
+      out.push_back(e);
+    }
     list.clear();
   }
 
@@ -59,15 +62,28 @@ void label_count_pair(const label_context<T>& c, std::int64_t ra, std::int64_t r
   });
 }
 
-/// Rows [r0, r1): their entries appended to @p out in row order, their counts into @p count;
-/// their rows of cells' items into @p items (cleared first; c.cell_items of the rows point into
-/// it, so it must not change until pass 4 is done).
+/// The entry list just written for rows [r0, r1) (in row order, their counts already in the
+/// spans) finished in @p out, and c.row_entries pointed at it.
+template <class T>
+void label_point_row_entries(const label_context<T>& c, std::int64_t r0, std::int64_t r1,
+                             block_lists<label_row_entry>& out) {
+  label_row_entry* at = out.finish();
+  for (std::int64_t r = r0; r < r1; ++r) {
+    c.row_entries[r].at = at;
+    at += c.row_entries[r].n;
+  }
+}
+
+using label_pass2_lists = pass2_lists<label_row_entry, label_cell_item>;
+
+/// Rows [r0, r1): their entries, in row order, as one list of @p lists.entries (c.row_entries
+/// point into it), their rows of cells' items as one list of @p lists.items (c.cell_items point
+/// into it). Both stay in place until the workspace's next call.
 template <class T>
 void label_count_rows(const label_context<T>& c, std::int64_t r0, std::int64_t r1,
-                      label_counter& acc, std::vector<label_row_entry>& out, std::int64_t* count,
-                      std::vector<label_cell_item>& items) {
+                      label_counter& acc, label_pass2_lists& lists) {
   const auto& cases = cube_cases();
-  items.clear();
+  block_lists<label_cell_item>& items = lists.items;
   for (std::int64_t r = r0; r < r1; ++r) {
     const std::size_t first_item = items.size();
     if (c.cancelled()) return;
@@ -95,11 +111,12 @@ void label_count_rows(const label_context<T>& c, std::int64_t r0, std::int64_t r
       });
     }
     c.cell_items[r].n = std::int64_t(items.size() - first_item);
-    count[r] = std::int64_t(acc.list.size());
-    acc.flush(out);
+    c.row_entries[r].n = std::int64_t(acc.list.size());
+    acc.flush(lists.entries);
   }
-  // The items have stopped growing: the rows may point into them now.
-  const label_cell_item* at = items.data();
+  // The lists are complete: the rows may point into them now.
+  label_point_row_entries(c, r0, r1, lists.entries);
+  const label_cell_item* at = items.finish();
   for (std::int64_t r = r0; r < r1; ++r) {
     c.cell_items[r].at = at;
     at += c.cell_items[r].n;

@@ -14,13 +14,19 @@
 
 namespace fleet::detail {
 
-/// Numbers @p entries[0, n) in place (point_base, tri_base) and returns the per-label prefix
-/// sums of points and triangles in @p pts and @p tris (nlabels + 1 each). @p block_begin holds
-/// the first entry of each block and n last (blocks + 1 values, increasing).
-inline void label_number_entries(label_row_entry* entries,
+/// Numbers the entries of every row (@p rows, pass 2's) in place (point_base, tri_base) and
+/// returns the per-label prefix sums of points and triangles in @p pts and @p tris (nlabels + 1
+/// each). Block b is rows [block_begin[b], block_begin[b + 1]) (blocks + 1 values, increasing,
+/// from 0 to the row count).
+inline void label_number_entries(const label_row_span* rows,
                                  const std::vector<std::int64_t>& block_begin, std::size_t nlabels,
                                  std::vector<std::int64_t>& pts, std::vector<std::int64_t>& tris) {
   const std::size_t blocks = block_begin.size() - 1;
+  // f(entry) over block b's entries, in row order.
+  auto for_block = [&](std::size_t b, auto&& f) {
+    for (std::int64_t r = block_begin[b]; r < block_begin[b + 1]; ++r)
+      for (std::int64_t e = 0; e < rows[r].n; ++e) f(rows[r].at[e]);
+  };
   // Per block and label: points and triangles, then the block's first ids.
   std::vector<std::int64_t> bp(blocks * nlabels, 0), bt(blocks * nlabels, 0);
   auto each_block = [&](auto&& f) {
@@ -31,11 +37,10 @@ inline void label_number_entries(label_row_entry* entries,
   each_block([&](std::size_t b) {
     std::int64_t* p = bp.data() + b * nlabels;
     std::int64_t* t = bt.data() + b * nlabels;
-    for (std::int64_t e = block_begin[b]; e < block_begin[b + 1]; ++e) {
-      const label_row_entry& en = entries[e];
+    for_block(b, [&](const label_row_entry& en) {
       p[en.label] += std::int64_t(en.n[0]) + en.n[1] + en.n[2];
       t[en.label] += en.tris;
-    }
+    });
   });
   pts.assign(nlabels + 1, 0);
   tris.assign(nlabels + 1, 0);
@@ -54,13 +59,12 @@ inline void label_number_entries(label_row_entry* entries,
   each_block([&](std::size_t b) {
     std::int64_t* p = bp.data() + b * nlabels;
     std::int64_t* t = bt.data() + b * nlabels;
-    for (std::int64_t e = block_begin[b]; e < block_begin[b + 1]; ++e) {
-      label_row_entry& en = entries[e];
+    for_block(b, [&](label_row_entry& en) {
       en.point_base = p[en.label];
       en.tri_base = t[en.label];
       p[en.label] += std::int64_t(en.n[0]) + en.n[1] + en.n[2];
       t[en.label] += en.tris;
-    }
+    });
   });
 }
 

@@ -192,8 +192,8 @@ void label_generate_rows(const label_context<T>& c, std::int64_t r0, std::int64_
     if (c.cancelled()) return;
     const std::int64_t j = r % c.ny, k = r / c.ny;
     // The row's points.
-    for (std::int64_t e = c.row_first[r]; e < c.row_first[r + 1]; ++e) {
-      const label_row_entry& en = c.entries[e];
+    for (std::int64_t e = 0; e < c.row_entries[r].n; ++e) {
+      const label_row_entry& en = c.row_entries[r].at[e];
       std::int64_t* n = sl.at(en.label);
       n[kGenX] = en.point_base;
       n[kGenY] = en.point_base + en.n[0];
@@ -215,8 +215,9 @@ void label_generate_rows(const label_context<T>& c, std::int64_t r0, std::int64_
     if (j + 1 >= c.ny || k + 1 >= c.nz) continue;
     const std::int64_t rr[4] = {r, r + 1, r + c.ny, r + c.ny + 1};
     for (int m = 0; m < 4; ++m) {
-      for (std::int64_t e = c.row_first[rr[m]]; e < c.row_first[rr[m] + 1]; ++e) {
-        const label_row_entry& en = c.entries[e];
+      const label_row_span es = c.row_entries[rr[m]];
+      for (std::int64_t e = 0; e < es.n; ++e) {
+        const label_row_entry& en = es.at[e];
         std::int64_t* n = sl.at(en.label);
         const std::int64_t x = en.point_base, y = x + en.n[0], z = y + en.n[1];
         switch (m) {

@@ -41,11 +41,11 @@ inline void for_each_pixel_label(const label_context<T>& c, const T v[4], F&& f)
   }
 }
 
-/// Pass 2 over rows [r0, r1) of an image: entries appended to @p out, counts into @p count.
+/// Pass 2 over rows [r0, r1) of an image: their entries as one list of @p out and
+/// c.row_entries, as label_count_rows.
 template <class T>
 void label_count_rows_2d(const label_context<T>& c, std::int64_t r0, std::int64_t r1,
-                         label_counter& acc, std::vector<label_row_entry>& out,
-                         std::int64_t* count) {
+                         label_counter& acc, block_lists<label_row_entry>& out) {
   const auto& cases = square_cases();
   for (std::int64_t r = r0; r < r1; ++r) {
     if (c.cancelled()) return;
@@ -67,9 +67,10 @@ void label_count_rows_2d(const label_context<T>& c, std::int64_t r0, std::int64_
         });
       });
     }
-    count[r] = std::int64_t(acc.list.size());
+    c.row_entries[r].n = std::int64_t(acc.list.size());
     acc.flush(out);
   }
+  label_point_row_entries(c, r0, r1, out);
 }
 
 /// Pass 4 over rows [r0, r1) of an image: each label's points of the row (a-edges, then
@@ -81,8 +82,8 @@ void label_generate_rows_2d(const label_context<T>& c, std::int64_t r0, std::int
   const bool ids64 = c.out.cells64 != nullptr;
   for (std::int64_t r = r0; r < r1; ++r) {
     if (c.cancelled()) return;
-    for (std::int64_t e = c.row_first[r]; e < c.row_first[r + 1]; ++e) {
-      const label_row_entry& en = c.entries[e];
+    for (std::int64_t e = 0; e < c.row_entries[r].n; ++e) {
+      const label_row_entry& en = c.row_entries[r].at[e];
       std::int64_t* n = sl.at(en.label);
       n[kGenX] = en.point_base;
       n[kGenY] = en.point_base + en.n[0];
@@ -102,8 +103,8 @@ void label_generate_rows_2d(const label_context<T>& c, std::int64_t r0, std::int
     // The segments of the row of pixels: bottom (row r's a-edges), top (row r + 1's), left and
     // right (row r's b-edges), each label's next id on each, as the pixels are walked in a.
     for (int m = 0; m < 2; ++m)
-      for (std::int64_t e = c.row_first[r + m]; e < c.row_first[r + m + 1]; ++e) {
-        const label_row_entry& en = c.entries[e];
+      for (std::int64_t e = 0; e < c.row_entries[r + m].n; ++e) {
+        const label_row_entry& en = c.row_entries[r + m].at[e];
         std::int64_t* n = sl.at(en.label);
         if (m == 0) {
           n[kQ0x] = en.point_base;

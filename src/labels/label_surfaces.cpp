@@ -30,9 +30,8 @@ namespace fleet {
 struct label_workspace::impl {
   buffer<detail::label_row_changes> changes;
   std::vector<std::vector<std::int32_t>> change_lists;  // per pass-1 chunk
-  buffer<std::int64_t> row_first;
-  buffer<detail::label_row_entry> entries;
-  std::vector<std::vector<detail::label_cell_item>> cell_items;  // per pass-2 chunk
+  buffer<detail::label_row_span> row_entries;
+  detail::pass2_list_pool<detail::label_row_entry, detail::label_cell_item> pass2;
   buffer<detail::label_row_items> row_items;
   buffer<detail::shared_row> shared_rows;  // the shared-boundary form's per-row counts
 };
@@ -44,19 +43,17 @@ label_workspace& label_workspace::operator=(label_workspace&&) noexcept = defaul
 void label_workspace::release() noexcept {
   impl_->changes.release();
   std::vector<std::vector<std::int32_t>>().swap(impl_->change_lists);
-  impl_->row_first.release();
-  impl_->entries.release();
-  std::vector<std::vector<detail::label_cell_item>>().swap(impl_->cell_items);
+  impl_->row_entries.release();
+  impl_->pass2.release();
   impl_->row_items.release();
   impl_->shared_rows.release();
 }
 std::size_t label_workspace::bytes() const noexcept {
   std::size_t lists = 0;
   for (const auto& l : impl_->change_lists) lists += l.capacity() * sizeof(std::int32_t);
-  for (const auto& l : impl_->cell_items) lists += l.capacity() * sizeof(detail::label_cell_item);
+  lists += impl_->pass2.bytes();
   return lists + impl_->changes.capacity() * sizeof(detail::label_row_changes) +
-         impl_->row_first.capacity() * sizeof(std::int64_t) +
-         impl_->entries.capacity() * sizeof(detail::label_row_entry) +
+         impl_->row_entries.capacity() * sizeof(detail::label_row_span) +
          impl_->row_items.capacity() * sizeof(detail::label_row_items) +
          impl_->shared_rows.capacity() * sizeof(detail::shared_row);
 }
@@ -205,12 +202,13 @@ label_surfaces_result run(const volume_view& v, const label_options& opt, mesh_s
   };
 
   const std::int64_t rows = c.rows();
-  check_memory(saturating_mul(std::uint64_t(rows) + 1, sizeof(label_row_changes) + 8),
+  check_memory(saturating_mul(std::uint64_t(rows), sizeof(label_row_changes) +
+                                                       sizeof(label_row_span)),
                opt.memory_limit, "the scratch memory", "label_options::memory_limit");
   ws.changes.resize(std::size_t(rows));
-  ws.row_first.resize(std::size_t(rows) + 1);
+  ws.row_entries.resize(std::size_t(rows));
   c.changes = ws.changes.data();
-  c.row_first = ws.row_first.data();
+  c.row_entries = ws.row_entries.data();
   const std::int64_t grain = std::max<std::int64_t>(1, 16384 / c.nx);
   const std::int64_t chunks = smp::detail::chunk_count(rows, grain);
   auto chunk_rows = [&](std::int64_t ch, std::int64_t& b, std::int64_t& e) {
@@ -297,64 +295,48 @@ label_surfaces_result run(const volume_view& v, const label_options& opt, mesh_s
 
   // Pass 2: count each row's crossings and triangles, label by label, into sparse lists.
   t0 = clock::now();
-  std::vector<std::vector<label_row_entry>> lists(static_cast<std::size_t>(chunks));
-  std::int64_t* count = c.row_first + 1;
+  // Each chunk's entries and items are a list of one of the workspace's writers (label_lists.h),
+  // which the rows point into.
+  ws.pass2.reset();
   if (!image) {
     check_memory(saturating_mul(std::uint64_t(rows), sizeof(label_row_items)), opt.memory_limit,
                  "the scratch memory", "label_options::memory_limit");
     ws.row_items.resize(std::size_t(rows));
     c.cell_items = ws.row_items.data();
-    if (ws.cell_items.size() < std::size_t(chunks)) ws.cell_items.resize(std::size_t(chunks));
   }
   smp::parallel_for(0, chunks, 1, [&](std::int64_t cb, std::int64_t ce) {
     label_counter acc(nlabels);
+    label_pass2_lists& lists = ws.pass2.take();
+    struct give_back {
+      decltype(ws.pass2)& pool;
+      label_pass2_lists& lists;
+      ~give_back() { pool.give_back(lists); }
+    } given{ws.pass2, lists};
     for (std::int64_t ch = cb; ch < ce; ++ch) {
       if (c.cancelled()) return;
       std::int64_t b, e;
       chunk_rows(ch, b, e);
       if (image)
-        label_count_rows_2d(c, b, e, acc, lists[std::size_t(ch)], count);
+        label_count_rows_2d(c, b, e, acc, lists.entries);
       else
-        label_count_rows(c, b, e, acc, lists[std::size_t(ch)], count,
-                         ws.cell_items[std::size_t(ch)]);
+        label_count_rows(c, b, e, acc, lists);
     }
   });
   check_cancel();
-  if (!image) {
-    std::uint64_t items = 0;
-    for (std::int64_t ch = 0; ch < chunks; ++ch) items += ws.cell_items[std::size_t(ch)].size();
-    check_memory(saturating_mul(items, sizeof(label_cell_item)), opt.memory_limit,
-                 "the scratch memory (the cells' labels)", "label_options::memory_limit");
-  }
+  check_memory(saturating_mul(ws.pass2.total_items(), sizeof(label_cell_item)), opt.memory_limit,
+               "the scratch memory (the cells' labels)", "label_options::memory_limit");
+  check_memory(saturating_mul(ws.pass2.total_entries(), sizeof(label_row_entry)),
+               opt.memory_limit, "the scratch memory (the rows' labels)",
+               "label_options::memory_limit");
 
-  // Pass 3: prefix sums. Rows first (where each row's entries go), then label by label.
-  c.row_first[0] = 0;
-  for (std::int64_t r = 0; r < rows; ++r) c.row_first[r + 1] += c.row_first[r];
-  const std::int64_t nentries = c.row_first[rows];
-  check_memory(saturating_mul(std::uint64_t(nentries), sizeof(label_row_entry)), opt.memory_limit,
-               "the scratch memory", "label_options::memory_limit");
-  ws.entries.resize(std::size_t(nentries));
-  c.entries = ws.entries.data();
-  auto chunk_entries = [&](std::int64_t ch) {
-    std::int64_t b, e;
-    chunk_rows(ch, b, e);
-    return c.row_first[b];
-  };
-  smp::parallel_for(0, chunks, 1, [&](std::int64_t cb, std::int64_t ce) {
-    for (std::int64_t ch = cb; ch < ce; ++ch) {
-      auto& l = lists[std::size_t(ch)];
-      std::copy(l.begin(), l.end(), c.entries + chunk_entries(ch));
-      std::vector<label_row_entry>().swap(l);
-    }
-  });
-  // Blocks of whole chunks, as many as threads while their per-label sums stay small.
+  // Pass 3: prefix sums, label by label, in blocks of whole chunks: as many as threads while
+  // their per-label sums stay small.
   std::int64_t blocks = std::min<std::int64_t>(chunks, std::max(1, smp::max_threads()));
   while (blocks > 1 && std::uint64_t(blocks) * nlabels > (std::uint64_t(1) << 21)) --blocks;
   std::vector<std::int64_t> block_begin(std::size_t(blocks) + 1);
-  for (std::int64_t bl = 0; bl < blocks; ++bl)
-    block_begin[std::size_t(bl)] = chunk_entries(bl * chunks / blocks);
-  block_begin[std::size_t(blocks)] = nentries;
-  label_number_entries(c.entries, block_begin, nlabels, res.point_offsets, res.cell_offsets);
+  for (std::int64_t bl = 0; bl <= blocks; ++bl)
+    block_begin[std::size_t(bl)] = smp::detail::chunk_begin(rows, chunks, bl * chunks / blocks);
+  label_number_entries(c.row_entries, block_begin, nlabels, res.point_offsets, res.cell_offsets);
   const std::vector<std::int64_t>& pts = res.point_offsets;
   const std::vector<std::int64_t>& tris = res.cell_offsets;
   st.seconds_count = seconds_since(t0);
