@@ -2,18 +2,22 @@
 
 Run by ctest with PYTHONPATH pointing at the build's python/ folder (and by the package test on
 an installed tree). vtkFleetFlyingEdges2D against vtkFlyingEdges2D on the same image,
-vtkFleetFlyingEdges3D's low-resolution settings against vtkExtractVOI + vtkFlyingEdges3D, and
-vtkFleetLowResInteraction driven by VTK interaction events sent from Python.
+vtkFleetFlyingEdges3D's low-resolution settings against vtkExtractVOI + vtkFlyingEdges3D,
+vtkFleetDiscreteFlyingEdges3D and 2D against vtkDiscreteFlyingEdges3D and 2D on the same label
+map, and vtkFleetLowResInteraction driven by VTK interaction events sent from Python.
 """
 import sys
 
 from vtkmodules.vtkCommonCore import vtkCommand, vtkObject
-from vtkmodules.vtkCommonDataModel import vtkStaticPointLocator
+from vtkmodules.vtkCommonCore import vtkFloatArray, vtkUnsignedShortArray
+from vtkmodules.vtkCommonDataModel import vtkImageData, vtkStaticPointLocator
 from vtkmodules.vtkFiltersCore import vtkFlyingEdges2D, vtkFlyingEdges3D
+from vtkmodules.vtkFiltersGeneral import vtkDiscreteFlyingEdges2D, vtkDiscreteFlyingEdges3D
 from vtkmodules.vtkImagingCore import vtkExtractVOI, vtkRTAnalyticSource
 
 import fleet
-from fleet import vtkFleetFlyingEdges2D, vtkFleetFlyingEdges3D, vtkFleetLowResInteraction
+from fleet import (vtkFleetDiscreteFlyingEdges2D, vtkFleetDiscreteFlyingEdges3D,
+                   vtkFleetFlyingEdges2D, vtkFleetFlyingEdges3D, vtkFleetLowResInteraction)
 
 failures = []
 
@@ -99,6 +103,73 @@ vtkObject.GlobalWarningDisplayOff()  # the error below is expected
 f3.SetBackend("no-such-backend")  # reported with vtkErrorMacro, setting unchanged
 vtkObject.GlobalWarningDisplayOn()
 check(f3.GetBackend() == "", f"an unknown backend leaves the setting: {f3.GetBackend()!r}")
+
+# --- vtkFleetDiscreteFlyingEdges3D and 2D -----------------------------------------------------
+def label_map(nx, ny, nz):
+    """Boxes of 7 samples a side holding labels 1..5, and a "weight" array beside them."""
+    img = vtkImageData()
+    img.SetDimensions(nx, ny, nz)
+    img.SetSpacing(0.5, 1.0, 1.5)
+    labels = vtkUnsignedShortArray()
+    labels.SetName("labels")
+    weight = vtkFloatArray()
+    weight.SetName("weight")
+    for a in (labels, weight):
+        a.SetNumberOfTuples(nx * ny * nz)
+    for k in range(nz):
+        for j in range(ny):
+            for i in range(nx):
+                n = i + nx * (j + ny * k)
+                labels.SetValue(n, (i // 7 + 3 * (j // 7) + 2 * (k // 7)) % 5 + 1)
+                weight.SetValue(n, float(n % 17))
+    img.GetPointData().SetScalars(labels)
+    img.GetPointData().AddArray(weight)
+    return img
+
+
+seg = label_map(23, 19, 16)
+ours_d3 = vtkFleetDiscreteFlyingEdges3D()
+check(isinstance(ours_d3, vtkDiscreteFlyingEdges3D), "a vtkDiscreteFlyingEdges3D")
+vtk_d3 = vtkDiscreteFlyingEdges3D()
+for f in (ours_d3, vtk_d3):
+    f.SetInputData(seg)
+    f.GenerateValues(5, 1, 5)
+    f.Update()
+ours_d3.SetNumberOfThreads(2)
+ours_d3.SetBackend("sequential")
+check(ours_d3.GetNumberOfThreads() == 2 and ours_d3.GetBackend() == "sequential",
+      "discrete 3D Fleet settings")
+ours_d3.Update()
+d3, v3 = ours_d3.GetOutput(), vtk_d3.GetOutput()
+check(d3.GetNumberOfPolys() == v3.GetNumberOfPolys() and v3.GetNumberOfPolys() > 0,
+      f"discrete 3D triangles {d3.GetNumberOfPolys()} against VTK's {v3.GetNumberOfPolys()}")
+check(same_points(d3, v3), "discrete 3D points are vtkDiscreteFlyingEdges3D's")
+per_label_triangles = d3.GetNumberOfPolys()  # d3 is the filter's output, refilled below
+ours_d3.InterpolateAttributesOn()
+ours_d3.Update()
+w = ours_d3.GetOutput().GetPointData().GetArray("weight")
+check(w is not None and w.GetNumberOfTuples() == ours_d3.GetOutput().GetNumberOfPoints(),
+      "InterpolateAttributes gives every point a weight")
+ours_d3.InterpolateAttributesOff()
+ours_d3.SharedBoundariesOn()
+ours_d3.Update()
+pairs = ours_d3.GetOutput().GetCellData().GetArray(0)
+check(pairs is not None and pairs.GetNumberOfComponents() == 2
+      and 0 < ours_d3.GetOutput().GetNumberOfPolys() < per_label_triangles,
+      "SharedBoundaries: each face once, with its label pair")
+
+seg2 = label_map(41, 37, 1)
+ours_d2 = vtkFleetDiscreteFlyingEdges2D()
+check(isinstance(ours_d2, vtkDiscreteFlyingEdges2D), "a vtkDiscreteFlyingEdges2D")
+vtk_d2 = vtkDiscreteFlyingEdges2D()
+for f in (ours_d2, vtk_d2):
+    f.SetInputData(seg2)
+    f.GenerateValues(5, 1, 5)
+    f.Update()
+d2, v2 = ours_d2.GetOutput(), vtk_d2.GetOutput()
+check(d2.GetNumberOfLines() == v2.GetNumberOfLines() and v2.GetNumberOfLines() > 0,
+      f"discrete 2D segments {d2.GetNumberOfLines()} against VTK's {v2.GetNumberOfLines()}")
+check(same_points(d2, v2), "discrete 2D points are vtkDiscreteFlyingEdges2D's")
 
 # --- vtkFleetLowResInteraction ---------------------------------------------------------------
 helper = vtkFleetLowResInteraction()
