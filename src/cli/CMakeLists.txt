@@ -27,9 +27,11 @@ endif()
 set_target_properties(fleet_cli_commands PROPERTIES OUTPUT_NAME fleet_commands PREFIX ""
   LIBRARY_OUTPUT_DIRECTORY ${FLEET_COMMAND_MODULE_BUILD_DIR}
   INSTALL_RPATH "$ORIGIN/..")
-# fleet demo generates its volume (fleet::data_gen) and writes PLY (fleet_io).
+# fleet demo generates its volume (fleet::data_gen) and writes PLY. fleet_io_base, not fleet_io:
+# the formats read and written through VTK come from the module fleet_io_vtk.so, loaded for a
+# file that needs them (src/io/vtk_module.h).
 target_link_libraries(fleet_cli_commands PRIVATE fleet_cli_options fleet::interactive
-  fleet::data_gen fleet_io fleet_build_flags)
+  fleet::data_gen fleet_io_base fleet_build_flags)
 
 # The fleet executable: the version in place, the rest through the module. It links the core and
 # the SMP layer only.
@@ -42,6 +44,8 @@ target_compile_definitions(fleet_cli PRIVATE
 target_link_libraries(fleet_cli PRIVATE fleet::core fleet::smp ${CMAKE_DL_LIBS} fleet_build_flags)
 # Building fleet builds what it loads.
 add_dependencies(fleet_cli fleet_cli_commands)
-if(TARGET fleet_io_vdb)
-  add_dependencies(fleet_cli fleet_io_vdb)
-endif()
+foreach(module IN ITEMS fleet_io_vdb fleet_io_vtk)
+  if(TARGET ${module})
+    add_dependencies(fleet_cli ${module})
+  endif()
+endforeach()

@@ -16,12 +16,12 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
-#if FLEET_HAVE_VTK_MESH_WRITERS
-#include <vtkBase64Utilities.h>
-#endif
 
 #include "io/format_table.h"
 #include "io/path_suffix.h"
+#if FLEET_HAVE_VTK_MESH_WRITERS
+#include "io/vtk_module.h"
+#endif
 
 namespace fleet::io {
 namespace {
@@ -408,9 +408,8 @@ void write_gltf(const std::string& path, const triangle_mesh& m, const mesh_writ
   constexpr std::size_t block = 3 << 18;
   std::vector<unsigned char> b64(block / 3 * 4);
   for (std::size_t o = 0; o < g.buffer.size(); o += block) {
-    const auto n = vtkBase64Utilities::Encode(
-        g.buffer.data() + o, static_cast<unsigned long>(std::min(block, g.buffer.size() - o)),
-        b64.data());
+    const std::size_t n =
+        detail::vtk().base64(g.buffer.data() + o, std::min(block, g.buffer.size() - o), b64.data());
     f.write(b64.data(), n);
   }
   f.write(std::string_view(text).substr(at));
@@ -452,13 +451,20 @@ void write_glb(const std::string& path, const triangle_mesh& m, const mesh_write
 
 // --- the VTK formats ---------------------------------------------------------------------------
 
-/// .vtp or .vtk through VTK's writers (mesh_writer_vtk.cpp), under a temporary name.
+/// .vtp or .vtk through VTK's writers (mesh_writer_vtk.cpp, in the VTK module), under a
+/// temporary name.
 void write_vtk_format(const std::string& path, const triangle_mesh& mesh, mesh_format format,
                       const mesh_write_options& options) {
   check_folder(path);
   const std::string tmp = temporary_name(path);
   try {
-    detail::write_vtk_mesh(tmp, path, mesh, format, options);
+#if FLEET_HAVE_VTK_MESH_WRITERS
+    detail::vtk().write_mesh(tmp, path, mesh, format, options);
+#else
+    (void)format;
+    (void)options;
+    throw error("fleet: this build has no VTK: cannot write '" + path + "'");
+#endif
   } catch (...) {
     std::remove(tmp.c_str());
     throw;
@@ -532,12 +538,5 @@ void write_mesh(const std::string& path, const triangle_mesh& mesh,
 void write_ply(const std::string& path, const triangle_mesh& mesh) {
   write_mesh(path, mesh, mesh_format::ply);
 }
-
-#if !FLEET_HAVE_VTK_MESH_WRITERS
-void detail::write_vtk_mesh(const std::string&, const std::string& path, const triangle_mesh&,
-                            mesh_format, const mesh_write_options&) {
-  throw error("fleet: this build has no VTK: cannot write '" + path + "'");
-}
-#endif
 
 }  // namespace fleet::io

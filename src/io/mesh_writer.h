@@ -69,8 +69,8 @@ void write_mesh(const std::string& path, const triangle_mesh& mesh,
 void write_ply(const std::string& path, const triangle_mesh& mesh);
 
 namespace detail {
-/// The .vtp and .vtk writers (in mesh_writer_vtk.cpp, on VTK's own writers); @p tmp is the
-/// temporary file to write. @throw fleet::error when VTK fails.
+/// The .vtp and .vtk writers (in mesh_writer_vtk.cpp, on VTK's own writers, in the VTK module:
+/// vtk_module.h); @p tmp is the temporary file to write. @throw fleet::error when VTK fails.
 void write_vtk_mesh(const std::string& tmp, const std::string& path, const triangle_mesh& mesh,
                     mesh_format format, const mesh_write_options& options);
 }  // namespace detail

@@ -220,7 +220,8 @@ volume read_dicom(const std::string& path, const read_options& opt) {
 }  // namespace
 
 // A directory, not a suffix, asks for DICOM (input_format_for_path()).
-extern const format_reader dicom_reader{input_format::dicom, "dicom", {nullptr, nullptr},
+// Named in reader_table.cpp.
+extern const format_reader dicom_reader{input_format::dicom, nullptr, {nullptr, nullptr},
                                         read_dicom,          nullptr, nullptr};
 
 }  // namespace fleet::io::detail

@@ -282,7 +282,8 @@ volume read_nifti_box(const std::string& path, const read_options& opt, const vo
 
 }  // namespace
 
-extern const format_reader nifti_reader{input_format::nifti, "nifti",     {".nii", ".nii.gz"},
+// Named in reader_table.cpp.
+extern const format_reader nifti_reader{input_format::nifti, nullptr, {nullptr, nullptr},
                                         read_nifti,          probe_nifti, read_nifti_box};
 
 }  // namespace fleet::io::detail

@@ -306,9 +306,10 @@ volume read_pvti_box(const std::string& path, const read_options& opt, const vol
 
 }  // namespace
 
-extern const format_reader vti_reader{input_format::vti, "vti",     {".vti", nullptr},
+// Named in reader_table.cpp.
+extern const format_reader vti_reader{input_format::vti, nullptr, {nullptr, nullptr},
                                       read_vti,          probe_vti, read_vti_box};
-extern const format_reader pvti_reader{input_format::pvti, "pvti",     {".pvti", nullptr},
+extern const format_reader pvti_reader{input_format::pvti, nullptr, {nullptr, nullptr},
                                        read_pvti,          probe_pvti, read_pvti_box};
 
 }  // namespace fleet::io::detail

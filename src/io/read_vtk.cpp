@@ -232,7 +232,8 @@ volume read_vtk_legacy(const std::string& path, const read_options& opt) {
 
 }  // namespace
 
-extern const format_reader vtk_legacy_reader{input_format::vtk_legacy, "vtk",   {".vtk", nullptr},
+// Named in reader_table.cpp.
+extern const format_reader vtk_legacy_reader{input_format::vtk_legacy, nullptr, {nullptr, nullptr},
                                              read_vtk_legacy,          nullptr, nullptr};
 
 }  // namespace fleet::io::detail

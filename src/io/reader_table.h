@@ -1,7 +1,9 @@
 // The volume readers by format: one entry per input_format, with its name, its file name
 // suffixes and its functions, each defined in the format's own file (read_<format>.cpp, beside
-// fuzz/fuzz_read_<format>.cpp). volume_reader.cpp answers the public API from this table.
-// Internal to fleet_io.
+// fuzz/fuzz_read_<format>.cpp). The formats read through VTK have their functions in the VTK
+// module (vtk_module.h) and their names here, in reader_table.cpp, so that naming or recognising
+// one loads nothing. volume_reader.cpp answers the public API from this table. Internal to
+// fleet_io.
 #pragma once
 
 #include <array>
@@ -28,15 +30,22 @@ struct format_reader {
   /// read_volume_box() for a box inside @p info's volume; null: read whole, then cropped.
   volume (*read_box)(const std::string& path, const read_options& opt, const volume_info& info,
                      const box_corner& begin, const box_corner& end);
+  /// For a format read through the VTK module: the module's entry, which has the functions (this
+  /// one has none); null for the others.
+  const format_reader& (*module_entry)() = nullptr;
 };
 
-/// Every format's entry, in the order of input_format.
+/// Every format's entry, in the order of input_format: names and suffixes (for a format read
+/// through the VTK module, no functions: see reader_for).
 std::span<const format_reader* const> format_readers() noexcept;
 
-/// The entry of @p f.
+/// The entry of @p f with its functions (for a format read through the VTK module, the module's
+/// entry: the module is loaded then).
+/// @throw fleet::error for an unknown format, or when the VTK module cannot be loaded.
 const format_reader& reader_for(input_format f);
 
-// Each format's entry, defined in its own file with the functions it names.
+// Each format's entry, defined in its own file with the functions it names (vti to dicom in the
+// VTK module, without names: reader_table.cpp has them).
 extern const format_reader vti_reader, pvti_reader, vtk_legacy_reader, metaimage_reader,
     nrrd_reader, nifti_reader, dicom_reader, raw_reader, vdb_reader;
 

@@ -2,15 +2,6 @@
 
 #include <unistd.h>
 
-#include <vtkDataArray.h>
-#include <vtkImageData.h>
-#include <vtkMetaImageWriter.h>
-#include <vtkNIFTIImageWriter.h>
-#include <vtkNew.h>
-#include <vtkPointData.h>
-#include <vtkSmartPointer.h>
-#include <vtkXMLImageDataWriter.h>
-
 #include <array>
 #include <cstring>
 #include <filesystem>
@@ -21,8 +12,7 @@
 #include "io/format_table.h"
 #include "io/raw_sidecar.h"
 #include "io/vdb_module.h"
-#include "io/vtk_write.h"
-#include "vtk/vtk_types.h"
+#include "io/vtk_module.h"
 
 namespace fleet::io {
 namespace {
@@ -70,39 +60,6 @@ void write_raw(const std::string& path, const std::vector<std::byte>& data) {
   if (!f) throw error("fleet: writing '" + path + "' failed");
 }
 
-/// A vtkImageData placed as @p v (extent, origin, spacing) whose point array "scalars" is @p data,
-/// not copied.
-vtkSmartPointer<vtkImageData> image_of(const volume_view& v, const std::vector<std::byte>& data) {
-  int extent[6];
-  for (int a = 0; a < 3; ++a) {
-    extent[2 * a] = int(v.extent_begin[a]);
-    extent[2 * a + 1] = int(v.extent_begin[a] + v.dims[a] - 1);
-  }
-  auto img = vtkSmartPointer<vtkImageData>::New();
-  img->SetExtent(extent);
-  img->SetSpacing(v.spacing.data());
-  img->SetOrigin(v.origin.data());
-  vtkSmartPointer<vtkDataArray> a;
-  a.TakeReference(vtkDataArray::CreateDataArray(vtk_adapter::to_vtk_type(v.type)));
-  a->SetName("scalars");
-  a->SetVoidArray(const_cast<std::byte*>(data.data()), v.sample_count(), 1);
-  img->GetPointData()->SetScalars(a);
-  return img;
-}
-
-/// Writes @p img to @p tmp with VTK's writer for @p f (vti, metaimage or nifti); whether it did.
-bool write_vtk_image(const std::string& tmp, vtkImageData* img, volume_format f) {
-  if (f == volume_format::vti)
-    return detail::write_with<vtkXMLImageDataWriter>(
-               tmp, img, [](vtkXMLImageDataWriter* w) { w->SetDataModeToAppended(); }) != 0;
-  // The MetaImage and NIfTI writers do not report failure: the file is there or not.
-  if (f == volume_format::metaimage)
-    detail::write_with<vtkMetaImageWriter>(tmp, img, [](vtkMetaImageWriter*) {});
-  else
-    detail::write_with<vtkNIFTIImageWriter>(tmp, img, [](vtkNIFTIImageWriter*) {});
-  return std::filesystem::exists(tmp);
-}
-
 }  // namespace
 
 const char* volume_format_name(volume_format f) noexcept { return detail::name_in(kFormats, f); }
@@ -142,7 +99,7 @@ void write_volume(const std::string& path, const volume_view& v,
     } else if (f == volume_format::vdb) {
       detail::vdb().write(tmp, v, data);
     } else {
-      const bool ok = write_vtk_image(tmp, image_of(v, data), f);
+      const bool ok = detail::vtk().write_image(tmp, v, data, f);
       if (!ok) throw error("fleet: VTK could not write '" + path + "'");
     }
     std::filesystem::rename(tmp, path);

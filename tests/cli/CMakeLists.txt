@@ -94,6 +94,14 @@ if(TARGET fleet_io AND FLEET_HAVE_OPENVDB)
   fleet_cli_libraries(raw_loads_no_openvdb "fleet_commands" "openvdb;fleet_io_vdb"
     "gen;sphere;--size;12;-o;${CMAKE_CURRENT_BINARY_DIR}/libs.raw"
     info ${CMAKE_CURRENT_BINARY_DIR}/libs.raw)
+  # VTK is loaded for a format read or written through it only (src/io/vtk_module.h): raw, .mha
+  # and .nrrd in, .ply, .stl, .obj and .glb out need none of it.
+  fleet_cli_libraries(raw_to_ply_loads_no_vtk "fleet_commands" "libvtk;fleet_io_vtk"
+    "gen;sphere;--size;12;-o;${CMAKE_CURRENT_BINARY_DIR}/novtk.raw"
+    contour ${CMAKE_CURRENT_BINARY_DIR}/novtk.raw -v 4 -o ${CMAKE_CURRENT_BINARY_DIR}/novtk.ply)
+  fleet_cli_libraries(vti_loads_vtk "fleet_io_vtk;libvtkIOXML" ""
+    "gen;sphere;--size;12;-o;${CMAKE_CURRENT_BINARY_DIR}/vtk.vti"
+    contour ${CMAKE_CURRENT_BINARY_DIR}/vtk.vti -v 4 -o ${CMAKE_CURRENT_BINARY_DIR}/vtk.stl)
   if(NOT FLEET_SANITIZER STREQUAL "thread")
     fleet_cli_libraries(vdb_loads_openvdb "fleet_io_vdb;openvdb" ""
       "gen;sphere;--size;12;-o;${CMAKE_CURRENT_BINARY_DIR}/libs.vdb"

@@ -11,6 +11,9 @@ add_test(NAME package.install_and_consume
           -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
           -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_work
           "-DGENERATOR=${CMAKE_GENERATOR}"
+          # With fleet gen (VTK and OpenVDB), the installed fleet reads and writes through the
+          # VTK module too.
+          "-DVTK_MODULE=$<$<AND:$<TARGET_EXISTS:fleet_io_vtk>,$<TARGET_EXISTS:fleet_io_vdb>>:${CMAKE_INSTALL_LIBDIR}/fleet/fleet_io_vtk.so>"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/install_and_consume.cmake)
 set_tests_properties(package.install_and_consume PROPERTIES TIMEOUT 600)
 

@@ -1,5 +1,6 @@
 # Installs the build tree into a fresh prefix, then configures, builds and runs the consumer
 # project against it. Arguments: -DBUILD_DIR= -DSOURCE_DIR= -DWORK_DIR= -DGENERATOR=
+# -DVTK_MODULE= (the VTK I/O module's path under the prefix, empty when the build has none)
 file(REMOVE_RECURSE "${WORK_DIR}")
 file(MAKE_DIRECTORY "${WORK_DIR}")
 function(run)
@@ -16,6 +17,19 @@ if(EXISTS "${WORK_DIR}/prefix/bin/fleet")
   run("${WORK_DIR}/prefix/bin/fleet" demo --size 24 -o "${WORK_DIR}/demo.ply")
   if(NOT EXISTS "${WORK_DIR}/demo.ply")
     message(FATAL_ERROR "the installed fleet demo wrote no ${WORK_DIR}/demo.ply")
+  endif()
+  # A .vti in and a .vtp out go through the VTK module (VTK_MODULE: <libdir>/fleet/fleet_io_vtk.so,
+  # when the build has one).
+  if(VTK_MODULE)
+    if(NOT EXISTS "${WORK_DIR}/prefix/${VTK_MODULE}")
+      message(FATAL_ERROR "no ${WORK_DIR}/prefix/${VTK_MODULE} was installed")
+    endif()
+    run("${WORK_DIR}/prefix/bin/fleet" gen sphere --size 16 -o "${WORK_DIR}/sphere.vti")
+    run("${WORK_DIR}/prefix/bin/fleet" contour "${WORK_DIR}/sphere.vti" -v 5
+        -o "${WORK_DIR}/sphere.vtp")
+    if(NOT EXISTS "${WORK_DIR}/sphere.vtp")
+      message(FATAL_ERROR "the installed fleet wrote no ${WORK_DIR}/sphere.vtp")
+    endif()
   endif()
 endif()
 run(${CMAKE_COMMAND} -S "${SOURCE_DIR}" -B "${WORK_DIR}/build" -G "${GENERATOR}"
