@@ -1,9 +1,5 @@
 // fleet_io's way to the OpenVDB functions (vdb_module.h): the ones linked into the program, or
 // the module's, loaded the first time a .vdb file is read or written.
-#include <mutex>
-#include <string>
-
-#include "fleet/volume.h"
 #include "io/io_module.h"
 #include "io/vdb_module.h"
 
@@ -15,19 +11,8 @@ extern "C" const fleet::io::detail::vdb_functions* fleet_io_vdb_functions()
 namespace fleet::io::detail {
 
 const vdb_functions& vdb() {
-  static std::once_flag once;
-  static const vdb_functions* functions = nullptr;
-  static std::string failure;
-  std::call_once(once, [] {
-    functions = fleet_io_vdb_functions
-                    ? fleet_io_vdb_functions()
-                    : static_cast<const vdb_functions*>(
-                          load_io_module(vdb_module_file, "fleet_io_vdb_functions", failure));
-  });
-  if (functions == nullptr)
-    throw error("fleet: .vdb files need Fleet's OpenVDB module, which could not be loaded: " +
-                failure);
-  return *functions;
+  return io_module_functions(fleet_io_vdb_functions, vdb_module_file, "fleet_io_vdb_functions",
+                             "fleet: .vdb files need Fleet's OpenVDB module");
 }
 
 }  // namespace fleet::io::detail

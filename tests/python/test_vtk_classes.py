@@ -127,24 +127,29 @@ def label_map(nx, ny, nz):
     return img
 
 
-seg = label_map(23, 19, 16)
-ours_d3 = vtkFleetDiscreteFlyingEdges3D()
-check(isinstance(ours_d3, vtkDiscreteFlyingEdges3D), "a vtkDiscreteFlyingEdges3D")
-vtk_d3 = vtkDiscreteFlyingEdges3D()
-for f in (ours_d3, vtk_d3):
-    f.SetInputData(seg)
-    f.GenerateValues(5, 1, 5)
-    f.Update()
+def discrete_pair(fleet_class, vtk_class, img, cells):
+    """Fleet's discrete filter and VTK's, labels 1..5 of img, both run; Fleet's checked against
+    VTK's (its class, the cell count given by cells(polydata), the points)."""
+    ours, ref = fleet_class(), vtk_class()
+    check(isinstance(ours, vtk_class), f"a {vtk_class.__name__}")
+    for f in (ours, ref):
+        f.SetInputData(img)
+        f.GenerateValues(5, 1, 5)
+        f.Update()
+    a, b = ours.GetOutput(), ref.GetOutput()
+    check(cells(a) == cells(b) and cells(b) > 0,
+          f"{fleet_class.__name__}: {cells(a)} cells against VTK's {cells(b)}")
+    check(same_points(a, b), f"{fleet_class.__name__}: the points are VTK's")
+    return ours, cells(a)
+
+
+ours_d3, per_label_triangles = discrete_pair(
+    vtkFleetDiscreteFlyingEdges3D, vtkDiscreteFlyingEdges3D, label_map(23, 19, 16),
+    lambda pd: pd.GetNumberOfPolys())
 ours_d3.SetNumberOfThreads(2)
 ours_d3.SetBackend("sequential")
 check(ours_d3.GetNumberOfThreads() == 2 and ours_d3.GetBackend() == "sequential",
       "discrete 3D Fleet settings")
-ours_d3.Update()
-d3, v3 = ours_d3.GetOutput(), vtk_d3.GetOutput()
-check(d3.GetNumberOfPolys() == v3.GetNumberOfPolys() and v3.GetNumberOfPolys() > 0,
-      f"discrete 3D triangles {d3.GetNumberOfPolys()} against VTK's {v3.GetNumberOfPolys()}")
-check(same_points(d3, v3), "discrete 3D points are vtkDiscreteFlyingEdges3D's")
-per_label_triangles = d3.GetNumberOfPolys()  # d3 is the filter's output, refilled below
 ours_d3.InterpolateAttributesOn()
 ours_d3.Update()
 w = ours_d3.GetOutput().GetPointData().GetArray("weight")
@@ -157,19 +162,8 @@ pairs = ours_d3.GetOutput().GetCellData().GetArray(0)
 check(pairs is not None and pairs.GetNumberOfComponents() == 2
       and 0 < ours_d3.GetOutput().GetNumberOfPolys() < per_label_triangles,
       "SharedBoundaries: each face once, with its label pair")
-
-seg2 = label_map(41, 37, 1)
-ours_d2 = vtkFleetDiscreteFlyingEdges2D()
-check(isinstance(ours_d2, vtkDiscreteFlyingEdges2D), "a vtkDiscreteFlyingEdges2D")
-vtk_d2 = vtkDiscreteFlyingEdges2D()
-for f in (ours_d2, vtk_d2):
-    f.SetInputData(seg2)
-    f.GenerateValues(5, 1, 5)
-    f.Update()
-d2, v2 = ours_d2.GetOutput(), vtk_d2.GetOutput()
-check(d2.GetNumberOfLines() == v2.GetNumberOfLines() and v2.GetNumberOfLines() > 0,
-      f"discrete 2D segments {d2.GetNumberOfLines()} against VTK's {v2.GetNumberOfLines()}")
-check(same_points(d2, v2), "discrete 2D points are vtkDiscreteFlyingEdges2D's")
+discrete_pair(vtkFleetDiscreteFlyingEdges2D, vtkDiscreteFlyingEdges2D, label_map(41, 37, 1),
+              lambda pd: pd.GetNumberOfLines())
 
 # --- vtkFleetLowResInteraction ---------------------------------------------------------------
 helper = vtkFleetLowResInteraction()
