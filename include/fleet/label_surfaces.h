@@ -118,8 +118,9 @@ struct label_surfaces_result {
 /// Scratch memory of label_surfaces: about 48 bytes per x-row, 4 bytes per label change along
 /// x, 40 bytes per (row, label) pair that has a surface and 12 per (cell with more than one
 /// label, requested label) on it (about 6 bytes per output triangle), these two in blocks of
-/// 4 MiB per task, and, per task, about 100 bytes per label. Keeping one across calls avoids
-/// allocating and faulting it in again. Not thread-safe: one call at a time per workspace.
+/// 64 KiB growing to 4 MiB per task, and, per task, about 100 bytes per label. Keeping one
+/// across calls avoids allocating and faulting it in again. Not thread-safe: one call at a time
+/// per workspace.
 class label_workspace {
 public:
   label_workspace();

@@ -1,6 +1,6 @@
-// Pass 2's lists (each chunk of rows' entries and cell items), in large blocks of Fleet's buffer
-// memory that the workspace keeps from call to call: huge pages where the system gives them,
-// populated as they grow, never moved. A std::vector per chunk would take small pages, freshly
+// Pass 2's lists (each chunk of rows' entries and cell items), in blocks of Fleet's buffer memory
+// that the workspace keeps from call to call: huge pages where the system gives them (the blocks
+// grow to 4 MiB), populated as they grow, never moved. A std::vector per chunk would take small pages, freshly
 // faulted at each call, whose faults and TLB misses cost passes 2 and 4 a fifth to a third of
 // their time on the project's VMs. Internal.
 #pragma once
@@ -60,12 +60,16 @@ public:
   }
 
 private:
-  static constexpr std::size_t kBlock = (std::size_t(4) << 20) / sizeof(T);
+  // Blocks grow from 64 KiB to 4 MiB, so that a small volume does not take (and populate) 4 MiB a
+  // task, nor a large one thousands of blocks.
+  static constexpr std::size_t kFirstBlock = (std::size_t(64) << 10) / sizeof(T);
+  static constexpr std::size_t kLargestBlock = (std::size_t(4) << 20) / sizeof(T);
 
   /// The current list, into the next block that holds it twice over.
   void move_on() {
     const std::size_t next = begin_ ? block_ + 1 : block_;  // null: the first list since reset()
-    const std::size_t need = std::max(kBlock, 2 * (n_ + 1));
+    const std::size_t size = std::min(kLargestBlock, kFirstBlock << std::min<std::size_t>(next, 6));
+    const std::size_t need = std::max(size, 2 * (n_ + 1));
     if (next == blocks_.size()) blocks_.emplace_back();
     buffer<T>& b = blocks_[next];
     if (b.size() < need) {
