@@ -9,7 +9,10 @@
 //  - the output is bitwise the sequential backend's, and, for a component of interleaved
 //    samples, bitwise that of the same labels stored contiguously (the vector paths of passes 1
 //    and 2 against the sample-by-sample ones);
-//  - normals are unit or zero, no coordinate is NaN.
+//  - normals are unit or zero, no coordinate is NaN;
+//  - with a point array interpolated (two components interleaved with a third value), the same
+//    surface bit for bit, and each point's tuple the mean of the samples at the two ends of the
+//    edge its position names (brute force).
 // Any failed check aborts with a message, which libFuzzer reports as a crash.
 #include <algorithm>
 #include <array>
@@ -173,6 +176,45 @@ void run(byte_reader& in) {
     }
   }
 
+  // A point array: the same surface, each point's tuple its edge's mean.
+  std::vector<float> attr(static_cast<std::size_t>(3 * n));
+  for (float& a : attr) a = float(int(in.next(2001)) - 1000) * 0.125f;
+  fleet::label_options oa = o;
+  oa.interpolate = {{"attr", attr.data(), fleet::scalar_type::float32, 2,
+                     {3, 3 * v.dims[0], 3 * v.dims[0] * v.dims[1]}}};
+  fleet::triangle_mesh with;
+  {
+    fleet::smp::scoped_backend scope(backend, threads);
+    fleet::label_surfaces(v, oa, with);
+  }
+  FUZZ_CHECK(same_bytes(with, out), "interpolating a point array changed the surface");
+  FUZZ_CHECK(with.attributes.size() == 1, "no interpolated array");
+  const float* got = reinterpret_cast<const float*>(with.attributes[0].data());
+  for (std::int64_t p = 0; p < with.point_count(); ++p) {
+    std::int64_t lo[3], hi[3];
+    int half = 0;
+    for (int c = 0; c < 3; ++c) {
+      // The index from the position: D is orthogonal, so its inverse is its transpose.
+      double u = 0;
+      for (int r = 0; r < 3; ++r)
+        u += v.direction[std::size_t(3 * r + c)] *
+             (double(with.points[3 * p + r]) - v.origin[std::size_t(r)]);
+      u = u / v.spacing[std::size_t(c)] - double(v.extent_begin[std::size_t(c)]);
+      lo[c] = std::int64_t(std::floor(u + 1e-3));
+      hi[c] = std::int64_t(std::ceil(u - 1e-3));
+      half += lo[c] != hi[c];
+      FUZZ_CHECK(lo[c] >= 0 && hi[c] < v.dims[c], "a point outside the volume", p, c);
+    }
+    FUZZ_CHECK(half == 1, "a point that is not an edge's midpoint", p, half);
+    const std::int64_t s0 = lo[0] + v.dims[0] * (lo[1] + v.dims[1] * lo[2]);
+    const std::int64_t s1 = hi[0] + v.dims[0] * (hi[1] + v.dims[1] * hi[2]);
+    for (int c = 0; c < 2; ++c) {
+      const double a0 = attr[std::size_t(3 * s0 + c)], a1 = attr[std::size_t(3 * s1 + c)];
+      FUZZ_CHECK(got[2 * p + c] == float(a0 + 0.5 * (a1 - a0)),
+                 "an interpolated value is not its edge's mean", p, c);
+    }
+  }
+
   // Each label against flying_edges_3d on its indicator.
   std::vector<float> indicator(static_cast<std::size_t>(n));
   fleet::volume_view iv = v;
@@ -183,10 +225,25 @@ void run(byte_reader& in) {
   iv.data = indicator.data();
   fleet::contour_options fe;
   fe.values = {0.5};
+  // A sample holds label l when it equals l; a listed label that T cannot hold exactly (a 64-bit
+  // type's maximum named by its double, 2^64 or 2^63) holds none (label_surfaces.h). The labels
+  // that all and range find are the map's own values (their doubles, possibly rounded, name
+  // them).
+  auto holds = [&](T sample, double l) {
+    if (o.select != fleet::label_selection::list) return double(sample) == l;
+    if constexpr (std::is_floating_point_v<T>) {
+      return double(T(l)) == l && sample == T(l);
+    } else {
+      if (l != std::floor(l) || l < double(std::numeric_limits<T>::min()) ||
+          l >= std::ldexp(1.0, std::numeric_limits<T>::digits))
+        return false;
+      return sample == T(l);
+    }
+  };
   for (std::size_t k = 0; k < res.labels.size(); ++k) {
     const double l = res.labels[k];
     for (std::int64_t s = 0; s < n; ++s)
-      indicator[std::size_t(s)] = double(labels[std::size_t(s)]) == l ? 1.0f : 0.0f;
+      indicator[std::size_t(s)] = holds(labels[std::size_t(s)], l) ? 1.0f : 0.0f;
     fleet::triangle_mesh ref;
     fleet::flying_edges_3d(iv, fe, ref);
     const std::int64_t p0 = res.point_offsets[k], p1 = res.point_offsets[k + 1];
