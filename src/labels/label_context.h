@@ -43,13 +43,6 @@ struct label_row_entry {
   std::int64_t tri_base;
 };
 
-/// The entries of one row, in order of the labels' first crossing, in its pass-2 task's list
-/// (pass 3 numbers them in place).
-struct label_row_span {
-  label_row_entry* at;
-  std::int64_t n;
-};
-
 /// A requested label in a cell with more than one label on its corners, from pass 2 (its case
 /// is the mask of the corners holding it): pass 4 writes the label's triangles in that cell from
 /// this, without reading the corners again.
@@ -59,12 +52,26 @@ struct label_cell_item {
   std::uint32_t mask;
 };
 
-/// The items of one row of cells, in increasing x and, in a cell, in the order of the labels'
-/// first corners.
-struct label_row_items {
-  const label_cell_item* at;
+/// One row's list from pass 2, in its task's block_lists (label_lists.h): its entries, in order
+/// of the labels' first crossing (pass 3 numbers them in place), or the items of the row of
+/// cells it starts, in increasing x and, in a cell, in the order of the labels' first corners.
+template <class T>
+struct label_row_list {
+  T* at;
   std::int64_t n;
 };
+using label_row_span = label_row_list<label_row_entry>;
+using label_row_items = label_row_list<const label_cell_item>;
+
+/// Points rows [r0, r1) of @p rows, whose counts are set, one after another from @p at (their
+/// task's list just finished).
+template <class T>
+void point_rows_at(label_row_list<T>* rows, std::int64_t r0, std::int64_t r1, T* at) noexcept {
+  for (std::int64_t r = r0; r < r1; ++r) {
+    rows[r].at = at;
+    at += rows[r].n;
+  }
+}
 
 /// World placement: world = offset + A (base + index); gradients to world by G.
 /// The index-to-world map, the contouring core's own (make_grid_geometry).

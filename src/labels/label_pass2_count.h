@@ -62,18 +62,6 @@ void label_count_pair(const label_context<T>& c, std::int64_t ra, std::int64_t r
   });
 }
 
-/// The entry list just written for rows [r0, r1) (in row order, their counts already in the
-/// spans) finished in @p out, and c.row_entries pointed at it.
-template <class T>
-void label_point_row_entries(const label_context<T>& c, std::int64_t r0, std::int64_t r1,
-                             block_lists<label_row_entry>& out) {
-  label_row_entry* at = out.finish();
-  for (std::int64_t r = r0; r < r1; ++r) {
-    c.row_entries[r].at = at;
-    at += c.row_entries[r].n;
-  }
-}
-
 using label_pass2_lists = pass2_lists<label_row_entry, label_cell_item>;
 
 /// Rows [r0, r1): their entries, in row order, as one list of @p lists.entries (c.row_entries
@@ -115,12 +103,8 @@ void label_count_rows(const label_context<T>& c, std::int64_t r0, std::int64_t r
     acc.flush(lists.entries);
   }
   // The lists are complete: the rows may point into them now.
-  label_point_row_entries(c, r0, r1, lists.entries);
-  const label_cell_item* at = items.finish();
-  for (std::int64_t r = r0; r < r1; ++r) {
-    c.cell_items[r].at = at;
-    at += c.cell_items[r].n;
-  }
+  point_rows_at(c.row_entries, r0, r1, lists.entries.finish());
+  point_rows_at(c.cell_items, r0, r1, static_cast<const label_cell_item*>(items.finish()));
 }
 
 }  // namespace fleet::detail

@@ -70,7 +70,7 @@ void label_count_rows_2d(const label_context<T>& c, std::int64_t r0, std::int64_
     c.row_entries[r].n = std::int64_t(acc.list.size());
     acc.flush(out);
   }
-  label_point_row_entries(c, r0, r1, out);
+  point_rows_at(c.row_entries, r0, r1, out.finish());
 }
 
 /// Pass 4 over rows [r0, r1) of an image: each label's points of the row (a-edges, then
