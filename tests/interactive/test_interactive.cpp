@@ -709,7 +709,10 @@ TEST(Progressive, NeverAStaleResultAndCancelsOlderWork) {
 
   // A request while the background extraction runs stops it within a slice of work. The
   // background time is the fastest of three (memory warm); the second request comes after a
-  // growing fraction of it, until one finds the worker running.
+  // growing fraction of it, until one finds the worker running. On a loaded machine (ctest -j)
+  // the woken worker may wait tens of milliseconds for a core, so the bound is checked on the
+  // quickest of several such cancellations, each in a fresh session (its own largest latency):
+  // a flag read only between passes would miss it every time, scheduling noise only sometimes.
   double full = 1e300;
   for (int rep = 0; rep < 3; ++rep) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -717,19 +720,29 @@ TEST(Progressive, NeverAStaleResultAndCancelsOlderWork) {
     ASSERT_TRUE(s.wait(60.0).has_value());
     full = std::min(full, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   }
-  bool cancelled_running = s.max_cancel_latency() > 0.0;
-  for (int attempt = 1; attempt <= 8 && !cancelled_running; ++attempt) {
-    const std::uint64_t before = s.cancelled_count();
-    s.request(0.1);
-    std::this_thread::sleep_for(std::chrono::duration<double>(0.08 * attempt * full));
-    s.request(0.2);
-    ASSERT_TRUE(s.wait(60.0).has_value());
-    cancelled_running = s.cancelled_count() > before && s.max_cancel_latency() > 0.0;
+  const double bound = 0.5 * full + 0.005;
+  int cancelled_running = 0;
+  double best_latency = 1e300;
+  for (int session = 0; session < 5 && best_latency >= bound; ++session) {
+    fleet::progressive_contour fresh(v.view(), o);
+    bool found_running = false;
+    for (int attempt = 1; attempt <= 8 && !found_running; ++attempt) {
+      const std::uint64_t before = fresh.cancelled_count();
+      fresh.request(0.1);
+      std::this_thread::sleep_for(std::chrono::duration<double>(0.08 * attempt * full));
+      fresh.request(0.2);
+      ASSERT_TRUE(fresh.wait(60.0).has_value());
+      found_running = fresh.cancelled_count() > before && fresh.max_cancel_latency() > 0.0;
+    }
+    if (!found_running) continue;
+    ++cancelled_running;
+    best_latency = std::min(best_latency, fresh.max_cancel_latency());
   }
-  ASSERT_TRUE(cancelled_running) << "no request ever found the worker running";
+  ASSERT_GT(cancelled_running, 0) << "no request ever found the worker running";
   // Bounded well below a whole extraction (the slice bound itself is checked, without thread
   // wake-up noise, by Cancellation.FlagStopsWithinASlice).
-  EXPECT_LT(s.max_cancel_latency(), 0.5 * full + 0.005) << "full extraction " << full << " s";
+  EXPECT_LT(best_latency, bound) << "full extraction " << full << " s, " << cancelled_running
+                                 << " running extractions cancelled";
 }
 
 TEST(Progressive, SameOutputOnEveryBackend) {
