@@ -168,6 +168,14 @@ struct label_context {
   }
 };
 
+/// Asks for every cache line of row @p r's samples (a hint: no fault, no effect on results).
+template <class T>
+inline void prefetch_row(const label_context<T>& c, std::int64_t r) {
+  const char* p = reinterpret_cast<const char*>(c.row(r));
+  const std::int64_t bytes = c.nx * c.inc[0] * std::int64_t(sizeof(T));
+  for (std::int64_t b = 0; b < bytes; b += 64) __builtin_prefetch(p + b);
+}
+
 /// The eight corner values of cell i between rows q (corner c = x + 2y + 4z). On rows of
 /// contiguous samples each row's pair is one load and @p v is written in whole words, so that
 /// corners_equal's vector load of it is forwarded from the stores.

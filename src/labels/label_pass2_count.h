@@ -76,6 +76,9 @@ void label_count_rows(const label_context<T>& c, std::int64_t r0, std::int64_t r
     const std::size_t first_item = items.size();
     if (c.cancelled()) return;
     const std::int64_t j = r % c.ny, k = r / c.ny;
+    // The row of cells reads the row a slice on and one up first here, and only at changes
+    // (too sparse for the hardware prefetcher): ask for it a few rows ahead.
+    if (r + 5 + c.ny < c.rows()) prefetch_row(c, r + 5 + c.ny);
     const T* p = c.row(r);
     c.for_each_x_change(r, [&](std::int64_t i) {
       const T va = c.at(p, i), vb = c.at(p, i + 1);

@@ -188,9 +188,13 @@ template <class T>
 void label_generate_rows(const label_context<T>& c, std::int64_t r0, std::int64_t r1,
                          label_slots& sl) {
   const bool ids64 = c.out.cells64 != nullptr;
+  const bool gradients = c.normals || c.gradients;
   for (std::int64_t r = r0; r < r1; ++r) {
     if (c.cancelled()) return;
     const std::int64_t j = r % c.ny, k = r / c.ny;
+    // A z-edge's far end reads the row two slices on, untouched since pass 2 and read only at
+    // the row's changes (too sparse for the hardware prefetcher): ask for it a few rows ahead.
+    if (gradients && r + 4 + 2 * c.ny < c.rows()) prefetch_row(c, r + 4 + 2 * c.ny);
     // The row's points.
     for (std::int64_t e = 0; e < c.row_entries[r].n; ++e) {
       const label_row_entry& en = c.row_entries[r].at[e];

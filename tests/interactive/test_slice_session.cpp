@@ -294,7 +294,9 @@ TEST(SliceSession, RejectsBadInput) {
 
 TEST(SliceSession, DestroyedWhileCutting) {
   const dg::volume v = field(dg::field_kind::wavelet, {200, 200, 200});
-  // The destructor stops the cut (within a slice of rows) and joins: never a whole cut's wait.
+  // The destructor stops the cut (within a slice of rows) and joins: never a hang nor a wait for
+  // queued work. The slack is for a loaded machine (ctest -j), where a woken worker may wait
+  // tens of milliseconds for a core; the slice bound itself is Cancellation.FlagStopsWithinASlice's.
   double direct = 1e300;
   for (int rep = 0; rep < 2; ++rep) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -308,7 +310,7 @@ TEST(SliceSession, DestroyedWhileCutting) {
     const auto t0 = std::chrono::steady_clock::now();
     s.reset();
     const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    EXPECT_LT(took, 2.0 * direct + 0.05) << "full cut " << direct << " s";
+    EXPECT_LT(took, 2.0 * direct + 0.25) << "full cut " << direct << " s";
   }
 }
 
