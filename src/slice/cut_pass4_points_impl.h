@@ -51,21 +51,26 @@ void generate_points(const cut_context& c, const point_source<T>& src, const mes
   T* scalars = static_cast<T*>(out.scalars);
   // One point on the edge from sample (i, j, k) one step along `axis`.
   auto emit = [&](std::int64_t id, std::int64_t i, std::int64_t j, std::int64_t k, int axis) {
-    double x0[3] = {double(i), double(j), double(k)};
-    double x1[3] = {x0[0], x0[1], x0[2]};
-    x1[axis] += 1.0;
-    const double f0 = P.eval(x0[0], x0[1], x0[2]), f1 = P.eval(x1[0], x1[1], x1[2]);
+    // Scalars, not arrays indexed by axis: a store to one element then a wider read of the
+    // array stalls on store forwarding, once per point.
+    const double xi = double(i), xj = double(j), xk = double(k);
+    const double f0 = P.eval(xi, xj, xk);
+    const double f1 = P.eval(xi + (axis == 0 ? 1.0 : 0.0), xj + (axis == 1 ? 1.0 : 0.0),
+                             xk + (axis == 2 ? 1.0 : 0.0));
     double t = -f0 / (f1 - f0);
     // The classification comes from the rows' end values and t from the edge's own: where the
     // two round differently t leaves [0, 1] by an ulp; keep the point on its edge.
     if (!(t >= 0.0)) t = t < 0.0 ? 0.0 : 0.5;
     if (t > 1.0) t = 1.0;
-    double idx[3] = {src.base[0] + x0[0], src.base[1] + x0[1], src.base[2] + x0[2]};
-    idx[axis] += t;
+    // base + index + t along the axis, summed in that order as before (the same doubles).
+    const double b0 = src.base[0] + xi, b1 = src.base[1] + xj, b2 = src.base[2] + xk;
+    const double i0 = axis == 0 ? b0 + t : b0;
+    const double i1 = axis == 1 ? b1 + t : b1;
+    const double i2 = axis == 2 ? b2 + t : b2;
     float* p = out.points + 3 * id;
     for (int r = 0; r < 3; ++r)
-      p[r] = static_cast<float>(src.offset[r] + src.A[3 * r] * idx[0] + src.A[3 * r + 1] * idx[1] +
-                                src.A[3 * r + 2] * idx[2]);
+      p[r] = static_cast<float>(src.offset[r] + src.A[3 * r] * i0 + src.A[3 * r + 1] * i1 +
+                                src.A[3 * r + 2] * i2);
     const std::int64_t s0 = i * src.inc[0] + j * src.inc[1] + k * src.inc[2];
     if (scalars) {
       const double v0 = static_cast<double>(src.s[s0]);
