@@ -2,12 +2,13 @@
 // a moving-phase gyroid of --steps steps of --size^3 float32 samples,
 //   - from memory: flying_edges_3d on each step's samples (what a playback_session does with the
 //     steps it holds), and a playback_session whose loader copies the step from memory;
-//   - from .vti files in the page cache (written first, uncompressed appended raw, read once to
-//     warm the cache): Fleet's series reader then the core, one step after the other (read +
-//     contour), reading alone, contouring alone, and a playback_session that loads step t+1 on
+//   - from files in the page cache (written first, read once to warm the cache): numbered .vti
+//     (uncompressed appended raw), or with --format nii one 4D .nii: Fleet's series reader then
+//     the core, one step after the other (read + contour), reading alone (into one buffer, as
+//     the session's loader), contouring alone, and a playback_session that loads step t+1 on
 //     its prefetch thread while step t is contoured;
-//   - VTK: vtkXMLImageDataReader + vtkFlyingEdges3D per step (VTK's TBB backend), the pipeline a
-//     VTK or ParaView user runs.
+//   - VTK (.vti only): vtkXMLImageDataReader + vtkFlyingEdges3D per step (VTK's TBB backend),
+//     the pipeline a VTK or ParaView user runs.
 // Normals on, scalars off, both libraries; the same thread count (Fleet's TBB backend). Per-step
 // medians over the steps of each run, the median run of --reps.
 #include <vtkFlyingEdges3D.h>
@@ -30,6 +31,7 @@
 #include "fleet/flying_edges.h"
 #include "fleet/playback.h"
 #include "fleet/smp.h"
+#include "io/nifti4d_header.h"
 #include "io/series.h"
 #include "vtk_smp_shim.h"
 
@@ -72,7 +74,10 @@ int main(int argc, char** argv) {
   app.add_option("--steps", steps, "steps (default 30)");
   app.add_option("--reps", reps, "runs of the whole series per method (default 3)");
   fleet_bench::add_list_option(app, "--threads", threads, "thread counts (default 1,2)");
-  app.add_option("--dir", dir, "where the .vti files go");
+  app.add_option("--dir", dir, "where the series' files go");
+  std::string format = "vti";
+  app.add_option("--format", format, "the files: vti (a numbered .vti a step, default) or nii (one 4D .nii)")
+      ->check(CLI::IsMember({"vti", "nii"}));
   int prefetch = 2;
   bool verbose = false;
   app.add_option("--prefetch", prefetch, "the playback session's prefetch (default 2)");
@@ -90,8 +95,23 @@ int main(int argc, char** argv) {
   std::vector<std::vector<float>> mem;
   for (int t = 0; t < steps; ++t) mem.push_back(gyroid_step(size, t, steps));
   fs::create_directories(dir);
-  const std::string pattern = (fs::path(dir) / "step_%03d.vti").string();
-  for (int t = 0; t < steps; ++t) {
+  const std::string pattern =
+      (fs::path(dir) / (format == "nii" ? "steps.nii" : "step_%03d.vti")).string();
+  if (format == "nii") {
+    fleet::volume_view layout;
+    layout.dims = {size, size, size};
+    layout.type = fleet::scalar_type::float32;
+    const std::string h = fleet::io::nifti4d_header(layout, steps, 1.0);
+    std::ofstream f(pattern, std::ios::binary);
+    f.write(h.data(), std::streamsize(h.size()));
+    for (const auto& step : mem)
+      f.write(reinterpret_cast<const char*>(step.data()), std::streamsize(step.size() * sizeof(float)));
+    if (!f) {
+      std::fprintf(stderr, "cannot write %s\n", pattern.c_str());
+      return 1;
+    }
+  }
+  for (int t = 0; format == "vti" && t < steps; ++t) {
     char name[64];
     std::snprintf(name, sizeof name, "step_%03d.vti", t);
     vtkNew<vtkImageData> img;
@@ -153,11 +173,17 @@ int main(int argc, char** argv) {
       tm.total = fleet_bench::ms_since(t0);
       return tm;
     });
-    const timings reading = run("Fleet reader alone (.vti, page cache)", [&] {
+    // The loader's own work: each step into one buffer (a 4D NIfTI straight from the file, a
+    // .vti through its reader and a copy).
+    std::vector<std::byte> step_buffer(std::size_t(series.step_bytes()));
+    const timings reading = run(format == "nii" ? "Fleet reader alone (4D .nii, page cache, into one buffer)"
+                                                : "Fleet reader alone (.vti, page cache, into one buffer)", [&] {
       timings tm;
       const auto t0 = fleet_bench::clock_type::now();
       for (int t = 0; t < steps; ++t)
-        tm.per_step.push_back(time_ms([&] { (void)fleet::io::read_step(series, t); }));
+        tm.per_step.push_back(time_ms([&] {
+          fleet::io::read_step_into(series, t, step_buffer.data(), step_buffer.size());
+        }));
       tm.total = fleet_bench::ms_since(t0);
       return tm;
     });
@@ -172,16 +198,15 @@ int main(int argc, char** argv) {
       tm.total = fleet_bench::ms_since(t0);
       return tm;
     });
-    const timings overlapped = run("Fleet playback_session from .vti (read t+1 during t)", [&] {
+    const timings overlapped = run(format == "nii" ? "Fleet playback_session from 4D .nii (read t+1 during t)"
+                                                   : "Fleet playback_session from .vti (read t+1 during t)", [&] {
       fleet::playback_options po;
       po.compute_scalars = false;
       po.prefetch = prefetch;
       fleet::playback_session s(lay, steps, [&](std::int64_t t, void* out, std::size_t b) {
         const auto t0 = fleet_bench::clock_type::now();
-        const auto v = fleet::io::read_step(series, t);
-        const double r = fleet_bench::ms_since(t0);
-        std::memcpy(out, v.view.data, b);
-        if (verbose) std::fprintf(stderr, "load %lld: read %.1f ms, copy %.1f ms\n", (long long)t, r, fleet_bench::ms_since(t0) - r);
+        fleet::io::read_step_into(series, t, out, b);
+        if (verbose) std::fprintf(stderr, "load %lld: %.1f ms\n", (long long)t, fleet_bench::ms_since(t0));
       }, po);
       timings tm;
       const auto t0 = fleet_bench::clock_type::now();
@@ -189,6 +214,12 @@ int main(int argc, char** argv) {
       tm.total = fleet_bench::ms_since(t0);
       return tm;
     });
+    if (format == "nii") {
+      // VTK's NIfTI reader reads every time point of a 4D file at once: no per-step pipeline.
+      std::printf("| %d | ratios | overlapped total / max(read, contour): %.2f; memory per-step median %.2f ms |\n",
+                  th, overlapped.total / std::max(reading.total, memory.total), median(memory.per_step));
+      continue;
+    }
     const timings vtk = run("VTK vtkXMLImageDataReader + vtkFlyingEdges3D", [&] {
       timings tm;
       const auto t0 = fleet_bench::clock_type::now();

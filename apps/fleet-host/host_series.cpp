@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 
 #include "io/series.h"
 #include "io/volume_reader.h"
@@ -39,10 +38,7 @@ series_player::series_player(const std::string& path, double steps_per_second,
   impl_->session = std::make_unique<playback_session>(
       s.layout, s.steps(),
       [sp](std::int64_t step, void* samples, std::size_t bytes) {
-        const io::volume v = io::read_step(*sp, step);
-        const std::size_t have = static_cast<std::size_t>(sp->step_bytes());
-        if (have != bytes) throw error("fleet-host: a step's samples do not fill the session's buffer");
-        std::memcpy(samples, v.view.data, bytes);
+        io::read_step_into(*sp, step, samples, bytes);
       },
       po);
   const volume_view& l = s.layout;

@@ -16,6 +16,7 @@
 
 #include "fleet/data_gen.h"
 #include "fleet/smp.h"
+#include "io/nifti4d_header.h"
 #include "io/volume_writer.h"
 #include "options.h"
 #include "series_commands.h"
@@ -151,35 +152,17 @@ std::optional<std::string> numbered_name(const std::string& name, std::int64_t n
   return out;
 }
 
-/// The 348-byte NIfTI-1 header (and 4 bytes of no extension) of a 4D series.
+/// The NIfTI-1 header of the 4D series @p a describes (io::nifti4d_header).
 std::string nifti4d_header(const gen_series_args& a) {
-  unsigned char h[352] = {};
-  auto put16 = [&](int at, std::int16_t v) { std::memcpy(h + at, &v, 2); };
-  auto put32 = [&](int at, std::int32_t v) { std::memcpy(h + at, &v, 4); };
-  auto putf = [&](int at, float v) { std::memcpy(h + at, &v, 4); };
-  put32(0, 348);
-  const std::int64_t d[8] = {4, a.p.dims[0], a.p.dims[1], a.p.dims[2], a.steps, 1, 1, 1};
-  for (int n = 0; n < 8; ++n) {
-    if (d[n] > 32767) throw usage_error("a 4D NIfTI holds at most 32767 samples or steps per axis");
-    put16(40 + 2 * n, static_cast<std::int16_t>(d[n]));
-  }
-  static const std::pair<scalar_type, int> kCodes[] = {
-      {scalar_type::uint8, 2},     {scalar_type::int16, 4},    {scalar_type::int32, 8},
-      {scalar_type::float32, 16},  {scalar_type::float64, 64}, {scalar_type::int8, 256},
-      {scalar_type::uint16, 512},  {scalar_type::uint32, 768}, {scalar_type::int64, 1024},
-      {scalar_type::uint64, 1280}};
-  for (const auto& [t, code] : kCodes)
-    if (t == a.p.type) put16(70, static_cast<std::int16_t>(code));
-  put16(72, static_cast<std::int16_t>(8 * scalar_type_size(a.p.type)));
-  putf(76, 1.0f);  // qfac
-  for (int ax = 0; ax < 3; ++ax) putf(80 + 4 * ax, static_cast<float>(a.p.spacing[ax]));
-  putf(92, static_cast<float>(a.dt));
-  putf(108, 352.0f);  // vox_offset
-  h[123] = 2 | 8;     // mm and seconds
-  put16(252, 1);      // qform_code: scanner; no rotation, the origin in qoffset
-  for (int ax = 0; ax < 3; ++ax) putf(268 + 4 * ax, static_cast<float>(a.p.origin[ax]));
-  std::memcpy(h + 344, "n+1\0", 4);
-  return std::string(reinterpret_cast<const char*>(h), sizeof h);
+  for (int n = 0; n < 3; ++n)
+    if (a.p.dims[n] > 32767) throw usage_error("a 4D NIfTI holds at most 32767 samples or steps per axis");
+  if (a.steps > 32767) throw usage_error("a 4D NIfTI holds at most 32767 samples or steps per axis");
+  volume_view layout;
+  layout.dims = a.p.dims;
+  layout.type = a.p.type;
+  layout.spacing = a.p.spacing;
+  layout.origin = a.p.origin;
+  return io::nifti4d_header(layout, a.steps, a.dt);
 }
 
 std::string temp_name(const std::string& path) { return path + ".tmp" + std::to_string(::getpid()); }

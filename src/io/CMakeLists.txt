@@ -46,8 +46,8 @@ if(FLEET_HAVE_VTK AND FLEET_HAVE_OPENVDB)
     series.cpp read_series_pvd.cpp read_series_pattern.cpp read_series_nifti.cpp read_series_raw.cpp
     # MetaImage and NRRD: their headers parsed and their samples read by Fleet itself.
     metaimage_header.cpp nrrd_header.cpp sample_data.cpp
-    # Volume writers (fleet gen).
-    volume_writer.cpp)
+    # Volume writers (fleet gen), and the 4D NIfTI header fleet gen and bench_series write.
+    volume_writer.cpp nifti4d_header.cpp)
   target_sources(fleet_io_vtk_objects PRIVATE
     vtk_capture.cpp vtk_image_volume.cpp vtk_image_writer.cpp
     read_vti.cpp read_vtk.cpp read_nifti.cpp read_dicom.cpp)

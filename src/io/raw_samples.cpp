@@ -13,16 +13,17 @@
 
 namespace fleet::io::detail {
 
-volume read_samples_box(const std::string& path, const raw_source& src,
-                        const std::array<std::int64_t, 3>& b,
-                        const std::array<std::int64_t, 3>& e) {
-  volume_view v = src.view;
+namespace {
+
+/// Reads box [b, e) of @p src's samples into @p out (d[0] * d[1] * d[2] values, x fastest) and
+/// swaps them to this machine's byte order. @throw fleet::error naming @p path.
+void read_box_into(const std::string& path, const raw_source& src,
+                   const std::array<std::int64_t, 3>& b, const std::array<std::int64_t, 3>& e,
+                   std::byte* out) {
+  const volume_view& v = src.view;
   const std::size_t tsize = scalar_type_size(v.type);
   const std::array<std::int64_t, 3> d{e[0] - b[0], e[1] - b[1], e[2] - b[2]};
   const std::size_t bytes = std::size_t(d[0] * d[1] * d[2]) * tsize;
-  // fleet::buffer: no zero fill of memory the reads overwrite at once.
-  auto data = std::make_shared<fleet::buffer<std::byte>>();
-  data->resize(bytes);
   // Unbuffered reads: a buffered stream would read a whole buffer around every short run.
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) fail(path, std::strerror(errno));
@@ -35,7 +36,7 @@ volume read_samples_box(const std::string& path, const raw_source& src,
       std::uint64_t off =
           src.offset + std::uint64_t(b[0] + v.dims[0] * (j + v.dims[1] * k)) * tsize;
       for (std::size_t left = std::size_t(run) * tsize; ok && left > 0;) {
-        const ssize_t got = ::pread(fd, data->data() + at, left, static_cast<off_t>(off));
+        const ssize_t got = ::pread(fd, out + at, left, static_cast<off_t>(off));
         if (got < 0 && errno == EINTR) continue;
         ok = got > 0;
         if (ok) {
@@ -48,8 +49,21 @@ volume read_samples_box(const std::string& path, const raw_source& src,
   ::close(fd);
   if (!ok) fail(path, "reading failed");
   if (src.big_endian && tsize > 1)
-    for (std::size_t n = 0; n < data->size(); n += tsize)
-      std::reverse(&(*data)[n], &(*data)[n] + tsize);
+    for (std::size_t n = 0; n < bytes; n += tsize) std::reverse(out + n, out + n + tsize);
+}
+
+}  // namespace
+
+volume read_samples_box(const std::string& path, const raw_source& src,
+                        const std::array<std::int64_t, 3>& b,
+                        const std::array<std::int64_t, 3>& e) {
+  volume_view v = src.view;
+  const std::array<std::int64_t, 3> d{e[0] - b[0], e[1] - b[1], e[2] - b[2]};
+  const std::size_t bytes = std::size_t(d[0] * d[1] * d[2]) * scalar_type_size(v.type);
+  // fleet::buffer: no zero fill of memory the reads overwrite at once.
+  auto data = std::make_shared<fleet::buffer<std::byte>>();
+  data->resize(bytes);
+  read_box_into(path, src, b, e, data->data());
   v.data = data->data();
   v.dims = d;
   v.increments = {0, 0, 0};
@@ -61,6 +75,16 @@ volume read_samples_box(const std::string& path, const raw_source& src,
   out.owner = data;
   out.size_bytes = data->size();
   return out;
+}
+
+void read_samples_into(const std::string& path, const raw_source& src, void* out,
+                       std::size_t bytes) {
+  const std::size_t need = std::size_t(src.view.dims[0] * src.view.dims[1] * src.view.dims[2]) *
+                           scalar_type_size(src.view.type);
+  if (bytes != need)
+    fail(path, "the samples are " + std::to_string(need) + " bytes, the buffer " +
+                   std::to_string(bytes));
+  read_box_into(path, src, {0, 0, 0}, src.view.dims, static_cast<std::byte*>(out));
 }
 
 }  // namespace fleet::io::detail

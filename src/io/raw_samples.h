@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 
@@ -24,5 +25,12 @@ struct raw_source {
 /// @throw fleet::error when the file cannot be opened or read.
 volume read_samples_box(const std::string& path, const raw_source& src,
                         const std::array<std::int64_t, 3>& b, const std::array<std::int64_t, 3>& e);
+
+/// Reads every sample of @p src into @p out (x fastest, this machine's byte order), with no
+/// buffer of its own: for a caller that owns the memory (a playback session's step).
+/// @pre the file holds every sample.
+/// @throw fleet::error when @p bytes is not the samples' size, or the file cannot be read.
+void read_samples_into(const std::string& path, const raw_source& src, void* out,
+                       std::size_t bytes);
 
 }  // namespace fleet::io::detail

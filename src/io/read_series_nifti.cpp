@@ -171,23 +171,23 @@ void open_series_nifti4d(series& s) {
   s.state = st;
 }
 
-volume read_step_nifti4d(const series& s, std::int64_t step) {
+namespace {
+
+/// Step @p step's samples into @p out (s.step_bytes() of them), in this machine's byte order.
+void nifti4d_step_to(const series& s, std::int64_t step, std::byte* out) {
   auto* st = static_cast<nifti_state*>(const_cast<void*>(s.state.get()));
   const std::uint64_t bytes = s.step_bytes();
   const std::uint64_t offset = st->h.vox_offset + std::uint64_t(step) * bytes;
   const std::string who = "step " + std::to_string(step);
   if (!st->gz) {
-    raw_source src{s.layout, offset, st->h.swap};
+    const raw_source src{s.layout, offset, st->h.swap};
     try {
-      volume v = read_samples_box(s.path, src, {0, 0, 0}, s.layout.dims);
-      v.format = input_format::nifti;
-      return v;
+      read_samples_into(s.path, src, out, std::size_t(bytes));
     } catch (const error& e) {
       series_fail(s.path, who + ": " + e.what());
     }
+    return;
   }
-  auto data = std::make_shared<fleet::buffer<std::byte>>();
-  data->resize(std::size_t(bytes));
   {
     std::lock_guard lock(st->mutex);
     if (!st->g) st->g = gzopen(s.path.c_str(), "rb");
@@ -198,7 +198,7 @@ volume read_step_nifti4d(const series& s, std::int64_t step) {
     std::uint64_t at = 0;
     while (at < bytes) {
       const unsigned n = unsigned(std::min<std::uint64_t>(bytes - at, 1u << 30));
-      const int got = gzread(st->g, data->data() + at, n);
+      const int got = gzread(st->g, out + at, n);
       if (got <= 0) {
         gzclose(st->g);
         st->g = nullptr;
@@ -210,8 +210,15 @@ volume read_step_nifti4d(const series& s, std::int64_t step) {
   }
   const std::size_t tsize = scalar_type_size(s.layout.type);
   if (st->h.swap && tsize > 1)
-    for (std::size_t n = 0; n < data->size(); n += tsize)
-      std::reverse(&(*data)[n], &(*data)[n] + tsize);
+    for (std::size_t n = 0; n < bytes; n += tsize) std::reverse(out + n, out + n + tsize);
+}
+
+}  // namespace
+
+volume read_step_nifti4d(const series& s, std::int64_t step) {
+  auto data = std::make_shared<fleet::buffer<std::byte>>();
+  data->resize(std::size_t(s.step_bytes()));
+  nifti4d_step_to(s, step, data->data());
   volume out;
   out.view = s.layout;
   out.view.data = data->data();
@@ -219,6 +226,10 @@ volume read_step_nifti4d(const series& s, std::int64_t step) {
   out.owner = data;
   out.size_bytes = data->size();
   return out;
+}
+
+void read_step_nifti4d_into(const series& s, std::int64_t step, void* out) {
+  nifti4d_step_to(s, step, static_cast<std::byte*>(out));
 }
 
 }  // namespace fleet::io::detail

@@ -105,12 +105,27 @@ void open_series_raw(series& s) {
   s.state = std::make_shared<raw_series_state>(raw_series_state{{v, layout.offset, layout.big_endian}});
 }
 
-volume read_step_raw(const series& s, std::int64_t step) {
-  const auto* st = static_cast<const raw_series_state*>(s.state.get());
-  raw_source src = st->src;
+namespace {
+
+raw_source step_source(const series& s, std::int64_t step) {
+  raw_source src = static_cast<const raw_series_state*>(s.state.get())->src;
   src.offset += std::uint64_t(step) * s.step_bytes();
+  return src;
+}
+
+}  // namespace
+
+volume read_step_raw(const series& s, std::int64_t step) {
   try {
-    return read_samples_box(s.path, src, {0, 0, 0}, s.layout.dims);
+    return read_samples_box(s.path, step_source(s, step), {0, 0, 0}, s.layout.dims);
+  } catch (const error& e) {
+    series_fail(s.path, "step " + std::to_string(step) + ": " + e.what());
+  }
+}
+
+void read_step_raw_into(const series& s, std::int64_t step, void* out) {
+  try {
+    read_samples_into(s.path, step_source(s, step), out, std::size_t(s.step_bytes()));
   } catch (const error& e) {
     series_fail(s.path, "step " + std::to_string(step) + ": " + e.what());
   }

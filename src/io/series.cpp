@@ -3,8 +3,10 @@
 // to each format's own file (read_series_<format>.cpp).
 #include "io/series.h"
 
+#include <array>
 #include <cctype>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <sstream>
 
@@ -140,10 +142,18 @@ void check_step_layout(const series& s, std::int64_t step, const volume_view& v)
     differs("direction", numbers_text(v.direction), numbers_text(f.direction));
 }
 
-volume read_step(const series& s, std::int64_t step) {
+namespace {
+
+void check_step_index(const series& s, std::int64_t step) {
   if (step < 0 || step >= s.steps())
     detail::series_fail(s.path, "step " + std::to_string(step) + " is out of range (the series has " +
                                     std::to_string(s.steps()) + " steps)");
+}
+
+}  // namespace
+
+volume read_step(const series& s, std::int64_t step) {
+  check_step_index(s, step);
   volume v;
   if (s.format == series_format::nifti4d) {
     v = detail::read_step_nifti4d(s, step);
@@ -159,6 +169,33 @@ volume read_step(const series& s, std::int64_t step) {
     check_step_layout(s, step, v.view);
   }
   return v;
+}
+
+void read_step_into(const series& s, std::int64_t step, void* out, std::size_t bytes) {
+  check_step_index(s, step);
+  if (bytes != s.step_bytes())
+    detail::series_fail(s.path, "step " + std::to_string(step) + ": a step is " +
+                                    std::to_string(s.step_bytes()) + " bytes, the buffer " +
+                                    std::to_string(bytes));
+  if (s.format == series_format::nifti4d) return detail::read_step_nifti4d_into(s, step, out);
+  if (s.format == series_format::raw) return detail::read_step_raw_into(s, step, out);
+  // A file a step: its reader holds the samples; copied in the first step's layout (x fastest,
+  // components interleaved), whatever increments the reader's view has.
+  const volume v = read_step(s, step);
+  const volume_view& w = v.view;
+  const std::size_t value = scalar_type_size(w.type);
+  const std::size_t sample = value * std::size_t(w.components);
+  const std::array<std::int64_t, 3> inc = w.effective_increments();
+  auto* dst = static_cast<std::byte*>(out);
+  const auto* src = static_cast<const std::byte*>(w.data);
+  if (inc[0] == w.components && inc[1] == inc[0] * w.dims[0] && inc[2] == inc[1] * w.dims[1]) {
+    std::memcpy(dst, src, bytes);
+    return;
+  }
+  for (std::int64_t k = 0; k < w.dims[2]; ++k)
+    for (std::int64_t j = 0; j < w.dims[1]; ++j)
+      for (std::int64_t i = 0; i < w.dims[0]; ++i, dst += sample)
+        std::memcpy(dst, src + (i * inc[0] + j * inc[1] + k * inc[2]) * std::int64_t(value), sample);
 }
 
 namespace detail {

@@ -12,6 +12,7 @@
 // does not, naming it and what differs. Used by `fleet info` and `fleet contour` on a series.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -79,6 +80,14 @@ series open_series(const std::string& path, const read_options& options = {});
 ///        32x32x30, the first step has 32x32x32"); and what read_volume() throws, prefixed with
 ///        the step.
 volume read_step(const series& s, std::int64_t step);
+
+/// Reads step @p step of @p s into @p out: s.step_bytes() bytes, x fastest, components
+/// interleaved, this machine's byte order (what a playback session's loader fills). A 4D NIfTI
+/// or a raw series is read straight into @p out (no buffer of its own, no copy); a file a step is
+/// read by read_step() and copied.
+/// @throw fleet::error for a step out of range, @p bytes other than s.step_bytes(), and what
+///        read_step() throws.
+void read_step_into(const series& s, std::int64_t step, void* out, std::size_t bytes);
 
 /// Refuses @p v, read as step @p step of @p s, when its layout differs from the first step's.
 /// @throw fleet::error naming the step and what differs.

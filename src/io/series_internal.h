@@ -27,6 +27,9 @@ void open_series_raw(series& s);
 /// The samples of one step of a 4D NIfTI or a raw series (one file holding every step).
 volume read_step_nifti4d(const series& s, std::int64_t step);
 volume read_step_raw(const series& s, std::int64_t step);
+/// The same samples read straight into @p out (s.step_bytes() of them).
+void read_step_nifti4d_into(const series& s, std::int64_t step, void* out);
+void read_step_raw_into(const series& s, std::int64_t step, void* out);
 
 /// Whether the header of @p path is a NIfTI-1 whose dim[0] >= 4 and dim[4] > 1 (no throw).
 bool nifti_has_time(const std::string& path);

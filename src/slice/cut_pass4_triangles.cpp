@@ -35,11 +35,11 @@ void write_triangles(const cut_context& c, Id* cells) {
                                      y2 + ey2.rank(i), y2 + ey2.rank(i + 1),
                                      z0 + ez0.rank(i), z0 + ez0.rank(i + 1),
                                      z1 + ez1.rank(i), z1 + ez1.rank(i + 1)};
-        const std::uint8_t* e = cc.edges.data();
-        for (int t = 0; t < cc.triangles; ++t, e += 3, out += 3) {
-          out[0] = static_cast<Id>(id[e[0]]);
-          out[1] = static_cast<Id>(id[e[1]]);
-          out[2] = static_cast<Id>(id[e[2]]);
+        const std::uint8_t* v = cc.edges.data();
+        for (int t = 0; t < cc.triangles; ++t, v += 3, out += 3) {
+          out[0] = static_cast<Id>(id[v[0]]);
+          out[1] = static_cast<Id>(id[v[1]]);
+          out[2] = static_cast<Id>(id[v[2]]);
         }
       }
     });

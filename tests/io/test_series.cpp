@@ -15,6 +15,7 @@
 #include <vtkShortArray.h>
 #include <vtkXMLImageDataWriter.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -78,6 +79,13 @@ protected:
     for (std::int64_t n = 0; n < v.view.sample_count(); ++n)
       ASSERT_EQ(f[n], sample_value(t, n)) << "step " << t << " sample " << n;
   }
+  /// read_step_into of step t equals what wrote step t (float32 series).
+  void expect_step_into(const fleet::io::series& s, int t) {
+    std::vector<float> got(std::size_t(s.layout.sample_count()), -1.0f);
+    fleet::io::read_step_into(s, t, got.data(), got.size() * sizeof(float));
+    for (std::size_t n = 0; n < got.size(); ++n)
+      ASSERT_EQ(got[n], sample_value(t, std::int64_t(n))) << "step " << t << " sample " << n;
+  }
   void expect_error(const std::string& p, const std::vector<std::string>& texts, int step = -1) {
     try {
       const auto s = fleet::io::open_series(p);
@@ -108,6 +116,7 @@ TEST_F(Series, PvdReadsEveryStepInTimestepOrder) {
   for (int t = 0; t < 4; ++t) {
     EXPECT_DOUBLE_EQ(s.times[std::size_t(t)], 0.5 * t);
     expect_step(fleet::io::read_step(s, t), t);
+    expect_step_into(s, t);  // a file a step: read, then copied into the caller's buffer
   }
 }
 
@@ -238,6 +247,18 @@ TEST_F(Series, NiftiWithATimeAxisAgainstVtksReader) {
       for (vtkIdType n = 0; n < ref->GetNumberOfTuples(); ++n)
         ASSERT_EQ(double(p[n]), ref->GetComponent(n, t)) << ext << " step " << t << " sample " << n;
     }
+    // Straight into the caller's buffer (a .nii by reads at the step's offset, a .nii.gz by the
+    // stream): the same values, in any order.
+    std::vector<std::int16_t> into(std::size_t(nx * ny * nz));
+    for (int t : {3, 0, 4, 2, 1}) {
+      std::fill(into.begin(), into.end(), std::int16_t(-1));
+      fleet::io::read_step_into(s, t, into.data(), into.size() * 2);
+      for (vtkIdType n = 0; n < ref->GetNumberOfTuples(); ++n)
+        ASSERT_EQ(double(into[std::size_t(n)]), ref->GetComponent(n, t))
+            << ext << " step " << t << " sample " << n << " (read_step_into)";
+    }
+    EXPECT_THROW(fleet::io::read_step_into(s, 0, into.data(), into.size()), fleet::error);
+    EXPECT_THROW(fleet::io::read_step_into(s, T, into.data(), into.size() * 2), fleet::error);
   }
 }
 
@@ -276,6 +297,27 @@ TEST_F(Series, RawWithASidecarThatNamesTheSteps) {
   ASSERT_EQ(s.steps(), T);
   EXPECT_DOUBLE_EQ(s.times[2], 0.3);
   for (int t : {2, 0, 1}) expect_step(fleet::io::read_step(s, t), t);
+  for (int t : {1, 2, 0}) expect_step_into(s, t);
+  {
+    std::vector<float> small(static_cast<std::size_t>(n - 1));
+    try {
+      fleet::io::read_step_into(s, 0, small.data(), small.size() * sizeof(float));
+      ADD_FAILURE() << "a buffer one sample short was filled";
+    } catch (const fleet::error& e) {
+      EXPECT_NE(std::string(e.what()).find("the buffer 92"), std::string::npos) << e.what();
+    }
+  }
+  // The file cut short after opening: the step that cannot be read is named.
+  fs::resize_file(path("r.raw"), std::uintmax_t(n * 4 * 2 + 8));
+  {
+    std::vector<float> buf(static_cast<std::size_t>(n));
+    try {
+      fleet::io::read_step_into(s, 2, buf.data(), buf.size() * sizeof(float));
+      ADD_FAILURE() << "a step cut short was read";
+    } catch (const fleet::error& e) {
+      EXPECT_NE(std::string(e.what()).find("step 2"), std::string::npos) << e.what();
+    }
+  }
   // One step short: refused when opened, naming the first step cut short.
   fs::resize_file(path("r.raw"), std::uintmax_t(n * 4 * 2 + 8));
   expect_error(path("r.raw"), {"truncated: step 2 is the first cut short"});
@@ -284,6 +326,29 @@ TEST_F(Series, RawWithASidecarThatNamesTheSteps) {
   // Without "steps" it is one volume, not a series.
   write_text(path("r.raw.json"), R"({"dims": [4, 3, 2], "type": "float32"})");
   EXPECT_FALSE(fleet::io::is_series_path(path("r.raw")));
+}
+
+TEST_F(Series, BigEndianRawIntoTheCallersBufferIsSwapped) {
+  const std::int64_t n = 5 * 4 * 3;
+  {
+    std::ofstream f(path("b.raw"), std::ios::binary);
+    for (int t = 0; t < 2; ++t)
+      for (std::int64_t i = 0; i < n; ++i) {
+        const float v = sample_value(t, i);
+        unsigned char b[4];
+        std::memcpy(b, &v, 4);
+        const unsigned char big[4] = {b[3], b[2], b[1], b[0]};
+        f.write(reinterpret_cast<const char*>(big), 4);
+      }
+  }
+  write_text(path("b.raw.json"),
+             R"({"dims": [5, 4, 3], "type": "float32", "byte_order": "big", "steps": 2})");
+  const auto s = fleet::io::open_series(path("b.raw"));
+  ASSERT_EQ(s.steps(), 2);
+  for (int t : {1, 0}) {
+    expect_step(fleet::io::read_step(s, t), t);
+    expect_step_into(s, t);
+  }
 }
 
 }  // namespace
