@@ -81,7 +81,11 @@ int main(int argc, char** argv) {
   int prefetch = 2;
   bool verbose = false;
   app.add_option("--prefetch", prefetch, "the playback session's prefetch (default 2)");
-  app.add_flag("--verbose", verbose, "each load's read and copy time, on stderr");
+  app.add_flag("--verbose", verbose, "each load's time, on stderr");
+  bool copy_loader = false;
+  app.add_flag("--copy-loader", copy_loader,
+               "the session's loader reads each step into a volume of its own and copies it "
+               "(read_step + memcpy) instead of read_step_into: the comparison");
   if (const auto status = fleet_bench::parse(app, argc, argv)) return *status;
   fleet_bench::keep_freed_memory();
   // One malloc arena for every thread: the prefetch thread's reads then reuse the memory the
@@ -205,7 +209,12 @@ int main(int argc, char** argv) {
       po.prefetch = prefetch;
       fleet::playback_session s(lay, steps, [&](std::int64_t t, void* out, std::size_t b) {
         const auto t0 = fleet_bench::clock_type::now();
-        fleet::io::read_step_into(series, t, out, b);
+        if (copy_loader) {
+          const auto v = fleet::io::read_step(series, t);
+          std::memcpy(out, v.view.data, b);
+        } else {
+          fleet::io::read_step_into(series, t, out, b);
+        }
         if (verbose) std::fprintf(stderr, "load %lld: %.1f ms\n", (long long)t, fleet_bench::ms_since(t0));
       }, po);
       timings tm;
