@@ -30,6 +30,10 @@ set_tests_properties(python.vtk_render_follows_reexecution PROPERTIES
   ENVIRONMENT "PYTHONPATH=${FLEET_PYTHON_PATH}"
   SKIP_RETURN_CODE 77
   TIMEOUT 300)
+if(FLEET_XVFB_RUN)
+  # One xvfb-run at a time (tests/render/CMakeLists.txt says why).
+  set_tests_properties(python.vtk_render_follows_reexecution PROPERTIES RESOURCE_LOCK fleet_xvfb_run)
+endif()
 
 # The core's memory-limit message in units that show the sizes (through the numpy module; skipped
 # where it is not built).

@@ -171,3 +171,10 @@ endif()
 if(TARGET fleet_host_series)
   fleet_add_test(test_host_series SOURCES test_host_series.cpp LIBS fleet_host_series fleet::data_gen)
 endif()
+
+# xvfb-run -a takes the first display number without a lock file, which two servers starting at
+# once can both take (the second then fails to start): the tests that start one take turns.
+if(FLEET_XVFB_RUN)
+  get_property(fleet_render_tests DIRECTORY PROPERTY TESTS)
+  set_tests_properties(${fleet_render_tests} PROPERTIES RESOURCE_LOCK fleet_xvfb_run)
+endif()
