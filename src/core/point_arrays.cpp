@@ -35,11 +35,10 @@ void check_point_arrays(const std::vector<point_array_view>& arrays) {
 void bind_point_arrays(const std::vector<point_array_view>& arrays, std::int64_t nx,
                        std::int64_t ny, std::vector<mesh_layout::attribute>& layout,
                        std::vector<attribute_binding>& bindings) {
-  check_point_arrays(arrays);
   for (const point_array_view& a : arrays) {
-    layout.push_back({a.name,
-                      a.type == scalar_type::float64 ? scalar_type::float64 : scalar_type::float32,
-                      a.components});
+    const scalar_type out_type =
+        a.type == scalar_type::float64 ? scalar_type::float64 : scalar_type::float32;
+    layout.push_back({a.name, out_type, a.components});
     attribute_binding b{};
     b.data = a.data;
     b.components = a.components;
@@ -50,6 +49,7 @@ void bind_point_arrays(const std::vector<point_array_view>& arrays, std::int64_t
     b.interpolate = visit_scalar_type(a.type, [](auto tag) -> attribute_fn {
       return &interpolate_attribute<typename decltype(tag)::type>;
     });
+    b.out_tuple_bytes = std::size_t(a.components) * scalar_type_size(out_type);
     bindings.push_back(b);
   }
 }

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -26,14 +27,16 @@ struct attribute_binding {
   int components;
   std::array<std::int64_t, 3> inc;  // in values
   attribute_fn interpolate;
+  std::size_t out_tuple_bytes;  // one output tuple: components values of the output's type
 };
 
 /// @throw fleet::error naming the array for one with no data or no components.
 void check_point_arrays(const std::vector<point_array_view>& arrays);
 
-/// For each of @p arrays (checked), appends its output entry to @p layout (name, type as
-/// attribute_fn says, components) and its binding to @p bindings, for a volume of @p nx by
-/// @p ny by any samples (an array with zero increments is contiguous, x fastest).
+/// For each of @p arrays, appends its output entry to @p layout (name, type as attribute_fn
+/// says, components) and its binding to @p bindings, for a volume of @p nx by @p ny by any
+/// samples (an array with zero increments is contiguous, x fastest).
+/// @pre check_point_arrays(@p arrays) passed (each caller's option check runs it).
 void bind_point_arrays(const std::vector<point_array_view>& arrays, std::int64_t nx,
                        std::int64_t ny, std::vector<mesh_layout::attribute>& layout,
                        std::vector<attribute_binding>& bindings);

@@ -7,7 +7,9 @@
 #pragma once
 
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <memory>
 #include <type_traits>
 
@@ -71,8 +73,9 @@ constexpr std::int64_t kWriteAhead = 48;
 
 /// Writes the point of the edge from sample (i, j, k) (on row pointer @p p) one step along
 /// @p axis, at its midpoint: as point @p ia of label value @p va (the edge's first end) and as
-/// point @p ib of label value @p vb (its second end); an id < 0 is not written. Both points have
-/// the same position, normal and gradient, computed once.
+/// point @p ib of label value @p vb (its second end); an id < 0 is not written (one at least is
+/// >= 0). Both points have the same position, normal, gradient and interpolated arrays, computed
+/// once.
 template <class T>
 void label_emit_edge(const label_context<T>& c, std::int64_t ia, T va, std::int64_t ib, T vb,
                      const T* p, std::int64_t i, std::int64_t j, std::int64_t k, int axis) {
@@ -106,12 +109,16 @@ void label_emit_edge(const label_context<T>& c, std::int64_t ia, T va, std::int6
     if (ib >= 0) static_cast<T*>(c.out.scalars)[ib] = vb;
   }
   for (std::size_t n = 0; n < c.attributes.size(); ++n) {
+    // Interpolated once, into the first point written; the other label's point gets a copy.
     const attribute_binding& ab = c.attributes[n];
     const std::int64_t t0 = i * ab.inc[0] + j * ab.inc[1] + k * ab.inc[2];
-    for (int s = 0; s < 2; ++s)
-      if (ids[s] >= 0)
-        ab.interpolate(ab.data, ab.components, t0, t0 + ab.inc[axis], 0.5, c.out.attributes[n],
-                       ids[s]);
+    const std::int64_t first = ia >= 0 ? ia : ib;
+    ab.interpolate(ab.data, ab.components, t0, t0 + ab.inc[axis], 0.5, c.out.attributes[n], first);
+    if (ia >= 0 && ib >= 0) {
+      auto* out = static_cast<std::byte*>(c.out.attributes[n]);
+      std::memcpy(out + std::size_t(ib) * ab.out_tuple_bytes,
+                  out + std::size_t(ia) * ab.out_tuple_bytes, ab.out_tuple_bytes);
+    }
   }
   if (c.normals || c.gradients) {
     double g0[3], g1[3], g[3];
