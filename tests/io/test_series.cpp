@@ -86,6 +86,17 @@ protected:
     for (std::size_t n = 0; n < got.size(); ++n)
       ASSERT_EQ(got[n], sample_value(t, std::int64_t(n))) << "step " << t << " sample " << n;
   }
+  /// read_step_into of @p step into a buffer of @p samples floats throws, saying @p text.
+  void expect_into_error(const fleet::io::series& s, int step, std::int64_t samples,
+                         const std::string& text) {
+    std::vector<float> buf(static_cast<std::size_t>(samples));
+    try {
+      fleet::io::read_step_into(s, step, buf.data(), buf.size() * sizeof(float));
+      ADD_FAILURE() << "step " << step << " was read into " << samples << " samples";
+    } catch (const fleet::error& e) {
+      EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
+    }
+  }
   void expect_error(const std::string& p, const std::vector<std::string>& texts, int step = -1) {
     try {
       const auto s = fleet::io::open_series(p);
@@ -298,28 +309,11 @@ TEST_F(Series, RawWithASidecarThatNamesTheSteps) {
   EXPECT_DOUBLE_EQ(s.times[2], 0.3);
   for (int t : {2, 0, 1}) expect_step(fleet::io::read_step(s, t), t);
   for (int t : {1, 2, 0}) expect_step_into(s, t);
-  {
-    std::vector<float> small(static_cast<std::size_t>(n - 1));
-    try {
-      fleet::io::read_step_into(s, 0, small.data(), small.size() * sizeof(float));
-      ADD_FAILURE() << "a buffer one sample short was filled";
-    } catch (const fleet::error& e) {
-      EXPECT_NE(std::string(e.what()).find("the buffer 92"), std::string::npos) << e.what();
-    }
-  }
+  expect_into_error(s, 0, n - 1, "the buffer 92");  // one sample short
   // The file cut short after opening: the step that cannot be read is named.
   fs::resize_file(path("r.raw"), std::uintmax_t(n * 4 * 2 + 8));
-  {
-    std::vector<float> buf(static_cast<std::size_t>(n));
-    try {
-      fleet::io::read_step_into(s, 2, buf.data(), buf.size() * sizeof(float));
-      ADD_FAILURE() << "a step cut short was read";
-    } catch (const fleet::error& e) {
-      EXPECT_NE(std::string(e.what()).find("step 2"), std::string::npos) << e.what();
-    }
-  }
-  // One step short: refused when opened, naming the first step cut short.
-  fs::resize_file(path("r.raw"), std::uintmax_t(n * 4 * 2 + 8));
+  expect_into_error(s, 2, n, "step 2");
+  // Opened again one step short: refused, naming the first step cut short.
   expect_error(path("r.raw"), {"truncated: step 2 is the first cut short"});
   write_text(path("r.raw.json"), R"({"dims": [4, 3, 2], "type": "float32", "steps": -1})");
   expect_error(path("r.raw"), {"'steps' must be an integer"});
