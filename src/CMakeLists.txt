@@ -39,6 +39,7 @@ fleet_library(fleet_core EXPORT core OUTPUT fleet SOURCES
   core/value_range.cpp
   core/version.cpp
   core/volume.cpp
+  core/memory_blocks.cpp
   core/mesh.cpp
   core/memory_limit.cpp
   core/point_arrays.cpp

@@ -136,7 +136,11 @@ private:
 };
 
 namespace detail {
-/// Allocates @p bytes aligned to 64 bytes. Blocks of 1 MiB and more are 2 MiB aligned, advised
+/// Allocates @p bytes aligned to 64 bytes. Blocks of 64 KiB to 1 MiB are a power of two each,
+/// carved from 2 MiB chunks advised for huge pages and handed out again, pages and all, once
+/// freed (the chunks go back to the system at trim_block_cache() when none of their blocks is in
+/// use; not under the address sanitizer, which then checks them as malloc's). Blocks of 1 MiB
+/// and more are 2 MiB aligned, advised
 /// for transparent huge pages, and come from (and go back to) a process-wide cache of recently
 /// freed large blocks, whose pages are already faulted in: a new filter, or a new mesh, on a
 /// volume like the last one pays no page faults. Where no cached block fits, the new block is
@@ -161,12 +165,14 @@ void* regrow_bytes(void* p, std::size_t bytes, std::size_t* usable = nullptr);
 /// a parallel region), so that the kernel zeroes them on every thread. Contents are unchanged;
 /// pages already there cost almost nothing. Ranges under 16 KiB are left to the writes.
 void prefault_bytes(void* p, std::size_t bytes) noexcept;
-/// Returns a block from allocate_bytes(); @p bytes is the size asked for.
+/// Returns a block from allocate_bytes(); @p bytes is the size asked for (or the usable size it
+/// gave).
 void free_bytes(void* p, std::size_t bytes) noexcept;
 /// Returns a block from allocate_bytes() whose size the caller does not know (a VTK array's
 /// free function). Null is ignored.
 void free_block(void* p) noexcept;
-/// Frees every cached block now (the memory goes back to the system).
+/// Frees every cached block, and every pool chunk with no block in use, now (the memory goes back
+/// to the system).
 void trim_block_cache() noexcept;
 /// Bytes held by the cache of freed blocks.
 std::size_t block_cache_bytes() noexcept;

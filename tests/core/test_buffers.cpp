@@ -6,6 +6,8 @@
 #include <sys/resource.h>
 
 #include <cstddef>
+#include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -201,6 +203,62 @@ TEST(MeshBuffer, BuffersKeepTheirContentsWhileOthersGrowAndFree) {
 #if !defined(__SANITIZE_THREAD__)
   EXPECT_LE(mapping_count(), mappings_before + 16);
 #endif
+}
+
+namespace {
+
+/// Whether address @p a lies in one of the process's mappings (/proc/self/maps).
+bool is_mapped(const void* a) {
+  const auto x = reinterpret_cast<std::uintptr_t>(a);
+  std::ifstream maps("/proc/self/maps");
+  for (std::string line; std::getline(maps, line);) {
+    unsigned long long lo = 0, hi = 0;
+    if (std::sscanf(line.c_str(), "%llx-%llx", &lo, &hi) == 2 && x >= lo && x < hi) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+TEST(MeshBuffer, MidSizeBlocksShareHugePageChunksAndAreHandedOutAgainWithTheirPages) {
+  SKIP_UNDER_SANITIZERS();  // the address sanitizer's build leaves them to malloc
+  fleet::detail::trim_block_cache();
+  constexpr std::size_t KiB = 1024;
+  fleet::buffer<std::byte> a, b;
+  a.resize(300 * KiB);  // a power of two: 512 KiB
+  b.resize(257 * KiB);
+  ASSERT_EQ(a.capacity(), 512 * KiB);
+  ASSERT_EQ(b.capacity(), 512 * KiB);
+  const auto chunk = [](const void* p) { return reinterpret_cast<std::uintptr_t>(p) >> 21; };
+  EXPECT_EQ(chunk(a.data()), chunk(b.data()));  // one 2 MiB chunk
+  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(a.data()) % (512 * KiB), 0u);
+  std::memset(a.data(), 1, a.capacity());
+  std::memset(b.data(), 2, b.capacity());
+  const std::byte* pa = a.data();
+  a.release();
+  // A block of the same size takes a's block back, pages and all.
+  fleet::buffer<std::byte> c;
+  c.resize(400 * KiB);
+  EXPECT_EQ(c.data(), pa);
+  EXPECT_EQ(faults_writing(c, 3), 0);
+  EXPECT_EQ(b.data()[b.capacity() - 1], std::byte{2});  // its neighbour untouched
+  // The largest size below the large blocks, and the smallest the pool takes.
+  fleet::buffer<std::byte> d, e;
+  d.resize(1024 * KiB - 1);
+  e.resize(64 * KiB);
+  EXPECT_EQ(d.capacity(), 1024 * KiB);
+  EXPECT_EQ(e.capacity(), 64 * KiB);
+  std::memset(d.data(), 4, d.capacity());
+  std::memset(e.data(), 5, e.capacity());
+  EXPECT_EQ(c.data()[0], std::byte{3});
+  // A chunk with a block in use stays; one with none goes back to the system at trim.
+  const std::byte* pd = d.data();
+  d.release();
+  fleet::detail::trim_block_cache();
+  EXPECT_FALSE(is_mapped(pd));
+  EXPECT_TRUE(is_mapped(b.data()));
+  EXPECT_EQ(b.data()[0], std::byte{2});
+  EXPECT_EQ(c.data()[c.capacity() - 1], std::byte{3});
 }
 
 namespace {
