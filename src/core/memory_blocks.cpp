@@ -17,7 +17,6 @@
 #include <map>
 #include <mutex>
 #include <unordered_map>
-#include <unordered_set>
 #include <vector>
 #include <limits>
 #include <new>
@@ -315,14 +314,16 @@ block_cache& cache() {
 /// Blocks of 64 KiB up to 1 MiB, a power of two each, carved from 2 MiB chunks mapped as large
 /// blocks are: a workspace's row arrays and a small mesh's arrays share huge pages (a fault per
 /// 2 MiB where malloc's fresh mappings take one per 4 KiB, each a host fault on a VM that hands
-/// freed memory back), and a freed block is handed out again with its pages. A chunk serves one
-/// size; it goes back to the system at trim() once all of its blocks are free.
+/// freed memory back), and a freed block is handed out again with its pages. A block of a size
+/// none is free of is split from the smallest larger free one (halves, not merged again), so
+/// that all sizes share chunks; a chunk goes back to the system at trim() once none of its
+/// blocks is in use.
 class small_pool {
 public:
   static constexpr std::size_t kMin = std::size_t{64} << 10;
   static constexpr std::size_t kMax = kHugeThreshold;
   static constexpr int kSizes = 5;  // 64, 128, 256, 512 KiB, 1 MiB
-  static_assert((kMin << (kSizes - 1)) == kMax && kMax <= kHugePage);
+  static_assert((kMin << (kSizes - 1)) == kMax && 2 * kMax == kHugePage);
 
   /// A block of at least @p bytes (kMin to kMax), its size into @p size; null if the system
   /// refuses memory.
@@ -331,23 +332,30 @@ public:
     while ((kMin << c) < bytes) ++c;
     size = kMin << c;
     std::lock_guard<std::mutex> lock(mutex_);
-    std::vector<std::uintptr_t>& list = free_[c];
-    if (list.empty()) {
+    int k = c;
+    while (k < kSizes && free_[k].empty()) ++k;
+    if (k == kSizes) {
       const std::uintptr_t a = reserve(kHugePage);
       if (!a) return nullptr;
       if (!map_fresh(a, kHugePage)) {
         ::munmap(reinterpret_cast<void*>(a), kHugePage);
         return nullptr;
       }
-      chunks_.emplace(a, chunk{c, 0});
-      // Highest first, so that the chunk is handed out from its start.
-      for (std::size_t off = kHugePage; off > 0; off -= size)
-        list.push_back(a + off - size);
+      chunks_.emplace(a, 0);
+      k = kSizes - 1;
+      free_[k].push_back(a + kMax);
+      free_[k].push_back(a);  // handed out first: a chunk fills from its start
     }
-    const std::uintptr_t b = list.back();
-    list.pop_back();
-    ++chunks_.at(b & ~(std::uintptr_t{kHugePage} - 1)).used;
-    used_.insert(b);
+    for (; k > c; --k) {  // halves: the upper one free, the lower one split on or handed out
+      const std::uintptr_t b = free_[k].back();
+      free_[k].pop_back();
+      free_[k - 1].push_back(b + (kMin << (k - 1)));
+      free_[k - 1].push_back(b);
+    }
+    const std::uintptr_t b = free_[c].back();
+    free_[c].pop_back();
+    ++chunks_.at(chunk_of(b));
+    used_.emplace(b, c);
     return reinterpret_cast<void*>(b);
   }
 
@@ -355,10 +363,11 @@ public:
   bool give_back(void* p) noexcept {
     const auto b = reinterpret_cast<std::uintptr_t>(p);
     std::lock_guard<std::mutex> lock(mutex_);
-    if (used_.erase(b) == 0) return false;
-    chunk& ch = chunks_.at(b & ~(std::uintptr_t{kHugePage} - 1));
-    --ch.used;
-    free_[ch.size_index].push_back(b);
+    const auto it = used_.find(b);
+    if (it == used_.end()) return false;
+    --chunks_.at(chunk_of(b));
+    free_[it->second].push_back(b);
+    used_.erase(it);
     return true;
   }
 
@@ -368,29 +377,28 @@ public:
     {
       std::lock_guard<std::mutex> lock(mutex_);
       for (auto it = chunks_.begin(); it != chunks_.end();) {
-        if (it->second.used == 0) {
+        if (it->second == 0) {
           release.push_back(it->first);
-          std::erase_if(free_[it->second.size_index], [a = it->first](std::uintptr_t b) {
-            return (b & ~(std::uintptr_t{kHugePage} - 1)) == a;
-          });
           it = chunks_.erase(it);
         } else {
           ++it;
         }
       }
+      for (auto& list : free_)
+        std::erase_if(list, [this](std::uintptr_t b) { return !chunks_.contains(chunk_of(b)); });
     }
     for (std::uintptr_t a : release) ::munmap(reinterpret_cast<void*>(a), kHugePage);
   }
 
 private:
-  struct chunk {
-    int size_index = 0;
-    std::size_t used = 0;  // blocks handed out
-  };
+  static std::uintptr_t chunk_of(std::uintptr_t b) noexcept {
+    return b & ~(std::uintptr_t{kHugePage} - 1);
+  }
+
   std::mutex mutex_;
   std::vector<std::uintptr_t> free_[kSizes];
-  std::unordered_map<std::uintptr_t, chunk> chunks_;  // by start
-  std::unordered_set<std::uintptr_t> used_;
+  std::unordered_map<std::uintptr_t, std::size_t> chunks_;  // start -> blocks handed out
+  std::unordered_map<std::uintptr_t, int> used_;            // block -> its size's index
 };
 
 #if defined(__SANITIZE_ADDRESS__)

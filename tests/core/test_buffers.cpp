@@ -242,23 +242,33 @@ TEST(MeshBuffer, MidSizeBlocksShareHugePageChunksAndAreHandedOutAgainWithTheirPa
   EXPECT_EQ(c.data(), pa);
   EXPECT_EQ(faults_writing(c, 3), 0);
   EXPECT_EQ(b.data()[b.capacity() - 1], std::byte{2});  // its neighbour untouched
-  // The largest size below the large blocks, and the smallest the pool takes.
+  // The largest size below the large blocks: the rest of that chunk (sizes share chunks).
   fleet::buffer<std::byte> d, e;
   d.resize(1024 * KiB - 1);
-  e.resize(64 * KiB);
   EXPECT_EQ(d.capacity(), 1024 * KiB);
+  EXPECT_EQ(chunk(d.data()), chunk(b.data()));
+  // The smallest the pool takes, from a new chunk (the first is full).
+  e.resize(64 * KiB);
   EXPECT_EQ(e.capacity(), 64 * KiB);
+  EXPECT_NE(chunk(e.data()), chunk(b.data()));
   std::memset(d.data(), 4, d.capacity());
   std::memset(e.data(), 5, e.capacity());
   EXPECT_EQ(c.data()[0], std::byte{3});
   // A chunk with a block in use stays; one with none goes back to the system at trim.
-  const std::byte* pd = d.data();
-  d.release();
+  const std::byte* pe = e.data();
+  e.release();
   fleet::detail::trim_block_cache();
-  EXPECT_FALSE(is_mapped(pd));
+  EXPECT_FALSE(is_mapped(pe));
   EXPECT_TRUE(is_mapped(b.data()));
   EXPECT_EQ(b.data()[0], std::byte{2});
   EXPECT_EQ(c.data()[c.capacity() - 1], std::byte{3});
+  EXPECT_EQ(d.data()[0], std::byte{4});
+  const std::byte* pb = b.data();
+  b.release();
+  c.release();
+  d.release();
+  fleet::detail::trim_block_cache();
+  EXPECT_FALSE(is_mapped(pb));
 }
 
 namespace {
