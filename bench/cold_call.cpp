@@ -7,7 +7,7 @@
 //
 //   bench_cold_call [--sizes 256] [--fields sphere,gyroid,wavelet,tangle,mri] [--threads 2]
 //                   [--processes 9] [--warm-reps 5] [--normals on|off] [--prewarm]
-//                   [--backends tbb,openmp] [--warm-up]
+//                   [--backends tbb,openmp] [--warm-up] [--prepare MB]
 // FLEET_COLD_PASSES=1 also prints, from each process, the cold and the last warm call's passes.
 // "extra faults" counts the cold call's page faults beyond a warm call's, the pages populated in
 // one call (fleet::detail::prefault_bytes) included; "us per fault" divides the cold call's extra
@@ -44,10 +44,13 @@ struct sample {
 
 // One process's measurement, printed as one line for the driver.
 int child(const std::string& field, int n, bool normals, int warm_reps, bool prewarm,
-          bool warm_up) {
-  // As the fleet command, `import fleet` and the VTK filters' constructors do: the backend's
-  // threads start while the volume is made.
-  if (warm_up) fleet::smp::warm_up();
+          bool warm_up, int prepare_mb) {
+  // As the fleet command and `import fleet` do: the backend's threads start (and memory is
+  // faulted in) while the volume is made.
+  if (prepare_mb > 0)
+    fleet::prepare_first_extraction(std::size_t(prepare_mb) << 20);
+  else if (warm_up)
+    fleet::smp::warm_up();
   fleet::data_gen::volume generated;
   fleet::io::volume read;
   fleet::volume_view view;
@@ -110,13 +113,15 @@ int child(const std::string& field, int n, bool normals, int warm_reps, bool pre
 }
 
 sample run_child(const std::string& self, const std::string& backend, const std::string& field,
-                 int n, int threads, bool normals, int warm_reps, bool prewarm, bool warm_up) {
+                 int n, int threads, bool normals, int warm_reps, bool prewarm, bool warm_up,
+                 int prepare_mb) {
   const std::string cmd = "FLEET_BACKEND=" + backend + " FLEET_NUM_THREADS=" +
                           std::to_string(threads) + " '" + self +
                           "' --child --fields " + field + " --sizes " + std::to_string(n) +
                           " --normals " + (normals ? "on" : "off") + " --warm-reps " +
                           std::to_string(warm_reps) + (prewarm ? " --prewarm" : "") +
-                          (warm_up ? " --warm-up" : "");
+                          (warm_up ? " --warm-up" : "") + " --prepare " +
+                          std::to_string(prepare_mb);
   std::unique_ptr<FILE, int (*)(FILE*)> p(popen(cmd.c_str(), "r"), pclose);
   sample s;
   if (!p || std::fscanf(p.get(), "%lf %lf %ld %ld %lld", &s.cold_ms, &s.warm_ms, &s.cold_faults,
@@ -136,6 +141,7 @@ int main(int argc, char** argv) try {
   std::string normals = "on";
   std::vector<std::string> backends{fleet::smp::backend_name(fleet::smp::current_backend())};
   bool is_child = false, prewarm = false, warm_up = false;
+  int prepare_mb = 0;
   fleet_bench::add_volume_options(app, sizes, fields, "per axis", "data_gen fields, or mri (the MRI head)");
   app.add_option("--threads", threads, "threads (default 2)")->check(fleet::cli::integer_in(1, 1024));
   app.add_option("--processes", processes, "fresh processes per volume (default 9)")
@@ -150,9 +156,14 @@ int main(int argc, char** argv) try {
   app.add_flag("--warm-up", warm_up,
                "call fleet::smp::warm_up() before making the volume, as the fleet command, the "
                "Python module and the VTK filters do");
+  app.add_option("--prepare", prepare_mb,
+                 "call fleet::prepare_first_extraction(MB MiB) before making the volume, as the "
+                 "fleet command and the Python module do (0: not; default 0)")
+      ->check(fleet::cli::integer_in(0, 4096));
   app.add_flag("--child", is_child, "(internal) measure once and print one line");
   if (const auto status = fleet_bench::parse(app, argc, argv)) return *status;
-  if (is_child) return child(fields.front(), sizes.front(), normals == "on", warm_reps, prewarm, warm_up);
+  if (is_child) return child(fields.front(), sizes.front(), normals == "on", warm_reps, prewarm, warm_up,
+                             prepare_mb);
 
   const std::string self = "/proc/" + std::to_string(getpid()) + "/exe";
   char path[4096] = {};
@@ -160,7 +171,10 @@ int main(int argc, char** argv) try {
   if (len <= 0) throw std::runtime_error("cannot find this program's path");
   std::printf("threads %d, normals %s, %d fresh processes per volume and backend%s, medians\n",
               threads, normals.c_str(), processes,
-              prewarm ? " (each prewarmed on a 24^3 sphere)" : warm_up ? " (smp::warm_up() first)" : "");
+              prewarm      ? " (each prewarmed on a 24^3 sphere)"
+              : prepare_mb ? (" (prepare_first_extraction(" + std::to_string(prepare_mb) + " MiB) first)").c_str()
+              : warm_up    ? " (smp::warm_up() first)"
+                           : "");
   std::printf("%-16s %-10s %10s %9s %9s %6s %12s %12s\n", "volume", "backend", "triangles",
               "cold ms", "warm ms", "ratio", "extra faults", "us per fault");
   for (const std::string& field : fields)
@@ -174,7 +188,7 @@ int main(int argc, char** argv) try {
       for (int p = 0; p < processes; ++p)
         for (std::size_t b = 0; b < nb; ++b) {
           const sample s = run_child(path, backends[b], field, n, threads, normals == "on",
-                                     warm_reps, prewarm, warm_up);
+                                     warm_reps, prewarm, warm_up, prepare_mb);
           cold[b].push_back(s.cold_ms);
           warm[b].push_back(s.warm_ms);
           ratio[b].push_back(s.cold_ms / s.warm_ms);

@@ -46,6 +46,7 @@ fleet_library(fleet_core EXPORT core OUTPUT fleet SOURCES
   flying_edges/case_tables.cpp
   flying_edges/isa.cpp
   flying_edges/flying_edges_2d.cpp
+  flying_edges/first_call.cpp
   flying_edges/flying_edges_3d.cpp
   flying_edges/changed_rows.cpp
   flying_edges/row_minmax.cpp
@@ -61,7 +62,8 @@ fleet_library(fleet_core EXPORT core OUTPUT fleet SOURCES
   pick/pick_plane.cpp
   pick/pick_labels.cpp
 )
-target_link_libraries(fleet_core PUBLIC fleet_smp)
+find_package(Threads REQUIRED)
+target_link_libraries(fleet_core PUBLIC fleet_smp PRIVATE Threads::Threads)
 # The AVX2 and AVX-512 copies rely on GCC's target pragma; other compilers (clang, for the fuzz
 # build) get the baseline copy only. No -march flag: the library runs on any x86-64.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
@@ -79,7 +81,6 @@ target_compile_definitions(fleet_core PRIVATE
   FLEET_HAVE_AVX2_PATH=${FLEET_AVX2_PATH} FLEET_VERSION_STRING="${PROJECT_VERSION}")
 
 # --- fleet::interactive: low-resolution views, the pyramid, progressive sessions, the budget ----
-find_package(Threads REQUIRED)
 fleet_library(fleet_interactive EXPORT interactive OUTPUT fleet_interactive SOURCES
   interactive/lowres.cpp
   interactive/mesh_pool.cpp

@@ -29,6 +29,7 @@
 
 #include <array>
 #include <atomic>
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -184,6 +185,15 @@ public:
 private:
   std::unique_ptr<impl> impl_;
 };
+
+/// Gets the process ready for its first extraction while it does something else (reads or
+/// makes its volume), and returns at once: starts the SMP backend's threads (smp::warm_up())
+/// and, on a thread of its own, faults in @p bytes of memory into the cache that extractions
+/// take their scratch and output from (detail::stock_block_cache()), so that the first call does
+/// not wait for fresh pages (about 0.6 to 3 ms a 2 MiB page on the project's VMs). Only the
+/// first call in a process stocks memory; the memory stays the process's until
+/// detail::trim_block_cache(). Never throws.
+void prepare_first_extraction(std::size_t bytes = std::size_t{16} << 20) noexcept;
 
 /// Extracts triangles of the iso-surfaces of @p volume at @p options.values into @p sink.
 /// Runs on the SMP backend in force on the calling thread (fleet/smp.h).

@@ -174,6 +174,11 @@ void free_block(void* p) noexcept;
 /// Frees every cached block, and every pool chunk with no block in use, now (the memory goes back
 /// to the system).
 void trim_block_cache() noexcept;
+/// Puts @p bytes of memory, faulted in, into the cache of large blocks (at most its limit), for
+/// the next blocks to take instead of fresh pages; blocks on the calling thread, which should
+/// have nothing else to do (fleet::prepare_first_extraction() calls it on a thread of its own).
+/// Never throws: where the system refuses, nothing is cached.
+void stock_block_cache(std::size_t bytes) noexcept;
 /// Bytes held by the cache of freed blocks.
 std::size_t block_cache_bytes() noexcept;
 /// What fresh memory costs to fault in on this machine, in seconds per byte: measured once per

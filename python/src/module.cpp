@@ -24,9 +24,9 @@ PYBIND11_MODULE(_fleet, m) {
   using namespace fleet::python;
   m.doc() = "Fleet's Flying Edges core on numpy arrays (use fleet.contour, fleet.marching_cubes)";
   m.attr("__version__") = fleet::version_string();
-  // The backend's threads start now, while the script makes or loads its arrays: the first call
-  // then does not wait for them.
-  fleet::smp::warm_up();
+  // The backend's threads start, and memory for the first call is faulted in, now, while the
+  // script makes or loads its arrays: the first call then waits for neither.
+  fleet::prepare_first_extraction();
 
   static py::exception<fleet::cancelled> cancelled_type(m, "Cancelled", PyExc_RuntimeError);
   py::register_exception_translator([](std::exception_ptr p) {

@@ -31,6 +31,15 @@
 namespace fleet::cli {
 namespace {
 
+/// Memory to fault in for the first extraction while @p input is read: half the file's size
+/// (its scratch and a surface of a few percent of its cells), within 16 to 256 MiB.
+std::size_t first_call_stock(const std::string& input) {
+  constexpr std::size_t least = std::size_t{16} << 20, most = std::size_t{256} << 20;
+  std::error_code ec;
+  const auto bytes = std::filesystem::file_size(input, ec);
+  return ec ? least : std::clamp<std::size_t>(bytes / 2, least, most);
+}
+
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -129,7 +138,9 @@ int run_contour(const contour_args& args) {
   std::optional<smp::scoped_backend> scope;
   if (!backend.empty() || threads > 0)
     scope.emplace(backend.empty() ? smp::current_backend() : smp::parse_backend(backend), threads);
-  smp::warm_up();  // the backend's threads start while the input is read
+  // The backend's threads start, and the first extraction's memory is faulted in, while the
+  // input is read.
+  prepare_first_extraction(first_call_stock(input));
 
   const bool bar_on = !quiet && ::isatty(STDERR_FILENO);
   progress_bar bar(bar_on);

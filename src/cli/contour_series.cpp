@@ -174,7 +174,7 @@ int run_contour_series(const series_contour_args& a) {
   if (!a.backend.empty() || a.threads > 0)
     scope.emplace(a.backend.empty() ? smp::current_backend() : smp::parse_backend(a.backend),
                   a.threads);
-  smp::warm_up();  // the backend's threads start while the first step is read
+  prepare_first_extraction();  // threads and memory made ready while the first step is read
   const auto t_start = clock_type::now();
   const io::series s = io::open_series(a.input, a.read);
   if (a.component >= s.layout.components)

@@ -26,6 +26,11 @@ namespace detail {
 
 namespace {
 constexpr std::size_t kHugePage = std::size_t{2} << 20;
+#ifdef MADV_POPULATE_WRITE
+constexpr int kPopulateWrite = MADV_POPULATE_WRITE;
+#else
+constexpr int kPopulateWrite = 23;  // Linux 5.14; older kernels refuse it (EINVAL)
+#endif
 // From 1 MiB on, blocks are whole huge pages (at most one more than they need; untouched ones
 // cost nothing): a 3 MiB block of small pages takes 768 faults where two huge pages take two,
 // and output buffers of that size are what a mesh of a few hundred thousand points grows by
@@ -93,9 +98,10 @@ bool map_fresh(std::uintptr_t a, std::size_t len) noexcept {
 
 /// Large blocks: those handed out and those freed and kept. A freed block keeps its physical
 /// pages, so handing it out again costs no page faults, which are what writing a fresh output
-/// would otherwise wait on (fresh_memory_seconds_per_byte()). A new or growing block that no
-/// single cached block fits is made of the pages of cached blocks (moved, not copied: contents
-/// are not kept) as far as they go, and fresh pages for the rest.
+/// would otherwise wait on (fresh_memory_seconds_per_byte()). A new block is a cached one that
+/// fits, else the front of a larger one split off; a new or growing block that no single cached
+/// block covers is made of the pages of cached blocks (moved, not copied: contents are not kept)
+/// as far as they go, and fresh pages for the rest.
 class block_cache {
 public:
   /// A block of at least @p rounded bytes (a multiple of kHugePage), its size into @p size:
@@ -111,6 +117,13 @@ public:
       free_.erase(it);
       blocks_.at(p).cached = false;
       return p;
+    }
+    // A larger one: its first pages, split off where they are (no mapping calls, each of which
+    // stops the process's other threads for a TLB flush); the rest stays cached. The block
+    // then has no room to grow in place: it grows by moving, as one that outgrew its room.
+    if (it != free_.end()) {
+      size = rounded;
+      return split_front(it, rounded);
     }
     const std::size_t room = headroom(rounded);
     const std::uintptr_t a = room ? reserve(rounded + room) : 0;
@@ -204,6 +217,32 @@ private:
     bool cached = false;
   };
   using free_list = std::multimap<std::size_t, void*>;
+
+  /// Hands out the first @p want bytes (a multiple of kHugePage, less than its size) of cached
+  /// block @p it as a block of their own; the rest stays cached, at its new start.
+  void* split_front(free_list::iterator it, std::size_t want) {
+    void* p = it->second;
+    const std::size_t total = it->first;
+    free_.erase(it);
+    cached_ -= total;
+    entry& e = blocks_.at(p);
+    const auto a = reinterpret_cast<std::uintptr_t>(p);
+    entry rest;
+    rest.cached = true;
+    rest.b.end = e.b.end;
+    rest.b.size = total - want;
+    for (std::size_t c : e.b.cuts)
+      if (c > want) rest.b.cuts.push_back(c - want);
+    std::erase_if(e.b.cuts, [want](std::size_t c) { return c >= want; });
+    e.b.size = want;
+    e.b.end = a + want;
+    e.cached = false;
+    void* q = reinterpret_cast<void*>(a + want);
+    blocks_.emplace(q, std::move(rest));
+    free_.emplace(total - want, q);
+    cached_ += total - want;
+    return p;
+  }
 
   /// Forgets cached block @p it and returns the length to unmap at its address.
   std::size_t drop(free_list::iterator it) {
@@ -316,8 +355,8 @@ block_cache& cache() {
 /// 2 MiB where malloc's fresh mappings take one per 4 KiB, each a host fault on a VM that hands
 /// freed memory back), and a freed block is handed out again with its pages. A block of a size
 /// none is free of is split from the smallest larger free one (halves, not merged again), so
-/// that all sizes share chunks; a chunk goes back to the system at trim() once none of its
-/// blocks is in use.
+/// that all sizes share chunks. A chunk is a large block of the cache's; it goes back to the
+/// cache at trim() once none of its blocks is in use.
 class small_pool {
 public:
   static constexpr std::size_t kMin = std::size_t{64} << 10;
@@ -335,12 +374,12 @@ public:
     int k = c;
     while (k < kSizes && free_[k].empty()) ++k;
     if (k == kSizes) {
-      const std::uintptr_t a = reserve(kHugePage);
-      if (!a) return nullptr;
-      if (!map_fresh(a, kHugePage)) {
-        ::munmap(reinterpret_cast<void*>(a), kHugePage);
-        return nullptr;
-      }
+      // A large block of one huge page: the large blocks' cache gives one it holds, or pages
+      // moved from one, before fresh ones (stock_block_cache() fills it ahead of time).
+      std::size_t got = 0;
+      void* chunk = cache().allocate(kHugePage, got);
+      if (!chunk) return nullptr;
+      const auto a = reinterpret_cast<std::uintptr_t>(chunk);
       chunks_.emplace(a, 0);
       k = kSizes - 1;
       free_[k].push_back(a + kMax);
@@ -359,6 +398,13 @@ public:
     return reinterpret_cast<void*>(b);
   }
 
+  /// Whether block @p p is one it handed out (a chunk's first block has the chunk's address,
+  /// which the large blocks' cache knows as a block of its own).
+  bool owns(const void* p) noexcept {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return used_.contains(reinterpret_cast<std::uintptr_t>(p));
+  }
+
   /// Takes back block @p p if it handed it out; false if it did not.
   bool give_back(void* p) noexcept {
     const auto b = reinterpret_cast<std::uintptr_t>(p);
@@ -371,7 +417,7 @@ public:
     return true;
   }
 
-  /// Unmaps the chunks none of whose blocks is handed out.
+  /// Gives the chunks none of whose blocks is handed out back to the large blocks' cache.
   void trim() noexcept {
     std::vector<std::uintptr_t> release;
     {
@@ -387,7 +433,7 @@ public:
       for (auto& list : free_)
         std::erase_if(list, [this](std::uintptr_t b) { return !chunks_.contains(chunk_of(b)); });
     }
-    for (std::uintptr_t a : release) ::munmap(reinterpret_cast<void*>(a), kHugePage);
+    for (std::uintptr_t a : release) cache().give_back(reinterpret_cast<void*>(a));
   }
 
 private:
@@ -446,7 +492,8 @@ void* allocate_bytes(std::size_t bytes, std::size_t* usable) {
 }
 
 void* regrow_bytes(void* p, std::size_t bytes, std::size_t* usable) {
-  if (const std::size_t old = p ? cache().size_of(p) : 0; old > 0) {  // a large block
+  const bool pooled = kUsePool && p && pool().owns(p);
+  if (const std::size_t old = p && !pooled ? cache().size_of(p) : 0; old > 0) {  // a large block
     if (bytes <= old) {
       if (usable) *usable = old;
       return p;
@@ -463,9 +510,6 @@ void* regrow_bytes(void* p, std::size_t bytes, std::size_t* usable) {
 }
 
 void prefault_bytes(void* p, std::size_t bytes) noexcept {
-#ifndef MADV_POPULATE_WRITE
-  constexpr int MADV_POPULATE_WRITE = 23;  // Linux 5.14; older kernels refuse it (EINVAL)
-#endif
   constexpr std::size_t kMin = std::size_t{16} << 10;
   if (!p || bytes < kMin) return;
   static const std::size_t page = static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
@@ -481,14 +525,14 @@ void prefault_bytes(void* p, std::size_t bytes) noexcept {
   constexpr std::size_t kPiece = std::size_t{2} << 20;
   const std::size_t len = hi - lo;
   if (len < 2 * kPiece || smp::in_parallel()) {
-    ::madvise(reinterpret_cast<void*>(lo), len, MADV_POPULATE_WRITE);
+    ::madvise(reinterpret_cast<void*>(lo), len, kPopulateWrite);
     return;
   }
   const auto pieces = static_cast<std::int64_t>((len + kPiece - 1) / kPiece);
   smp::parallel_for(0, pieces, 1, [&](std::int64_t b, std::int64_t e) {
     const std::uintptr_t from = lo + std::size_t(b) * kPiece;
     const std::uintptr_t to = std::min(hi, lo + std::size_t(e) * kPiece);
-    ::madvise(reinterpret_cast<void*>(from), to - from, MADV_POPULATE_WRITE);
+    ::madvise(reinterpret_cast<void*>(from), to - from, kPopulateWrite);
   });
 }
 
@@ -509,8 +553,20 @@ void free_block(void* p) noexcept {
 }
 
 void trim_block_cache() noexcept {
+  if (kUsePool) pool().trim();  // its free chunks go to the cache, which unmaps them
   cache().trim();
-  if (kUsePool) pool().trim();
+}
+
+void stock_block_cache(std::size_t bytes) noexcept {
+  try {
+    std::size_t size = 0;
+    void* p = cache().allocate(round_to_huge(bytes), size);
+    if (!p) return;
+    // On this thread: the call is made on one that has nothing else to do meanwhile.
+    ::madvise(p, size, kPopulateWrite);
+    cache().give_back(p);
+  } catch (...) {  // no memory: the extraction that needs it reports that
+  }
 }
 
 std::size_t block_cache_bytes() noexcept { return cache().cached(); }

@@ -6,6 +6,8 @@ target_include_directories(test_fe2d_core PRIVATE ${PROJECT_SOURCE_DIR}/src)
 # The passes run alone (src/flying_edges/fe_pass_bench.h, for bench_flying_edges).
 fleet_add_test(test_fe_pass_bench SOURCES test_fe_pass_bench.cpp)
 target_include_directories(test_fe_pass_bench PRIVATE ${PROJECT_SOURCE_DIR}/src)
+# prepare_first_extraction: memory stocked on a thread of its own for the first extraction.
+fleet_add_test(test_first_call SOURCES test_first_call.cpp)
 if(FLEET_HAVE_VTK)
   # The core's triangles are VTK's: its case table against vtkMarchingCubesTriangleCases, its
   # output against vtkMarchingCubes and vtkFlyingEdges3D.

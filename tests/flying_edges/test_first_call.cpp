@@ -1,0 +1,87 @@
+// fleet::prepare_first_extraction (src/flying_edges/first_call.cpp): memory faulted in on a
+// thread of its own, once a process, into the cache that the first extraction then draws on.
+// Each test is a process of its own (gtest_discover_tests), so each sees a first call.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <thread>
+#include <vector>
+
+#include "fleet/flying_edges.h"
+#include "fleet/mesh.h"
+
+namespace {
+
+constexpr std::size_t MiB = std::size_t{1} << 20;
+
+/// Waits up to 10 s for the block cache to hold at least @p bytes; its bytes then.
+std::size_t wait_for_cache(std::size_t bytes) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (fleet::detail::block_cache_bytes() < bytes && std::chrono::steady_clock::now() < until)
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  return fleet::detail::block_cache_bytes();
+}
+
+#define SKIP_UNLESS_DEFAULT_CACHE()                                                        \
+  if (std::getenv("FLEET_BUFFER_CACHE_MB")) GTEST_SKIP() << "FLEET_BUFFER_CACHE_MB is set"
+
+}  // namespace
+
+TEST(PrepareFirstExtraction, StocksTheCacheOnAThreadOfItsOwnOnlyOnce) {
+  SKIP_UNLESS_DEFAULT_CACHE();
+  fleet::detail::trim_block_cache();
+  ASSERT_EQ(fleet::detail::block_cache_bytes(), 0u);
+  fleet::prepare_first_extraction(8 * MiB);
+  EXPECT_EQ(wait_for_cache(8 * MiB), 8 * MiB);
+  // A second call stocks nothing more.
+  fleet::prepare_first_extraction(8 * MiB);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  EXPECT_EQ(fleet::detail::block_cache_bytes(), 8 * MiB);
+}
+
+TEST(PrepareFirstExtraction, NothingIsStockedForZeroBytes) {
+  SKIP_UNLESS_DEFAULT_CACHE();
+  fleet::detail::trim_block_cache();
+  fleet::prepare_first_extraction(0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  EXPECT_EQ(fleet::detail::block_cache_bytes(), 0u);
+}
+
+TEST(PrepareFirstExtraction, TheFirstExtractionTakesTheStockedPagesAndGivesTheSameSurface) {
+  SKIP_UNLESS_DEFAULT_CACHE();
+  constexpr int n = 96;
+  std::vector<float> s(std::size_t(n) * n * n);
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i)
+        s[(std::size_t(k) * n + j) * n + i] =
+            float(std::sqrt((i - 47.3) * (i - 47.3) + (j - 46.8) * (j - 46.8) + (k - 47.9) * (k - 47.9)));
+  fleet::volume_view v;
+  v.data = s.data();
+  v.type = fleet::scalar_type::float32;
+  v.dims = {n, n, n};
+  fleet::contour_options o;
+  o.values = {40.0};
+  o.compute_normals = true;
+
+  fleet::detail::trim_block_cache();
+  fleet::prepare_first_extraction(16 * MiB);
+  ASSERT_EQ(wait_for_cache(16 * MiB), 16 * MiB);
+  fleet::triangle_mesh first;
+  fleet::flying_edges_3d(v, o, first);
+  // Its large blocks and the pool's chunks came out of the stock (the workspace's went back).
+  const std::size_t left = fleet::detail::block_cache_bytes();
+  EXPECT_LT(left, 16 * MiB);
+  EXPECT_GE(first.cell_count(), 10000);
+
+  // The same surface as from fresh pages.
+  fleet::detail::trim_block_cache();
+  fleet::triangle_mesh again;
+  fleet::flying_edges_3d(v, o, again);
+  ASSERT_EQ(again.cell_count(), first.cell_count());
+  ASSERT_EQ(again.point_count(), first.point_count());
+  for (std::size_t i = 0; i < first.points.size(); ++i) ASSERT_EQ(first.points[i], again.points[i]);
+  for (std::size_t i = 0; i < first.normals.size(); ++i) ASSERT_EQ(first.normals[i], again.normals[i]);
+}
