@@ -6,6 +6,7 @@
 #include <vtkContourValues.h>
 #include <vtkObjectFactory.h>
 
+#include "fleet/flying_edges.h"
 #include "fleet/label_surfaces.h"
 #include "vtk/filter_common.h"
 #include "vtk/polydata_sink.h"
@@ -26,8 +27,9 @@ struct vtkFleetDiscreteFlyingEdges3D::Internals {
 };
 
 vtkFleetDiscreteFlyingEdges3D::vtkFleetDiscreteFlyingEdges3D() : Impl(std::make_unique<Internals>()) {
-  // The SMP backend's threads start now, while the pipeline reads its input.
-  fleet::smp::warm_up();
+  // The SMP backend's threads start, and the first extraction's memory is faulted in, now,
+  // while the pipeline reads its input.
+  fleet::prepare_first_extraction();
 }
 vtkFleetDiscreteFlyingEdges3D::~vtkFleetDiscreteFlyingEdges3D() = default;
 

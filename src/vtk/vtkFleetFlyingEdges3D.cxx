@@ -79,8 +79,9 @@ void vtkFleetFlyingEdges3D::SetSampleRate(int i, int j, int k) {
 }
 
 vtkFleetFlyingEdges3D::vtkFleetFlyingEdges3D() : Impl(std::make_unique<Internals>()) {
-  // The SMP backend's threads start now, while the pipeline reads its input.
-  fleet::smp::warm_up();
+  // The SMP backend's threads start, and the first extraction's memory is faulted in, now,
+  // while the pipeline reads its input.
+  fleet::prepare_first_extraction();
 }
 vtkFleetFlyingEdges3D::~vtkFleetFlyingEdges3D() = default;
 
