@@ -5,6 +5,7 @@
 
 #include "fleet/smp.h"
 
+#include <pthread.h>
 #include <sys/mman.h>
 #include <unistd.h>
 
@@ -206,6 +207,10 @@ public:
     for (auto [q, len] : release) ::munmap(q, len);
   }
 
+  /// Its lock, held around fork() (register_fork_handlers()).
+  void lock() noexcept { mutex_.lock(); }
+  void unlock() noexcept { mutex_.unlock(); }
+
   std::size_t cached() noexcept {
     std::lock_guard<std::mutex> lock(mutex_);
     return cached_;
@@ -398,6 +403,10 @@ public:
     return reinterpret_cast<void*>(b);
   }
 
+  /// Its lock, held around fork() (register_fork_handlers()).
+  void lock() noexcept { mutex_.lock(); }
+  void unlock() noexcept { mutex_.unlock(); }
+
   /// Whether block @p p is one it handed out (a chunk's first block has the chunk's address,
   /// which the large blocks' cache knows as a block of its own).
   bool owns(const void* p) noexcept {
@@ -460,6 +469,28 @@ small_pool& pool() {
   return *p;
 }
 
+/// A fork() while another thread (prepare_first_extraction()'s, a worker's) holds the pool's or
+/// the cache's lock would leave them locked for good in the child: both are taken around it, in
+/// the order an allocation takes them.
+void register_fork_handlers() noexcept {
+  static const bool registered = [] {
+    return ::pthread_atfork(
+               [] {
+                 if (kUsePool) pool().lock();
+                 cache().lock();
+               },
+               [] {
+                 cache().unlock();
+                 if (kUsePool) pool().unlock();
+               },
+               [] {
+                 cache().unlock();
+                 if (kUsePool) pool().unlock();
+               }) == 0;
+  }();
+  (void)registered;
+}
+
 std::size_t round_to_huge(std::size_t bytes) {
   if (bytes > std::numeric_limits<std::size_t>::max() - kHugePage) throw std::bad_alloc();
   return (bytes + kHugePage - 1) / kHugePage * kHugePage;
@@ -469,6 +500,7 @@ std::size_t round_to_huge(std::size_t bytes) {
 
 void* allocate_bytes(std::size_t bytes, std::size_t* usable) {
   if (bytes == 0) bytes = 64;
+  register_fork_handlers();
   if (bytes < kHugeThreshold) {
     if (kUsePool && bytes >= small_pool::kMin) {
       std::size_t size = 0;
@@ -558,6 +590,7 @@ void trim_block_cache() noexcept {
 }
 
 void stock_block_cache(std::size_t bytes) noexcept {
+  register_fork_handlers();
   try {
     std::size_t size = 0;
     void* p = cache().allocate(round_to_huge(bytes), size);

@@ -4,7 +4,10 @@
 // Tests that count the cache's bytes empty it first (fleet::detail::trim_block_cache).
 #include <gtest/gtest.h>
 #include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
@@ -14,6 +17,7 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "fleet/mesh.h"
@@ -269,6 +273,39 @@ TEST(MeshBuffer, MidSizeBlocksShareHugePageChunksAndAreHandedOutAgainWithTheirPa
   d.release();
   fleet::detail::trim_block_cache();
   EXPECT_FALSE(is_mapped(pb));
+}
+
+TEST(MeshBuffer, AForkWhileAnotherThreadAllocatesLeavesTheChildAbleToAllocate) {
+  // Another thread takes and gives back pooled and large blocks without pause; each child,
+  // forked meanwhile, allocates both kinds and exits. A lock held by that thread at the fork
+  // would hang the child, which its alarm then kills.
+  std::atomic<bool> stop{false};
+  std::thread churn([&] {
+    while (!stop.load()) {
+      fleet::buffer<std::byte> a, b;
+      a.resize(200 * 1024);
+      b.resize(3 * MiB);
+    }
+  });
+  int failures = 0;
+  for (int i = 0; i < 40; ++i) {
+    const pid_t pid = ::fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      ::alarm(10);
+      fleet::buffer<std::byte> a, b;
+      a.resize(300 * 1024);
+      b.resize(5 * MiB);
+      a[0] = b[0] = std::byte{1};
+      ::_exit(0);
+    }
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) ++failures;
+  }
+  stop = true;
+  churn.join();
+  EXPECT_EQ(failures, 0);
 }
 
 namespace {
