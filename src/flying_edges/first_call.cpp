@@ -1,21 +1,71 @@
-// fleet::prepare_first_extraction: the backend's threads and a stock of faulted-in memory, made
-// ready while the process reads its volume.
+// fleet::prepare_first_extraction: the backend's threads, a stock of faulted-in memory and the
+// extraction's code paged in, made ready while the process reads its volume.
 #include <atomic>
+#include <cmath>
+#include <cstdint>
 #include <thread>
+#include <vector>
 
 #include "fleet/flying_edges.h"
 #include "fleet/mesh.h"
 #include "fleet/smp.h"
 
 namespace fleet {
+namespace {
+
+/// A few small extractions over the sample types volumes mostly come in, with normals and
+/// without, on backend @p b at @p threads (oneTBB's workers are the ones the first real call
+/// uses; an OpenMP team would be this thread's own, so OpenMP runs them here alone): the first
+/// real call then finds the passes' code, tables and the workers' stacks paged in.
+void page_in_code(smp::backend b, int threads) noexcept {
+  try {
+    smp::scoped_backend on(b == smp::backend::tbb ? b : smp::backend::sequential, threads);
+    constexpr int n = 24;
+    std::vector<double> d(n * n * n);
+    for (int k = 0; k < n; ++k)
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i)
+          d[(k * n + j) * n + i] =
+              std::sqrt(double((i - 11) * (i - 11) + (j - 12) * (j - 12) + (k - 11) * (k - 11)));
+    const auto run = [&](auto sample) {
+      using T = decltype(sample);
+      std::vector<T> s(d.size());
+      for (std::size_t i = 0; i < d.size(); ++i) s[i] = static_cast<T>(4 * d[i]);
+      volume_view v;
+      v.data = s.data();
+      v.type = scalar_type_of<T>();
+      v.dims = {n, n, n};
+      contour_options o;
+      o.values = {36.5};
+      triangle_mesh m;
+      for (bool normals : {false, true}) {
+        o.compute_normals = normals;
+        flying_edges_3d(v, o, m);
+      }
+    };
+    run(float{});
+    run(std::uint8_t{});
+    run(std::int16_t{});
+    run(std::uint16_t{});
+  } catch (...) {  // nothing paged in: the first call pages its code in itself
+  }
+}
+
+}  // namespace
 
 void prepare_first_extraction(std::size_t bytes) noexcept {
   smp::warm_up();
-  static std::atomic<bool> stocked{false};
-  if (bytes == 0 || stocked.exchange(true)) return;
+  static std::atomic<bool> prepared{false};
+  if (prepared.exchange(true)) return;
   try {
-    // Detached: the cache it fills is never destroyed, so the thread may outlive main().
-    std::thread([bytes] { detail::stock_block_cache(bytes); }).detach();
+    const smp::backend b = smp::current_backend();
+    const int threads = smp::configured_threads();
+    // Detached: the cache it fills is never destroyed, and the tables it builds have trivial
+    // destructors, so the thread may outlive main().
+    std::thread([bytes, b, threads] {
+      if (bytes > 0) detail::stock_block_cache(bytes);
+      page_in_code(b, threads);
+    }).detach();
   } catch (...) {  // no thread: the first extraction faults its pages in itself
   }
 }
