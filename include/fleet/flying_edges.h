@@ -190,9 +190,11 @@ private:
 /// makes its volume), and returns at once: starts the SMP backend's threads (smp::warm_up())
 /// and, on a thread of its own, faults in @p bytes of memory into the cache that extractions
 /// take their scratch and output from (detail::stock_block_cache()), so that the first call does
-/// not wait for fresh pages (about 0.6 to 3 ms a 2 MiB page on the project's VMs). Only the
-/// first call in a process stocks memory; the memory stays the process's until
-/// detail::trim_block_cache(). Never throws.
+/// not wait for fresh pages (about 0.1 to 10 ms a 2 MiB page on the project's VMs), then runs a
+/// few small extractions on the calling thread's backend, so that it finds the code and the
+/// workers' stacks paged in. Only the first call in a process does this; the memory stays the
+/// process's until detail::trim_block_cache(); exit() waits for the thread (a few ms at most).
+/// Never throws.
 void prepare_first_extraction(std::size_t bytes = std::size_t{16} << 20) noexcept;
 
 /// Extracts triangles of the iso-surfaces of @p volume at @p options.values into @p sink.

@@ -1,6 +1,9 @@
 // fleet::prepare_first_extraction: the backend's threads, a stock of faulted-in memory and the
 // extraction's code paged in, made ready while the process reads its volume.
+#include <unistd.h>
+
 #include <atomic>
+#include <cstdlib>
 #include <cmath>
 #include <cstdint>
 #include <thread>
@@ -15,11 +18,13 @@ namespace {
 
 /// A few small extractions over the sample types volumes mostly come in, with normals and
 /// without, on backend @p b at @p threads (oneTBB's workers are the ones the first real call
-/// uses; an OpenMP team would be this thread's own, so OpenMP runs them here alone): the first
-/// real call then finds the passes' code, tables and the workers' stacks paged in.
+/// uses, and smp::warm_up() made their arena; an OpenMP team would be this thread's own, so
+/// OpenMP and a single thread run them here alone): the first real call then finds the passes'
+/// code, tables and the workers' stacks paged in.
 void page_in_code(smp::backend b, int threads) noexcept {
   try {
-    smp::scoped_backend on(b == smp::backend::tbb ? b : smp::backend::sequential, threads);
+    const bool tbb = b == smp::backend::tbb && threads > 1;
+    smp::scoped_backend on(tbb ? b : smp::backend::sequential, tbb ? threads : 1);
     constexpr int n = 24;
     std::vector<double> d(n * n * n);
     for (int k = 0; k < n; ++k)
@@ -60,12 +65,19 @@ void prepare_first_extraction(std::size_t bytes) noexcept {
   try {
     const smp::backend b = smp::current_backend();
     const int threads = smp::configured_threads();
-    // Detached: the cache it fills is never destroyed, and the tables it builds have trivial
-    // destructors, so the thread may outlive main().
-    std::thread([bytes, b, threads] {
+    // Joined at exit, before the statics made so far (the backend's arenas among them) are
+    // destroyed; never destroyed itself, so that a forked child, which has no such thread,
+    // neither joins it nor terminates over it.
+    static std::thread* worker = nullptr;
+    static pid_t owner = 0;
+    owner = ::getpid();
+    worker = new std::thread([bytes, b, threads] {
       if (bytes > 0) detail::stock_block_cache(bytes);
       page_in_code(b, threads);
-    }).detach();
+    });
+    std::atexit([] {
+      if (::getpid() == owner && worker->joinable()) worker->join();
+    });
   } catch (...) {  // no thread: the first extraction faults its pages in itself
   }
 }

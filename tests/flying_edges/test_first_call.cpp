@@ -2,6 +2,8 @@
 // thread of its own, once a process, into the cache that the first extraction then draws on.
 // Each test is a process of its own (gtest_discover_tests), so each sees a first call.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
@@ -84,4 +86,22 @@ TEST(PrepareFirstExtraction, TheFirstExtractionTakesTheStockedPagesAndGivesTheSa
   ASSERT_EQ(again.point_count(), first.point_count());
   for (std::size_t i = 0; i < first.points.size(); ++i) ASSERT_EQ(first.points[i], again.points[i]);
   for (std::size_t i = 0; i < first.normals.size(); ++i) ASSERT_EQ(first.normals[i], again.normals[i]);
+}
+
+TEST(PrepareFirstExtraction, AProcessThatExitsAtOnceExitsCleanly) {
+  // Its thread is still stocking memory or extracting on the backend's workers when exit()
+  // destroys the statics: each child must still exit with its own status.
+  for (int i = 0; i < 5; ++i) {
+    const pid_t pid = ::fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      ::alarm(20);
+      fleet::prepare_first_extraction(64 * MiB);
+      std::exit(3);
+    }
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    ASSERT_TRUE(WIFEXITED(status)) << "signal " << (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+    EXPECT_EQ(WEXITSTATUS(status), 3);
+  }
 }
