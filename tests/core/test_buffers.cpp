@@ -276,6 +276,11 @@ TEST(MeshBuffer, MidSizeBlocksShareHugePageChunksAndAreHandedOutAgainWithTheirPa
 }
 
 TEST(MeshBuffer, AForkWhileAnotherThreadAllocatesLeavesTheChildAbleToAllocate) {
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  // Their own allocators' locks are not Fleet's: under ASan (no pool there) one child of 40
+  // hung once here, where the pool's and the cache's locks were released.
+  GTEST_SKIP() << "the sanitizer's allocator takes locks of its own";
+#endif
   // Another thread takes and gives back pooled and large blocks without pause; each child,
   // forked meanwhile, allocates both kinds and exits. A lock held by that thread at the fork
   // would hang the child, which its alarm then kills.

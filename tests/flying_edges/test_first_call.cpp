@@ -53,19 +53,21 @@ TEST(PrepareFirstExtraction, NothingIsStockedForZeroBytes) {
 
 TEST(PrepareFirstExtraction, TheFirstExtractionTakesTheStockedPagesAndGivesTheSameSurface) {
   SKIP_UNLESS_DEFAULT_CACHE();
-  constexpr int n = 96;
+  // Large enough for the output's triangles to be a large block (the address sanitizer's build
+  // leaves smaller blocks to malloc, not the pool).
+  constexpr int n = 160;
   std::vector<float> s(std::size_t(n) * n * n);
   for (int k = 0; k < n; ++k)
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i)
         s[(std::size_t(k) * n + j) * n + i] =
-            float(std::sqrt((i - 47.3) * (i - 47.3) + (j - 46.8) * (j - 46.8) + (k - 47.9) * (k - 47.9)));
+            float(std::sqrt((i - 79.3) * (i - 79.3) + (j - 78.8) * (j - 78.8) + (k - 79.9) * (k - 79.9)));
   fleet::volume_view v;
   v.data = s.data();
   v.type = fleet::scalar_type::float32;
   v.dims = {n, n, n};
   fleet::contour_options o;
-  o.values = {40.0};
+  o.values = {70.0};
   o.compute_normals = true;
 
   fleet::detail::trim_block_cache();
@@ -76,7 +78,7 @@ TEST(PrepareFirstExtraction, TheFirstExtractionTakesTheStockedPagesAndGivesTheSa
   // Its large blocks and the pool's chunks came out of the stock (the workspace's went back).
   const std::size_t left = fleet::detail::block_cache_bytes();
   EXPECT_LT(left, 16 * MiB);
-  EXPECT_GE(first.cell_count(), 10000);
+  EXPECT_GE(first.cell_count(), 100000);
 
   // The same surface as from fresh pages.
   fleet::detail::trim_block_cache();
