@@ -7,8 +7,13 @@ second picture must be the one that a fresh filter at the second value gives, pi
 and not the first. The colours come from the scalars' GetRange(), as a user's mapper would take
 them. Exits 77 (skipped) without a display.
 """
+import faulthandler
 import os
 import sys
+
+# It has aborted (SIGABRT) a few times under a loaded ctest, between its two filters, with no
+# message: the Python stack of the thread that aborts, for the next time.
+faulthandler.enable()
 
 from vtkmodules.vtkCommonCore import vtkObject
 from vtkmodules.vtkFiltersCore import vtkFlyingEdges3D
