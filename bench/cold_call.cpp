@@ -45,8 +45,8 @@ struct sample {
 // One process's measurement, printed as one line for the driver.
 int child(const std::string& field, int n, bool normals, int warm_reps, bool prewarm,
           bool warm_up, int prepare_mb) {
-  // As the fleet command and `import fleet` do: the backend's threads start (and memory is
-  // faulted in) while the volume is made.
+  // As the fleet command, `import fleet` and the VTK filters do: the backend's threads start
+  // (and, prepared, memory is faulted in and the code paged in) while the volume is made.
   if (prepare_mb > 0)
     fleet::prepare_first_extraction(std::size_t(prepare_mb) << 20);
   else if (warm_up)
@@ -154,11 +154,11 @@ int main(int argc, char** argv) try {
   app.add_flag("--prewarm", prewarm,
                "run a small extraction before the cold one (the process's one-time costs paid)");
   app.add_flag("--warm-up", warm_up,
-               "call fleet::smp::warm_up() before making the volume, as the fleet command, the "
-               "Python module and the VTK filters do");
+               "call fleet::smp::warm_up() before making the volume, as the 2D and plane-cut "
+               "VTK filters do");
   app.add_option("--prepare", prepare_mb,
                  "call fleet::prepare_first_extraction(MB MiB) before making the volume, as the "
-                 "fleet command and the Python module do (0: not; default 0)")
+                 "fleet command, the Python module and the 3D VTK filters do (0: not; default 0)")
       ->check(fleet::cli::integer_in(0, 4096));
   app.add_flag("--child", is_child, "(internal) measure once and print one line");
   if (const auto status = fleet_bench::parse(app, argc, argv)) return *status;
@@ -169,12 +169,15 @@ int main(int argc, char** argv) try {
   char path[4096] = {};
   const ssize_t len = readlink(self.c_str(), path, sizeof path - 1);
   if (len <= 0) throw std::runtime_error("cannot find this program's path");
+  std::string first;
+  if (prewarm)
+    first = " (each prewarmed on a 24^3 sphere)";
+  else if (prepare_mb > 0)
+    first = " (prepare_first_extraction(" + std::to_string(prepare_mb) + " MiB) first)";
+  else if (warm_up)
+    first = " (smp::warm_up() first)";
   std::printf("threads %d, normals %s, %d fresh processes per volume and backend%s, medians\n",
-              threads, normals.c_str(), processes,
-              prewarm      ? " (each prewarmed on a 24^3 sphere)"
-              : prepare_mb ? (" (prepare_first_extraction(" + std::to_string(prepare_mb) + " MiB) first)").c_str()
-              : warm_up    ? " (smp::warm_up() first)"
-                           : "");
+              threads, normals.c_str(), processes, first.c_str());
   std::printf("%-16s %-10s %10s %9s %9s %6s %12s %12s\n", "volume", "backend", "triangles",
               "cold ms", "warm ms", "ratio", "extra faults", "us per fault");
   for (const std::string& field : fields)
