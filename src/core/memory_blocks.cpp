@@ -207,7 +207,7 @@ public:
     for (auto [q, len] : release) ::munmap(q, len);
   }
 
-  /// Its lock, held around fork() (register_fork_handlers()).
+  /// Its lock, held around fork() (fork_handlers_registered).
   void lock() noexcept { mutex_.lock(); }
   void unlock() noexcept { mutex_.unlock(); }
 
@@ -403,7 +403,7 @@ public:
     return reinterpret_cast<void*>(b);
   }
 
-  /// Its lock, held around fork() (register_fork_handlers()).
+  /// Its lock, held around fork() (fork_handlers_registered).
   void lock() noexcept { mutex_.lock(); }
   void unlock() noexcept { mutex_.unlock(); }
 
@@ -471,25 +471,25 @@ small_pool& pool() {
 
 /// A fork() while another thread (prepare_first_extraction()'s, a worker's) holds the pool's or
 /// the cache's lock would leave them locked for good in the child: both are taken around it, in
-/// the order an allocation takes them.
-void register_fork_handlers() noexcept {
-  static const bool registered = [] {
-    return ::pthread_atfork(
-               [] {
-                 if (kUsePool) pool().lock();
-                 cache().lock();
-               },
-               [] {
-                 cache().unlock();
-                 if (kUsePool) pool().unlock();
-               },
-               [] {
-                 cache().unlock();
-                 if (kUsePool) pool().unlock();
-               }) == 0;
-  }();
-  (void)registered;
-}
+/// the order an allocation takes them. Registered when the library is loaded, with both made
+/// then, so that no thread can be inside their first construction when another forks.
+const bool fork_handlers_registered = [] {
+  pool();
+  cache();
+  return ::pthread_atfork(
+             [] {
+               if (kUsePool) pool().lock();
+               cache().lock();
+             },
+             [] {
+               cache().unlock();
+               if (kUsePool) pool().unlock();
+             },
+             [] {
+               cache().unlock();
+               if (kUsePool) pool().unlock();
+             }) == 0;
+}();
 
 std::size_t round_to_huge(std::size_t bytes) {
   if (bytes > std::numeric_limits<std::size_t>::max() - kHugePage) throw std::bad_alloc();
@@ -500,7 +500,6 @@ std::size_t round_to_huge(std::size_t bytes) {
 
 void* allocate_bytes(std::size_t bytes, std::size_t* usable) {
   if (bytes == 0) bytes = 64;
-  register_fork_handlers();
   if (bytes < kHugeThreshold) {
     if (kUsePool && bytes >= small_pool::kMin) {
       std::size_t size = 0;
@@ -590,7 +589,6 @@ void trim_block_cache() noexcept {
 }
 
 void stock_block_cache(std::size_t bytes) noexcept {
-  register_fork_handlers();
   try {
     std::size_t size = 0;
     void* p = cache().allocate(round_to_huge(bytes), size);

@@ -298,9 +298,11 @@ TEST(MeshBuffer, AForkWhileAnotherThreadAllocatesLeavesTheChildAbleToAllocate) {
     ASSERT_GE(pid, 0);
     if (pid == 0) {
       ::alarm(10);
+      // Under 4 MiB: a larger block is populated on the backend's threads, and oneTBB is not
+      // for forked children.
       fleet::buffer<std::byte> a, b;
       a.resize(300 * 1024);
-      b.resize(5 * MiB);
+      b.resize(3 * MiB + 1);
       a[0] = b[0] = std::byte{1};
       ::_exit(0);
     }
