@@ -793,6 +793,71 @@ TEST(FlyingEdges3D, BaselineAndVectorCopiesAgreeOnAxisAlignedVolumesOfEveryType)
   expect_axis_aligned_copies_match<std::uint64_t>(1.0e9, 1.0e10);
 }
 
+// The AVX-512 copy writes float points sixteen at a time (gathers from the sample row): through
+// a view with a stride along x (the second component of two), with the scalars, edge ids and
+// an attribute written beside them, and with NaN and infinite samples (midpoint and clamped
+// crossings), every array must be the baseline copy's, bit for bit, for every point.
+TEST(FlyingEdges3D, BaselineAndVectorCopiesAgreeOnStridedFloatsWithEveryArray) {
+  const std::array<std::int64_t, 3> d{83, 31, 27};
+  std::vector<float> s(std::size_t(2 * d[0] * d[1] * d[2]));
+  std::vector<float> attr(std::size_t(d[0] * d[1] * d[2]));
+  for (std::int64_t k = 0, n = 0; k < d[2]; ++k)
+    for (std::int64_t j = 0; j < d[1]; ++j)
+      for (std::int64_t i = 0; i < d[0]; ++i, ++n) {
+        float f = float(std::sin(0.37 * i) * std::cos(0.41 * j) + std::sin(0.33 * k + 0.13 * i));
+        if (n % 97 == 5) f = std::numeric_limits<float>::quiet_NaN();
+        if (n % 89 == 7) f = std::numeric_limits<float>::infinity();
+        if (n % 83 == 3) f = -std::numeric_limits<float>::infinity();
+        s[std::size_t(2 * n)] = -7.0f;  // component 0: not contoured
+        s[std::size_t(2 * n + 1)] = f;
+        attr[std::size_t(n)] = float(0.5 * double(i) - 0.25 * double(j) + double(k) * double(k));
+      }
+  volume_view v;
+  v.data = s.data();
+  v.type = scalar_type::float32;
+  v.components = 2;
+  v.component = 1;
+  v.dims = d;
+  v.spacing = {0.7, -1.1, 1.3};
+  v.origin = {-3.0, 2.5, 0.25};
+  v.extent_begin = {-5, 3, 0};
+  fleet::point_array_view pa;
+  pa.name = "attr";
+  pa.data = attr.data();
+  pa.type = scalar_type::float32;
+  for (int normals = 0; normals <= 1; ++normals) {
+    contour_options o = values({0.1, 0.55});
+    o.compute_normals = normals;
+    o.compute_gradients = !normals;
+    o.compute_scalars = true;
+    o.compute_edge_ids = true;
+    o.interpolate = {pa};
+    fleet::detail::set_isa(fleet::detail::isa::generic);
+    const triangle_mesh base = contour(v, o);
+    fleet::detail::set_isa(fleet::detail::isa::best);
+    ASSERT_GT(base.cell_count(), 1000);
+    ASSERT_EQ(base.attributes.size(), 1u);
+    auto same = [](const auto& x, const auto& y) {
+      return x.size() == y.size() &&
+             (x.size() == 0 || std::memcmp(x.data(), y.data(), x.size() * sizeof(x[0])) == 0);
+    };
+    for (auto copy : vector_copies()) {
+      fleet::detail::set_isa(copy);
+      const triangle_mesh m = contour(v, o);
+      const std::string where = std::string(fleet::instruction_set_name()) + (normals ? ", normals" : ", gradients");
+      fleet::detail::set_isa(fleet::detail::isa::best);
+      EXPECT_TRUE(same(m.points, base.points)) << where;
+      EXPECT_TRUE(same(m.normals, base.normals)) << where;
+      EXPECT_TRUE(same(m.gradients, base.gradients)) << where;
+      EXPECT_TRUE(same(m.scalars, base.scalars)) << where;
+      EXPECT_TRUE(same(m.edge_ids, base.edge_ids)) << where;
+      ASSERT_EQ(m.attributes.size(), 1u) << where;
+      EXPECT_TRUE(same(m.attributes[0], base.attributes[0])) << where;
+      EXPECT_TRUE(same(m.cells, base.cells)) << where;
+    }
+  }
+}
+
 TEST(FlyingEdges3D, ProgressRisesToOneAndCanCancel) {
   const std::array<std::int64_t, 3> d{30, 30, 30};
   auto s = sample<float>(d, [](auto i, auto j, auto k) { return std::sin(0.3 * i) + 0.1 * j - 0.05 * k; });
