@@ -161,7 +161,8 @@ void check_dicom_records(const std::string& path, const fs::path& f) {
 /// write past the image. So each DICOM file of the directory is read here first, with the same
 /// parser the reader uses (DICOMParser and DICOMAppHelper), and must hold exactly width x height
 /// x components x bits-allocated / 8 bytes of pixel data, with the same dims and sample layout as
-/// the others.
+/// the others. A directory without one DICOM file is refused here too: the reader's own message
+/// for it ("Couldn't get sorted files") does not say what is wrong.
 void check_dicom_slices(const std::string& path, const std::vector<fs::path>& files) {
   std::optional<std::array<long long, 4>> layout;  // width, height, components, bits
   for (const auto& f : files) {
@@ -193,6 +194,9 @@ void check_dicom_slices(const std::string& path, const std::vector<fs::path>& fi
       fail(path, "DICOM file '" + name + "' holds " + std::to_string(bytes) +
                      " bytes of pixel data, its header asks for " + std::to_string(due));
   }
+  if (!layout)
+    fail(path, "none of the directory's " + std::to_string(files.size()) +
+                   " file(s) is a DICOM file (a DICOM series is read from a directory of them)");
 }
 
 volume read_dicom(const std::string& path, const read_options& opt) {

@@ -679,7 +679,11 @@ TEST(VolumeReader, BadInputsGiveClearErrors) {
   expect_read_error(d / "empty_series", "no files");
   fs::create_directories(d / "bad_series");
   std::ofstream(d / "bad_series" / "x.dcm") << "not DICOM";
-  expect_read_error(d / "bad_series", "cannot read");
+  expect_read_error(d / "bad_series", "none of the directory's 1 file(s) is a DICOM file");
+  // A folder of other volumes (a user's slip): the same, not the reader's "Couldn't get sorted
+  // files".
+  fs::copy_file(d / "full.vti", d / "bad_series" / "full.vti");
+  expect_read_error(d / "bad_series", "none of the directory's 2 file(s) is a DICOM file");
   // Only the files this test made are there (nothing half-read was written anywhere).
   fs::remove_all(d);
 }
