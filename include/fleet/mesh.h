@@ -136,7 +136,7 @@ private:
 };
 
 namespace detail {
-/// Allocates @p bytes aligned to 64 bytes. Blocks of 64 KiB to 1 MiB are a power of two each,
+/// Allocates @p bytes aligned to 64 bytes. Blocks of 16 KiB to 1 MiB are a power of two each,
 /// carved from 2 MiB chunks advised for huge pages and handed out again, pages and all, once
 /// freed (the chunks go back to the system at trim_block_cache() when none of their blocks is in
 /// use; not under the address sanitizer, which then checks them as malloc's). Blocks of 1 MiB
@@ -181,6 +181,10 @@ void trim_block_cache() noexcept;
 void stock_block_cache(std::size_t bytes) noexcept;
 /// Bytes held by the cache of freed blocks.
 std::size_t block_cache_bytes() noexcept;
+/// Bytes of the 2 MiB chunks that blocks of 16 KiB to 1 MiB are carved from, with blocks in use
+/// or not (a chunk comes from the cache, and goes back to it at trim_block_cache() when none of
+/// its blocks is in use); 0 under the address sanitizer.
+std::size_t block_pool_bytes() noexcept;
 /// What fresh memory costs to fault in on this machine, in seconds per byte: measured once per
 /// process, at the first call, by mapping 4 MiB as a large block is mapped, writing to each of
 /// its pages and unmapping it (1024 page faults where transparent huge pages are off). 0 where

@@ -355,7 +355,7 @@ block_cache& cache() {
   return *c;
 }
 
-/// Blocks of 64 KiB up to 1 MiB, a power of two each, carved from 2 MiB chunks mapped as large
+/// Blocks of 16 KiB up to 1 MiB, a power of two each, carved from 2 MiB chunks mapped as large
 /// blocks are: a workspace's row arrays and a small mesh's arrays share huge pages (a fault per
 /// 2 MiB where malloc's fresh mappings take one per 4 KiB, each a host fault on a VM that hands
 /// freed memory back), and a freed block is handed out again with its pages. A block of a size
@@ -364,9 +364,9 @@ block_cache& cache() {
 /// cache at trim() once none of its blocks is in use.
 class small_pool {
 public:
-  static constexpr std::size_t kMin = std::size_t{64} << 10;
+  static constexpr std::size_t kMin = std::size_t{16} << 10;
   static constexpr std::size_t kMax = kHugeThreshold;
-  static constexpr int kSizes = 5;  // 64, 128, 256, 512 KiB, 1 MiB
+  static constexpr int kSizes = 7;  // 16, 32, 64, 128, 256, 512 KiB, 1 MiB
   static_assert((kMin << (kSizes - 1)) == kMax && 2 * kMax == kHugePage);
 
   /// A block of at least @p bytes (kMin to kMax), its size into @p size; null if the system
@@ -401,6 +401,12 @@ public:
     ++chunks_.at(chunk_of(b));
     used_.emplace(b, c);
     return reinterpret_cast<void*>(b);
+  }
+
+  /// Bytes of the chunks it holds (in use or not).
+  std::size_t chunk_bytes() noexcept {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return chunks_.size() * kHugePage;
   }
 
   /// Its lock, held around fork() (fork_handlers_registered).
@@ -601,6 +607,8 @@ void stock_block_cache(std::size_t bytes) noexcept {
 }
 
 std::size_t block_cache_bytes() noexcept { return cache().cached(); }
+
+std::size_t block_pool_bytes() noexcept { return kUsePool ? pool().chunk_bytes() : 0; }
 
 namespace {
 std::atomic<double> fresh_memory_cost_override{0.0};

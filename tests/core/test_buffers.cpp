@@ -251,10 +251,21 @@ TEST(MeshBuffer, MidSizeBlocksShareHugePageChunksAndAreHandedOutAgainWithTheirPa
   d.resize(1024 * KiB - 1);
   EXPECT_EQ(d.capacity(), 1024 * KiB);
   EXPECT_EQ(chunk(d.data()), chunk(b.data()));
-  // The smallest the pool takes, from a new chunk (the first is full).
+  // A 64 KiB block, from a new chunk (the first is full).
   e.resize(64 * KiB);
   EXPECT_EQ(e.capacity(), 64 * KiB);
   EXPECT_NE(chunk(e.data()), chunk(b.data()));
+  // The smallest the pool takes, 16 KiB (a workspace's row arrays on a small volume), from e's
+  // chunk; below it, malloc's.
+  {
+    fleet::buffer<std::byte> f, g;
+    f.resize(9 * KiB + 1);  // below the pool: exactly what was asked for
+    EXPECT_EQ(f.capacity(), 9 * KiB + 1);
+    g.resize(16 * KiB);
+    EXPECT_EQ(g.capacity(), 16 * KiB);
+    EXPECT_EQ(chunk(g.data()), chunk(e.data()));
+    EXPECT_EQ(reinterpret_cast<std::uintptr_t>(g.data()) % (16 * KiB), 0u);
+  }
   std::memset(d.data(), 4, d.capacity());
   std::memset(e.data(), 5, e.capacity());
   EXPECT_EQ(c.data()[0], std::byte{3});

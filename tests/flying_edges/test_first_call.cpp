@@ -18,12 +18,18 @@ namespace {
 
 constexpr std::size_t MiB = std::size_t{1} << 20;
 
-/// Waits up to 10 s for the block cache to hold at least @p bytes; its bytes then.
-std::size_t wait_for_cache(std::size_t bytes) {
+/// The stock's bytes: the block cache's, and the pool's chunks (which the small extractions that
+/// page the code in take from the cache, and keep for the first call's small arrays).
+std::size_t stocked() {
+  return fleet::detail::block_cache_bytes() + fleet::detail::block_pool_bytes();
+}
+
+/// Waits up to 10 s for the stock to hold at least @p bytes; its bytes then.
+std::size_t wait_for_stock(std::size_t bytes) {
   const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-  while (fleet::detail::block_cache_bytes() < bytes && std::chrono::steady_clock::now() < until)
+  while (stocked() < bytes && std::chrono::steady_clock::now() < until)
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  return fleet::detail::block_cache_bytes();
+  return stocked();
 }
 
 #define SKIP_UNLESS_DEFAULT_CACHE()                                                        \
@@ -34,13 +40,13 @@ std::size_t wait_for_cache(std::size_t bytes) {
 TEST(PrepareFirstExtraction, StocksTheCacheOnAThreadOfItsOwnOnlyOnce) {
   SKIP_UNLESS_DEFAULT_CACHE();
   fleet::detail::trim_block_cache();
-  ASSERT_EQ(fleet::detail::block_cache_bytes(), 0u);
+  ASSERT_EQ(stocked(), 0u);
   fleet::prepare_first_extraction(8 * MiB);
-  EXPECT_EQ(wait_for_cache(8 * MiB), 8 * MiB);
+  EXPECT_EQ(wait_for_stock(8 * MiB), 8 * MiB);
   // A second call stocks nothing more.
   fleet::prepare_first_extraction(8 * MiB);
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  EXPECT_EQ(fleet::detail::block_cache_bytes(), 8 * MiB);
+  EXPECT_EQ(stocked(), 8 * MiB);
 }
 
 TEST(PrepareFirstExtraction, NothingIsStockedForZeroBytes) {
@@ -49,6 +55,8 @@ TEST(PrepareFirstExtraction, NothingIsStockedForZeroBytes) {
   fleet::prepare_first_extraction(0);
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   EXPECT_EQ(fleet::detail::block_cache_bytes(), 0u);
+  // The small extractions' arrays took their chunks from the system: at most one.
+  EXPECT_LE(fleet::detail::block_pool_bytes(), 2 * MiB);
 }
 
 TEST(PrepareFirstExtraction, TheFirstExtractionTakesTheStockedPagesAndGivesTheSameSurface) {
@@ -72,7 +80,7 @@ TEST(PrepareFirstExtraction, TheFirstExtractionTakesTheStockedPagesAndGivesTheSa
 
   fleet::detail::trim_block_cache();
   fleet::prepare_first_extraction(16 * MiB);
-  ASSERT_EQ(wait_for_cache(16 * MiB), 16 * MiB);
+  ASSERT_EQ(wait_for_stock(16 * MiB), 16 * MiB);
   fleet::triangle_mesh first;
   fleet::flying_edges_3d(v, o, first);
   // Its large blocks and the pool's chunks came out of the stock (the workspace's went back).
