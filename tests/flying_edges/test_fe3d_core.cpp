@@ -796,7 +796,8 @@ TEST(FlyingEdges3D, BaselineAndVectorCopiesAgreeOnAxisAlignedVolumesOfEveryType)
 // The AVX-512 copy writes float points sixteen at a time (gathers from the sample row): through
 // a view with a stride along x (the second component of two), with the scalars, edge ids and
 // an attribute written beside them, and with NaN and infinite samples (midpoint and clamped
-// crossings), every array must be the baseline copy's, bit for bit, for every point.
+// crossings), every array must be the baseline copy's, bit for bit, for every point (but for
+// the NaN gradients beside infinite samples, which need only be NaN in both).
 TEST(FlyingEdges3D, BaselineAndVectorCopiesAgreeOnStridedFloatsWithEveryArray) {
   const std::array<std::int64_t, 3> d{83, 31, 27};
   std::vector<float> s(std::size_t(2 * d[0] * d[1] * d[2]));
@@ -848,7 +849,12 @@ TEST(FlyingEdges3D, BaselineAndVectorCopiesAgreeOnStridedFloatsWithEveryArray) {
       fleet::detail::set_isa(fleet::detail::isa::best);
       EXPECT_TRUE(same(m.points, base.points)) << where;
       EXPECT_TRUE(same(m.normals, base.normals)) << where;
-      EXPECT_TRUE(same(m.gradients, base.gradients)) << where;
+      // A gradient beside an infinite sample is NaN (inf - inf), whose sign and payload depend on
+      // the order the compiler gave the operands: NaN matches NaN, everything else bit for bit.
+      ASSERT_EQ(m.gradients.size(), base.gradients.size()) << where;
+      for (std::size_t n = 0; n < m.gradients.size(); ++n)
+        if (!(std::isnan(m.gradients[n]) && std::isnan(base.gradients[n])))
+          ASSERT_EQ(std::memcmp(&m.gradients[n], &base.gradients[n], sizeof(float)), 0) << where << ", " << n;
       EXPECT_TRUE(same(m.scalars, base.scalars)) << where;
       EXPECT_TRUE(same(m.edge_ids, base.edge_ids)) << where;
       ASSERT_EQ(m.attributes.size(), 1u) << where;
