@@ -47,6 +47,13 @@ volume_view view_of(const std::vector<T>& v, std::array<std::int64_t, 3> d) {
   return vv;
 }
 
+/// Whether two output arrays hold the same bytes (an array not asked for is empty in both).
+template <class A>
+bool same_bytes(const A& x, const A& y) {
+  return x.size() == y.size() &&
+         (x.size() == 0 || std::memcmp(x.data(), y.data(), x.size() * sizeof(x[0])) == 0);
+}
+
 triangle_mesh contour(const volume_view& v, contour_options o) {
   triangle_mesh m;
   fleet::flying_edges_3d(v, o, m);
@@ -509,21 +516,18 @@ TEST(FlyingEdges3D, OutputIsBitwiseIdenticalOnEveryBackendAndThreadCount) {
     fleet::flying_edges_3d(view_of(s, d), o, ref);
   }
   ASSERT_GT(ref.cell_count(), 1000);
-  auto same = [](const auto& x, const auto& y) {
-    return x.size() == y.size() && std::memcmp(x.data(), y.data(), x.size() * sizeof(x[0])) == 0;
-  };
   for (auto b : fleet::smp::available_backends())
     for (int threads : {1, 2, 3, 4}) {
       fleet::smp::scoped_backend scope(b, threads);
       triangle_mesh m;
       fleet::flying_edges_3d(view_of(s, d), o, m);
       const std::string where = std::string(fleet::smp::backend_name(b)) + " x" + std::to_string(threads);
-      EXPECT_TRUE(same(m.points, ref.points)) << where;
-      EXPECT_TRUE(same(m.normals, ref.normals)) << where;
-      EXPECT_TRUE(same(m.gradients, ref.gradients)) << where;
-      EXPECT_TRUE(same(m.scalars, ref.scalars)) << where;
-      EXPECT_TRUE(same(m.attributes[0], ref.attributes[0])) << where;
-      EXPECT_TRUE(same(m.cells, ref.cells)) << where;
+      EXPECT_TRUE(same_bytes(m.points, ref.points)) << where;
+      EXPECT_TRUE(same_bytes(m.normals, ref.normals)) << where;
+      EXPECT_TRUE(same_bytes(m.gradients, ref.gradients)) << where;
+      EXPECT_TRUE(same_bytes(m.scalars, ref.scalars)) << where;
+      EXPECT_TRUE(same_bytes(m.attributes[0], ref.attributes[0])) << where;
+      EXPECT_TRUE(same_bytes(m.cells, ref.cells)) << where;
     }
 }
 
@@ -553,20 +557,16 @@ void expect_vector_copies_match(const volume_view& v, const contour_options& o,
   fleet::flying_edges_3d(v, o, base);
   fleet::detail::set_isa(fleet::detail::isa::best);
   ASSERT_GT(base.cell_count(), 1000) << what;
-  auto same = [](const auto& x, const auto& y) {  // an array not asked for is empty (null) in both
-    return x.size() == y.size() &&
-           (x.size() == 0 || std::memcmp(x.data(), y.data(), x.size() * sizeof(x[0])) == 0);
-  };
   for (auto copy : vector_copies()) {
     triangle_mesh m;
     fleet::detail::set_isa(copy);
     const std::string where = what + ", " + fleet::instruction_set_name();
     fleet::flying_edges_3d(v, o, m);
     fleet::detail::set_isa(fleet::detail::isa::best);
-    EXPECT_TRUE(same(m.points, base.points)) << where;
-    EXPECT_TRUE(same(m.normals, base.normals)) << where;
-    EXPECT_TRUE(same(m.gradients, base.gradients)) << where;
-    EXPECT_TRUE(same(m.cells, base.cells)) << where;
+    EXPECT_TRUE(same_bytes(m.points, base.points)) << where;
+    EXPECT_TRUE(same_bytes(m.normals, base.normals)) << where;
+    EXPECT_TRUE(same_bytes(m.gradients, base.gradients)) << where;
+    EXPECT_TRUE(same_bytes(m.cells, base.cells)) << where;
   }
 }
 
@@ -838,28 +838,25 @@ TEST(FlyingEdges3D, BaselineAndVectorCopiesAgreeOnStridedFloatsWithEveryArray) {
     fleet::detail::set_isa(fleet::detail::isa::best);
     ASSERT_GT(base.cell_count(), 1000);
     ASSERT_EQ(base.attributes.size(), 1u);
-    auto same = [](const auto& x, const auto& y) {
-      return x.size() == y.size() &&
-             (x.size() == 0 || std::memcmp(x.data(), y.data(), x.size() * sizeof(x[0])) == 0);
-    };
     for (auto copy : vector_copies()) {
       fleet::detail::set_isa(copy);
       const triangle_mesh m = contour(v, o);
       const std::string where = std::string(fleet::instruction_set_name()) + (normals ? ", normals" : ", gradients");
       fleet::detail::set_isa(fleet::detail::isa::best);
-      EXPECT_TRUE(same(m.points, base.points)) << where;
-      EXPECT_TRUE(same(m.normals, base.normals)) << where;
+      EXPECT_TRUE(same_bytes(m.points, base.points)) << where;
+      EXPECT_TRUE(same_bytes(m.normals, base.normals)) << where;
       // A gradient beside an infinite sample is NaN (inf - inf), whose sign and payload depend on
       // the order the compiler gave the operands: NaN matches NaN, everything else bit for bit.
       ASSERT_EQ(m.gradients.size(), base.gradients.size()) << where;
-      for (std::size_t n = 0; n < m.gradients.size(); ++n)
-        if (!(std::isnan(m.gradients[n]) && std::isnan(base.gradients[n])))
-          ASSERT_EQ(std::memcmp(&m.gradients[n], &base.gradients[n], sizeof(float)), 0) << where << ", " << n;
-      EXPECT_TRUE(same(m.scalars, base.scalars)) << where;
-      EXPECT_TRUE(same(m.edge_ids, base.edge_ids)) << where;
+      for (std::size_t n = 0; n < m.gradients.size(); ++n) {
+        if (std::isnan(m.gradients[n]) && std::isnan(base.gradients[n])) continue;
+        ASSERT_EQ(std::memcmp(&m.gradients[n], &base.gradients[n], sizeof(float)), 0) << where << ", " << n;
+      }
+      EXPECT_TRUE(same_bytes(m.scalars, base.scalars)) << where;
+      EXPECT_TRUE(same_bytes(m.edge_ids, base.edge_ids)) << where;
       ASSERT_EQ(m.attributes.size(), 1u) << where;
-      EXPECT_TRUE(same(m.attributes[0], base.attributes[0])) << where;
-      EXPECT_TRUE(same(m.cells, base.cells)) << where;
+      EXPECT_TRUE(same_bytes(m.attributes[0], base.attributes[0])) << where;
+      EXPECT_TRUE(same_bytes(m.cells, base.cells)) << where;
     }
   }
 }
