@@ -597,10 +597,13 @@ TEST(Cancellation, FlagStopsWithinASlice) {
   // Uncancelled time, then a cancellation from another thread once counting is done (the second
   // progress report says so): stopping only between passes would take the whole generation pass
   // (most of the call on this dense surface); a slice is a tiny part of it.
-  // Timing noise on a shared machine only adds: the fastest of three of each is compared.
+  // Timing noise on a shared machine only adds (a worker descheduled in the middle of its slice
+  // under ctest -j holds the end up by a time slice of the scheduler's): the fastest of each is
+  // compared, over up to nine tries, until one is within the bound. A flag read only between
+  // passes misses it in every try.
   double whole = 1e300, latency = 1e300;
   using clock = std::chrono::steady_clock;
-  for (int rep = 0; rep < 3; ++rep) {
+  for (int rep = 0; rep < 9 && !(rep >= 3 && latency < 0.1 * whole); ++rep) {
     flag = false;
     o.progress = nullptr;
     const auto t0 = clock::now();
