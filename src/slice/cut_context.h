@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -109,6 +110,10 @@ struct cut_context {
   row_class* rows = nullptr;         // x_rows
   std::int64_t* point_base = nullptr;  // x_rows: point count, then first id
   std::int64_t* tri_base = nullptr;    // cell_rows: triangle count, then first id
+  /// About how many cells of a row of cells the plane can cut (and how many edges of an x-row
+  /// it crosses): 1 + |N_y| / |N_x| + |N_z| / |N_x| in index space, nx - 1 for a plane
+  /// parallel to x. The passes size their tasks by it (row_span()).
+  std::int64_t span = 1;
 
   /// Compact index of x-row (j, k), or -1 when it is outside its slice's band.
   std::int64_t row_at(std::int64_t j, std::int64_t k) const noexcept {
@@ -116,6 +121,20 @@ struct cut_context {
     return b.holds(j) ? b.first + (j - b.j0) : -1;
   }
 };
+
+/// The work estimate of cut_context::span for plane @p P over rows of @p nx samples.
+inline std::int64_t row_span(const index_plane& P, std::int64_t nx) noexcept {
+  const double ax = std::abs(P.N[0]);
+  const double s = 2.0 + (std::abs(P.N[1]) + std::abs(P.N[2])) / ax;  // inf when ax == 0
+  return s < double(nx - 1) ? static_cast<std::int64_t>(s) : std::max<std::int64_t>(nx - 1, 1);
+}
+
+/// Rows per task for a pass doing about @p work units (cells or points) per task, at most
+/// @p cap rows: an axis-aligned plane puts a whole row of cells in each of a few rows, and a
+/// fixed row count would leave it all to one task.
+inline std::int64_t rows_per_task(const cut_context& c, std::int64_t work, std::int64_t cap) noexcept {
+  return std::clamp<std::int64_t>(work / std::max<std::int64_t>(c.span, 1), 1, cap);
+}
 
 /// Walks the (j, k) of compact rows [begin, end) of @p bands (n slices): f(r, j, k).
 template <class F>

@@ -28,7 +28,7 @@ std::int64_t count_rows(cut_context& c) {
 
   const auto& cases = cube_cases();
   std::atomic<std::int64_t> cut_cells{0};
-  sliced_for(c.opt->cancel, c.cell_rows, 2048, [&](std::int64_t b, std::int64_t e) {
+  sliced_for(c.opt->cancel, c.cell_rows, rows_per_task(c, 8192, 2048), [&](std::int64_t b, std::int64_t e) {
     std::int64_t cut = 0;
     for_rows(c.cbands, nz - 1, b, e, [&](std::int64_t r, std::int64_t j, std::int64_t k) {
       const row_class* const q[4] = {&c.rows[c.row_at(j, k)], &c.rows[c.row_at(j + 1, k)],

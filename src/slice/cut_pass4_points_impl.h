@@ -105,7 +105,7 @@ void generate_points(const cut_context& c, const point_source<T>& src, const mes
     if (j + 1 < ny) prefetch_line(p + src.inc[1]);
     if (k + 1 < nz) prefetch_line(p + src.inc[2]);
   };
-  sliced_for(c.opt->cancel, c.x_rows, 1024, [&](std::int64_t b, std::int64_t e) {
+  sliced_for(c.opt->cancel, c.x_rows, rows_per_task(c, 2048, 1024), [&](std::int64_t b, std::int64_t e) {
     // Rows b .. b + kAhead first; then each row asks for the one kAhead after it.
     const std::int64_t pend = std::min(e, b + kAhead);
     for_rows(c.xbands, nz, b, pend, [&](std::int64_t r, std::int64_t j, std::int64_t k) { prefetch_row(r, j, k); });

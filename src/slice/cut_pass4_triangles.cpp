@@ -11,7 +11,7 @@ template <class Id>
 void write_triangles(const cut_context& c, Id* cells) {
   const auto& cases = cube_cases();
   const std::int64_t nx = c.nx;
-  sliced_for(c.opt->cancel, c.cell_rows, 2048, [&](std::int64_t b, std::int64_t e) {
+  sliced_for(c.opt->cancel, c.cell_rows, rows_per_task(c, 4096, 2048), [&](std::int64_t b, std::int64_t e) {
     for_rows(c.cbands, c.nz - 1, b, e, [&](std::int64_t r, std::int64_t j, std::int64_t k) {
       const std::int64_t qi[4] = {c.row_at(j, k), c.row_at(j + 1, k), c.row_at(j, k + 1),
                                   c.row_at(j + 1, k + 1)};

@@ -164,6 +164,7 @@ plane_cut_stats cut_plane(const volume_view& volume, const plane_cut_options& op
   c.nz = volume.dims[2];
   c.opt = &options;
   c.plane = to_index_space(volume, options);
+  c.span = row_span(c.plane, c.nx);
   auto report = [&](double fraction) {
     if (options.cancel && options.cancel->load(std::memory_order_relaxed)) throw cancelled();
     if (options.progress && !options.progress(fraction)) throw cancelled();
