@@ -232,37 +232,44 @@ TEST(PlaneCut, BitwiseTheSameOnEveryBackendAndThreadCount) {
   const auto vol = fleet::data_gen::make_field(p);
   std::vector<double> extra(std::size_t(2 * vol.sample_count()));
   for (std::size_t i = 0; i < extra.size(); ++i) extra[i] = std::sin(double(i));
-  fleet::plane_cut_options opt;
-  opt.origin = {1.5, -2.25, 3.0};
-  opt.normal = {0.3, 0.5, 0.81};
-  opt.compute_normals = true;
-  fleet::point_array_view a;
-  a.name = "extra";
-  a.data = extra.data();
-  a.type = fleet::scalar_type::float64;
-  a.components = 2;
-  opt.interpolate = {a};
-  fleet::triangle_mesh ref;
-  {
-    fleet::smp::scoped_backend seq(fleet::smp::backend::sequential);
-    fleet::cut_plane(vol.view(), opt, ref);
-  }
-  ASSERT_GT(ref.cell_count(), 1000);
-  fleet::plane_cut_workspace ws;
-  for (fleet::smp::backend b : fleet::smp::available_backends())
-    for (int threads : {1, 2, 3}) {
-      SCOPED_TRACE(std::string(fleet::smp::backend_name(b)) + " x" + std::to_string(threads));
-      fleet::smp::scoped_backend sb(b, threads);
-      fleet::triangle_mesh m;
-      fleet::cut_plane(vol.view(), opt, m, &ws);
-      ASSERT_EQ(m.point_count(), ref.point_count());
-      ASSERT_EQ(m.cell_count(), ref.cell_count());
-      EXPECT_EQ(0, std::memcmp(m.points.data(), ref.points.data(), 12 * m.point_count()));
-      EXPECT_EQ(0, std::memcmp(m.normals.data(), ref.normals.data(), 12 * m.point_count()));
-      EXPECT_EQ(0, std::memcmp(m.scalars.data(), ref.scalars.data(), 4 * m.point_count()));
-      EXPECT_EQ(0, std::memcmp(m.attributes[0].data(), ref.attributes[0].data(), 16 * m.point_count()));
-      EXPECT_EQ(0, std::memcmp(m.cells.data(), ref.cells.data(), 12 * m.cell_count()));
+  // Oblique, and planes along an axis or nearly so, whose few rows each hold a whole row of
+  // cells: the passes split those rows into several tasks.
+  for (const std::array<double, 3> normal :
+       {std::array<double, 3>{0.3, 0.5, 0.81}, {0.0, 0.0, 1.0}, {0.0, 1.0, 0.0}, {0.01, 0.02, 1.0}}) {
+    SCOPED_TRACE("normal " + std::to_string(normal[0]) + "," + std::to_string(normal[1]) + "," +
+                 std::to_string(normal[2]));
+    fleet::plane_cut_options opt;
+    opt.origin = {1.5, -2.25, 3.0};
+    opt.normal = normal;
+    opt.compute_normals = true;
+    fleet::point_array_view a;
+    a.name = "extra";
+    a.data = extra.data();
+    a.type = fleet::scalar_type::float64;
+    a.components = 2;
+    opt.interpolate = {a};
+    fleet::triangle_mesh ref;
+    {
+      fleet::smp::scoped_backend seq(fleet::smp::backend::sequential);
+      fleet::cut_plane(vol.view(), opt, ref);
     }
+    ASSERT_GT(ref.cell_count(), 1000);
+    fleet::plane_cut_workspace ws;
+    for (fleet::smp::backend b : fleet::smp::available_backends())
+      for (int threads : {1, 2, 3}) {
+        SCOPED_TRACE(std::string(fleet::smp::backend_name(b)) + " x" + std::to_string(threads));
+        fleet::smp::scoped_backend sb(b, threads);
+        fleet::triangle_mesh m;
+        fleet::cut_plane(vol.view(), opt, m, &ws);
+        ASSERT_EQ(m.point_count(), ref.point_count());
+        ASSERT_EQ(m.cell_count(), ref.cell_count());
+        EXPECT_EQ(0, std::memcmp(m.points.data(), ref.points.data(), 12 * m.point_count()));
+        EXPECT_EQ(0, std::memcmp(m.normals.data(), ref.normals.data(), 12 * m.point_count()));
+        EXPECT_EQ(0, std::memcmp(m.scalars.data(), ref.scalars.data(), 4 * m.point_count()));
+        EXPECT_EQ(0, std::memcmp(m.attributes[0].data(), ref.attributes[0].data(), 16 * m.point_count()));
+        EXPECT_EQ(0, std::memcmp(m.cells.data(), ref.cells.data(), 12 * m.cell_count()));
+      }
+  }
 }
 
 TEST(PlaneCut, BadInputIsAFleetError) {
