@@ -27,8 +27,12 @@ void write_triangles(const cut_context& c, Id* cells) {
       std::int64_t xl, xr;
       cell_trim(q, nx, xl, xr);
       Id* out = cells + 3 * c.tri_base[r];
+      // The rows' classes as locals: the id stores below could alias them (both int32), and
+      // the compiler would read all four again after every triangle.
+      const row_class lq[4] = {*q[0], *q[1], *q[2], *q[3]};
+      const row_class* const ql[4] = {&lq[0], &lq[1], &lq[2], &lq[3]};
       for (std::int64_t i = xl; i < xr; ++i) {
-        const cube_case& cc = cases[cell_case(q, i)];
+        const cube_case& cc = cases[cell_case(ql, i)];
         if (cc.triangles == 0) continue;
         const std::int64_t id[12] = {pb[0], pb[1], pb[2], pb[3],
                                      y0 + ey0.rank(i), y0 + ey0.rank(i + 1),
