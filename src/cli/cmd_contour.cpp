@@ -75,6 +75,32 @@ private:
   const char* phase_ = nullptr;
 };
 
+/// One warning line on stderr naming the requested labels whose surface is empty (a label no
+/// voxel holds, a typing slip in --labels, or one whose voxels meet no other value), as for an
+/// iso value outside the data range. The shared form has no per-label surfaces to tell.
+void warn_empty_labels(const label_surfaces_result& res, progress_bar& bar) {
+  if (res.cell_offsets.size() != res.labels.size() + 1) return;
+  std::vector<double> empty;
+  for (std::size_t n = 0; n < res.labels.size(); ++n)
+    if (res.cell_offsets[n + 1] == res.cell_offsets[n]) empty.push_back(res.labels[n]);
+  if (empty.empty()) return;
+  std::string list;
+  constexpr std::size_t shown = 10;
+  for (std::size_t n = 0; n < std::min(empty.size(), shown); ++n) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%s%g", n ? ", " : "", empty[n]);
+    list += text;
+  }
+  if (empty.size() > shown) list += " and " + std::to_string(empty.size() - shown) + " more";
+  bar.finish();
+  std::fprintf(stderr,
+               "fleet contour: warning: %s %s %s an empty surface (no voxel holds %s, or %s "
+               "voxels meet no other value)\n",
+               empty.size() == 1 ? "label" : "labels", list.c_str(),
+               empty.size() == 1 ? "has" : "have", empty.size() == 1 ? "it" : "them",
+               empty.size() == 1 ? "its" : "their");
+}
+
 /// What fleet contour's command line sets.
 struct contour_args {
   io::read_options read;
@@ -185,6 +211,7 @@ int run_contour(const contour_args& args) {
       };
     triangle_mesh mesh;
     const label_surfaces_result res = label_surfaces(v, lopt, mesh);
+    warn_empty_labels(res, bar);
     t0 = std::chrono::steady_clock::now();
     bar.update("writing", 1.0);
     io::mesh_write_options wopt;

@@ -185,6 +185,29 @@ TEST_F(CliLabels, SharedBoundariesWriteEachBoundaryOnceWithItsLabelPair) {
   EXPECT_EQ(run("contour " + f + " --labels all --shared-boundaries -o " + path("x_{label}.vtp")).status, 2);
 }
 
+TEST_F(CliLabels, ALabelWithNoSurfaceIsNamedInAWarning) {
+  const std::string f = label_map();  // labels 1..25
+  const result r = run("contour " + f + " --labels 3,999 -o " + path("two.vtp"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("warning: label 999 has an empty surface"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("label 3 "), std::string::npos) << r.err;
+  // The file still holds label 3's surface, as VTK makes it.
+  vtkNew<vtkXMLPolyDataReader> reader;
+  reader->SetFileName(path("two.vtp").c_str());
+  reader->Update();
+  EXPECT_EQ(reader->GetOutput()->GetNumberOfPolys(), vtk_label_triangles(vtk_image(f), 3));
+  const result many = run("contour " + f +
+                          " --labels 1001,1002,1003,1004,1005,1006,1007,1008,1009,1010,1011,1012 -o " +
+                          path("none.vtp"));
+  ASSERT_EQ(many.status, 0) << many.err;
+  EXPECT_NE(many.err.find("labels 1001, 1002"), std::string::npos) << many.err;
+  EXPECT_NE(many.err.find("and 2 more"), std::string::npos) << many.err;
+  // Every label of the map has a surface: no warning.
+  const result all = run("contour " + f + " --labels all -o " + path("all.vtp"));
+  ASSERT_EQ(all.status, 0) << all.err;
+  EXPECT_EQ(all.err.find("warning"), std::string::npos) << all.err;
+}
+
 TEST_F(CliLabels, BadSelectionsAreRefusedAndLeaveNothing) {
   const std::string f = label_map();
   for (const std::string bad : {"--labels 3,,4", "--labels x", "--labels 9:2", "--labels 1,nan"}) {
