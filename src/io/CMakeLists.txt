@@ -24,9 +24,14 @@ if(FLEET_HAVE_VTK)
   # The VTK part's objects, for fleet_io (a static library whose programs link every object: the
   # entry is asked for by name, which pulls the rest; a weak reference would not) and for the
   # module.
-  add_library(fleet_io_vtk_objects OBJECT vtk_module.cpp mesh_writer_vtk.cpp)
+  # The VTK adapter's image view (vtk/image_view.h) is compiled in rather than linked from
+  # fleet::vtk: that library brings VTK's filters and rendering core, a third of the module's
+  # loading time, for two functions.
+  add_library(fleet_io_vtk_objects OBJECT vtk_module.cpp mesh_writer_vtk.cpp
+    ${PROJECT_SOURCE_DIR}/src/vtk/image_view.cxx)
   target_include_directories(fleet_io_vtk_objects PRIVATE ${PROJECT_SOURCE_DIR}/src)
-  set(fleet_io_vtk_libraries fleet::vtk VTK::IOCore VTK::IOXML VTK::IOLegacy VTK::CommonDataModel)
+  set(fleet_io_vtk_libraries fleet::core VTK::IOCore VTK::IOXML VTK::IOLegacy VTK::CommonDataModel
+    VTK::CommonMath VTK::CommonCore)
   target_link_libraries(fleet_io_vtk_objects PUBLIC fleet_io_base ${fleet_io_vtk_libraries}
     PRIVATE fleet_build_flags)
   add_library(fleet_io STATIC $<TARGET_OBJECTS:fleet_io_vtk_objects>)
