@@ -193,7 +193,8 @@ private:
 /// not wait for fresh pages (about 0.1 to 10 ms a 2 MiB page on the project's VMs), then runs a
 /// few small extractions on the calling thread's backend, so that it finds the code and the
 /// workers' stacks paged in. Only the first call in a process does this; the memory stays the
-/// process's until detail::trim_block_cache(); exit() waits for the thread (a few ms at most).
+/// process's until detail::trim_block_cache(); exit() stops the thread at the next 2 MiB of the
+/// stock or the next small extraction and waits for that (a few ms at most).
 /// Never throws.
 void prepare_first_extraction(std::size_t bytes = std::size_t{16} << 20) noexcept;
 

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <algorithm>
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -177,8 +178,9 @@ void trim_block_cache() noexcept;
 /// Puts @p bytes of memory, faulted in, into the cache of large blocks (at most its limit), for
 /// the next blocks to take instead of fresh pages; blocks on the calling thread, which should
 /// have nothing else to do (fleet::prepare_first_extraction() calls it on a thread of its own).
-/// Never throws: where the system refuses, nothing is cached.
-void stock_block_cache(std::size_t bytes) noexcept;
+/// Never throws: where the system refuses, nothing is cached. With @p stop, the faulting in stops
+/// at the next 2 MiB once *stop is set (what was faulted in by then is cached all the same).
+void stock_block_cache(std::size_t bytes, const std::atomic<bool>* stop = nullptr) noexcept;
 /// Bytes held by the cache of freed blocks.
 std::size_t block_cache_bytes() noexcept;
 /// Bytes of the 2 MiB chunks that blocks of 16 KiB to 1 MiB are carved from, with blocks in use

@@ -594,13 +594,17 @@ void trim_block_cache() noexcept {
   cache().trim();
 }
 
-void stock_block_cache(std::size_t bytes) noexcept {
+void stock_block_cache(std::size_t bytes, const std::atomic<bool>* stop) noexcept {
   try {
     std::size_t size = 0;
     void* p = cache().allocate(round_to_huge(bytes), size);
     if (!p) return;
-    // On this thread: the call is made on one that has nothing else to do meanwhile.
-    ::madvise(p, size, kPopulateWrite);
+    // On this thread: the call is made on one that has nothing else to do meanwhile. A huge
+    // page at a time, so that a process that is done (stop set at exit) waits for one at most.
+    auto* b = static_cast<char*>(p);
+    for (std::size_t at = 0; at < size && !(stop && stop->load(std::memory_order_relaxed));
+         at += kHugePage)
+      ::madvise(b + at, std::min(kHugePage, size - at), kPopulateWrite);
     cache().give_back(p);
   } catch (...) {  // no memory: the extraction that needs it reports that
   }

@@ -20,8 +20,8 @@ namespace {
 /// without, on backend @p b at @p threads (oneTBB's workers are the ones the first real call
 /// uses, and smp::warm_up() made their arena; an OpenMP team would be this thread's own, so
 /// OpenMP and a single thread run them here alone): the first real call then finds the passes'
-/// code, tables and the workers' stacks paged in.
-void page_in_code(smp::backend b, int threads) noexcept {
+/// code, tables and the workers' stacks paged in. Stops between extractions once @p stop is set.
+void page_in_code(smp::backend b, int threads, const std::atomic<bool>& stop) noexcept {
   try {
     const bool tbb = b == smp::backend::tbb && threads > 1;
     smp::scoped_backend on(tbb ? b : smp::backend::sequential, tbb ? threads : 1);
@@ -33,6 +33,7 @@ void page_in_code(smp::backend b, int threads) noexcept {
           d[(k * n + j) * n + i] =
               std::sqrt(double((i - 11) * (i - 11) + (j - 12) * (j - 12) + (k - 11) * (k - 11)));
     const auto run = [&](auto sample) {
+      if (stop.load(std::memory_order_relaxed)) return;
       using T = decltype(sample);
       std::vector<T> s(d.size());
       for (std::size_t i = 0; i < d.size(); ++i) s[i] = static_cast<T>(4 * d[i]);
@@ -70,13 +71,18 @@ void prepare_first_extraction(std::size_t bytes) noexcept {
     // neither joins it nor terminates over it.
     static std::thread* worker = nullptr;
     static pid_t owner = 0;
+    // Set at exit: a process done before the stock is (a small volume, a short script) waits
+    // for one more huge page of it at most, and for no page-in.
+    static std::atomic<bool> exiting{false};
     owner = ::getpid();
     worker = new std::thread([bytes, b, threads] {
-      if (bytes > 0) detail::stock_block_cache(bytes);
-      page_in_code(b, threads);
+      if (bytes > 0) detail::stock_block_cache(bytes, &exiting);
+      page_in_code(b, threads, exiting);
     });
     std::atexit([] {
-      if (::getpid() == owner && worker->joinable()) worker->join();
+      if (::getpid() != owner || !worker->joinable()) return;
+      exiting.store(true, std::memory_order_relaxed);
+      worker->join();
     });
   } catch (...) {  // no thread: the first extraction faults its pages in itself
   }

@@ -3,6 +3,7 @@
 // than copied, faults nothing; a fresh one faults at least once (a huge page) or 512 times.
 // Tests that count the cache's bytes empty it first (fleet::detail::trim_block_cache).
 #include <gtest/gtest.h>
+#include <sys/mman.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -115,6 +116,33 @@ TEST(MeshBuffer, AGrowingBufferTakesTheFreedPagesOfAnotherBlock) {
   EXPECT_EQ(fleet::detail::block_cache_bytes(), 2 * MiB);
   EXPECT_EQ(faults_writing(a, 3), 0);
   EXPECT_EQ(a.data()[a.capacity() - 1], std::byte{3});
+}
+
+TEST(MeshBuffer, TheStockIsFaultedInUnlessItsStopFlagIsSet) {
+  SKIP_UNLESS_DEFAULT_CACHE();
+  SKIP_UNDER_SANITIZERS();
+  const long page = ::sysconf(_SC_PAGESIZE);
+  for (const bool stop_first : {false, true}) {
+    SCOPED_TRACE(stop_first ? "stop set" : "no stop");
+    fleet::detail::trim_block_cache();
+    const std::atomic<bool> stop{stop_first};
+    fleet::detail::stock_block_cache(16 * MiB, &stop);
+    // The block is cached either way; a block of its size is it, as it is (allocate_bytes
+    // faults nothing in, unlike a buffer's resize).
+    ASSERT_EQ(fleet::detail::block_cache_bytes(), 16 * MiB);
+    std::size_t usable = 0;
+    void* p = fleet::detail::allocate_bytes(16 * MiB, &usable);
+    ASSERT_EQ(usable, 16 * MiB);
+    EXPECT_EQ(fleet::detail::block_cache_bytes(), 0u);
+    // Its pages in memory: every one when the stock faulted them in, none when it was stopped
+    // before its first huge page.
+    std::vector<unsigned char> in(16 * MiB / std::size_t(page));
+    ASSERT_EQ(::mincore(p, 16 * MiB, in.data()), 0);
+    std::size_t resident = 0;
+    for (unsigned char r : in) resident += r & 1u;
+    EXPECT_EQ(resident, stop_first ? 0u : in.size());
+    fleet::detail::free_bytes(p, usable);
+  }
 }
 
 TEST(MeshBuffer, ANewBufferIsMadeOfCachedBlocksThatAreEachTooSmall) {
