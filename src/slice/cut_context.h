@@ -111,8 +111,8 @@ struct cut_context {
   std::int64_t* point_base = nullptr;  // x_rows: point count, then first id
   std::int64_t* tri_base = nullptr;    // cell_rows: triangle count, then first id
   /// About how many cells of a row of cells the plane can cut (and how many edges of an x-row
-  /// it crosses): 1 + |N_y| / |N_x| + |N_z| / |N_x| in index space, nx - 1 for a plane
-  /// parallel to x. The passes size their tasks by it (row_span()).
+  /// it crosses): 2 + (|N_y| + |N_z|) / |N_x| in index space, at most nx - 1 (a plane parallel
+  /// to x). The passes size their tasks by it (row_span()).
   std::int64_t span = 1;
 
   /// Compact index of x-row (j, k), or -1 when it is outside its slice's band.
@@ -124,9 +124,11 @@ struct cut_context {
 
 /// The work estimate of cut_context::span for plane @p P over rows of @p nx samples.
 inline std::int64_t row_span(const index_plane& P, std::int64_t nx) noexcept {
+  const std::int64_t whole = std::max<std::int64_t>(nx - 1, 1);
   const double ax = std::abs(P.N[0]);
-  const double s = 2.0 + (std::abs(P.N[1]) + std::abs(P.N[2])) / ax;  // inf when ax == 0
-  return s < double(nx - 1) ? static_cast<std::int64_t>(s) : std::max<std::int64_t>(nx - 1, 1);
+  if (ax == 0.0) return whole;
+  const double s = 2.0 + (std::abs(P.N[1]) + std::abs(P.N[2])) / ax;
+  return s < double(whole) ? static_cast<std::int64_t>(s) : whole;
 }
 
 /// Rows per task for a pass doing about @p work units (cells or points) per task, at most
