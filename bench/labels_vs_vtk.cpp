@@ -4,7 +4,7 @@
 //
 //   bench_labels_vs_vtk [--size N] [--labels 10,100,1000,10000] [--threads 1,2] [--repeats R]
 //                       [--vtk-labels K] [--mode plain|fixed|both] [--fixed-cells C] [--no-mc]
-//                       [--settle-ms MS] [--input LABELS.nii.gz]
+//                       [--settle-ms MS] [--input LABELS.nii.gz] [--glibc-default]
 //
 // Two tables:
 //   plain: a Voronoi partition with N cells, labels 1..N (more labels: more, smaller cells, so
@@ -15,6 +15,9 @@
 // VTK makes one pass over the volume per label, so its time grows with the label count: with
 // more than K labels (default 100) VTK is run on the first K labels only and its time scaled to
 // all of them (marked "scaled"), which is what one pass per label costs.
+// Memory: glibc keeps freed memory (bench_util.h), so VTK's arrays come from warm heap pages:
+// VTK at its best; --glibc-default runs as a plain process does (each large VTK array a fresh
+// mmap). Fleet's large blocks come from its own cache either way.
 #include <vtkDiscreteFlyingEdges3D.h>
 #include <vtkDiscreteMarchingCubes.h>
 #include <vtkImageData.h>
@@ -173,10 +176,15 @@ int main(int argc, char** argv) {
   settings s;
   s.threads = {1, 2};
   std::vector<int> label_counts{10, 100, 1000, 10000};
+  bool glibc_default = false;
   for (int a = 1; a < argc; ++a) {
     const std::string k = argv[a];
     if (k == "--no-mc") {
       s.mc = false;
+      continue;
+    }
+    if (k == "--glibc-default") {
+      glibc_default = true;
       continue;
     }
     if (a + 1 >= argc) {
@@ -202,7 +210,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "--mode is plain, fixed or both\n");
     return 2;
   }
-  keep_freed_memory();
+  if (!glibc_default) keep_freed_memory();
   if (!input.empty()) return measure_file(input, s);
   std::printf("%d^3 uint16 Voronoi label maps, normals and scalars on; Fleet passes in ms "
               "(medians); load = load average before-after the row\n", size);

@@ -3,7 +3,7 @@
 // VTK's TBB backend): the table of issue 32.
 //
 //   bench_plane_cut_vs_vtk [--sizes 256,512] [--threads 1,2] [--reps 9] [--cutter-reps 3]
-//                          [--sweep 100] [--vtk-sweep 10] [--sweep-trace]
+//                          [--sweep 100] [--vtk-sweep 10] [--sweep-trace] [--glibc-default]
 //
 // Per volume and thread count: an oblique plane and an axis-aligned one through the centre,
 // each filter's median (Fleet: the core call re-cutting into the same mesh and workspace, as a
@@ -12,6 +12,11 @@
 // middle of the volume while the normal tilts): Fleet's median and maximum over the sweep, and
 // VTK's flying-edges cutter on every (sweep / vtk-sweep)-th plane. Triangle counts of Fleet and
 // vtkFlyingEdgesPlaneCutter must agree, or the run fails.
+//
+// Memory: glibc is told to keep freed memory (bench_util.h), so VTK's scratch and output arrays
+// come from warm heap pages: VTK at its best. With --glibc-default it runs as a plain process
+// (a Python script, ParaView) does, where each large VTK array is a fresh mmap that pays its
+// page faults. Fleet's large blocks come from its own cache either way.
 #include <vtkCutter.h>
 #include <vtkFlyingEdgesPlaneCutter.h>
 #include <vtkImageData.h>
@@ -100,8 +105,11 @@ int main(int argc, char** argv) {
   app.add_flag("--sweep-trace", trace, "each sweep plane's time and passes, on stderr");
   app.add_option("--vtk-sweep", vtk_sweep, "sweep planes VTK's cutter also cuts (default 10)")
       ->check(fleet::cli::integer_in(0, 100000));
+  bool glibc_default = false;
+  app.add_flag("--glibc-default", glibc_default,
+               "leave glibc's heap as a plain process has it (VTK's arrays then fresh mmaps)");
   if (const auto status = fleet_bench::parse(app, argc, argv)) return *status;
-  fleet_bench::keep_freed_memory();
+  if (!glibc_default) fleet_bench::keep_freed_memory();
 
   std::printf("| volume | plane | threads | triangles | cut cells | Fleet ms | ns / cut cell | "
               "vtkFlyingEdgesPlaneCutter ms | ratio | vtkCutter ms | ratio |\n");

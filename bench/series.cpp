@@ -11,6 +11,9 @@
 //     the pipeline a VTK or ParaView user runs.
 // Normals on, scalars off, both libraries; the same thread count (Fleet's TBB backend). Per-step
 // medians over the steps of each run, the median run of --reps.
+// Memory: glibc keeps freed memory in one arena (bench_util.h), so both libraries' per-step
+// arrays come from warm heap pages; --glibc-default runs as a plain process does (each large
+// array a fresh mmap, for VTK's reader and filter and for Fleet's reading through VTK's reader).
 #include <vtkFlyingEdges3D.h>
 #include <vtkFloatArray.h>
 #include <vtkImageData.h>
@@ -86,12 +89,17 @@ int main(int argc, char** argv) {
   app.add_flag("--copy-loader", copy_loader,
                "the session's loader reads each step into a volume of its own and copies it "
                "(read_step + memcpy) instead of read_step_into: the comparison");
+  bool glibc_default = false;
+  app.add_flag("--glibc-default", glibc_default,
+               "leave glibc's heap as a plain process has it (VTK's arrays then fresh mmaps)");
   if (const auto status = fleet_bench::parse(app, argc, argv)) return *status;
-  fleet_bench::keep_freed_memory();
-  // One malloc arena for every thread: the prefetch thread's reads then reuse the memory the
-  // last step freed, as the main thread's do, instead of faulting in a fresh 2 x 64 MiB each
-  // step from a thread arena (measured: 420 ms instead of 17 ms per 256^3 step on this VM).
-  mallopt(M_ARENA_MAX, 1);
+  if (!glibc_default) {
+    fleet_bench::keep_freed_memory();
+    // One malloc arena for every thread: the prefetch thread's reads then reuse the memory the
+    // last step freed, as the main thread's do, instead of faulting in a fresh 2 x 64 MiB each
+    // step from a thread arena (measured: 420 ms instead of 17 ms per 256^3 step on this VM).
+    mallopt(M_ARENA_MAX, 1);
+  }
   const double iso = 0.3;
 
   std::printf("# bench_series: %d steps of %d^3 float32 (moving gyroid), iso %g, normals on\n", steps,

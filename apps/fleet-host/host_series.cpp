@@ -18,6 +18,9 @@ series_player::series_player(const std::string& path, double steps_per_second,
     : impl_(std::make_unique<impl>()), rate_(steps_per_second) {
   if (!(steps_per_second > 0) || !std::isfinite(steps_per_second))
     throw error("fleet-host: the series rate must be > 0 steps a second");
+  // The session's prefetch thread reads a step while the last one is freed: without this every
+  // step of a .vti series faulted in fresh memory (a 256^3 step 240 ms, not 10).
+  io::keep_step_memory_warm();
   impl_->series = io::open_series(path);
   const io::series& s = impl_->series;
   {

@@ -5,9 +5,6 @@
 // before (fleet/changed_rows.h: the same mesh, bitwise); a failure anywhere removes every file
 // the run wrote.
 #include <unistd.h>
-#if defined(__GLIBC__)
-#include <malloc.h>
-#endif
 
 #include <algorithm>
 #include <chrono>
@@ -18,7 +15,6 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
-#include <limits>
 #include <mutex>
 #include <optional>
 #include <thread>
@@ -43,20 +39,6 @@ std::int64_t strided_dims_ok(std::int64_t n, int k) { return (n - 1) / k + 1; }
 
 double seconds_since(clock_type::time_point t0) {
   return std::chrono::duration<double>(clock_type::now() - t0).count();
-}
-
-/// Keeps the memory of a freed step for the next one. Each step's samples (tens of MiB) are
-/// allocated by the reader on the reader thread and freed after contouring: glibc serves such a
-/// block by mmap from the thread's own arena and unmaps it when freed, so every step's read
-/// faulted in fresh pages (185 ms instead of 65 ms for a 64 MiB step here). One arena, large
-/// blocks from the heap and no trimming keep the freed pages for the next step; the process
-/// holds its peak (a few steps) until it exits.
-void keep_step_memory_warm() {
-#if defined(__GLIBC__)
-  mallopt(M_ARENA_MAX, 1);
-  mallopt(M_MMAP_THRESHOLD, 1 << 30);
-  mallopt(M_TRIM_THRESHOLD, std::numeric_limits<int>::max());
-#endif
 }
 
 /// Reads the steps of a series in order on its own thread, into a queue of at most @p depth
@@ -202,7 +184,7 @@ int run_contour_series(const series_contour_args& a) {
   std::int64_t cells = 0, points = 0;
   double contour_s = 0, write_s = 0, read_s = 0;
   try {
-    keep_step_memory_warm();
+    io::keep_step_memory_warm();
     step_reader reader(s, 2);
     // Two meshes in turn, each reused (every step's output fits in the memory of the largest so
     // far): the step before's, which the changed rows are taken from, and this step's.

@@ -3,11 +3,14 @@
 // to each format's own file (read_series_<format>.cpp).
 #include "io/series.h"
 
+#include <malloc.h>
+
 #include <array>
 #include <cctype>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <sstream>
 
 #include "io/path_suffix.h"
@@ -169,6 +172,14 @@ volume read_step(const series& s, std::int64_t step) {
     check_step_layout(s, step, v.view);
   }
   return v;
+}
+
+void keep_step_memory_warm() noexcept {
+#if defined(__GLIBC__)
+  mallopt(M_ARENA_MAX, 1);
+  mallopt(M_MMAP_THRESHOLD, 1 << 30);
+  mallopt(M_TRIM_THRESHOLD, std::numeric_limits<int>::max());
+#endif
 }
 
 void read_step_into(const series& s, std::int64_t step, void* out, std::size_t bytes) {

@@ -89,6 +89,16 @@ volume read_step(const series& s, std::int64_t step);
 ///        read_step() throws.
 void read_step_into(const series& s, std::int64_t step, void* out, std::size_t bytes);
 
+/// Process policy for a program that reads the steps of a series one after another (the
+/// command line, fleet-host): keeps the memory of a freed step for the next one. Each step's
+/// samples (tens of MiB) are allocated by its reader, often on a reader thread, and freed after
+/// use; glibc serves such a block by mmap and unmaps it when freed, so every step would fault in
+/// fresh pages (150 ms for 64 MiB on the project's VMs, more than reading the step). One arena,
+/// large blocks from the heap and no trimming keep the freed pages for the next step; the
+/// process then holds its peak (a few steps) until it exits. Call once, before the first read;
+/// nothing on a C library other than glibc.
+void keep_step_memory_warm() noexcept;
+
 /// Refuses @p v, read as step @p step of @p s, when its layout differs from the first step's.
 /// @throw fleet::error naming the step and what differs.
 void check_step_layout(const series& s, std::int64_t step, const volume_view& v);

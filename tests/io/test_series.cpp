@@ -4,6 +4,7 @@
 // files — and every bad series refused with an error that names the step.
 #include <gtest/gtest.h>
 
+#include <sys/mman.h>
 #include <unistd.h>
 
 #include <vtkFloatArray.h>
@@ -16,6 +17,7 @@
 #include <vtkXMLImageDataWriter.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -344,5 +346,32 @@ TEST_F(Series, BigEndianRawIntoTheCallersBufferIsSwapped) {
     expect_step_into(s, t);
   }
 }
+
+#if !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__) && defined(__GLIBC__)
+// The sanitizers bring their own allocators, which mallopt does not steer.
+TEST(SeriesMemory, AFreedStepsPagesServeTheNextStep) {
+  // What a series player does a step at a time: a step's samples allocated, written, freed,
+  // and the next step's allocated. Under glibc's defaults a block this large is a fresh mmap
+  // each time, none of its pages in memory; kept warm, the next step's are all resident.
+  fleet::io::keep_step_memory_warm();
+  const std::size_t bytes = std::size_t(64) << 20;
+  auto* first = static_cast<unsigned char*>(std::malloc(bytes));
+  ASSERT_NE(first, nullptr);
+  volatile unsigned char* touch = first;  // a store the compiler keeps before the free
+  for (std::size_t i = 0; i < bytes; i += 4096) touch[i] = 1;
+  std::free(first);
+  auto* next = static_cast<unsigned char*>(std::malloc(bytes));
+  ASSERT_NE(next, nullptr);
+  const std::uintptr_t page = std::uintptr_t(::sysconf(_SC_PAGESIZE));
+  const std::uintptr_t lo = (reinterpret_cast<std::uintptr_t>(next) + page - 1) / page * page;
+  const std::uintptr_t hi = (reinterpret_cast<std::uintptr_t>(next) + bytes) / page * page;
+  std::vector<unsigned char> in((hi - lo) / page);
+  ASSERT_EQ(::mincore(reinterpret_cast<void*>(lo), hi - lo, in.data()), 0);
+  std::size_t resident = 0;
+  for (unsigned char r : in) resident += r & 1u;
+  EXPECT_EQ(resident, in.size());
+  std::free(next);
+}
+#endif
 
 }  // namespace
