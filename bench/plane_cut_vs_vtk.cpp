@@ -5,10 +5,10 @@
 //   bench_plane_cut_vs_vtk [--sizes 256,512] [--threads 1,2] [--reps 9] [--cutter-reps 3]
 //                          [--sweep 100] [--vtk-sweep 10] [--sweep-trace] [--glibc-default]
 //
-// Per volume and thread count: an oblique plane and an axis-aligned one through the centre,
-// each filter's median (Fleet: the core call re-cutting into the same mesh and workspace, as a
-// session does; VTK: its filter re-executed after the plane changes), and Fleet's time per cut
-// cell. Then a sweep of --sweep planes as a hand moves them (the origin drifting across the
+// Per volume and thread count: oblique planes facing z and x and axis-aligned ones along z and x
+// through the centre, each filter's median (Fleet: the core call re-cutting into the same mesh
+// and workspace, as a session does; VTK: its filter re-executed after the plane changes), and
+// Fleet's time per cut cell. Then a sweep of --sweep planes as a hand moves them (the origin drifting across the
 // middle of the volume while the normal tilts): Fleet's median and maximum over the sweep, and
 // VTK's flying-edges cutter on every (sweep / vtk-sweep)-th plane. Triangle counts of Fleet and
 // vtkFlyingEdgesPlaneCutter must agree, or the run fails.
@@ -125,7 +125,10 @@ int main(int argc, char** argv) {
       const char* name;
       V3 origin, normal;
     } planes[] = {{"oblique", {c[0] + 0.3, c[1] - 0.2, c[2] + 0.1}, unit({0.3, 0.5, 0.81})},
-                  {"axis z", {c[0], c[1], c[2] + 0.5}, {0, 0, 1}}};
+                  {"axis z", {c[0], c[1], c[2] + 0.5}, {0, 0, 1}},
+                  // Facing x: Fleet's rows run along y (fleet/plane_cut.h), VTK's along x.
+                  {"oblique facing x", {c[0] + 0.3, c[1] - 0.2, c[2] + 0.1}, unit({0.81, 0.5, 0.3})},
+                  {"axis x", {c[0] + 0.5, c[1], c[2]}, {1, 0, 0}}};
     cutter cu(img, v);
     for (int t : threads) {
       fleet::smp::scoped_backend sb(fleet::smp::backend::tbb, t);

@@ -54,6 +54,7 @@ fleet_library(fleet_core EXPORT core OUTPUT fleet SOURCES
   labels/label_surfaces.cpp
   flying_edges/fe_isa_generic.cpp
   slice/plane_cut.cpp
+  slice/cut_cases.cpp
   slice/cut_pass0_bands.cpp
   slice/cut_pass1_classify.cpp
   slice/cut_pass2_count.cpp

@@ -11,16 +11,26 @@
 // counted and generated. The work grows with the cells the plane crosses (its area), not with
 // the volume.
 //
+// Rows: VTK's run along x. Fleet's run along the axis the plane is most nearly parallel to
+// (plane_cut_stats::row_axis; x on a tie, and so for most planes): a plane facing x crosses
+// every x-row once, a cell in each of a quarter million rows at 512^3, which along y or z is
+// a few hundred long rows (3 to 4 times faster). The row axis and the other two, in order, take
+// the roles of x, y and z below.
+//
 // Classification (VTK's, kept exactly so that the two give the same polygons): with d(i, j, k)
 // the plane's function in index space (the world plane mapped through the view's origin,
-// spacing, direction and extent), an x-row whose end values are both >= 0 lies wholly "above",
+// spacing, direction and extent), a row whose end values are both >= 0 lies wholly "above",
 // both < 0 wholly "below". Otherwise it holds one crossing, in cell
 // m = min(floor(|dL| (nx - 1) / (|dL| + |dR|)), nx - 2), and samples 0..m are on the side of its
 // first sample, m+1..nx-1 on the other. A sample exactly on the plane (d = 0) is therefore above
-// when it is the end of a row or in a row parallel to x, and otherwise on the side of the row's
-// first sample. The triangles are VTK's marching-cubes triangles (the same table as
-// flying_edges_3d) with "above" as inside: their right-hand normal points to the side the plane
-// normal points away from (-normal), as VTK's.
+// when it is the end of a row or in a row parallel to the plane, and otherwise on the side of the
+// row's first sample. With rows along x this gives vtkFlyingEdgesPlaneCutter's points and
+// triangles, in its order; with rows along y or z the same surface, in another order, and where
+// the plane passes exactly through samples inside rows, the same welded surface (such a sample
+// may fall on the other side, which moves its coincident points to other edges). The triangles
+// are VTK's marching-cubes triangles (the same table as flying_edges_3d) with "above" as inside:
+// their right-hand normal points to the side the plane normal points away from (-normal), as
+// VTK's.
 #pragma once
 
 #include <array>
@@ -48,6 +58,9 @@ struct plane_cut_options {
   /// Per-point value of the view's component, interpolated along the cut edge, of the input's
   /// scalar type (integers truncated toward zero, as VTK's cutter does).
   bool compute_scalars = true;
+  /// Each triangle's last two vertices swapped, at no cost: the opposite orientation, for a
+  /// caller whose placement mirrors the index space (as contour_options::reverse_winding).
+  bool reverse_winding = false;
   /// Extra point arrays interpolated onto the cut points (one tuple per sample each), as
   /// contour_options::interpolate: float64 stays float64, every other type gives float32.
   std::vector<point_array_view> interpolate;
@@ -72,6 +85,10 @@ struct plane_cut_stats {
   std::int64_t cell_rows_visited = 0;
   /// Cells the plane cuts (those that gave at least one triangle).
   std::int64_t cut_cells = 0;
+  /// The axis the rows ran along (0 x, 1 y, 2 z): the one the plane is most nearly parallel to
+  /// in index space (x on a tie), so that a plane facing x is a few long rows, not a cell in
+  /// each of many.
+  int row_axis = 0;
   double seconds_classify = 0, seconds_count = 0, seconds_allocate = 0, seconds_generate = 0;
   double seconds_total = 0;
 };

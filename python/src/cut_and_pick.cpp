@@ -22,6 +22,8 @@ py::dict cut_plane(const array_volume& av, const cut_request& r) {
   o.compute_normals = r.normals;
   o.compute_scalars = r.scalars;
   o.memory_limit = r.memory_limit;
+  // The core's triangles face -normal in its index space; a mirrored placement mirrors them.
+  o.reverse_winding = mirrored(av, r.matrix);
   auto mesh = std::make_unique<triangle_mesh>();
   plane_cut_stats st;
   run_core_call(r.call,
@@ -29,9 +31,6 @@ py::dict cut_plane(const array_volume& av, const cut_request& r) {
                   o.progress = progress;
                   o.cancel = cancel;
                   st = fleet::cut_plane(v, o, *mesh);
-                  // The core's triangles face -normal in its index space; a mirrored placement
-                  // mirrors them.
-                  if (mirrored(av, r.matrix)) reverse_winding(*mesh);
                 });
   contour_stats cs;
   cs.points = st.points;
@@ -43,6 +42,7 @@ py::dict cut_plane(const array_volume& av, const cut_request& r) {
   cs.seconds_total = st.seconds_total;
   py::dict out = mesh_dict(std::move(mesh), av.array.dtype(), cs);
   out["stats"]["cut_cells"] = st.cut_cells;
+  out["stats"]["row_axis"] = av.perm[std::size_t(st.row_axis)];  // the array's axis
   return out;
 }
 

@@ -8,12 +8,14 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <vector>
 
 #include "fleet/flying_edges.h"  // fleet::cancelled
+#include "flying_edges/case_tables.h"
 #include "fleet/mesh.h"
 #include "fleet/plane_cut.h"
 #include "fleet/smp.h"
@@ -103,6 +105,9 @@ struct cut_context {
   std::int64_t nx = 0, ny = 0, nz = 0;
   index_plane plane{};
   const plane_cut_options* opt = nullptr;
+  /// The marching-cubes cases in the cut's axis order, VTK's triangles of the view's corners
+  /// (cut_cases.h), reversed when the options ask.
+  const std::array<cube_case, 256>* cases = nullptr;
   /// Per x-row slice k (nz of them) and per slice of cells k (nz - 1).
   band* xbands = nullptr;
   band* cbands = nullptr;

@@ -4,7 +4,6 @@
 // visited for their cases.
 #include <atomic>
 
-#include "flying_edges/case_tables.h"
 #include "slice/cut_passes.h"
 
 namespace fleet::detail::slice {
@@ -26,7 +25,7 @@ std::int64_t count_rows(cut_context& c) {
     });
   });
 
-  const auto& cases = cube_cases();
+  const auto& cases = *c.cases;
   std::atomic<std::int64_t> cut_cells{0};
   sliced_for(c.opt->cancel, c.cell_rows, rows_per_task(c, 8192, 2048), [&](std::int64_t b, std::int64_t e) {
     std::int64_t cut = 0;

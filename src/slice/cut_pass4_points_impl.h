@@ -89,9 +89,29 @@ void generate_points(const cut_context& c, const point_source<T>& src, const mes
       at.interpolate(at.data, at.components, a0, a0 + at.inc[axis], t, out.attributes[a], id);
     }
   };
+  // Rows along y or z (plane_cut_stats::row_axis) step a cache line or more from sample to
+  // sample, which the hardware prefetcher does not follow: a run of points along such a row asks
+  // for the samples a few points ahead.
+  constexpr std::int64_t kRunAhead = 8;
+  const bool strided = scalars && std::abs(src.inc[0]) * std::int64_t(sizeof(T)) >= 64;
+  auto emit_run = [&](std::int64_t& id, std::int64_t i0, std::int64_t i1, std::int64_t j, std::int64_t k, int axis) {
+    if (!strided) {
+      for (std::int64_t i = i0; i < i1; ++i) emit(id++, i, j, k, axis);
+      return;
+    }
+    const T* row = src.s + j * src.inc[1] + k * src.inc[2];
+    for (std::int64_t i = i0; i < i1; ++i) {
+      if (i + kRunAhead < i1) {
+        const T* p = row + (i + kRunAhead) * src.inc[0];
+        prefetch_line(p);
+        prefetch_line(p + src.inc[axis]);
+      }
+      emit(id++, i, j, k, axis);
+    }
+  };
   auto emit_set = [&](std::int64_t& id, const edge_set& es, std::int64_t j, std::int64_t k, int axis) {
-    for (std::int64_t i = es.a0; i < es.a1; ++i) emit(id++, i, j, k, axis);
-    for (std::int64_t i = es.b0; i < es.b1; ++i) emit(id++, i, j, k, axis);
+    emit_run(id, es.a0, es.a1, j, k, axis);
+    emit_run(id, es.b0, es.b1, j, k, axis);
   };
   // The samples a row's points read lie near its step in three rows of the volume, a cache
   // miss each (the rows are far apart): ask for those of a row some way ahead, so that the

@@ -1,7 +1,7 @@
 // Pass 4 of the plane cut, the triangles: each cut cell's triangles (VTK's marching-cubes
-// triangles, case_tables.h) with the ids of the points on its edges, which follow from the
-// rows' first ids and the closed-form ranks of the crossed edges (cut_context.h).
-#include "flying_edges/case_tables.h"
+// triangles in the cut's axis order, cut_cases.h) with the ids of the points on its edges,
+// which follow from the rows' first ids and the closed-form ranks of the crossed edges
+// (cut_context.h).
 #include "slice/cut_passes.h"
 
 namespace fleet::detail::slice {
@@ -9,7 +9,7 @@ namespace {
 
 template <class Id>
 void write_triangles(const cut_context& c, Id* cells) {
-  const auto& cases = cube_cases();
+  const auto& cases = *c.cases;
   const std::int64_t nx = c.nx;
   sliced_for(c.opt->cancel, c.cell_rows, rows_per_task(c, 4096, 2048), [&](std::int64_t b, std::int64_t e) {
     for_rows(c.cbands, c.nz - 1, b, e, [&](std::int64_t r, std::int64_t j, std::int64_t k) {

@@ -1,6 +1,7 @@
 // The plane cut (fleet/plane_cut.h): checks the input, maps the plane into the view's index
 // space, and runs the passes (cut_passes.h) like Flying Edges' four, on the bands of rows the
 // plane can reach only.
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -13,6 +14,7 @@
 #include "core/scalar_dispatch.h"
 #include "fleet/plane_cut.h"
 #include "fleet/smp.h"
+#include "slice/cut_cases.h"
 #include "slice/cut_context.h"
 #include "slice/cut_passes.h"
 #include "slice/cut_pass4_points_impl.h"
@@ -107,6 +109,46 @@ index_plane to_index_space(const volume_view& v, const plane_cut_options& opt) {
   return P;
 }
 
+/// The rows' axis. x (VTK's rows, and its output order) unless the plane faces x more than
+/// any other axis: an x-row then holds one or two cut cells, so passes 2 and 4 pay their
+/// per-row work for every few cells (a plane facing x: a quarter million rows of one cell at
+/// 512^3). Then y or z: rows along them step 2 KiB or 1 MiB from sample to sample (a cache line
+/// or a page per cell), so a longer row costs more per cell, and the axis with the larger |N|
+/// of the two (the shorter runs) is the faster unless the other is much smaller. Measured on
+/// 512^3 at 2 threads (docs/slices.md): x-facing planes 2.5 to 3.3 times faster, oblique ones
+/// with |N_x| largest 1.1 to 1.6 times; the others keep x rows.
+int row_axis(const index_plane& P, const volume_view& v) {
+  const double a[3] = {std::abs(P.N[0]), std::abs(P.N[1]), std::abs(P.N[2])};
+  if (!(a[0] > 1.05 * std::max(a[1], a[2]))) return 0;
+  const int lo = a[2] < a[1] ? 2 : 1, hi = 3 - lo;  // y on a tie: the smaller step
+  const int rows = a[lo] < 0.4 * a[hi] || a[lo] == a[hi] ? lo : hi;
+  return v.dims[rows] < std::numeric_limits<std::int32_t>::max() - 1 ? rows : 0;  // 32-bit rows
+}
+
+/// @p v with its axes taken in the order @p p (axis c of the result is axis p[c] of @p v): the
+/// same samples at the same world positions.
+volume_view permuted(const volume_view& v, const std::array<int, 3>& p) {
+  volume_view w = v;
+  const auto inc = v.effective_increments();
+  for (int c = 0; c < 3; ++c) {
+    w.dims[c] = v.dims[p[c]];
+    w.increments[c] = inc[p[c]];
+    w.extent_begin[c] = v.extent_begin[p[c]];
+    w.spacing[c] = v.spacing[p[c]];
+    for (int r = 0; r < 3; ++r) w.direction[3 * r + c] = v.direction[3 * r + p[c]];
+  }
+  return w;
+}
+
+index_plane permuted(const index_plane& P, const std::array<int, 3>& p) {
+  index_plane Q{};
+  for (int c = 0; c < 3; ++c) {
+    Q.N[c] = P.N[p[c]];
+    Q.C[c] = P.C[p[c]];
+  }
+  return Q;
+}
+
 mesh_buffers allocate_checked(mesh_sink& sink, const mesh_layout& layout, std::uint64_t limit) {
   check_memory(output_bytes(layout), limit,
                "the output (" + std::to_string(layout.points) + " points, " +
@@ -158,19 +200,27 @@ plane_cut_stats cut_plane(const volume_view& volume, const plane_cut_options& op
   plane_cut_workspace temporary;
   plane_cut_workspace::impl& ws = workspace ? workspace->get() : temporary.get();
 
+  // The plane in the view's index space (its numbers as the view gives them), then both in
+  // the order of the rows' axis.
+  const index_plane in_view = to_index_space(volume, options);
+  const int rows_along = row_axis(in_view, volume);
+  const std::array<int, 3> axes = cut_axes(rows_along);
+  const volume_view v = permuted(volume, axes);
   cut_context c;
-  c.nx = volume.dims[0];
-  c.ny = volume.dims[1];
-  c.nz = volume.dims[2];
+  c.nx = v.dims[0];
+  c.ny = v.dims[1];
+  c.nz = v.dims[2];
   c.opt = &options;
-  c.plane = to_index_space(volume, options);
+  c.plane = permuted(in_view, axes);
   c.span = row_span(c.plane, c.nx);
+  c.cases = &cut_cases(rows_along, options.reverse_winding);
   auto report = [&](double fraction) {
     if (options.cancel && options.cancel->load(std::memory_order_relaxed)) throw cancelled();
     if (options.progress && !options.progress(fraction)) throw cancelled();
   };
 
   plane_cut_stats st;
+  st.row_axis = rows_along;
   auto t0 = clock::now();
   // Pass 0: the bands of rows the plane can reach (per-slice scratch only).
   const std::uint64_t band_bytes =
@@ -226,6 +276,10 @@ plane_cut_stats cut_plane(const volume_view& volume, const plane_cut_options& op
   std::vector<detail::attribute_binding> attributes;
   detail::bind_point_arrays(options.interpolate, volume.dims[0], volume.dims[1],
                             layout.attributes, attributes);
+  for (detail::attribute_binding& b : attributes) {
+    const auto inc = b.inc;
+    for (int a = 0; a < 3; ++a) b.inc[a] = inc[axes[a]];
+  }
   t0 = clock::now();
   const mesh_buffers out = allocate_checked(sink, layout, options.memory_limit);
   st.seconds_allocate += seconds_since(t0);
@@ -236,7 +290,7 @@ plane_cut_stats cut_plane(const volume_view& volume, const plane_cut_options& op
     // Pass 4: points (typed: the samples are read here only), then triangles.
     detail::visit_scalar_type(volume.type, [&](auto tag) {
       using T = typename decltype(tag)::type;
-      generate_points<T>(c, make_source<T>(volume, options, std::move(attributes)), out);
+      generate_points<T>(c, make_source<T>(v, options, std::move(attributes)), out);
     });
     generate_triangles(c, out);
     st.seconds_generate = seconds_since(t0);

@@ -53,12 +53,32 @@ def test_cut_same_as_vtk(normal):
     origin = (9.3, 21.1, 47.7)
     mesh = fleet.cut_plane(v, origin, normal, spacing=spacing)
     pts, conn, scalars = vtk_plane_cut(v, origin, normal, spacing)
-    assert len(mesh.triangles) == len(conn) > 100
-    # The same triangles, by their corners' coordinates with the winding kept (VTK's row rule
-    # puts some points on top of each other, so points cannot be matched one to one).
-    assert triangle_set(mesh.points, mesh.triangles) == triangle_set(pts, conn)
-    order, ref = np.lexsort(mesh.points.T), np.lexsort(pts.T)
-    np.testing.assert_allclose(mesh.scalars[order], scalars[ref], atol=1e-6)
+    if mesh.stats["row_axis"] == 2:
+        # Rows along VTK's x (the array's last axis): the same triangles, by their corners'
+        # coordinates with the winding kept (VTK's row rule puts some points on top of each
+        # other, so points cannot be matched one to one).
+        assert len(mesh.triangles) == len(conn) > 100
+        assert triangle_set(mesh.points, mesh.triangles) == triangle_set(pts, conn)
+        order, ref = np.lexsort(mesh.points.T), np.lexsort(pts.T)
+        np.testing.assert_allclose(mesh.scalars[order], scalars[ref], atol=1e-6)
+    else:
+        # Rows along another axis (a plane facing VTK's x): this plane passes exactly through
+        # samples, which the two row rules may put on different sides (fleet/plane_cut.h), so
+        # the same welded surface: the same points, the same area, facing the same way.
+        assert len(mesh.triangles) > 100
+        rounded = lambda p: set(map(tuple, np.round(np.asarray(p, np.float64), 4)))
+        assert rounded(mesh.points) == rounded(pts)
+        def area_vector(p, t):
+            p = np.asarray(p, np.float64)[np.asarray(t)]
+            return 0.5 * np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]).sum(axis=0)
+        np.testing.assert_allclose(area_vector(mesh.points, mesh.triangles), area_vector(pts, conn),
+                                   rtol=1e-9, atol=1e-9)
+    # The same value at every position (coincident points hold the same sample's value).
+    def by_position(p, s):
+        return {tuple(q): float(x) for q, x in zip(np.round(np.asarray(p, np.float64), 4), s)}
+    ours, theirs = by_position(mesh.points, mesh.scalars), by_position(pts, scalars)
+    assert ours.keys() == theirs.keys()
+    np.testing.assert_allclose([ours[k] for k in theirs], list(theirs.values()), atol=1e-6)
     assert mesh.scalars.dtype == v.dtype
 
 

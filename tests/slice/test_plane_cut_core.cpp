@@ -115,6 +115,49 @@ TEST(PlaneCut, ObliquePlanesOnPlacedRotatedVolumes) {
   }
 }
 
+TEST(PlaneCut, ReverseWindingTurnsEveryTriangleToFaceThePlanesNormal) {
+  const std::array<std::int64_t, 3> d{19, 15, 12};
+  const auto f = linear_field(d);
+  const fleet::volume_view v = view_of(f, d);  // unplaced: index space is the world
+  // Rows along x, y (an odd permutation of the axes) and z (an even one).
+  for (const V3& n : {V3{0.2, 0.3, 1.0}, V3{1, -1, 0.5}, V3{0, 0, 1}, V3{1, 0, 0},
+                      V3{-1, 0.5, 0.3}, V3{1, 0.3, -0.1}}) {
+    SCOPED_TRACE(::testing::Message() << "normal " << n[0] << "," << n[1] << "," << n[2]);
+    fleet::plane_cut_options opt;
+    opt.origin = {9.3, 7.1, 5.6};
+    opt.normal = n;
+    fleet::triangle_mesh a, b;
+    fleet::cut_plane(v, opt, a);
+    opt.reverse_winding = true;
+    fleet::cut_plane(v, opt, b);
+    ASSERT_GT(a.cell_count(), 0);
+    ASSERT_EQ(a.cell_count(), b.cell_count());
+    ASSERT_EQ(a.point_count(), b.point_count());
+    ASSERT_EQ(std::memcmp(a.points.data(), b.points.data(), std::size_t(3 * a.point_count()) * sizeof(float)), 0);
+    for (std::int64_t t = 0; t < a.cell_count(); ++t) {
+      const std::int32_t* ta = a.cells.data() + 3 * t;
+      const std::int32_t* tb = b.cells.data() + 3 * t;
+      EXPECT_EQ(tb[0], ta[0]);
+      EXPECT_EQ(tb[1], ta[2]);
+      EXPECT_EQ(tb[2], ta[1]);
+      // The drawn faces: -normal without the option, +normal with it.
+      for (const auto* m : {&a, &b}) {
+        const std::int32_t* tri = m->cells.data() + 3 * t;
+        const float* p0 = m->points.data() + 3 * tri[0];
+        const float* p1 = m->points.data() + 3 * tri[1];
+        const float* p2 = m->points.data() + 3 * tri[2];
+        const V3 e1{double(p1[0]) - p0[0], double(p1[1]) - p0[1], double(p1[2]) - p0[2]};
+        const V3 e2{double(p2[0]) - p0[0], double(p2[1]) - p0[1], double(p2[2]) - p0[2]};
+        const V3 face{e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
+                      e1[0] * e2[1] - e1[1] * e2[0]};
+        if (dot(face, face) < 1e-12) continue;  // a sliver: no direction to check
+        if (m == &a) EXPECT_LT(dot(face, n), 0.0) << "triangle " << t;
+        else EXPECT_GT(dot(face, n), 0.0) << "triangle " << t;
+      }
+    }
+  }
+}
+
 TEST(PlaneCut, AreaOfAPlaneThatCrossesEveryZEdge) {
   const std::array<std::int64_t, 3> d{40, 30, 50};
   const auto f = linear_field(d);
@@ -170,6 +213,24 @@ TEST(PlaneCut, WorkFollowsTheCut) {
   EXPECT_GT(st.cut_cells, 95 * 95);
   EXPECT_LT(st.rows_visited, st.cut_cells);
   EXPECT_LT(st.rows_visited, 96 * 96 / 2);
+  EXPECT_EQ(st.row_axis, 0);
+  // A plane facing x crosses every x-row once; its rows run along y instead, a few long ones.
+  opt.origin = {0.5, 0, 0};
+  opt.normal = {1, 0, 0};
+  st = fleet::cut_plane(v, opt, m);
+  EXPECT_EQ(st.row_axis, 1);
+  EXPECT_EQ(st.cut_cells, 95 * 95);
+  EXPECT_LE(st.rows_visited, 4 * 96);
+  // Facing x obliquely: along the one of y and z with the larger |n| unless the other is far
+  // smaller (fleet/plane_cut.h).
+  opt.normal = {0.81, 0.5, 0.3};
+  EXPECT_EQ(fleet::cut_plane(v, opt, m).row_axis, 1);
+  opt.normal = {-0.81, 0.3, 0.5};
+  EXPECT_EQ(fleet::cut_plane(v, opt, m).row_axis, 2);
+  opt.normal = {0.9, -0.42, 0.1};
+  EXPECT_EQ(fleet::cut_plane(v, opt, m).row_axis, 2);
+  opt.normal = {0.58, 0.58, 0.58};
+  EXPECT_EQ(fleet::cut_plane(v, opt, m).row_axis, 0);
 }
 
 TEST(PlaneCut, StridedMultiComponentAndSubVolumeViews) {
@@ -233,9 +294,11 @@ TEST(PlaneCut, BitwiseTheSameOnEveryBackendAndThreadCount) {
   std::vector<double> extra(std::size_t(2 * vol.sample_count()));
   for (std::size_t i = 0; i < extra.size(); ++i) extra[i] = std::sin(double(i));
   // Oblique, and planes along an axis or nearly so, whose few rows each hold a whole row of
-  // cells: the passes split those rows into several tasks.
+  // cells: the passes split those rows into several tasks; and planes facing x, whose rows run
+  // along y or z.
   for (const std::array<double, 3> normal :
-       {std::array<double, 3>{0.3, 0.5, 0.81}, {0.0, 0.0, 1.0}, {0.0, 1.0, 0.0}, {0.01, 0.02, 1.0}}) {
+       {std::array<double, 3>{0.3, 0.5, 0.81}, {0.0, 0.0, 1.0}, {0.0, 1.0, 0.0}, {0.01, 0.02, 1.0},
+        {1.0, 0.0, 0.0}, {0.81, 0.5, 0.3}, {0.9, -0.42, 0.1}}) {
     SCOPED_TRACE("normal " + std::to_string(normal[0]) + "," + std::to_string(normal[1]) + "," +
                  std::to_string(normal[2]));
     fleet::plane_cut_options opt;

@@ -1,6 +1,7 @@
 // fleet::cut_plane against VTK's own plane cutters, the independent references:
 // vtkFlyingEdgesPlaneCutter (the same classification, so the same points and triangles, on
-// every plane, degenerate ones included) and vtkCutter with a vtkPlane (synchronized templates
+// every plane, degenerate ones included; planes facing x, whose rows Fleet runs along y or z,
+// are here only where that holds too: fleet/plane_cut.h) and vtkCutter with a vtkPlane (synchronized templates
 // over the plane function evaluated at every sample: the same polygons wherever no sample lies
 // exactly on the plane). Welded surfaces are compared cell by cell (support/mesh_compare.h),
 // interpolated values within float rounding.
@@ -96,6 +97,9 @@ std::vector<plane> planes_for(vtkImageData* img) {
       {"-z min face", {{cx, cy, 0}, {0, 0, -1}}},
       {"z max face", {{cx, cy, mz}, {0, 0, 1}}},
       {"oblique", {{cx + 0.3, cy - 0.2, cz + 0.1}, {0.3, 0.5, 0.81}}},
+      // Facing x: Fleet's rows run along y, then z (fleet/plane_cut.h), VTK's along x.
+      {"oblique facing x", {{cx + 0.31, cy - 0.17, cz + 0.23}, {0.81, 0.5, 0.3}}},
+      {"oblique facing -x", {{cx - 0.29, cy + 0.13, cz - 0.21}, {-0.9, 0.42, -0.1}}},
       {"oblique steep", {{cx, cy, cz + 0.4}, {0.05, -0.02, 1}}},
       {"oblique along x", {{cx, cy + 0.3, cz}, {0.01, 1, 1}}},
       {"oblique through samples", {{cx, cy, cz}, {1, 1, 0}}},
