@@ -14,7 +14,7 @@
 // Rows: VTK's run along x. Fleet's run along the axis the plane is most nearly parallel to
 // (plane_cut_stats::row_axis; x on a tie, and so for most planes): a plane facing x crosses
 // every x-row once, a cell in each of a quarter million rows at 512^3, which along y or z is
-// a few hundred long rows (3 to 4 times faster). The row axis and the other two, in order, take
+// a few thousand long rows (3.4 times faster there; oblique planes facing x 1.2 to 1.8 times). The row axis and the other two, in order, take
 // the roles of x, y and z below.
 //
 // Classification (VTK's, kept exactly so that the two give the same polygons): with d(i, j, k)

@@ -115,8 +115,8 @@ index_plane to_index_space(const volume_view& v, const plane_cut_options& opt) {
 /// 512^3). Then y or z: rows along them step 2 KiB or 1 MiB from sample to sample (a cache line
 /// or a page per cell), so a longer row costs more per cell, and the axis with the larger |N|
 /// of the two (the shorter runs) is the faster unless the other is much smaller. Measured on
-/// 512^3 at 2 threads (docs/slices.md): x-facing planes 2.5 to 3.3 times faster, oblique ones
-/// with |N_x| largest 1.1 to 1.6 times; the others keep x rows.
+/// 512^3 at 2 threads (docs/slices.md): the plane facing x 3.4 times faster, oblique ones with
+/// |N_x| largest 1.2 to 1.8 times; the others keep x rows.
 int row_axis(const index_plane& P, const volume_view& v) {
   const double a[3] = {std::abs(P.N[0]), std::abs(P.N[1]), std::abs(P.N[2])};
   if (!(a[0] > 1.05 * std::max(a[1], a[2]))) return 0;
