@@ -3,6 +3,7 @@
 // Internal.
 #pragma once
 
+#include "core/permuted_view.h"
 #include "fleet/volume.h"
 
 namespace fleet::detail {
@@ -12,17 +13,7 @@ namespace fleet::detail {
 /// @p v at the same place, and lies at the same point of the world.
 inline volume_view image_as_plane(const volume_view& v, int n) {
   const int a = n == 0 ? 1 : 0, b = n == 2 ? 1 : 2;
-  const int from[3] = {a, b, n};
-  const auto inc = v.effective_increments();
-  volume_view p = v;
-  for (int q = 0; q < 3; ++q) {
-    p.dims[q] = v.dims[from[q]];
-    p.increments[q] = inc[from[q]];
-    p.extent_begin[q] = v.extent_begin[from[q]];
-    p.spacing[q] = v.spacing[from[q]];
-    for (int r = 0; r < 3; ++r) p.direction[3 * r + q] = v.direction[3 * r + from[q]];
-  }
-  return p;
+  return permuted_view(v, {a, b, n});
 }
 
 }  // namespace fleet::detail

@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "core/memory_limit.h"
+#include "core/permuted_view.h"
 #include "core/point_arrays.h"
 #include "core/scalar_dispatch.h"
 #include "fleet/plane_cut.h"
@@ -125,21 +126,7 @@ int row_axis(const index_plane& P, const volume_view& v) {
   return v.dims[rows] < std::numeric_limits<std::int32_t>::max() - 1 ? rows : 0;  // 32-bit rows
 }
 
-/// @p v with its axes taken in the order @p p (axis c of the result is axis p[c] of @p v): the
-/// same samples at the same world positions.
-volume_view permuted(const volume_view& v, const std::array<int, 3>& p) {
-  volume_view w = v;
-  const auto inc = v.effective_increments();
-  for (int c = 0; c < 3; ++c) {
-    w.dims[c] = v.dims[p[c]];
-    w.increments[c] = inc[p[c]];
-    w.extent_begin[c] = v.extent_begin[p[c]];
-    w.spacing[c] = v.spacing[p[c]];
-    for (int r = 0; r < 3; ++r) w.direction[3 * r + c] = v.direction[3 * r + p[c]];
-  }
-  return w;
-}
-
+/// @p P in the axis order of permuted_view(v, @p p): component c is @p P's component p[c].
 index_plane permuted(const index_plane& P, const std::array<int, 3>& p) {
   index_plane Q{};
   for (int c = 0; c < 3; ++c) {
@@ -205,7 +192,7 @@ plane_cut_stats cut_plane(const volume_view& volume, const plane_cut_options& op
   const index_plane in_view = to_index_space(volume, options);
   const int rows_along = row_axis(in_view, volume);
   const std::array<int, 3> axes = cut_axes(rows_along);
-  const volume_view v = permuted(volume, axes);
+  const volume_view v = detail::permuted_view(volume, axes);
   cut_context c;
   c.nx = v.dims[0];
   c.ny = v.dims[1];
