@@ -1,5 +1,6 @@
 // A series of volumes played through Fleet and through a VTK pipeline (issue 33), in one process:
-// a moving-phase gyroid of --steps steps of --size^3 float32 samples,
+// a moving-phase gyroid (or with --field sphere a beating sphere) of --steps steps of --size^3
+// float32 samples,
 //   - from memory: flying_edges_3d on each step's samples (what a playback_session does with the
 //     steps it holds), and a playback_session whose loader copies the step from memory;
 //   - from files in the page cache (written first, read once to warm the cache): numbered .vti
@@ -61,6 +62,24 @@ std::vector<float> gyroid_step(std::int64_t n, int t, int steps) {
   return v;
 }
 
+/// Step @p t of a beating sphere: the distance to the volume's centre less a radius that
+/// swings between 0.25 and 0.4 of the side over the series (iso 0), a surface far sparser than
+/// the gyroid's.
+std::vector<float> sphere_step(std::int64_t n, int t, int steps) {
+  std::vector<float> v(std::size_t(n * n * n));
+  const double c = 0.5 * double(n - 1);
+  const double r = (0.325 + 0.075 * std::sin(2 * 3.14159265358979 * t / steps)) * double(n - 1);
+  fleet::smp::parallel_for(0, n, 1, [&](std::int64_t kb, std::int64_t ke) {
+    for (std::int64_t k = kb; k < ke; ++k)
+      for (std::int64_t j = 0; j < n; ++j)
+        for (std::int64_t i = 0; i < n; ++i) {
+          const double x = double(i) - c, y = double(j) - c, z = double(k) - c;
+          v[std::size_t(i + n * (j + n * k))] = float(std::sqrt(x * x + y * y + z * z) - r);
+        }
+  });
+  return v;
+}
+
 struct timings {
   std::vector<double> per_step;  // ms
   double total = 0;              // ms
@@ -89,6 +108,9 @@ int main(int argc, char** argv) {
   app.add_flag("--copy-loader", copy_loader,
                "the session's loader reads each step into a volume of its own and copies it "
                "(read_step + memcpy) instead of read_step_into: the comparison");
+  std::string field = "gyroid";
+  app.add_option("--field", field, "the series: gyroid (a moving phase, a dense surface; default) or sphere (beating)")
+      ->check(CLI::IsMember({"gyroid", "sphere"}));
   bool glibc_default = false;
   app.add_flag("--glibc-default", glibc_default,
                "leave glibc's heap as a plain process has it (VTK's arrays then fresh mmaps)");
@@ -100,12 +122,13 @@ int main(int argc, char** argv) {
     // step from a thread arena (measured: 420 ms instead of 17 ms per 256^3 step on this VM).
     mallopt(M_ARENA_MAX, 1);
   }
-  const double iso = 0.3;
+  const bool sphere = field == "sphere";
+  const double iso = sphere ? 0.0 : 0.3;
 
-  std::printf("# bench_series: %d steps of %d^3 float32 (moving gyroid), iso %g, normals on\n", steps,
-              size, iso);
+  std::printf("# bench_series: %d steps of %d^3 float32 (%s), iso %g, normals on\n", steps, size,
+              sphere ? "beating sphere" : "moving gyroid", iso);
   std::vector<std::vector<float>> mem;
-  for (int t = 0; t < steps; ++t) mem.push_back(gyroid_step(size, t, steps));
+  for (int t = 0; t < steps; ++t) mem.push_back(sphere ? sphere_step(size, t, steps) : gyroid_step(size, t, steps));
   fs::create_directories(dir);
   const std::string pattern =
       (fs::path(dir) / (format == "nii" ? "steps.nii" : "step_%03d.vti")).string();
