@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include "fleet/data_gen.h"
@@ -251,39 +252,46 @@ TEST(PlaneCut, StridedMultiComponentAndSubVolumeViews) {
   v2.data = two.data();
   v2.components = 2;
   v2.component = 1;
-  fleet::plane_cut_options opt;
-  opt.origin = {11.3, 9.2, 8.7};
-  opt.normal = {0.4, -0.7, 0.6};
-  fleet::triangle_mesh a, b;
-  fleet::cut_plane(vol.view(), opt, a);
-  fleet::cut_plane(v2, opt, b);
-  ASSERT_EQ(a.point_count(), b.point_count());
-  ASSERT_GT(a.point_count(), 0);
-  EXPECT_EQ(0, std::memcmp(a.points.data(), b.points.data(), 12 * a.point_count()));
-  EXPECT_EQ(0, std::memcmp(a.scalars.data(), b.scalars.data(), 4 * a.point_count()));
-  EXPECT_EQ(0, std::memcmp(a.cells.data(), b.cells.data(), 12 * a.cell_count()));
+  // Rows along x, and (planes facing x) along y and along z: the permuted views keep the
+  // component and the increments.
+  const std::pair<V3, int> cases[] = {{{0.4, -0.7, 0.6}, 0}, {{0.9, -0.3, 0.2}, 1}, {{-0.9, 0.2, 0.3}, 2}};
+  for (const auto& [normal, rows] : cases) {
+    SCOPED_TRACE(::testing::Message() << "normal " << normal[0] << "," << normal[1] << "," << normal[2]);
+    fleet::plane_cut_options opt;
+    opt.origin = {11.3, 9.2, 8.7};
+    opt.normal = normal;
+    fleet::triangle_mesh a, b;
+    EXPECT_EQ(fleet::cut_plane(vol.view(), opt, a).row_axis, rows);
+    fleet::cut_plane(v2, opt, b);
+    ASSERT_EQ(a.point_count(), b.point_count());
+    ASSERT_GT(a.point_count(), 0);
+    EXPECT_EQ(0, std::memcmp(a.points.data(), b.points.data(), 12 * a.point_count()));
+    EXPECT_EQ(0, std::memcmp(a.scalars.data(), b.scalars.data(), 4 * a.point_count()));
+    EXPECT_EQ(0, std::memcmp(a.cells.data(), b.cells.data(), 12 * a.cell_count()));
 
-  // A sub-volume through increments equals a copy of it placed at the same extent.
-  const std::array<std::int64_t, 3> lo{3, 2, 4}, sd{15, 13, 9};
-  std::vector<float> copy(std::size_t(sd[0] * sd[1] * sd[2]));
-  for (std::int64_t k = 0; k < sd[2]; ++k)
-    for (std::int64_t j = 0; j < sd[1]; ++j)
-      for (std::int64_t i = 0; i < sd[0]; ++i)
-        copy[std::size_t(i + sd[0] * (j + sd[1] * k))] = src[vol.index(lo[0] + i, lo[1] + j, lo[2] + k)];
-  fleet::volume_view sub = vol.view();
-  sub.data = src + vol.index(lo[0], lo[1], lo[2]);
-  sub.dims = sd;
-  sub.increments = {1, p.dims[0], p.dims[0] * p.dims[1]};
-  sub.extent_begin = lo;
-  fleet::volume_view cv = sub;
-  cv.data = copy.data();
-  cv.increments = {0, 0, 0};
-  fleet::cut_plane(sub, opt, a);
-  fleet::cut_plane(cv, opt, b);
-  ASSERT_EQ(a.point_count(), b.point_count());
-  ASSERT_GT(a.point_count(), 0);
-  EXPECT_EQ(0, std::memcmp(a.points.data(), b.points.data(), 12 * a.point_count()));
-  EXPECT_EQ(0, std::memcmp(a.scalars.data(), b.scalars.data(), 4 * a.point_count()));
+    // A sub-volume through increments equals a copy of it placed at the same extent.
+    const std::array<std::int64_t, 3> lo{3, 2, 4}, sd{15, 13, 9};
+    std::vector<float> copy(std::size_t(sd[0] * sd[1] * sd[2]));
+    for (std::int64_t k = 0; k < sd[2]; ++k)
+      for (std::int64_t j = 0; j < sd[1]; ++j)
+        for (std::int64_t i = 0; i < sd[0]; ++i)
+          copy[std::size_t(i + sd[0] * (j + sd[1] * k))] = src[vol.index(lo[0] + i, lo[1] + j, lo[2] + k)];
+    fleet::volume_view sub = vol.view();
+    sub.data = src + vol.index(lo[0], lo[1], lo[2]);
+    sub.dims = sd;
+    sub.increments = {1, p.dims[0], p.dims[0] * p.dims[1]};
+    sub.extent_begin = lo;
+    fleet::volume_view cv = sub;
+    cv.data = copy.data();
+    cv.increments = {0, 0, 0};
+    fleet::cut_plane(sub, opt, a);
+    fleet::cut_plane(cv, opt, b);
+    ASSERT_EQ(a.point_count(), b.point_count());
+    ASSERT_GT(a.point_count(), 0);
+    EXPECT_EQ(0, std::memcmp(a.points.data(), b.points.data(), 12 * a.point_count()));
+    EXPECT_EQ(0, std::memcmp(a.scalars.data(), b.scalars.data(), 4 * a.point_count()));
+    EXPECT_EQ(0, std::memcmp(a.cells.data(), b.cells.data(), 12 * a.cell_count()));
+  }
 }
 
 TEST(PlaneCut, BitwiseTheSameOnEveryBackendAndThreadCount) {

@@ -23,6 +23,7 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -177,15 +178,18 @@ vtkSmartPointer<vtkPolyData> vtk_cutter(vtkImageData* img, const plane& p) {
   return f->GetOutput();
 }
 
+/// Fleet's cut of @p img; @p row_axis, when given, gets the axis its rows ran along.
 plain_mesh fleet_cut(vtkImageData* img, const plane& p, bool normals,
-                     const std::vector<fleet::point_array_view>& extra = {}) {
+                     const std::vector<fleet::point_array_view>& extra = {},
+                     int* row_axis = nullptr) {
   fleet::plane_cut_options opt;
   opt.origin = p.origin;
   opt.normal = p.normal;
   opt.compute_normals = normals;
   opt.interpolate = extra;
   fleet::triangle_mesh m;
-  fleet::cut_plane(view_of(img), opt, m);
+  const fleet::plane_cut_stats st = fleet::cut_plane(view_of(img), opt, m);
+  if (row_axis) *row_axis = st.row_axis;
   plain_mesh out = to_plain(m);
   for (std::size_t a = 0; a < m.layout.attributes.size(); ++a) {
     const auto& at = m.layout.attributes[a];
@@ -252,6 +256,40 @@ fleet::data_gen::field_params wavelet(std::array<std::int64_t, 3> dims,
 TEST(PlaneCutVtk, WaveletEveryPlane) {
   const auto vol = fleet::data_gen::make_field(wavelet({23, 19, 17}));
   check_all_planes(to_image(vol));
+}
+
+TEST(PlaneCutVtk, RandomPlanesOnSmallVolumes) {
+  // Small volumes of every shape from 2 to 9 samples an axis and random planes through them, a
+  // third of them facing x (Fleet's rows then along y or z): VTK's points and triangles each
+  // time (a random plane passes through no sample).
+  std::mt19937 rng(20261225);
+  std::uniform_int_distribution<int> side(2, 9);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0), at(0.0, 1.0);
+  int along[3] = {0, 0, 0};
+  for (int n = 0; n < 150; ++n) {
+    const std::array<std::int64_t, 3> d{side(rng), side(rng), side(rng)};
+    const auto vol = fleet::data_gen::make_field(wavelet(d));
+    vtkSmartPointer<vtkImageData> img = to_image(vol);
+    V3 normal{unit(rng), unit(rng), unit(rng)};
+    if (n % 3 == 0) normal[0] = 1.0 + at(rng);  // facing x
+    const V3 idx{at(rng) * double(d[0] - 1), at(rng) * double(d[1] - 1), at(rng) * double(d[2] - 1)};
+    const plane p{"random", world_of(img, idx), world_normal(img, normal)};
+    SCOPED_TRACE(::testing::Message() << "dims " << d[0] << "x" << d[1] << "x" << d[2] << ", normal "
+                                      << normal[0] << "," << normal[1] << "," << normal[2]);
+    int rows = 0;
+    const plain_mesh a = fleet_cut(img, p, false, {}, &rows);
+    ++along[rows];
+    const plain_mesh b = to_plain(vtk_flying_edges(img, p, false, false), "scalars");
+    ASSERT_EQ(a.points.size(), b.points.size());
+    ASSERT_EQ(a.triangles.size(), b.triangles.size());
+    const fleet::test::surface_diff diff = compare_surfaces(a, b, transform_of(img));
+    EXPECT_TRUE(diff.same_surface()) << diff.first_problem;
+    EXPECT_LE(diff.max_scalar_diff, 1e-3);
+  }
+  // The rows ran along every axis.
+  EXPECT_GT(along[0], 0);
+  EXPECT_GT(along[1], 0);
+  EXPECT_GT(along[2], 0);
 }
 
 TEST(PlaneCutVtk, SphereAndGyroidPlacedVolumes) {
