@@ -11,11 +11,12 @@
 // counted and generated. The work grows with the cells the plane crosses (its area), not with
 // the volume.
 //
-// Rows: VTK's run along x. Fleet's run along the axis the plane is most nearly parallel to
-// (plane_cut_stats::row_axis; x on a tie, and so for most planes): a plane facing x crosses
-// every x-row once, a cell in each of a quarter million rows at 512^3, which along y or z is
-// a few thousand long rows (3.4 times faster there; oblique planes facing x 1.2 to 1.8 times). The row axis and the other two, in order, take
-// the roles of x, y and z below.
+// Rows: VTK's run along x, and so do Fleet's unless the plane faces x (|N_x| the largest
+// component of its normal in index space, by 5%); then along y or z (plane_cut_stats::row_axis).
+// A plane facing x crosses every x-row once, a cell in each of a quarter million rows at 512^3,
+// which along y or z is a few thousand long rows (3.4 times faster there; oblique planes facing
+// x 1.2 to 1.8 times). The row axis and the other two, in order, take the roles of x, y and z
+// below; the marching-cubes cases are VTK's for the view's own corners.
 //
 // Classification (VTK's, kept exactly so that the two give the same polygons): with d(i, j, k)
 // the plane's function in index space (the world plane mapped through the view's origin,
@@ -23,11 +24,12 @@
 // both < 0 wholly "below". Otherwise it holds one crossing, in cell
 // m = min(floor(|dL| (nx - 1) / (|dL| + |dR|)), nx - 2), and samples 0..m are on the side of its
 // first sample, m+1..nx-1 on the other. A sample exactly on the plane (d = 0) is therefore above
-// when it is the end of a row or in a row parallel to the plane, and otherwise on the side of the
-// row's first sample. With rows along x this gives vtkFlyingEdgesPlaneCutter's points and
-// triangles, in its order; with rows along y or z the same surface, in another order, and where
-// the plane passes exactly through samples inside rows, the same welded surface (such a sample
-// may fall on the other side, which moves its coincident points to other edges). The triangles
+// when it ends a row or its row lies in the plane, and otherwise on the side of the row's first
+// sample. With rows along x this gives vtkFlyingEdgesPlaneCutter's points and
+// triangles, in its order; with rows along y or z the same points and triangles in another
+// order, except where the plane passes exactly through samples inside rows: there the same
+// welded surface (such a sample may fall on the other side of VTK's x-row rule, which moves its
+// coincident points to other edges and splits the cells around it otherwise). The triangles
 // are VTK's marching-cubes triangles (the same table as flying_edges_3d) with "above" as inside:
 // their right-hand normal points to the side the plane normal points away from (-normal), as
 // VTK's.
@@ -85,9 +87,8 @@ struct plane_cut_stats {
   std::int64_t cell_rows_visited = 0;
   /// Cells the plane cuts (those that gave at least one triangle).
   std::int64_t cut_cells = 0;
-  /// The axis the rows ran along (0 x, 1 y, 2 z): the one the plane is most nearly parallel to
-  /// in index space (x on a tie), so that a plane facing x is a few long rows, not a cell in
-  /// each of many.
+  /// The axis the rows ran along (0 x, 1 y, 2 z): x unless the plane faces x (see above), so
+  /// that such a plane is a few long rows, not a cell in each of many.
   int row_axis = 0;
   double seconds_classify = 0, seconds_count = 0, seconds_allocate = 0, seconds_generate = 0;
   double seconds_total = 0;

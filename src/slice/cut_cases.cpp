@@ -34,7 +34,8 @@ std::array<cube_case, 256> permuted_cases(int rows, bool reversed) {
     for (int n = 0; n < 3 * from.triangles; ++n)
       to.edges[std::size_t(n)] = static_cast<std::uint8_t>(cut_edge[from.edges[std::size_t(n)]]);
     for (int e = 0; e < 12; ++e)
-      if (from.edge_mask >> e & 1u) to.edge_mask = static_cast<std::uint16_t>(to.edge_mask | 1u << cut_edge[e]);
+      if (from.edge_mask >> e & 1u)
+        to.edge_mask = static_cast<std::uint16_t>(to.edge_mask | 1u << cut_edge[e]);
   }
   return out;
 }

@@ -15,10 +15,10 @@
 #include <vector>
 
 #include "fleet/flying_edges.h"  // fleet::cancelled
-#include "flying_edges/case_tables.h"
 #include "fleet/mesh.h"
 #include "fleet/plane_cut.h"
 #include "fleet/smp.h"
+#include "flying_edges/case_tables.h"
 
 namespace fleet::detail::slice {
 
