@@ -49,8 +49,9 @@ void generate_points(const cut_context& c, const point_source<T>& src, const mes
   const index_plane P = c.plane;
   const std::int64_t nx = c.nx, ny = c.ny, nz = c.nz;
   T* scalars = static_cast<T*>(out.scalars);
-  // One point on the edge from sample (i, j, k) one step along `axis`.
-  auto emit = [&](std::int64_t id, std::int64_t i, std::int64_t j, std::int64_t k, int axis) {
+  // One point on the edge from sample (i, j, k) one step along `axis`. Inlined into its three
+  // callers: as a call it reloaded the placement from the lambda's captures for every point.
+  auto emit = [&](std::int64_t id, std::int64_t i, std::int64_t j, std::int64_t k, int axis) __attribute__((always_inline)) {
     // Scalars, not arrays indexed by axis: a store to one element then a wider read of the
     // array stalls on store forwarding, once per point.
     const double xi = double(i), xj = double(j), xk = double(k);
