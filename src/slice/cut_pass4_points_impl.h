@@ -51,7 +51,8 @@ void generate_points(const cut_context& c, const point_source<T>& src, const mes
   T* scalars = static_cast<T*>(out.scalars);
   // One point on the edge from sample (i, j, k) one step along `axis`. Inlined into its three
   // callers: as a call it reloaded the placement from the lambda's captures for every point.
-  auto emit = [&](std::int64_t id, std::int64_t i, std::int64_t j, std::int64_t k, int axis) __attribute__((always_inline)) {
+  auto emit = [&](std::int64_t id, std::int64_t i, std::int64_t j, std::int64_t k,
+                  int axis) __attribute__((always_inline)) {
     // Scalars, not arrays indexed by axis: a store to one element then a wider read of the
     // array stalls on store forwarding, once per point.
     const double xi = double(i), xj = double(j), xk = double(k);
@@ -95,7 +96,8 @@ void generate_points(const cut_context& c, const point_source<T>& src, const mes
   // for the samples a few points ahead.
   constexpr std::int64_t kRunAhead = 8;
   const bool strided = scalars && std::abs(src.inc[0]) * std::int64_t(sizeof(T)) >= 64;
-  auto emit_run = [&](std::int64_t& id, std::int64_t i0, std::int64_t i1, std::int64_t j, std::int64_t k, int axis) {
+  auto emit_run = [&](std::int64_t& id, std::int64_t i0, std::int64_t i1, std::int64_t j,
+                      std::int64_t k, int axis) {
     if (!strided) {
       for (std::int64_t i = i0; i < i1; ++i) emit(id++, i, j, k, axis);
       return;
