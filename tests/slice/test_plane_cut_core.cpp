@@ -234,6 +234,16 @@ TEST(PlaneCut, WorkFollowsTheCut) {
   EXPECT_EQ(fleet::cut_plane(v, opt, m).row_axis, 0);
 }
 
+/// The same float32 cut, bitwise: points, scalars and triangles.
+void expect_same_cut(const fleet::triangle_mesh& a, const fleet::triangle_mesh& b) {
+  ASSERT_EQ(a.point_count(), b.point_count());
+  ASSERT_EQ(a.cell_count(), b.cell_count());
+  ASSERT_GT(a.point_count(), 0);
+  EXPECT_EQ(0, std::memcmp(a.points.data(), b.points.data(), 12 * a.point_count()));
+  EXPECT_EQ(0, std::memcmp(a.scalars.data(), b.scalars.data(), 4 * a.point_count()));
+  EXPECT_EQ(0, std::memcmp(a.cells.data(), b.cells.data(), 12 * a.cell_count()));
+}
+
 TEST(PlaneCut, StridedMultiComponentAndSubVolumeViews) {
   fleet::data_gen::field_params p;
   p.kind = fleet::data_gen::field_kind::gyroid;
@@ -263,11 +273,7 @@ TEST(PlaneCut, StridedMultiComponentAndSubVolumeViews) {
     fleet::triangle_mesh a, b;
     EXPECT_EQ(fleet::cut_plane(vol.view(), opt, a).row_axis, rows);
     fleet::cut_plane(v2, opt, b);
-    ASSERT_EQ(a.point_count(), b.point_count());
-    ASSERT_GT(a.point_count(), 0);
-    EXPECT_EQ(0, std::memcmp(a.points.data(), b.points.data(), 12 * a.point_count()));
-    EXPECT_EQ(0, std::memcmp(a.scalars.data(), b.scalars.data(), 4 * a.point_count()));
-    EXPECT_EQ(0, std::memcmp(a.cells.data(), b.cells.data(), 12 * a.cell_count()));
+    expect_same_cut(a, b);
 
     // A sub-volume through increments equals a copy of it placed at the same extent.
     const std::array<std::int64_t, 3> lo{3, 2, 4}, sd{15, 13, 9};
@@ -286,11 +292,7 @@ TEST(PlaneCut, StridedMultiComponentAndSubVolumeViews) {
     cv.increments = {0, 0, 0};
     fleet::cut_plane(sub, opt, a);
     fleet::cut_plane(cv, opt, b);
-    ASSERT_EQ(a.point_count(), b.point_count());
-    ASSERT_GT(a.point_count(), 0);
-    EXPECT_EQ(0, std::memcmp(a.points.data(), b.points.data(), 12 * a.point_count()));
-    EXPECT_EQ(0, std::memcmp(a.scalars.data(), b.scalars.data(), 4 * a.point_count()));
-    EXPECT_EQ(0, std::memcmp(a.cells.data(), b.cells.data(), 12 * a.cell_count()));
+    expect_same_cut(a, b);
   }
 }
 
