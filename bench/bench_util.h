@@ -133,6 +133,14 @@ inline void add_volume_options(CLI::App& app, std::vector<int>& sizes,
   add_list_option(app, "--fields", fields, fields_help + " (default " + field_list + ")");
 }
 
+/// --glibc-default: leave glibc's heap as a plain process has it, into @p out; without it the
+/// comparison calls keep_freed_memory() (VTK at its best).
+inline CLI::Option* add_glibc_default_option(CLI::App& app, bool& out) {
+  return app.add_flag(
+      "--glibc-default", out,
+      "leave glibc's heap as a plain process has it (VTK's arrays then fresh mmaps)");
+}
+
 /// --csv FILE and --markdown FILE: where a comparison also writes its table.
 inline void add_table_options(CLI::App& app, std::string& csv, std::string& markdown) {
   app.add_option("--csv", csv, "write the table as CSV")->type_name("FILE");

@@ -102,8 +102,7 @@ int main(int argc, char** argv) {
       ->check(fleet::cli::finite_number());
   fleet_bench::add_table_options(app, csv, markdown);
   fleet_bench::add_fleet_backend_option(app, fleet_backend);
-  app.add_flag("--glibc-default", glibc_default,
-               "leave glibc's heap as a plain process has it (VTK's arrays then fresh mmaps)");
+  fleet_bench::add_glibc_default_option(app, glibc_default);
   if (const auto status = fleet_bench::parse(app, argc, argv)) return *status;
   if (!glibc_default) fleet_bench::keep_freed_memory();
   std::vector<row> rows;

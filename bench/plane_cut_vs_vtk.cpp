@@ -8,10 +8,10 @@
 // Per volume and thread count: oblique planes facing z and x and axis-aligned ones along z and x
 // through the centre, each filter's median (Fleet: the core call re-cutting into the same mesh
 // and workspace, as a session does; VTK: its filter re-executed after the plane changes), and
-// Fleet's time per cut cell. Then a sweep of --sweep planes as a hand moves them (the origin drifting across the
-// middle of the volume while the normal tilts): Fleet's median and maximum over the sweep, and
-// VTK's flying-edges cutter on every (sweep / vtk-sweep)-th plane. Triangle counts of Fleet and
-// vtkFlyingEdgesPlaneCutter must agree, or the run fails.
+// Fleet's time per cut cell. Then a sweep of --sweep planes as a hand moves them (the origin
+// drifting across the middle of the volume while the normal tilts): Fleet's median and maximum
+// over the sweep, and VTK's flying-edges cutter on every (sweep / vtk-sweep)-th plane. Triangle
+// counts of Fleet and vtkFlyingEdgesPlaneCutter must agree, or the run fails.
 //
 // Memory: glibc is told to keep freed memory (bench_util.h), so VTK's scratch and output arrays
 // come from warm heap pages: VTK at its best. With --glibc-default it runs as a plain process
@@ -106,8 +106,7 @@ int main(int argc, char** argv) {
   app.add_option("--vtk-sweep", vtk_sweep, "sweep planes VTK's cutter also cuts (default 10)")
       ->check(fleet::cli::integer_in(0, 100000));
   bool glibc_default = false;
-  app.add_flag("--glibc-default", glibc_default,
-               "leave glibc's heap as a plain process has it (VTK's arrays then fresh mmaps)");
+  fleet_bench::add_glibc_default_option(app, glibc_default);
   if (const auto status = fleet_bench::parse(app, argc, argv)) return *status;
   if (!glibc_default) fleet_bench::keep_freed_memory();
 
@@ -127,7 +126,8 @@ int main(int argc, char** argv) {
     } planes[] = {{"oblique", {c[0] + 0.3, c[1] - 0.2, c[2] + 0.1}, unit({0.3, 0.5, 0.81})},
                   {"axis z", {c[0], c[1], c[2] + 0.5}, {0, 0, 1}},
                   // Facing x: Fleet's rows run along y (fleet/plane_cut.h), VTK's along x.
-                  {"oblique facing x", {c[0] + 0.3, c[1] - 0.2, c[2] + 0.1}, unit({0.81, 0.5, 0.3})},
+                  {"oblique facing x", {c[0] + 0.3, c[1] - 0.2, c[2] + 0.1},
+                   unit({0.81, 0.5, 0.3})},
                   {"axis x", {c[0] + 0.5, c[1], c[2]}, {1, 0, 0}}};
     cutter cu(img, v);
     for (int t : threads) {

@@ -112,8 +112,7 @@ int main(int argc, char** argv) {
   app.add_option("--field", field, "the series: gyroid (a moving phase, a dense surface; default) or sphere (beating)")
       ->check(CLI::IsMember({"gyroid", "sphere"}));
   bool glibc_default = false;
-  app.add_flag("--glibc-default", glibc_default,
-               "leave glibc's heap as a plain process has it (VTK's arrays then fresh mmaps)");
+  fleet_bench::add_glibc_default_option(app, glibc_default);
   if (const auto status = fleet_bench::parse(app, argc, argv)) return *status;
   if (!glibc_default) {
     fleet_bench::keep_freed_memory();

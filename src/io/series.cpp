@@ -3,8 +3,6 @@
 // to each format's own file (read_series_<format>.cpp).
 #include "io/series.h"
 
-#include <malloc.h>
-
 #include <array>
 #include <cctype>
 #include <cmath>
@@ -12,6 +10,9 @@
 #include <filesystem>
 #include <limits>
 #include <sstream>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include "io/path_suffix.h"
 #include "io/series_internal.h"

@@ -1,6 +1,5 @@
+// The plane cut's case tables for rows along y or z, built once from cube_cases() (cut_cases.h).
 #include "slice/cut_cases.h"
-
-#include <utility>
 
 namespace fleet::detail::slice {
 namespace {
