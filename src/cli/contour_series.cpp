@@ -77,6 +77,8 @@ private:
     std::exception_ptr failure;
   };
   void run() {
+    // One thread: the extraction of the step before has the others.
+    smp::scoped_backend alone(smp::backend::sequential, 1);
     for (std::int64_t t = 0; t < s_.steps(); ++t) {
       {
         std::unique_lock lock(mutex_);

@@ -462,6 +462,8 @@ void playback_session::impl::prefetch_main() {
     }
     prefetch_busy = true;
     try {
+      // One thread: the requests' extractions have the others.
+      smp::scoped_backend alone(smp::backend::sequential, 1);
       load_into(*into, next, lock);
     } catch (...) {
       // The request that needs this step loads it itself and gets the loader's error then.

@@ -6,7 +6,7 @@
 # The fleet command's module links fleet_io_base only and loads the VTK part (fleet_io_vtk.so)
 # and the OpenVDB part (fleet_io_vdb.so) for a file that needs them. JSON (the raw sidecar, glTF)
 # is nlohmann-json's.
-add_library(fleet_io_base STATIC mesh_writer.cpp)
+add_library(fleet_io_base STATIC atomic_file.cpp mesh_writer.cpp)
 # Consumers include the I/O headers as "io/volume_reader.h" and so on, and reach nothing else of
 # src/: their include root holds one entry, io -> this folder.
 set(fleet_io_include ${CMAKE_CURRENT_BINARY_DIR}/include)
@@ -17,7 +17,7 @@ file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR} ${fleet_io_include}/io SYMBOLIC)
 target_include_directories(fleet_io_base PUBLIC $<BUILD_INTERFACE:${fleet_io_include}>
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(fleet_io_base PUBLIC fleet::core
-  PRIVATE nlohmann_json::nlohmann_json fleet_build_flags ${CMAKE_DL_LIBS})
+  PRIVATE nlohmann_json::nlohmann_json fleet_build_flags Threads::Threads ${CMAKE_DL_LIBS})
 if(FLEET_HAVE_VTK)
   target_sources(fleet_io_base PRIVATE io_module.cpp vtk_loader.cpp)
   target_compile_definitions(fleet_io_base PRIVATE FLEET_HAVE_VTK_MESH_WRITERS=1)

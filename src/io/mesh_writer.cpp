@@ -1,8 +1,7 @@
 #include "io/mesh_writer.h"
 
-#include <unistd.h>
-
 #include <algorithm>
+#include <bit>
 #include <cctype>
 #include <cerrno>
 #include <charconv>
@@ -17,6 +16,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "io/atomic_file.h"
 #include "io/format_table.h"
 #include "io/path_suffix.h"
 #if FLEET_HAVE_VTK_MESH_WRITERS
@@ -26,89 +26,9 @@
 namespace fleet::io {
 namespace {
 
-/// The temporary name a file is written under before it is renamed onto @p path: in the same
-/// folder (a rename across file systems would copy), unique to this process.
-std::string temporary_name(const std::string& path) {
-  return path + ".tmp-" + std::to_string(::getpid());
-}
-
-/// Throws unless the folder @p path goes into exists.
-void check_folder(const std::string& path) {
-  const std::filesystem::path p(path);
-  const auto dir = p.has_parent_path() ? p.parent_path() : std::filesystem::path(".");
-  std::error_code ec;
-  if (!std::filesystem::is_directory(dir, ec))
-    throw error("fleet: output folder '" + dir.string() + "' does not exist");
-}
-
-/// A file written under a temporary name and renamed over the target on commit(); removed if
-/// destroyed before. Writes go through a buffer of its own (stdio's is small for meshes), in
-/// which binary records are made in place, a buffer's worth at a time (write_records).
-class atomic_file {
-public:
-  explicit atomic_file(const std::string& path)
-      : path_(path), tmp_(temporary_name(path)), buf_(new char[kBuffer]) {
-    check_folder(path);
-    f_ = std::fopen(tmp_.c_str(), "wb");
-    if (!f_) throw error("fleet: cannot write '" + path + "': " + std::strerror(errno));
-  }
-  ~atomic_file() {
-    if (f_) std::fclose(f_);
-    if (!committed_) std::remove(tmp_.c_str());
-  }
-  atomic_file(const atomic_file&) = delete;
-  atomic_file& operator=(const atomic_file&) = delete;
-
-  void write(const void* data, std::size_t bytes) {
-    if (bytes == 0) return;  // an empty mesh's buffers may be null
-    if (size_ + bytes > kBuffer) flush();
-    if (bytes >= kBuffer) {
-      raw_write(data, bytes);
-      return;
-    }
-    std::memcpy(buf_.get() + size_, data, bytes);
-    size_ += bytes;
-  }
-  void write(std::string_view s) { write(s.data(), s.size()); }
-  /// Writes @p count records of @p record_bytes (at most 1 MiB) each, which @p make(dst, first,
-  /// last) writes to dst for records [first, last).
-  template <class Make>
-  void write_records(std::int64_t count, std::size_t record_bytes, Make make) {
-    const auto per = static_cast<std::int64_t>(kBuffer / record_bytes);
-    for (std::int64_t first = 0; first < count; first += per) {
-      const std::int64_t last = std::min(count, first + per);
-      const std::size_t bytes = static_cast<std::size_t>(last - first) * record_bytes;
-      if (size_ + bytes > kBuffer) flush();
-      make(buf_.get() + size_, first, last);
-      size_ += bytes;
-    }
-  }
-  void commit() {
-    flush();
-    const int rc = std::fclose(f_);
-    f_ = nullptr;
-    if (rc != 0) throw error("fleet: writing '" + path_ + "' failed: " + std::strerror(errno));
-    if (std::rename(tmp_.c_str(), path_.c_str()) != 0)
-      throw error("fleet: cannot rename onto '" + path_ + "': " + std::strerror(errno));
-    committed_ = true;
-  }
-
-private:
-  static constexpr std::size_t kBuffer = std::size_t(1) << 20;
-  void flush() {
-    raw_write(buf_.get(), size_);
-    size_ = 0;
-  }
-  void raw_write(const void* data, std::size_t bytes) {
-    if (bytes && std::fwrite(data, 1, bytes, f_) != bytes)
-      throw error("fleet: writing '" + path_ + "' failed: " + std::strerror(errno));
-  }
-  std::string path_, tmp_;
-  std::FILE* f_ = nullptr;
-  std::unique_ptr<char[]> buf_;
-  std::size_t size_ = 0;
-  bool committed_ = false;
-};
+using detail::atomic_file;
+using detail::check_folder;
+using detail::temporary_name;
 
 /// Calls @p f(ids) with the mesh's connectivity, of whichever width it stores.
 template <class F>
@@ -146,13 +66,15 @@ void write_ply_file(const std::string& path, const triangle_mesh& m, const mesh_
   f.write(header);
   if (normals) {
     f.write_records(m.point_count(), 6 * sizeof(float), [&](char* dst, std::int64_t a, std::int64_t b) {
-      for (std::int64_t i = a; i < b; ++i, dst += 6 * sizeof(float)) {
-        std::memcpy(dst, &m.points[3 * i], 3 * sizeof(float));
-        std::memcpy(dst + 3 * sizeof(float), &m.normals[3 * i], 3 * sizeof(float));
+      const float* p = m.points.data() + 3 * a;
+      const float* n = m.normals.data() + 3 * a;
+      for (std::int64_t i = a; i < b; ++i, dst += 6 * sizeof(float), p += 3, n += 3) {
+        std::memcpy(dst, p, 3 * sizeof(float));
+        std::memcpy(dst + 3 * sizeof(float), n, 3 * sizeof(float));
       }
     });
   } else {  // the points as they are: x, y, z float32 per vertex
-    f.write(m.points.data(), std::size_t(m.point_count()) * 3 * sizeof(float));
+    f.write_kept(m.points.data(), std::size_t(m.point_count()) * 3 * sizeof(float));
   }
   with_cells(m, [&](const auto* ids) {
     if (lines) {
@@ -165,14 +87,17 @@ void write_ply_file(const std::string& path, const triangle_mesh& m, const mesh_
       });
       return;
     }
-    // A face: the count 3 (uchar), then three int32 ids.
+    // A face: the count 3 (uchar), then three int32 ids, little-endian: made as two 8-byte
+    // words (the second's last 3 bytes spill into the next record, or the buffer's slack).
+    static_assert(atomic_file::kSlack >= 3 && std::endian::native == std::endian::little);
     f.write_records(m.cell_count(), 13, [&](char* dst, std::int64_t a, std::int64_t b) {
       for (std::int64_t t = a; t < b; ++t, dst += 13) {
-        const std::int32_t id[3] = {static_cast<std::int32_t>(ids[3 * t]),
-                                    static_cast<std::int32_t>(ids[3 * t + 1]),
-                                    static_cast<std::int32_t>(ids[3 * t + 2])};
-        dst[0] = 3;
-        std::memcpy(dst + 1, id, sizeof id);
+        const std::uint64_t i0 = static_cast<std::uint32_t>(ids[3 * t]),
+                            i1 = static_cast<std::uint32_t>(ids[3 * t + 1]),
+                            i2 = static_cast<std::uint32_t>(ids[3 * t + 2]);
+        const std::uint64_t lo = 3u | i0 << 8 | i1 << 40, hi = i1 >> 24 | i2 << 8;
+        std::memcpy(dst, &lo, 8);
+        std::memcpy(dst + 8, &hi, 8);
       }
     });
   });
@@ -405,7 +330,7 @@ void write_gltf(const std::string& path, const triangle_mesh& m, const mesh_writ
   // the text is never held whole.
   const std::size_t at = text.find(kUri) + kUri.size();
   f.write(std::string_view(text).substr(0, at));
-  constexpr std::size_t block = 3 << 18;
+  constexpr std::size_t block = 3 << 17;  // base64 of half a buffer: gathered, written behind
   std::vector<unsigned char> b64(block / 3 * 4);
   for (std::size_t o = 0; o < g.buffer.size(); o += block) {
     const std::size_t n =
@@ -443,7 +368,7 @@ void write_glb(const std::string& path, const triangle_mesh& m, const mesh_write
   if (bin) {
     const std::uint32_t bin_chunk[2] = {static_cast<std::uint32_t>(bin + pad), kBin};
     f.write(bin_chunk, sizeof bin_chunk);
-    f.write(g.buffer.data(), bin);
+    f.write_kept(g.buffer.data(), bin);
     f.write(std::string_view("\0\0\0", pad));
   }
   f.commit();

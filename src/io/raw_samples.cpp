@@ -4,16 +4,34 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <cstring>
 #include <memory>
 
 #include "fleet/mesh.h"
+#include "fleet/smp.h"
 #include "io/reader_common.h"
 
 namespace fleet::io::detail {
 
 namespace {
+
+/// Reads of a whole volume at least this large go in pieces of kPieceBytes on every thread.
+constexpr std::size_t kSplitBytes = std::size_t(16) << 20, kPieceBytes = std::size_t(4) << 20;
+
+/// pread until @p n bytes from @p off are in @p out; false on an error or the file's end.
+bool pread_all(int fd, std::byte* out, std::size_t n, std::uint64_t off) noexcept {
+  while (n > 0) {
+    const ssize_t got = ::pread(fd, out, n, static_cast<off_t>(off));
+    if (got < 0 && errno == EINTR) continue;
+    if (got <= 0) return false;
+    out += got;
+    off += std::uint64_t(got);
+    n -= std::size_t(got);
+  }
+  return true;
+}
 
 /// Reads box [b, e) of @p src's samples into @p out (d[0] * d[1] * d[2] values, x fastest) and
 /// swaps them to this machine's byte order. @throw fleet::error naming @p path.
@@ -29,23 +47,33 @@ void read_box_into(const std::string& path, const raw_source& src,
   if (fd < 0) fail(path, std::strerror(errno));
   const bool full_x = d[0] == v.dims[0], full_xy = full_x && d[1] == v.dims[1];
   const std::int64_t run = full_xy ? d[0] * d[1] * d[2] : full_x ? d[0] * d[1] : d[0];
-  std::size_t at = 0;
   bool ok = true;
-  for (std::int64_t k = b[2]; ok && k < e[2]; k += full_xy ? d[2] : 1)
-    for (std::int64_t j = b[1]; ok && j < e[1]; j += full_x ? d[1] : 1) {
-      std::uint64_t off =
-          src.offset + std::uint64_t(b[0] + v.dims[0] * (j + v.dims[1] * k)) * tsize;
-      for (std::size_t left = std::size_t(run) * tsize; ok && left > 0;) {
-        const ssize_t got = ::pread(fd, out + at, left, static_cast<off_t>(off));
-        if (got < 0 && errno == EINTR) continue;
-        ok = got > 0;
-        if (ok) {
-          at += std::size_t(got);
-          off += std::uint64_t(got);
-          left -= std::size_t(got);
-        }
+  if (full_xy && bytes >= kSplitBytes) {
+    // One run: read in pieces on the SMP backend's threads, so that the page cache's copy and
+    // the fresh pages it fills are spread over the cores.
+    const std::uint64_t start =
+        src.offset + std::uint64_t(b[0] + v.dims[0] * (b[1] + v.dims[1] * b[2])) * tsize;
+    const std::int64_t pieces = std::int64_t((bytes + kPieceBytes - 1) / kPieceBytes);
+    std::atomic<bool> all{true};
+    smp::parallel_for(0, pieces, 1, [&](std::int64_t p0, std::int64_t p1) {
+      for (std::int64_t p = p0; p < p1; ++p) {
+        const std::size_t first = std::size_t(p) * kPieceBytes;
+        if (!pread_all(fd, out + first, std::min(kPieceBytes, bytes - first), start + first))
+          all.store(false, std::memory_order_relaxed);
       }
-    }
+    });
+    ok = all.load();
+  } else {
+    std::size_t at = 0;
+    for (std::int64_t k = b[2]; ok && k < e[2]; k += full_xy ? d[2] : 1)
+      for (std::int64_t j = b[1]; ok && j < e[1]; j += full_x ? d[1] : 1) {
+        const std::uint64_t off =
+            src.offset + std::uint64_t(b[0] + v.dims[0] * (j + v.dims[1] * k)) * tsize;
+        const std::size_t n = std::size_t(run) * tsize;
+        ok = pread_all(fd, out + at, n, off);
+        at += n;
+      }
+  }
   ::close(fd);
   if (!ok) fail(path, "reading failed");
   if (src.big_endian && tsize > 1)

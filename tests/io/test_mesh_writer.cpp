@@ -19,6 +19,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <signal.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -57,6 +59,21 @@ fleet::triangle_mesh make_mesh(bool ids64, double iso = 6.0) {
   o.compute_scalars = true;
   fleet::triangle_mesh m;
   m.use_64bit_ids = ids64;
+  fleet::flying_edges_3d(vol.view(), o, m);
+  return m;
+}
+
+/// A gyroid in a 64^3 volume, with normals when asked: its PLY faces, STL facets and glTF
+/// buffer fill many of the writers' 1 MiB buffers, written behind on the writer thread.
+fleet::triangle_mesh make_large_mesh(bool normals) {
+  fleet::data_gen::field_params p;
+  p.kind = fleet::data_gen::field_kind::gyroid;
+  p.dims = {64, 64, 64};
+  static fleet::data_gen::volume vol = fleet::data_gen::make_field(p);
+  fleet::contour_options o;
+  o.values = {0.3};
+  o.compute_normals = normals;
+  fleet::triangle_mesh m;
   fleet::flying_edges_3d(vol.view(), o, m);
   return m;
 }
@@ -278,6 +295,90 @@ TEST(MeshWriter, GlbContainerHoldsTheSameDocumentAndBuffer) {
   embedded["buffers"][0].erase("uri");
   EXPECT_EQ(g, embedded);
   EXPECT_TRUE(std::equal(buf.begin(), buf.end(), bin.begin()));
+  fs::remove_all(d);
+}
+
+TEST(MeshWriter, LargeMeshesSpanningManyBuffersReadBackWhole) {
+  const fs::path d = fresh_dir("large");
+  for (bool normals : {false, true}) {
+    const auto m = make_large_mesh(normals);
+    ASSERT_GT(13 * m.cell_count(), std::int64_t(3) << 20) << "the faces must span several buffers";
+    fleet::io::write_mesh((d / "m.ply").string(), m);
+    auto ply = read_with<vtkPLYReader>(d / "m.ply");
+    expect_points_and_triangles(ply, m, normals ? "ply with normals" : "ply");
+    if (normals)
+      expect_array(ply->GetPointData()->GetNormals(), m.normals.data(), m.point_count(), "ply normals");
+    fleet::io::write_mesh((d / "m.glb").string(), m);
+    const auto [g, bin] = read_glb(d / "m.glb");
+    ASSERT_EQ(bin.size(), std::size_t(m.point_count()) * 12 * (normals ? 2 : 1) +
+                              std::size_t(m.cell_count()) * 12);
+    EXPECT_EQ(0, std::memcmp(bin.data(), m.points.data(), std::size_t(m.point_count()) * 12));
+  }
+  const auto m = make_large_mesh(false);
+  fleet::io::write_mesh((d / "m.stl").string(), m);
+  EXPECT_EQ(fs::file_size(d / "m.stl"), 84 + 50 * std::uintmax_t(m.cell_count()));
+  vtkNew<vtkSTLReader> r;
+  r->SetFileName((d / "m.stl").c_str());
+  r->MergingOff();
+  r->Update();
+  ASSERT_EQ(r->GetOutput()->GetNumberOfPolys(), m.cell_count());
+  double last[3];
+  r->GetOutput()->GetPoint(3 * m.cell_count() - 1, last);
+  for (int a = 0; a < 3; ++a) EXPECT_EQ(float(last[a]), m.points[3 * m.cell_vertex(m.cell_count() - 1, 2) + a]);
+  fs::remove_all(d);
+}
+
+/// The file size limit of this process set to @p bytes (writes past it fail with EFBIG instead of
+/// raising SIGXFSZ) for the scope's life.
+class file_size_limit {
+public:
+  explicit file_size_limit(rlim_t bytes) {
+    old_handler_ = ::signal(SIGXFSZ, SIG_IGN);
+    ::getrlimit(RLIMIT_FSIZE, &old_);
+    rlimit l = old_;
+    l.rlim_cur = bytes;
+    ok_ = ::setrlimit(RLIMIT_FSIZE, &l) == 0;
+  }
+  ~file_size_limit() {
+    ::setrlimit(RLIMIT_FSIZE, &old_);
+    ::signal(SIGXFSZ, old_handler_);
+  }
+  bool ok() const { return ok_; }
+
+private:
+  rlimit old_{};
+  void (*old_handler_)(int) = nullptr;
+  bool ok_ = false;
+};
+
+TEST(MeshWriter, AWriteThatFailsMidwayThrowsAndLeavesTheOldFile) {
+  const fs::path d = fresh_dir("full");
+  const auto small = make_mesh(false);
+  const auto large = make_large_mesh(true);
+  for (const char* ext : {"ply", "stl", "obj", "glb"}) {
+    const fs::path f = d / (std::string("m.") + ext);
+    fleet::io::write_mesh(f.string(), small);
+    const std::string before = fleet::test::file_bytes(f);
+    {
+      // Past the small mesh's file, within the large one's first buffers: the failure comes
+      // from the writer thread, several buffers in.
+      file_size_limit limit(3 << 20);
+      ASSERT_TRUE(limit.ok());
+      try {
+        fleet::io::write_mesh(f.string(), large);
+        ADD_FAILURE() << ext << ": no error";
+      } catch (const fleet::error& e) {
+        EXPECT_NE(std::string(e.what()).find("failed"), std::string::npos) << e.what();
+      }
+    }
+    EXPECT_EQ(fleet::test::file_bytes(f), before) << ext;
+  }
+  std::size_t n = 0;
+  for (const auto& e : fs::directory_iterator(d)) {
+    ++n;
+    EXPECT_EQ(e.path().stem(), "m") << e.path();  // no temporary file left
+  }
+  EXPECT_EQ(n, 4u);
   fs::remove_all(d);
 }
 

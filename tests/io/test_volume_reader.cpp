@@ -29,6 +29,7 @@
 #include <string>
 
 #include "fleet/data_gen.h"
+#include "fleet/smp.h"
 #include "io_test_files.h"
 #include "io/volume_reader.h"
 #include "io/volume_writer.h"
@@ -352,6 +353,54 @@ TEST(VolumeReader, RawWithSidecarOrOptions) {
   std::ofstream(d / "c.raw.json", std::ios::trunc)
       << "{\"dims\": [1, 1, 1], \"type\": \"uint8\", \"comment\": {\"by\": \"hand\"}}";
   EXPECT_EQ(read_volume((d / "c.raw").string()).view.dims[0], 1);
+  fs::remove_all(d);
+}
+
+TEST(VolumeReader, LargeRawReadsInPiecesOnEveryThread) {
+  // Over 16 MiB: read in 4 MiB pieces on the SMP backend's threads. The samples are their own
+  // indices, so a piece read to the wrong place shows; a header before them (the sidecar's
+  // offset) and a box of whole slices move the pieces' file offsets.
+  const fs::path d = fresh_dir("rawlarge");
+  const std::int64_t nx = 200, ny = 190, nz = 120;  // 4.56 M int32 samples, 18.2 MB
+  const std::size_t n = std::size_t(nx * ny * nz), header = 1000;
+  for (bool big_endian : {false, true}) {
+    const fs::path f = d / (big_endian ? "b.raw" : "l.raw");
+    {
+      std::vector<std::int32_t> v(n);
+      for (std::size_t i = 0; i < n; ++i) {
+        std::uint32_t x = static_cast<std::uint32_t>(i * 2654435761u);
+        if (big_endian) x = __builtin_bswap32(x);
+        v[i] = static_cast<std::int32_t>(x);
+      }
+      std::ofstream o(f, std::ios::binary);
+      o << std::string(header, 'h');
+      o.write(reinterpret_cast<const char*>(v.data()), std::streamsize(n * 4));
+      std::ofstream(f.string() + ".json")
+          << "{\"dims\": [200, 190, 120], \"type\": \"int32\", \"offset\": 1000, \"byte_order\": \""
+          << (big_endian ? "big" : "little") << "\"}";
+    }
+    for (int threads : {1, 3}) {
+      fleet::smp::scoped_backend on(fleet::smp::backend::tbb, threads);
+      const auto r = read_volume(f.string());
+      ASSERT_EQ(r.view.dims, (std::array<std::int64_t, 3>{nx, ny, nz}));
+      const auto* s = static_cast<const std::int32_t*>(r.view.data);
+      for (std::size_t i = 0; i < n; ++i)
+        ASSERT_EQ(static_cast<std::uint32_t>(s[i]), static_cast<std::uint32_t>(i * 2654435761u))
+            << f << " sample " << i << ", " << threads << " threads";
+      // Slices 30 .. 110: 14.6 MB from a file offset inside the samples (under the split size:
+      // one read), then 7 .. 119 (20.4 MB: pieces).
+      for (const std::int64_t k0 : {std::int64_t(30), std::int64_t(7)}) {
+        const std::int64_t k1 = k0 == 30 ? 110 : 119;
+        const auto b = fleet::io::read_volume_box(f.string(), {}, {0, 0, k0}, {nx, ny, k1});
+        ASSERT_EQ(b.view.dims[2], k1 - k0);
+        const auto* bs = static_cast<const std::int32_t*>(b.view.data);
+        const std::size_t first = std::size_t(k0 * nx * ny);
+        for (std::size_t i = 0; i < std::size_t((k1 - k0) * nx * ny); ++i)
+          ASSERT_EQ(static_cast<std::uint32_t>(bs[i]), static_cast<std::uint32_t>((first + i) * 2654435761u))
+              << f << " box from slice " << k0 << ", sample " << i;
+      }
+    }
+  }
   fs::remove_all(d);
 }
 
