@@ -47,6 +47,8 @@ if(FLEET_HAVE_VTK AND FLEET_HAVE_OPENVDB)
   target_sources(fleet_io_base PRIVATE
     volume_reader.cpp reader_table.cpp reader_common.cpp raw_samples.cpp raw_sidecar.cpp
     vdb_loader.cpp read_mha.cpp read_nrrd.cpp read_raw.cpp read_vdb.cpp
+    # NIfTI: plain files read by Fleet from its own parse of the header, the rest by VTK's reader.
+    nifti_header.cpp read_nifti_plain.cpp
     # Series of volumes (series.h): one file per series format.
     series.cpp read_series_pvd.cpp read_series_pattern.cpp read_series_nifti.cpp read_series_raw.cpp
     # MetaImage and NRRD: their headers parsed and their samples read by Fleet itself.

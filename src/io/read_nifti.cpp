@@ -18,6 +18,7 @@
 #include <sstream>
 
 #include "core/memory_limit.h"
+#include "io/nifti_header.h"
 #include "io/path_suffix.h"
 #include "io/raw_samples.h"
 #include "io/reader_table.h"
@@ -29,29 +30,12 @@ namespace {
 namespace fs = std::filesystem;
 using fleet::detail::saturating_mul;
 
-/// Applies the 4x4 index-to-world matrix @p m (acting on VTK's data coordinates
-/// origin + spacing * ijk) to the view: the new origin is m applied to the old one, and each axis's
-/// direction and spacing come from m's 3x3 part times the old spacing.
+/// Applies the 4x4 matrix @p m (row-major, on VTK's data coordinates origin + spacing * ijk) to
+/// the view (apply_nifti_matrix).
 void apply_affine(volume_view& v, const vtkMatrix4x4* m) {
-  const double* e = m->GetData();  // row-major
-  std::array<double, 3> o{};
-  for (int r = 0; r < 3; ++r)
-    o[r] = e[4 * r + 0] * v.origin[0] + e[4 * r + 1] * v.origin[1] + e[4 * r + 2] * v.origin[2] +
-           e[4 * r + 3];
-  // Sample with structured index idx is at VTK coordinate origin + spacing * idx, and so at
-  // (A origin + t) + A spacing idx in the world: extent_begin stays as it is.
-  std::array<double, 9> dir{};
-  std::array<double, 3> spacing{};
-  for (int a = 0; a < 3; ++a) {
-    const double c[3] = {e[4 * 0 + a] * v.spacing[a], e[4 * 1 + a] * v.spacing[a],
-                         e[4 * 2 + a] * v.spacing[a]};
-    const double len = std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
-    spacing[a] = len;
-    for (int r = 0; r < 3; ++r) dir[3 * r + a] = len > 0 ? c[r] / len : 0.0;
-  }
-  v.origin = o;
-  v.spacing = spacing;
-  v.direction = dir;
+  const double* e = m->GetData();
+  const double rows[3][4] = {{e[0], e[1], e[2], e[3]}, {e[4], e[5], e[6], e[7]}, {e[8], e[9], e[10], e[11]}};
+  apply_nifti_matrix(rows, v.origin, v.spacing, v.direction);
 }
 
 /// vtkNIFTIImageReader 9.1 crashes (SIGBUS) on some corrupt headers (found by
@@ -63,6 +47,10 @@ void apply_affine(volume_view& v, const vtkMatrix4x4* m) {
 /// samples must also fit it: a small .nii.gz can claim any size. NIfTI-2 headers (sizeof_hdr
 /// 540) get the magic and dimension checks.
 void check_nifti_header(const std::string& path, std::optional<std::uint64_t> memory_limit) {
+  if (const auto h1 = read_nifti1_header(path)) {
+    check_nifti1(path, *h1, memory_limit);
+    return;
+  }
   unsigned char h[540] = {};
   int got = 0;
   if (gzFile g = gzopen(path.c_str(), "rb")) {  // reads plain files too
@@ -76,65 +64,14 @@ void check_nifti_header(const std::string& path, std::optional<std::uint64_t> me
     if (swap) v = __builtin_bswap32(v);
     return static_cast<std::int32_t>(v);
   };
-  auto i16 = [&](int at, bool swap) {
-    std::uint16_t v;
-    std::memcpy(&v, h + at, 2);
-    if (swap) v = __builtin_bswap16(v);
-    return static_cast<std::int16_t>(v);
-  };
   auto i64 = [&](int at, bool swap) {
     std::uint64_t v;
     std::memcpy(&v, h + at, 8);
     if (swap) v = __builtin_bswap64(v);
     return static_cast<std::int64_t>(v);
   };
-  const bool swap1 = i32(0, false) != 348 && i32(0, true) == 348;
   const bool swap2 = i32(0, false) != 540 && i32(0, true) == 540;
-  if (i32(0, swap1) == 348) {
-    if (std::memcmp(h + 344, "n+1\0", 4) != 0)
-      fail(path, "corrupt NIfTI-1 header: no \"n+1\" magic (a single-file .nii must have it)");
-    const int nd = i16(40, swap1);
-    if (nd < 1 || nd > 7)
-      fail(path, "corrupt NIfTI-1 header: " + std::to_string(nd) + " dimensions");
-    std::uint64_t count = 1;  // saturating: seven dimensions of 32767 overflow 64 bits
-    for (int d = 1; d <= nd; ++d) {
-      const int n = i16(40 + 2 * d, swap1);
-      if (n < 1)
-        fail(path,
-             "corrupt NIfTI-1 header: dimension " + std::to_string(d) + " is " + std::to_string(n));
-      count = saturating_mul(count, static_cast<std::uint64_t>(n));
-    }
-    const int datatype = i16(70, swap1), bitpix = i16(72, swap1);
-    static const std::pair<int, int> kTypes[] = {{2, 8},     {4, 16},    {8, 32},   {16, 32},
-                                                 {64, 64},   {256, 8},   {512, 16}, {768, 32},
-                                                 {1024, 64}, {1280, 64}, {128, 24}, {2304, 32}};
-    bool known = false;
-    for (const auto& [t, b] : kTypes) known |= t == datatype && b == bitpix;
-    if (!known)
-      fail(path, "corrupt or unsupported NIfTI-1 header: datatype " + std::to_string(datatype) +
-                     " with " + std::to_string(bitpix) + " bits per voxel");
-    std::uint32_t bits;
-    std::memcpy(&bits, h + 108, 4);
-    if (swap1) bits = __builtin_bswap32(bits);
-    float vox;
-    std::memcpy(&vox, &bits, 4);
-    // Also bounded above: converting a float beyond 2^64 to an integer is undefined.
-    if (!std::isfinite(vox) || vox < 352.0f || vox > 0x1p62f)
-      fail(path, "corrupt NIfTI-1 header: vox_offset " + std::to_string(vox));
-    if (memory_limit)
-      check_claimed_bytes(path, "",
-                          saturating_mul(count, static_cast<std::uint64_t>(bitpix)) / 8,
-                          "the image its header describes", *memory_limit);
-    if (!ends_with_ci(path, ".gz")) {
-      std::error_code ec;
-      const std::uint64_t size = fs::file_size(path, ec);
-      const std::uint64_t need = static_cast<std::uint64_t>(vox) +
-                                 saturating_mul(count, static_cast<std::uint64_t>(bitpix)) / 8;
-      if (!ec && size < need)
-        fail(path, "truncated: the header asks for " + std::to_string(need) +
-                       " bytes, the file has " + std::to_string(size));
-    }
-  } else if (got >= 540 && i32(0, swap2) == 540) {
+  if (got >= 540 && i32(0, swap2) == 540) {
     if (std::memcmp(h + 4, "n+2\0", 4) != 0) fail(path, "corrupt NIfTI-2 header: no \"n+2\" magic");
     const std::int64_t nd = i64(16, swap2);
     if (nd < 1 || nd > 7)
@@ -165,22 +102,11 @@ void place_nifti(volume& out, vtkNIFTIImageReader* r) {
   } else {
     out.notes.push_back("no NIfTI qform or sform: origin 0, axis-aligned");
   }
-  // vtkNIFTIImageReader takes a zero pixdim as 1, and passes a negative or non-finite one on,
-  // without a word: say so, with the spacing the placement gave that axis in the end.
-  // Only the axes the file has (a 2D image's pixdim[3] means nothing).
-  for (int a = 0; h && a < 3 && a < h->GetDim(0); ++a) {
-    const double p = h->GetPixDim(a + 1);
-    if (std::isfinite(p) && p > 0.0) continue;
-    std::ostringstream s;
-    s << "the NIfTI pixdim[" << a + 1 << "] is " << p << ", not a voxel size: spacing "
-      << out.view.spacing[a] << " used along axis " << a;
-    out.notes.push_back(s.str());
-  }
-  if (r->GetRescaleSlope() != 1.0 || r->GetRescaleIntercept() != 0.0) {
-    std::ostringstream s;
-    s << "the NIfTI intensity scaling (slope " << r->GetRescaleSlope() << ", intercept "
-      << r->GetRescaleIntercept() << ") is not applied: iso values are in stored units";
-    out.notes.push_back(s.str());
+  if (h) {
+    std::array<double, 8> pixdim{};
+    for (int d = 0; d < 8; ++d) pixdim[d] = h->GetPixDim(d);
+    nifti_notes(pixdim, int(h->GetDim(0)), out.view.spacing, r->GetRescaleSlope(),
+                r->GetRescaleIntercept(), out.notes);
   }
 }
 
@@ -221,6 +147,9 @@ std::optional<raw_source> plain_samples(vtkNIFTIImageReader* r, const volume_inf
   if (oi->Has(vtkDataObject::ORIGIN())) oi->Get(vtkDataObject::ORIGIN(), org);
   src.view.spacing = {sp[0], sp[1], sp[2]};
   src.view.origin = {org[0], org[1], org[2]};
+  // A spacing the core refuses is named by VTK's reading (read_image), as for a compressed file.
+  for (double x : sp)
+    if (!std::isfinite(x) || x == 0.0) return std::nullopt;
   return src;
 }
 

@@ -12,6 +12,7 @@
 
 #include "core/memory_limit.h"
 #include "fleet/mesh.h"
+#include "io/nifti_header.h"
 #include "io/path_suffix.h"
 #include "io/raw_samples.h"
 #include "io/reader_common.h"
@@ -47,93 +48,43 @@ struct nifti_state {
 
 /// The header of @p path, or the reason it is not a 4D NIfTI-1 Fleet reads (empty when it is).
 std::string parse_header(const std::string& path, nifti_time_header& out) {
-  unsigned char h[352] = {};
-  int got = 0;
-  if (gzFile g = gzopen(path.c_str(), "rb")) {  // reads plain files too
-    got = gzread(g, h, sizeof h);
-    gzclose(g);
-  }
-  if (got < 348) return "not a NIfTI-1 file: shorter than its header";
-  std::uint32_t size;
-  std::memcpy(&size, h, 4);
-  out.swap = size != 348 && __builtin_bswap32(size) == 348;
-  if (!out.swap && size != 348) return "not a NIfTI-1 file (sizeof_hdr is not 348)";
-  if (std::memcmp(h + 344, "n+1\0", 4) != 0) return "not a single-file NIfTI-1 (no \"n+1\" magic)";
-  auto i16 = [&](int at) {
-    std::uint16_t v;
-    std::memcpy(&v, h + at, 2);
-    if (out.swap) v = __builtin_bswap16(v);
-    return static_cast<std::int16_t>(v);
-  };
-  auto f32 = [&](int at) {
-    std::uint32_t v;
-    std::memcpy(&v, h + at, 4);
-    if (out.swap) v = __builtin_bswap32(v);
-    float f;
-    std::memcpy(&f, &v, 4);
-    return f;
-  };
-  const int nd = i16(40);
+  const auto h = read_nifti1_header(path);
+  if (!h) return "not a NIfTI-1 file (shorter than its header, or sizeof_hdr is not 348)";
+  if (!h->magic_n1) return "not a single-file NIfTI-1 (no \"n+1\" magic)";
+  out.swap = h->swap;
+  const int nd = h->ndim;
   if (nd < 4 || nd > 7) return "dim[0] is " + std::to_string(nd) + ": no time axis";
   for (int d = 1; d <= nd; ++d)
-    if (i16(40 + 2 * d) < 1)
-      return "dimension " + std::to_string(d) + " is " + std::to_string(i16(40 + 2 * d));
+    if (h->dim[d] < 1) return "dimension " + std::to_string(d) + " is " + std::to_string(h->dim[d]);
   for (int d = 5; d <= nd; ++d)
-    if (i16(40 + 2 * d) != 1)
-      return "dimension " + std::to_string(d) + " is " + std::to_string(i16(40 + 2 * d)) +
+    if (h->dim[d] != 1)
+      return "dimension " + std::to_string(d) + " is " + std::to_string(h->dim[d]) +
              " (Fleet reads a time axis of scalars: dims 5 to 7 must be 1)";
-  for (int a = 0; a < 3; ++a) out.dims[a] = i16(42 + 2 * a);
-  out.steps = i16(48);
-  static const std::array<std::tuple<int, int, scalar_type>, 10> kTypes{{
-      {2, 8, scalar_type::uint8},      {4, 16, scalar_type::int16},   {8, 32, scalar_type::int32},
-      {16, 32, scalar_type::float32},  {64, 64, scalar_type::float64}, {256, 8, scalar_type::int8},
-      {512, 16, scalar_type::uint16},  {768, 32, scalar_type::uint32},
-      {1024, 64, scalar_type::int64},  {1280, 64, scalar_type::uint64}}};
-  const int datatype = i16(70), bitpix = i16(72);
-  bool known = false;
-  for (const auto& [code, bits, t] : kTypes)
-    if (code == datatype && bits == bitpix) {
-      out.type = t;
-      known = true;
-    }
-  if (!known)
-    return "datatype " + std::to_string(datatype) + " with " + std::to_string(bitpix) +
+  for (int a = 0; a < 3; ++a) out.dims[a] = h->dim[a + 1];
+  out.steps = h->dim[4];
+  const auto type = h->plain_type();
+  if (!type)
+    return "datatype " + std::to_string(h->datatype) + " with " + std::to_string(h->bitpix) +
            " bits per voxel (Fleet reads the integer and real scalar types of a 4D NIfTI)";
-  if (f32(76) < 0)
+  out.type = *type;
+  if (h->pixdim[0] < 0)
     return "qfac (pixdim[0]) is -1: the slices are stored flipped, which Fleet does not read "
            "in a 4D NIfTI";
-  const float vox = f32(108);
-  if (!std::isfinite(vox) || vox < 352.0f || vox > 0x1p62f)
-    return "vox_offset " + std::to_string(vox);
+  const double vox = h->vox_offset;
+  if (!std::isfinite(vox) || vox < 352.0 || vox > 0x1p62) return "vox_offset " + std::to_string(float(vox));
   out.vox_offset = static_cast<std::uint64_t>(vox);
-  const float dt = f32(92), toff = f32(136);
+  const double dt = h->pixdim[4], toff = h->toffset;
   out.dt = std::isfinite(dt) && dt > 0 ? dt : 1.0;
   out.toffset = std::isfinite(toff) ? toff : 0.0;
-  out.time_units = h[123] & 0x38;
+  out.time_units = h->xyzt_units & 0x38;
   return "";
 }
 
 }  // namespace
 
 bool nifti_has_time(const std::string& path) {
-  unsigned char h[348] = {};
-  int got = 0;
-  if (gzFile g = gzopen(path.c_str(), "rb")) {
-    got = gzread(g, h, sizeof h);
-    gzclose(g);
-  }
-  if (got < 348) return false;
-  std::uint32_t size;
-  std::memcpy(&size, h, 4);
-  const bool swap = size != 348 && __builtin_bswap32(size) == 348;
-  if (!swap && size != 348) return false;
-  auto i16 = [&](int at) {
-    std::uint16_t v;
-    std::memcpy(&v, h + at, 2);
-    if (swap) v = __builtin_bswap16(v);
-    return static_cast<std::int16_t>(v);
-  };
-  return i16(40) >= 4 && i16(40) <= 7 && i16(48) > 1;
+  const auto h = read_nifti1_header(path);
+  return h && h->ndim >= 4 && h->ndim <= 7 && h->dim[4] > 1;
 }
 
 void open_series_nifti4d(series& s) {

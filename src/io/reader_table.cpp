@@ -10,7 +10,8 @@ const format_reader& from_vtk_module() {
   return vtk().reader(F);
 }
 
-// The formats read through the VTK module: their names and suffixes, the functions there.
+// The formats read through the VTK module: their names and suffixes, the functions there. (NIfTI's
+// entry is read_nifti_plain.cpp's: plain files are read without VTK.)
 const format_reader vti_format{input_format::vti,   "vti",   {".vti", nullptr}, nullptr, nullptr,
                                nullptr,             from_vtk_module<input_format::vti>};
 const format_reader pvti_format{input_format::pvti, "pvti",  {".pvti", nullptr}, nullptr, nullptr,
@@ -18,8 +19,6 @@ const format_reader pvti_format{input_format::pvti, "pvti",  {".pvti", nullptr},
 const format_reader vtk_legacy_format{input_format::vtk_legacy, "vtk", {".vtk", nullptr},
                                       nullptr, nullptr, nullptr,
                                       from_vtk_module<input_format::vtk_legacy>};
-const format_reader nifti_format{input_format::nifti, "nifti", {".nii", ".nii.gz"}, nullptr,
-                                 nullptr, nullptr, from_vtk_module<input_format::nifti>};
 const format_reader dicom_format{input_format::dicom, "dicom", {nullptr, nullptr}, nullptr,
                                  nullptr, nullptr, from_vtk_module<input_format::dicom>};
 

@@ -48,5 +48,8 @@ const format_reader& reader_for(input_format f);
 // VTK module, without names: reader_table.cpp has them).
 extern const format_reader vti_reader, pvti_reader, vtk_legacy_reader, metaimage_reader,
     nrrd_reader, nifti_reader, dicom_reader, raw_reader, vdb_reader;
+// NIfTI's entry in the table (read_nifti_plain.cpp): plain files read by Fleet, the others by the
+// VTK module's nifti_reader.
+extern const format_reader nifti_format;
 
 }  // namespace fleet::io::detail

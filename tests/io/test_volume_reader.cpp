@@ -19,9 +19,14 @@
 #include <openvdb/openvdb.h>
 
 #include <unistd.h>
+#include <zlib.h>
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <optional>
+#include <random>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -31,6 +36,7 @@
 #include "fleet/data_gen.h"
 #include "fleet/smp.h"
 #include "io_test_files.h"
+#include "io/nifti_header.h"
 #include "io/volume_reader.h"
 #include "io/volume_writer.h"
 #include "support/dicom_slice.h"
@@ -310,6 +316,150 @@ TEST(VolumeReader, NrrdWrittenByHand) {
   fs::copy_file(f, t);
   fs::resize_file(t, fs::file_size(f) - 100);
   EXPECT_THROW(read_volume(t.string()), fleet::error);
+  fs::remove_all(d);
+}
+
+/// A NIfTI-1 file written field by field (so that any header can be made): 348 bytes, 4 of no
+/// extension, then @p samples; in the file's byte order @p big.
+struct nifti_fields {
+  std::int16_t ndim = 3, dim[7] = {5, 4, 3, 1, 1, 1, 1};
+  std::int16_t datatype = 4, bitpix = 16;  // int16
+  float pixdim[8] = {1, 0.5f, 0.75f, 1.25f, 1, 1, 1, 1};
+  float scl_slope = 0, scl_inter = 0;
+  std::int16_t qform_code = 0, sform_code = 0;
+  float quatern[3] = {0, 0, 0}, qoffset[3] = {0, 0, 0}, srow[3][4] = {};
+};
+
+std::string nifti_bytes(const nifti_fields& f, bool big, const std::string& samples) {
+  std::string h(352, '\0');
+  auto put = [&](std::size_t at, const void* v, std::size_t n) {
+    unsigned char b[8];
+    std::memcpy(b, v, n);
+    if (big) std::reverse(b, b + n);
+    std::memcpy(&h[at], b, n);
+  };
+  const std::int32_t size = 348;
+  put(0, &size, 4);
+  put(40, &f.ndim, 2);
+  for (int d = 0; d < 7; ++d) put(42 + 2 * d, &f.dim[d], 2);
+  put(70, &f.datatype, 2);
+  put(72, &f.bitpix, 2);
+  for (int d = 0; d < 8; ++d) put(76 + 4 * d, &f.pixdim[d], 4);
+  const float vox = 352;
+  put(108, &vox, 4);
+  put(112, &f.scl_slope, 4);
+  put(116, &f.scl_inter, 4);
+  put(252, &f.qform_code, 2);
+  put(254, &f.sform_code, 2);
+  for (int a = 0; a < 3; ++a) {
+    put(256 + 4 * a, &f.quatern[a], 4);
+    put(268 + 4 * a, &f.qoffset[a], 4);
+    for (int c = 0; c < 4; ++c) put(280 + 16 * a + 4 * c, &f.srow[a][c], 4);
+  }
+  std::memcpy(&h[344], "n+1\0", 4);
+  return h + samples;
+}
+
+// Fleet reads a plain NIfTI-1 file's header itself and places the samples by NIfTI's rules
+// (src/io/nifti_header.cpp), without VTK; a .nii.gz goes through vtkNIFTIImageReader and Fleet's
+// placement of its matrices. On 300 random headers (quaternions unit, short of unit and past it,
+// nearly axis-aligned,
+// offsets, sforms of either sign, form codes 0 to 2, pixdims zero, negative and NaN, qfac +1, 0
+// and -1, intensity scalings, 2 and 3 dimensions, both byte orders), the two must give the same
+// volume: samples, dims, placement (to 1e-12), array and notes, or the same error.
+TEST(VolumeReader, PlainNiftiHeadersPlacedByFleetAsVtkPlacesTheCompressedCopy) {
+  const fs::path d = fresh_dir("nifti_headers");
+  std::mt19937 rng(20261225);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  int native = 0;
+  for (int n = 0; n < 300; ++n) {
+    nifti_fields f;
+    const bool big = n % 2 == 1;
+    if (n % 7 == 3) {  // a 2D image
+      f.ndim = 2;
+      f.dim[2] = 1;
+    }
+    f.qform_code = std::int16_t(rng() % 3);
+    f.sform_code = std::int16_t(rng() % 3);
+    const float r = (rng() % 4 == 0) ? 1.2f : (rng() % 3 == 0 ? 0.999f : 1.0f);
+    float q[3] = {u(rng), u(rng), u(rng)};
+    const float len = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]) + 1e-6f;
+    const float scale = r * std::abs(u(rng)) / len;  // |q| from 0 to r
+    for (int a = 0; a < 3; ++a) {
+      f.quatern[a] = q[a] * scale;
+      f.qoffset[a] = 100.0f * u(rng);
+      for (int c = 0; c < 4; ++c) f.srow[a][c] = (c == a ? 2.0f : 0.0f) + u(rng) * (c == 3 ? 50.0f : 1.0f);
+    }
+    if (n % 10 == 9) {  // nearly axis-aligned: rotation entries under 2^-22, which VTK sets to 0
+      f.quatern[0] = n % 20 == 9 ? 5e-8f : 0.0f;
+      f.quatern[1] = 0.0f;
+      f.quatern[2] = n % 20 == 9 ? 0.0f : 0.7071068f;
+    }
+    if (n % 5 == 0) f.pixdim[1] = 0;
+    if (n % 11 == 0) f.pixdim[2] = -0.5f;
+    if (n % 13 == 0) f.pixdim[3] = std::numeric_limits<float>::quiet_NaN();
+    f.pixdim[0] = n % 6 == 0 ? -1.0f : n % 6 == 1 ? 0.0f : 1.0f;
+    if (n % 4 == 0) f.scl_slope = 1.0f;
+    if (n % 8 == 0) f.scl_inter = 3.0f;
+    const std::int64_t count = std::int64_t(f.dim[0]) * f.dim[1] * f.dim[2];
+    std::string samples(std::size_t(count) * 2, '\0');
+    for (std::int64_t i = 0; i < count; ++i) {
+      const std::int16_t v = std::int16_t(i * 37 - 200);
+      unsigned char b[2];
+      std::memcpy(b, &v, 2);
+      if (big) std::swap(b[0], b[1]);
+      std::memcpy(&samples[2 * i], b, 2);
+    }
+    const std::string bytes = nifti_bytes(f, big, samples);
+    const fs::path plain = d / ("h" + std::to_string(n) + ".nii");
+    const fs::path packed = d / ("h" + std::to_string(n) + ".nii.gz");
+    std::ofstream(plain, std::ios::binary) << bytes;
+    gzFile g = gzopen(packed.c_str(), "wb");
+    ASSERT_NE(g, nullptr);
+    ASSERT_EQ(gzwrite(g, bytes.data(), unsigned(bytes.size())), int(bytes.size()));
+    gzclose(g);
+    const auto h = fleet::io::detail::read_nifti1_header(plain.string());
+    ASSERT_TRUE(h.has_value());
+    native += fleet::io::detail::nifti1_place(*h).has_value();
+    std::optional<fleet::io::volume> a, b;
+    std::string ea, eb;
+    try {
+      a = read_volume(plain.string());
+    } catch (const fleet::error& e) {
+      ea = e.what();
+    }
+    try {
+      b = read_volume(packed.string());
+    } catch (const fleet::error& e) {
+      eb = e.what();
+    }
+    ASSERT_EQ(a.has_value(), b.has_value()) << plain << ": " << ea << " / " << eb;
+    if (!a) {  // the same refusal, naming each file
+      const auto unnamed = [](std::string m, const fs::path& file) {
+        for (std::size_t at; (at = m.find(file.string())) != std::string::npos;)
+          m.replace(at, file.string().size(), "FILE");
+        return m;
+      };
+      EXPECT_EQ(unnamed(ea, plain), unnamed(eb, packed)) << plain;
+      continue;
+    }
+    ASSERT_EQ(a->view.dims, b->view.dims) << plain;
+    ASSERT_EQ(a->view.type, b->view.type) << plain;
+    EXPECT_EQ(0, std::memcmp(a->view.data, b->view.data, std::size_t(count) * 2)) << plain;
+    const auto near = [](double x, double y) { return std::abs(x - y) <= 1e-12 * std::max(1.0, std::abs(y)); };
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_PRED2(near, a->view.spacing[i], b->view.spacing[i]) << plain << " spacing " << i;
+      EXPECT_PRED2(near, a->view.origin[i], b->view.origin[i]) << plain << " origin " << i;
+    }
+    for (int i = 0; i < 9; ++i)
+      EXPECT_PRED2(near, a->view.direction[i], b->view.direction[i]) << plain << " direction " << i;
+    EXPECT_EQ(a->view.extent_begin, b->view.extent_begin) << plain;
+    EXPECT_EQ(a->array_name, b->array_name) << plain;
+    EXPECT_EQ(a->notes, b->notes) << plain;
+  }
+  // Most headers are placed by Fleet; the others (qfac -1, a mirroring sform alone) by VTK.
+  EXPECT_GT(native, 150);
+  EXPECT_LT(native, 300);
   fs::remove_all(d);
 }
 
