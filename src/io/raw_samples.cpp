@@ -1,6 +1,7 @@
 #include "io/raw_samples.h"
 
 #include <fcntl.h>
+#include <zlib.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -76,24 +77,15 @@ void read_box_into(const std::string& path, const raw_source& src,
   }
   ::close(fd);
   if (!ok) fail(path, "reading failed");
-  if (src.big_endian && tsize > 1)
-    for (std::size_t n = 0; n < bytes; n += tsize) std::reverse(out + n, out + n + tsize);
+  if (src.big_endian) swap_bytes(out, bytes, tsize);
 }
 
-}  // namespace
-
-volume read_samples_box(const std::string& path, const raw_source& src,
-                        const std::array<std::int64_t, 3>& b,
-                        const std::array<std::int64_t, 3>& e) {
+/// The view of @p data (@p src.view's samples, box [b, b + dims)) as a volume that owns it.
+volume volume_of(const raw_source& src, std::shared_ptr<fleet::buffer<std::byte>> data,
+                 const std::array<std::int64_t, 3>& b, const std::array<std::int64_t, 3>& dims) {
   volume_view v = src.view;
-  const std::array<std::int64_t, 3> d{e[0] - b[0], e[1] - b[1], e[2] - b[2]};
-  const std::size_t bytes = std::size_t(d[0] * d[1] * d[2]) * scalar_type_size(v.type);
-  // fleet::buffer: no zero fill of memory the reads overwrite at once.
-  auto data = std::make_shared<fleet::buffer<std::byte>>();
-  data->resize(bytes);
-  read_box_into(path, src, b, e, data->data());
   v.data = data->data();
-  v.dims = d;
+  v.dims = dims;
   v.increments = {0, 0, 0};
   for (int a = 0; a < 3; ++a) v.extent_begin[a] += b[a];
   v.validate();
@@ -103,6 +95,60 @@ volume read_samples_box(const std::string& path, const raw_source& src,
   out.owner = data;
   out.size_bytes = data->size();
   return out;
+}
+
+}  // namespace
+
+volume read_samples_box(const std::string& path, const raw_source& src,
+                        const std::array<std::int64_t, 3>& b,
+                        const std::array<std::int64_t, 3>& e) {
+  const std::array<std::int64_t, 3> d{e[0] - b[0], e[1] - b[1], e[2] - b[2]};
+  const std::size_t bytes = std::size_t(d[0] * d[1] * d[2]) * scalar_type_size(src.view.type);
+  // fleet::buffer: no zero fill of memory the reads overwrite at once.
+  auto data = std::make_shared<fleet::buffer<std::byte>>();
+  data->resize(bytes);
+  read_box_into(path, src, b, e, data->data());
+  return volume_of(src, std::move(data), b, d);
+}
+
+volume read_gzip_samples(const std::string& path, const raw_source& src) {
+  const auto& d = src.view.dims;
+  const std::size_t tsize = scalar_type_size(src.view.type);
+  const std::uint64_t bytes = std::uint64_t(d[0] * d[1] * d[2]) * tsize;
+  auto data = std::make_shared<fleet::buffer<std::byte>>();
+  data->resize(std::size_t(bytes));
+  gzFile g = gzopen(path.c_str(), "rb");
+  if (!g) fail(path, std::strerror(errno));
+  gzbuffer(g, 1 << 20);
+  std::int64_t got = -1;
+  if (gzseek(g, z_off_t(src.offset), SEEK_SET) == z_off_t(src.offset))
+    got = gzip_read(g, data->data(), bytes);
+  else if (gzseek(g, 0, SEEK_CUR) >= 0)
+    got = 0;  // the stream ends before the samples start
+  gzclose(g);
+  if (got < 0) fail(path, "corrupt gzip stream");
+  if (std::uint64_t(got) < bytes)
+    fail(path, "truncated: the stream ends " + std::to_string(bytes - std::uint64_t(got)) +
+                   " bytes before the samples do");
+  if (src.big_endian) swap_bytes(data->data(), std::size_t(bytes), tsize);
+  return volume_of(src, std::move(data), {0, 0, 0}, d);
+}
+
+std::int64_t gzip_read(void* g, std::byte* out, std::uint64_t bytes) noexcept {
+  std::uint64_t at = 0;
+  while (at < bytes) {
+    const unsigned n = unsigned(std::min<std::uint64_t>(bytes - at, 1u << 30));
+    const int got = gzread(static_cast<gzFile>(g), out + at, n);
+    if (got < 0) return -1;
+    if (got == 0) break;
+    at += std::uint64_t(got);
+  }
+  return std::int64_t(at);
+}
+
+void swap_bytes(std::byte* p, std::size_t bytes, std::size_t size) noexcept {
+  if (size > 1)
+    for (std::size_t n = 0; n + size <= bytes; n += size) std::reverse(p + n, p + n + size);
 }
 
 void read_samples_into(const std::string& path, const raw_source& src, void* out,

@@ -1,5 +1,5 @@
-// Samples stored raw in a file, x fastest, from a byte offset: the raw format's own files and the
-// uncompressed NIfTI files Fleet reads a box of itself. Internal to fleet_io.
+// Samples stored raw in a file, x fastest, from a byte offset (of the file, or of its gzip stream):
+// the raw format's own files and the NIfTI files Fleet reads itself. Internal to fleet_io.
 #pragma once
 
 #include <array>
@@ -32,5 +32,18 @@ volume read_samples_box(const std::string& path, const raw_source& src,
 /// @throw fleet::error when @p bytes is not the samples' size, or the file cannot be read.
 void read_samples_into(const std::string& path, const raw_source& src, void* out,
                        std::size_t bytes);
+
+/// Reads every sample of @p src from the gzip file @p path (src.offset counted in the inflated
+/// stream), swapped to this machine's byte order, into memory that is not zero-filled first.
+/// @throw fleet::error when the file cannot be opened, the stream is corrupt or ends before the
+///        samples do.
+volume read_gzip_samples(const std::string& path, const raw_source& src);
+
+/// Reads up to @p bytes from the open gzip stream @p g (a gzFile) into @p out: the bytes read
+/// (fewer where the stream ends), or -1 for a corrupt stream.
+std::int64_t gzip_read(void* g, std::byte* out, std::uint64_t bytes) noexcept;
+
+/// Reverses the bytes of each of the @p bytes / @p size values at @p p (a byte order swap).
+void swap_bytes(std::byte* p, std::size_t bytes, std::size_t size) noexcept;
 
 }  // namespace fleet::io::detail

@@ -1,8 +1,9 @@
-// NIfTI's entry in the reader table. The files Fleet reads without VTK: uncompressed single-file
-// NIfTI-1 of a plain scalar type, three dimensions or fewer, whose slices VTK would keep in
-// order; their header parsed and placed by nifti_header.h, their samples read as raw samples.
-// Every other NIfTI file goes to the VTK module (read_nifti.cpp, vtkNIFTIImageReader), which
-// then loads. Fuzzed by fuzz/fuzz_read_nifti.
+// NIfTI's entry in the reader table. The files Fleet reads without VTK: single-file NIfTI-1,
+// plain or gzip, of a plain scalar type, three dimensions or fewer, whose slices VTK would keep
+// in order; their header parsed and placed by nifti_header.h, their samples read as raw samples
+// (inflated as they are read for .nii.gz). Every other NIfTI file, and a box of a .nii.gz, goes
+// to the VTK module (read_nifti.cpp, vtkNIFTIImageReader), which then loads. Fuzzed by
+// fuzz/fuzz_read_nifti.
 #include <cmath>
 #include <optional>
 
@@ -22,6 +23,7 @@ constexpr const char* kArrayName = "NIFTI";
 struct plain_file {
   raw_source src;  // unplaced: spacing 1, origin 0
   nifti1_placement place;
+  bool compressed = false;  // a gzip stream: read whole, inflated as it is read
 };
 
 /// The layout of a file Fleet reads itself, its header checked (with @p memory_limit for a
@@ -29,9 +31,8 @@ struct plain_file {
 /// @throw fleet::error for a NIfTI-1 header that check_nifti1() refuses.
 std::optional<plain_file> plain_layout(const std::string& path,
                                        std::optional<std::uint64_t> memory_limit) {
-  if (ends_with_ci(path, ".gz")) return std::nullopt;
   const auto h = read_nifti1_header(path);
-  if (!h || h->compressed) return std::nullopt;
+  if (!h) return std::nullopt;
   check_nifti1(path, *h, memory_limit);
   const auto type = h->plain_type();
   if (!type) return std::nullopt;
@@ -44,6 +45,7 @@ std::optional<plain_file> plain_layout(const std::string& path,
   auto place = nifti1_place(*h);
   if (!place) return std::nullopt;
   plain_file f;
+  f.compressed = h->compressed || ends_with_ci(path, ".gz");
   f.src.offset = static_cast<std::uint64_t>(h->vox_offset);
   f.src.big_endian = h->swap;  // this machine is little-endian (raw_samples.h)
   f.src.view.type = *type;
@@ -71,7 +73,10 @@ volume read(const std::string& path, const read_options& opt) {
   auto f = plain_layout(path, opt.memory_limit);
   if (!f) return vtk_nifti().read(path, opt);
   check_single_array(path, opt, kArrayName);
-  return finish(path, read_samples_box(path, f->src, {0, 0, 0}, f->src.view.dims), *f);
+  return finish(path,
+                f->compressed ? read_gzip_samples(path, f->src)
+                              : read_samples_box(path, f->src, {0, 0, 0}, f->src.view.dims),
+                *f);
 }
 
 volume_info probe(const std::string& path, const read_options& opt) {
@@ -80,14 +85,15 @@ volume_info probe(const std::string& path, const read_options& opt) {
   volume_info info;
   info.format = input_format::nifti;
   info.dims = f->src.view.dims;
-  info.partial_reads = true;
+  info.partial_reads = !f->compressed;
   return info;
 }
 
 volume read_box(const std::string& path, const read_options& opt, const volume_info& info,
                 const box_corner& begin, const box_corner& end) {
   auto f = plain_layout(path, std::nullopt);
-  if (!f) return vtk_nifti().read_box(path, opt, info, begin, end);
+  // A gzip stream cannot be read from the middle: VTK's reader inflates up to the box's end.
+  if (!f || f->compressed) return vtk_nifti().read_box(path, opt, info, begin, end);
   return finish(path, read_samples_box(path, f->src, begin, end), *f);
 }
 

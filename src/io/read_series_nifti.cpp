@@ -146,22 +146,16 @@ void nifti4d_step_to(const series& s, std::int64_t step, std::byte* out) {
     gzbuffer(st->g, 1 << 20);
     if (gzseek(st->g, z_off_t(offset), SEEK_SET) != z_off_t(offset))
       series_fail(s.path, who + ": truncated (the stream ends before it)");
-    std::uint64_t at = 0;
-    while (at < bytes) {
-      const unsigned n = unsigned(std::min<std::uint64_t>(bytes - at, 1u << 30));
-      const int got = gzread(st->g, out + at, n);
-      if (got <= 0) {
-        gzclose(st->g);
-        st->g = nullptr;
-        series_fail(s.path, who + ": truncated (the stream ends " + std::to_string(bytes - at) +
-                                " bytes before the step does)");
-      }
-      at += std::uint64_t(got);
+    const std::int64_t got = gzip_read(st->g, out, bytes);
+    if (got < 0 || std::uint64_t(got) < bytes) {
+      gzclose(st->g);
+      st->g = nullptr;
+      series_fail(s.path, who + ": truncated (the stream ends " +
+                              std::to_string(bytes - std::uint64_t(std::max<std::int64_t>(got, 0))) +
+                              " bytes before the step does)");
     }
   }
-  const std::size_t tsize = scalar_type_size(s.layout.type);
-  if (st->h.swap && tsize > 1)
-    for (std::size_t n = 0; n < bytes; n += tsize) std::reverse(out + n, out + n + tsize);
+  if (st->h.swap) swap_bytes(out, std::size_t(bytes), scalar_type_size(s.layout.type));
 }
 
 }  // namespace

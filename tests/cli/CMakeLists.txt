@@ -99,13 +99,13 @@ if(TARGET fleet_io AND FLEET_HAVE_OPENVDB)
   fleet_cli_libraries(raw_to_ply_loads_no_vtk "fleet_commands" "libvtk;fleet_io_vtk"
     "gen;sphere;--size;12;-o;${CMAKE_CURRENT_BINARY_DIR}/novtk.raw"
     contour ${CMAKE_CURRENT_BINARY_DIR}/novtk.raw -v 4 -o ${CMAKE_CURRENT_BINARY_DIR}/novtk.ply)
-  # A plain .nii is read by Fleet itself (src/io/read_nifti_plain.cpp); a .nii.gz by VTK's reader.
+  # A NIfTI-1 .nii or .nii.gz is read by Fleet itself (src/io/read_nifti_plain.cpp).
   fleet_cli_libraries(nii_to_ply_loads_no_vtk "fleet_commands" "libvtk;fleet_io_vtk"
     "gen;sphere;--size;12;-o;${CMAKE_CURRENT_BINARY_DIR}/novtk.nii"
     contour ${CMAKE_CURRENT_BINARY_DIR}/novtk.nii -v 4 -o ${CMAKE_CURRENT_BINARY_DIR}/novtk_nii.ply)
-  fleet_cli_libraries(nii_gz_loads_vtk "fleet_io_vtk;libvtkIOImage" ""
-    "gen;sphere;--size;12;-o;${CMAKE_CURRENT_BINARY_DIR}/vtk.nii.gz"
-    info ${CMAKE_CURRENT_BINARY_DIR}/vtk.nii.gz)
+  fleet_cli_libraries(nii_gz_to_ply_loads_no_vtk "fleet_commands" "libvtk;fleet_io_vtk"
+    "gen;sphere;--size;12;-o;${CMAKE_CURRENT_BINARY_DIR}/novtk.nii.gz"
+    contour ${CMAKE_CURRENT_BINARY_DIR}/novtk.nii.gz -v 4 -o ${CMAKE_CURRENT_BINARY_DIR}/novtk_niigz.ply)
   fleet_cli_libraries(vti_loads_vtk "fleet_io_vtk;libvtkIOXML" ""
     "gen;sphere;--size;12;-o;${CMAKE_CURRENT_BINARY_DIR}/vtk.vti"
     contour ${CMAKE_CURRENT_BINARY_DIR}/vtk.vti -v 4 -o ${CMAKE_CURRENT_BINARY_DIR}/vtk.stl)

@@ -29,6 +29,7 @@
 #include <random>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <iterator>
 #include <string>
@@ -37,6 +38,7 @@
 #include "fleet/smp.h"
 #include "io_test_files.h"
 #include "io/nifti_header.h"
+#include "io/vtk_module.h"
 #include "io/volume_reader.h"
 #include "io/volume_writer.h"
 #include "support/dicom_slice.h"
@@ -240,10 +242,11 @@ TEST(VolumeReader, NiftiQformAndSformAreApplied) {
   fs::remove_all(d);
 }
 
-// Fleet reads an uncompressed .nii's samples itself; a .nii.gz goes through vtkNIFTIImageReader.
-// The same image written both ways by VTK's writer, with no placement, a qform, a qform and an
-// sform, and a mirroring qform (qfac -1: VTK flips the slices, so Fleet leaves those to VTK),
-// must read back the same: samples, dims, placement, array and notes.
+// Fleet reads .nii and .nii.gz itself; the reference is vtkNIFTIImageReader's reading of the
+// .nii.gz (the VTK module's entry). The same image written both ways by VTK's writer, with no
+// placement, a qform, a qform and an sform, and a mirroring qform (qfac -1: VTK flips the
+// slices, so Fleet leaves those to VTK), must read back the same: samples, dims, placement,
+// array and notes.
 TEST(VolumeReader, PlainNiftiReadAsVtkReadsTheCompressedCopy) {
   const fs::path d = fresh_dir("nifti_plain");
   const auto ref = make();
@@ -277,9 +280,16 @@ TEST(VolumeReader, PlainNiftiReadAsVtkReadsTheCompressedCopy) {
     }
     const std::string plain = (d / (std::string(p.name) + ".nii")).string();
     const auto a = read_volume(plain);
-    const auto b = read_volume((d / (std::string(p.name) + ".nii.gz")).string());
+    const auto z = read_volume((d / (std::string(p.name) + ".nii.gz")).string());
+    const auto b = fleet::io::detail::vtk()
+                       .reader(fleet::io::input_format::nifti)
+                       .read((d / (std::string(p.name) + ".nii.gz")).string(), {});
     expect_same_samples(a, ref, plain);
-    expect_same_samples(b, ref, plain + ".gz");
+    expect_same_samples(z, ref, plain + ".gz");
+    expect_same_samples(b, ref, plain + ".gz (VTK)");
+    EXPECT_EQ(z.notes, b.notes) << plain;
+    for (int i = 0; i < 9; ++i) EXPECT_DOUBLE_EQ(z.view.direction[i], b.view.direction[i]) << plain;
+    for (int i = 0; i < 3; ++i) EXPECT_DOUBLE_EQ(z.view.origin[i], b.view.origin[i]) << plain;
     EXPECT_EQ(a.view.extent_begin, b.view.extent_begin) << plain;
     for (int i = 0; i < 3; ++i) {
       EXPECT_DOUBLE_EQ(a.view.spacing[i], b.view.spacing[i]) << plain;
@@ -360,13 +370,13 @@ std::string nifti_bytes(const nifti_fields& f, bool big, const std::string& samp
   return h + samples;
 }
 
-// Fleet reads a plain NIfTI-1 file's header itself and places the samples by NIfTI's rules
-// (src/io/nifti_header.cpp), without VTK; a .nii.gz goes through vtkNIFTIImageReader and Fleet's
-// placement of its matrices. On 300 random headers (quaternions unit, short of unit and past it,
+// Fleet reads a NIfTI-1 file's header itself and places the samples by NIfTI's rules
+// (src/io/nifti_header.cpp), without VTK, plain or gzip; the reference is vtkNIFTIImageReader's
+// reading of the gzip copy and Fleet's placement of its matrices (the VTK module's entry). On 300 random headers (quaternions unit, short of unit and past it,
 // nearly axis-aligned,
 // offsets, sforms of either sign, form codes 0 to 2, pixdims zero, negative and NaN, qfac +1, 0
 // and -1, intensity scalings, 2 and 3 dimensions, both byte orders), the two must give the same
-// volume: samples, dims, placement (to 1e-12), array and notes, or the same error.
+// volumes: samples, dims, placement (to 1e-12), array and notes, or the same error.
 TEST(VolumeReader, PlainNiftiHeadersPlacedByFleetAsVtkPlacesTheCompressedCopy) {
   const fs::path d = fresh_dir("nifti_headers");
   std::mt19937 rng(20261225);
@@ -421,41 +431,51 @@ TEST(VolumeReader, PlainNiftiHeadersPlacedByFleetAsVtkPlacesTheCompressedCopy) {
     const auto h = fleet::io::detail::read_nifti1_header(plain.string());
     ASSERT_TRUE(h.has_value());
     native += fleet::io::detail::nifti1_place(*h).has_value();
-    std::optional<fleet::io::volume> a, b;
-    std::string ea, eb;
-    try {
-      a = read_volume(plain.string());
-    } catch (const fleet::error& e) {
-      ea = e.what();
-    }
-    try {
-      b = read_volume(packed.string());
-    } catch (const fleet::error& e) {
-      eb = e.what();
-    }
+    const auto attempt = [](const std::function<fleet::io::volume()>& read, std::string& why) {
+      std::optional<fleet::io::volume> v;
+      try {
+        v = read();
+      } catch (const fleet::error& e) {
+        why = e.what();
+      }
+      return v;
+    };
+    // Fleet's reading of the plain file and of the gzip copy; VTK's reader (the VTK module's
+    // entry, as for every file Fleet does not read itself) of the gzip copy: the reference.
+    std::string ea, ec, eb;
+    const auto a = attempt([&] { return read_volume(plain.string()); }, ea);
+    const auto c = attempt([&] { return read_volume(packed.string()); }, ec);
+    const auto b = attempt([&] {
+      return fleet::io::detail::vtk().reader(fleet::io::input_format::nifti).read(packed.string(), {});
+    }, eb);
     ASSERT_EQ(a.has_value(), b.has_value()) << plain << ": " << ea << " / " << eb;
+    ASSERT_EQ(c.has_value(), b.has_value()) << packed << ": " << ec << " / " << eb;
+    const auto unnamed = [](std::string m, const fs::path& file) {
+      for (std::size_t at; (at = m.find(file.string())) != std::string::npos;)
+        m.replace(at, file.string().size(), "FILE");
+      return m;
+    };
     if (!a) {  // the same refusal, naming each file
-      const auto unnamed = [](std::string m, const fs::path& file) {
-        for (std::size_t at; (at = m.find(file.string())) != std::string::npos;)
-          m.replace(at, file.string().size(), "FILE");
-        return m;
-      };
       EXPECT_EQ(unnamed(ea, plain), unnamed(eb, packed)) << plain;
+      EXPECT_EQ(ec, eb) << packed;
       continue;
     }
-    ASSERT_EQ(a->view.dims, b->view.dims) << plain;
-    ASSERT_EQ(a->view.type, b->view.type) << plain;
-    EXPECT_EQ(0, std::memcmp(a->view.data, b->view.data, std::size_t(count) * 2)) << plain;
-    const auto near = [](double x, double y) { return std::abs(x - y) <= 1e-12 * std::max(1.0, std::abs(y)); };
-    for (int i = 0; i < 3; ++i) {
-      EXPECT_PRED2(near, a->view.spacing[i], b->view.spacing[i]) << plain << " spacing " << i;
-      EXPECT_PRED2(near, a->view.origin[i], b->view.origin[i]) << plain << " origin " << i;
+    for (const auto* v : {&*a, &*c}) {
+      const std::string what = v == &*a ? plain.string() : packed.string();
+      ASSERT_EQ(v->view.dims, b->view.dims) << what;
+      ASSERT_EQ(v->view.type, b->view.type) << what;
+      EXPECT_EQ(0, std::memcmp(v->view.data, b->view.data, std::size_t(count) * 2)) << what;
+      const auto near = [](double x, double y) { return std::abs(x - y) <= 1e-12 * std::max(1.0, std::abs(y)); };
+      for (int i = 0; i < 3; ++i) {
+        EXPECT_PRED2(near, v->view.spacing[i], b->view.spacing[i]) << what << " spacing " << i;
+        EXPECT_PRED2(near, v->view.origin[i], b->view.origin[i]) << what << " origin " << i;
+      }
+      for (int i = 0; i < 9; ++i)
+        EXPECT_PRED2(near, v->view.direction[i], b->view.direction[i]) << what << " direction " << i;
+      EXPECT_EQ(v->view.extent_begin, b->view.extent_begin) << what;
+      EXPECT_EQ(v->array_name, b->array_name) << what;
+      EXPECT_EQ(v->notes, b->notes) << what;
     }
-    for (int i = 0; i < 9; ++i)
-      EXPECT_PRED2(near, a->view.direction[i], b->view.direction[i]) << plain << " direction " << i;
-    EXPECT_EQ(a->view.extent_begin, b->view.extent_begin) << plain;
-    EXPECT_EQ(a->array_name, b->array_name) << plain;
-    EXPECT_EQ(a->notes, b->notes) << plain;
   }
   // Most headers are placed by Fleet; the others (qfac -1, a mirroring sform alone) by VTK.
   EXPECT_GT(native, 150);
@@ -852,6 +872,13 @@ TEST(VolumeReader, BadInputsGiveClearErrors) {
     fs::copy_file(d / name, d / cut);
     fs::resize_file(d / cut, fs::file_size(d / name) / 2);
     expect_read_error(d / cut, "cannot read");
+  }
+  // A .nii.gz whose stream is damaged past its header: an error (zlib's checks), not garbage.
+  {
+    std::string bytes = fleet::test::file_bytes(d / "full.nii.gz");
+    for (std::size_t i = bytes.size() / 2; i + 8 < bytes.size(); ++i) bytes[i] = char(bytes[i] ^ 0x5a);
+    std::ofstream(d / "damaged.nii.gz", std::ios::binary) << bytes;
+    expect_read_error(d / "damaged.nii.gz", "cannot read");
   }
   // An array of an unsupported type (strings are not numbers); an array that is not there.
   {
