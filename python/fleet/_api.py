@@ -254,9 +254,13 @@ def label_surfaces(labels, which="all", *, background=0, spacing=None, origin=No
     region. Each label's surface has its own points (a boundary between two labels is in both).
     The array is read in place (int8 ... uint64, float32, float64, bool), with the GIL released.
 
+    A 2D label image (an (M, N) array, or one sample thick along an axis) gets every label's
+    contour lines instead, as ``vtkDiscreteFlyingEdges2D`` gives them: ``lines`` (m, 2) with the
+    label on their left, no normals, no shared-boundary form.
+
     Parameters
     ----------
-    labels : (M, N, P) array
+    labels : (M, N, P) array, or an (M, N) image
     which : 'all', a range, or a sequence of label values
         'all': every value present except ``background``, ascending. A ``range(a, b)`` (step
         1): every value present in [a, b - 1], ascending. A sequence: those labels in the order

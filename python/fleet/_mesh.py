@@ -180,7 +180,7 @@ class LabelMesh(Mesh):
 
     def label(self, value):
         """The surface of one label as a Mesh: views of the points and arrays, and the label's
-        triangles renumbered from 0 (a copy of its triangles only).
+        triangles (a label image's lines) renumbered from 0 (a copy of its cells only).
 
         Raises KeyError when ``value`` was not given a surface.
         """
@@ -195,8 +195,8 @@ class LabelMesh(Mesh):
         c0, c1 = int(self.cell_offsets[n]), int(self.cell_offsets[n + 1])
         sub = Mesh.__new__(Mesh)
         sub.points = self.points[p0:p1]
-        sub.triangles = self.triangles[c0:c1] - self.triangles.dtype.type(p0)
-        sub.lines = None
+        cells = self.cells[c0:c1] - self.cells.dtype.type(p0)
+        sub.triangles, sub.lines = (cells, None) if self.triangles is not None else (None, cells)
         for name in ("normals", "gradients", "scalars"):
             a = getattr(self, name)
             setattr(sub, name, None if a is None else a[p0:p1])
@@ -205,5 +205,6 @@ class LabelMesh(Mesh):
         return sub
 
     def __repr__(self):
+        kind = "triangles" if self.triangles is not None else "lines"
         return (f"<fleet.LabelMesh: {len(self.labels)} labels, {len(self.points)} points, "
-                f"{len(self.cells)} triangles>")
+                f"{len(self.cells)} {kind}>")

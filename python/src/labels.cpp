@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "cut_and_pick.h"
+#include "fleet/flying_edges_2d.h"
 #include "fleet/label_surfaces.h"
 #include "fleet/pick.h"
 
@@ -47,12 +48,19 @@ py::dict label_surfaces(const array_volume& av, const label_request& r) {
   o.compute_scalars = r.scalars && !r.shared;  // the shared form has no point scalars
   o.shared_boundaries = r.shared;
   o.memory_limit = r.memory_limit;
+  // A 2D label image (one sample thick) gets every label's contour lines, as contour() gives an
+  // image's lines.
+  const bool image = image_normal_axis(v) >= 0;
   auto mesh = std::make_unique<triangle_mesh>();
   label_surfaces_result result;
   run_core_call(r.call,
                 [&](const std::function<bool(double)>& progress, const std::atomic<bool>* cancel) {
                   o.progress = progress;
                   o.cancel = cancel;
+                  if (image) {
+                    result = fleet::label_contours_2d(v, o, *mesh);
+                    return;
+                  }
                   result = fleet::label_surfaces(v, o, *mesh);
                   // Each label's triangles face out of its region in the core's index space.
                   if (mirrored(av, r.matrix)) reverse_winding(*mesh);

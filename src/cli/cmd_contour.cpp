@@ -195,10 +195,15 @@ int run_contour(const contour_args& args) {
                   input + "'");
 
   if (label_mode) {
-    if (image) throw error("'" + input + "' is one sample thick: --labels needs a 3D label map");
+    // A label image one sample thick gets every label's contour lines (label_contours_2d).
+    if (image && args.shared)
+      throw error("'" + input + "' is one sample thick: --shared-boundaries needs a 3D label map");
+    if (image && (normals || gradients))
+      std::fprintf(stderr, "fleet contour: note: contour lines of an image have no normals or "
+                           "gradients; --normals and --gradients are ignored\n");
     lopt.background = args.background;
-    lopt.compute_normals = normals;
-    lopt.compute_gradients = gradients;
+    lopt.compute_normals = normals && !image;
+    lopt.compute_gradients = gradients && !image;
     // The label of each point tells the surfaces apart; the shared form has label pairs per
     // triangle instead, and no per-label files.
     lopt.shared_boundaries = args.shared;
@@ -210,7 +215,8 @@ int run_contour(const contour_args& args) {
         return true;
       };
     triangle_mesh mesh;
-    const label_surfaces_result res = label_surfaces(v, lopt, mesh);
+    const label_surfaces_result res =
+        image ? label_contours_2d(v, lopt, mesh) : label_surfaces(v, lopt, mesh);
     warn_empty_labels(res, bar);
     t0 = std::chrono::steady_clock::now();
     bar.update("writing", 1.0);
@@ -244,19 +250,19 @@ int run_contour(const contour_args& args) {
     bar.finish();
     if (verbose)
       std::fprintf(stderr,
-                   "fleet contour: read %.2f ms, label surfaces %.2f ms (classify %.2f, count "
+                   "fleet contour: read %.2f ms, label %s %.2f ms (classify %.2f, count "
                    "%.2f, allocate %.2f, generate %.2f), write %.2f ms; backend %s, %d thread(s)\n",
-                   read_s * 1e3, res.stats.seconds_total * 1e3, res.stats.seconds_classify * 1e3,
+                   read_s * 1e3, image ? "contours" : "surfaces", res.stats.seconds_total * 1e3, res.stats.seconds_classify * 1e3,
                    res.stats.seconds_count * 1e3, res.stats.seconds_allocate * 1e3,
                    res.stats.seconds_generate * 1e3, write_s * 1e3,
                    smp::backend_name(smp::current_backend()), smp::max_threads());
     if (!quiet)
-      std::printf("fleet contour: %s %lldx%lldx%lld %s -> %zu labels, %lld triangles, %lld points, "
+      std::printf("fleet contour: %s %lldx%lldx%lld %s -> %zu labels, %lld %s, %lld points, "
                   "wrote %s%s (%s)\n",
                   input.c_str(), static_cast<long long>(v.dims[0]),
                   static_cast<long long>(v.dims[1]), static_cast<long long>(v.dims[2]),
                   scalar_type_name(v.type), res.labels.size(),
-                  static_cast<long long>(res.stats.cells), static_cast<long long>(res.stats.points),
+                  static_cast<long long>(res.stats.cells), image ? "segments" : "triangles", static_cast<long long>(res.stats.points),
                   per_label_files ? (std::to_string(files) + " files ").c_str() : "",
                   output.c_str(), io::mesh_format_name(*format));
     return 0;

@@ -156,11 +156,12 @@ void copy_label_surface(const triangle_mesh& all, const label_surfaces_result& r
     const std::size_t size = scalar_type_size(l.scalars_type);
     std::memcpy(b.scalars, all.scalars.data() + size * std::size_t(p0), size * points);
   }
+  const int per = l.vertices_per_cell;  // 3, or 2 for a label image's contour lines
   for (std::int64_t c = 0; c < l.cells; ++c)
-    for (int k = 0; k < 3; ++k) {
+    for (int k = 0; k < per; ++k) {
       const std::int64_t id = all.cell_vertex(c0 + c, k) - p0;
-      if (b.cells64) b.cells64[3 * c + k] = id;
-      else b.cells32[3 * c + k] = static_cast<std::int32_t>(id);
+      if (b.cells64) b.cells64[per * c + k] = id;
+      else b.cells32[per * c + k] = static_cast<std::int32_t>(id);
     }
 }
 

@@ -33,9 +33,10 @@ std::string label_text(double label);
 /// @p pattern with every "{label}" replaced by label_text(@p label).
 std::string label_file_name(const std::string& pattern, double label);
 
-/// Label @p n's surface of @p all (label_surfaces' output, with @p result its offsets) as a mesh
-/// of its own: its points and point arrays copied, its triangles renumbered from 0.
-/// @pre n < result.labels.size(); all.layout.vertices_per_cell == 3.
+/// Label @p n's surface of @p all (label_surfaces' or label_contours_2d's output, with @p result
+/// its offsets) as a mesh of its own: its points and point arrays copied, its triangles (or line
+/// segments) renumbered from 0.
+/// @pre n < result.labels.size().
 void copy_label_surface(const triangle_mesh& all, const label_surfaces_result& result,
                         std::size_t n, triangle_mesh& out);
 

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <vtkCellData.h>
 #include <vtkDataArray.h>
+#include <vtkDiscreteFlyingEdges2D.h>
 #include <vtkDiscreteFlyingEdges3D.h>
 #include <vtkImageData.h>
 #include <vtkNIFTIImageReader.h>
@@ -21,6 +22,7 @@
 #include <vtkSTLReader.h>
 #include <vtkXMLPolyDataReader.h>
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -206,6 +208,65 @@ TEST_F(CliLabels, ALabelWithNoSurfaceIsNamedInAWarning) {
   const result all = run("contour " + f + " --labels all -o " + path("all.vtp"));
   ASSERT_EQ(all.status, 0) << all.err;
   EXPECT_EQ(all.err.find("warning"), std::string::npos) << all.err;
+}
+
+// A label image one sample thick: every label's contour lines, label by label as
+// vtkDiscreteFlyingEdges2D makes them on the same file (read by VTK's reader): the same segment
+// count and the same points per label; one file of lines per label; the shared form refused.
+TEST_F(CliLabels, ALabelImageGetsEveryLabelsContourLinesAsVtkMakesThem) {
+  const std::string f = path("slice.nii");
+  const result g = run("gen voronoi --dims 60,45,1 --cells 12 --seed 3 --spacing 0.5,2,1 -o " + f);
+  ASSERT_EQ(g.status, 0) << g.err;
+  const std::string out = path("slice.vtp");
+  const result r = run("contour " + f + " --labels all -o " + out);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("segments"), std::string::npos) << r.out;
+  vtkNew<vtkXMLPolyDataReader> reader;
+  reader->SetFileName(out.c_str());
+  reader->Update();
+  vtkPolyData* pd = reader->GetOutput();
+  ASSERT_GT(pd->GetNumberOfLines(), 0);
+  EXPECT_EQ(pd->GetNumberOfPolys(), 0);
+  vtkDataArray* scalars = pd->GetPointData()->GetScalars();
+  ASSERT_NE(scalars, nullptr);
+  std::map<double, vtkIdType> lines;
+  std::map<double, std::set<std::array<float, 3>>> points;
+  for (vtkIdType c = 0; c < pd->GetNumberOfCells(); ++c) ++lines[scalars->GetTuple1(pd->GetCell(c)->GetPointId(0))];
+  for (vtkIdType i = 0; i < pd->GetNumberOfPoints(); ++i) {
+    double x[3];
+    pd->GetPoint(i, x);
+    points[scalars->GetTuple1(i)].insert({float(x[0]), float(x[1]), float(x[2])});
+  }
+  auto img = vtk_image(f);
+  const auto counts = count_values(img);
+  ASSERT_GE(counts.size(), 10u);
+  for (const auto& [label, pixels] : counts) {
+    if (label == 0) continue;
+    vtkNew<vtkDiscreteFlyingEdges2D> vf;
+    vf->SetInputData(img);
+    vf->SetValue(0, label);
+    vf->Update();
+    vtkPolyData* want = vf->GetOutput();
+    EXPECT_EQ(lines[label], want->GetNumberOfLines()) << "label " << label;
+    std::set<std::array<float, 3>> vp;
+    for (vtkIdType i = 0; i < want->GetNumberOfPoints(); ++i) {
+      double x[3];
+      want->GetPoint(i, x);
+      vp.insert({float(x[0]), float(x[1]), float(x[2])});
+    }
+    EXPECT_EQ(points[label], vp) << "label " << label;
+  }
+  // One file of lines per label (PLY's edge element); STL holds no lines; no shared form here.
+  const result per = run("contour " + f + " --labels 2,5 -o " + path("region_{label}.ply"));
+  ASSERT_EQ(per.status, 0) << per.err;
+  EXPECT_TRUE(fs::exists(path("region_2.ply")));
+  EXPECT_TRUE(fs::exists(path("region_5.ply")));
+  EXPECT_NE(run("contour " + f + " --labels all -o " + path("lines.stl")).status, 0);
+  const result shared = run("contour " + f + " --labels all --shared-boundaries -o " + path("s.vtp"));
+  EXPECT_NE(shared.status, 0);
+  EXPECT_NE(shared.err.find("one sample thick"), std::string::npos) << shared.err;
+  EXPECT_FALSE(fs::exists(path("s.vtp")));
+  EXPECT_FALSE(fs::exists(path("lines.stl")));
 }
 
 TEST_F(CliLabels, BadSelectionsAreRefusedAndLeaveNothing) {

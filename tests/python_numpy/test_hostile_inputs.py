@@ -39,7 +39,7 @@ def test_no_cells_is_an_error(door, shape):
 def test_one_sample_thick(door):
     y, z = np.meshgrid(np.linspace(-1, 1, 30), np.linspace(-1, 1, 30), indexing="ij")
     v = (1.0 - y * y - z * z).astype(np.float32)[None]  # (1, 30, 30): a disc at 0.5
-    if door == "contour":  # an image: contour lines
+    if door in ("contour", "label_surfaces"):  # an image: contour lines (of every value)
         mesh = DOORS[door](v)
         assert mesh.lines is not None and len(mesh.lines) > 0
     else:

@@ -199,3 +199,44 @@ def test_pick_label_selection_and_misses():
         fleet.pick_label(labels, centre, (0.0, 0.0, 0.0))
     with pytest.raises(ValueError):
         fleet.pick_label(labels, centre, (1.0, 0.0, 0.0), [])
+
+
+def test_a_label_image_gets_every_labels_contour_lines_as_vtk_makes_them():
+    """A 2D label map: vtkDiscreteFlyingEdges2D's segments per label (as unordered pairs: VTK
+    9.1 orients some corner segments the other way, docs/labels.md), each with its label on the
+    left in the array's (axis 0, axis 1) plane (brute force: the pixel just left of its middle)."""
+    numpy_support = pytest.importorskip("vtkmodules.util.numpy_support")
+    pytest.importorskip("scipy.spatial")
+    from vtkmodules.vtkCommonDataModel import vtkImageData
+    from vtkmodules.vtkFiltersGeneral import vtkDiscreteFlyingEdges2D
+
+    labels = voronoi(shape=(41, 37, 1), cells=9)[:, :, 0].copy()
+    labels[0], labels[-1], labels[:, 0], labels[:, -1] = 0, 0, 0, 0
+    mesh = fleet.label_surfaces(labels)
+    present = sorted(set(np.unique(labels)) - {0})
+    assert mesh.labels == tuple(float(v) for v in present)
+    assert mesh.triangles is None and mesh.lines.shape[1] == 2
+    img = vtkImageData()
+    img.SetDimensions(labels.shape[1], labels.shape[0], 1)
+    img.GetPointData().SetScalars(numpy_support.numpy_to_vtk(labels.ravel(), deep=False))
+    for value in present:
+        sub = mesh.label(value)
+        f = vtkDiscreteFlyingEdges2D()
+        f.SetInputData(img)
+        f.SetValue(0, value)
+        f.Update()
+        pd = f.GetOutput()
+        pts = numpy_support.vtk_to_numpy(pd.GetPoints().GetData())[:, [1, 0, 2]]  # array order
+        conn = numpy_support.vtk_to_numpy(pd.GetLines().GetConnectivityArray()).reshape(-1, 2)
+        assert len(sub.lines) == len(conn) > 0
+        same_mesh(sub.points, sub.lines, pts, conn, 1e-5, winding=False)
+        assert np.all(sub.scalars == value)
+        # The label lies on the left of each segment (counter-clockwise from axis 0 to axis 1).
+        p, q = sub.points[sub.lines[:, 0]], sub.points[sub.lines[:, 1]]
+        mid, d = 0.5 * (p + q), q - p
+        left = mid + 0.25 * np.stack([-d[:, 1], d[:, 0]], axis=1) / np.linalg.norm(d[:, :2], axis=1)[:, None]
+        i, j = np.rint(left[:, 0]).astype(int), np.rint(left[:, 1]).astype(int)
+        assert np.all(labels[i, j] == value)
+    with pytest.raises(ValueError):
+        fleet.label_surfaces(labels, shared_boundaries=True)
+    assert "lines" in repr(mesh)
