@@ -207,11 +207,37 @@ void write_obj(const std::string& path, const triangle_mesh& m, const mesh_write
 
 using json = nlohmann::ordered_json;  // keys in the order glTF's examples give them
 
-/// The mesh's buffer and the glTF document that describes it (no buffer for an empty mesh).
+/// The glTF document that describes the mesh and the size of its one buffer (0 for an empty
+/// mesh); gltf_buffer_blocks() gives the buffer's bytes.
 struct gltf_parts {
   json doc;
-  std::vector<unsigned char> buffer;
+  std::size_t buffer_bytes = 0;
 };
+
+/// Calls put(data, bytes, kept) with the glTF buffer's bytes in order: the positions and normals
+/// (the mesh's own memory: kept true), then the 32-bit indices (the mesh's own when it stores
+/// 32-bit ids; else made a block at a time in scratch memory: kept false, valid during the call).
+/// Every block is a multiple of 3 bytes but the last (base64 encodes whole groups of 3).
+template <class Put>
+void gltf_buffer_blocks(const triangle_mesh& m, Put put) {
+  const std::size_t np = std::size_t(m.point_count());
+  const std::size_t nidx = std::size_t(m.cell_count()) * std::size_t(m.layout.vertices_per_cell);
+  if (np > 0) put(reinterpret_cast<const unsigned char*>(m.points.data()), 12 * np, true);
+  if (np > 0 && m.layout.normals)
+    put(reinterpret_cast<const unsigned char*>(m.normals.data()), 12 * np, true);
+  if (nidx == 0) return;
+  if (!m.use_64bit_ids) {  // non-negative int32 ids: the same bytes as uint32
+    put(reinterpret_cast<const unsigned char*>(m.cells.data()), 4 * nidx, true);
+    return;
+  }
+  constexpr std::size_t kIds = 3 << 16;  // 768 KiB of indices a block
+  std::vector<std::uint32_t> scratch(std::min(kIds, nidx));
+  for (std::size_t first = 0; first < nidx; first += kIds) {
+    const std::size_t n = std::min(kIds, nidx - first);
+    for (std::size_t i = 0; i < n; ++i) scratch[i] = static_cast<std::uint32_t>(m.cells64[first + i]);
+    put(reinterpret_cast<const unsigned char*>(scratch.data()), 4 * n, false);
+  }
+}
 
 /// The number that reads back as exactly @p v when narrowed to float, as short as float allows.
 double shortest(float v) {
@@ -250,16 +276,7 @@ gltf_parts gltf_of(const triangle_mesh& m, const mesh_write_options& opt) {
   const std::size_t pos_bytes = std::size_t(np) * 12,
                     idx_bytes = std::size_t(nt) * 4 * std::size_t(k);
   const std::size_t nrm_bytes = normals ? pos_bytes : 0;
-  std::vector<unsigned char>& buf = g.buffer;
-  buf.resize(pos_bytes + nrm_bytes + idx_bytes);
-  std::memcpy(buf.data(), m.points.data(), pos_bytes);
-  if (normals) std::memcpy(buf.data() + pos_bytes, m.normals.data(), nrm_bytes);
-  unsigned char* idx = buf.data() + pos_bytes + nrm_bytes;
-  for (std::int64_t t = 0; t < nt; ++t)
-    for (int c = 0; c < k; ++c) {
-      const std::uint32_t id = static_cast<std::uint32_t>(m.cell_vertex(t, c));
-      std::memcpy(idx + 4 * (k * t + c), &id, 4);
-    }
+  g.buffer_bytes = pos_bytes + nrm_bytes + idx_bytes;
   // glTF requires min and max on POSITION.
   float lo[3], hi[3];
   for (int c = 0; c < 3; ++c) lo[c] = hi[c] = m.points[c];
@@ -310,7 +327,7 @@ gltf_parts gltf_of(const triangle_mesh& m, const mesh_write_options& opt) {
                               {"count", k * (groups[n + 1] - groups[n])},
                               {"type", "SCALAR"}});
   }
-  j["buffers"] = json::array({{{"byteLength", buf.size()}}});
+  j["buffers"] = json::array({{{"byteLength", g.buffer_bytes}}});
   return g;
 }
 
@@ -318,7 +335,7 @@ void write_gltf(const std::string& path, const triangle_mesh& m, const mesh_writ
 #if FLEET_HAVE_VTK_MESH_WRITERS
   gltf_parts g = gltf_of(m, opt);
   atomic_file f(path);
-  if (g.buffer.empty()) {
+  if (g.buffer_bytes == 0) {
     f.write(g.doc.dump() + "\n");
     f.commit();
     return;
@@ -332,11 +349,12 @@ void write_gltf(const std::string& path, const triangle_mesh& m, const mesh_writ
   f.write(std::string_view(text).substr(0, at));
   constexpr std::size_t block = 3 << 17;  // base64 of half a buffer: gathered, written behind
   std::vector<unsigned char> b64(block / 3 * 4);
-  for (std::size_t o = 0; o < g.buffer.size(); o += block) {
-    const std::size_t n =
-        detail::vtk().base64(g.buffer.data() + o, std::min(block, g.buffer.size() - o), b64.data());
-    f.write(b64.data(), n);
-  }
+  gltf_buffer_blocks(m, [&](const unsigned char* data, std::size_t bytes, bool) {
+    for (std::size_t o = 0; o < bytes; o += block) {
+      const std::size_t n = detail::vtk().base64(data + o, std::min(block, bytes - o), b64.data());
+      f.write(b64.data(), n);
+    }
+  });
   f.write(std::string_view(text).substr(at));
   f.write("\n");
   f.commit();
@@ -353,7 +371,7 @@ void write_glb(const std::string& path, const triangle_mesh& m, const mesh_write
   // Chunks are 4-byte aligned: the JSON is padded with spaces, the binary chunk with zeros.
   std::string text = g.doc.dump();
   text.append((4 - text.size() % 4) % 4, ' ');
-  const std::size_t bin = g.buffer.size(), pad = (4 - bin % 4) % 4;
+  const std::size_t bin = g.buffer_bytes, pad = (4 - bin % 4) % 4;
   const std::uint64_t total = 12 + 8 + text.size() + (bin ? 8 + bin + pad : 0);
   if (total > std::numeric_limits<std::uint32_t>::max())
     throw error("fleet: a .glb file holds at most 4 GiB; this mesh is larger (write .gltf)");
@@ -368,7 +386,12 @@ void write_glb(const std::string& path, const triangle_mesh& m, const mesh_write
   if (bin) {
     const std::uint32_t bin_chunk[2] = {static_cast<std::uint32_t>(bin + pad), kBin};
     f.write(bin_chunk, sizeof bin_chunk);
-    f.write_kept(g.buffer.data(), bin);
+    gltf_buffer_blocks(m, [&](const unsigned char* data, std::size_t bytes, bool kept) {
+      if (kept)
+        f.write_kept(data, bytes);
+      else
+        f.write(data, bytes);
+    });
     f.write(std::string_view("\0\0\0", pad));
   }
   f.commit();

@@ -65,7 +65,7 @@ fleet::triangle_mesh make_mesh(bool ids64, double iso = 6.0) {
 
 /// A gyroid in a 64^3 volume, with normals when asked: its PLY faces, STL facets and glTF
 /// buffer fill many of the writers' 1 MiB buffers, written behind on the writer thread.
-fleet::triangle_mesh make_large_mesh(bool normals) {
+fleet::triangle_mesh make_large_mesh(bool normals, bool ids64 = false) {
   fleet::data_gen::field_params p;
   p.kind = fleet::data_gen::field_kind::gyroid;
   p.dims = {64, 64, 64};
@@ -74,6 +74,7 @@ fleet::triangle_mesh make_large_mesh(bool normals) {
   o.values = {0.3};
   o.compute_normals = normals;
   fleet::triangle_mesh m;
+  m.use_64bit_ids = ids64;
   fleet::flying_edges_3d(vol.view(), o, m);
   return m;
 }
@@ -255,9 +256,12 @@ void expect_gltf_holds(const json& g, const std::vector<unsigned char>& buf,
     EXPECT_EQ(pos["min"][std::size_t(c)].get<float>(), lo);
     EXPECT_EQ(pos["max"][std::size_t(c)].get<float>(), hi);
   }
-  const json& nrm = g["accessors"][prim["attributes"]["NORMAL"].get<std::size_t>()];
-  EXPECT_EQ(
-      0, std::memcmp(accessor_bytes(nrm, 12), m.normals.data(), std::size_t(m.point_count()) * 12));
+  ASSERT_EQ(prim["attributes"].contains("NORMAL"), m.layout.normals);
+  if (m.layout.normals) {
+    const json& nrm = g["accessors"][prim["attributes"]["NORMAL"].get<std::size_t>()];
+    EXPECT_EQ(0, std::memcmp(accessor_bytes(nrm, 12), m.normals.data(),
+                             std::size_t(m.point_count()) * 12));
+  }
   const json& idx = g["accessors"][prim["indices"].get<std::size_t>()];
   ASSERT_EQ(idx["count"], 3 * m.cell_count());
   EXPECT_EQ(idx["componentType"], 5125);  // UNSIGNED_INT
@@ -308,11 +312,19 @@ TEST(MeshWriter, LargeMeshesSpanningManyBuffersReadBackWhole) {
     expect_points_and_triangles(ply, m, normals ? "ply with normals" : "ply");
     if (normals)
       expect_array(ply->GetPointData()->GetNormals(), m.normals.data(), m.point_count(), "ply normals");
-    fleet::io::write_mesh((d / "m.glb").string(), m);
-    const auto [g, bin] = read_glb(d / "m.glb");
-    ASSERT_EQ(bin.size(), std::size_t(m.point_count()) * 12 * (normals ? 2 : 1) +
-                              std::size_t(m.cell_count()) * 12);
-    EXPECT_EQ(0, std::memcmp(bin.data(), m.points.data(), std::size_t(m.point_count()) * 12));
+    // glTF from the mesh's own arrays (32-bit ids) or from ids made 32-bit a block at a time.
+    for (bool ids64 : {false, true}) {
+      const auto mg = make_large_mesh(normals, ids64);
+      fleet::io::write_mesh((d / "m.glb").string(), mg);
+      const auto [g, bin] = read_glb(d / "m.glb");
+      ASSERT_EQ(bin.size(), std::size_t(mg.point_count()) * 12 * (normals ? 2 : 1) +
+                                std::size_t(mg.cell_count()) * 12);
+      expect_gltf_holds(g, bin, mg);
+      fleet::io::write_mesh((d / "m.gltf").string(), mg);
+      const json embedded = json::parse(fleet::test::file_bytes(d / "m.gltf"));
+      const auto buf = gltf_buffer(embedded);
+      EXPECT_TRUE(buf.size() == bin.size() && std::equal(buf.begin(), buf.end(), bin.begin()));
+    }
   }
   const auto m = make_large_mesh(false);
   fleet::io::write_mesh((d / "m.stl").string(), m);
