@@ -2,12 +2,15 @@
 // without copying (the writers only read them).
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
+#include <vtkCellType.h>
+#include <vtkCellTypes.h>
 #include <vtkDataArray.h>
 #include <vtkDataSetAttributes.h>
 #include <vtkIdTypeArray.h>
 #include <vtkUnsignedCharArray.h>
 #include <vtkFloatArray.h>
 #include <vtkNew.h>
+#include <vtkObjectFactory.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
@@ -24,6 +27,37 @@
 namespace fleet::io::detail {
 namespace {
 
+/// A vtkPolyData whose cells are all of one type (a mesh's triangles, or its contour lines): it
+/// answers GetCellTypes() without asking each cell its type, which builds VTK's map of every
+/// cell in fresh memory (vtkDataSet's way; VTK's XML writers ask, to look for polyhedra).
+class uniform_polydata : public vtkPolyData {
+public:
+  static uniform_polydata* New();
+  vtkTypeMacro(uniform_polydata, vtkPolyData);
+  void GetCellTypes(vtkCellTypes* types) override {
+    types->Reset();
+    if (this->GetNumberOfCells() > 0) types->InsertNextType(static_cast<unsigned char>(cell_type));
+  }
+  int cell_type = VTK_TRIANGLE;
+
+protected:
+  uniform_polydata() = default;
+};
+vtkStandardNewMacro(uniform_polydata);
+
+/// Sets @p a to the offsets 0, k, ..., n k, in a block of Fleet's (its cache's warm pages where
+/// it has them, the rest faulted in on every thread) that VTK frees through free_block.
+template <class Array>
+void fill_offsets(Array* a, std::int64_t n, int k) {
+  using T = typename Array::ValueType;
+  const std::size_t bytes = std::size_t(n + 1) * sizeof(T);
+  T* o = static_cast<T*>(fleet::detail::allocate_bytes(bytes));
+  fleet::detail::prefault_bytes(o, bytes);
+  for (std::int64_t t = 0; t <= n; ++t) o[t] = static_cast<T>(k * t);
+  a->SetArray(o, n + 1, 0, vtkAbstractArray::VTK_DATA_ARRAY_USER_DEFINED);
+  a->SetArrayFreeFunction(&fleet::detail::free_block);
+}
+
 vtkSmartPointer<vtkFloatArray> float3(const char* name, const float* p, std::int64_t n) {
   auto a = vtkSmartPointer<vtkFloatArray>::New();
   a->SetNumberOfComponents(3);
@@ -38,7 +72,7 @@ vtkSmartPointer<vtkFloatArray> float3(const char* name, const float* p, std::int
 void write_vtk_mesh(const std::string& tmp, const std::string& path, const triangle_mesh& m,
                     mesh_format format, const mesh_write_options& options) {
   const std::int64_t np = m.point_count(), nt = m.cell_count();
-  vtkNew<vtkPolyData> pd;
+  vtkNew<uniform_polydata> pd;
   vtkNew<vtkPoints> points;
   points->SetData(float3(nullptr, m.points.data(), np));
   pd->SetPoints(points);
@@ -48,21 +82,21 @@ void write_vtk_mesh(const std::string& tmp, const std::string& path, const trian
   vtkNew<vtkCellArray> cells;
   if (m.use_64bit_ids) {
     vtkNew<vtkTypeInt64Array> offsets, conn;
-    offsets->SetNumberOfValues(nt + 1);
-    for (std::int64_t t = 0; t <= nt; ++t) offsets->SetValue(t, k * t);
+    fill_offsets(offsets.Get(), nt, k);
     conn->SetArray(reinterpret_cast<vtkTypeInt64*>(const_cast<std::int64_t*>(m.cells64.data())), k * nt, 1);
     cells->SetData(offsets, conn);
   } else {
     vtkNew<vtkTypeInt32Array> offsets, conn;
-    offsets->SetNumberOfValues(nt + 1);
-    for (std::int64_t t = 0; t <= nt; ++t) offsets->SetValue(t, static_cast<std::int32_t>(k * t));
+    fill_offsets(offsets.Get(), nt, k);
     conn->SetArray(const_cast<std::int32_t*>(m.cells.data()), k * nt, 1);
     cells->SetData(offsets, conn);
   }
-  if (k == 3)
+  if (k == 3) {
     pd->SetPolys(cells);
-  else
+  } else {
     pd->SetLines(cells);
+    pd->cell_type = VTK_LINE;
+  }
   if (m.layout.normals) pd->GetPointData()->SetNormals(float3("Normals", m.normals.data(), np));
   if (m.layout.gradients)
     pd->GetPointData()->SetVectors(float3("Gradients", m.gradients.data(), np));
