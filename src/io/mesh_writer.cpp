@@ -16,6 +16,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "fleet/smp.h"
 #include "io/atomic_file.h"
 #include "io/format_table.h"
 #include "io/path_suffix.h"
@@ -153,17 +154,37 @@ void append_int(std::string& s, std::int64_t v) {
   s.append(buf, r.ptr);
 }
 
+/// Writes @p count items as text, @p line(out, i) appending item i's line to out: blocks of items
+/// made on the SMP backend's threads, a few at a time, and written in order (the same bytes as
+/// one thread makes).
+template <class Line>
+void write_text_lines(atomic_file& f, std::int64_t count, Line line) {
+  constexpr std::int64_t kPerBlock = 8192;  // under a writer buffer of text: gathered, written behind
+  constexpr std::int64_t kBlocks = 8;
+  std::vector<std::string> text(kBlocks);
+  for (std::int64_t first = 0; first < count; first += kPerBlock * kBlocks) {
+    const std::int64_t blocks = std::min(kBlocks, (count - first + kPerBlock - 1) / kPerBlock);
+    smp::parallel_for(0, blocks, 1, [&](std::int64_t b0, std::int64_t b1) {
+      for (std::int64_t b = b0; b < b1; ++b) {
+        std::string& out = text[std::size_t(b)];
+        out.clear();
+        const std::int64_t i0 = first + b * kPerBlock, i1 = std::min(count, i0 + kPerBlock);
+        for (std::int64_t i = i0; i < i1; ++i) line(out, i);
+      }
+    });
+    for (std::int64_t b = 0; b < blocks; ++b) f.write(text[std::size_t(b)]);
+  }
+}
+
 /// One line "<prefix>x y z" for each of the @p n vectors at @p xyz.
 void write_vec3_lines(atomic_file& f, const char* prefix, const float* xyz, std::int64_t n) {
-  std::string line;
-  for (std::int64_t i = 0; i < n; ++i) {
-    line = prefix;
+  write_text_lines(f, n, [&](std::string& out, std::int64_t i) {
+    out += prefix;
     for (int c = 0; c < 3; ++c) {
-      append_float(line, xyz[3 * i + c]);
-      line += c < 2 ? ' ' : '\n';
+      append_float(out, xyz[3 * i + c]);
+      out += c < 2 ? ' ' : '\n';
     }
-    f.write(line);
-  }
+  });
 }
 
 void write_obj(const std::string& path, const triangle_mesh& m, const mesh_write_options&) {
@@ -172,32 +193,29 @@ void write_obj(const std::string& path, const triangle_mesh& m, const mesh_write
   const bool normals = m.layout.normals;
   write_vec3_lines(f, "v ", m.points.data(), m.point_count());
   if (normals) write_vec3_lines(f, "vn ", m.normals.data(), m.point_count());
-  std::string line;
   if (m.layout.vertices_per_cell == 2) {  // contour lines: OBJ's line element
-    for (std::int64_t t = 0; t < m.cell_count(); ++t) {
-      line = "l ";
-      append_int(line, m.cell_vertex(t, 0) + 1);
-      line += ' ';
-      append_int(line, m.cell_vertex(t, 1) + 1);
-      line += '\n';
-      f.write(line);
-    }
+    write_text_lines(f, m.cell_count(), [&](std::string& out, std::int64_t t) {
+      out += "l ";
+      append_int(out, m.cell_vertex(t, 0) + 1);
+      out += ' ';
+      append_int(out, m.cell_vertex(t, 1) + 1);
+      out += '\n';
+    });
     f.commit();
     return;
   }
-  for (std::int64_t t = 0; t < m.cell_count(); ++t) {
-    line = "f ";
+  write_text_lines(f, m.cell_count(), [&](std::string& out, std::int64_t t) {
+    out += "f ";
     for (int c = 0; c < 3; ++c) {
       const std::int64_t id = m.cell_vertex(t, c) + 1;  // OBJ counts from 1
-      append_int(line, id);
+      append_int(out, id);
       if (normals) {
-        line += "//";
-        append_int(line, id);
+        out += "//";
+        append_int(out, id);
       }
-      line += c < 2 ? ' ' : '\n';
+      out += c < 2 ? ' ' : '\n';
     }
-    f.write(line);
-  }
+  });
   f.commit();
 }
 

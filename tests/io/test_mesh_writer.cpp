@@ -312,6 +312,12 @@ TEST(MeshWriter, LargeMeshesSpanningManyBuffersReadBackWhole) {
     expect_points_and_triangles(ply, m, normals ? "ply with normals" : "ply");
     if (normals)
       expect_array(ply->GetPointData()->GetNormals(), m.normals.data(), m.point_count(), "ply normals");
+    // OBJ's text made in blocks on every thread, written in order.
+    fleet::io::write_mesh((d / "m.obj").string(), m);
+    auto obj = read_with<vtkOBJReader>(d / "m.obj");
+    expect_points_and_triangles(obj, m, normals ? "obj with normals" : "obj");
+    if (normals)
+      expect_array(obj->GetPointData()->GetNormals(), m.normals.data(), m.point_count(), "obj normals");
     // glTF from the mesh's own arrays (32-bit ids) or from ids made 32-bit a block at a time.
     for (bool ids64 : {false, true}) {
       const auto mg = make_large_mesh(normals, ids64);
