@@ -1,7 +1,7 @@
 // The NIfTI-1 header (348 bytes, either byte order) as Fleet parses and checks it, and the
-// placement NIfTI's rules give the samples: read_nifti_plain.cpp reads plain files with it
-// without VTK, read_nifti.cpp checks a header with it before VTK's reader sees one, and
-// read_series_nifti.cpp reads 4D files with it. Internal to fleet_io.
+// placement NIfTI's rules give the samples: read_nifti_plain.cpp reads NIfTI-1 files (plain or
+// gzip) with it without VTK, read_nifti.cpp checks a header with it before VTK's reader sees
+// one, and read_series_nifti.cpp reads 4D files with it. Internal to fleet_io.
 #pragma once
 
 #include <array>

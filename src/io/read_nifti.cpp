@@ -1,5 +1,6 @@
-// NIfTI-1 and NIfTI-2, .nii and .nii.gz (vtkNIFTIImageReader), placed by the sform or qform
-// as NIfTI says; the samples of uncompressed files (whole or a box) are read by Fleet itself. Fuzzed by
+// NIfTI-1 and NIfTI-2, .nii and .nii.gz, through vtkNIFTIImageReader: the files Fleet does not
+// read alone (read_nifti_plain.cpp sends them here), placed by the sform or qform as NIfTI says;
+// the samples of an uncompressed file (whole or a box) are read by Fleet itself. Fuzzed by
 // fuzz/fuzz_read_nifti.
 #include <vtkDataObject.h>
 #include <vtkInformation.h>
@@ -28,7 +29,6 @@ namespace fleet::io::detail {
 namespace {
 
 namespace fs = std::filesystem;
-using fleet::detail::saturating_mul;
 
 /// Applies the 4x4 matrix @p m (row-major, on VTK's data coordinates origin + spacing * ijk) to
 /// the view (apply_nifti_matrix).
