@@ -262,7 +262,7 @@ int run_contour(const contour_args& args) {
                   input.c_str(), static_cast<long long>(v.dims[0]),
                   static_cast<long long>(v.dims[1]), static_cast<long long>(v.dims[2]),
                   scalar_type_name(v.type), res.labels.size(),
-                  static_cast<long long>(res.stats.cells), image ? "segments" : "triangles", static_cast<long long>(res.stats.points),
+                  static_cast<long long>(res.stats.cells), image ? "line segments" : "triangles", static_cast<long long>(res.stats.points),
                   per_label_files ? (std::to_string(files) + " files ").c_str() : "",
                   output.c_str(), io::mesh_format_name(*format));
     return 0;

@@ -22,6 +22,7 @@
 
 #include "io/mesh_writer.h"
 #include "io/vtk_write.h"
+#include "vtk/cell_offsets.h"
 #include "vtk/vtk_types.h"
 
 namespace fleet::io::detail {
@@ -44,19 +45,6 @@ protected:
   uniform_polydata() = default;
 };
 vtkStandardNewMacro(uniform_polydata);
-
-/// Sets @p a to the offsets 0, k, ..., n k, in a block of Fleet's (its cache's warm pages where
-/// it has them, the rest faulted in on every thread) that VTK frees through free_block.
-template <class Array>
-void fill_offsets(Array* a, std::int64_t n, int k) {
-  using T = typename Array::ValueType;
-  const std::size_t bytes = std::size_t(n + 1) * sizeof(T);
-  T* o = static_cast<T*>(fleet::detail::allocate_bytes(bytes));
-  fleet::detail::prefault_bytes(o, bytes);
-  for (std::int64_t t = 0; t <= n; ++t) o[t] = static_cast<T>(k * t);
-  a->SetArray(o, n + 1, 0, vtkAbstractArray::VTK_DATA_ARRAY_USER_DEFINED);
-  a->SetArrayFreeFunction(&fleet::detail::free_block);
-}
 
 vtkSmartPointer<vtkFloatArray> float3(const char* name, const float* p, std::int64_t n) {
   auto a = vtkSmartPointer<vtkFloatArray>::New();
@@ -81,15 +69,13 @@ void write_vtk_mesh(const std::string& tmp, const std::string& path, const trian
   const int k = m.layout.vertices_per_cell;
   vtkNew<vtkCellArray> cells;
   if (m.use_64bit_ids) {
-    vtkNew<vtkTypeInt64Array> offsets, conn;
-    fill_offsets(offsets.Get(), nt, k);
+    vtkNew<vtkTypeInt64Array> conn;
     conn->SetArray(reinterpret_cast<vtkTypeInt64*>(const_cast<std::int64_t*>(m.cells64.data())), k * nt, 1);
-    cells->SetData(offsets, conn);
+    cells->SetData(vtk_adapter::cell_offsets<vtkTypeInt64Array>(nt, k), conn);
   } else {
-    vtkNew<vtkTypeInt32Array> offsets, conn;
-    fill_offsets(offsets.Get(), nt, k);
+    vtkNew<vtkTypeInt32Array> conn;
     conn->SetArray(const_cast<std::int32_t*>(m.cells.data()), k * nt, 1);
-    cells->SetData(offsets, conn);
+    cells->SetData(vtk_adapter::cell_offsets<vtkTypeInt32Array>(nt, k), conn);
   }
   if (k == 3) {
     pd->SetPolys(cells);

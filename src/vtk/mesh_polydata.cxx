@@ -13,6 +13,7 @@
 #include <unordered_map>
 #include <utility>
 
+#include "vtk/cell_offsets.h"
 #include "vtk/vtk_types.h"
 
 namespace fleet::vtk {
@@ -81,20 +82,6 @@ vtkSmartPointer<vtkDataArray> aliased_typed(int vtk_type, const char* name, int 
   return a;
 }
 
-/// The cells' offsets 0, k, 2k, ..., n k, in a block of Fleet's cache of warm pages (VTK hands
-/// it back there when the array dies).
-template <class Array, class Id>
-vtkSmartPointer<Array> offsets(vtkIdType cells, int k) {
-  auto a = vtkSmartPointer<Array>::New();
-  const auto values = static_cast<std::size_t>(cells) + 1;
-  auto* mem = static_cast<Id*>(fleet::detail::allocate_bytes(values * sizeof(Id)));
-  for (std::size_t i = 0; i < values; ++i) mem[i] = static_cast<Id>(i) * static_cast<Id>(k);
-  a->SetVoidArray(mem, static_cast<vtkIdType>(values), 0,
-                  vtkAbstractArray::VTK_DATA_ARRAY_USER_DEFINED);
-  a->SetArrayFreeFunction(&fleet::detail::free_block);
-  return a;
-}
-
 /// Throws unless buffer @p b holds at least @p need elements.
 template <class B>
 void check_size(const B& b, std::int64_t need, const char* what) {
@@ -141,10 +128,10 @@ vtkSmartPointer<vtkPolyData> to_polydata(std::shared_ptr<const triangle_mesh> me
 
   vtkNew<vtkCellArray> cells;
   if (m.use_64bit_ids) {
-    cells->SetData(offsets<vtkTypeInt64Array, std::int64_t>(l.cells, k),
+    cells->SetData(vtk_adapter::cell_offsets<vtkTypeInt64Array>(l.cells, k),
                    aliased<vtkTypeInt64Array>(nullptr, 1, m.cells64.data(), ids, mesh));
   } else {
-    cells->SetData(offsets<vtkTypeInt32Array, std::int32_t>(l.cells, k),
+    cells->SetData(vtk_adapter::cell_offsets<vtkTypeInt32Array>(l.cells, k),
                    aliased<vtkTypeInt32Array>(nullptr, 1, m.cells.data(), ids, mesh));
   }
   if (k == 3) pd->SetPolys(cells);
